@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+project(fivebar-plan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FIVEBAR_WERROR "Treat warnings as errors" OFF)
+option(FIVEBAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FIVEBAR_BUILD_TESTS "Build the tests" ON)
+option(FIVEBAR_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FIVEBAR_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(FIVEBAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Threads REQUIRED)
+
+# Where the installed tools look for their bundled robot and examples.
+set(FIVEBAR_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/fivebar-plan")
+
+add_subdirectory(model)
+add_subdirectory(io)
+add_subdirectory(planner)
+add_subdirectory(apps)
+
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fivebar-plan)
+
+if(FIVEBAR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FIVEBAR_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,317 @@
+#include "io/robot_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+#include <vector>
+
+namespace fivebar::io {
+namespace {
+
+namespace fs = std::filesystem;
+using Keys = std::initializer_list<const char*>;
+
+const Keys kTopKeys = {"name", "geometry", "working_mode", "dynamics", "control"};
+const Keys kLengthKeys = {"a", "l1", "l2", "l3", "l4"};
+const Keys kDynamicKeys = {"m3", "zz1", "zz2", "fs1", "fs2", "fv1", "fv2"};
+const Keys kControlKeys = {"kp",           "kd",         "control_rate",     "sensing_rate",
+                           "cond_threshold", "torque_limit", "max_cond_b", "coulomb_smoothing"};
+
+std::string join(const Keys& keys) {
+  std::string s;
+  for (const char* k : keys) s += (s.empty() ? "" : ", ") + std::string(k);
+  return s;
+}
+
+std::string dotted(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+// Short human form of a computed number.
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+// How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
+std::string describe(const YAML::Node& n) {
+  if (n.IsNull()) return "null";
+  std::string text;
+  if (n.IsScalar()) {
+    text = n.Scalar();
+  } else {
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    text = e.c_str();
+  }
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  std::string quoted = "'" + text + "'";
+  if (n.IsSequence()) return "a sequence " + quoted;
+  if (n.IsMap()) return "a map " + quoted;
+  if (n.Tag() == "!") return "a quoted string " + quoted;
+  return quoted;
+}
+
+// YAML 1.2 spellings of infinity and NaN, optionally signed.
+bool is_yaml_special(std::string s) {
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
+  for (const char* w : {".inf", ".Inf", ".INF", ".nan", ".NaN", ".NAN"})
+    if (s == w) return true;
+  return false;
+}
+
+enum class Bound { kPositive, kNonNegative, kAboveOne };
+
+class Loader {
+ public:
+  explicit Loader(std::string path) : path_(std::move(path)) {}
+
+  Robot load(const YAML::Node& root) {
+    if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
+    check_map(root, "", kTopKeys);
+    Robot r;
+    r.name = name(root);
+    r.working_mode = working_mode(root);
+    geometry(require(root, "", "geometry"), r);
+    dynamics(require(root, "", "dynamics"), r);
+    const YAML::Node control = root["control"];
+    if (control.IsDefined() && !control.IsNull()) read_control(control, r.control);
+    return r;
+  }
+
+  [[noreturn]] void fail_at(const YAML::Mark& m, const std::string& key,
+                            const std::string& reason) const {
+    std::string msg = path_;
+    if (!m.is_null()) msg += ":" + std::to_string(m.line + 1);
+    msg += ": ";
+    if (!key.empty()) msg += key + ": ";
+    throw RobotFileError(msg + reason);
+  }
+
+ private:
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
+                         const std::string& reason) const {
+    fail_at(at.Mark(), key, reason);
+  }
+
+  // A map whose keys are all scalars, distinct and among `allowed`.
+  void check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const {
+    if (!n.IsMap())
+      fail(n, key, "expected a map with keys " + join(allowed) + ", got " + describe(n));
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const YAML::Node& k = kv.first;
+      if (!k.IsScalar()) fail(k, key, "expected a plain key, got " + describe(k));
+      const std::string& s = k.Scalar();
+      bool known = false;
+      for (const char* a : allowed) known = known || s == a;
+      if (!known) fail(k, dotted(key, s), "unknown key '" + s + "' (allowed: " + join(allowed) + ")");
+      if (!seen.insert(s).second) fail(k, dotted(key, s), "duplicate key '" + s + "'");
+    }
+  }
+
+  YAML::Node require(const YAML::Node& map, const std::string& prefix, const char* k) const {
+    const YAML::Node n = map[k];
+    if (!n.IsDefined()) fail(map, dotted(prefix, k), std::string("missing required key '") + k + "'");
+    return n;
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Tag() == "!") fail(n, key, "expected a number, got " + describe(n));
+    std::string s = n.Scalar();
+    if (is_yaml_special(s)) fail(n, key, "must be finite, got " + describe(n));
+    // from_chars takes no leading '+'; strip one, but not from "+-1".
+    if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.erase(0, 1);
+    double x = 0.0;
+    const char* end = s.data() + s.size();
+    const auto [ptr, ec] = std::from_chars(s.data(), end, x);
+    if (ec == std::errc::result_out_of_range) fail(n, key, "must be finite, got " + describe(n));
+    if (ec != std::errc() || ptr != end || s.empty())
+      fail(n, key, "expected a number, got " + describe(n));
+    if (!std::isfinite(x)) fail(n, key, "must be finite, got " + describe(n));
+    return x;
+  }
+
+  double bounded(const YAML::Node& n, const std::string& key, Bound b) const {
+    const double x = number(n, key);
+    if (b == Bound::kPositive && !(x > 0.0)) fail(n, key, "must be > 0, got " + describe(n));
+    if (b == Bound::kNonNegative && !(x >= 0.0)) fail(n, key, "must be >= 0, got " + describe(n));
+    if (b == Bound::kAboveOne && !(x > 1.0)) fail(n, key, "must be > 1, got " + describe(n));
+    return x;
+  }
+
+  std::string string(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a string, got " + describe(n));
+    if (n.Scalar().empty()) fail(n, key, "must not be empty");
+    return n.Scalar();
+  }
+
+  std::string name(const YAML::Node& root) const {
+    return string(require(root, "", "name"), "name");
+  }
+
+  WorkingMode working_mode(const YAML::Node& root) const {
+    const YAML::Node n = require(root, "", "working_mode");
+    const std::string s = string(n, "working_mode");
+    const auto m = parse_working_mode(s);
+    if (!m)
+      fail(n, "working_mode",
+           "unknown working mode '" + s + "' (accepted: elbows-out, elbows-in, +-, -+, ++, --)");
+    return *m;
+  }
+
+  // An entry {value: v, <extra>: e}: value required with bound `b`, extra optional, >= 0.
+  double entry(const YAML::Node& section, const std::string& prefix, const char* k,
+               const char* extra, Bound b, double& extra_out) const {
+    const std::string key = dotted(prefix, k);
+    const YAML::Node n = require(section, prefix, k);
+    check_map(n, key, {"value", extra});
+    const double v = bounded(require(n, key, "value"), key + ".value", b);
+    const YAML::Node e = n[extra];
+    extra_out = e.IsDefined() ? bounded(e, key + "." + extra, Bound::kNonNegative) : 0.0;
+    return v;
+  }
+
+  void geometry(const YAML::Node& s, Robot& r) const {
+    check_map(s, "geometry", kLengthKeys);
+    Geometry& g = r.geometry;
+    Geometry& p = r.precision;
+    g.a = entry(s, "geometry", "a", "precision", Bound::kPositive, p.a);
+    g.l1 = entry(s, "geometry", "l1", "precision", Bound::kPositive, p.l1);
+    g.l2 = entry(s, "geometry", "l2", "precision", Bound::kPositive, p.l2);
+    g.l3 = entry(s, "geometry", "l3", "precision", Bound::kPositive, p.l3);
+    g.l4 = entry(s, "geometry", "l4", "precision", Bound::kPositive, p.l4);
+
+    // C must lie in both legs' reach annuli: around A radii [|l1-l2|, l1+l2], around E
+    // [|l4-l3|, l4+l3], centres a apart. They meet iff neither is too far nor inside the other's hole.
+    const double reach1 = g.l1 + g.l2, hole1 = std::abs(g.l1 - g.l2);
+    const double reach2 = g.l4 + g.l3, hole2 = std::abs(g.l4 - g.l3);
+    if (g.a > reach1 + reach2)
+      fail(s, "geometry",
+           "cannot close: a = " + num(g.a) + " exceeds (l1 + l2) + (l4 + l3) = " +
+               num(reach1 + reach2) + " by " + num(g.a - reach1 - reach2) +
+               " (no point C is reachable by both legs)");
+    if (g.a + reach1 < hole2)
+      fail(s, "geometry",
+           "cannot close: a + l1 + l2 = " + num(g.a + reach1) + " is less than |l4 - l3| = " +
+               num(hole2) + " by " + num(hole2 - g.a - reach1) +
+               " (leg 1's reach lies inside the hole of leg 2's)");
+    if (g.a + reach2 < hole1)
+      fail(s, "geometry",
+           "cannot close: a + l4 + l3 = " + num(g.a + reach2) + " is less than |l1 - l2| = " +
+               num(hole1) + " by " + num(hole1 - g.a - reach2) +
+               " (leg 2's reach lies inside the hole of leg 1's)");
+  }
+
+  void dynamics(const YAML::Node& s, Robot& r) const {
+    check_map(s, "dynamics", kDynamicKeys);
+    DynamicParams& d = r.dynamics;
+    DynamicParams& u = r.uncertainty;
+    const char* k = "uncertainty";
+    d.m3 = entry(s, "dynamics", "m3", k, Bound::kPositive, u.m3);
+    d.zz1 = entry(s, "dynamics", "zz1", k, Bound::kPositive, u.zz1);
+    d.zz2 = entry(s, "dynamics", "zz2", k, Bound::kPositive, u.zz2);
+    d.fs1 = entry(s, "dynamics", "fs1", k, Bound::kNonNegative, u.fs1);
+    d.fs2 = entry(s, "dynamics", "fs2", k, Bound::kNonNegative, u.fs2);
+    d.fv1 = entry(s, "dynamics", "fv1", k, Bound::kNonNegative, u.fv1);
+    d.fv2 = entry(s, "dynamics", "fv2", k, Bound::kNonNegative, u.fv2);
+  }
+
+  // Optional key: left at its default when absent.
+  void optional(const YAML::Node& s, const char* k, Bound b, double& out) const {
+    const YAML::Node n = s[k];
+    if (n.IsDefined()) out = bounded(n, dotted("control", k), b);
+  }
+
+  void read_control(const YAML::Node& s, ControlParams& c) const {
+    check_map(s, "control", kControlKeys);
+    optional(s, "kp", Bound::kPositive, c.kp);
+    optional(s, "kd", Bound::kPositive, c.kd);
+    optional(s, "control_rate", Bound::kPositive, c.control_rate);
+    optional(s, "sensing_rate", Bound::kPositive, c.sensing_rate);
+    optional(s, "cond_threshold", Bound::kPositive, c.cond_threshold);
+    optional(s, "torque_limit", Bound::kPositive, c.torque_limit);
+    optional(s, "max_cond_b", Bound::kAboveOne, c.max_cond_b);
+    optional(s, "coulomb_smoothing", Bound::kPositive, c.coulomb_smoothing);
+
+    const double ratio = c.sensing_rate / c.control_rate;
+    const double k = std::round(ratio);
+    if (k < 1.0 || std::abs(ratio - k) > 1e-9 * k) {
+      // Blame sensing_rate if given, else control_rate (one of them is, defaults are consistent).
+      const bool has_sensing = s["sensing_rate"].IsDefined();
+      const YAML::Node at = has_sensing ? s["sensing_rate"] : s["control_rate"];
+      fail(at, has_sensing ? "control.sensing_rate" : "control.control_rate",
+           "sensing_rate = " + num(c.sensing_rate) + " must be an integer multiple of control_rate = " +
+               num(c.control_rate) + " (ratio " + num(ratio) + ")");
+    }
+  }
+
+  std::string path_;
+};
+
+}  // namespace
+
+Robot load_robot(const std::string& path) {
+  Loader loader(path);
+  const YAML::Mark none = YAML::Mark::null_mark();
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) loader.fail_at(none, "", "is a directory, not a robot file");
+  std::ifstream in(path);
+  if (!in) loader.fail_at(none, "", std::string("cannot open file: ") + std::strerror(errno));
+
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(in);
+  } catch (const YAML::Exception& e) {
+    const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
+    loader.fail_at(e.mark, "", "YAML syntax error: " + e.msg + col);
+  }
+  if (docs.size() > 1) loader.fail_at(docs[1].Mark(), "", "expected one YAML document, found " +
+                                                              std::to_string(docs.size()));
+  try {
+    return loader.load(docs.empty() ? YAML::Node() : docs[0]);
+  } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway
+    loader.fail_at(e.mark, "", e.msg);
+  }
+}
+
+std::string find_data_file(const std::string& name) {
+  if (name.empty()) throw RobotFileError("find_data_file: empty file name");
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("FIVEBAR_DATA_DIR"); env != nullptr && *env != '\0')
+    dirs.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path() / ".." / "share" / "fivebar-plan");
+#ifdef FIVEBAR_DATA_INSTALL_DIR
+  dirs.emplace_back(FIVEBAR_DATA_INSTALL_DIR);
+#endif
+#ifdef FIVEBAR_SOURCE_DATA_DIR
+  dirs.emplace_back(FIVEBAR_SOURCE_DATA_DIR);
+#endif
+
+  std::string tried;
+  for (const fs::path& d : dirs) {
+    const fs::path p = (d / name).lexically_normal();
+    if (fs::is_regular_file(p, ec)) return p.string();
+    tried += (tried.empty() ? "" : ", ") + p.string();
+  }
+  throw RobotFileError("cannot find data file '" + name + "'; looked for " +
+                       (tried.empty() ? std::string("nothing") : tried) +
+                       " (set FIVEBAR_DATA_DIR to the directory holding it)");
+}
+
+std::string default_robot_path() { return find_data_file("fivebar_ifma.yaml"); }
+
+}  // namespace fivebar::io

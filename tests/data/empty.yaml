@@ -1,0 +1,1 @@
+# Invalid: an empty file.

@@ -1,0 +1,332 @@
+// Robot file loading and validation (io/robot_file.hpp), and data-file lookup.
+#include "io/robot_file.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using fivebar::ControlParams;
+using fivebar::Robot;
+using fivebar::WorkingMode;
+using fivebar::io::RobotFileError;
+
+std::string test_file(const std::string& name) { return std::string(FIVEBAR_TEST_DATA_DIR) + "/" + name; }
+std::string bundled_file(const std::string& name) {
+  return std::string(FIVEBAR_BUNDLED_DATA_DIR) + "/" + name;
+}
+
+// what() of the RobotFileError that loading `path` throws ("" and a failure if none is thrown).
+std::string load_error(const std::string& path) {
+  try {
+    fivebar::io::load_robot(path);
+  } catch (const RobotFileError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << path << " loaded without error";
+  return "";
+}
+
+// Sets (or, with nullopt, unsets) an environment variable for one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::optional<std::string>& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    if (value)
+      setenv(name, value->c_str(), 1);
+    else
+      unsetenv(name);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      setenv(name_, old_->c_str(), 1);
+    else
+      unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+void expect_default_control(const ControlParams& c) {
+  const ControlParams d;
+  EXPECT_EQ(c.kp, d.kp);
+  EXPECT_EQ(c.kd, d.kd);
+  EXPECT_EQ(c.control_rate, d.control_rate);
+  EXPECT_EQ(c.sensing_rate, d.sensing_rate);
+  EXPECT_EQ(c.cond_threshold, d.cond_threshold);
+  EXPECT_EQ(c.torque_limit, d.torque_limit);
+  EXPECT_EQ(c.max_cond_b, d.max_cond_b);
+  EXPECT_EQ(c.coulomb_smoothing, d.coulomb_smoothing);
+}
+
+// ---------------------------------------------------------------- valid files
+
+TEST(RobotFile, LoadsBundledIfmaRobot) {
+  const Robot r = fivebar::io::load_robot(bundled_file("fivebar_ifma.yaml"));
+  EXPECT_EQ(r.name, "IFMA five-bar");
+  EXPECT_DOUBLE_EQ(r.geometry.a, 0.2822);
+  EXPECT_DOUBLE_EQ(r.geometry.l1, 0.2130);
+  EXPECT_DOUBLE_EQ(r.geometry.l2, 0.1888);
+  EXPECT_DOUBLE_EQ(r.geometry.l3, 0.1878);
+  EXPECT_DOUBLE_EQ(r.geometry.l4, 0.2130);
+  EXPECT_DOUBLE_EQ(r.precision.a, 1.0e-5);
+  EXPECT_DOUBLE_EQ(r.precision.l1, 1.0e-5);
+  EXPECT_DOUBLE_EQ(r.precision.l2, 1.0e-5);
+  EXPECT_DOUBLE_EQ(r.precision.l3, 1.0e-5);
+  EXPECT_DOUBLE_EQ(r.precision.l4, 1.0e-5);
+  EXPECT_EQ(r.working_mode, (WorkingMode{+1, -1}));
+  EXPECT_DOUBLE_EQ(r.dynamics.m3, 0.40);
+  EXPECT_DOUBLE_EQ(r.dynamics.zz1, 1.83e-2);
+  EXPECT_DOUBLE_EQ(r.dynamics.zz2, 1.96e-2);
+  EXPECT_DOUBLE_EQ(r.dynamics.fs1, 2.94);
+  EXPECT_DOUBLE_EQ(r.dynamics.fs2, 2.95);
+  EXPECT_DOUBLE_EQ(r.dynamics.fv1, 6.76);
+  EXPECT_DOUBLE_EQ(r.dynamics.fv2, 6.75);
+  EXPECT_DOUBLE_EQ(r.uncertainty.m3, 0.02);
+  EXPECT_DOUBLE_EQ(r.uncertainty.zz1, 6.97e-4);
+  EXPECT_DOUBLE_EQ(r.uncertainty.zz2, 6.60e-4);
+  EXPECT_DOUBLE_EQ(r.uncertainty.fs1, 0.10);
+  EXPECT_DOUBLE_EQ(r.uncertainty.fs2, 0.09);
+  EXPECT_DOUBLE_EQ(r.uncertainty.fv1, 0.018);
+  EXPECT_DOUBLE_EQ(r.uncertainty.fv2, 0.17);
+  EXPECT_DOUBLE_EQ(r.control.kp, 1150.0);
+  EXPECT_DOUBLE_EQ(r.control.kd, 70.0);
+  EXPECT_DOUBLE_EQ(r.control.control_rate, 250.0);
+  EXPECT_DOUBLE_EQ(r.control.sensing_rate, 1000.0);
+  EXPECT_DOUBLE_EQ(r.control.cond_threshold, 30.0);
+  EXPECT_DOUBLE_EQ(r.control.torque_limit, 20.0);
+  EXPECT_DOUBLE_EQ(r.control.max_cond_b, 10.0);
+  EXPECT_DOUBLE_EQ(r.control.coulomb_smoothing, 0.05);
+}
+
+TEST(RobotFile, LoadsBundledSmallRobot) {
+  const Robot r = fivebar::io::load_robot(bundled_file("fivebar_small.yaml"));
+  EXPECT_EQ(r.name, "small five-bar (hypothetical)");
+  EXPECT_DOUBLE_EQ(r.geometry.a, 0.10);
+  EXPECT_DOUBLE_EQ(r.geometry.l1, 0.12);
+  EXPECT_DOUBLE_EQ(r.geometry.l2, 0.15);
+  EXPECT_DOUBLE_EQ(r.geometry.l3, 0.14);
+  EXPECT_DOUBLE_EQ(r.geometry.l4, 0.12);
+  EXPECT_DOUBLE_EQ(r.precision.l3, 2.0e-5);
+  EXPECT_EQ(r.working_mode, (WorkingMode{+1, -1}));
+  EXPECT_DOUBLE_EQ(r.dynamics.m3, 0.15);
+  EXPECT_DOUBLE_EQ(r.dynamics.zz2, 4.7e-3);
+  EXPECT_DOUBLE_EQ(r.dynamics.fv2, 1.85);
+  EXPECT_DOUBLE_EQ(r.uncertainty.fs1, 0.04);
+  EXPECT_DOUBLE_EQ(r.control.kp, 1600.0);
+  EXPECT_DOUBLE_EQ(r.control.control_rate, 500.0);
+  EXPECT_DOUBLE_EQ(r.control.sensing_rate, 2000.0);
+  EXPECT_DOUBLE_EQ(r.control.torque_limit, 6.0);
+  EXPECT_DOUBLE_EQ(r.control.max_cond_b, ControlParams{}.max_cond_b);  // not given: default
+}
+
+TEST(RobotFile, OptionalKeysTakeDefaults) {
+  const Robot r = fivebar::io::load_robot(test_file("minimal.yaml"));
+  EXPECT_EQ(r.name, "minimal five-bar");
+  EXPECT_EQ(r.working_mode, (WorkingMode{-1, -1}));  // "--"
+  EXPECT_DOUBLE_EQ(r.geometry.a, 0.25);
+  EXPECT_EQ(r.precision.a, 0.0);
+  EXPECT_EQ(r.precision.l4, 0.0);
+  EXPECT_EQ(r.dynamics.fs1, 0.0);  // friction may be zero
+  EXPECT_EQ(r.uncertainty.m3, 0.0);
+  EXPECT_EQ(r.uncertainty.fv2, 0.0);
+  expect_default_control(r.control);
+}
+
+TEST(RobotFile, PartialControlSectionKeepsOtherDefaults) {
+  const Robot r = fivebar::io::load_robot(test_file("partial_control.yaml"));
+  EXPECT_EQ(r.working_mode, (WorkingMode{-1, +1}));  // "-+"
+  EXPECT_DOUBLE_EQ(r.dynamics.fv2, 6.75);           // written "+6.75"
+  EXPECT_DOUBLE_EQ(r.uncertainty.m3, 0.02);
+  EXPECT_EQ(r.uncertainty.zz1, 0.0);
+  EXPECT_DOUBLE_EQ(r.control.kp, 900.0);
+  EXPECT_DOUBLE_EQ(r.control.control_rate, 500.0);
+  EXPECT_DOUBLE_EQ(r.control.sensing_rate, 500.0);
+  const ControlParams d;
+  EXPECT_EQ(r.control.kd, d.kd);
+  EXPECT_EQ(r.control.cond_threshold, d.cond_threshold);
+  EXPECT_EQ(r.control.torque_limit, d.torque_limit);
+  EXPECT_EQ(r.control.max_cond_b, d.max_cond_b);
+  EXPECT_EQ(r.control.coulomb_smoothing, d.coulomb_smoothing);
+}
+
+// ---------------------------------------------------------------- invalid files
+
+struct ErrorCase {
+  const char* file;    // in tests/data
+  int line;            // 1-based; 0: the message has no line
+  const char* key;     // dotted key; "" for file-level errors
+  const char* reason;  // substring of the reason, with the offending value
+};
+
+void PrintTo(const ErrorCase& c, std::ostream* os) { *os << c.file; }
+
+class RobotFileErrors : public testing::TestWithParam<ErrorCase> {};
+
+// The message is "<path>:<line>: <key>: <reason>".
+TEST_P(RobotFileErrors, NamesFileLineKeyAndReason) {
+  const ErrorCase& c = GetParam();
+  const std::string path = test_file(c.file);
+  const std::string msg = load_error(path);
+  std::string prefix = path;
+  if (c.line > 0) prefix += ":" + std::to_string(c.line);
+  prefix += ": ";
+  if (*c.key != '\0') prefix += std::string(c.key) + ": ";
+  EXPECT_EQ(msg.rfind(prefix, 0), 0u) << "message: " << msg << "\nexpected prefix: " << prefix;
+  EXPECT_NE(msg.find(c.reason), std::string::npos) << "message: " << msg << "\nexpected: " << c.reason;
+}
+
+const ErrorCase kErrorCases[] = {
+    // Missing required keys: reported at the enclosing map.
+    {"missing_name.yaml", 3, "name", "missing required key 'name'"},
+    {"missing_length.yaml", 4, "geometry.l3", "missing required key 'l3'"},
+    {"missing_value.yaml", 17, "dynamics.fv2.value", "missing required key 'value'"},
+    {"missing_working_mode.yaml", 2, "working_mode", "missing required key 'working_mode'"},
+    {"missing_dynamics.yaml", 2, "dynamics", "missing required key 'dynamics'"},
+    // Wrong types.
+    {"string_value.yaml", 6, "geometry.l2.value", "expected a number, got 'abc'"},
+    {"sequence_value.yaml", 11, "dynamics.m3.value", "expected a number, got a sequence '[0.40, 0.41]'"},
+    {"map_value.yaml", 19, "control.kp", "expected a number, got a map '{value: 1150}'"},
+    {"quoted_number.yaml", 5, "geometry.l1.value", "expected a number, got a quoted string '0.2130'"},
+    {"null_value.yaml", 7, "geometry.l3.value", "expected a number, got null"},
+    {"scalar_entry.yaml", 4, "geometry.a", "expected a map with keys value, precision, got '0.2822'"},
+    {"section_not_map.yaml", 3, "geometry", "expected a map with keys a, l1, l2, l3, l4, got a sequence"},
+    {"name_sequence.yaml", 2, "name", "expected a string, got a sequence '[test, five-bar]'"},
+    {"empty_name.yaml", 2, "name", "must not be empty"},
+    {"working_mode_map.yaml", 9, "working_mode", "expected a string, got a map"},
+    {"not_a_map.yaml", 2, "", "expected a map with keys name, geometry, working_mode, dynamics, control, got 'just a string'"},
+    // Non-finite numbers.
+    {"nan_value.yaml", 12, "dynamics.zz1.value", "must be finite, got '.nan'"},
+    {"inf_control.yaml", 24, "control.torque_limit", "must be finite, got '.inf'"},
+    {"nan_precision.yaml", 4, "geometry.a.precision", "must be finite, got '.NaN'"},
+    {"huge_value.yaml", 14, "dynamics.fs1.value", "must be finite, got '1e999'"},
+    // Ranges.
+    {"zero_length.yaml", 8, "geometry.l4.value", "must be > 0, got '0'"},
+    {"negative_length.yaml", 5, "geometry.l1.value", "must be > 0, got '-0.2130'"},
+    {"zero_mass.yaml", 11, "dynamics.m3.value", "must be > 0, got '0.0'"},
+    {"negative_inertia.yaml", 13, "dynamics.zz2.value", "must be > 0, got '-1.96e-2'"},
+    {"negative_coulomb.yaml", 14, "dynamics.fs1.value", "must be >= 0, got '-0.1'"},
+    {"negative_viscous.yaml", 17, "dynamics.fv2.value", "must be >= 0, got '-6.75'"},
+    {"negative_precision.yaml", 6, "geometry.l2.precision", "must be >= 0, got '-1.0e-5'"},
+    {"negative_uncertainty.yaml", 16, "dynamics.fv1.uncertainty", "must be >= 0, got '-0.018'"},
+    {"zero_gain.yaml", 20, "control.kd", "must be > 0, got '0'"},
+    {"negative_rate.yaml", 21, "control.control_rate", "must be > 0, got '-250'"},
+    {"zero_cond_threshold.yaml", 23, "control.cond_threshold", "must be > 0, got '0'"},
+    {"zero_smoothing.yaml", 26, "control.coulomb_smoothing", "must be > 0, got '0'"},
+    {"max_cond_b_one.yaml", 25, "control.max_cond_b", "must be > 1, got '1'"},
+    {"sensing_not_multiple.yaml", 22, "control.sensing_rate",
+     "sensing_rate = 1100 must be an integer multiple of control_rate = 250"},
+    {"sensing_below_control.yaml", 22, "control.sensing_rate",
+     "sensing_rate = 100 must be an integer multiple of control_rate = 250"},
+    {"control_rate_not_divisor.yaml", 21, "control.control_rate",
+     "sensing_rate = 1000 must be an integer multiple of control_rate = 300"},
+    // Unknown and duplicate keys: reported at the key.
+    {"unknown_key.yaml", 18, "dynamics.fv3",
+     "unknown key 'fv3' (allowed: m3, zz1, zz2, fs1, fs2, fv1, fv2)"},
+    {"unknown_top_key.yaml", 10, "mass",
+     "unknown key 'mass' (allowed: name, geometry, working_mode, dynamics, control)"},
+    {"unknown_entry_key.yaml", 4, "geometry.a.tolerance", "unknown key 'tolerance' (allowed: value, precision)"},
+    {"unknown_control_key.yaml", 21, "control.ki", "unknown key 'ki' (allowed: kp, kd, control_rate,"},
+    {"duplicate_key.yaml", 6, "geometry.l1", "duplicate key 'l1'"},
+    // Working mode.
+    {"bad_working_mode.yaml", 9, "working_mode",
+     "unknown working mode 'elbow-out' (accepted: elbows-out, elbows-in, +-, -+, ++, --)"},
+    // Geometries that cannot close.
+    {"base_too_long.yaml", 4, "geometry",
+     "cannot close: a = 1 exceeds (l1 + l2) + (l4 + l3) = 0.8026 by 0.1974"},
+    {"leg1_in_hole.yaml", 4, "geometry", "cannot close: a + l1 + l2 = 0.11 is less than |l4 - l3| = 0.4 by 0.29"},
+    {"leg2_in_hole.yaml", 4, "geometry", "cannot close: a + l4 + l3 = 0.11 is less than |l1 - l2| = 0.4 by 0.29"},
+    // File-level problems (line as yaml-cpp reports it).
+    {"syntax_error.yaml", 6, "", "YAML syntax error: end of map flow not found"},
+    {"two_documents.yaml", 28, "", "expected one YAML document, found 2"},
+    {"empty.yaml", 0, "", "file is empty"},
+    {"no_such_file.yaml", 0, "", "cannot open file: No such file or directory"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Cases, RobotFileErrors, testing::ValuesIn(kErrorCases),
+                         [](const testing::TestParamInfo<ErrorCase>& info) {
+                           std::string n = info.param.file;
+                           n = n.substr(0, n.find('.'));
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+TEST(RobotFile, DirectoryIsNotARobotFile) {
+  const std::string msg = load_error(FIVEBAR_TEST_DATA_DIR);
+  EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
+}
+
+// ---------------------------------------------------------------- data-file lookup
+
+class FindDataFile : public testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("fivebar_io_" + std::to_string(getpid()) + "_" + info->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.lexically_normal().string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(FindDataFile, LooksInEnvironmentDirFirst) {
+  const std::string probe = write("probe.yaml", "x: 1\n");
+  const std::string copy = write("fivebar_ifma.yaml", "name: shadow\n");
+  ScopedEnv env("FIVEBAR_DATA_DIR", dir_.string());
+  EXPECT_EQ(fivebar::io::find_data_file("probe.yaml"), probe);
+  EXPECT_EQ(fivebar::io::find_data_file("fivebar_ifma.yaml"), copy);  // shadows the bundled one
+  EXPECT_EQ(fivebar::io::default_robot_path(), copy);
+}
+
+TEST_F(FindDataFile, FallsBackToBundledData) {
+  ScopedEnv env("FIVEBAR_DATA_DIR", dir_.string());  // exists, but holds no robot file
+  const std::string path = fivebar::io::default_robot_path();
+  EXPECT_TRUE(fs::is_regular_file(path)) << path;
+  EXPECT_EQ(fivebar::io::load_robot(path).name, "IFMA five-bar");
+}
+
+TEST_F(FindDataFile, WorksWithoutEnvironment) {
+  ScopedEnv env("FIVEBAR_DATA_DIR", std::nullopt);
+  const std::string path = fivebar::io::find_data_file("fivebar_small.yaml");
+  EXPECT_EQ(fivebar::io::load_robot(path).name, "small five-bar (hypothetical)");
+}
+
+TEST_F(FindDataFile, MissingFileListsWhereItLooked) {
+  ScopedEnv env("FIVEBAR_DATA_DIR", dir_.string());
+  try {
+    fivebar::io::find_data_file("no_such_data_file.yaml");
+    FAIL() << "no error";
+  } catch (const RobotFileError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("cannot find data file 'no_such_data_file.yaml'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find((dir_ / "no_such_data_file.yaml").lexically_normal().string()), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find(FIVEBAR_BUNDLED_DATA_DIR), std::string::npos) << msg;
+    EXPECT_NE(msg.find("FIVEBAR_DATA_DIR"), std::string::npos) << msg;
+  }
+}
+
+}  // namespace

@@ -26,9 +26,10 @@ bool elbow(const Vec2& pivot, const Vec2& c, double lp, double ld, int side, Vec
   }
   margin = std::min(outer - dist, dist - inner);
   // Law of cosines along r, then the perpendicular offset.
-  const double along = (lp * lp - ld * ld + dist * dist) / (2.0 * dist);
+  const double inv = 1.0 / dist;
+  const double along = 0.5 * (lp * lp - ld * ld + dist * dist) * inv;
   const double h = std::sqrt(std::max(0.0, lp * lp - along * along));
-  const Vec2 u = r / dist;
+  const Vec2 u = r * inv;
   out = pivot + along * u + (side * h) * perp(u);
   return true;
 }
@@ -36,6 +37,15 @@ bool elbow(const Vec2& pivot, const Vec2& c, double lp, double ld, int side, Vec
 }  // namespace
 
 IkmResult inverse_kinematics(const Geometry& g, WorkingMode mode, const Vec2& c) {
+  IkmResult res = inverse_kinematics_elbows(g, mode, c);
+  if (res.ok()) {
+    const Vec2 ab = res.pose.b - joint_a(g), ed = res.pose.d - joint_e(g);
+    res.pose.q = Vec2(std::atan2(ab.y(), ab.x()), std::atan2(ed.y(), ed.x()));
+  }
+  return res;
+}
+
+IkmResult inverse_kinematics_elbows(const Geometry& g, WorkingMode mode, const Vec2& c) {
   IkmResult res;
   res.pose.c = c;
   const Vec2 pa = joint_a(g), pe = joint_e(g);
@@ -49,8 +59,6 @@ IkmResult inverse_kinematics(const Geometry& g, WorkingMode mode, const Vec2& c)
     return res;
   }
   res.margin = std::min(m1, m2);
-  const Vec2 ab = res.pose.b - pa, ed = res.pose.d - pe;
-  res.pose.q = Vec2(std::atan2(ab.y(), ab.x()), std::atan2(ed.y(), ed.x()));
   return res;
 }
 
@@ -139,6 +147,11 @@ double cond(const Mat2& m) {
   const double disc = std::sqrt(std::max(0.0, f2 * f2 - 4.0 * det * det));
   const double s1sq = 0.5 * (f2 + disc);
   return s1sq / det;
+}
+
+bool cond_exceeds(const Mat2& m, double threshold) {
+  // cond = c with c + 1/c = ‖m‖_F² / |det m|, increasing in c ≥ 1.
+  return m.squaredNorm() > std::abs(m.determinant()) * (threshold + 1.0 / threshold);
 }
 
 bool matrix_j(const Mat2& a, const Vec2& b, double max_cond, Mat2& j) {

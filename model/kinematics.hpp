@@ -44,6 +44,8 @@ struct IkmResult {
   bool ok() const { return status == Reach::ok; }
 };
 IkmResult inverse_kinematics(const Geometry& g, WorkingMode mode, const Vec2& c);
+// The same without the joint angles (pose.q left zero): elbows only, no trigonometry.
+IkmResult inverse_kinematics_elbows(const Geometry& g, WorkingMode mode, const Vec2& c);
 
 // Direct kinematics: both assembly modes. c[0] has assembly sign +1, c[1] sign -1
 // (sign of (C - B) × (C - D)); at a Type 2 singularity the two coincide.
@@ -85,6 +87,8 @@ bool matrix_j_dot(const Mat2& a, const Mat2& a_dot, const Vec2& b_dot, const Mat
 
 // 2-norm condition number (σmax/σmin); +inf for a singular matrix.
 double cond(const Mat2& m);
+// cond(m) > threshold (≥ 1), without a square root or a division.
+bool cond_exceeds(const Mat2& m, double threshold);
 // Type 1 measure: 1 / min_i |sin(angle between proximal and distal link i)|. The literal condition
 // number of the diagonal B would only compare the legs; this one grows without bound at Type 1.
 double cond_b(const Geometry& g, const Pose& p);

@@ -1,0 +1,154 @@
+// fivebar-plan: Type 2 singularity-crossing trajectories for five-bar robots (README "Usage").
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <vector>
+
+#include "apps/cli_common.hpp"
+#include "io/robot_file.hpp"
+#include "io/trajectory_file.hpp"
+#include "planner/plan.hpp"
+
+using namespace fivebar;
+
+namespace {
+
+const char* kExample =
+    "Example (the bundled crossing; the singular point is snapped onto the locus):\n"
+    "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.csv\n"
+    "Exit codes: 0 planned and validated, 2 bad input or infeasible request (message names the\n"
+    "input, its value and the reason). Columns and formats: see the README.";
+
+struct Peaks {
+  Vec2 tau = Vec2::Zero(), qd = Vec2::Zero();
+};
+Peaks peaks(const std::vector<Sample>& s) {
+  Peaks p;
+  for (const Sample& x : s) {
+    p.tau = p.tau.cwiseMax(x.tau.cwiseAbs());
+    p.qd = p.qd.cwiseMax(x.qd.cwiseAbs());
+  }
+  return p;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Plan a five-bar trajectory that crosses a Type 2 (parallel) singularity.\n"
+               "Polynomials of paper eq. 25 with w_p = 0 and its derivatives at the crossing (eq. 14)."};
+  app.set_version_flag("--version", "fivebar-plan " FIVEBAR_VERSION);
+  app.footer(kExample);
+  std::string start_s, singular_s, end_s, robot_path, mode_s, criterion_s = "wp-zero", out_path, format;
+  PlanRequest rq;
+  double rate = 0;
+  bool quiet = false;
+  app.add_option("--start", start_s, "start pose X,Y (m), at rest")->required();
+  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus")->required();
+  app.add_option("--end", end_s, "end pose X,Y (m), at rest")->required();
+  app.add_option("--t-cross", rq.t_cross, "crossing time t_s (s)")->capture_default_str();
+  app.add_option("--duration", rq.duration, "duration t_f (s)")->capture_default_str();
+  app.add_option("--robot", robot_path, "robot file (default: the bundled IFMA five-bar)");
+  app.add_option("--working-mode", mode_s, "override the robot's working mode: elbows-out (+-), elbows-in (-+), ++, --");
+  app.add_option("--criterion", criterion_s, "wp-zero (eq. 14) or reciprocal (eq. 7-8)")->capture_default_str();
+  app.add_option("--vanish", rq.vanish, "derivatives of w_p that vanish at t_s beyond w_p itself")->capture_default_str();
+  app.add_option("--degree", rq.degree, "polynomial degree (default: one free coefficient per axis)");
+  app.add_flag("--rest-acceleration", rq.rest_acceleration, "also zero acceleration at start and end (degree +2)");
+  app.add_option("--rate", rate, "output sample rate (Hz; default: the robot's control rate)");
+  app.add_flag("--snap", rq.snap, "move an off-locus singular point to the nearest locus point");
+  app.add_option("--locus-tolerance", rq.locus_tolerance, "largest accepted distance to the locus (m)")->capture_default_str();
+  app.add_option("-o,--output", out_path, "output file (.csv or .yaml); '-' writes CSV to stdout");
+  app.add_option("--format", format, "csv or yaml (default: from the extension)");
+  app.add_flag("-q,--quiet", quiet, "no summary on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? cli::kOk : cli::kBadInput;
+  }
+
+  rq.start = cli::parse_pair("--start", start_s);
+  rq.singular = cli::parse_pair("--singular", singular_s);
+  rq.end = cli::parse_pair("--end", end_s);
+  if (criterion_s == "wp-zero") rq.criterion = Criterion::wp_zero;
+  else if (criterion_s == "reciprocal") rq.criterion = Criterion::reciprocal;
+  else throw cli::BadInput{"--criterion", "'" + criterion_s + "' is not one of wp-zero, reciprocal"};
+  if (out_path.empty() && !format.empty()) throw cli::BadInput{"--format", "needs -o FILE"};
+  if (!out_path.empty()) {
+    if (format.empty()) {
+      const auto dot = out_path.rfind('.');
+      const std::string ext = dot == std::string::npos ? "" : out_path.substr(dot);
+      if (out_path == "-" || ext == ".csv") format = "csv";
+      else if (ext == ".yaml" || ext == ".yml") format = "yaml";
+      else throw cli::BadInput{"-o", "cannot tell the format of '" + out_path + "' (use .csv, .yaml or --format)"};
+    }
+    if (format != "csv" && format != "yaml") throw cli::BadInput{"--format", "'" + format + "' is not one of csv, yaml"};
+    if (out_path == "-" && format != "csv") throw cli::BadInput{"--format", "'-o -' writes CSV only"};
+  }
+
+  if (robot_path.empty()) robot_path = io::default_robot_path();
+  Robot robot = io::load_robot(robot_path);
+  if (!mode_s.empty()) {
+    const auto m = parse_working_mode(mode_s);
+    if (!m) throw cli::BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
+    robot.working_mode = *m;
+  }
+  if (rate == 0) rate = robot.control.control_rate;
+  if (!(rate > 0) || !std::isfinite(rate)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be > 0"};
+
+  const Result<Plan> res = plan(robot, rq);
+  if (!res.ok()) return cli::report("fivebar-plan", res.error.input, res.error.message, cli::kBadInput);
+  const Plan& p = res.value;
+  std::vector<Sample> samples;
+  sample(robot, p, rate, samples);
+
+  if (out_path == "-") {
+    io::write_csv(std::cout, samples);
+  } else if (!out_path.empty()) {
+    io::write_file_atomic(out_path, [&](std::ostream& os) {
+      if (format == "csv") io::write_csv(os, samples);
+      else io::write_yaml(os, io::TrajectoryMeta{robot_path, robot, p, FIVEBAR_VERSION}, samples);
+    });
+  }
+  if (!quiet) {
+    const Peaks pk = peaks(samples);
+    const PlanRequest& r = p.request;
+    std::fprintf(stderr, "fivebar-plan: crossing planned and validated on a %.0f kHz grid\n", r.grid_rate / 1e3);
+    std::fprintf(stderr, "  robot          %s (%s), working mode %s\n", robot.name.c_str(), robot_path.c_str(),
+                 to_string(p.mode).c_str());
+    std::fprintf(stderr, "  path           (%.6g, %.6g) -> (%.9g, %.9g) at t_s -> (%.6g, %.6g)\n", r.start.x(),
+                 r.start.y(), r.singular.x(), r.singular.y(), r.end.x(), r.end.y());
+    if (p.snapped_by > 0) std::fprintf(stderr, "  snapped        singular point moved %.4f mm onto the locus\n", p.snapped_by * 1e3);
+    std::fprintf(stderr, "  polynomial     degree %d, %s, %d vanishing derivative(s)%s\n", r.degree,
+                 r.criterion == Criterion::wp_zero ? "w_p = 0 (eq. 14)" : "t_s.w_p = 0 (eq. 7-8)", r.vanish,
+                 r.rest_acceleration ? ", zero end accelerations" : "");
+    std::fprintf(stderr, "  crossing       t = %.4f s (planned %.4f s), assembly mode %+d -> %+d\n",
+                 p.check.crossing_time, r.t_cross, p.start_assembly, p.end_assembly);
+    std::fprintf(stderr, "  peak |tau|     %.3f N·m (joint 1), %.3f N·m (joint 2); limit %.3g N·m\n", pk.tau.x(),
+                 pk.tau.y(), robot.control.torque_limit);
+    std::fprintf(stderr, "  peak |qd|      %.3f rad/s (joint 1), %.3f rad/s (joint 2)\n", pk.qd.x(), pk.qd.y());
+    std::fprintf(stderr, "  reduced model  %.4f s with cond(A) > %g\n", p.check.time_reduced, robot.control.cond_threshold);
+    std::fprintf(stderr, "  clearance      max cond(B) %.3g (limit %g), workspace margin %.2f mm\n", p.check.max_cond_b,
+                 robot.control.max_cond_b, p.check.min_margin * 1e3);
+    if (out_path.empty())
+      std::fprintf(stderr, "  (no -o given: trajectory not written)\n");
+    else if (out_path != "-")
+      std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, %s)\n", out_path.c_str(), samples.size(), rate,
+                   format.c_str());
+  }
+  return cli::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const cli::BadInput& e) {
+    return cli::report("fivebar-plan", e.input, e.message, cli::kBadInput);
+  } catch (const io::RobotFileError& e) {
+    return cli::report("fivebar-plan", "--robot", e.what(), cli::kBadInput);
+  } catch (const io::TrajectoryFileError& e) {
+    return cli::report("fivebar-plan", "-o", e.what(), cli::kBadInput);
+  } catch (const std::exception& e) {
+    return cli::report("fivebar-plan", "", std::string("internal error: ") + e.what(), 1);
+  }
+}

@@ -1,0 +1,101 @@
+// Hot paths of the model and the planner (bench/README.md has the figures).
+#include <benchmark/benchmark.h>
+
+#include "model/dynamics.hpp"
+#include "planner/plan.hpp"
+
+using namespace fivebar;
+
+namespace {
+Robot ifma() {
+  Robot r;
+  r.geometry = Geometry{0.2822, 0.2130, 0.1888, 0.1878, 0.2130};
+  r.dynamics = DynamicParams{0.40, 1.83e-2, 1.96e-2, 2.94, 2.95, 6.76, 6.75};
+  return r;
+}
+PlanRequest example() {
+  PlanRequest rq;
+  rq.start = Vec2(0.1, 0.3);
+  rq.singular = Vec2(0.0553109645, 0.2);
+  rq.end = Vec2(0.0, 0.1);
+  return rq;
+}
+}  // namespace
+
+// IKM + A, B, K + full inverse dynamics for one sample (issue target: ≤ 200 ns).
+static void BM_SampleInverseDynamics(benchmark::State& st) {
+  const Robot r = ifma();
+  Vec2 c(0.02, 0.12);
+  const Vec2 v(0.2, -0.3), acc(1.5, 2.5);
+  for (auto _ : st) {
+    const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, c);
+    const Mat2 a = matrix_a(ik.pose);
+    const Vec2 b = matrix_b(r.geometry, ik.pose);
+    const Mat2 k = matrix_k(a, b);
+    const Vec2 qd = k * v;
+    const Mat2 ad = matrix_a_dot(r.geometry, ik.pose, v, qd);
+    const Vec2 bd = matrix_b_dot(r.geometry, ik.pose, v, qd);
+    const Vec2 qdd = (a * acc + ad * v - bd.cwiseProduct(qd)).cwiseQuotient(b);
+    Vec2 tau;
+    inverse_dynamics_full(r.dynamics, a, b, qd, qdd, acc, 0.05, 30.0, tau);
+    benchmark::DoNotOptimize(tau);
+    benchmark::DoNotOptimize(k);
+    c.x() += 1e-12;  // defeat hoisting
+  }
+}
+BENCHMARK(BM_SampleInverseDynamics);
+
+// Task-space forward model with its kinematics (one RK4 stage of the simulator).
+static void BM_ForwardDynamicsTask(benchmark::State& st) {
+  const Robot r = ifma();
+  Vec2 c(0.05, 0.2);
+  const Vec2 v(0.2, -0.3), tau(1.0, -2.0);
+  for (auto _ : st) {
+    const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, c);
+    const Mat2 a = matrix_a(ik.pose);
+    const Vec2 b = matrix_b(r.geometry, ik.pose);
+    const Mat2 k = matrix_k(a, b);
+    const Vec2 qd = k * v;
+    const Mat2 kd = matrix_k_dot(b, matrix_a_dot(r.geometry, ik.pose, v, qd), matrix_b_dot(r.geometry, ik.pose, v, qd), k);
+    benchmark::DoNotOptimize(forward_dynamics_task(r.dynamics, k, kd, v, tau, 0.05));
+    c.x() += 1e-12;
+  }
+}
+BENCHMARK(BM_ForwardDynamicsTask);
+
+// The crossing polynomial solve alone (target ≤ 5 µs).
+static void BM_SolveCrossing(benchmark::State& st) {
+  CrossingConditions c;
+  c.start = Vec2(0.1, 0.3);
+  c.singular = Vec2(0.0553109645, 0.2);
+  c.end = Vec2(0.0, 0.1);
+  for (auto _ : st) benchmark::DoNotOptimize(solve_crossing(c, 8));
+}
+BENCHMARK(BM_SolveCrossing);
+
+// Plan + validate (10 kHz grid) + sample 1 s at 1 kHz with q, qd, qdd and tau (target ≤ 300 µs).
+static void BM_PlanValidateSample(benchmark::State& st) {
+  const Robot r = ifma();
+  const PlanRequest rq = example();
+  std::vector<Sample> samples;
+  for (auto _ : st) {
+    const Result<Plan> p = plan(r, rq);
+    sample(r, p.value, 1000.0, samples);
+    benchmark::DoNotOptimize(samples.data());
+  }
+}
+BENCHMARK(BM_PlanValidateSample)->Unit(benchmark::kMicrosecond);
+
+// Sampling alone, 1 s at 1 kHz.
+static void BM_Sample1kHz(benchmark::State& st) {
+  const Robot r = ifma();
+  const Result<Plan> p = plan(r, example());
+  std::vector<Sample> samples;
+  for (auto _ : st) {
+    sample(r, p.value, 1000.0, samples);
+    benchmark::DoNotOptimize(samples.data());
+  }
+}
+BENCHMARK(BM_Sample1kHz)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,214 @@
+#include "planner/plan.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "model/dynamics.hpp"
+#include "model/singularity.hpp"
+
+namespace fivebar {
+namespace {
+
+std::string fmt(const char* f, double a) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+std::string point(const Vec2& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", p.x(), p.y());
+  return buf;
+}
+
+// "unreachable" message with the leg and by how much (mm).
+std::string reach_message(const Geometry& g, WorkingMode mode, const Vec2& c, const IkmResult& r) {
+  const bool leg1 = r.leg == 1;
+  const Vec2 pivot = leg1 ? joint_a(g) : joint_e(g);
+  const double lp = leg1 ? g.l1 : g.l4, ld = leg1 ? g.l2 : g.l3;
+  const char* name = leg1 ? "A" : "E";
+  std::string m = point(c) + " is unreachable in working mode " + to_string(mode) + ": |C - " + name + "| = " +
+                  fmt("%.5f", (c - pivot).norm()) + " m ";
+  if (r.status == Reach::too_far)
+    m += "> l" + std::string(leg1 ? "1 + l2" : "4 + l3") + " = " + fmt("%.5f", lp + ld) + " m, ";
+  else
+    m += "< |l" + std::string(leg1 ? "1 - l2" : "4 - l3") + "| = " + fmt("%.5f", std::abs(lp - ld)) + " m, ";
+  m += "out of reach by " + fmt("%.3f", r.violation * 1e3) + " mm (leg " + std::to_string(r.leg) + ")";
+  return m;
+}
+
+bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+}  // namespace
+
+Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
+  using R = Result<Plan>;
+  const Geometry& g = robot.geometry;
+  const WorkingMode mode = robot.working_mode;
+  // --- request validation ---
+  const std::pair<const char*, Vec2> poses[3] = {{"--start", rq.start}, {"--singular", rq.singular}, {"--end", rq.end}};
+  for (const auto& [name, p] : poses)
+    if (!finite(p)) return R::failure(Status::bad_input, name, point(p) + " is not a finite pose");
+  if (!std::isfinite(rq.duration) || rq.duration <= 0)
+    return R::failure(Status::bad_input, "--duration", fmt("%g s", rq.duration) + " must be a finite time > 0");
+  if (!std::isfinite(rq.t_cross) || rq.t_cross <= 0 || rq.t_cross >= rq.duration)
+    return R::failure(Status::bad_input, "--t-cross",
+                      fmt("%g s", rq.t_cross) + " must lie strictly between 0 and the duration " +
+                          fmt("%g s", rq.duration));
+  if (rq.vanish < 0 || rq.vanish > 6)
+    return R::failure(Status::bad_input, "--vanish", std::to_string(rq.vanish) + " must be 0..6");
+  if (!(rq.grid_rate >= 10000.0) || !std::isfinite(rq.grid_rate))
+    return R::failure(Status::bad_input, "grid_rate", fmt("%g Hz", rq.grid_rate) + " must be at least 10 kHz");
+  if (!(rq.locus_tolerance > 0) || !std::isfinite(rq.locus_tolerance))
+    return R::failure(Status::bad_input, "locus_tolerance", fmt("%g m", rq.locus_tolerance) + " must be > 0");
+
+  Plan out;
+  out.request = rq;
+  out.mode = mode;
+  IkmResult ik[3];
+  for (int i = 0; i < 3; ++i) {
+    ik[i] = inverse_kinematics(g, mode, poses[i].second);
+    if (!ik[i].ok()) return R::failure(Status::unreachable, poses[i].first, reach_message(g, mode, poses[i].second, ik[i]));
+  }
+  const NearestLocusPoint near = nearest_locus_point(g, mode, rq.singular);
+  if (!near.found)
+    return R::failure(Status::off_locus, "--singular", "working mode " + to_string(mode) + " has no Type 2 locus");
+  if (near.distance > rq.locus_tolerance) {
+    if (!rq.snap)
+      return R::failure(Status::off_locus, "--singular",
+                        point(rq.singular) + " is " + fmt("%.4f", near.distance * 1e3) +
+                            " mm from the Type 2 locus (tolerance " + fmt("%.4g", rq.locus_tolerance * 1e3) +
+                            " mm); the nearest locus point is " + fmt("(%.9f, ", near.pose.c.x()) +
+                            fmt("%.9f)", near.pose.c.y()) + "; pass --snap to move there");
+    out.request.singular = near.pose.c;
+    out.snapped_by = near.distance;
+  }
+  out.null_direction = null_direction(matrix_a(near.pose));  // t_s (eq. 5) at the locus point
+  if (cond_b(g, near.pose) > robot.control.max_cond_b)
+    return R::failure(Status::off_locus, "--singular",
+                      point(out.request.singular) + " is a Type 2 point too close to a Type 1 singularity: cond(B) = " +
+                          fmt("%.3g", cond_b(g, near.pose)) + " > max_cond_b " + fmt("%g", robot.control.max_cond_b));
+  out.start_assembly = assembly_sign(ik[0].pose);
+  out.end_assembly = assembly_sign(ik[2].pose);
+  const double on_locus = 1e-9 * g.l2 * g.l3;  // |det A| this small: the pose is itself singular
+  if (std::abs(det_a(ik[0].pose)) < on_locus)
+    return R::failure(Status::same_assembly_mode, "--start", point(rq.start) + " lies on the Type 2 locus itself");
+  if (std::abs(det_a(ik[2].pose)) < on_locus)
+    return R::failure(Status::same_assembly_mode, "--end", point(rq.end) + " lies on the Type 2 locus itself");
+  if (out.start_assembly == out.end_assembly)
+    return R::failure(Status::same_assembly_mode, "--end",
+                      "start " + point(rq.start) + " and end " + point(rq.end) +
+                          " are in the same assembly mode (sign " + std::to_string(out.start_assembly) +
+                          "): a crossing needs them on opposite sides of the Type 2 locus");
+
+  // --- polynomials ---
+  CrossingConditions cc;
+  cc.start = rq.start;
+  cc.singular = out.request.singular;
+  cc.end = rq.end;
+  cc.ts = rq.t_cross;
+  cc.tf = rq.duration;
+  cc.criterion = rq.criterion;
+  cc.vanish = rq.vanish;
+  cc.rest_acceleration = rq.rest_acceleration;
+  cc.null_direction = out.null_direction;
+  const int degree = rq.degree == 0 ? default_degree(cc) : rq.degree;
+  if (degree < default_degree(cc) || degree > kMaxDegree)
+    return R::failure(Status::bad_input, "--degree",
+                      std::to_string(degree) + " must be in " + std::to_string(default_degree(cc)) + ".." +
+                          std::to_string(kMaxDegree) + " (at least the " + std::to_string(default_degree(cc)) +
+                          " conditions per axis)");
+  out.request.degree = degree;
+  Result<CrossingPolynomial> poly = solve_crossing(cc, degree);
+  if (!poly.ok()) return R::failure(poly.error.status, poly.error.input, poly.error.message);
+  out.poly = poly.value;
+
+  // --- dense-grid validation ---
+  const int n = static_cast<int>(std::ceil(rq.duration * rq.grid_rate));
+  const double dt = rq.duration / n;
+  PlanCheck& ck = out.check;
+  ck.min_margin = 1e300;
+  int sign = out.start_assembly;
+  const double inv_l12 = 1.0 / (g.l1 * g.l2 * g.l1 * g.l2), inv_l43 = 1.0 / (g.l4 * g.l3 * g.l4 * g.l3);
+  const double min_sin2_allowed = 1.0 / (robot.control.max_cond_b * robot.control.max_cond_b);
+  double min_sin2 = 1.0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * dt;
+    Vec2 x, v, a;
+    out.poly.evaluate(t, x, v, a);
+    const IkmResult r = inverse_kinematics_elbows(g, mode, x);
+    if (!r.ok())
+      return R::failure(Status::validation_failed, "trajectory",
+                        fmt("at t = %.4f s the path ", t) + "leaves the workspace: " + reach_message(g, mode, x, r));
+    ck.min_margin = std::min(ck.min_margin, r.margin);
+    // Type 1 clearance from sin² of the elbow angles (cond_b = 1 / min |sin|), no division.
+    const Vec2 bd = matrix_b(g, r.pose);
+    const double sin2 = std::min(bd.x() * bd.x() * inv_l12, bd.y() * bd.y() * inv_l43);
+    min_sin2 = std::min(min_sin2, sin2);
+    if (sin2 < min_sin2_allowed) {
+      const double cb = cond_b(g, r.pose);
+      return R::failure(Status::validation_failed, "trajectory",
+                        fmt("at t = %.4f s the path ", t) + "reaches " + point(x) +
+                            fmt(", too close to a Type 1 singularity: cond(B) = %.3g", cb) +
+                            fmt(" > max_cond_b %g", robot.control.max_cond_b));
+    }
+    if (cond_exceeds(matrix_a(r.pose), robot.control.cond_threshold)) ck.time_reduced += (i == 0 || i == n) ? dt / 2 : dt;
+    const int s = assembly_sign(r.pose);
+    if (s != 0 && s != sign) {
+      ++ck.crossings;
+      ck.crossing_time = t - dt / 2;
+      sign = s;
+      if (ck.crossings > 1 || std::abs(ck.crossing_time - rq.t_cross) > dt)
+        return R::failure(Status::validation_failed, "trajectory",
+                          fmt("at t = %.4f s the path ", ck.crossing_time) + "crosses the Type 2 locus at " + point(x) +
+                              fmt(" (crossing %d); ", ck.crossings) +
+                              fmt("the only crossing must be at t_s = %g s", rq.t_cross));
+    }
+  }
+  ck.max_cond_b = min_sin2 > 0 ? 1.0 / std::sqrt(min_sin2) : 1e300;
+  if (ck.crossings != 1)
+    return R::failure(Status::validation_failed, "trajectory",
+                      fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", rq.t_cross));
+  return R::success(out);
+}
+
+bool sample_at(const Robot& robot, WorkingMode mode, const CrossingPolynomial& poly, double t, Sample& s) {
+  s.t = t;
+  poly.evaluate(t, s.x, s.xd, s.xdd);
+  const IkmResult r = inverse_kinematics(robot.geometry, mode, s.x);
+  if (!r.ok()) return false;
+  s.q = r.pose.q;
+  const Mat2 a = matrix_a(r.pose);
+  const Vec2 b = matrix_b(robot.geometry, r.pose);
+  const JointMotion jm = joint_motion(robot.geometry, r.pose, s.xd, s.xdd);  // through K, never J
+  s.qd = jm.qd;
+  s.qdd = jm.qdd;
+  s.cond_a = cond(a);
+  const ControlParams& cp = robot.control;
+  // Same switch as the controller: full model (eq. 15) up to the threshold, reduced (eq. 16) above.
+  if (inverse_dynamics_full(robot.dynamics, a, b, s.qd, s.qdd, s.xdd, cp.coulomb_smoothing, cp.cond_threshold, s.tau)) {
+    s.model = 1;
+  } else {
+    s.tau = inverse_dynamics_reduced(robot.dynamics, s.qd, s.qdd, cp.coulomb_smoothing);
+    s.model = 2;
+  }
+  return true;
+}
+
+void sample(const Robot& robot, const Plan& plan, double rate, std::vector<Sample>& out) {
+  const double tf = plan.poly.tf;
+  const long n = static_cast<long>(std::floor(tf * rate + 1e-9));
+  out.clear();
+  out.reserve(static_cast<size_t>(n) + 2);
+  Sample s;
+  for (long k = 0; k <= n; ++k) {
+    sample_at(robot, plan.mode, plan.poly, std::min(tf, k / rate), s);
+    out.push_back(s);
+  }
+  if (n / rate < tf - 1e-12) {
+    sample_at(robot, plan.mode, plan.poly, tf, s);
+    out.push_back(s);
+  }
+}
+
+}  // namespace fivebar

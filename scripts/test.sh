@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds with warnings as errors, runs every test.
+# FIVEBAR_SANITIZE=1 builds and tests under AddressSanitizer + UndefinedBehaviorSanitizer instead.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+if [ "${FIVEBAR_SANITIZE:-0}" = 1 ]; then
+  dir=build-asan; extra=(-DFIVEBAR_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFIVEBAR_BUILD_BENCH=OFF)
+else
+  dir=build-test; extra=()
+fi
+cmake -S . -B "$dir" -DFIVEBAR_WERROR=ON "${extra[@]}" >/dev/null
+cmake --build "$dir" -j"$(nproc)"
+ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# End-to-end checks of fivebar-plan: exit codes, messages, atomic output. Usage: test_cli.sh BIN
+set -uo pipefail
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+fail=0 pass=0
+ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
+check() {  # name, expected exit code, expected stderr text, command...
+  local name=$1 code=$2 text=$3; shift 3
+  "$@" >out.txt 2>err.txt; local got=$?
+  if [ "$got" != "$code" ] || ! grep -qF -- "$text" err.txt; then
+    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
+  else pass=$((pass + 1)); fi
+}
+no_file() {  # name, file
+  if [ -e "$2" ] || ls "$2".tmp.* >/dev/null 2>&1; then echo "FAIL $1: $2 left behind"; fail=$((fail + 1)); else pass=$((pass + 1)); fi
+}
+
+check "plans the example" 0 "crossing planned and validated" "$bin" "${ex[@]}" -o a.csv
+[ "$(head -1 a.csv)" = "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,cond_a,model" ] && pass=$((pass+1)) || { echo "FAIL header"; fail=$((fail+1)); }
+[ "$(wc -l < a.csv)" = 252 ] && pass=$((pass+1)) || { echo "FAIL rows: $(wc -l < a.csv)"; fail=$((fail+1)); }
+check "yaml" 0 "wrote" "$bin" "${ex[@]}" -o a.yaml
+grep -q "^polynomial:" a.yaml && pass=$((pass+1)) || { echo "FAIL yaml polynomial"; fail=$((fail+1)); }
+check "stdout csv" 0 "" "$bin" "${ex[@]}" -o - -q
+[ "$(head -1 out.txt | cut -d, -f1)" = t ] && [ ! -s err.txt ] && pass=$((pass+1)) || { echo "FAIL -o - / --quiet"; fail=$((fail+1)); }
+check "rate" 0 "1001 samples at 1000 Hz" "$bin" "${ex[@]}" --rate 1000 -o r.csv
+
+# Bad input: exit 2, the input named, no file written.
+check "eq. 26 start" 2 "--start: (0.1, 0.34) is unreachable in working mode +-: |C - A| = 0.41681 m > l1 + l2 = 0.40180 m, out of reach by 15.008 mm" \
+  "$bin" --start 0.1,0.34 --singular 0.05475,0.2 --end 0,0.1 -o e.csv
+no_file "eq. 26 start" e.csv
+check "paper singular" 2 "is 0.1538 mm from the Type 2 locus" "$bin" --start 0.1,0.3 --singular 0.05475,0.2 --end 0,0.1 -o e.csv
+no_file "paper singular" e.csv
+check "snap" 0 "snapped        singular point moved 0.1538 mm" "$bin" --start 0.1,0.3 --singular 0.05475,0.2 --snap --end 0,0.1 -o s.csv
+check "same side" 2 "--end: start (0.1, 0.3) and end (0.1, 0.25) are in the same assembly mode" "$bin" --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0.1,0.25 -o e.csv
+no_file "same side" e.csv
+check "bad pair" 2 "--start: '0.1;0.3' is not a pair X,Y" "$bin" --start '0.1;0.3' --singular 0.05,0.2 --end 0,0.1
+check "nan" 2 "--end: 'nan,0.1' is not finite" "$bin" --start 0.1,0.3 --singular 0.05,0.2 --end nan,0.1
+check "t-cross" 2 "--t-cross: 1.5 s must lie strictly between 0 and the duration 1 s" "$bin" "${ex[@]}" --t-cross 1.5 -o e.csv
+no_file "t-cross" e.csv
+check "degree" 2 "--degree: 7 must be in 8..15" "$bin" "${ex[@]}" --degree 7
+check "criterion" 2 "--criterion: 'foo' is not one of" "$bin" "${ex[@]}" --criterion foo
+check "format" 2 "cannot tell the format of 'x.txt'" "$bin" "${ex[@]}" -o x.txt
+no_file "format" x.txt
+check "robot file" 2 "--robot: " "$bin" "${ex[@]}" --robot /nonexistent.yaml
+check "missing option" 2 "--end is required" "$bin" --start 0.1,0.3 --singular 0.05,0.2
+check "unwritable" 2 "-o: " "$bin" "${ex[@]}" -o /nonexistent-dir/x.csv
+
+# A failed run never overwrites a good file.
+cp a.csv keep.csv
+check "no overwrite" 2 "unreachable" "$bin" --start 0.1,0.34 --singular 0.05475,0.2 --end 0,0.1 -o a.csv
+cmp -s a.csv keep.csv && pass=$((pass+1)) || { echo "FAIL good file overwritten"; fail=$((fail+1)); }
+
+# --help carries a worked example that runs; --version.
+"$bin" --help > help.txt; [ $? = 0 ] && pass=$((pass+1)) || { echo "FAIL --help exit"; fail=$((fail+1)); }
+example=$(grep -m1 '^  fivebar-plan ' help.txt | sed 's/^  fivebar-plan //')
+[ -n "$example" ] || { echo "FAIL no example in --help"; fail=$((fail+1)); }
+# shellcheck disable=SC2086
+check "help example" 0 "crossing planned" "$bin" $example
+check "version" 0 "" "$bin" --version
+grep -q "fivebar-plan 0" out.txt && pass=$((pass+1)) || { echo "FAIL version text"; fail=$((fail+1)); }
+
+echo "$pass passed, $fail failed"
+[ "$fail" = 0 ]

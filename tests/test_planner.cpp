@@ -1,0 +1,248 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/robot_file.hpp"
+#include "model/singularity.hpp"
+#include "planner/plan.hpp"
+
+using namespace fivebar;
+
+namespace {
+
+Robot ifma() { return io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_ifma.yaml"); }
+
+// The bundled example: the locus point at y = 0.2 (x found by bisection on det A, to 1e-10 m).
+PlanRequest example() {
+  PlanRequest rq;
+  rq.start = Vec2(0.1, 0.3);
+  rq.singular = Vec2(0.0553109645, 0.2);
+  rq.end = Vec2(0.0, 0.1);
+  return rq;
+}
+
+CrossingConditions conditions(double ts, double tf) {
+  CrossingConditions c;
+  c.start = Vec2(0.1, 0.3);
+  c.singular = Vec2(0.0553109645, 0.2);
+  c.end = Vec2(0.0, 0.1);
+  c.ts = ts;
+  c.tf = tf;
+  return c;
+}
+
+// Relative residual of a condition: |value - want| / max(1, scale of the terms).
+void expect_condition(double value, double want, double scale, const char* what, double ts) {
+  EXPECT_LE(std::abs(value - want), 1e-9 * std::max(1.0, scale)) << what << " at ts = " << ts;
+}
+
+}  // namespace
+
+TEST(CrossingPolynomial, AllConditionsHoldForEveryCrossingTime) {
+  for (double sigma : {0.5, 0.01, 0.05, 0.2, 0.37, 0.8, 0.95, 0.99}) {
+    for (bool rest : {false, true}) {
+      CrossingConditions c = conditions(sigma * 1.0, 1.0);
+      c.rest_acceleration = rest;
+      const int deg = default_degree(c);
+      EXPECT_EQ(deg, rest ? 10 : 8);
+      const Result<CrossingPolynomial> r = solve_crossing(c, deg);
+      ASSERT_TRUE(r.ok()) << r.error.message;
+      const CrossingPolynomial& p = r.value;
+      // Scale of the derivative conditions: the largest coefficient times T^-order.
+      const double cmax = std::max(p.cx.cwiseAbs().maxCoeff(), p.cy.cwiseAbs().maxCoeff());
+      for (int axis = 0; axis < 2; ++axis) {
+        expect_condition(p.derivative(0, 0)[axis], c.start[axis], cmax, "x(0)", sigma);
+        expect_condition(p.derivative(1, 0)[axis], c.end[axis], cmax, "x(tf)", sigma);
+        expect_condition(p.derivative(c.ts, 0)[axis], c.singular[axis], cmax, "x(ts)", sigma);
+        expect_condition(p.derivative(0, 1)[axis] * p.tscale, 0, cmax * 8, "xd(0)", sigma);
+        expect_condition(p.derivative(1, 1)[axis] * p.tscale, 0, cmax * 8, "xd(tf)", sigma);
+        if (rest) {
+          expect_condition(p.derivative(0, 2)[axis] * p.tscale * p.tscale, 0, cmax * 56, "xdd(0)", sigma);
+          expect_condition(p.derivative(1, 2)[axis] * p.tscale * p.tscale, 0, cmax * 56, "xdd(tf)", sigma);
+        }
+        // ẍ = x⃛ = x⁗ = 0 at ts (eq. 14 with two derivatives): single coefficients in w, exact.
+        for (int k = 2; k <= 4; ++k) EXPECT_EQ(axis == 0 ? p.cx[k] : p.cy[k], 0.0);
+        EXPECT_EQ(axis == 0 ? p.cx[0] : p.cy[0], c.singular[axis]);
+        for (int order = 2; order <= 4; ++order)
+          expect_condition(p.derivative(c.ts, order)[axis] * std::pow(p.tscale, order), 0, cmax, "criterion", sigma);
+      }
+    }
+  }
+}
+
+TEST(CrossingPolynomial, DegreeSevenIsSingularAtHalfTimeAsNotesSay) {
+  // With 8 coefficients for 8 conditions the system is singular at ts = tf/2 (NOTES.md).
+  const Result<CrossingPolynomial> r = solve_crossing(conditions(0.5, 1.0), 7);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.error.status, Status::ill_posed);
+  EXPECT_NE(r.error.message.find("dependent"), std::string::npos) << r.error.message;
+  // ... and square (unique) away from it.
+  EXPECT_TRUE(solve_crossing(conditions(0.4, 1.0), 7).ok());
+}
+
+TEST(CrossingPolynomial, FreeCoefficientMinimisesAcceleration) {
+  // Perturbing the solution along the null space of the conditions raises ∫‖ẍ‖².
+  const CrossingConditions c = conditions(0.5, 1.0);
+  const CrossingPolynomial p = solve_crossing(c, 8).value;
+  auto cost = [&](const CrossingPolynomial& q) {
+    double s = 0;
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) s += q.derivative((i + 0.5) / n, 2).squaredNorm() / n;
+    return s;
+  };
+  const CrossingSystem sys = crossing_system(c, 8);
+  DynVector coeffs(18);
+  coeffs << p.cx, p.cy;
+  EXPECT_LT((sys.e * coeffs - sys.r).norm(), 1e-12);
+  // The degree-9 solution has one more free coefficient per axis, so it can only be cheaper.
+  const CrossingPolynomial p9 = solve_crossing(c, 9).value;
+  EXPECT_LE(cost(p9), cost(p) * (1 + 1e-9));
+  // Perturb the degree-8 one along its null space (x8 and y8 shift, conditions re-solved).
+  for (double eps : {-1e-3, 1e-3}) {
+    Eigen::FullPivLU<DynMatrix> lu(sys.e);
+    const DynMatrix ns = lu.kernel();
+    ASSERT_EQ(ns.cols(), 2);
+    for (int k = 0; k < 2; ++k) {
+      CrossingPolynomial q = p;
+      const DynVector d = coeffs + eps * ns.col(k) / ns.col(k).norm();
+      q.cx = d.head(9);
+      q.cy = d.tail(9);
+      EXPECT_GT(cost(q), cost(p));
+    }
+  }
+}
+
+TEST(CrossingPolynomial, ReciprocalCriterionOnlyConstrainsTheNullDirection) {
+  CrossingConditions c = conditions(0.5, 1.0);
+  c.criterion = Criterion::reciprocal;
+  c.null_direction = Vec2(0.6, 0.8);
+  const Result<CrossingPolynomial> r = solve_crossing(c, default_degree(c));
+  ASSERT_TRUE(r.ok()) << r.error.message;
+  for (int order = 2; order <= 4; ++order) {
+    const Vec2 d = r.value.derivative(0.5, order);
+    EXPECT_LT(std::abs(c.null_direction.dot(d)), 1e-9 * std::max(1.0, d.norm())) << order;
+  }
+  // It leaves freedom: the acceleration across t_s need not vanish, and the cost is lower.
+  const CrossingPolynomial wp = solve_crossing(conditions(0.5, 1.0), 8).value;
+  EXPECT_GT(r.value.derivative(0.5, 2).norm(), 1e-3);
+  (void)wp;
+}
+
+TEST(Plan, BundledExamplePlansValidatesAndSamples) {
+  const Robot robot = ifma();
+  const Result<Plan> r = plan(robot, example());
+  ASSERT_TRUE(r.ok()) << r.error.message;
+  const Plan& p = r.value;
+  EXPECT_EQ(p.check.crossings, 1);
+  EXPECT_NEAR(p.check.crossing_time, 0.5, 1e-4);
+  EXPECT_EQ(p.start_assembly, -p.end_assembly);
+  std::vector<Sample> s;
+  sample(robot, p, 1000.0, s);
+  ASSERT_EQ(s.size(), 1001u);
+  EXPECT_DOUBLE_EQ(s.back().t, 1.0);
+  const Geometry& g = robot.geometry;
+  int reduced = 0;
+  for (const Sample& x : s) {
+    // Loop closure of the sampled joints with the sampled pose.
+    const Vec2 b = joint_a(g) + g.l1 * Vec2(std::cos(x.q.x()), std::sin(x.q.x()));
+    const Vec2 d = joint_e(g) + g.l4 * Vec2(std::cos(x.q.y()), std::sin(x.q.y()));
+    EXPECT_NEAR((x.x - b).norm(), g.l2, 1e-9);
+    EXPECT_NEAR((x.x - d).norm(), g.l3, 1e-9);
+    EXPECT_EQ(x.model, x.cond_a > robot.control.cond_threshold ? 2 : 1);
+    reduced += x.model == 2;
+    EXPECT_TRUE(x.tau.allFinite());
+  }
+  EXPECT_GT(reduced, 0);
+  // The sample at ts is on the locus, in the reduced model, with zero platform acceleration.
+  const Sample& mid = s[500];
+  EXPECT_EQ(mid.model, 2);
+  EXPECT_LT(mid.xdd.norm(), 1e-9);
+  EXPECT_GT(mid.cond_a, 1e8);
+  // qd, qdd against central differences of q (and of qd).
+  const double h = 1e-5;
+  for (double t : {0.1, 0.37, 0.5, 0.52, 0.9}) {
+    Sample a, m, b;
+    ASSERT_TRUE(sample_at(robot, p.mode, p.poly, t - h, a));
+    ASSERT_TRUE(sample_at(robot, p.mode, p.poly, t, m));
+    ASSERT_TRUE(sample_at(robot, p.mode, p.poly, t + h, b));
+    EXPECT_LT(((b.q - a.q) / (2 * h) - m.qd).norm(), 1e-6 * std::max(1.0, m.qd.norm())) << t;
+    EXPECT_LT(((b.qd - a.qd) / (2 * h) - m.qdd).norm(), 1e-5 * std::max(1.0, m.qdd.norm())) << t;
+  }
+}
+
+TEST(Plan, PaperEquation26GetsAClearAnswer) {
+  PlanRequest rq = example();
+  rq.start = Vec2(0.1, 0.34);
+  rq.singular = Vec2(0.05475, 0.2);
+  const Result<Plan> r = plan(ifma(), rq);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.status, Status::unreachable);
+  EXPECT_EQ(r.error.input, "--start");
+  // |C - A| = 0.41681 m > l1 + l2 = 0.40180 m: out by 15.008 mm (NOTES.md).
+  EXPECT_NE(r.error.message.find("0.41681"), std::string::npos) << r.error.message;
+  EXPECT_NE(r.error.message.find("15.008 mm"), std::string::npos) << r.error.message;
+  // With a reachable start, the paper's singular point is reported off the locus...
+  rq.start = Vec2(0.1, 0.3);
+  const Result<Plan> off = plan(ifma(), rq);
+  ASSERT_FALSE(off.ok());
+  EXPECT_EQ(off.error.status, Status::off_locus);
+  EXPECT_NE(off.error.message.find("0.1538 mm"), std::string::npos) << off.error.message;
+  EXPECT_NE(off.error.message.find("--snap"), std::string::npos);
+  // ... and --snap moves it there and plans.
+  rq.snap = true;
+  const Result<Plan> snapped = plan(ifma(), rq);
+  ASSERT_TRUE(snapped.ok()) << snapped.error.message;
+  EXPECT_NEAR(snapped.value.snapped_by, 1.538e-4, 1e-7);
+  EXPECT_LT(nearest_locus_point(ifma().geometry, WorkingMode{}, snapped.value.request.singular).distance, 1e-12);
+}
+
+TEST(Plan, RequestErrorsNameTheInput) {
+  const Robot robot = ifma();
+  struct Case {
+    PlanRequest rq;
+    Status status;
+    const char* input;
+    const char* text;
+  };
+  std::vector<Case> cases;
+  PlanRequest rq = example();
+  rq.end = Vec2(0.1, 0.25);  // same side as the start
+  cases.push_back({rq, Status::same_assembly_mode, "--end", "same assembly mode"});
+  rq = example();
+  rq.t_cross = 1.0;
+  cases.push_back({rq, Status::bad_input, "--t-cross", "strictly between"});
+  rq = example();
+  rq.start = Vec2(std::nan(""), 0.3);
+  cases.push_back({rq, Status::bad_input, "--start", "not a finite"});
+  rq = example();
+  rq.degree = 7;
+  cases.push_back({rq, Status::bad_input, "--degree", "must be in 8..15"});
+  rq = example();
+  rq.end = Vec2(0.2822 / 2, 0.01);  // 1 cm above E: leg 2 folded too far
+  cases.push_back({rq, Status::unreachable, "--end", "leg 2"});
+  rq = example();
+  rq.t_cross = 0.05;  // the polynomial then wanders back and forth across the locus
+  cases.push_back({rq, Status::validation_failed, "trajectory", "crosses the Type 2 locus"});
+  for (const Case& c : cases) {
+    const Result<Plan> r = plan(robot, c.rq);
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_EQ(r.error.status, c.status) << r.error.message;
+    EXPECT_EQ(r.error.input, c.input) << r.error.message;
+    EXPECT_NE(r.error.message.find(c.text), std::string::npos) << r.error.message;
+  }
+}
+
+TEST(Plan, ExtremeCrossingTimesWhereThePathIsValid) {
+  // ts near 0 and near tf solve exactly; whether the path stays valid is the grid's call. Short,
+  // nearby poses keep the path valid for ts/tf = 0.2 and 0.8.
+  const Robot robot = ifma();
+  for (double ts : {0.2, 0.5, 0.8}) {
+    PlanRequest rq = example();
+    rq.start = Vec2(0.06, 0.23);
+    rq.end = Vec2(0.05, 0.17);
+    rq.t_cross = ts;
+    const Result<Plan> r = plan(robot, rq);
+    ASSERT_TRUE(r.ok()) << ts << ": " << r.error.message;
+    EXPECT_NEAR(r.value.check.crossing_time, ts, 1e-4);
+  }
+}

@@ -18,7 +18,7 @@ const char* kExample =
     "Example (the bundled crossing; the singular point is snapped onto the locus):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.csv\n"
     "Exit codes: 0 planned and validated, 2 bad input or infeasible request (message names the\n"
-    "input, its value and the reason). Columns and formats: see the README.";
+    "input, its value and the reason). Columns and formats: see the README.\n";
 
 struct Peaks {
   Vec2 tau = Vec2::Zero(), qd = Vec2::Zero();

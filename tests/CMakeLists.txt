@@ -11,3 +11,6 @@ endfunction()
 
 fivebar_test(test_model SOURCES test_kinematics.cpp test_dynamics.cpp test_singularity.cpp LIBS fivebar_model)
 fivebar_test(test_io SOURCES test_robot_file.cpp LIBS fivebar_io)
+fivebar_test(test_planner SOURCES test_planner.cpp LIBS fivebar_planner fivebar_io)
+fivebar_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS fivebar_io)
+add_test(NAME cli_fivebar_plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:fivebar-plan>)

@@ -10,7 +10,7 @@ ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
 check() {  # name, expected exit code, expected stderr text, command...
   local name=$1 code=$2 text=$3; shift 3
   "$@" >out.txt 2>err.txt; local got=$?
-  if [ "$got" != "$code" ] || ! grep -qF -- "$text" err.txt; then
+  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
     echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
   else pass=$((pass + 1)); fi
 }

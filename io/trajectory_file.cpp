@@ -1,0 +1,705 @@
+#include "io/trajectory_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace fivebar::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// Columns
+
+enum Col {
+  kT, kX, kY, kXd, kYd, kXdd, kYdd,
+  kQ1, kQ2, kQ1d, kQ2d, kQ1dd, kQ2dd,
+  kTau1, kTau2, kCondA, kModel,
+  kNumCols
+};
+constexpr const char* kNames[kNumCols] = {"t",  "x",   "y",    "xd",   "yd",   "xdd",    "ydd",   "q1", "q2",
+                                          "q1d", "q2d", "q1dd", "q2dd", "tau1", "tau2", "cond_a", "model"};
+constexpr int kFirstJoint = kQ1, kEndJoint = kTau1;    // [q1, tau1): all or none
+constexpr int kFirstTorque = kTau1, kEndTorque = kNumCols;  // [tau1, end): all or none
+
+// kNames joined with ',' must be kCsvColumns: the enum, the names and the public list agree.
+constexpr bool names_match_csv_columns() {
+  const char* p = kCsvColumns;
+  for (int i = 0; i < kNumCols; ++i) {
+    if (i > 0 && *p++ != ',') return false;
+    for (const char* n = kNames[i]; *n != '\0'; ++n, ++p)
+      if (*p != *n) return false;
+  }
+  return *p == '\0';
+}
+static_assert(names_match_csv_columns(), "kNames out of step with kCsvColumns");
+
+// The double behind column c (nullptr for kModel, an int). S is Sample or const Sample.
+template <class S>
+auto slot(S& s, int c) -> decltype(&s.t) {
+  switch (c) {
+    case kT: return &s.t;
+    case kX: return &s.x.x();
+    case kY: return &s.x.y();
+    case kXd: return &s.xd.x();
+    case kYd: return &s.xd.y();
+    case kXdd: return &s.xdd.x();
+    case kYdd: return &s.xdd.y();
+    case kQ1: return &s.q.x();
+    case kQ2: return &s.q.y();
+    case kQ1d: return &s.qd.x();
+    case kQ2d: return &s.qd.y();
+    case kQ1dd: return &s.qdd.x();
+    case kQ2dd: return &s.qdd.y();
+    case kTau1: return &s.tau.x();
+    case kTau2: return &s.tau.y();
+    case kCondA: return &s.cond_a;
+    default: return nullptr;
+  }
+}
+
+double value(const Sample& s, int c) { return *slot(s, c); }
+
+std::string group_list(int first, int end) {
+  std::string s;
+  for (int c = first; c < end; ++c) s += (c > first ? "," : "") + std::string(kNames[c]);
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Numbers
+
+// %.17g, independent of the C and C++ locales.
+std::string g17(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+  return std::string(buf, r.ptr);
+}
+
+// YAML 1.2 spellings for the non-finite values (only cond_a can be one).
+std::string yaml_number(double x) {
+  if (std::isnan(x)) return ".nan";
+  if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
+  return g17(x);
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// The text as written, quoted and shortened, for messages.
+std::string show(std::string_view s) {
+  std::string t(s.substr(0, 40));
+  if (s.size() > 40) t += "...";
+  return "'" + t + "'";
+}
+
+enum class Parse { ok, bad, out_of_range };
+
+// A decimal number, optionally signed; "nan", "inf", "infinity" and YAML's ".inf", ".nan"
+// (any case, signed) parse to the non-finite values, which the caller rejects or accepts.
+Parse parse_number(std::string_view s, double& out) {
+  s = trim(s);
+  std::string_view body = s;
+  bool negative = false;
+  if (!body.empty() && (body[0] == '+' || body[0] == '-')) {
+    negative = body[0] == '-';
+    body.remove_prefix(1);
+  }
+  if (body.empty() || body[0] == '+' || body[0] == '-') return Parse::bad;
+  std::string lower(body);
+  for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (lower == ".inf" || lower == "inf" || lower == "infinity") {
+    out = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    return Parse::ok;
+  }
+  if (lower == ".nan" || lower == "nan") {
+    out = std::numeric_limits<double>::quiet_NaN();
+    return Parse::ok;
+  }
+  double x = 0.0;
+  const char* end = body.data() + body.size();
+  const auto [ptr, ec] = std::from_chars(body.data(), end, x, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range) return Parse::out_of_range;
+  if (ec != std::errc() || ptr != end) return Parse::bad;
+  out = negative ? -x : x;
+  return Parse::ok;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+class Reporter {
+ public:
+  explicit Reporter(std::string path) : path_(std::move(path)) {}
+  // "<path>:<line>: <reason>"; line <= 0 leaves ":<line>" out.
+  [[noreturn]] void fail(int line, const std::string& reason) const {
+    std::string msg = path_;
+    if (line > 0) msg += ":" + std::to_string(line);
+    throw TrajectoryFileError(msg + ": " + reason);
+  }
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& reason) const {
+    fail(line_of(at), reason);
+  }
+  static int line_of(const YAML::Node& n) {
+    const YAML::Mark m = n.Mark();
+    return m.is_null() ? 0 : m.line + 1;
+  }
+
+ private:
+  std::string path_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Column layout and rows, shared by both readers
+
+struct Layout {
+  int field[kNumCols];  // field index of each column, -1 when absent
+  int count = 0;        // fields per row
+  bool joints = false, torques = false;
+};
+
+// `names` in file order; `line` is where they are written.
+Layout make_layout(const std::vector<std::string>& names, const Reporter& r, int line) {
+  Layout l;
+  std::fill(std::begin(l.field), std::end(l.field), -1);
+  l.count = static_cast<int>(names.size());
+  for (int i = 0; i < l.count; ++i) {
+    const std::string& n = names[static_cast<size_t>(i)];
+    if (n.empty()) r.fail(line, "column " + std::to_string(i + 1) + " has an empty name");
+    int c = 0;
+    while (c < kNumCols && n != kNames[c]) ++c;
+    if (c == kNumCols)
+      r.fail(line, "unknown column " + show(n) + " (column " + std::to_string(i + 1) + "; known columns: " +
+                       std::string(kCsvColumns) + ")");
+    if (l.field[c] >= 0)
+      r.fail(line, "duplicate column " + show(n) + " (columns " + std::to_string(l.field[c] + 1) + " and " +
+                       std::to_string(i + 1) + ")");
+    l.field[c] = i;
+  }
+  for (int c = 0; c < kFirstJoint; ++c)
+    if (l.field[c] < 0)
+      r.fail(line, "missing required column " + show(kNames[c]) + " (required: " + group_list(0, kFirstJoint) + ")");
+  auto group = [&](int first, int end, const char* what) {
+    std::string present, missing;
+    for (int c = first; c < end; ++c) {
+      std::string& list = l.field[c] >= 0 ? present : missing;
+      list += (list.empty() ? "" : ", ") + show(kNames[c]);
+    }
+    if (present.empty()) return false;
+    if (!missing.empty())
+      r.fail(line, std::string("incomplete ") + what + " columns: " + present + " present but " + missing +
+                       " missing (give all of " + group_list(first, end) + " or none)");
+    return true;
+  };
+  l.joints = group(kFirstJoint, kEndJoint, "joint");
+  l.torques = group(kFirstTorque, kEndTorque, "torque");
+  return l;
+}
+
+// One row from its `l.count` fields. `where` prefixes the reasons (e.g. "samples[3]: ").
+void fill_row(const Layout& l, const std::vector<std::string_view>& f, const Reporter& r, int line,
+              const std::string& where, Sample& s) {
+  for (int c = 0; c < kNumCols; ++c) {
+    const int i = l.field[c];
+    if (i < 0) continue;
+    const std::string_view text = trim(f[static_cast<size_t>(i)]);
+    const std::string col = where + "column '" + kNames[c] + "': ";
+    double v = 0.0;
+    const Parse p = parse_number(text, v);
+    if (p == Parse::out_of_range) r.fail(line, col + "number out of range, got " + show(text));
+    if (p == Parse::bad) r.fail(line, col + "expected a number, got " + show(text));
+    if (c == kModel) {
+      if (v != 1.0 && v != 2.0) r.fail(line, col + "must be 1 (full model) or 2 (reduced model), got " + show(text));
+      s.model = static_cast<int>(v);
+    } else if (c == kCondA) {
+      // cond(A) is +inf where A is exactly singular.
+      if (std::isnan(v) || v < 0.0) r.fail(line, col + "must be a number >= 0 or inf, got " + show(text));
+      s.cond_a = v;
+    } else {
+      if (!std::isfinite(v)) r.fail(line, col + "must be finite, got " + show(text));
+      *slot(s, c) = v;
+    }
+  }
+}
+
+void check_time(const std::vector<Sample>& samples, const Sample& s, const Reporter& r, int line,
+                const std::string& where) {
+  if (!samples.empty() && !(s.t > samples.back().t))
+    r.fail(line, where + "column 't': time " + g17(s.t) + " is not greater than the previous sample's " +
+                     g17(samples.back().t) + " (time must increase strictly)");
+}
+
+void check_count(const std::vector<Sample>& samples, const Reporter& r, int line) {
+  if (samples.size() < 2)
+    r.fail(line, "has " + std::to_string(samples.size()) + " sample" + (samples.size() == 1 ? "" : "s") +
+                     ", need at least 2");
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = line.find(',', start);
+    out.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (comma == std::string_view::npos) return out;
+    start = comma + 1;
+  }
+}
+
+bool blank(std::string_view s) { return trim(s).empty(); }
+
+// ---------------------------------------------------------------------------------------------
+// CSV
+
+LoadedTrajectory read_csv(const std::string& text, const Reporter& r) {
+  std::string_view all(text);
+  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);  // UTF-8 byte order mark
+  std::vector<std::string_view> lines;
+  for (size_t pos = 0; pos < all.size();) {
+    size_t nl = all.find('\n', pos);
+    if (nl == std::string_view::npos) nl = all.size();
+    std::string_view ln = all.substr(pos, nl - pos);
+    if (!ln.empty() && ln.back() == '\r') ln.remove_suffix(1);
+    lines.push_back(ln);
+    pos = nl + 1;
+  }
+  while (!lines.empty() && blank(lines.back())) lines.pop_back();  // trailing blank lines
+  if (lines.empty()) r.fail(0, std::string("file is empty: expected a header line (") + kCsvColumns + ")");
+
+  // Header (line 1).
+  if (blank(lines[0]))
+    r.fail(1, std::string("missing header: the first line is empty, expected column names (") + kCsvColumns + ")");
+  const std::vector<std::string_view> head = split(lines[0]);
+  double probe = 0.0;
+  if (parse_number(head[0], probe) == Parse::ok)
+    r.fail(1, "missing header: the first line holds numbers, expected column names (" + std::string(kCsvColumns) +
+                  ")");
+  std::vector<std::string> names;
+  for (std::string_view h : head) names.emplace_back(trim(h));
+  const Layout l = make_layout(names, r, 1);
+
+  LoadedTrajectory out;
+  out.has_joint_columns = l.joints;
+  out.has_torque_columns = l.torques;
+  out.samples.reserve(lines.size() - 1);
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const int line = static_cast<int>(i) + 1;
+    if (blank(lines[i])) r.fail(line, "empty line among the samples (expected " + std::to_string(l.count) + " fields)");
+    const std::vector<std::string_view> f = split(lines[i]);
+    if (static_cast<int>(f.size()) != l.count)
+      r.fail(line, "row has " + std::to_string(f.size()) + " field" + (f.size() == 1 ? "" : "s") + ", expected " +
+                       std::to_string(l.count) + " (truncated or malformed line)");
+    Sample s;
+    fill_row(l, f, r, line, "", s);
+    check_time(out.samples, s, r, line, "");
+    out.samples.push_back(s);
+  }
+  check_count(out.samples, r, 0);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// YAML
+
+class YamlReader {
+ public:
+  explicit YamlReader(const Reporter& r) : r_(r) {}
+
+  LoadedTrajectory read(const YAML::Node& root) {
+    if (!root.IsDefined() || root.IsNull()) r_.fail(0, "file is empty");
+    if (!root.IsMap()) r_.fail(root, "expected a map with keys format, version, columns, samples, ...");
+    const YAML::Node format = require(root, "", "format");
+    if (!plain(format) || format.Scalar() != "fivebar-trajectory")
+      r_.fail(format, "format: expected 'fivebar-trajectory', got " + describe(format));
+    const YAML::Node version = require(root, "", "version");
+    if (!version.IsScalar()) r_.fail(version, "version: expected a string, got " + describe(version));
+
+    LoadedTrajectory out;
+    // Columns.
+    const YAML::Node columns = require(root, "", "columns");
+    if (!columns.IsSequence()) r_.fail(columns, "columns: expected a sequence of column names, got " + describe(columns));
+    std::vector<std::string> names;
+    for (const YAML::Node& n : columns) {
+      if (!n.IsScalar()) r_.fail(n, "columns: expected a column name, got " + describe(n));
+      names.push_back(n.Scalar());
+    }
+    const Layout l = make_layout(names, r_, Reporter::line_of(columns));
+    out.has_joint_columns = l.joints;
+    out.has_torque_columns = l.torques;
+
+    // Samples.
+    const YAML::Node samples = require(root, "", "samples");
+    if (!samples.IsSequence())
+      r_.fail(samples, "samples: expected a sequence of rows, got " + describe(samples));
+    std::vector<std::string> text;
+    std::vector<std::string_view> fields;
+    out.samples.reserve(samples.size());
+    size_t i = 0;
+    for (const YAML::Node& row : samples) {
+      const std::string where = "samples[" + std::to_string(i++) + "]: ";
+      if (!row.IsSequence())
+        r_.fail(row, where + "expected a sequence of " + std::to_string(l.count) + " numbers, got " + describe(row));
+      if (static_cast<int>(row.size()) != l.count)
+        r_.fail(row, where + "has " + std::to_string(row.size()) + " values, expected " + std::to_string(l.count) +
+                         " (one per column)");
+      text.clear();
+      for (const YAML::Node& v : row) {
+        if (!plain(v))
+          r_.fail(v, where + "column '" + names[text.size()] + "': expected a number, got " + describe(v));
+        text.push_back(v.Scalar());
+      }
+      fields.assign(text.begin(), text.end());
+      Sample s;
+      fill_row(l, fields, r_, Reporter::line_of(row), where, s);
+      check_time(out.samples, s, r_, Reporter::line_of(row), where);
+      out.samples.push_back(s);
+    }
+    check_count(out.samples, r_, Reporter::line_of(samples));
+
+    // Optional blocks.
+    if (const YAML::Node p = optional_map(root, "polynomial"); p.IsDefined()) {
+      out.poly = polynomial(p);
+      out.has_polynomial = true;
+      out.t_cross = out.poly.ts;
+    }
+    if (const YAML::Node rq = optional_map(root, "request"); rq.IsDefined() && rq["t_cross"].IsDefined())
+      out.t_cross = finite(rq["t_cross"], "request.t_cross");
+    if (const YAML::Node c = optional_map(root, "crossing"); c.IsDefined()) {
+      out.t_cross = finite(require(c, "crossing", "time"), "crossing.time");
+      out.start_assembly = assembly(require(c, "crossing", "start_assembly"), "crossing.start_assembly");
+      out.end_assembly = assembly(require(c, "crossing", "end_assembly"), "crossing.end_assembly");
+    }
+    return out;
+  }
+
+ private:
+  static bool plain(const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; }
+
+  static std::string describe(const YAML::Node& n) {
+    if (!n.IsDefined() || n.IsNull()) return "null";
+    if (n.IsScalar()) return (n.Tag() == "!" ? "a quoted string " : "") + show(n.Scalar());
+    return n.IsSequence() ? "a sequence" : "a map";
+  }
+
+  YAML::Node require(const YAML::Node& map, const std::string& prefix, const char* key) const {
+    const YAML::Node n = map[key];
+    if (!n.IsDefined())
+      r_.fail(map, (prefix.empty() ? "" : prefix + ": ") + "missing required key '" + key + "'");
+    return n;
+  }
+
+  // The map under `key`, or an undefined node when the key is absent.
+  YAML::Node optional_map(const YAML::Node& root, const char* key) const {
+    const YAML::Node n = root[key];
+    if (n.IsDefined() && !n.IsMap()) r_.fail(n, std::string(key) + ": expected a map, got " + describe(n));
+    return n;
+  }
+
+  double finite(const YAML::Node& n, const std::string& key) const {
+    if (!plain(n)) r_.fail(n, key + ": expected a number, got " + describe(n));
+    double v = 0.0;
+    const Parse p = parse_number(n.Scalar(), v);
+    if (p == Parse::out_of_range) r_.fail(n, key + ": number out of range, got " + describe(n));
+    if (p == Parse::bad) r_.fail(n, key + ": expected a number, got " + describe(n));
+    if (!std::isfinite(v)) r_.fail(n, key + ": must be finite, got " + describe(n));
+    return v;
+  }
+
+  int assembly(const YAML::Node& n, const std::string& key) const {
+    const double v = finite(n, key);
+    if (v != -1.0 && v != 0.0 && v != 1.0) r_.fail(n, key + ": must be -1, 0 or 1, got " + describe(n));
+    return static_cast<int>(v);
+  }
+
+  Coeffs coefficients(const YAML::Node& p, const char* axis) const {
+    const std::string key = std::string("polynomial.") + axis;
+    const YAML::Node n = require(p, "polynomial", axis);
+    if (!n.IsSequence() || n.size() == 0 || n.size() > static_cast<size_t>(kMaxDegree + 1))
+      r_.fail(n, key + ": expected a sequence of 1 to " + std::to_string(kMaxDegree + 1) + " coefficients, got " +
+                     (n.IsSequence() ? std::to_string(n.size()) + " values" : describe(n)));
+    Coeffs c(static_cast<Eigen::Index>(n.size()));
+    Eigen::Index k = 0;
+    for (const YAML::Node& v : n) {
+      c[k] = finite(v, key + "[" + std::to_string(k) + "]");
+      ++k;
+    }
+    return c;
+  }
+
+  CrossingPolynomial polynomial(const YAML::Node& p) const {
+    CrossingPolynomial poly;
+    poly.ts = finite(require(p, "polynomial", "ts"), "polynomial.ts");
+    const YAML::Node tn = require(p, "polynomial", "T");
+    poly.tscale = finite(tn, "polynomial.T");
+    if (!(poly.tscale > 0.0)) r_.fail(tn, "polynomial.T: must be > 0, got " + describe(tn));
+    const YAML::Node tf = require(p, "polynomial", "tf");
+    poly.tf = finite(tf, "polynomial.tf");
+    if (!(poly.tf > 0.0)) r_.fail(tf, "polynomial.tf: must be > 0, got " + describe(tf));
+    poly.cx = coefficients(p, "x");
+    poly.cy = coefficients(p, "y");
+    if (poly.cx.size() != poly.cy.size())
+      r_.fail(p["y"], "polynomial.y: has " + std::to_string(poly.cy.size()) + " coefficients, polynomial.x has " +
+                          std::to_string(poly.cx.size()) + " (the degrees must agree)");
+    return poly;
+  }
+
+  const Reporter& r_;
+};
+
+LoadedTrajectory read_yaml(const std::string& text, const Reporter& r) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
+    r.fail(e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg + col);
+  }
+  if (docs.size() > 1)
+    r.fail(docs[1], "expected one YAML document, found " + std::to_string(docs.size()));
+  try {
+    return YamlReader(r).read(docs.empty() ? YAML::Node() : docs[0]);
+  } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway
+    r.fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// YAML writing helpers
+
+void key_num(YAML::Emitter& e, const char* key, double x) { e << YAML::Key << key << YAML::Value << yaml_number(x); }
+void key_vec(YAML::Emitter& e, const char* key, const Vec2& v) {
+  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << yaml_number(v.x()) << yaml_number(v.y())
+    << YAML::EndSeq;
+}
+void key_coeffs(YAML::Emitter& e, const char* key, const Coeffs& c) {
+  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index k = 0; k < c.size(); ++k) e << yaml_number(c[k]);
+  e << YAML::EndSeq;
+}
+
+const char* criterion_name(Criterion c) { return c == Criterion::reciprocal ? "reciprocal" : "wp-zero"; }
+
+// fsync of a path opened read-only (works for files and, on Linux, directories).
+bool sync_path(const std::string& p) {
+  const int fd = ::open(p.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+void write_csv(std::ostream& os, const std::vector<Sample>& samples) {
+  os << kCsvColumns << '\n';
+  std::string line;
+  char buf[32];
+  for (const Sample& s : samples) {
+    line.clear();
+    for (int c = 0; c < kModel; ++c) {
+      const auto r = std::to_chars(buf, buf + sizeof buf, value(s, c), std::chars_format::general, 17);
+      line.append(buf, r.ptr);
+      line += ',';
+    }
+    line += std::to_string(s.model);
+    line += '\n';
+    os.write(line.data(), static_cast<std::streamsize>(line.size()));
+  }
+}
+
+void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<Sample>& samples) {
+  const Robot& rb = meta.robot;
+  const Plan& p = meta.plan;
+  const PlanRequest& rq = p.request;
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "format" << YAML::Value << "fivebar-trajectory";
+  e << YAML::Key << "version" << YAML::Value << meta.version;
+
+  e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "file" << YAML::Value << meta.robot_file;
+  e << YAML::Key << "name" << YAML::Value << rb.name;
+  e << YAML::Key << "geometry" << YAML::Value << YAML::BeginMap;
+  key_num(e, "a", rb.geometry.a);
+  key_num(e, "l1", rb.geometry.l1);
+  key_num(e, "l2", rb.geometry.l2);
+  key_num(e, "l3", rb.geometry.l3);
+  key_num(e, "l4", rb.geometry.l4);
+  e << YAML::EndMap;
+  e << YAML::Key << "working_mode" << YAML::Value << to_string(rb.working_mode);
+  e << YAML::Key << "dynamics" << YAML::Value << YAML::BeginMap;
+  key_num(e, "m3", rb.dynamics.m3);
+  key_num(e, "zz1", rb.dynamics.zz1);
+  key_num(e, "zz2", rb.dynamics.zz2);
+  key_num(e, "fs1", rb.dynamics.fs1);
+  key_num(e, "fs2", rb.dynamics.fs2);
+  key_num(e, "fv1", rb.dynamics.fv1);
+  key_num(e, "fv2", rb.dynamics.fv2);
+  e << YAML::EndMap;
+  const ControlParams& c = rb.control;
+  e << YAML::Key << "control" << YAML::Value << YAML::BeginMap;
+  key_num(e, "kp", c.kp);
+  key_num(e, "kd", c.kd);
+  key_num(e, "control_rate", c.control_rate);
+  key_num(e, "sensing_rate", c.sensing_rate);
+  key_num(e, "cond_threshold", c.cond_threshold);
+  key_num(e, "torque_limit", c.torque_limit);
+  key_num(e, "max_cond_b", c.max_cond_b);
+  key_num(e, "coulomb_smoothing", c.coulomb_smoothing);
+  e << YAML::EndMap;
+  e << YAML::EndMap;  // robot
+
+  e << YAML::Key << "request" << YAML::Value << YAML::BeginMap;
+  key_vec(e, "start", rq.start);
+  key_vec(e, "singular", rq.singular);
+  key_num(e, "singular_snapped_by", p.snapped_by);
+  key_vec(e, "end", rq.end);
+  key_num(e, "t_cross", rq.t_cross);
+  key_num(e, "duration", rq.duration);
+  e << YAML::Key << "criterion" << YAML::Value << criterion_name(rq.criterion);
+  e << YAML::Key << "vanish" << YAML::Value << rq.vanish;
+  e << YAML::Key << "degree" << YAML::Value << rq.degree;
+  e << YAML::Key << "rest_acceleration" << YAML::Value << rq.rest_acceleration;
+  e << YAML::EndMap;
+
+  e << YAML::Key << "polynomial" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "form" << YAML::Value << YAML::DoubleQuoted << "x(t) = sum_k c_k ((t - ts)/T)^k";
+  key_num(e, "ts", p.poly.ts);
+  key_num(e, "T", p.poly.tscale);
+  key_num(e, "tf", p.poly.tf);
+  key_coeffs(e, "x", p.poly.cx);
+  key_coeffs(e, "y", p.poly.cy);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "crossing" << YAML::Value << YAML::BeginMap;
+  key_num(e, "time", rq.t_cross);
+  key_vec(e, "null_direction", p.null_direction);
+  e << YAML::Key << "start_assembly" << YAML::Value << p.start_assembly;
+  e << YAML::Key << "end_assembly" << YAML::Value << p.end_assembly;
+  e << YAML::EndMap;
+
+  e << YAML::Key << "check" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "crossings" << YAML::Value << p.check.crossings;
+  key_num(e, "crossing_time", p.check.crossing_time);
+  key_num(e, "min_margin", p.check.min_margin);
+  key_num(e, "max_cond_b", p.check.max_cond_b);
+  key_num(e, "time_reduced", p.check.time_reduced);
+  e << YAML::EndMap;
+
+  double peak[4] = {0, 0, 0, 0};
+  for (const Sample& s : samples) {
+    peak[0] = std::max(peak[0], std::abs(s.tau.x()));
+    peak[1] = std::max(peak[1], std::abs(s.tau.y()));
+    peak[2] = std::max(peak[2], std::abs(s.qd.x()));
+    peak[3] = std::max(peak[3], std::abs(s.qd.y()));
+  }
+  e << YAML::Key << "peaks" << YAML::Value << YAML::BeginMap;
+  key_num(e, "tau1", peak[0]);
+  key_num(e, "tau2", peak[1]);
+  key_num(e, "q1d", peak[2]);
+  key_num(e, "q2d", peak[3]);
+  e << YAML::EndMap;
+
+  e << YAML::Key << "columns" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const char* n : kNames) e << n;
+  e << YAML::EndSeq;
+
+  e << YAML::Key << "samples" << YAML::Value << YAML::BeginSeq;
+  for (const Sample& s : samples) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (int col = 0; col < kModel; ++col) e << yaml_number(value(s, col));
+    e << s.model << YAML::EndSeq;
+  }
+  e << YAML::EndSeq;
+  e << YAML::EndMap;
+  if (!e.good()) throw TrajectoryFileError("write_yaml: YAML emitter error: " + e.GetLastError());
+  os << e.c_str() << '\n';
+}
+
+LoadedTrajectory read_trajectory(const std::string& path) {
+  const Reporter r(path);
+  std::string ext = fs::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const bool csv = ext == ".csv", yaml = ext == ".yaml" || ext == ".yml";
+  if (!csv && !yaml)
+    r.fail(0, "unknown extension " + (ext.empty() ? std::string("(none)") : show(ext)) +
+                  ": expected .csv, .yaml or .yml");
+
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) r.fail(0, "is a directory, not a trajectory file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) r.fail(0, std::string("cannot open file: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) r.fail(0, std::string("cannot read file: ") + std::strerror(errno));
+  const std::string text = ss.str();
+  return csv ? read_csv(text, r) : read_yaml(text, r);
+}
+
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  if (path.empty()) throw TrajectoryFileError("write_file_atomic: empty path");
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+  if (!os) {
+    const int err = errno;
+    throw TrajectoryFileError(path + ": cannot create temporary file '" + tmp + "': " + std::strerror(err) +
+                              " (is the directory there and writable?)");
+  }
+  auto discard = [&] {
+    if (os.is_open()) os.close();
+    std::remove(tmp.c_str());
+  };
+  try {
+    writer(os);
+  } catch (...) {
+    discard();
+    throw;
+  }
+  errno = 0;
+  os.flush();
+  const bool written = static_cast<bool>(os);
+  os.close();
+  if (!written || os.fail()) {
+    const int err = errno;
+    discard();
+    throw TrajectoryFileError(path + ": writing temporary file '" + tmp + "' failed: " +
+                              (err != 0 ? std::strerror(err) : "the stream reported an error"));
+  }
+  if (!sync_path(tmp)) {
+    const int err = errno;
+    discard();
+    throw TrajectoryFileError(path + ": flushing temporary file '" + tmp + "' to disk failed: " +
+                              std::strerror(err));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    discard();
+    throw TrajectoryFileError(path + ": cannot replace with temporary file '" + tmp + "': " + std::strerror(err));
+  }
+  // Make the rename itself durable; failing here leaves a complete file, so it is not an error.
+  std::string dir = fs::path(path).parent_path().string();
+  sync_path(dir.empty() ? std::string(".") : dir);
+}
+
+}  // namespace fivebar::io

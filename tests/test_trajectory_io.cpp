@@ -1,0 +1,633 @@
+// Trajectory files (io/trajectory_file.hpp): CSV and YAML writing, strict reading, atomic writes.
+#include "io/trajectory_file.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "io/robot_file.hpp"
+#include "planner/plan.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using fivebar::Plan;
+using fivebar::PlanRequest;
+using fivebar::Robot;
+using fivebar::Sample;
+using fivebar::Vec2;
+using fivebar::io::LoadedTrajectory;
+using fivebar::io::TrajectoryFileError;
+using fivebar::io::TrajectoryMeta;
+
+testing::AssertionResult Contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return testing::AssertionSuccess();
+  return testing::AssertionFailure() << "'" << text << "'\n  does not contain '" << part << "'";
+}
+
+std::uint64_t bits(double x) {
+  std::uint64_t u = 0;
+  std::memcpy(&u, &x, sizeof u);
+  return u;
+}
+
+// All 17 fields of a sample, in column order (model as a double).
+std::vector<double> fields(const Sample& s) {
+  return {s.t,     s.x.x(),  s.x.y(),   s.xd.x(),  s.xd.y(),  s.xdd.x(), s.xdd.y(), s.q.x(),  s.q.y(),
+          s.qd.x(), s.qd.y(), s.qdd.x(), s.qdd.y(), s.tau.x(), s.tau.y(), s.cond_a,  static_cast<double>(s.model)};
+}
+
+// Number of fields, over all samples, whose bits differ (and a message naming the first).
+void expect_bit_exact(const std::vector<Sample>& a, const std::vector<Sample>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  int differ = 0;
+  std::string first;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const std::vector<double> fa = fields(a[i]), fb = fields(b[i]);
+    for (size_t c = 0; c < fa.size(); ++c)
+      if (bits(fa[c]) != bits(fb[c]) && differ++ == 0)
+        first = "sample " + std::to_string(i) + " field " + std::to_string(c);
+  }
+  EXPECT_EQ(differ, 0) << "first difference: " << first;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream in(s);
+  while (std::getline(in, cur, sep)) out.push_back(cur);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+// The plan of the brief (IFMA robot, start (0.1, 0.3), singular (0.0553109645, 0.2), end (0, 0.1))
+// sampled at 250 Hz, computed once for all tests.
+class TrajectoryIo : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    robot_file_ = std::string(FIVEBAR_BUNDLED_DATA_DIR) + "/fivebar_ifma.yaml";
+    robot_ = fivebar::io::load_robot(robot_file_);
+    PlanRequest rq;
+    rq.start = Vec2(0.1, 0.3);
+    rq.singular = Vec2(0.0553109645, 0.2);
+    rq.end = Vec2(0.0, 0.1);
+    const fivebar::Result<Plan> r = fivebar::plan(robot_, rq);
+    plan_ok_ = r.ok();
+    plan_error_ = r.error.input + ": " + r.error.message;
+    plan_ = r.value;
+    if (plan_ok_) fivebar::sample(robot_, plan_, 250.0, samples_);
+  }
+
+  void SetUp() override {
+    ASSERT_TRUE(plan_ok_) << plan_error_;
+    ASSERT_GE(samples_.size(), 2u);
+    dir_ = fs::temp_directory_path() /
+           ("fivebar_trajectory_io_" + std::to_string(::getpid()) + "_" +
+            testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(dir_, ec);
+  }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  TrajectoryMeta meta() const { return TrajectoryMeta{robot_file_, robot_, plan_, "0.1.0-test"}; }
+
+  std::string csv_text() const {
+    std::ostringstream os;
+    fivebar::io::write_csv(os, samples_);
+    return os.str();
+  }
+  std::string yaml_text() const {
+    std::ostringstream os;
+    fivebar::io::write_yaml(os, meta(), samples_);
+    return os.str();
+  }
+
+  // what() of the TrajectoryFileError that reading `text` saved as `name` throws.
+  std::string read_error_of(const std::string& name, const std::string& text) {
+    write_text(path(name), text);
+    return read_error(path(name));
+  }
+  static std::string read_error(const std::string& p) {
+    try {
+      fivebar::io::read_trajectory(p);
+    } catch (const TrajectoryFileError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << p << " loaded without error";
+    return "";
+  }
+
+  // A small valid CSV: header and three rows of the seven required columns.
+  static std::string small_csv_rows() { return "0,0,0,0,0,0,0\n0.5,1,2,3,4,5,6\n1,0,0,0,0,0,0\n"; }
+  static constexpr const char* kRequired = "t,x,y,xd,yd,xdd,ydd";
+
+  // A minimal valid YAML; line numbers: 1 format, 2 version, 3 columns, 4 samples, 5.. rows.
+  static std::string small_yaml(const std::string& rows = "  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0, 0, 0, 0, 0]\n",
+                                const std::string& format = "fivebar-trajectory") {
+    return "format: " + format + "\nversion: test\ncolumns: [t, x, y, xd, yd, xdd, ydd]\nsamples:\n" + rows;
+  }
+
+  static std::string robot_file_;
+  static Robot robot_;
+  static Plan plan_;
+  static bool plan_ok_;
+  static std::string plan_error_;
+  static std::vector<Sample> samples_;
+  fs::path dir_;
+};
+
+std::string TrajectoryIo::robot_file_;
+Robot TrajectoryIo::robot_;
+Plan TrajectoryIo::plan_;
+bool TrajectoryIo::plan_ok_ = false;
+std::string TrajectoryIo::plan_error_;
+std::vector<Sample> TrajectoryIo::samples_;
+
+// ---------------------------------------------------------------------------------------------
+// CSV
+
+TEST_F(TrajectoryIo, CsvHeaderIsTheColumnList) {
+  const std::string text = csv_text();
+  EXPECT_EQ(text.substr(0, text.find('\n')), fivebar::io::kCsvColumns);
+  EXPECT_EQ(std::string(fivebar::io::kCsvColumns), "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,cond_a,model");
+}
+
+TEST_F(TrajectoryIo, CsvParsesWithPlainCommaSplit) {
+  const std::vector<std::string> lines = split(csv_text(), '\n');
+  ASSERT_EQ(lines.size(), samples_.size() + 2);  // header, rows, "" after the final newline
+  EXPECT_EQ(lines.back(), "");
+  for (size_t i = 1; i + 1 < lines.size(); ++i) {
+    EXPECT_EQ(lines[i].find_first_of("\"' \r"), std::string::npos) << lines[i];
+    const std::vector<std::string> f = split(lines[i], ',');
+    ASSERT_EQ(f.size(), 17u) << lines[i];
+    for (size_t c = 0; c < f.size(); ++c) {
+      char* end = nullptr;
+      const double v = std::strtod(f[c].c_str(), &end);
+      EXPECT_EQ(*end, '\0') << "line " << i + 1 << " field " << c << ": " << f[c];
+      EXPECT_EQ(bits(v), bits(fields(samples_[i - 1])[c])) << "line " << i + 1 << " field " << c;
+    }
+    EXPECT_TRUE(f[16] == "1" || f[16] == "2") << f[16];
+  }
+}
+
+TEST_F(TrajectoryIo, CsvRoundTripIsBitExact) {
+  const std::string p = path("traj.csv");
+  fivebar::io::write_file_atomic(p, [&](std::ostream& os) { fivebar::io::write_csv(os, samples_); });
+  const LoadedTrajectory t = fivebar::io::read_trajectory(p);
+  expect_bit_exact(t.samples, samples_);
+  EXPECT_TRUE(t.has_joint_columns);
+  EXPECT_TRUE(t.has_torque_columns);
+  EXPECT_FALSE(t.has_polynomial);
+  EXPECT_EQ(t.t_cross, 0.0);
+  EXPECT_EQ(t.start_assembly, 0);
+  EXPECT_EQ(t.end_assembly, 0);
+}
+
+TEST_F(TrajectoryIo, CsvWithCrlfNoFinalNewlineOrTrailingBlankLinesLoads) {
+  std::string crlf;
+  for (char ch : csv_text()) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+  write_text(path("crlf.csv"), crlf);
+  expect_bit_exact(fivebar::io::read_trajectory(path("crlf.csv")).samples, samples_);
+
+  std::string bare = csv_text();
+  bare.pop_back();
+  write_text(path("bare.csv"), bare);
+  expect_bit_exact(fivebar::io::read_trajectory(path("bare.csv")).samples, samples_);
+
+  write_text(path("blank.CSV"), crlf + "\r\n\n  \r\n");
+  expect_bit_exact(fivebar::io::read_trajectory(path("blank.CSV")).samples, samples_);
+}
+
+TEST_F(TrajectoryIo, UserCsvWithShuffledRequiredColumnsLoads) {
+  write_text(path("user.csv"),
+             "ydd,t,xd,x,xdd,yd,y\r\n"
+             "6,0,3,1,5,4,2\r\n"
+             "-6,0.25,-3,-1,-5,-4,-2\r\n"
+             "1e-3, 0.5 ,+2,0.125,7E2,-0,3.5");
+  const LoadedTrajectory t = fivebar::io::read_trajectory(path("user.csv"));
+  ASSERT_EQ(t.samples.size(), 3u);
+  EXPECT_FALSE(t.has_joint_columns);
+  EXPECT_FALSE(t.has_torque_columns);
+  const Sample& s = t.samples[0];
+  EXPECT_EQ(s.t, 0.0);
+  EXPECT_EQ(s.x, Vec2(1, 2));
+  EXPECT_EQ(s.xd, Vec2(3, 4));
+  EXPECT_EQ(s.xdd, Vec2(5, 6));
+  EXPECT_EQ(s.q, Vec2::Zero());
+  EXPECT_EQ(s.model, 1);
+  EXPECT_EQ(t.samples[1].x, Vec2(-1, -2));
+  const Sample& u = t.samples[2];
+  EXPECT_EQ(u.t, 0.5);
+  EXPECT_EQ(u.x, Vec2(0.125, 3.5));
+  EXPECT_EQ(u.xd, Vec2(2, 0));
+  EXPECT_TRUE(std::signbit(u.xd.y()));
+  EXPECT_EQ(u.xdd, Vec2(700, 1e-3));
+}
+
+TEST_F(TrajectoryIo, CsvWithJointButNoTorqueColumnsLoads) {
+  write_text(path("joints.csv"),
+             "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd\n0,0,0,0,0,0,0,1,2,3,4,5,6\n1,0,0,0,0,0,0,0,0,0,0,0,0\n");
+  const LoadedTrajectory t = fivebar::io::read_trajectory(path("joints.csv"));
+  EXPECT_TRUE(t.has_joint_columns);
+  EXPECT_FALSE(t.has_torque_columns);
+  EXPECT_EQ(t.samples[0].qdd, Vec2(5, 6));
+}
+
+TEST_F(TrajectoryIo, CondAMayBeInfinite) {
+  std::vector<Sample> s(samples_.begin(), samples_.begin() + 3);
+  s[1].cond_a = std::numeric_limits<double>::infinity();
+  s[1].model = 2;
+  std::ostringstream csv, yaml;
+  fivebar::io::write_csv(csv, s);
+  fivebar::io::write_yaml(yaml, meta(), s);
+  write_text(path("inf.csv"), csv.str());
+  write_text(path("inf.yaml"), yaml.str());
+  expect_bit_exact(fivebar::io::read_trajectory(path("inf.csv")).samples, s);
+  expect_bit_exact(fivebar::io::read_trajectory(path("inf.yaml")).samples, s);
+}
+
+// ---------------------------------------------------------------------------------------------
+// CSV errors
+
+TEST_F(TrajectoryIo, UnreadableFileIsReported) {
+  const std::string p = path("missing.csv");
+  const std::string e = read_error(p);
+  EXPECT_EQ(e.rfind(p + ": cannot open file: ", 0), 0u) << e;
+  EXPECT_TRUE(Contains(e, "No such file"));
+
+  fs::create_directory(path("dir.csv"));
+  EXPECT_TRUE(Contains(read_error(path("dir.csv")), "dir.csv: is a directory"));
+}
+
+TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
+  const std::string e = read_error_of("traj.txt", csv_text());
+  EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));
+  EXPECT_TRUE(Contains(e, ".csv, .yaml or .yml"));
+  EXPECT_TRUE(Contains(read_error_of("noext", csv_text()), "noext: unknown extension (none)"));
+}
+
+TEST_F(TrajectoryIo, EmptyCsvIsReported) {
+  EXPECT_TRUE(Contains(read_error_of("empty.csv", ""), "empty.csv: file is empty"));
+  EXPECT_TRUE(Contains(read_error_of("blank.csv", "\n\r\n"), "blank.csv: file is empty"));
+}
+
+TEST_F(TrajectoryIo, CsvMissingHeaderIsReported) {
+  const std::string e = read_error_of("nohead.csv", small_csv_rows());
+  EXPECT_TRUE(Contains(e, "nohead.csv:1: missing header"));
+  EXPECT_TRUE(Contains(e, "expected column names"));
+  EXPECT_TRUE(Contains(read_error_of("blankhead.csv", "\n" + std::string(kRequired) + "\n" + small_csv_rows()),
+              "blankhead.csv:1: missing header: the first line is empty"));
+}
+
+TEST_F(TrajectoryIo, CsvMissingRequiredColumnIsReported) {
+  const std::string e = read_error_of("noxd.csv", "t,x,y,yd,xdd,ydd\n0,0,0,0,0,0\n1,0,0,0,0,0\n");
+  EXPECT_TRUE(Contains(e, "noxd.csv:1: missing required column 'xd'"));
+  EXPECT_TRUE(Contains(e, "t,x,y,xd,yd,xdd,ydd"));
+}
+
+TEST_F(TrajectoryIo, CsvIncompleteColumnGroupIsReported) {
+  std::string e = read_error_of("joints.csv", std::string(kRequired) + ",q1,q2,q1d,q1dd\n");
+  EXPECT_TRUE(Contains(e, "joints.csv:1: incomplete joint columns"));
+  EXPECT_TRUE(Contains(e, "'q2d', 'q2dd' missing"));
+  e = read_error_of("torques.csv", std::string(kRequired) + ",tau1,tau2,model\n");
+  EXPECT_TRUE(Contains(e, "torques.csv:1: incomplete torque columns"));
+  EXPECT_TRUE(Contains(e, "'cond_a' missing"));
+}
+
+TEST_F(TrajectoryIo, CsvDuplicateOrUnknownColumnIsReported) {
+  std::string e = read_error_of("dup.csv", "t,x,y,xd,yd,x,xdd,ydd\n");
+  EXPECT_TRUE(Contains(e, "dup.csv:1: duplicate column 'x' (columns 2 and 6)"));
+  e = read_error_of("unknown.csv", "t,x,y,xd,yd,xdd,ydd,z\n");
+  EXPECT_TRUE(Contains(e, "unknown.csv:1: unknown column 'z' (column 8"));
+  e = read_error_of("emptyname.csv", "t,x,y,,xd,yd,xdd,ydd\n");
+  EXPECT_TRUE(Contains(e, "emptyname.csv:1: column 4 has an empty name"));
+}
+
+TEST_F(TrajectoryIo, TruncatedCsvIsReported) {
+  std::string text = csv_text();
+  text.resize(text.size() - 40);  // cut into the last row
+  const std::string e = read_error_of("cut.csv", text);
+  const std::string last_line = std::to_string(samples_.size() + 1);
+  EXPECT_TRUE(Contains(e, "cut.csv:" + last_line + ": row has "));
+  EXPECT_TRUE(Contains(e, "expected 17 (truncated"));
+}
+
+TEST_F(TrajectoryIo, CsvEmptyLineInsideDataIsReported) {
+  const std::string e = read_error_of("gap.csv", std::string(kRequired) + "\n0,0,0,0,0,0,0\n\n1,0,0,0,0,0,0\n");
+  EXPECT_TRUE(Contains(e, "gap.csv:3: empty line among the samples"));
+}
+
+TEST_F(TrajectoryIo, CsvFieldThatIsNotANumberIsReported) {
+  const std::string head = std::string(kRequired) + "\n0,0,0,0,0,0,0\n";
+  std::string e = read_error_of("word.csv", head + "1,abc,0,0,0,0,0\n");
+  EXPECT_TRUE(Contains(e, "word.csv:3: column 'x': expected a number, got 'abc'"));
+  e = read_error_of("empty_field.csv", head + "1,0,,0,0,0,0\n");
+  EXPECT_TRUE(Contains(e, "empty_field.csv:3: column 'y': expected a number, got ''"));
+  e = read_error_of("hex.csv", head + "1,0,0,0x10,0,0,0\n");
+  EXPECT_TRUE(Contains(e, "hex.csv:3: column 'xd': expected a number, got '0x10'"));
+  e = read_error_of("quoted.csv", head + "1,0,0,0,\"2\",0,0\n");
+  EXPECT_TRUE(Contains(e, "quoted.csv:3: column 'yd': expected a number"));
+  e = read_error_of("huge.csv", head + "1,0,0,0,0,1e999,0\n");
+  EXPECT_TRUE(Contains(e, "huge.csv:3: column 'xdd': number out of range, got '1e999'"));
+}
+
+TEST_F(TrajectoryIo, CsvNonFiniteValueIsReported) {
+  const std::string head = std::string(kRequired) + "\n0,0,0,0,0,0,0\n";
+  EXPECT_TRUE(Contains(read_error_of("nan.csv", head + "1,0,0,0,0,0,nan\n"),
+              "nan.csv:3: column 'ydd': must be finite, got 'nan'"));
+  EXPECT_TRUE(Contains(read_error_of("inf.csv", head + "1,-inf,0,0,0,0,0\n"),
+              "inf.csv:3: column 'x': must be finite, got '-inf'"));
+  EXPECT_TRUE(Contains(read_error_of("tinf.csv", head + "inf,0,0,0,0,0,0\n"),
+              "tinf.csv:3: column 't': must be finite"));
+  // Only cond_a may be +inf; never NaN or negative.
+  const std::string full = std::string(fivebar::io::kCsvColumns) + "\n";
+  EXPECT_TRUE(Contains(read_error_of("cond.csv", full + "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan,1\n"),
+              "cond.csv:2: column 'cond_a': must be a number >= 0 or inf, got 'nan'"));
+  EXPECT_TRUE(Contains(read_error_of("model.csv", full + "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,3\n"),
+              "model.csv:2: column 'model': must be 1 (full model) or 2 (reduced model), got '3'"));
+}
+
+TEST_F(TrajectoryIo, CsvNonIncreasingTimeIsReported) {
+  const std::string head = std::string(kRequired) + "\n0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0\n";
+  std::string e = read_error_of("same.csv", head + "0.5,0,0,0,0,0,0\n");
+  EXPECT_TRUE(Contains(e, "same.csv:4: column 't': time 0.5 is not greater than the previous sample's 0.5"));
+  e = read_error_of("back.csv", head + "0.25,0,0,0,0,0,0\n");
+  EXPECT_TRUE(Contains(e, "back.csv:4: column 't': time 0.25 is not greater"));
+}
+
+TEST_F(TrajectoryIo, CsvWithFewerThanTwoRowsIsReported) {
+  EXPECT_TRUE(Contains(read_error_of("one.csv", std::string(kRequired) + "\n0,0,0,0,0,0,0\n"),
+              "one.csv: has 1 sample, need at least 2"));
+  EXPECT_TRUE(Contains(read_error_of("none.csv", std::string(kRequired) + "\n"),
+              "none.csv: has 0 samples, need at least 2"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// YAML
+
+TEST_F(TrajectoryIo, YamlRoundTripIsBitExact) {
+  const std::string p = path("traj.yaml");
+  fivebar::io::write_file_atomic(p, [&](std::ostream& os) { fivebar::io::write_yaml(os, meta(), samples_); });
+  const LoadedTrajectory t = fivebar::io::read_trajectory(p);
+  expect_bit_exact(t.samples, samples_);
+  EXPECT_TRUE(t.has_joint_columns);
+  EXPECT_TRUE(t.has_torque_columns);
+  ASSERT_TRUE(t.has_polynomial);
+  const fivebar::CrossingPolynomial& a = t.poly;
+  const fivebar::CrossingPolynomial& b = plan_.poly;
+  EXPECT_EQ(bits(a.ts), bits(b.ts));
+  EXPECT_EQ(bits(a.tscale), bits(b.tscale));
+  EXPECT_EQ(bits(a.tf), bits(b.tf));
+  ASSERT_EQ(a.cx.size(), b.cx.size());
+  ASSERT_EQ(a.cy.size(), b.cy.size());
+  for (Eigen::Index k = 0; k < a.cx.size(); ++k) {
+    EXPECT_EQ(bits(a.cx[k]), bits(b.cx[k])) << "x coefficient " << k;
+    EXPECT_EQ(bits(a.cy[k]), bits(b.cy[k])) << "y coefficient " << k;
+  }
+  EXPECT_EQ(t.t_cross, plan_.request.t_cross);
+  EXPECT_EQ(t.start_assembly, plan_.start_assembly);
+  EXPECT_EQ(t.end_assembly, plan_.end_assembly);
+  EXPECT_NE(t.start_assembly, t.end_assembly);
+
+  const std::string yml = path("traj.yml");
+  fs::copy_file(p, yml);
+  expect_bit_exact(fivebar::io::read_trajectory(yml).samples, samples_);
+}
+
+TEST_F(TrajectoryIo, YamlPolynomialReproducesSamples) {
+  write_text(path("poly.yaml"), yaml_text());
+  const LoadedTrajectory t = fivebar::io::read_trajectory(path("poly.yaml"));
+  ASSERT_TRUE(t.has_polynomial);
+  for (const Sample& s : t.samples) {
+    Vec2 x, v, a;
+    t.poly.evaluate(s.t, x, v, a);
+    EXPECT_LE((x - s.x).cwiseAbs().maxCoeff(), 1e-12) << "t = " << s.t;
+    EXPECT_LE((v - s.xd).cwiseAbs().maxCoeff(), 1e-12) << "t = " << s.t;
+    EXPECT_LE((a - s.xdd).cwiseAbs().maxCoeff(), 1e-12) << "t = " << s.t;
+  }
+}
+
+TEST_F(TrajectoryIo, YamlDocumentHasTheDescribedKeys) {
+  const std::string y = yaml_text();
+  EXPECT_EQ(y.rfind("format: fivebar-trajectory\nversion: 0.1.0-test\n", 0), 0u) << y.substr(0, 200);
+  for (const char* key :
+       {"\nrobot:\n", "  file: ", "  name: IFMA five-bar\n", "  geometry:\n", "  dynamics:\n", "  control:\n",
+        "coulomb_smoothing: 0.050000000000000003\n", "\nrequest:\n", "  singular_snapped_by: ",
+        "  criterion: wp-zero\n", "  vanish: 2\n", "  degree: 8\n", "  rest_acceleration: false\n",
+        "\npolynomial:\n", "  form: \"x(t) = sum_k c_k ((t - ts)/T)^k\"\n", "  T: 0.5\n", "  tf: 1\n",
+        "\ncrossing:\n", "  time: 0.5\n", "  null_direction: [", "\ncheck:\n", "  crossings: 1\n", "  min_margin: ",
+        "\npeaks:\n", "  tau1: ", "  q2d: ", "\ncolumns: [t, x, y, xd, yd, xdd, ydd, q1, q2, q1d, q2d, q1dd, q2dd, "
+                                              "tau1, tau2, cond_a, model]\n",
+        "\nsamples:\n  - [0, "})
+    EXPECT_TRUE(Contains(y, key));
+  EXPECT_TRUE(Contains(y, robot_file_));
+  EXPECT_TRUE(Contains(y, "  start: [0.10000000000000001, 0.29999999999999999]\n"));
+  // Peaks are the largest magnitudes over the samples.
+  double tau1 = 0;
+  for (const Sample& s : samples_) tau1 = std::max(tau1, std::abs(s.tau.x()));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "  tau1: %.17g\n", tau1);
+  EXPECT_TRUE(Contains(y, buf));
+  // One flow sequence per sample.
+  size_t rows = 0;
+  for (size_t pos = 0; (pos = y.find("\n  - [", pos)) != std::string::npos; ++pos) ++rows;
+  EXPECT_EQ(rows, samples_.size());
+}
+
+TEST_F(TrajectoryIo, MinimalYamlLoads) {
+  write_text(path("min.yaml"), small_yaml());
+  const LoadedTrajectory t = fivebar::io::read_trajectory(path("min.yaml"));
+  EXPECT_EQ(t.samples.size(), 2u);
+  EXPECT_FALSE(t.has_joint_columns);
+  EXPECT_FALSE(t.has_torque_columns);
+  EXPECT_FALSE(t.has_polynomial);
+  EXPECT_EQ(t.t_cross, 0.0);
+  write_text(path("req.yaml"), small_yaml() + "request:\n  t_cross: 0.25\n");
+  EXPECT_EQ(fivebar::io::read_trajectory(path("req.yaml")).t_cross, 0.25);
+}
+
+// ---------------------------------------------------------------------------------------------
+// YAML errors
+
+TEST_F(TrajectoryIo, YamlWrongFormatTagIsReported) {
+  EXPECT_TRUE(Contains(read_error_of("fmt.yaml", small_yaml(std::string("  - [0, 0, 0, 0, 0, 0, 0]\n"), "other")),
+              "fmt.yaml:1: format: expected 'fivebar-trajectory', got 'other'"));
+  std::string y = yaml_text();
+  y.replace(0, std::string("format: fivebar-trajectory").size(), "format: fivebar-robot");
+  EXPECT_TRUE(Contains(read_error_of("fmt2.yaml", y), "fmt2.yaml:1: format: expected 'fivebar-trajectory'"));
+  EXPECT_TRUE(Contains(read_error_of("list.yaml", "- 1\n- 2\n"), "list.yaml:1: expected a map"));
+  EXPECT_TRUE(Contains(read_error_of("empty.yaml", ""), "empty.yaml: file is empty"));
+}
+
+TEST_F(TrajectoryIo, YamlMissingKeysAreReported) {
+  EXPECT_TRUE(Contains(read_error_of("nosamples.yaml", "format: fivebar-trajectory\nversion: x\ncolumns: [t, x, y, xd, yd, xdd, ydd]\n"),
+              "nosamples.yaml:1: missing required key 'samples'"));
+  EXPECT_TRUE(Contains(read_error_of("nocols.yaml", "format: fivebar-trajectory\nversion: x\nsamples: []\n"),
+              "nocols.yaml:1: missing required key 'columns'"));
+  EXPECT_TRUE(Contains(read_error_of("noformat.yaml", "version: x\n"), "noformat.yaml:1: missing required key 'format'"));
+  EXPECT_TRUE(Contains(read_error_of("nopolyT.yaml", small_yaml() + "polynomial:\n  ts: 0.5\n  tf: 1\n  x: [0]\n  y: [0]\n"),
+              "nopolyT.yaml:8: polynomial: missing required key 'T'"));
+  EXPECT_TRUE(Contains(read_error_of("nocross.yaml", small_yaml() + "crossing:\n  time: 0.5\n  end_assembly: 1\n"),
+              "nocross.yaml:8: crossing: missing required key 'start_assembly'"));
+  EXPECT_TRUE(Contains(read_error_of("degrees.yaml",
+                            small_yaml() + "polynomial:\n  ts: 0.5\n  T: 0.5\n  tf: 1\n  x: [0, 1]\n  y: [0]\n"),
+              "degrees.yaml:12: polynomial.y: has 1 coefficients, polynomial.x has 2"));
+  EXPECT_TRUE(Contains(read_error_of("badcol.yaml", "format: fivebar-trajectory\nversion: x\ncolumns: [t, x, y, xd, yd, xdd]\n"
+                                           "samples: []\n"),
+              "badcol.yaml:3: missing required column 'ydd'"));
+}
+
+TEST_F(TrajectoryIo, YamlRowOfWrongLengthIsReported) {
+  const std::string e =
+      read_error_of("short.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0, 0, 0, 0]\n"));
+  EXPECT_TRUE(Contains(e, "short.yaml:6: samples[1]: has 6 values, expected 7"));
+  EXPECT_TRUE(Contains(read_error_of("scalar.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - 5\n")),
+              "scalar.yaml:6: samples[1]: expected a sequence of 7 numbers"));
+
+  // Our own file with one value removed from the third row.
+  std::string y = yaml_text();
+  const size_t row = y.find("\n  - [", y.find("\n  - [", y.find("\nsamples:")) + 1);
+  const size_t comma = y.find(", ", row);
+  const size_t next = y.find(", ", comma + 2);
+  y.erase(comma, next - comma);
+  const int line = static_cast<int>(std::count(y.begin(), y.begin() + static_cast<long>(row) + 1, '\n')) + 1;
+  EXPECT_TRUE(Contains(read_error_of("ours.yaml", y),
+              "ours.yaml:" + std::to_string(line) + ": samples[1]: has 16 values, expected 17"));
+}
+
+TEST_F(TrajectoryIo, YamlNumericChecksApply) {
+  const std::string row0 = "  - [0, 0, 0, 0, 0, 0, 0]\n";
+  EXPECT_TRUE(Contains(read_error_of("nan.yaml", small_yaml(row0 + "  - [1, .nan, 0, 0, 0, 0, 0]\n")),
+              "nan.yaml:6: samples[1]: column 'x': must be finite, got '.nan'"));
+  EXPECT_TRUE(Contains(read_error_of("inf.yaml", small_yaml(row0 + "  - [1, 0, -.inf, 0, 0, 0, 0]\n")),
+              "inf.yaml:6: samples[1]: column 'y': must be finite, got '-.inf'"));
+  EXPECT_TRUE(Contains(read_error_of("word.yaml", small_yaml(row0 + "  - [1, 0, 0, fast, 0, 0, 0]\n")),
+              "word.yaml:6: samples[1]: column 'xd': expected a number, got 'fast'"));
+  EXPECT_TRUE(Contains(read_error_of("quoted.yaml", small_yaml(row0 + "  - [1, 0, 0, 0, \"1\", 0, 0]\n")),
+              "quoted.yaml:6: samples[1]: column 'yd': expected a number, got a quoted string '1'"));
+  EXPECT_TRUE(Contains(read_error_of("nested.yaml", small_yaml(row0 + "  - [1, 0, 0, 0, 0, [2], 0]\n")),
+              "nested.yaml:6: samples[1]: column 'xdd': expected a number, got a sequence"));
+  EXPECT_TRUE(Contains(read_error_of("time.yaml", small_yaml(row0 + "  - [1, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0, 0, 0, 0, 0]\n")),
+              "time.yaml:7: samples[2]: column 't': time 1 is not greater than the previous sample's 1"));
+  EXPECT_TRUE(Contains(read_error_of("one.yaml", small_yaml(row0)), "one.yaml:5: has 1 sample, need at least 2"));
+  EXPECT_TRUE(Contains(read_error_of("polynan.yaml",
+                            small_yaml() + "polynomial:\n  ts: 0.5\n  T: 0.5\n  tf: 1\n  x: [0, .nan]\n  y: [0, 0]\n"),
+              "polynan.yaml:11: polynomial.x[1]: must be finite, got '.nan'"));
+  EXPECT_TRUE(Contains(read_error_of("syntax.yaml", "format: fivebar-trajectory\nsamples: [1, 2\n"),
+              "syntax.yaml:3: YAML syntax error"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Atomic writes
+
+TEST_F(TrajectoryIo, AtomicWriteCreatesTheFileAndLeavesNoTemporary) {
+  const std::string p = path("out.csv");
+  fivebar::io::write_file_atomic(p, [&](std::ostream& os) { fivebar::io::write_csv(os, samples_); });
+  EXPECT_EQ(read_text(p), csv_text());
+  fivebar::io::write_file_atomic(p, [](std::ostream& os) { os << "replaced\n"; });
+  EXPECT_EQ(read_text(p), "replaced\n");
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    ++files;
+    EXPECT_EQ(entry.path().filename(), "out.csv");
+  }
+  EXPECT_EQ(files, 1);
+}
+
+TEST_F(TrajectoryIo, AtomicWriteKeepsTheOldFileWhenTheWriterThrows) {
+  const std::string p = path("keep.csv");
+  write_text(p, "old contents\n");
+  EXPECT_THROW(fivebar::io::write_file_atomic(p,
+                                              [&](std::ostream& os) {
+                                                fivebar::io::write_csv(os, samples_);
+                                                throw std::runtime_error("writer failed");
+                                              }),
+               std::runtime_error);
+  EXPECT_EQ(read_text(p), "old contents\n");
+  EXPECT_FALSE(fs::exists(p + ".tmp." + std::to_string(::getpid())));
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) files += entry.is_regular_file();
+  EXPECT_EQ(files, 1);
+
+  // The exception is the writer's own, rethrown.
+  try {
+    fivebar::io::write_file_atomic(path("new.csv"), [](std::ostream&) { throw std::invalid_argument("mine"); });
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mine");
+  }
+  EXPECT_FALSE(fs::exists(path("new.csv")));
+  EXPECT_FALSE(fs::exists(path("new.csv") + ".tmp." + std::to_string(::getpid())));
+}
+
+TEST_F(TrajectoryIo, AtomicWriteToAMissingDirectoryThrows) {
+  const std::string p = path("no/such/dir/out.csv");
+  try {
+    fivebar::io::write_file_atomic(p, [](std::ostream& os) { os << "x"; });
+    ADD_FAILURE() << "no exception";
+  } catch (const TrajectoryFileError& e) {
+    EXPECT_TRUE(Contains(e.what(), p + ": cannot create temporary file"));
+    EXPECT_TRUE(Contains(e.what(), "No such file or directory"));
+  }
+  write_text(path("plain_file"), "not a directory\n");
+  EXPECT_THROW(fivebar::io::write_file_atomic(path("plain_file/out.csv"), [](std::ostream& os) { os << "x"; }),
+               TrajectoryFileError);
+  EXPECT_EQ(read_text(path("plain_file")), "not a directory\n");
+}
+
+TEST_F(TrajectoryIo, AtomicWriteToAReadOnlyDirectoryThrows) {
+  const fs::path ro = dir_ / "readonly";
+  fs::create_directory(ro);
+  write_text((ro / "old.csv").string(), "old\n");
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  if (::access(ro.c_str(), W_OK) == 0) {  // root ignores permissions
+    fs::permissions(ro, fs::perms::owner_all);
+    GTEST_SKIP() << "directory permissions are not enforced for this user";
+  }
+  EXPECT_THROW(fivebar::io::write_file_atomic((ro / "old.csv").string(), [](std::ostream& os) { os << "new\n"; }),
+               TrajectoryFileError);
+  EXPECT_EQ(read_text((ro / "old.csv").string()), "old\n");
+  fs::permissions(ro, fs::perms::owner_all);
+}
+
+TEST_F(TrajectoryIo, AtomicWriteOntoADirectoryThrowsAndCleansUp) {
+  fs::create_directory(path("target.csv"));
+  EXPECT_THROW(fivebar::io::write_file_atomic(path("target.csv"), [](std::ostream& os) { os << "x"; }),
+               TrajectoryFileError);
+  EXPECT_TRUE(fs::is_directory(path("target.csv")));
+  EXPECT_FALSE(fs::exists(path("target.csv") + ".tmp." + std::to_string(::getpid())));
+}
+
+}  // namespace

@@ -246,3 +246,31 @@ TEST(Plan, ExtremeCrossingTimesWhereThePathIsValid) {
     EXPECT_NEAR(r.value.check.crossing_time, ts, 1e-4);
   }
 }
+
+TEST(Plan, SecondRobotGeometryPlansToo) {
+  // Any five-bar geometry: the made-up small robot, crossing its own locus along t_s.
+  const Robot robot = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const auto curves = type2_locus(robot.geometry, robot.working_mode);
+  ASSERT_FALSE(curves.empty());
+  // A locus point well clear of Type 1: the best-conditioned point of the longest curve.
+  const LocusCurve* longest = &curves[0];
+  for (const auto& c : curves)
+    if (c.points.size() > longest->points.size()) longest = &c;
+  NearestLocusPoint best;
+  double best_cb = 1e300;
+  for (size_t i = 0; i < longest->points.size(); i += 10) {
+    const NearestLocusPoint n = nearest_locus_point(robot.geometry, robot.working_mode, longest->points[i]);
+    const double cb = cond_b(robot.geometry, n.pose);
+    if (n.found && cb < best_cb) best_cb = cb, best = n;
+  }
+  ASSERT_LT(best_cb, 3.0);
+  const Vec2 ts = null_direction(matrix_a(best.pose));
+  PlanRequest rq;
+  rq.singular = best.pose.c;
+  rq.start = best.pose.c - 0.02 * ts;
+  rq.end = best.pose.c + 0.02 * ts;
+  const Result<Plan> r = plan(robot, rq);
+  ASSERT_TRUE(r.ok()) << r.error.message;
+  EXPECT_EQ(r.value.check.crossings, 1);
+  EXPECT_EQ(r.value.start_assembly, -r.value.end_assembly);
+}

@@ -22,7 +22,7 @@ PlanRequest example() {
 }
 }  // namespace
 
-// IKM + A, B, K + full inverse dynamics for one sample (issue target: ≤ 200 ns).
+// IKM + A, B, K (inside joint_motion) + full inverse dynamics for one sample (target ≤ 200 ns).
 static void BM_SampleInverseDynamics(benchmark::State& st) {
   const Robot r = ifma();
   Vec2 c(0.02, 0.12);
@@ -31,15 +31,10 @@ static void BM_SampleInverseDynamics(benchmark::State& st) {
     const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, c);
     const Mat2 a = matrix_a(ik.pose);
     const Vec2 b = matrix_b(r.geometry, ik.pose);
-    const Mat2 k = matrix_k(a, b);
-    const Vec2 qd = k * v;
-    const Mat2 ad = matrix_a_dot(r.geometry, ik.pose, v, qd);
-    const Vec2 bd = matrix_b_dot(r.geometry, ik.pose, v, qd);
-    const Vec2 qdd = (a * acc + ad * v - bd.cwiseProduct(qd)).cwiseQuotient(b);
+    const JointMotion jm = joint_motion(r.geometry, ik.pose, v, acc);  // K v and the derivative of A v = B qd
     Vec2 tau;
-    inverse_dynamics_full(r.dynamics, a, b, qd, qdd, acc, 0.05, 30.0, tau);
+    inverse_dynamics_full(r.dynamics, a, b, jm.qd, jm.qdd, acc, 0.05, 30.0, tau);
     benchmark::DoNotOptimize(tau);
-    benchmark::DoNotOptimize(k);
     c.x() += 1e-12;  // defeat hoisting
   }
 }

@@ -7,12 +7,22 @@
 namespace fivebar {
 namespace {
 
+// The intersection point for centre distance `dist` > 0 along d (law of cosines, then the
+// perpendicular offset).
+inline Vec2 place(const Vec2& center, const Vec2& d, double dist, double r1, double r2, int side) {
+  const double inv = 1.0 / dist;
+  const double along = 0.5 * (r1 * r1 - r2 * r2 + dist * dist) * inv;
+  const double h = std::sqrt(std::max(0.0, r1 * r1 - along * along));
+  const Vec2 u = d * inv;
+  return center + along * u + (side * h) * perp(u);
+}
+
 // Elbow point of a leg from pivot P to C: |E - P| = lp, |C - E| = ld, on side `side` of P->C
 // (+1 left). Returns false with status when unreachable.
 bool elbow(const Vec2& pivot, const Vec2& c, double lp, double ld, int side, Vec2& out, Reach& status,
            double& violation, double& margin) {
-  const Vec2 r = c - pivot;
-  const double dist = r.norm();
+  const Vec2 d = c - pivot;
+  const double dist = d.norm();
   const double outer = lp + ld, inner = std::abs(lp - ld);
   if (dist > outer) {
     status = Reach::too_far;
@@ -25,16 +35,19 @@ bool elbow(const Vec2& pivot, const Vec2& c, double lp, double ld, int side, Vec
     return false;
   }
   margin = std::min(outer - dist, dist - inner);
-  // Law of cosines along r, then the perpendicular offset.
-  const double inv = 1.0 / dist;
-  const double along = 0.5 * (lp * lp - ld * ld + dist * dist) * inv;
-  const double h = std::sqrt(std::max(0.0, lp * lp - along * along));
-  const Vec2 u = r * inv;
-  out = pivot + along * u + (side * h) * perp(u);
+  out = place(pivot, d, dist, lp, ld, side);
   return true;
 }
 
 }  // namespace
+
+bool circle_point(const Vec2& center, const Vec2& other, double r1, double r2, int side, Vec2& out) {
+  const Vec2 d = other - center;
+  const double dist = d.norm();
+  if (dist == 0.0 || dist > r1 + r2 || dist < std::abs(r1 - r2)) return false;
+  out = place(center, d, dist, r1, r2, side);
+  return true;
+}
 
 IkmResult inverse_kinematics(const Geometry& g, WorkingMode mode, const Vec2& c) {
   IkmResult res = inverse_kinematics_elbows(g, mode, c);
@@ -78,13 +91,9 @@ DkmResult direct_kinematics(const Geometry& g, const Vec2& q) {
     res.violation = std::abs(g.l2 - g.l3) - dist;
     return res;
   }
-  const double along = (g.l2 * g.l2 - g.l3 * g.l3 + dist * dist) / (2.0 * dist);
-  const double h = std::sqrt(std::max(0.0, g.l2 * g.l2 - along * along));
-  const Vec2 u = r / dist;
-  const Vec2 base = res.b + along * u;
-  // (C - B) × (C - D) for C = base + s h perp(u) equals s h |BD|: s is the assembly sign.
-  res.c[0] = base + h * perp(u);
-  res.c[1] = base - h * perp(u);
+  // (C - B) × (C - D) for C on side s of B->D equals s h |BD|: the side is the assembly sign.
+  res.c[0] = place(res.b, r, dist, g.l2, g.l3, +1);
+  res.c[1] = place(res.b, r, dist, g.l2, g.l3, -1);
   return res;
 }
 

@@ -18,6 +18,9 @@ inline Vec2 perp(const Vec2& v) { return Vec2(-v.y(), v.x()); }  // +90° rotati
 inline Vec2 joint_a(const Geometry& g) { return Vec2(-0.5 * g.a, 0.0); }
 inline Vec2 joint_e(const Geometry& g) { return Vec2(0.5 * g.a, 0.0); }
 
+// The point of circle(center, r1) ∩ circle(other, r2) on side `side` (+1 left) of center->other.
+bool circle_point(const Vec2& center, const Vec2& other, double r1, double r2, int side, Vec2& out);
+
 // A closed configuration: end-effector C, joint angles q, elbow points B and D.
 struct Pose {
   Vec2 c = Vec2::Zero();

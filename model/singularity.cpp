@@ -10,18 +10,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Point of circle(center, r1) ∩ circle(other, r2) on side `side` of center->other.
-bool circle_meet(const Vec2& center, const Vec2& other, double r1, double r2, int side, Vec2& out) {
-  const Vec2 d = other - center;
-  const double dist = d.norm();
-  if (dist == 0.0 || dist > r1 + r2 || dist < std::abs(r1 - r2)) return false;
-  const double along = (r1 * r1 - r2 * r2 + dist * dist) / (2.0 * dist);
-  const double h = std::sqrt(std::max(0.0, r1 * r1 - along * along));
-  const Vec2 u = d / dist;
-  out = center + along * u + (side * h) * perp(u);
-  return true;
-}
-
 double distance_at(const Geometry& g, WorkingMode mode, LocusBranch br, double q1, const Vec2& p, Pose& pose) {
   if (!locus_pose(g, mode, br, q1, pose)) return std::numeric_limits<double>::infinity();
   return (pose.c - p).norm();
@@ -72,7 +60,7 @@ bool locus_pose(const Geometry& g, WorkingMode mode, LocusBranch br, double q1, 
   const Vec2 pa = joint_a(g), pe = joint_e(g);
   const Vec2 b = pa + g.l1 * Vec2(std::cos(q1), std::sin(q1));
   Vec2 d;
-  if (!circle_meet(pe, b, g.l4, rho, br.side, d)) return false;
+  if (!circle_point(pe, b, g.l4, rho, br.side, d)) return false;
   // B, C, D aligned: extended C = B + l2 u; folded C = B ± l2 u (u = (D - B)/|BD|).
   const double kappa = (br.folded && g.l3 > g.l2) ? -1.0 : 1.0;
   const Vec2 c = b + (kappa * g.l2 / rho) * (d - b);

@@ -39,7 +39,7 @@ int run(int argc, char** argv) {
   app.footer(kExample);
   std::string start_s, singular_s, end_s, robot_path, mode_s, criterion_s = "wp-zero", out_path, format;
   PlanRequest rq;
-  double rate = 0;
+  double rate = -1;  // -1: the robot's control rate
   bool quiet = false;
   app.add_option("--start", start_s, "start pose X,Y (m), at rest")->required();
   app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus")->required();
@@ -91,14 +91,14 @@ int run(int argc, char** argv) {
     if (!m) throw cli::BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
     robot.working_mode = *m;
   }
-  if (rate == 0) rate = robot.control.control_rate;
-  if (!(rate > 0) || !std::isfinite(rate)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be > 0"};
+  if (rate == -1) rate = robot.control.control_rate;
+  if (!(rate > 0) || !(rate <= 1e6)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be in (0, 1 MHz]"};
 
   const Result<Plan> res = plan(robot, rq);
   if (!res.ok()) return cli::report("fivebar-plan", res.error.input, res.error.message, cli::kBadInput);
   const Plan& p = res.value;
   std::vector<Sample> samples;
-  sample(robot, p, rate, samples);
+  if (!sample(robot, p, rate, samples)) return cli::report("fivebar-plan", "", "internal error: sampling failed", cli::kInternal);
 
   if (out_path == "-") {
     io::write_csv(std::cout, samples);
@@ -124,6 +124,9 @@ int run(int argc, char** argv) {
                  p.check.crossing_time, r.t_cross, p.start_assembly, p.end_assembly);
     std::fprintf(stderr, "  peak |tau|     %.3f N·m (joint 1), %.3f N·m (joint 2); limit %.3g N·m\n", pk.tau.x(),
                  pk.tau.y(), robot.control.torque_limit);
+    if (pk.tau.maxCoeff() > robot.control.torque_limit)
+      std::fprintf(stderr, "  WARNING        the feedforward torque exceeds the robot's torque_limit %.3g N·m\n",
+                   robot.control.torque_limit);
     std::fprintf(stderr, "  peak |qd|      %.3f rad/s (joint 1), %.3f rad/s (joint 2)\n", pk.qd.x(), pk.qd.y());
     std::fprintf(stderr, "  reduced model  %.4f s with cond(A) > %g\n", p.check.time_reduced, robot.control.cond_threshold);
     std::fprintf(stderr, "  clearance      max cond(B) %.3g (limit %g), workspace margin %.2f mm\n", p.check.max_cond_b,
@@ -149,6 +152,6 @@ int main(int argc, char** argv) {
   } catch (const io::TrajectoryFileError& e) {
     return cli::report("fivebar-plan", "-o", e.what(), cli::kBadInput);
   } catch (const std::exception& e) {
-    return cli::report("fivebar-plan", "", std::string("internal error: ") + e.what(), 1);
+    return cli::report("fivebar-plan", "", std::string("internal error: ") + e.what(), cli::kInternal);
   }
 }

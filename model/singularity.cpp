@@ -206,8 +206,10 @@ NearestLocusPoint nearest_locus_point(const Geometry& g, WorkingMode mode, const
     for (const LocusBranch& br : kBranches) consider(br, ik.pose.q.x() - half, ik.pose.q.x() + half);
     if (best.found && best.distance <= local_radius) return best;
   }
-  // Global: coarse scan of every branch, refined around the best sample of each.
-  constexpr int n = 1024;
+  // Global: scan of every branch, refined around the best sample of each. Fine enough for the
+  // narrow q1 intervals of the folded branch (0.13 % of the turn on the IFMA robot); runs only for
+  // points off the locus (errors and --snap).
+  constexpr int n = 16384;
   const double step = 2.0 * kPi / n;
   for (const LocusBranch& br : kBranches) {
     double dmin = std::numeric_limits<double>::infinity();

@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace fivebar {
@@ -41,6 +42,11 @@ Vec2 CrossingPolynomial::derivative(double t, int order) const {
 }
 
 namespace {
+std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2e", v);
+  return buf;
+}
 int boundary_per_axis(const CrossingConditions& c) { return c.rest_acceleration ? 6 : 4; }
 }  // namespace
 
@@ -163,10 +169,10 @@ Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degre
   Eigen::ColPivHouseholderQR<DynMatrix> qr(et);
   qr.setThreshold(1e-13);
   if (qr.rank() < mr)
-    return R::failure(Status::ill_posed, "--degree",
+    return R::failure(Status::ill_posed, "--t-cross",
                       "the " + std::to_string(m) + " crossing conditions are dependent at degree " +
-                          std::to_string(degree) + " (rank " + std::to_string(qr.rank() + m - mr) +
-                          "); raise the degree");
+                          std::to_string(degree) + " with t_s/t_f = " + std::to_string(c.ts / c.tf) + " (rank " +
+                          std::to_string(qr.rank() + m - mr) + "); raise --degree or move t_s towards t_f/2");
   DynMatrix qfull = DynMatrix::Identity(nr, nr);
   qfull.applyOnTheLeft(qr.householderQ());
   const DynMatrix rtop = qr.matrixR().topLeftCorner(mr, mr);
@@ -195,6 +201,19 @@ Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degre
     u += nsp * z;
   }
   for (int k = 0; k < nr; ++k) coeffs[cols[k]] = u[k] * colscale[k];
+  // The monomial basis loses digits when ts nears 0 or tf (coefficients grow like 1/σ^k): check
+  // every condition against the size of its terms and refuse an inaccurate answer.
+  for (int i = 0; i < m; ++i) {
+    double terms = std::abs(s.r[i]);
+    for (int j = 0; j < n; ++j) terms = std::max(terms, std::abs(s.e(i, j) * coeffs[j]));
+    const double resid = std::abs(s.e.row(i).dot(coeffs) - s.r[i]);
+    if (!(resid <= 1e-9 * std::max(terms, 1e-3)))
+      return R::failure(Status::ill_posed, "--t-cross",
+                        "the crossing conditions cannot be met accurately at t_s/t_f = " +
+                            std::to_string(c.ts / c.tf) + " with degree " + std::to_string(degree) + " and " +
+                            std::to_string(c.vanish) + " vanishing derivatives (relative residual " +
+                            sci(resid / std::max(terms, 1e-3)) + "); move t_s towards t_f/2 or lower --vanish");
+  }
   CrossingPolynomial p;
   p.ts = c.ts;
   p.tf = c.tf;

@@ -49,16 +49,16 @@ Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
   const std::pair<const char*, Vec2> poses[3] = {{"--start", rq.start}, {"--singular", rq.singular}, {"--end", rq.end}};
   for (const auto& [name, p] : poses)
     if (!finite(p)) return R::failure(Status::bad_input, name, point(p) + " is not a finite pose");
-  if (!std::isfinite(rq.duration) || rq.duration <= 0)
-    return R::failure(Status::bad_input, "--duration", fmt("%g s", rq.duration) + " must be a finite time > 0");
+  if (!std::isfinite(rq.duration) || rq.duration <= 0 || rq.duration > 3600)
+    return R::failure(Status::bad_input, "--duration", fmt("%g s", rq.duration) + " must be a time in (0, 3600] s");
   if (!std::isfinite(rq.t_cross) || rq.t_cross <= 0 || rq.t_cross >= rq.duration)
     return R::failure(Status::bad_input, "--t-cross",
                       fmt("%g s", rq.t_cross) + " must lie strictly between 0 and the duration " +
                           fmt("%g s", rq.duration));
   if (rq.vanish < 0 || rq.vanish > 6)
     return R::failure(Status::bad_input, "--vanish", std::to_string(rq.vanish) + " must be 0..6");
-  if (!(rq.grid_rate >= 10000.0) || !std::isfinite(rq.grid_rate))
-    return R::failure(Status::bad_input, "grid_rate", fmt("%g Hz", rq.grid_rate) + " must be at least 10 kHz");
+  if (!(rq.grid_rate >= 10000.0) || !(rq.grid_rate <= 1e7))
+    return R::failure(Status::bad_input, "grid_rate", fmt("%g Hz", rq.grid_rate) + " must be in [10 kHz, 10 MHz]");
   if (!(rq.locus_tolerance > 0) || !std::isfinite(rq.locus_tolerance))
     return R::failure(Status::bad_input, "locus_tolerance", fmt("%g m", rq.locus_tolerance) + " must be > 0");
 
@@ -161,7 +161,7 @@ Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
       if (ck.crossings > 1 || std::abs(ck.crossing_time - rq.t_cross) > dt)
         return R::failure(Status::validation_failed, "trajectory",
                           fmt("at t = %.4f s the path ", ck.crossing_time) + "crosses the Type 2 locus at " + point(x) +
-                              fmt(" (crossing %d); ", ck.crossings) +
+                              " (crossing " + std::to_string(ck.crossings) + "); " +
                               fmt("the only crossing must be at t_s = %g s", rq.t_cross));
     }
   }
@@ -195,20 +195,22 @@ bool sample_at(const Robot& robot, WorkingMode mode, const CrossingPolynomial& p
   return true;
 }
 
-void sample(const Robot& robot, const Plan& plan, double rate, std::vector<Sample>& out) {
+bool sample(const Robot& robot, const Plan& plan, double rate, std::vector<Sample>& out) {
   const double tf = plan.poly.tf;
   const long n = static_cast<long>(std::floor(tf * rate + 1e-9));
   out.clear();
   out.reserve(static_cast<size_t>(n) + 2);
   Sample s;
+  bool ok = true;
   for (long k = 0; k <= n; ++k) {
-    sample_at(robot, plan.mode, plan.poly, std::min(tf, k / rate), s);
+    ok &= sample_at(robot, plan.mode, plan.poly, std::min(tf, k / rate), s);
     out.push_back(s);
   }
   if (n / rate < tf - 1e-12) {
-    sample_at(robot, plan.mode, plan.poly, tf, s);
+    ok &= sample_at(robot, plan.mode, plan.poly, tf, s);
     out.push_back(s);
   }
+  return ok;
 }
 
 }  // namespace fivebar

@@ -9,7 +9,7 @@
 namespace fivebar {
 
 struct PlanRequest {
-  Vec2 start = Vec2(0.0, 0.1), singular = Vec2(0.0553, 0.2), end = Vec2(0.1, 0.25);  // m
+  Vec2 start = Vec2(0.1, 0.3), singular = Vec2(0.0553109645, 0.2), end = Vec2(0.0, 0.1);  // m, the bundled example
   double t_cross = 0.5;   // s
   double duration = 1.0;  // s
   Criterion criterion = Criterion::wp_zero;
@@ -58,6 +58,7 @@ struct Sample {
 bool sample_at(const Robot& robot, WorkingMode mode, const CrossingPolynomial& poly, double t, Sample& out);
 
 // Samples at k / rate, k = 0, 1, ... plus a last row at tf when tf is not a multiple of 1/rate.
-void sample(const Robot& robot, const Plan& plan, double rate, std::vector<Sample>& out);
+// False if any sample failed (never for a validated plan).
+bool sample(const Robot& robot, const Plan& plan, double rate, std::vector<Sample>& out);
 
 }  // namespace fivebar

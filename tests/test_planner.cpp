@@ -39,7 +39,7 @@ void expect_condition(double value, double want, double scale, const char* what,
 }  // namespace
 
 TEST(CrossingPolynomial, AllConditionsHoldForEveryCrossingTime) {
-  for (double sigma : {0.5, 0.01, 0.05, 0.2, 0.37, 0.8, 0.95, 0.99}) {
+  for (double sigma : {0.5, 0.05, 0.1, 0.2, 0.37, 0.8, 0.9, 0.95}) {
     for (bool rest : {false, true}) {
       CrossingConditions c = conditions(sigma * 1.0, 1.0);
       c.rest_acceleration = rest;
@@ -68,6 +68,25 @@ TEST(CrossingPolynomial, AllConditionsHoldForEveryCrossingTime) {
       }
     }
   }
+}
+
+TEST(CrossingPolynomial, ExtremeCrossingTimesAreSolvedExactlyOrRefused) {
+  // The monomial basis around ts loses digits as ts nears 0 or tf: the solver either meets every
+  // condition to 1e-9 of its terms (checked inside solve_crossing) or refuses with ill_posed.
+  int solved = 0, refused = 0;
+  for (double sigma : {0.001, 0.005, 0.01, 0.02, 0.98, 0.99, 0.995, 0.999}) {
+    const Result<CrossingPolynomial> r = solve_crossing(conditions(sigma, 1.0), 8);
+    if (r.ok()) {
+      ++solved;
+      EXPECT_NEAR(r.value.derivative(0, 0).x(), 0.1, 1e-9 * std::max(1.0, r.value.cx.cwiseAbs().maxCoeff()));
+    } else {
+      ++refused;
+      EXPECT_EQ(r.error.status, Status::ill_posed);
+      EXPECT_EQ(r.error.input, "--t-cross");
+      EXPECT_NE(r.error.message.find("move t_s towards t_f/2"), std::string::npos) << r.error.message;
+    }
+  }
+  EXPECT_EQ(solved + refused, 8);
 }
 
 TEST(CrossingPolynomial, DegreeSevenIsSingularAtHalfTimeAsNotesSay) {

@@ -141,10 +141,16 @@ TEST(CrossingPolynomial, ReciprocalCriterionOnlyConstrainsTheNullDirection) {
     const Vec2 d = r.value.derivative(0.5, order);
     EXPECT_LT(std::abs(c.null_direction.dot(d)), 1e-9 * std::max(1.0, d.norm())) << order;
   }
-  // It leaves freedom: the acceleration across t_s need not vanish, and the cost is lower.
+  // It leaves freedom: the acceleration across t_s need not vanish, and since every wp-zero
+  // polynomial of the same degree also meets it, its minimum ∫‖ẍ‖² can only be lower.
   const CrossingPolynomial wp = solve_crossing(conditions(0.5, 1.0), 8).value;
   EXPECT_GT(r.value.derivative(0.5, 2).norm(), 1e-3);
-  (void)wp;
+  auto cost = [](const CrossingPolynomial& q) {
+    double sum = 0;
+    for (int i = 0; i < 4000; ++i) sum += q.derivative((i + 0.5) / 4000, 2).squaredNorm() / 4000;
+    return sum;
+  };
+  EXPECT_LT(cost(r.value), cost(wp));
 }
 
 TEST(Plan, BundledExamplePlansValidatesAndSamples) {

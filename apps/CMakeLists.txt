@@ -3,3 +3,9 @@ target_link_libraries(fivebar-plan PRIVATE fivebar_planner fivebar_io CLI11::CLI
 target_include_directories(fivebar-plan PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fivebar-plan PRIVATE FIVEBAR_VERSION="${PROJECT_VERSION}")
 install(TARGETS fivebar-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(fivebar-sim fivebar-sim.cpp)
+target_link_libraries(fivebar-sim PRIVATE fivebar_sim fivebar_io CLI11::CLI11)
+target_include_directories(fivebar-sim PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(fivebar-sim PRIVATE FIVEBAR_VERSION="${PROJECT_VERSION}")
+install(TARGETS fivebar-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,180 @@
+// fivebar-sim: closed-loop replay of a trajectory with single- or multi-model computed torque
+// control on a true plant, and a verdict on the crossing (README "Simulation").
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "apps/cli_common.hpp"
+#include "apps/sim_summary.hpp"
+#include "io/robot_file.hpp"
+#include "io/sim_files.hpp"
+#include "io/trajectory_file.hpp"
+
+using namespace fivebar;
+
+namespace {
+
+const char* kFooter =
+    "Example (plan the bundled crossing, then replay it on 200 plants drawn from the robot file's\n"
+    "identification uncertainty):\n"
+    "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.yaml\n"
+    "  fivebar-sim traj.yaml --plant sampled --trials 200 --seed 1 --report report.yaml\n"
+    "Exit codes: 0 validated (every trial), 1 not validated, 2 bad input (message names the input,\n"
+    "its value and the reason). Log columns and the report: see the README.\n";
+
+// "file:line" of sample i for messages (CSV: header on line 1; YAML: sample index).
+std::string where(const std::string& path, bool csv, long i) {
+  return csv ? path + ":" + std::to_string(i + 2) : path + ": sample " + std::to_string(i);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Replay a five-bar trajectory in closed loop with computed torque control (paper eq. 13-16)\n"
+               "and check that the true plant crosses the Type 2 singularity as planned."};
+  app.set_version_flag("--version", "fivebar-sim " FIVEBAR_VERSION);
+  app.footer(kFooter);
+  std::string traj_path, robot_path, controller_s = "multi-model", plant_s, mode_s, log_path, report_path;
+  double cond_threshold = NAN, torque_limit = NAN, tolerance = 1e-3, hold = 0.5, plant_smoothing = NAN;
+  double encoder_resolution = 0.0;
+  int substeps = 4, jobs = 0;
+  long trials = 1, trial = -1;
+  std::uint64_t seed = 1;
+  bool quiet = false, delay = false, strict = false;
+  app.add_option("trajectory", traj_path, "trajectory file from fivebar-plan (.csv, .yaml) or any CSV with the documented columns")
+      ->required();
+  app.add_option("--robot", robot_path, "robot file: the controller's nominal model and the plant's nominal values (default: bundled)");
+  app.add_option("--working-mode", mode_s, "override the robot's working mode");
+  app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
+  app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
+  app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | sampled (default: nominal; sampled with --trials)");
+  app.add_option("--seed", seed, "seed of the sampled plants")->capture_default_str();
+  app.add_option("--trials", trials, "Monte Carlo over this many sampled plants")->capture_default_str();
+  app.add_option("--trial", trial, "replay only trial I of --seed (to inspect one Monte Carlo failure)");
+  app.add_option("--jobs", jobs, "worker threads for --trials (default: all cores)");
+  app.add_option("--torque-limit", torque_limit, "N·m per actuator, 0 for none (default: robot file)");
+  app.add_option("--tolerance", tolerance, "final position error allowed (m)")->capture_default_str();
+  app.add_option("--hold", hold, "time at the end pose after t_f before judging (s)")->capture_default_str();
+  app.add_option("--substeps", substeps, "RK4 steps per sensing period")->capture_default_str();
+  app.add_option("--plant-friction-smoothing", plant_smoothing, "plant's Coulomb sign(qd) = tanh(qd / this) in rad/s, 0 exact (default: robot file's coulomb_smoothing)");
+  app.add_option("--encoder-resolution", encoder_resolution, "encoder quantisation (rad per count, 0: ideal)")->capture_default_str();
+  app.add_flag("--delay", delay, "apply each command one control period late (computation delay)");
+  app.add_flag("--strict", strict, "also require that the torque never saturated");
+  app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period)");
+  app.add_option("--report", report_path, "write the verdict (YAML)");
+  app.add_flag("-q,--quiet", quiet, "no verdict line on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? cli::kOk : cli::kBadInput;
+  }
+
+  if (robot_path.empty()) robot_path = io::default_robot_path();
+  Robot robot = io::load_robot(robot_path);
+  if (!mode_s.empty()) {
+    const auto m = parse_working_mode(mode_s);
+    if (!m) throw cli::BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
+    robot.working_mode = *m;
+  }
+  SimOptions o = sim_options(robot);
+  if (controller_s == "multi-model") o.controller = ControllerKind::multi_model;
+  else if (controller_s == "single-model") o.controller = ControllerKind::single_model;
+  else throw cli::BadInput{"--controller", "'" + controller_s + "' is not one of multi-model, single-model"};
+  if (!std::isnan(cond_threshold)) {
+    if (!(cond_threshold >= 1) || !std::isfinite(cond_threshold))
+      throw cli::BadInput{"--cond-threshold", std::to_string(cond_threshold) + " must be a finite number >= 1"};
+    o.cond_threshold = cond_threshold;
+  }
+  if (!std::isnan(torque_limit)) {
+    if (!(torque_limit >= 0)) throw cli::BadInput{"--torque-limit", std::to_string(torque_limit) + " N·m must be >= 0 (0: no limit)"};
+    o.torque_limit = torque_limit == 0 ? INFINITY : torque_limit;
+  }
+  if (!(tolerance > 0) || !std::isfinite(tolerance)) throw cli::BadInput{"--tolerance", std::to_string(tolerance) + " m must be > 0"};
+  if (!(hold >= 0) || !(hold <= 3600)) throw cli::BadInput{"--hold", std::to_string(hold) + " s must be in [0, 3600]"};
+  if (substeps < 1 || substeps > 1000) throw cli::BadInput{"--substeps", std::to_string(substeps) + " must be in 1..1000"};
+  if (!std::isnan(plant_smoothing)) {
+    if (!(plant_smoothing >= 0) || !std::isfinite(plant_smoothing))
+      throw cli::BadInput{"--plant-friction-smoothing", std::to_string(plant_smoothing) + " rad/s must be >= 0"};
+    o.plant_friction_smoothing = plant_smoothing;
+  }
+  if (!(encoder_resolution >= 0) || !(encoder_resolution < 0.1))
+    throw cli::BadInput{"--encoder-resolution", std::to_string(encoder_resolution) + " rad must be in [0, 0.1)"};
+  const double ratio = o.sensing_rate / o.control_rate;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1 || ratio > 64)
+    throw cli::BadInput{"--robot", "sensing_rate / control_rate = " + std::to_string(ratio) + " must be an integer in 1..64"};
+  o.tolerance = tolerance, o.hold = hold, o.substeps = substeps, o.encoder_resolution = encoder_resolution;
+  o.delay = delay, o.strict = strict;
+  if (trials < 1 || trials > 10000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^7"};
+  if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
+  const Result<PlantSpec> spec = parse_plant_spec(plant_s);
+  if (!spec.ok()) throw cli::BadInput{spec.error.input, spec.error.message};
+  if (trials > 1 && spec.value.kind != PlantSpec::Kind::sampled)
+    throw cli::BadInput{"--trials", std::to_string(trials) + " trials need --plant sampled (plant '" + plant_s + "' is the same in every trial)"};
+  if (trial >= 0 && trials > 1) throw cli::BadInput{"--trial", "replays one trial; it cannot be combined with --trials"};
+  if (jobs < 0) throw cli::BadInput{"--jobs", std::to_string(jobs) + " must be >= 1"};
+  if (jobs == 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!log_path.empty() && trials > 1) throw cli::BadInput{"--log", "logs one replay; use --trial I to log trial I of a Monte Carlo"};
+
+  // --- trajectory ---
+  const io::LoadedTrajectory lt = io::read_trajectory(traj_path);
+  const bool csv = !lt.has_polynomial && traj_path.size() >= 4 &&
+                   (traj_path.substr(traj_path.size() - 4) == ".csv" || traj_path.substr(traj_path.size() - 4) == ".CSV");
+  if (lt.has_joint_columns) {  // the file's joints must be this robot's IKM of its poses
+    for (size_t i = 0; i < lt.samples.size(); ++i) {
+      const Sample& s = lt.samples[i];
+      const IkmResult r = inverse_kinematics(robot.geometry, robot.working_mode, s.x);
+      if (r.ok() && (r.pose.q - s.q).cwiseAbs().maxCoeff() > 1e-6) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "q = (%.6f, %.6f) rad but %s (working mode %s) needs (%.6f, %.6f) rad at (%.6g, %.6g): the "
+                      "trajectory was planned for another robot or working mode",
+                      s.q.x(), s.q.y(), robot.name.c_str(), to_string(robot.working_mode).c_str(), r.pose.q.x(),
+                      r.pose.q.y(), s.x.x(), s.x.y());
+        throw cli::BadInput{where(traj_path, csv, static_cast<long>(i)), buf};
+      }
+    }
+  }
+  const ReferenceTrajectory ref =
+      lt.has_polynomial ? ReferenceTrajectory::from_polynomial(lt.poly) : ReferenceTrajectory::from_samples(lt.samples);
+  const ReferenceCheck rc = check_reference(robot, lt.samples, ref, o.sensing_rate);
+  if (!rc.ok)
+    throw cli::BadInput{rc.sample_index >= 0 ? where(traj_path, csv, rc.sample_index) : traj_path, rc.message};
+
+  io::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, spec.value, o, seed, jobs};
+  bool validated = false;
+  if (trials == 1) {
+    const long index = trial >= 0 ? trial : 0;
+    const Robot plant = make_plant(robot, spec.value, seed, index);
+    std::vector<SimLogRow> rows;
+    const SimReport rep = simulate(robot, plant, ref, o, log_path.empty() ? nullptr : &rows);
+    validated = rep.validated;
+    if (!log_path.empty()) io::write_file_atomic(log_path, [&](std::ostream& os) { io::write_sim_log(os, rows); });
+    if (!report_path.empty())
+      io::write_file_atomic(report_path, [&](std::ostream& os) { io::write_sim_report(os, info, &rep, &plant, nullptr); });
+    if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep, o).c_str());
+  } else {
+    const TrialsSummary t = run_trials(robot, spec.value, ref, o, trials, seed, jobs);
+    validated = t.successes == t.trials;
+    if (!report_path.empty())
+      io::write_file_atomic(report_path, [&](std::ostream& os) { io::write_sim_report(os, info, nullptr, nullptr, &t); });
+    if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::trials_line(t, jobs).c_str());
+  }
+  return validated ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const cli::BadInput& e) {
+    return cli::report("fivebar-sim", e.input, e.message, cli::kBadInput);
+  } catch (const io::RobotFileError& e) {
+    return cli::report("fivebar-sim", "--robot", e.what(), cli::kBadInput);
+  } catch (const io::TrajectoryFileError& e) {
+    return cli::report("fivebar-sim", "", e.what(), cli::kBadInput);
+  } catch (const std::exception& e) {
+    return cli::report("fivebar-sim", "", std::string("internal error: ") + e.what(), cli::kInternal);
+  }
+}

@@ -1,0 +1,43 @@
+// One-line human verdicts of the simulator, shared by fivebar-sim and fivebar-plan --simulate.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "sim/trials.hpp"
+
+namespace fivebar::cli {
+
+inline std::string verdict_line(const SimReport& r, const SimOptions& o) {
+  char buf[640];
+  const char* word = r.validated ? "VALIDATED" : "NOT VALIDATED";
+  std::string why;
+  if (!r.validated) {
+    why = std::string(" (") + to_string(r.failure);
+    if (!r.stop_reason.empty()) why += ": " + r.stop_reason + " at t = " + std::to_string(r.stop_time) + " s";
+    why += ")";
+  }
+  std::snprintf(buf, sizeof buf,
+                "%s%s: crossings %d of %d planned, assembly %+d (planned %+d), final error %.3f mm (tol %.3g mm), "
+                "peak |tau| cmd %.3g/%.3g applied %.3g/%.3g N·m, %d/%d steps saturated, rms joint error %.3g mrad, "
+                "reduced model %.3f s",
+                word, why.c_str(), r.plant_crossings, r.planned_crossings, r.final_assembly, r.planned_final_assembly,
+                r.final_error * 1e3, o.tolerance * 1e3, r.peak_commanded.x(), r.peak_commanded.y(), r.peak_applied.x(),
+                r.peak_applied.y(), r.saturated_steps, r.control_steps, r.rms_joint_error * 1e3, r.time_reduced);
+  return buf;
+}
+
+inline std::string trials_line(const TrialsSummary& t, int jobs) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s: %ld/%ld validated (%.1f %%, Wilson 95 %% [%.1f, %.1f] %%) in %.2f s on %d job(s)",
+                t.successes == t.trials ? "VALIDATED" : "NOT VALIDATED", t.successes, t.trials, 100 * t.rate,
+                100 * t.ci.lo, 100 * t.ci.hi, t.seconds, jobs);
+  std::string s = buf;
+  std::string f;
+  for (size_t i = 1; i < t.failures.size(); ++i)
+    if (t.failures[i] > 0) f += std::string(f.empty() ? "" : ", ") + to_string(static_cast<SimFailure>(i)) + " " + std::to_string(t.failures[i]);
+  if (!f.empty()) s += "; failures: " + f;
+  return s;
+}
+
+}  // namespace fivebar::cli

@@ -1,0 +1,74 @@
+#include "control/ctc.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/dynamics.hpp"
+
+namespace fivebar {
+
+CtcOptions ctc_options(const Robot& robot, ControllerKind kind) {
+  CtcOptions o;
+  o.kind = kind;
+  o.kp = robot.control.kp;
+  o.kd = robot.control.kd;
+  o.cond_threshold = robot.control.cond_threshold;
+  o.torque_limit = robot.control.torque_limit;
+  o.coulomb_smoothing = robot.control.coulomb_smoothing;
+  return o;
+}
+
+CtcLaw::CtcLaw(const Robot& model, const CtcOptions& options)
+    : g_(model.geometry), p_(model.dynamics), opt_(options) {}
+
+CtcCommand CtcLaw::step(const CtcReference& ref, const CtcMeasurement& m) const {
+  CtcCommand c;
+  // Pose estimate: the DKM solution nearest the desired pose (Sec. III-A). Outside the DKM's
+  // domain the distal links cannot close; the nearest closed pose is the aligned (singular) one.
+  Pose p;
+  c.dkm_ok = direct_kinematics_nearest(g_, m.q, ref.x, p);
+  if (!c.dkm_ok) {
+    const DkmResult r = direct_kinematics(g_, m.q);
+    p.q = m.q;
+    p.b = r.b;
+    p.d = r.d;
+    const double bd = (r.d - r.b).norm();
+    p.c = bd > 0 ? Vec2(r.b + (g_.l2 / (g_.l2 + g_.l3)) * (r.d - r.b)) : r.b;
+  }
+  c.x_estimate = p.c;
+  const Mat2 a = matrix_a(p);
+  const Vec2 b = matrix_b(g_, p);
+  c.cond_a = c.dkm_ok ? cond(a) : std::numeric_limits<double>::infinity();
+
+  const Vec2 qdd = ref.qdd + opt_.kd * (ref.qd - m.qd) + opt_.kp * (ref.q - m.q);  // eq. 11
+  const bool full = opt_.kind == ControllerKind::single_model || c.cond_a <= opt_.cond_threshold;
+  if (full) {
+    // eq. 15 with ẍ = J q̈ + J̇ q̇ (eq. 21), J = A⁻¹B. For the single-model law A may be
+    // (numerically) singular here: that is the degeneracy the paper describes, reported as is.
+    const double inf = std::numeric_limits<double>::infinity();
+    Mat2 j = Mat2::Zero(), j_dot = Mat2::Zero();
+    matrix_j(a, b, inf, j);
+    const Vec2 v = j * m.qd;
+    matrix_j_dot(a, matrix_a_dot(g_, p, v, m.qd), matrix_b_dot(g_, p, v, m.qd), j, inf, j_dot);
+    const Vec2 acc = j * qdd + j_dot * m.qd;
+    inverse_dynamics_full(p_, a, b, m.qd, qdd, acc, opt_.coulomb_smoothing, inf, c.tau_commanded);
+    c.model = 1;
+  } else {
+    c.tau_commanded = inverse_dynamics_reduced(p_, m.qd, qdd, opt_.coulomb_smoothing);  // eq. 16
+    c.model = 2;
+  }
+  c.finite = std::isfinite(c.tau_commanded.x()) && std::isfinite(c.tau_commanded.y());
+  const double lim = opt_.torque_limit;
+  for (int i = 0; i < 2; ++i) {
+    const double t = c.tau_commanded[i];
+    if (std::isnan(t)) {
+      c.tau[i] = 0.0;  // no usable command; the simulator stops on !finite
+    } else {
+      c.tau[i] = std::clamp(t, -lim, lim);
+      c.saturated |= std::abs(t) > lim;
+    }
+  }
+  return c;
+}
+
+}  // namespace fivebar

@@ -1,0 +1,61 @@
+// Joint-space computed torque control (paper Sec. III, eq. 11-16), single- and multi-model.
+// Embeddable: no I/O, no allocation in step(); the law holds only constant parameters.
+#pragma once
+
+#include <limits>
+
+#include "model/kinematics.hpp"
+#include "model/robot.hpp"
+
+namespace fivebar {
+
+enum class ControllerKind {
+  multi_model,   // eq. 15 where cond(A) ≤ threshold at the estimated pose, eq. 16 (τ = w_b) above
+  single_model,  // eq. 15 always: degenerates near a Type 2 singularity (the paper's point)
+};
+
+struct CtcOptions {
+  ControllerKind kind = ControllerKind::multi_model;
+  double kp = 1150.0;             // 1/s², eq. 11
+  double kd = 70.0;               // 1/s
+  double cond_threshold = 30.0;   // cond(A) above which the multi-model law uses eq. 16
+  double torque_limit = std::numeric_limits<double>::infinity();  // N·m per actuator; inf: none
+  double coulomb_smoothing = 0.05;  // rad/s, the model's sign(qd) = tanh(qd / this)
+};
+// Options from the robot file's control section (gains, threshold, limit, smoothing).
+CtcOptions ctc_options(const Robot& robot, ControllerKind kind);
+
+// Desired state at the control instant: joints (what the law tracks) and pose (the DKM hint).
+struct CtcReference {
+  Vec2 x = Vec2::Zero();  // desired end-effector position (m)
+  Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  // rad, rad/s, rad/s²
+};
+struct CtcMeasurement {
+  Vec2 q = Vec2::Zero();   // encoder positions (rad)
+  Vec2 qd = Vec2::Zero();  // filtered velocities (rad/s)
+};
+struct CtcCommand {
+  Vec2 tau_commanded = Vec2::Zero();  // N·m, what the model asked for (may be huge, or non-finite)
+  Vec2 tau = Vec2::Zero();            // N·m, after saturation at the torque limit: what is applied
+  bool saturated = false;
+  bool finite = true;       // false: the full model was evaluated at a singular A (single-model law)
+  int model = 1;            // 1 full (eq. 15), 2 reduced (eq. 16)
+  double cond_a = 0.0;      // cond(A) at the estimated pose (+inf where the DKM has no solution)
+  bool dkm_ok = true;       // false: measured q outside the DKM's domain (|BD| > l2 + l3)
+  Vec2 x_estimate = Vec2::Zero();  // DKM solution nearest the desired pose (Sec. III-A)
+};
+
+// tau = law.step(reference, measurement), once per control period.
+class CtcLaw {
+ public:
+  CtcLaw(const Robot& model, const CtcOptions& options);
+  CtcCommand step(const CtcReference& ref, const CtcMeasurement& meas) const;
+  const CtcOptions& options() const { return opt_; }
+
+ private:
+  Geometry g_;
+  DynamicParams p_;
+  CtcOptions opt_;
+};
+
+}  // namespace fivebar

@@ -1,0 +1,41 @@
+// The true robot for the simulator: the task-space forward model of NOTES.md,
+//   (m3 I + Kᵀ Z K) v̇ = Kᵀ (τ - τ_f(K v) - Z K̇ v),   K = B⁻¹A,
+// which stays regular through Type 2 singularities, integrated by fixed-step RK4 on (x, v).
+// The assembly mode is carried by x itself: the plant crosses when det A at IKM(x) changes sign.
+#pragma once
+
+#include "model/kinematics.hpp"
+#include "model/robot.hpp"
+
+namespace fivebar {
+
+struct PlantState {
+  Vec2 x = Vec2::Zero();  // end-effector C (m)
+  Vec2 v = Vec2::Zero();  // its velocity (m/s)
+};
+
+// Everything the plant computes at one state (no allocation).
+struct PlantEval {
+  bool ok = false;    // false: C out of reach in the working mode (workspace exit)
+  Pose pose;          // elbows b, d and c (q not filled)
+  Vec2 qd = Vec2::Zero();
+  Vec2 acc = Vec2::Zero();  // v̇
+};
+
+class Plant {
+ public:
+  // friction_smoothing: rad/s, the plant's Coulomb sign(qd) = tanh(qd / this) (0: exact sign).
+  Plant(const Robot& truth, double friction_smoothing);
+  // v̇ at (x, v) under torque tau.
+  PlantEval evaluate(const PlantState& s, const Vec2& tau) const;
+  // One RK4 step of length h with tau held constant. False (state untouched) if a stage
+  // leaves the workspace.
+  bool step(PlantState& s, const Vec2& tau, double h) const;
+  const Robot& robot() const { return r_; }
+
+ private:
+  Robot r_;
+  double smoothing_;
+};
+
+}  // namespace fivebar

@@ -1,0 +1,199 @@
+#include "sim/simulate.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace fivebar {
+
+SimOptions sim_options(const Robot& robot) {
+  SimOptions o;
+  o.cond_threshold = robot.control.cond_threshold;
+  o.torque_limit = robot.control.torque_limit;
+  o.control_rate = robot.control.control_rate;
+  o.sensing_rate = robot.control.sensing_rate;
+  o.plant_friction_smoothing = robot.control.coulomb_smoothing;
+  o.max_cond_b = robot.control.max_cond_b;
+  return o;
+}
+
+const char* to_string(SimFailure f) {
+  switch (f) {
+    case SimFailure::none: return "none";
+    case SimFailure::workspace: return "workspace";
+    case SimFailure::type1: return "type1";
+    case SimFailure::diverged: return "diverged";
+    case SimFailure::not_crossed: return "not_crossed";
+    case SimFailure::final_error: return "final_error";
+    case SimFailure::saturated: return "saturated";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int kMaxPerControl = 64;  // sensing periods per control period (checked by callers)
+constexpr double kStopCondB = 1e3;  // the plant's K = B⁻¹A is no longer meaningful beyond this
+
+// Tracks sign changes, ignoring exact zeros (a pose exactly on the locus).
+struct SignCounter {
+  int last = 0, changes = 0;
+  bool push(int s) {
+    if (s == 0) return false;
+    const bool changed = last != 0 && s != last;
+    changes += changed;
+    last = s;
+    return changed;
+  }
+};
+
+inline double quantise(double q, double res) { return res > 0 ? res * std::round(q / res) : q; }
+
+}  // namespace
+
+SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
+                   const SimOptions& o, std::vector<SimLogRow>* log) {
+  SimReport rep;
+  const double hs = 1.0 / o.sensing_rate;
+  const int per = std::clamp(static_cast<int>(std::lround(o.sensing_rate / o.control_rate)), 1, kMaxPerControl);
+  const int substeps = std::max(1, o.substeps);
+  const double h = hs / substeps;
+
+  CtcOptions co = ctc_options(model, o.controller);
+  co.cond_threshold = o.cond_threshold;
+  co.torque_limit = o.torque_limit;
+  const CtcLaw law(model, co);
+  const Plant plant(truth, o.plant_friction_smoothing);
+
+  const double t0 = ref.t_begin();
+  const long n = std::lround((ref.t_end() + o.hold - t0) * o.sensing_rate);
+  PlantState s;
+  {
+    Vec2 v, a;
+    ref.evaluate(t0, s.x, v, a);
+  }
+  std::array<Vec2, kMaxPerControl + 1> ring;  // encoder readings of the last `per` periods
+  bool ring_filled = false;
+  CtcCommand cmd;
+  Vec2 tau = Vec2::Zero(), previous_cmd = Vec2::Zero();
+  SignCounter plant_sign, planned_sign;
+  double sum_q2 = 0, sum_x2 = 0;
+  long rows = 0;
+  if (log) log->reserve(static_cast<size_t>(n) + 1);
+
+  auto stop = [&](double t, const char* why) {
+    rep.stop_time = t;
+    rep.stop_reason = why;
+  };
+
+  for (long k = 0; k <= n; ++k) {
+    const double t = t0 + k * hs;
+    // --- true plant and encoders ---
+    const IkmResult ik = inverse_kinematics(truth.geometry, truth.working_mode, s.x);
+    if (!ik.ok()) {  // cannot happen after a successful step; kept for the first state
+      rep.left_workspace = true;
+      stop(t, "the end-effector left the workspace");
+      break;
+    }
+    const double cb = cond_b(truth.geometry, ik.pose);
+    rep.max_cond_b = std::max(rep.max_cond_b, cb);
+    if (cb > o.max_cond_b) rep.type1 = true;
+    if (k == 0) plant_sign.push(assembly_sign(ik.pose));
+    const Vec2 q_meas(quantise(ik.pose.q.x(), o.encoder_resolution), quantise(ik.pose.q.y(), o.encoder_resolution));
+    if (!ring_filled) {
+      ring.fill(q_meas);
+      ring_filled = true;
+    }
+    ring[static_cast<size_t>(k % (per + 1))] = q_meas;
+
+    // --- desired state, through the nominal model (what the controller knows) ---
+    Vec2 xd, vd, ad;
+    ref.evaluate(t, xd, vd, ad);
+    const IkmResult ikd = inverse_kinematics(model.geometry, model.working_mode, xd);
+    const JointMotion jm = joint_motion(model.geometry, ikd.pose, vd, ad);
+    planned_sign.push(assembly_sign(ikd.pose));
+    const Vec2 eq = ikd.pose.q - ik.pose.q;
+    const double ex = (xd - s.x).norm();
+    sum_q2 += eq.squaredNorm();
+    sum_x2 += ex * ex;
+    ++rows;
+    rep.max_joint_error = std::max(rep.max_joint_error, eq.norm());
+    rep.max_cart_error = std::max(rep.max_cart_error, ex);
+    rep.final_error = ex;
+    rep.final_joint_error = eq.norm();
+
+    // --- control instant: oversampled velocity, CTC, saturation, zero-order hold ---
+    if (k % per == 0) {
+      const Vec2 q_old = ring[static_cast<size_t>((k + 1) % (per + 1))];  // reading `per` periods ago
+      const Vec2 qd_meas = (q_meas - q_old) / (per * hs);  // mean of the per differences
+      cmd = law.step(CtcReference{xd, ikd.pose.q, jm.qd, jm.qdd}, CtcMeasurement{q_meas, qd_meas});
+      ++rep.control_steps;
+      if (!cmd.dkm_ok) ++rep.dkm_failures;
+      if (cmd.model == 2) rep.time_reduced += per * hs;
+      if (cmd.saturated) ++rep.saturated_steps;
+      for (int i = 0; i < 2; ++i)
+        rep.peak_commanded[i] = std::max(rep.peak_commanded[i], std::isnan(cmd.tau_commanded[i])
+                                                                    ? std::numeric_limits<double>::infinity()
+                                                                    : std::abs(cmd.tau_commanded[i]));
+      if (!cmd.finite) {
+        rep.diverged = true;
+        stop(t, "the control law produced a non-finite torque");
+      }
+      const Vec2 next = o.delay ? previous_cmd : cmd.tau;
+      previous_cmd = cmd.tau;
+      if (rep.control_steps > 1) rep.max_torque_jump = std::max(rep.max_torque_jump, (next - tau).cwiseAbs().maxCoeff());
+      tau = next;
+      rep.peak_applied = rep.peak_applied.cwiseMax(tau.cwiseAbs());
+    }
+    if (log)
+      log->push_back(SimLogRow{t, xd, s.x, ikd.pose.q, ik.pose.q, cmd.tau_commanded, tau, cmd.cond_a, cmd.model,
+                               assembly_sign(ik.pose), assembly_sign(ikd.pose)});
+    if (rep.diverged) break;
+    if (cb > kStopCondB) {
+      stop(t, "the plant reached a Type 1 singularity");
+      break;
+    }
+    if (k == n) break;
+
+    // --- integrate to the next sensing instant ---
+    bool ok = true;
+    for (int j = 0; j < substeps && ok; ++j) {
+      ok = plant.step(s, tau, h);
+      if (!ok) break;
+      const IkmResult e = inverse_kinematics_elbows(truth.geometry, truth.working_mode, s.x);
+      if (!e.ok()) {
+        ok = false;
+        break;
+      }
+      if (plant_sign.push(assembly_sign(e.pose))) rep.crossing_time = t + (j + 1) * h;
+    }
+    if (!ok || !std::isfinite(s.x.x()) || !std::isfinite(s.x.y())) {
+      rep.left_workspace = true;
+      stop(t, "the end-effector left the workspace");
+      break;
+    }
+  }
+
+  rep.duration = (rep.stop_time >= 0 ? rep.stop_time : t0 + n * hs) - t0;
+  rep.rms_joint_error = rows ? std::sqrt(sum_q2 / rows) : 0.0;
+  rep.rms_cart_error = rows ? std::sqrt(sum_x2 / rows) : 0.0;
+  rep.planned_crossings = planned_sign.changes;
+  rep.planned_final_assembly = planned_sign.last;
+  rep.plant_crossings = plant_sign.changes;
+  rep.final_assembly = plant_sign.last;
+  const bool ran = rep.stop_time < 0;
+  rep.crossed = ran && rep.plant_crossings == rep.planned_crossings && rep.final_assembly == rep.planned_final_assembly;
+  rep.within_tolerance = ran && rep.final_error <= o.tolerance;
+  if (rep.left_workspace) rep.failure = SimFailure::workspace;
+  else if (rep.type1) rep.failure = SimFailure::type1;
+  else if (rep.diverged) rep.failure = SimFailure::diverged;
+  else if (!rep.crossed) rep.failure = SimFailure::not_crossed;
+  else if (!rep.within_tolerance) rep.failure = SimFailure::final_error;
+  else if (o.strict && rep.saturated_steps > 0) rep.failure = SimFailure::saturated;
+  rep.validated = rep.failure == SimFailure::none;
+  return rep;
+}
+
+}  // namespace fivebar

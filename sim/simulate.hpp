@@ -1,0 +1,88 @@
+// Closed-loop replay (paper Sec. III-IV): true plant, encoders at the sensing rate, velocities by
+// differencing averaged over each control period (oversampling), the CTC law at the control
+// rate with zero-order hold, a hold at the end pose, and a verdict judged on the true plant.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "control/ctc.hpp"
+#include "sim/plant.hpp"
+#include "sim/reference.hpp"
+
+namespace fivebar {
+
+struct SimOptions {
+  ControllerKind controller = ControllerKind::multi_model;
+  double cond_threshold = 30.0;      // multi-model switch on cond(A) at the estimated pose
+  double torque_limit = 20.0;        // N·m; +inf: no limit
+  double control_rate = 250.0;       // Hz (ZOH between control instants)
+  double sensing_rate = 1000.0;      // Hz, a multiple of the control rate
+  int substeps = 4;                  // RK4 steps per sensing period (see README, convergence study)
+  double plant_friction_smoothing = 0.05;  // rad/s, plant's Coulomb tanh(qd / this); 0: exact sign
+  double encoder_resolution = 0.0;   // rad per count; 0: ideal encoders
+  bool delay = false;                // apply each command one control period late
+  double hold = 0.5;                 // s at the end pose after t_f before judging
+  double tolerance = 1e-3;           // m, final position error allowed
+  double max_cond_b = 10.0;          // Type 1 clearance the plant must keep (the planner's)
+  bool strict = false;               // also require that the torque never saturated
+};
+// Defaults from the robot file (rates, threshold, limit, smoothing, clearance).
+SimOptions sim_options(const Robot& robot);
+
+enum class SimFailure {
+  none,
+  workspace,       // the true end-effector left the reachable workspace
+  type1,           // cond(B) of the true plant exceeded max_cond_b
+  diverged,        // the law produced a non-finite torque (single model at a singular A)
+  not_crossed,     // the plant did not change assembly mode as planned
+  final_error,     // crossed, but the final position error is above the tolerance
+  saturated,       // --strict only: the torque limit was reached
+};
+const char* to_string(SimFailure f);
+
+// Verdict and figures (Ceres-style summary); all from the true plant unless named otherwise.
+struct SimReport {
+  bool validated = false;
+  SimFailure failure = SimFailure::none;  // the first reason in the order of the enum
+  // crossing
+  bool crossed = false;         // changed assembly mode exactly as planned and ended in the planned one
+  int planned_crossings = 0, plant_crossings = 0;
+  int planned_final_assembly = 0, final_assembly = 0;
+  double crossing_time = -1.0;  // s, last sign change of the plant (-1: none)
+  // end state
+  double final_error = 0.0;     // m, |x_des(end) - x| after the hold
+  double final_joint_error = 0.0;  // rad, ‖q_des - q‖ after the hold
+  bool within_tolerance = false;
+  // safety
+  bool left_workspace = false, type1 = false, diverged = false;
+  double max_cond_b = 0.0;
+  double stop_time = -1.0;      // s, when the run was cut short (-1: ran to the end)
+  std::string stop_reason;
+  // torques
+  Vec2 peak_commanded = Vec2::Zero(), peak_applied = Vec2::Zero();  // N·m, max |.| per joint
+  int saturated_steps = 0, control_steps = 0;
+  double max_torque_jump = 0.0;  // N·m, largest |Δτ| applied between consecutive control steps
+  // tracking (true plant, every sensing period, trajectory and hold)
+  double rms_joint_error = 0.0, max_joint_error = 0.0;  // rad, ‖q_des - q‖
+  double rms_cart_error = 0.0, max_cart_error = 0.0;    // m, ‖x_des - x‖
+  double time_reduced = 0.0;    // s the law used the reduced model
+  int dkm_failures = 0;         // control steps where the measured q had no DKM solution
+  double duration = 0.0;        // s simulated
+};
+
+// One row per sensing period (README "Simulation log").
+struct SimLogRow {
+  double t = 0;
+  Vec2 x_des = Vec2::Zero(), x = Vec2::Zero(), q_des = Vec2::Zero(), q = Vec2::Zero();
+  Vec2 tau_cmd = Vec2::Zero(), tau = Vec2::Zero();
+  double cond_a = 0;
+  int model = 1, assembly = 0, assembly_des = 0;
+};
+
+// Replays `ref` on the plant `truth` with a law built on the nominal `model`. The reference must
+// pass check_reference(). `log`, when given, receives one row per sensing period.
+SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
+                   const SimOptions& options, std::vector<SimLogRow>* log = nullptr);
+
+}  // namespace fivebar

@@ -1,0 +1,139 @@
+#include "sim/trials.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+
+namespace fivebar {
+
+Result<PlantSpec> parse_plant_spec(const std::string& text) {
+  using R = Result<PlantSpec>;
+  PlantSpec s;
+  s.text = text;
+  if (text == "nominal") return R::success(s);
+  if (text == "sampled") {
+    s.kind = PlantSpec::Kind::sampled;
+    return R::success(s);
+  }
+  const std::string prefix = "scaled:";
+  if (text.compare(0, prefix.size(), prefix) != 0)
+    return R::failure(Status::bad_input, "--plant", "'" + text + "' is not one of nominal, sampled, scaled:NAME=F,...");
+  s.kind = PlantSpec::Kind::scaled;
+  std::string rest = text.substr(prefix.size());
+  if (rest.empty()) return R::failure(Status::bad_input, "--plant", "'" + text + "' lists no factor after 'scaled:'");
+  size_t pos = 0;
+  while (pos <= rest.size()) {
+    const size_t comma = rest.find(',', pos);
+    const std::string item = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos)
+      return R::failure(Status::bad_input, "--plant", "'" + item + "' in '" + text + "' is not NAME=FACTOR");
+    const std::string name = item.substr(0, eq), val = item.substr(eq + 1);
+    char* end = nullptr;
+    const double f = std::strtod(val.c_str(), &end);
+    if (val.empty() || *end != '\0' || !std::isfinite(f) || f <= 0)
+      return R::failure(Status::bad_input, "--plant", "factor '" + val + "' for " + name + " must be a finite number > 0");
+    DynamicParams& d = s.factors;
+    if (name == "m3") d.m3 = f;
+    else if (name == "zz1") d.zz1 = f;
+    else if (name == "zz2") d.zz2 = f;
+    else if (name == "zz") d.zz1 = d.zz2 = f;
+    else if (name == "fs1") d.fs1 = f;
+    else if (name == "fs2") d.fs2 = f;
+    else if (name == "fs") d.fs1 = d.fs2 = f;
+    else if (name == "fv1") d.fv1 = f;
+    else if (name == "fv2") d.fv2 = f;
+    else if (name == "fv") d.fv1 = d.fv2 = f;
+    else
+      return R::failure(Status::bad_input, "--plant",
+                        "unknown parameter '" + name + "' (m3, zz1, zz2, fs1, fs2, fv1, fv2, zz, fs, fv)");
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return R::success(s);
+}
+
+namespace {
+
+// splitmix64: a small, well-mixed generator; one stream per (seed, trial).
+struct Rng {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }  // (0, 1)
+  // Standard normal truncated at |z| ≤ 3 (Box-Muller, rejection).
+  double normal3() {
+    for (;;) {
+      const double z = std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform());
+      if (std::abs(z) <= 3.0) return z;
+    }
+  }
+};
+
+}  // namespace
+
+Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed, long trial) {
+  Robot r = nominal;
+  DynamicParams& d = r.dynamics;
+  const DynamicParams& f = spec.factors;
+  if (spec.kind == PlantSpec::Kind::scaled) {
+    d.m3 *= f.m3, d.zz1 *= f.zz1, d.zz2 *= f.zz2, d.fs1 *= f.fs1, d.fs2 *= f.fs2, d.fv1 *= f.fv1, d.fv2 *= f.fv2;
+  } else if (spec.kind == PlantSpec::Kind::sampled) {
+    Rng g{seed * 0x100000001B3ull + static_cast<std::uint64_t>(trial) * 0x9E3779B97F4A7C15ull + 0x5851F42D4C957F2Dull};
+    g.next();
+    const DynamicParams& u = nominal.uncertainty;
+    double* vals[7] = {&d.m3, &d.zz1, &d.zz2, &d.fs1, &d.fs2, &d.fv1, &d.fv2};
+    const double sig[7] = {u.m3, u.zz1, u.zz2, u.fs1, u.fs2, u.fv1, u.fv2};
+    for (int i = 0; i < 7; ++i) *vals[i] += sig[i] * g.normal3();
+    Geometry& ge = r.geometry;
+    const Geometry& p = nominal.precision;
+    ge.a += p.a * g.normal3(), ge.l1 += p.l1 * g.normal3(), ge.l2 += p.l2 * g.normal3();
+    ge.l3 += p.l3 * g.normal3(), ge.l4 += p.l4 * g.normal3();
+  }
+  return r;
+}
+
+Interval wilson_interval(long k, long n, double z) {
+  if (n <= 0) return {0.0, 1.0};
+  const double p = static_cast<double>(k) / n, z2 = z * z;
+  const double centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+  const double half = z / (1.0 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+TrialsSummary run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
+                         const SimOptions& options, long trials, std::uint64_t seed, int jobs) {
+  const auto start = std::chrono::steady_clock::now();
+  TrialsSummary s;
+  s.trials = trials;
+  s.reports.resize(static_cast<size_t>(trials));
+  s.plants.resize(static_cast<size_t>(trials));
+  std::atomic<long> next{0};
+  auto worker = [&] {
+    for (long i; (i = next.fetch_add(1)) < trials;) {
+      s.plants[static_cast<size_t>(i)] = make_plant(model, spec, seed, i);
+      s.reports[static_cast<size_t>(i)] = simulate(model, s.plants[static_cast<size_t>(i)], ref, options);
+    }
+  };
+  const int nthreads = static_cast<int>(std::max(1L, std::min<long>(jobs, trials)));
+  std::vector<std::thread> pool;
+  for (int j = 1; j < nthreads; ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const SimReport& r : s.reports) {
+    s.successes += r.validated;
+    ++s.failures[static_cast<size_t>(r.failure)];
+  }
+  s.rate = trials > 0 ? static_cast<double>(s.successes) / trials : 0.0;
+  s.ci = wilson_interval(s.successes, trials);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+}  // namespace fivebar

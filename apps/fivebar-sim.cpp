@@ -37,7 +37,7 @@ int run(int argc, char** argv) {
   std::string traj_path, robot_path, controller_s = "multi-model", plant_s, mode_s, log_path, report_path;
   double cond_threshold = NAN, torque_limit = NAN, tolerance = 1e-3, hold = 0.5, plant_smoothing = NAN;
   double encoder_resolution = 0.0;
-  int substeps = 4, jobs = 0;
+  int substeps = 0, jobs = 0;
   long trials = 1, trial = -1;
   std::uint64_t seed = 1;
   bool quiet = false, delay = false, strict = false;
@@ -55,7 +55,7 @@ int run(int argc, char** argv) {
   app.add_option("--torque-limit", torque_limit, "N·m per actuator, 0 for none (default: robot file)");
   app.add_option("--tolerance", tolerance, "final position error allowed (m)")->capture_default_str();
   app.add_option("--hold", hold, "time at the end pose after t_f before judging (s)")->capture_default_str();
-  app.add_option("--substeps", substeps, "RK4 steps per sensing period")->capture_default_str();
+  app.add_option("--substeps", substeps, "RK4 steps per sensing period (default: ceil(0.05 / plant friction smoothing), i.e. 1 ms steps at 0.05 rad/s)");
   app.add_option("--plant-friction-smoothing", plant_smoothing, "plant's Coulomb sign(qd) = tanh(qd / this) in rad/s, 0 exact (default: robot file's coulomb_smoothing)");
   app.add_option("--encoder-resolution", encoder_resolution, "encoder quantisation (rad per count, 0: ideal)")->capture_default_str();
   app.add_flag("--delay", delay, "apply each command one control period late (computation delay)");
@@ -92,7 +92,7 @@ int run(int argc, char** argv) {
   }
   if (!(tolerance > 0) || !std::isfinite(tolerance)) throw cli::BadInput{"--tolerance", std::to_string(tolerance) + " m must be > 0"};
   if (!(hold >= 0) || !(hold <= 3600)) throw cli::BadInput{"--hold", std::to_string(hold) + " s must be in [0, 3600]"};
-  if (substeps < 1 || substeps > 1000) throw cli::BadInput{"--substeps", std::to_string(substeps) + " must be in 1..1000"};
+  if (substeps < 0 || substeps > 1000) throw cli::BadInput{"--substeps", std::to_string(substeps) + " must be in 1..1000 (0: auto)"};
   if (!std::isnan(plant_smoothing)) {
     if (!(plant_smoothing >= 0) || !std::isfinite(plant_smoothing))
       throw cli::BadInput{"--plant-friction-smoothing", std::to_string(plant_smoothing) + " rad/s must be >= 0"};

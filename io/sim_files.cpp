@@ -108,7 +108,7 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
   key_num(e, "control_rate", o.control_rate);
   key_num(e, "sensing_rate", o.sensing_rate);
   e << YAML::Key << "integrator" << YAML::Value << "rk4";
-  key_num(e, "step", 1.0 / (o.sensing_rate * o.substeps));
+  key_num(e, "step", 1.0 / (o.sensing_rate * (o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing))));
   key_num(e, "plant_friction_smoothing", o.plant_friction_smoothing);
   key_num(e, "encoder_resolution", o.encoder_resolution);
   key_num(e, "hold", o.hold);

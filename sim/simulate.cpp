@@ -19,6 +19,11 @@ SimOptions sim_options(const Robot& robot) {
   return o;
 }
 
+int auto_substeps(double smoothing) {
+  if (!(smoothing > 0)) return 64;
+  return static_cast<int>(std::clamp(std::ceil(0.05 / smoothing - 1e-9), 1.0, 64.0));
+}
+
 const char* to_string(SimFailure f) {
   switch (f) {
     case SimFailure::none: return "none";
@@ -58,7 +63,7 @@ SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajec
   SimReport rep;
   const double hs = 1.0 / o.sensing_rate;
   const int per = std::clamp(static_cast<int>(std::lround(o.sensing_rate / o.control_rate)), 1, kMaxPerControl);
-  const int substeps = std::max(1, o.substeps);
+  const int substeps = o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing);
   const double h = hs / substeps;
 
   CtcOptions co = ctc_options(model, o.controller);

@@ -18,7 +18,7 @@ struct SimOptions {
   double torque_limit = 20.0;        // N·m; +inf: no limit
   double control_rate = 250.0;       // Hz (ZOH between control instants)
   double sensing_rate = 1000.0;      // Hz, a multiple of the control rate
-  int substeps = 4;                  // RK4 steps per sensing period (see README, convergence study)
+  int substeps = 0;                  // RK4 steps per sensing period; 0: auto_substeps() (README, convergence study)
   double plant_friction_smoothing = 0.05;  // rad/s, plant's Coulomb tanh(qd / this); 0: exact sign
   double encoder_resolution = 0.0;   // rad per count; 0: ideal encoders
   bool delay = false;                // apply each command one control period late
@@ -29,6 +29,9 @@ struct SimOptions {
 };
 // Defaults from the robot file (rates, threshold, limit, smoothing, clearance).
 SimOptions sim_options(const Robot& robot);
+// RK4 steps per sensing period for a plant friction smoothing (rad/s), from the convergence study
+// in the README: ceil(0.05 / smoothing), 1..64 (64 for the exact sign, which never converges).
+int auto_substeps(double plant_friction_smoothing);
 
 enum class SimFailure {
   none,

@@ -1,5 +1,7 @@
 #include "sim/trials.hpp"
 
+#include "model/random.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -55,29 +57,6 @@ Result<PlantSpec> parse_plant_spec(const std::string& text) {
   return R::success(s);
 }
 
-namespace {
-
-// splitmix64: a small, well-mixed generator; one stream per (seed, trial).
-struct Rng {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }  // (0, 1)
-  // Standard normal truncated at |z| ≤ 3 (Box-Muller, rejection).
-  double normal3() {
-    for (;;) {
-      const double z = std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform());
-      if (std::abs(z) <= 3.0) return z;
-    }
-  }
-};
-
-}  // namespace
-
 Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed, long trial) {
   Robot r = nominal;
   DynamicParams& d = r.dynamics;
@@ -85,8 +64,7 @@ Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed
   if (spec.kind == PlantSpec::Kind::scaled) {
     d.m3 *= f.m3, d.zz1 *= f.zz1, d.zz2 *= f.zz2, d.fs1 *= f.fs1, d.fs2 *= f.fs2, d.fv1 *= f.fv1, d.fv2 *= f.fv2;
   } else if (spec.kind == PlantSpec::Kind::sampled) {
-    Rng g{seed * 0x100000001B3ull + static_cast<std::uint64_t>(trial) * 0x9E3779B97F4A7C15ull + 0x5851F42D4C957F2Dull};
-    g.next();
+    Rng g = Rng::stream(seed, static_cast<std::uint64_t>(trial));
     const DynamicParams& u = nominal.uncertainty;
     double* vals[7] = {&d.m3, &d.zz1, &d.zz2, &d.fs1, &d.fs2, &d.fv1, &d.fv2};
     const double sig[7] = {u.m3, u.zz1, u.zz2, u.fs1, u.fs2, u.fv1, u.fv2};

@@ -1,0 +1,97 @@
+#include "planner/generate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/random.hpp"
+#include "model/singularity.hpp"
+
+namespace fivebar {
+
+namespace {
+
+// Signed det A along start -> end (s in [0, 1]); false where the segment leaves the workspace.
+bool det_on_segment(const Robot& r, const Vec2& a, const Vec2& b, double s, double& det) {
+  const IkmResult ik = inverse_kinematics_elbows(r.geometry, r.working_mode, a + s * (b - a));
+  if (!ik.ok()) return false;
+  det = det_a(ik.pose);
+  return true;
+}
+
+}  // namespace
+
+bool generate_problem(const Robot& robot, std::uint64_t seed, long index, const GenerateOptions& o,
+                      PlanRequest& out) {
+  const Geometry& g = robot.geometry;
+  const double reach = std::max(g.l1 + g.l2, g.l4 + g.l3);
+  Rng rng = Rng::stream(seed, static_cast<std::uint64_t>(index));
+  for (long attempt = 0; attempt < o.max_attempts_per_problem; ++attempt) {
+    // Poses above the actuated joints (y > 0), as on the prototype.
+    const Vec2 p0(rng.uniform(-reach, reach), rng.uniform(0.0, reach));
+    const Vec2 p1(rng.uniform(-reach, reach), rng.uniform(0.0, reach));
+    const double tf = rng.uniform(o.min_duration, o.max_duration);
+    const IkmResult i0 = inverse_kinematics_elbows(g, robot.working_mode, p0);
+    const IkmResult i1 = inverse_kinematics_elbows(g, robot.working_mode, p1);
+    if (!i0.ok() || !i1.ok() || i0.margin < o.min_margin || i1.margin < o.min_margin) continue;
+    if (assembly_sign(i0.pose) * assembly_sign(i1.pose) != -1) continue;
+    // Exactly one sign change of det A on a fine scan of the segment, then bisection.
+    constexpr int kScan = 256;
+    int changes = 0;
+    double s_lo = 0, s_hi = 0, prev = 0;
+    bool inside = det_on_segment(robot, p0, p1, 0.0, prev);
+    for (int k = 1; k <= kScan && inside; ++k) {
+      double d;
+      inside = det_on_segment(robot, p0, p1, static_cast<double>(k) / kScan, d);
+      if (inside && (d > 0) != (prev > 0)) {
+        ++changes;
+        s_lo = static_cast<double>(k - 1) / kScan;
+        s_hi = static_cast<double>(k) / kScan;
+      }
+      prev = d;
+    }
+    if (!inside || changes != 1) continue;
+    double d_lo;
+    det_on_segment(robot, p0, p1, s_lo, d_lo);
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (s_lo + s_hi);
+      double d;
+      det_on_segment(robot, p0, p1, mid, d);
+      if ((d > 0) == (d_lo > 0)) s_lo = mid, d_lo = d;
+      else s_hi = mid;
+    }
+    const double s = 0.5 * (s_lo + s_hi);
+    PlanRequest rq;
+    rq.start = p0;
+    rq.end = p1;
+    rq.singular = p0 + s * (p1 - p0);
+    const NearestLocusPoint near = nearest_locus_point(g, robot.working_mode, rq.singular);
+    if (!near.found) continue;
+    rq.singular = near.pose.c;
+    rq.duration = tf;
+    rq.t_cross = tf * std::clamp(s, 0.35, 0.65);  // the crossing time follows the distance, kept central
+    const Result<Plan> p = plan(robot, rq);
+    if (!p.ok()) continue;
+    if (o.within_torque_limit) {
+      std::vector<Sample> samples;
+      if (!sample(robot, p.value, robot.control.control_rate, samples)) continue;
+      double peak = 0;
+      for (const Sample& x : samples) peak = std::max(peak, x.tau.cwiseAbs().maxCoeff());
+      if (peak > robot.control.torque_limit) continue;
+    }
+    out = p.value.request;
+    return true;
+  }
+  return false;
+}
+
+std::vector<PlanRequest> generate_problems(const Robot& robot, long n, std::uint64_t seed, const GenerateOptions& o) {
+  std::vector<PlanRequest> out;
+  out.reserve(static_cast<size_t>(std::max(0L, n)));
+  for (long i = 0; i < n; ++i) {
+    PlanRequest rq;
+    if (generate_problem(robot, seed, i, o, rq)) out.push_back(rq);
+  }
+  return out;
+}
+
+}  // namespace fivebar

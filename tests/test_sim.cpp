@@ -1,0 +1,481 @@
+// Controller, plant and closed-loop tests. Seeds are fixed; bounds come from the physics (see
+// each comment), and the measured figures are recorded as test properties and in the README.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "control/ctc.hpp"
+#include "io/robot_file.hpp"
+#include "model/dynamics.hpp"
+#include "model/singularity.hpp"
+#include "planner/generate.hpp"
+#include "sim/trials.hpp"
+
+using namespace fivebar;
+
+namespace {
+
+Robot ifma() { return io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_ifma.yaml"); }
+
+Plan example_plan(const Robot& r) {
+  PlanRequest rq;  // the bundled example (defaults of PlanRequest)
+  const Result<Plan> p = plan(r, rq);
+  EXPECT_TRUE(p.ok()) << p.error.message;
+  return p.value;
+}
+
+Robot scaled_plant(const Robot& r) {  // the model errors: m3 +10 %, inertias +5 %, friction +5 %
+  return make_plant(r, parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value, 0, 0);
+}
+
+double peak_qd(const Robot& r, const Plan& p) {
+  std::vector<Sample> s;
+  sample(r, p, 1000.0, s);
+  double m = 0;
+  for (const Sample& x : s) m = std::max(m, x.qd.cwiseAbs().maxCoeff());
+  return m;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Reference trajectory
+
+TEST(Reference, QuinticHermiteReproducesAQuinticExactly) {
+  // Samples of a quintic: the interpolant between them must be that quintic.
+  auto f = [](double t, int d) {
+    const double c[6] = {0.1, -0.3, 0.7, 0.2, -1.1, 0.4};
+    double s = 0;
+    for (int k = d; k < 6; ++k) {
+      double coef = c[k];
+      for (int j = 0; j < d; ++j) coef *= k - j;
+      s += coef * std::pow(t, k - d);
+    }
+    return s;
+  };
+  std::vector<Sample> samples;
+  for (double t : {0.0, 0.13, 0.4, 0.55, 1.0}) {
+    Sample s;
+    s.t = t;
+    s.x = Vec2(f(t, 0), -f(t, 0));
+    s.xd = Vec2(f(t, 1), -f(t, 1));
+    s.xdd = Vec2(f(t, 2), -f(t, 2));
+    samples.push_back(s);
+  }
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_samples(samples);
+  for (double t = 0; t <= 1.0; t += 0.0371) {
+    Vec2 x, v, a;
+    ref.evaluate(t, x, v, a);
+    EXPECT_NEAR(x.x(), f(t, 0), 1e-13);
+    EXPECT_NEAR(v.x(), f(t, 1), 1e-12);
+    EXPECT_NEAR(a.x(), f(t, 2), 1e-10);
+    EXPECT_NEAR(a.y(), -f(t, 2), 1e-10);
+  }
+  Vec2 x, v, a;
+  ref.evaluate(1.5, x, v, a);  // after the end: the end pose at rest
+  EXPECT_EQ(x, samples.back().x);
+  EXPECT_EQ(v, Vec2::Zero());
+}
+
+TEST(Reference, RejectsATrajectoryThatDoesNotStartAtRest) {
+  const Robot r = ifma();
+  std::vector<Sample> s(2);
+  s[0].x = s[1].x = Vec2(0.0, 0.25);
+  s[1].t = 0.1;
+  s[0].xd = Vec2(0.01, 0);
+  const ReferenceCheck c = check_reference(r, s, ReferenceTrajectory::from_samples(s), 1000);
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.sample_index, 0);
+  EXPECT_NE(c.message.find("does not start at rest"), std::string::npos) << c.message;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plant
+
+TEST(Plant, PassiveFrictionlessMotionConservesEnergyThroughTheType2Locus) {
+  // τ = 0, no friction: ½ m3 |v|² + ½ q̇ᵀ Z q̇ is a constant of the motion. Start beside the
+  // locus, moving along t_s, so the plant passes through the singularity.
+  Robot r = ifma();
+  r.dynamics.fs1 = r.dynamics.fs2 = r.dynamics.fv1 = r.dynamics.fv2 = 0;
+  const Vec2 xs(0.0553109645, 0.2);
+  const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, xs);
+  ASSERT_TRUE(ik.ok());
+  const Vec2 ts = null_direction(matrix_a(ik.pose));
+  const Plant plant(r, 0.0);
+  PlantState s{xs - 0.004 * ts, 0.2 * ts};
+  auto energy = [&](const PlantState& st) {
+    const PlantEval e = plant.evaluate(st, Vec2::Zero());
+    return kinetic_energy(r.dynamics, st.v, e.qd);
+  };
+  const double e0 = energy(s);
+  const int sign0 = assembly_sign(inverse_kinematics_elbows(r.geometry, r.working_mode, s.x).pose);
+  for (int k = 0; k < 1000; ++k) ASSERT_TRUE(plant.step(s, Vec2::Zero(), 1e-4));
+  const int sign1 = assembly_sign(inverse_kinematics_elbows(r.geometry, r.working_mode, s.x).pose);
+  EXPECT_EQ(sign0 * sign1, -1) << "the passive motion should have crossed the locus";
+  // RK4 at h = 0.1 ms over 0.1 s: local error O(h⁵); 1e-9 relative leaves a wide margin.
+  EXPECT_NEAR(energy(s), e0, 1e-9 * e0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Control law
+
+TEST(Ctc, WithoutErrorItReproducesThePlannersFeedforward) {
+  // e = ė = 0: eq. 13 reduces to the inverse model at the desired state, which is what the
+  // planner's sample_at computes, with the same switch (full model far, reduced near).
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  for (auto kind : {ControllerKind::multi_model, ControllerKind::single_model}) {
+    const CtcLaw law(r, ctc_options(r, kind));
+    for (double t : {0.1, 0.3, 0.45, 0.7, 0.9}) {
+      Sample s;
+      ASSERT_TRUE(sample_at(r, p.mode, p.poly, t, s));
+      const CtcCommand c = law.step({s.x, s.q, s.qd, s.qdd}, {s.q, s.qd});
+      if (s.model == 2 && kind == ControllerKind::single_model) continue;  // compared below
+      EXPECT_EQ(c.model, s.model) << "t = " << t;
+      EXPECT_NEAR(c.tau_commanded.x(), s.tau.x(), 1e-8) << "t = " << t;
+      EXPECT_NEAR(c.tau_commanded.y(), s.tau.y(), 1e-8) << "t = " << t;
+      EXPECT_NEAR(c.x_estimate.x(), s.x.x(), 1e-12);
+      EXPECT_FALSE(c.saturated);
+    }
+  }
+}
+
+TEST(Ctc, AtTheCrossingTheSingleModelDegeneratesAndTheMultiModelDoesNot) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  // At the crossing, with a velocity error of 0.01 rad/s (a realistic estimation error): the
+  // estimated pose is the singular one.
+  Sample s;
+  ASSERT_TRUE(sample_at(r, p.mode, p.poly, p.request.t_cross, s));
+  const Vec2 e_qd(0.01, -0.01);
+  const CtcMeasurement m{s.q, s.qd - e_qd};
+  const CtcCommand multi = CtcLaw(r, ctc_options(r, ControllerKind::multi_model)).step({s.x, s.q, s.qd, s.qdd}, m);
+  const CtcCommand single = CtcLaw(r, ctc_options(r, ControllerKind::single_model)).step({s.x, s.q, s.qd, s.qdd}, m);
+  EXPECT_EQ(multi.model, 2);
+  EXPECT_GT(multi.cond_a, r.control.cond_threshold);
+  // Reduced model: τ = Z q̈_c + τ_f(q̇) (eq. 16) with q̈_c of eq. 11.
+  const Vec2 qdd_c = s.qdd + r.control.kd * e_qd;
+  const Vec2 wb = wrench_legs(r.dynamics, m.qd, qdd_c, r.control.coulomb_smoothing);
+  EXPECT_NEAR(multi.tau_commanded.x(), wb.x(), 1e-12);
+  EXPECT_NEAR(multi.tau_commanded.y(), wb.y(), 1e-12);
+  EXPECT_EQ(single.model, 1);
+  // Jᵀ w_p with J = A⁻¹B near singular A: the commanded torque explodes (or is not finite).
+  EXPECT_TRUE(!single.finite || single.tau_commanded.cwiseAbs().maxCoeff() > 100 * multi.tau_commanded.cwiseAbs().maxCoeff())
+      << single.tau_commanded.transpose();
+  EXPECT_TRUE(single.saturated);
+  EXPECT_LE(single.tau.cwiseAbs().maxCoeff(), r.control.torque_limit);
+}
+
+TEST(Ctc, SaturatesAtTheLimitAndReportsBothTorques) {
+  const Robot r = ifma();
+  CtcOptions o = ctc_options(r, ControllerKind::multi_model);
+  o.torque_limit = 1.0;
+  const Plan p = example_plan(r);
+  Sample s;
+  ASSERT_TRUE(sample_at(r, p.mode, p.poly, 0.2, s));
+  const CtcCommand c = CtcLaw(r, o).step({s.x, s.q, s.qd, s.qdd}, {s.q, s.qd});
+  EXPECT_TRUE(c.saturated);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(c.tau_commanded[i], s.tau[i], 1e-8);  // commanded untouched (> 1 N·m here)
+    EXPECT_EQ(c.tau[i], std::copysign(1.0, s.tau[i]));
+  }
+}
+
+TEST(Ctc, MeasuredJointsOutsideTheDkmDomainUseTheReducedModel) {
+  // Joints that pull B and D further apart than l2 + l3: no closed pose exists. The estimate is
+  // the aligned (singular) pose, cond(A) = inf, and the multi-model law uses τ = w_b.
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  Sample s;
+  ASSERT_TRUE(sample_at(r, p.mode, p.poly, p.request.t_cross, s));
+  const Vec2 q_apart = s.q + Vec2(0.01, -0.01);
+  ASSERT_FALSE(direct_kinematics(r.geometry, q_apart).ok());
+  const CtcCommand c = CtcLaw(r, ctc_options(r, ControllerKind::multi_model)).step({s.x, s.q, s.qd, s.qdd}, {q_apart, s.qd});
+  EXPECT_FALSE(c.dkm_ok);
+  EXPECT_EQ(c.model, 2);
+  EXPECT_TRUE(c.finite);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed loop
+
+TEST(Simulate, BundledCrossingIsValidatedOnTheNominalPlant) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const SimOptions o = sim_options(r);
+  const SimReport rep = simulate(r, r, ReferenceTrajectory::from_polynomial(p.poly), o);
+  EXPECT_TRUE(rep.validated) << to_string(rep.failure) << " " << rep.stop_reason;
+  EXPECT_TRUE(rep.crossed);
+  EXPECT_EQ(rep.planned_crossings, 1);
+  EXPECT_EQ(rep.plant_crossings, 1);
+  EXPECT_EQ(rep.final_assembly, p.end_assembly);
+  EXPECT_NEAR(rep.crossing_time, p.request.t_cross, 0.02);
+  EXPECT_EQ(rep.saturated_steps, 0);
+  EXPECT_GT(rep.time_reduced, 0.0);
+  // With the true model, tracking error comes only from the sensing and actuation timing: the
+  // velocity estimate averages over one control period T (lag T/2) and the torque is held for T.
+  // Each costs at most q̇_max T of joint error.
+  const double bound = 2 * peak_qd(r, p) / o.control_rate;
+  EXPECT_LT(rep.max_joint_error, bound);
+  RecordProperty("peak_applied_tau1", std::to_string(rep.peak_applied.x()));
+  RecordProperty("peak_applied_tau2", std::to_string(rep.peak_applied.y()));
+  RecordProperty("rms_joint_error", std::to_string(rep.rms_joint_error));
+  RecordProperty("final_error", std::to_string(rep.final_error));
+}
+
+TEST(Simulate, TrackingErrorShrinksWithTheControlPeriod) {
+  // The same bound at 20 kHz sensing and control: the loop has no other error source.
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  SimOptions o = sim_options(r);
+  o.control_rate = o.sensing_rate = 20000;
+  const SimReport rep = simulate(r, r, ReferenceTrajectory::from_polynomial(p.poly), o);
+  EXPECT_TRUE(rep.validated);
+  EXPECT_LT(rep.max_joint_error, 2 * peak_qd(r, p) / o.control_rate);
+}
+
+TEST(Simulate, WithModelErrorsTheMultiModelCrossesAndTheSingleModelTurnsBack) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  SimOptions o = sim_options(r);
+  const SimReport multi = simulate(r, scaled_plant(r), ref, o);
+  o.controller = ControllerKind::single_model;
+  const SimReport single = simulate(r, scaled_plant(r), ref, o);
+  EXPECT_TRUE(multi.validated) << to_string(multi.failure);
+  EXPECT_FALSE(single.validated);
+  EXPECT_EQ(single.failure, SimFailure::not_crossed);
+  EXPECT_EQ(single.final_assembly, p.start_assembly);  // it stayed in its start assembly mode
+  // NOTES.md: the joints track while the platform turns back: the same joint angles close in
+  // the other assembly mode, so the joint error ends small while the platform is far away.
+  EXPECT_LT(single.final_joint_error, 1e-3);
+  EXPECT_GT(single.final_error, 0.1);
+}
+
+TEST(Simulate, WithoutATorqueLimitTheSingleModelCommandsOrdersOfMagnitudeMore) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  SimOptions o = sim_options(r);
+  o.torque_limit = INFINITY;
+  auto near_peak = [&](ControllerKind k) {  // peak |τ_cmd| where cond(A) > threshold
+    o.controller = k;
+    std::vector<SimLogRow> log;
+    simulate(r, r, ref, o, &log);
+    double m = 0;
+    for (const SimLogRow& row : log)
+      if (row.cond_a > r.control.cond_threshold) m = std::max(m, row.tau_cmd.cwiseAbs().maxCoeff());
+    return m;
+  };
+  const double multi = near_peak(ControllerKind::multi_model), single = near_peak(ControllerKind::single_model);
+  EXPECT_GT(single, 100 * multi) << "single " << single << " multi " << multi;
+  RecordProperty("near_crossing_peak_single", std::to_string(single));
+  RecordProperty("near_crossing_peak_multi", std::to_string(multi));
+}
+
+TEST(Simulate, SampledPlantsMultiModelBeatsSingleModel) {
+  // 200 plants drawn from the identification uncertainty (seed 1), same plants for both laws.
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  PlantSpec spec = parse_plant_spec("sampled").value;
+  SimOptions o = sim_options(r);
+  const TrialsSummary multi = run_trials(r, spec, ref, o, 200, 1, 2);
+  o.controller = ControllerKind::single_model;
+  const TrialsSummary single = run_trials(r, spec, ref, o, 200, 1, 2);
+  // Disjoint Wilson 95 % intervals: the difference is not sampling noise.
+  EXPECT_GT(multi.ci.lo, single.ci.hi) << multi.successes << " vs " << single.successes;
+  RecordProperty("multi_validated", std::to_string(multi.successes));
+  RecordProperty("single_validated", std::to_string(single.successes));
+}
+
+TEST(Simulate, RandomCrossingsWithModelErrors) {
+  const Robot r = ifma();
+  const std::vector<PlanRequest> problems = generate_problems(r, 6, 7);
+  ASSERT_EQ(problems.size(), 6u);
+  int multi_ok = 0, single_ok = 0;
+  for (const PlanRequest& rq : problems) {
+    const Result<Plan> p = plan(r, rq);
+    ASSERT_TRUE(p.ok()) << p.error.message;
+    const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.value.poly);
+    SimOptions o = sim_options(r);
+    EXPECT_TRUE(simulate(r, r, ref, o).validated) << "nominal plant";
+    multi_ok += simulate(r, scaled_plant(r), ref, o).validated;
+    o.controller = ControllerKind::single_model;
+    single_ok += simulate(r, scaled_plant(r), ref, o).validated;
+  }
+  EXPECT_EQ(multi_ok, 6);
+  EXPECT_LT(single_ok, multi_ok);
+  RecordProperty("single_validated_of_6", std::to_string(single_ok));
+}
+
+TEST(Simulate, HalvingTheStepChangesTheFinalStateByFarLessThanTheTolerance) {
+  // Convergence of RK4 at the default step (1 ms at 0.05 rad/s friction smoothing): the verdict
+  // depends on the final error at 1 mm, so 1e-6 m (1/1000 of it) is the accuracy we need.
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  SimOptions o = sim_options(r);
+  EXPECT_EQ(auto_substeps(o.plant_friction_smoothing), 1);
+  std::vector<SimLogRow> coarse, fine;
+  for (auto* plant : {new Robot(r), new Robot(scaled_plant(r))}) {
+    o.substeps = 1;
+    simulate(r, *plant, ref, o, &coarse);
+    o.substeps = 2;
+    simulate(r, *plant, ref, o, &fine);
+    ASSERT_EQ(coarse.size(), fine.size());
+    EXPECT_LT((coarse.back().x - fine.back().x).norm(), 1e-6);
+    delete plant;
+  }
+}
+
+TEST(Simulate, SharperPlantFrictionLeavesTheRobotStuckFurtherFromTheGoal) {
+  // The controller compensates tanh(q̇ / 0.05) · fs; a plant with sharper Coulomb friction is
+  // under-compensated at low speed and sticks before the goal (README, "Friction").
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  SimOptions o = sim_options(r);
+  const SimReport matched = simulate(r, r, ref, o);
+  o.plant_friction_smoothing = 0.005;
+  const SimReport sharp = simulate(r, r, ref, o);
+  EXPECT_TRUE(sharp.crossed);
+  EXPECT_GT(sharp.final_error, 5 * matched.final_error);
+  RecordProperty("final_error_sharp_friction", std::to_string(sharp.final_error));
+}
+
+namespace {
+// The same three poses with a degree-5 polynomial per axis: x, ẋ at both ends and x(ts) (five
+// conditions), the sixth coefficient at minimum ∫‖ẍ‖² as the planner does, and no condition on
+// w_p at ts.
+CrossingPolynomial degree5_through(const Plan& ex) {
+  CrossingPolynomial q;
+  q.ts = ex.poly.ts, q.tscale = ex.poly.tscale, q.tf = ex.poly.tf;
+  const double w0 = -q.ts / q.tscale, w1 = (q.tf - q.ts) / q.tscale;
+  Eigen::Matrix<double, 5, 6> m;
+  Eigen::Matrix<double, 6, 6> hess;  // ∫ ẍ² dw in w: c_j c_k j(j-1) k(k-1) w^(j+k-4)
+  for (int k = 0; k < 6; ++k) {
+    m(0, k) = std::pow(w0, k);
+    m(1, k) = k * std::pow(w0, std::max(0, k - 1));
+    m(2, k) = k == 0;
+    m(3, k) = std::pow(w1, k);
+    m(4, k) = k * std::pow(w1, std::max(0, k - 1));
+    for (int j = 0; j < 6; ++j) {
+      const int e = j + k - 3;
+      hess(j, k) = j < 2 || k < 2 ? 0.0 : j * (j - 1) * k * (k - 1) * (std::pow(w1, e) - std::pow(w0, e)) / e;
+    }
+  }
+  // KKT system of min cᵀ H c subject to M c = rhs.
+  Eigen::Matrix<double, 11, 11> kkt = Eigen::Matrix<double, 11, 11>::Zero();
+  kkt.topLeftCorner<6, 6>() = 2 * hess;
+  kkt.topRightCorner<6, 5>() = m.transpose();
+  kkt.bottomLeftCorner<5, 6>() = m;
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::Matrix<double, 11, 1> rhs = Eigen::Matrix<double, 11, 1>::Zero();
+    rhs.tail<5>() << ex.request.start[axis], 0, ex.request.singular[axis], ex.request.end[axis], 0;
+    const Eigen::Matrix<double, 11, 1> sol = kkt.fullPivLu().solve(rhs);
+    (axis == 0 ? q.cx : q.cy) = sol.head<6>();
+  }
+  return q;
+}
+}  // namespace
+
+TEST(Simulate, ADegreeFiveTrajectoryViolatesTheCriterion) {
+  // The bundled poses crossed at ts = 0.4 s (at 0.5 s the example is symmetric in y and a
+  // degree-5 path happens to meet t_sᵀẍ ≈ 0 almost exactly).
+  const Robot r = ifma();
+  PlanRequest rq;
+  rq.t_cross = 0.4;
+  const Result<Plan> planned = plan(r, rq);
+  ASSERT_TRUE(planned.ok()) << planned.error.message;
+  const Plan& ex = planned.value;
+  const CrossingPolynomial q = degree5_through(ex);
+  EXPECT_NEAR((q.derivative(0, 0) - ex.request.start).norm(), 0, 1e-12);
+  EXPECT_NEAR((q.derivative(q.ts, 0) - ex.request.singular).norm(), 0, 1e-12);
+  EXPECT_NEAR((q.derivative(q.tf, 0) - ex.request.end).norm(), 0, 1e-12);
+  EXPECT_NEAR(q.derivative(0, 1).norm(), 0, 1e-12);
+  EXPECT_NEAR(q.derivative(q.tf, 1).norm(), 0, 1e-12);
+  // The crossing criterion does not hold: w_p = m3 ẍ ≠ 0 at ts, also along t_s (eq. 7).
+  const Vec2 acc_ts = q.derivative(q.ts, 2);
+  const double along_ts = std::abs(ex.null_direction.dot(acc_ts));
+  EXPECT_GT(along_ts, 0.1);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(q);
+  SimOptions o = sim_options(r);
+  const SimReport multi = simulate(r, r, ref, o);
+  o.controller = ControllerKind::single_model;
+  o.torque_limit = INFINITY;
+  const SimReport single = simulate(r, r, ref, o);
+  // What the simulator shows (README): the multi-model law still crosses (the reduced model
+  // ignores w_p near the locus and the platform coasts through); the single model's command
+  // explodes.
+  EXPECT_TRUE(multi.validated) << to_string(multi.failure);
+  EXPECT_GT(single.peak_commanded.maxCoeff(), 100 * multi.peak_commanded.maxCoeff());
+  RecordProperty("deg5_xdd_ts", std::to_string(acc_ts.norm()));
+  RecordProperty("deg5_ts_xdd_ts", std::to_string(along_ts));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Monte Carlo machinery
+
+TEST(Trials, ResultsDoNotDependOnTheNumberOfJobs) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const PlantSpec spec = parse_plant_spec("sampled").value;
+  const TrialsSummary a = run_trials(r, spec, ref, sim_options(r), 16, 42, 1);
+  const TrialsSummary b = run_trials(r, spec, ref, sim_options(r), 16, 42, 2);
+  ASSERT_EQ(a.reports.size(), b.reports.size());
+  for (size_t i = 0; i < a.reports.size(); ++i) {
+    EXPECT_EQ(a.reports[i].final_error, b.reports[i].final_error);
+    EXPECT_EQ(a.plants[i].dynamics.m3, b.plants[i].dynamics.m3);
+  }
+  EXPECT_EQ(a.successes, b.successes);
+}
+
+TEST(Trials, SampledPlantsFollowTheUncertaintyTruncatedAtThreeSigma) {
+  const Robot r = ifma();
+  const PlantSpec spec = parse_plant_spec("sampled").value;
+  double sum = 0, sum2 = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const double z = (make_plant(r, spec, 3, i).dynamics.m3 - r.dynamics.m3) / r.uncertainty.m3;
+    ASSERT_LE(std::abs(z), 3.0);
+    sum += z;
+    sum2 += z * z;
+  }
+  // Mean 0 ± 4 standard errors (1/√n); variance of N(0,1) truncated at 3σ is 0.9733 ± 4·√(2/n).
+  EXPECT_NEAR(sum / n, 0.0, 4 / std::sqrt(n));
+  EXPECT_NEAR(sum2 / n, 0.9733, 4 * std::sqrt(2.0 / n));
+  EXPECT_NE(make_plant(r, spec, 3, 0).dynamics.m3, make_plant(r, spec, 3, 1).dynamics.m3);
+  EXPECT_EQ(make_plant(r, spec, 3, 5).dynamics.fv2, make_plant(r, spec, 3, 5).dynamics.fv2);
+}
+
+TEST(Trials, WilsonIntervalMatchesPublishedValues) {
+  // Wilson (1927) / Newcombe (1998) table: 0/10 -> [0, 0.2775], 5/10 -> [0.2366, 0.7634],
+  // 81/263 -> [0.2553, 0.3662].
+  Interval i = wilson_interval(0, 10);
+  EXPECT_NEAR(i.lo, 0.0, 1e-4);
+  EXPECT_NEAR(i.hi, 0.2775, 1e-4);
+  i = wilson_interval(5, 10);
+  EXPECT_NEAR(i.lo, 0.2366, 1e-4);
+  EXPECT_NEAR(i.hi, 0.7634, 1e-4);
+  i = wilson_interval(81, 263);
+  EXPECT_NEAR(i.lo, 0.2553, 1e-4);
+  EXPECT_NEAR(i.hi, 0.3662, 1e-4);
+}
+
+TEST(Trials, PlantSpecParsing) {
+  const Result<PlantSpec> s = parse_plant_spec("scaled:m3=1.1,zz=1.05,fs1=0.95,fv=1.05");
+  ASSERT_TRUE(s.ok()) << s.error.message;
+  EXPECT_EQ(s.value.factors.m3, 1.1);
+  EXPECT_EQ(s.value.factors.zz1, 1.05);
+  EXPECT_EQ(s.value.factors.zz2, 1.05);
+  EXPECT_EQ(s.value.factors.fs1, 0.95);
+  EXPECT_EQ(s.value.factors.fs2, 1.0);
+  for (const char* bad : {"scaled:", "scaled:m4=1", "scaled:m3=-1", "scaled:m3=x", "scaled:m3", "sampledx", "scaled:m3=nan"}) {
+    const Result<PlantSpec> b = parse_plant_spec(bad);
+    EXPECT_FALSE(b.ok()) << bad;
+    EXPECT_EQ(b.error.input, "--plant");
+  }
+}

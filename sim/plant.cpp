@@ -7,11 +7,16 @@ namespace fivebar {
 Plant::Plant(const Robot& truth, double friction_smoothing) : r_(truth), smoothing_(friction_smoothing) {}
 
 PlantEval Plant::evaluate(const PlantState& s, const Vec2& tau) const {
-  PlantEval e;
   const IkmResult ik = inverse_kinematics_elbows(r_.geometry, r_.working_mode, s.x);
-  if (!ik.ok()) return e;
+  if (!ik.ok()) return PlantEval{};
+  return evaluate(ik.pose, s.v, tau);
+}
+
+PlantEval Plant::evaluate(const Pose& pose, const Vec2& v, const Vec2& tau) const {
+  PlantEval e;
   e.ok = true;
-  e.pose = ik.pose;
+  e.pose = pose;
+  const PlantState s{pose.c, v};
   const Mat2 a = matrix_a(e.pose);
   const Vec2 b = matrix_b(r_.geometry, e.pose);
   const Mat2 k = matrix_k(a, b);  // regular at Type 2
@@ -22,8 +27,8 @@ PlantEval Plant::evaluate(const PlantState& s, const Vec2& tau) const {
   return e;
 }
 
-bool Plant::step(PlantState& s, const Vec2& tau, double h) const {
-  const PlantEval k1 = evaluate(s, tau);
+bool Plant::step(PlantState& s, const Vec2& tau, double h, const Pose* pose) const {
+  const PlantEval k1 = pose ? evaluate(*pose, s.v, tau) : evaluate(s, tau);
   if (!k1.ok) return false;
   const PlantEval k2 = evaluate({s.x + 0.5 * h * s.v, s.v + 0.5 * h * k1.acc}, tau);
   if (!k2.ok) return false;

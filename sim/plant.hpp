@@ -28,9 +28,11 @@ class Plant {
   Plant(const Robot& truth, double friction_smoothing);
   // v̇ at (x, v) under torque tau.
   PlantEval evaluate(const PlantState& s, const Vec2& tau) const;
+  // The same at a closed pose already solved for s.x (its elbows b, d).
+  PlantEval evaluate(const Pose& pose, const Vec2& v, const Vec2& tau) const;
   // One RK4 step of length h with tau held constant. False (state untouched) if a stage
-  // leaves the workspace.
-  bool step(PlantState& s, const Vec2& tau, double h) const;
+  // leaves the workspace. `pose`, when given, is the IKM of s.x (saves one solve).
+  bool step(PlantState& s, const Vec2& tau, double h, const Pose* pose = nullptr) const;
   const Robot& robot() const { return r_; }
 
  private:

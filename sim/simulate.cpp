@@ -105,7 +105,7 @@ SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajec
     const double cb = cond_b(truth.geometry, ik.pose);
     rep.max_cond_b = std::max(rep.max_cond_b, cb);
     if (cb > o.max_cond_b) rep.type1 = true;
-    if (k == 0) plant_sign.push(assembly_sign(ik.pose));
+    if (plant_sign.push(assembly_sign(ik.pose))) rep.crossing_time = t;
     const Vec2 q_meas(quantise(ik.pose.q.x(), o.encoder_resolution), quantise(ik.pose.q.y(), o.encoder_resolution));
     if (!ring_filled) {
       ring.fill(q_meas);
@@ -117,7 +117,6 @@ SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajec
     Vec2 xd, vd, ad;
     ref.evaluate(t, xd, vd, ad);
     const IkmResult ikd = inverse_kinematics(model.geometry, model.working_mode, xd);
-    const JointMotion jm = joint_motion(model.geometry, ikd.pose, vd, ad);
     planned_sign.push(assembly_sign(ikd.pose));
     const Vec2 eq = ikd.pose.q - ik.pose.q;
     const double ex = (xd - s.x).norm();
@@ -133,6 +132,7 @@ SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajec
     if (k % per == 0) {
       const Vec2 q_old = ring[static_cast<size_t>((k + 1) % (per + 1))];  // reading `per` periods ago
       const Vec2 qd_meas = (q_meas - q_old) / (per * hs);  // mean of the per differences
+      const JointMotion jm = joint_motion(model.geometry, ikd.pose, vd, ad);
       cmd = law.step(CtcReference{xd, ikd.pose.q, jm.qd, jm.qdd}, CtcMeasurement{q_meas, qd_meas});
       ++rep.control_steps;
       if (!cmd.dkm_ok) ++rep.dkm_failures;
@@ -163,16 +163,12 @@ SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajec
     if (k == n) break;
 
     // --- integrate to the next sensing instant ---
-    bool ok = true;
-    for (int j = 0; j < substeps && ok; ++j) {
-      ok = plant.step(s, tau, h);
-      if (!ok) break;
+    // The sign after the last substep is taken at the next sensing instant.
+    bool ok = plant.step(s, tau, h, &ik.pose);
+    for (int j = 1; j < substeps && ok; ++j) {
       const IkmResult e = inverse_kinematics_elbows(truth.geometry, truth.working_mode, s.x);
-      if (!e.ok()) {
-        ok = false;
-        break;
-      }
-      if (plant_sign.push(assembly_sign(e.pose))) rep.crossing_time = t + (j + 1) * h;
+      ok = e.ok() && plant.step(s, tau, h, &e.pose);
+      if (ok && plant_sign.push(assembly_sign(e.pose))) rep.crossing_time = t + j * h;
     }
     if (!ok || !std::isfinite(s.x.x()) || !std::isfinite(s.x.y())) {
       rep.left_workspace = true;

@@ -1,0 +1,70 @@
+// Hot paths of the simulator (bench/README.md has the figures).
+#include <benchmark/benchmark.h>
+
+#include "io/robot_file.hpp"
+#include "sim/trials.hpp"
+
+using namespace fivebar;
+
+namespace {
+Robot bundled() { return io::load_robot(io::default_robot_path()); }
+}  // namespace
+
+// One control step of the multi-model law (DKM, A, B, J, J̇, eq. 11, eq. 15), far from the locus.
+static void BM_CtcStep(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  Sample s;
+  sample_at(r, p.mode, p.poly, 0.2, s);
+  const CtcLaw law(r, ctc_options(r, ControllerKind::multi_model));
+  CtcMeasurement m{s.q + Vec2(1e-4, -1e-4), s.qd};
+  for (auto _ : st) {
+    const CtcCommand c = law.step({s.x, s.q, s.qd, s.qdd}, m);
+    benchmark::DoNotOptimize(c);
+    m.q.x() += 1e-15;
+  }
+}
+BENCHMARK(BM_CtcStep);
+
+// One RK4 step of the task-space plant (four evaluations).
+static void BM_PlantRk4Step(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plant plant(r, r.control.coulomb_smoothing);
+  PlantState s{Vec2(0.02, 0.15), Vec2(0.1, -0.2)};
+  const Vec2 tau(1.0, -2.0);
+  for (auto _ : st) {
+    PlantState x = s;
+    plant.step(x, tau, 1e-3);
+    benchmark::DoNotOptimize(x);
+    s.x.x() += 1e-15;
+  }
+}
+BENCHMARK(BM_PlantRk4Step);
+
+// The target: one 1.5 s replay (1 s trajectory + 0.5 s hold) at default fidelity
+// (1 kHz sensing, 250 Hz control, RK4 at 1 ms), multi-model law, nominal plant: ≤ 1.5 ms.
+static void BM_Replay1500ms(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const SimOptions o = sim_options(r);
+  for (auto _ : st) {
+    const SimReport rep = simulate(r, r, ref, o);
+    benchmark::DoNotOptimize(rep);
+  }
+}
+BENCHMARK(BM_Replay1500ms)->Unit(benchmark::kMillisecond);
+
+// --trials 1000 over sampled plants on 2 threads: ≤ 1.5 s.
+static void BM_Trials1000Jobs2(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const SimOptions o = sim_options(r);
+  const PlantSpec spec = parse_plant_spec("sampled").value;
+  for (auto _ : st) {
+    const TrialsSummary t = run_trials(r, spec, ref, o, 1000, 1, static_cast<int>(st.range(0)));
+    benchmark::DoNotOptimize(t.successes);
+  }
+}
+BENCHMARK(BM_Trials1000Jobs2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();

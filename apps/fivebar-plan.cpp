@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/cli_common.hpp"
+#include "apps/sim_summary.hpp"
 #include "io/robot_file.hpp"
 #include "io/trajectory_file.hpp"
 #include "planner/plan.hpp"
@@ -17,8 +18,9 @@ namespace {
 const char* kExample =
     "Example (the bundled crossing; the singular point is snapped onto the locus):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.csv\n"
-    "Exit codes: 0 planned and validated, 2 bad input or infeasible request (message names the\n"
-    "input, its value and the reason). Columns and formats: see the README.\n";
+    "Exit codes: 0 planned and validated, 1 --simulate did not validate it (the file is still\n"
+    "written), 2 bad input or infeasible request (message names the input, its value and the\n"
+    "reason). Columns and formats: see the README.\n";
 
 struct Peaks {
   Vec2 tau = Vec2::Zero(), qd = Vec2::Zero();
@@ -40,7 +42,7 @@ int run(int argc, char** argv) {
   std::string start_s, singular_s, end_s, robot_path, mode_s, criterion_s = "wp-zero", out_path, format;
   PlanRequest rq;
   double rate = -1;  // -1: the robot's control rate
-  bool quiet = false;
+  bool quiet = false, simulate_flag = false;
   app.add_option("--start", start_s, "start pose X,Y (m), at rest")->required();
   app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus")->required();
   app.add_option("--end", end_s, "end pose X,Y (m), at rest")->required();
@@ -57,6 +59,9 @@ int run(int argc, char** argv) {
   app.add_option("--locus-tolerance", rq.locus_tolerance, "largest accepted distance to the locus (m)")->capture_default_str();
   app.add_option("-o,--output", out_path, "output file (.csv or .yaml); '-' writes CSV to stdout");
   app.add_option("--format", format, "csv or yaml (default: from the extension)");
+  app.add_flag("--simulate", simulate_flag,
+               "replay the plan in closed loop (multi-model CTC, nominal plant; fivebar-sim has the options) and "
+               "exit 1 if it is not validated");
   app.add_flag("-q,--quiet", quiet, "no summary on stderr");
   try {
     app.parse(argc, argv);
@@ -136,6 +141,12 @@ int run(int argc, char** argv) {
     else if (out_path != "-")
       std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, %s)\n", out_path.c_str(), samples.size(), rate,
                    format.c_str());
+  }
+  if (simulate_flag) {
+    const SimOptions so = sim_options(robot);
+    const SimReport rep = simulate(robot, robot, ReferenceTrajectory::from_polynomial(p.poly), so);
+    if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep, so).c_str());
+    if (!rep.validated) return cli::kNotValidated;
   }
   return cli::kOk;
 }

@@ -15,3 +15,5 @@ fivebar_test(test_planner SOURCES test_planner.cpp LIBS fivebar_planner fivebar_
 fivebar_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS fivebar_io)
 add_test(NAME cli_fivebar_plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:fivebar-plan>)
 fivebar_test(test_sim SOURCES test_sim.cpp LIBS fivebar_sim fivebar_io)
+add_test(NAME cli_fivebar_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_sim.sh
+  $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)

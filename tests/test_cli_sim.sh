@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# End-to-end checks of fivebar-sim and fivebar-plan --simulate: verdicts, exit codes, log and
+# report files, bad input. Usage: test_cli_sim.sh PLAN_BIN SIM_BIN DATA_DIR
+set -uo pipefail
+plan=$1 sim=$2 data=$3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+fail=0 pass=0
+ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
+check() {  # name, expected exit code, expected stderr text, command...
+  local name=$1 code=$2 text=$3; shift 3
+  "$@" >out.txt 2>err.txt; local got=$?
+  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
+    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
+  else pass=$((pass + 1)); fi
+}
+ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi; }
+no_file() {  # name, file
+  if [ -e "$2" ] || ls "$2".tmp.* >/dev/null 2>&1; then echo "FAIL $1: $2 left behind"; fail=$((fail + 1)); else pass=$((pass + 1)); fi
+}
+
+"$plan" "${ex[@]}" -o t.csv -q && "$plan" "${ex[@]}" -o t.yaml -q && "$plan" "${ex[@]}" --rate 1000 -o t1k.csv -q || { echo "FAIL planning"; exit 1; }
+
+# --- verdicts ---
+check "csv validated" 0 "fivebar-sim: VALIDATED: crossings 1 of 1 planned" "$sim" t.csv --log log.csv --report rep.yaml
+ok "log header" '[ "$(head -1 log.csv)" = "t,x_des,y_des,x,y,q1_des,q2_des,q1,q2,e_q1,e_q2,e_cart,tau1_cmd,tau2_cmd,tau1,tau2,cond_a,model,assembly,assembly_des" ]'
+ok "log rows: 1 s + 0.5 s hold at 1 kHz" '[ "$(wc -l < log.csv)" = 1502 ]'
+ok "log has both models" 'cut -d, -f18 log.csv | sort -u | tr "\n" " " | grep -q "1 2"'
+ok "log assembly goes +1 -> -1" '[ "$(sed -n 2p log.csv | cut -d, -f19)" = 1 ] && [ "$(tail -1 log.csv | cut -d, -f19)" = -1 ]'
+ok "report" 'grep -q "^format: fivebar-sim-report" rep.yaml && grep -q "validated: true" rep.yaml && grep -q "crossed: true" rep.yaml'
+check "yaml validated" 0 "VALIDATED" "$sim" t.yaml
+check "1 kHz csv validated" 0 "VALIDATED" "$sim" t1k.csv
+# A user's own CSV: task columns only, 100 Hz (interpolated, joints from the robot model).
+cut -d, -f1-7 t1k.csv | awk 'NR == 1 || (NR - 2) % 10 == 0' > user.csv
+check "task-only 100 Hz csv" 0 "VALIDATED" "$sim" user.csv
+check "single model, model errors" 1 "NOT VALIDATED (not_crossed)" "$sim" t.csv --controller single-model --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05
+check "multi model, model errors" 0 "VALIDATED" "$sim" t.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05
+check "strict: saturation fails" 1 "NOT VALIDATED (saturated)" "$sim" t.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05 --strict
+check "tight tolerance" 1 "NOT VALIDATED (final_error)" "$sim" t.csv --tolerance 1e-5
+check "plan --simulate" 0 "fivebar-sim: VALIDATED" "$plan" "${ex[@]}" --simulate
+check "delay, quantisation" 0 "VALIDATED" "$sim" t.csv --delay --encoder-resolution 1e-4
+
+# --- Monte Carlo: deterministic whatever --jobs ---
+"$sim" t.yaml --trials 40 --seed 3 --jobs 1 --report mc1.yaml 2>mc1.txt; c1=$?
+"$sim" t.yaml --trials 40 --seed 3 --jobs 2 --report mc2.yaml 2>mc2.txt; c2=$?
+ok "trials exit codes agree" '[ $c1 = $c2 ] && { [ $c1 = 0 ] || [ $c1 = 1 ]; }'
+ok "trials line" 'grep -q "/40 validated (" mc1.txt && grep -q "Wilson 95 %" mc1.txt'
+ok "trials reports identical" 'diff <(grep -v "^  jobs:" mc1.yaml) <(grep -v "^  jobs:" mc2.yaml) >/dev/null'
+check "replay one trial" "$c1" "" "$sim" t.yaml --trial 7 --seed 3 --log trial7.csv
+
+# --- bad input: exit 2, file and reason named, no output left ---
+check "missing file" 2 "nope.csv" "$sim" nope.csv --log l.csv --report r.yaml
+no_file "missing file log" l.csv; no_file "missing file report" r.yaml
+check "extension" 2 "unknown extension" "$sim" t.txt
+head -c 3000 t.csv > trunc.csv
+check "truncated" 2 "trunc.csv:" "$sim" trunc.csv --report r.yaml
+no_file "truncated report" r.yaml
+cut -d, -f1-6 t.csv > cols.csv
+check "missing column" 2 "ydd" "$sim" cols.csv
+sed '5s/^\([^,]*\),[^,]*,/\1,nan,/' t.csv > nan.csv
+check "nan" 2 "nan.csv:5" "$sim" nan.csv
+awk -F, 'NR == 6 { $1 = "0.001" } 1' OFS=, t.csv > time.csv
+check "time not increasing" 2 "time.csv:6" "$sim" time.csv
+awk -F, 'NR == 2 { $4 = "0.02" } 1' OFS=, t.csv > moving.csv
+check "not at rest" 2 "moving.csv:2: the trajectory does not start at rest" "$sim" moving.csv
+check "another robot" 2 "planned for another robot or working mode" "$sim" t.csv --robot "$data/fivebar_small.yaml"
+check "bad plant" 2 "--plant: unknown parameter 'm4'" "$sim" t.csv --plant scaled:m4=1.1
+check "bad controller" 2 "--controller: 'pid' is not one of" "$sim" t.csv --controller pid
+check "trials 0" 2 "--trials" "$sim" t.csv --trials 0
+check "trials nominal" 2 "need --plant sampled" "$sim" t.csv --trials 5 --plant nominal
+check "log with trials" 2 "--log" "$sim" t.csv --trials 5 --log l.csv
+no_file "log with trials" l.csv
+check "tolerance" 2 "--tolerance" "$sim" t.csv --tolerance -1
+check "no trajectory" 2 "trajectory" "$sim"
+check "help" 0 "" "$sim" --help
+ok "help example" 'grep -q "fivebar-sim traj.yaml --plant sampled --trials 200" out.txt'
+
+echo "$pass passed, $fail failed"
+[ "$fail" = 0 ]

@@ -1,2 +1,6 @@
 add_executable(bench_fivebar bench_model.cpp bench_sim.cpp)
 target_link_libraries(bench_fivebar PRIVATE fivebar_planner fivebar_sim fivebar_io benchmark::benchmark)
+
+# The study behind the README's simulator table (not a benchmark; run by hand, ~1 min).
+add_executable(sim_study sim_study.cpp)
+target_link_libraries(sim_study PRIVATE fivebar_sim fivebar_io)

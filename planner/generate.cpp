@@ -34,6 +34,8 @@ bool generate_problem(const Robot& robot, std::uint64_t seed, long index, const 
     const IkmResult i1 = inverse_kinematics_elbows(g, robot.working_mode, p1);
     if (!i0.ok() || !i1.ok() || i0.margin < o.min_margin || i1.margin < o.min_margin) continue;
     if (assembly_sign(i0.pose) * assembly_sign(i1.pose) != -1) continue;
+    const double thr = robot.control.cond_threshold;
+    if (cond_exceeds(matrix_a(i0.pose), thr) || cond_exceeds(matrix_a(i1.pose), thr)) continue;
     // Exactly one sign change of det A on a fine scan of the segment, then bisection.
     constexpr int kScan = 256;
     int changes = 0;
@@ -70,7 +72,7 @@ bool generate_problem(const Robot& robot, std::uint64_t seed, long index, const 
     rq.duration = tf;
     rq.t_cross = tf * std::clamp(s, 0.35, 0.65);  // the crossing time follows the distance, kept central
     const Result<Plan> p = plan(robot, rq);
-    if (!p.ok()) continue;
+    if (!p.ok() || p.value.check.time_reduced > o.max_time_reduced) continue;
     if (o.within_torque_limit) {
       std::vector<Sample> samples;
       if (!sample(robot, p.value, robot.control.control_rate, samples)) continue;

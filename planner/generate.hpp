@@ -1,6 +1,7 @@
 // Random crossing problems for a robot (benchmarks, Monte Carlo studies, tests): start and end
-// reachable on opposite sides of the Type 2 locus, the crossing point where the straight segment
-// between them meets the locus, and a closed-form plan that passes every planner check.
+// reachable on opposite sides of the Type 2 locus and outside the reduced-model region, the
+// crossing point where the straight segment between them meets the locus, and a closed-form plan
+// that passes every planner check.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +15,9 @@ struct GenerateOptions {
   double min_duration = 0.8, max_duration = 1.5;  // s, t_f drawn uniformly
   double min_margin = 0.005;     // m, start and end this far inside the reachable annuli
   bool within_torque_limit = true;  // keep only plans whose feedforward |τ| ≤ the robot's limit
+  // The controller has no authority along t_s where it uses the reduced model: keep start and end
+  // out of that region (cond(A) ≤ the threshold) and the time spent in it short.
+  double max_time_reduced = 0.1;  // s
   long max_attempts_per_problem = 20000;
 };
 

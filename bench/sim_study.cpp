@@ -135,24 +135,29 @@ int main(int argc, char** argv) {
 
   std::printf("\n### %ld random crossings (fivebar-plan --generate, seed 7)\n\n", n_problems);
   const std::vector<PlanRequest> problems = generate_problems(r, n_problems, 7);
-  std::printf("| law | nominal | %s | %s | sampled (%ld plants each) |\n|---|---|---|---|---|\n", scaled[0], scaled[1], n_trials / 10);
+  std::printf("| law | nominal | %s | %s | sampled (%ld plants each) | failures (all columns) |\n|---|---|---|---|---|---|\n", scaled[0], scaled[1], n_trials / 10);
   for (ControllerKind law : laws) {
     long nom = 0, s0 = 0, s1 = 0, mc = 0, mcn = 0;
+    std::array<long, 7> fails{};
     for (const PlanRequest& rq : problems) {
       const Plan p = plan(r, rq).value;
       const ReferenceTrajectory rf = ReferenceTrajectory::from_polynomial(p.poly);
       SimOptions o = sim_options(r);
       o.controller = law;
-      nom += simulate(r, r, rf, o).validated;
-      s0 += simulate(r, make_plant(r, parse_plant_spec(scaled[0]).value, 0, 0), rf, o).validated;
-      s1 += simulate(r, make_plant(r, parse_plant_spec(scaled[1]).value, 0, 0), rf, o).validated;
+      for (int which = 0; which < 3; ++which) {
+        const Robot plant = which == 0 ? r : make_plant(r, parse_plant_spec(scaled[which - 1]).value, 0, 0);
+        const SimReport rep = simulate(r, plant, rf, o);
+        (which == 0 ? nom : which == 1 ? s0 : s1) += rep.validated;
+        ++fails[static_cast<size_t>(rep.failure)];
+      }
       const TrialsSummary t = run_trials(r, sampled, rf, o, n_trials / 10, 1, 2);
+      for (size_t f = 1; f < fails.size(); ++f) fails[f] += t.failures[f];
       mc += t.successes;
       mcn += t.trials;
     }
     const long n = static_cast<long>(problems.size());
-    std::printf("| %s | %s | %s | %s | %s |\n", law_name(law), rate(nom, n).c_str(), rate(s0, n).c_str(),
-                rate(s1, n).c_str(), rate(mc, mcn).c_str());
+    std::printf("| %s | %s | %s | %s | %s | %s |\n", law_name(law), rate(nom, n).c_str(), rate(s0, n).c_str(),
+                rate(s1, n).c_str(), rate(mc, mcn).c_str(), failures(fails).c_str());
   }
   return 0;
 }

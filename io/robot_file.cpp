@@ -1,4 +1,5 @@
 #include "io/robot_file.hpp"
+#include "io/yaml_read.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -18,23 +19,13 @@ namespace fivebar::io {
 namespace {
 
 namespace fs = std::filesystem;
-using Keys = std::initializer_list<const char*>;
+using Keys = YamlReader::Keys;
 
 const Keys kTopKeys = {"name", "geometry", "working_mode", "dynamics", "control"};
 const Keys kLengthKeys = {"a", "l1", "l2", "l3", "l4"};
 const Keys kDynamicKeys = {"m3", "zz1", "zz2", "fs1", "fs2", "fv1", "fv2"};
 const Keys kControlKeys = {"kp",           "kd",         "control_rate",     "sensing_rate",
                            "cond_threshold", "torque_limit", "max_cond_b", "coulomb_smoothing"};
-
-std::string join(const Keys& keys) {
-  std::string s;
-  for (const char* k : keys) s += (s.empty() ? "" : ", ") + std::string(k);
-  return s;
-}
-
-std::string dotted(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : prefix + "." + key;
-}
 
 // Short human form of a computed number.
 std::string num(double x) {
@@ -44,38 +35,13 @@ std::string num(double x) {
   return os.str();
 }
 
-// How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
-std::string describe(const YAML::Node& n) {
-  if (n.IsNull()) return "null";
-  std::string text;
-  if (n.IsScalar()) {
-    text = n.Scalar();
-  } else {
-    YAML::Emitter e;
-    e << YAML::Flow << n;
-    text = e.c_str();
-  }
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  std::string quoted = "'" + text + "'";
-  if (n.IsSequence()) return "a sequence " + quoted;
-  if (n.IsMap()) return "a map " + quoted;
-  if (n.Tag() == "!") return "a quoted string " + quoted;
-  return quoted;
-}
-
-// YAML 1.2 spellings of infinity and NaN, optionally signed.
-bool is_yaml_special(std::string s) {
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
-  for (const char* w : {".inf", ".Inf", ".INF", ".nan", ".NaN", ".NAN"})
-    if (s == w) return true;
-  return false;
-}
-
 enum class Bound { kPositive, kNonNegative, kAboveOne };
 
-class Loader {
+[[noreturn]] void raise_robot_error(const std::string& m) { throw RobotFileError(m); }
+
+class Loader : public YamlReader {
  public:
-  explicit Loader(std::string path) : path_(std::move(path)) {}
+  explicit Loader(std::string path) : YamlReader(std::move(path), raise_robot_error) {}
 
   Robot load(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
@@ -90,71 +56,13 @@ class Loader {
     return r;
   }
 
-  [[noreturn]] void fail_at(const YAML::Mark& m, const std::string& key,
-                            const std::string& reason) const {
-    std::string msg = path_;
-    if (!m.is_null()) msg += ":" + std::to_string(m.line + 1);
-    msg += ": ";
-    if (!key.empty()) msg += key + ": ";
-    throw RobotFileError(msg + reason);
-  }
-
  private:
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
-                         const std::string& reason) const {
-    fail_at(at.Mark(), key, reason);
-  }
-
-  // A map whose keys are all scalars, distinct and among `allowed`.
-  void check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const {
-    if (!n.IsMap())
-      fail(n, key, "expected a map with keys " + join(allowed) + ", got " + describe(n));
-    std::set<std::string> seen;
-    for (const auto& kv : n) {
-      const YAML::Node& k = kv.first;
-      if (!k.IsScalar()) fail(k, key, "expected a plain key, got " + describe(k));
-      const std::string& s = k.Scalar();
-      bool known = false;
-      for (const char* a : allowed) known = known || s == a;
-      if (!known) fail(k, dotted(key, s), "unknown key '" + s + "' (allowed: " + join(allowed) + ")");
-      if (!seen.insert(s).second) fail(k, dotted(key, s), "duplicate key '" + s + "'");
-    }
-  }
-
-  YAML::Node require(const YAML::Node& map, const std::string& prefix, const char* k) const {
-    const YAML::Node n = map[k];
-    if (!n.IsDefined()) fail(map, dotted(prefix, k), std::string("missing required key '") + k + "'");
-    return n;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Tag() == "!") fail(n, key, "expected a number, got " + describe(n));
-    std::string s = n.Scalar();
-    if (is_yaml_special(s)) fail(n, key, "must be finite, got " + describe(n));
-    // from_chars takes no leading '+'; strip one, but not from "+-1".
-    if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.erase(0, 1);
-    double x = 0.0;
-    const char* end = s.data() + s.size();
-    const auto [ptr, ec] = std::from_chars(s.data(), end, x);
-    if (ec == std::errc::result_out_of_range) fail(n, key, "must be finite, got " + describe(n));
-    if (ec != std::errc() || ptr != end || s.empty())
-      fail(n, key, "expected a number, got " + describe(n));
-    if (!std::isfinite(x)) fail(n, key, "must be finite, got " + describe(n));
-    return x;
-  }
-
   double bounded(const YAML::Node& n, const std::string& key, Bound b) const {
     const double x = number(n, key);
     if (b == Bound::kPositive && !(x > 0.0)) fail(n, key, "must be > 0, got " + describe(n));
     if (b == Bound::kNonNegative && !(x >= 0.0)) fail(n, key, "must be >= 0, got " + describe(n));
     if (b == Bound::kAboveOne && !(x > 1.0)) fail(n, key, "must be > 1, got " + describe(n));
     return x;
-  }
-
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a string, got " + describe(n));
-    if (n.Scalar().empty()) fail(n, key, "must not be empty");
-    return n.Scalar();
   }
 
   std::string name(const YAML::Node& root) const {
@@ -257,30 +165,15 @@ class Loader {
     }
   }
 
-  std::string path_;
 };
 
 }  // namespace
 
 Robot load_robot(const std::string& path) {
   Loader loader(path);
-  const YAML::Mark none = YAML::Mark::null_mark();
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) loader.fail_at(none, "", "is a directory, not a robot file");
-  std::ifstream in(path);
-  if (!in) loader.fail_at(none, "", std::string("cannot open file: ") + std::strerror(errno));
-
-  std::vector<YAML::Node> docs;
+  const YAML::Node doc = loader.load_single_document("a robot file");
   try {
-    docs = YAML::LoadAll(in);
-  } catch (const YAML::Exception& e) {
-    const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
-    loader.fail_at(e.mark, "", "YAML syntax error: " + e.msg + col);
-  }
-  if (docs.size() > 1) loader.fail_at(docs[1].Mark(), "", "expected one YAML document, found " +
-                                                              std::to_string(docs.size()));
-  try {
-    return loader.load(docs.empty() ? YAML::Node() : docs[0]);
+    return loader.load(doc);
   } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway
     loader.fail_at(e.mark, "", e.msg);
   }

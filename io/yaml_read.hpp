@@ -1,0 +1,47 @@
+// Strict reading of YAML files shared by the loaders in io/ (robot files, problem files): every
+// failure throws with "<path>:<line>: <dotted.key>: <reason>".
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace fivebar::io {
+
+// How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
+std::string describe(const YAML::Node& n);
+// YAML 1.2 spellings of infinity and NaN, optionally signed.
+bool is_yaml_special(std::string s);
+inline std::string dotted(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+class YamlReader {
+ public:
+  using Keys = std::initializer_list<const char*>;
+  using Raise = void (*)(const std::string& message);  // throws the loader's error type
+  YamlReader(std::string path, Raise raise) : path_(std::move(path)), raise_(raise) {}
+
+  [[noreturn]] void fail_at(const YAML::Mark& m, const std::string& key, const std::string& reason) const;
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& reason) const {
+    fail_at(at.Mark(), key, reason);
+  }
+  // A map whose keys are all scalars, distinct and among `allowed`.
+  void check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const;
+  YAML::Node require(const YAML::Node& map, const std::string& prefix, const char* k) const;
+  // A finite number written as a plain scalar.
+  double number(const YAML::Node& n, const std::string& key) const;
+  // A non-empty scalar.
+  std::string string(const YAML::Node& n, const std::string& key) const;
+  // The single document of the file (read from disk), or a failure naming the file.
+  YAML::Node load_single_document(const char* what) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  Raise raise_;
+};
+
+}  // namespace fivebar::io

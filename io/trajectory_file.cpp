@@ -1,4 +1,5 @@
 #include "io/trajectory_file.hpp"
+#include "io/text.hpp"
 #include "io/yaml_emit.hpp"
 
 #include <fcntl.h>
@@ -85,51 +86,6 @@ std::string group_list(int first, int end) {
 
 // ---------------------------------------------------------------------------------------------
 // Numbers
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-// The text as written, quoted and shortened, for messages.
-std::string show(std::string_view s) {
-  std::string t(s.substr(0, 40));
-  if (s.size() > 40) t += "...";
-  return "'" + t + "'";
-}
-
-enum class Parse { ok, bad, out_of_range };
-
-// A decimal number, optionally signed; "nan", "inf", "infinity" and YAML's ".inf", ".nan"
-// (any case, signed) parse to the non-finite values, which the caller rejects or accepts.
-Parse parse_number(std::string_view s, double& out) {
-  s = trim(s);
-  std::string_view body = s;
-  bool negative = false;
-  if (!body.empty() && (body[0] == '+' || body[0] == '-')) {
-    negative = body[0] == '-';
-    body.remove_prefix(1);
-  }
-  if (body.empty() || body[0] == '+' || body[0] == '-') return Parse::bad;
-  std::string lower(body);
-  for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (lower == ".inf" || lower == "inf" || lower == "infinity") {
-    out = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
-    return Parse::ok;
-  }
-  if (lower == ".nan" || lower == "nan") {
-    out = std::numeric_limits<double>::quiet_NaN();
-    return Parse::ok;
-  }
-  double x = 0.0;
-  const char* end = body.data() + body.size();
-  const auto [ptr, ec] = std::from_chars(body.data(), end, x, std::chars_format::general);
-  if (ec == std::errc::result_out_of_range) return Parse::out_of_range;
-  if (ec != std::errc() || ptr != end) return Parse::bad;
-  out = negative ? -x : x;
-  return Parse::ok;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Errors
@@ -241,18 +197,7 @@ void check_count(const std::vector<Sample>& samples, const Reporter& r, int line
                      ", need at least 2");
 }
 
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t start = 0;
-  for (;;) {
-    const size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) return out;
-    start = comma + 1;
-  }
-}
 
-bool blank(std::string_view s) { return trim(s).empty(); }
 
 // ---------------------------------------------------------------------------------------------
 // CSV

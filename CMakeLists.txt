@@ -39,6 +39,7 @@ add_subdirectory(io)
 add_subdirectory(planner)
 add_subdirectory(control)
 add_subdirectory(sim)
+add_subdirectory(batch)
 add_subdirectory(apps)
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fivebar-plan)

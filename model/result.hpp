@@ -16,6 +16,19 @@ enum class Status {
   validation_failed,  // the solved trajectory breaks a check on the dense grid
 };
 
+inline const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::bad_input: return "bad_input";
+    case Status::unreachable: return "unreachable";
+    case Status::off_locus: return "off_locus";
+    case Status::same_assembly_mode: return "same_assembly_mode";
+    case Status::ill_posed: return "ill_posed";
+    case Status::validation_failed: return "validation_failed";
+  }
+  return "?";
+}
+
 struct Error {
   Status status = Status::ok;
   std::string input;    // which input is at fault (e.g. "--start"), empty if none

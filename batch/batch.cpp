@@ -1,0 +1,356 @@
+#include "batch/batch.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <unistd.h>
+
+#include "io/text.hpp"
+#include "io/trajectory_file.hpp"
+#include "io/yaml_emit.hpp"
+#include "planner/generate.hpp"
+
+namespace fivebar {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kRowDir = ".fivebar-batch";  // per-problem summary rows, for --resume
+
+std::string num(double x) {  // 9 significant digits: enough for a summary, stable across runs
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 9);
+  return std::string(buf, r.ptr);
+}
+
+// FNV-1a over everything a problem's outputs depend on: a resumed run reuses a row only if its
+// problem, options and robot are unchanged.
+std::string fingerprint(const Robot& r, const io::BatchProblem& p, const BatchOptions& o, double rate) {
+  std::ostringstream s;
+  const PlanRequest& q = p.request;
+  s << p.id << '|' << io::g17(q.start.x()) << ',' << io::g17(q.start.y()) << ',' << io::g17(q.singular.x()) << ','
+    << io::g17(q.singular.y()) << ',' << io::g17(q.end.x()) << ',' << io::g17(q.end.y()) << '|' << io::g17(q.t_cross)
+    << ',' << io::g17(q.duration) << ',' << static_cast<int>(q.criterion) << ',' << q.vanish << ',' << q.degree << ','
+    << q.rest_acceleration << ',' << q.snap << ',' << io::g17(q.locus_tolerance) << ',' << io::g17(q.grid_rate) << ','
+    << p.singular_auto << ',' << io::g17(rate) << '|' << o.format << ',' << o.simulate << ',' << o.trials << ','
+    << o.seed << '|' << r.name;
+  const Geometry& g = r.geometry;
+  const DynamicParams& d = r.dynamics;
+  const ControlParams& c = r.control;
+  for (double x : {g.a, g.l1, g.l2, g.l3, g.l4, d.m3, d.zz1, d.zz2, d.fs1, d.fs2, d.fv1, d.fv2, c.kp, c.kd,
+                   c.control_rate, c.sensing_rate, c.cond_threshold, c.torque_limit, c.max_cond_b, c.coulomb_smoothing,
+                   r.uncertainty.m3, r.uncertainty.zz1, r.uncertainty.zz2, r.uncertainty.fs1, r.uncertainty.fs2,
+                   r.uncertainty.fv1, r.uncertainty.fv2})
+    s << ',' << io::g17(x);
+  s << ',' << r.working_mode.leg1 << r.working_mode.leg2;
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : s.str()) h = (h ^ ch) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+struct Outcome {
+  std::string row;  // summary line without '\n'
+  bool ok = false;
+};
+
+std::string row_of(const io::BatchProblem& p, const PlanRequest& solved, const std::string& status,
+                   const std::string& message, const std::string& peaks, const std::string& verdict,
+                   const std::string& rate, const std::string& file) {
+  const PlanRequest& q = solved;
+  std::string r = io::csv_field(p.id) + ',' + status + ',' + io::csv_field(message) + ',' + num(q.start.x()) + ',' +
+                  num(q.start.y()) + ',';
+  r += p.singular_auto && status != "ok" && status != "not_validated" ? std::string("auto,auto,")
+                                                                      : num(q.singular.x()) + ',' + num(q.singular.y()) + ',';
+  r += num(q.end.x()) + ',' + num(q.end.y()) + ',' + num(q.t_cross) + ',' + num(q.duration) + ',' + peaks + ",,," +
+       verdict + ',' + rate + ',' + file;
+  return r;
+}
+
+Outcome solve(const Robot& robot, const std::string& robot_file, const io::BatchProblem& p, const BatchOptions& o) {
+  Outcome out;
+  if (p.singular_auto)
+    return {row_of(p, p.request, "bad_input", "singular: auto needs the optimiser (--optimize), not available in batch runs yet",
+                   ",", "", "", ""),
+            false};
+  const Result<Plan> res = plan(robot, p.request);
+  if (!res.ok())
+    return {row_of(p, p.request, to_string(res.error.status), res.error.input + ": " + res.error.message, ",", "", "", ""),
+            false};
+  const Plan& pl = res.value;
+  std::vector<Sample> samples;
+  const double rate = p.rate > 0 ? p.rate : robot.control.control_rate;
+  if (!sample(robot, pl, rate, samples))
+    return {row_of(p, pl.request, "internal_error", "sampling failed", ",", "", "", ""), false};
+  Vec2 peak = Vec2::Zero();
+  for (const Sample& s : samples) peak = peak.cwiseMax(s.tau.cwiseAbs());
+  const std::string file = p.id + (o.format == "yaml" ? ".yaml" : ".csv");
+  io::write_file_atomic((fs::path(o.out_dir) / file).string(), [&](std::ostream& os) {
+    if (o.format == "yaml") io::write_yaml(os, io::TrajectoryMeta{robot_file, robot, pl, FIVEBAR_VERSION}, samples);
+    else io::write_csv(os, samples);
+  });
+  std::string verdict, success;
+  bool ok = true;
+  if (o.simulate) {
+    const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(pl.poly);
+    const SimOptions so = sim_options(robot);
+    if (o.trials <= 1) {
+      const SimReport rep = simulate(robot, robot, ref, so);
+      ok = rep.validated;
+      success = ok ? "1" : "0";
+    } else {
+      const TrialsSummary t = run_trials(robot, parse_plant_spec("sampled").value, ref, so, o.trials, o.seed, 1);
+      ok = t.successes == t.trials;
+      success = num(t.rate);
+    }
+    verdict = ok ? "validated" : "not_validated";
+  }
+  out.ok = ok;
+  out.row = row_of(p, pl.request, ok ? "ok" : "not_validated", "", num(peak.x()) + ',' + num(peak.y()), verdict, success, file);
+  return out;
+}
+
+bool read_file(const fs::path& p, std::string& text) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return !in.bad();
+}
+
+// A row saved by an earlier run, if it matches `fp` and its trajectory file is complete and valid.
+bool reusable(const fs::path& dir, const io::BatchProblem& p, const std::string& fp, Outcome& out) {
+  std::string text;
+  if (!read_file(dir / kRowDir / (p.id + ".row"), text)) return false;
+  const size_t nl = text.find('\n');
+  if (nl == std::string::npos || text.substr(0, nl) != fp || text.back() != '\n') return false;
+  out.row = text.substr(nl + 1, text.size() - nl - 2);
+  // Column 2 is the status; a planned problem names its file in the last column.
+  const size_t c1 = out.row.find(',');
+  const std::string status = out.row.substr(c1 + 1, out.row.find(',', c1 + 1) - c1 - 1);
+  out.ok = status == "ok";
+  const std::string file = out.row.substr(out.row.rfind(',') + 1);
+  if (!file.empty()) {
+    try {
+      io::read_trajectory((dir / file).string());
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string summary_name(int shard, int shards) {
+  return shards == 1 ? "summary.csv" : "summary-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".csv";
+}
+
+BatchResult run_batch(const Robot& robot, const std::string& robot_file, const std::vector<io::BatchProblem>& all,
+                      const BatchOptions& o, const std::function<void(const BatchProgress&)>& progress,
+                      double progress_period) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  std::vector<const io::BatchProblem*> mine;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(o.shards)) == o.shard - 1) mine.push_back(&all[i]);
+  const fs::path dir(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir / kRowDir, ec);
+  if (ec) throw io::TrajectoryFileError(o.out_dir + ": cannot create the output directory: " + ec.message());
+
+  BatchResult res;
+  res.total = static_cast<long>(mine.size());
+  const long n = res.total;
+  std::mutex mu;
+  std::condition_variable cv;
+  std::map<long, Outcome> finished;  // done but not yet written to the summary (a small window)
+  std::atomic<long> next{0};
+  std::exception_ptr error;
+  const int nthreads = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max(1L, n))));
+  int active = nthreads;
+  auto worker = [&] {
+    for (;;) {
+      if (o.stop && o.stop->load()) break;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (error) break;
+      }
+      const long i = next.fetch_add(1);
+      if (i >= n) break;
+      const io::BatchProblem& p = *mine[static_cast<size_t>(i)];
+      const double rate = p.rate > 0 ? p.rate : robot.control.control_rate;
+      const std::string fp = fingerprint(robot, p, o, rate);
+      Outcome out;
+      bool reused = false;
+      try {
+        reused = o.resume && reusable(dir, p, fp, out);
+        if (!reused) {
+          out = solve(robot, robot_file, p, o);
+          io::write_file_atomic((dir / kRowDir / (p.id + ".row")).string(),
+                                [&](std::ostream& os) { os << fp << '\n' << out.row << '\n'; });
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        break;
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      res.reused += reused;
+      finished.emplace(i, std::move(out));
+      cv.notify_all();
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    --active;
+    cv.notify_all();
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < nthreads; ++j) pool.emplace_back(worker);
+
+  // Summary rows in problem order, streamed to a temporary file; renamed only when complete.
+  const fs::path summary = dir / summary_name(o.shard, o.shards);
+  const fs::path tmp = summary.string() + ".tmp." + std::to_string(::getpid());
+  std::ofstream sum(tmp, std::ios::binary | std::ios::trunc);
+  sum << kSummaryColumns << '\n';
+  long written = 0;
+  double last_report = -1e9;
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    for (;;) {
+      while (!finished.empty() && finished.begin()->first == written) {
+        const Outcome& out = finished.begin()->second;
+        sum << out.row << '\n';
+        (out.ok ? res.ok : res.failed) += 1;
+        finished.erase(finished.begin());
+        ++written;
+      }
+      if (active == 0) break;  // all done, stopped or failed
+      if (progress && elapsed() - last_report >= progress_period) {
+        last_report = elapsed();
+        const BatchProgress pr{written, n, res.failed, res.reused, last_report};
+        lock.unlock();
+        progress(pr);
+        lock.lock();
+        continue;
+      }
+      cv.wait_for(lock, std::chrono::milliseconds(50));
+    }
+  }
+  for (auto& t : pool)
+    if (t.joinable()) t.join();
+  sum.flush();
+  const bool good = static_cast<bool>(sum);
+  sum.close();
+  res.seconds = elapsed();
+  if (progress) progress(BatchProgress{written, n, res.failed, res.reused, res.seconds});
+  if (error) {
+    fs::remove(tmp, ec);
+    std::rethrow_exception(error);
+  }
+  if (written < n) {
+    res.interrupted = true;
+    fs::remove(tmp, ec);
+    return res;
+  }
+  if (!good) {
+    fs::remove(tmp, ec);
+    throw io::TrajectoryFileError(summary.string() + ": cannot write the summary");
+  }
+  fs::rename(tmp, summary, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw io::TrajectoryFileError(summary.string() + ": cannot rename the summary into place");
+  }
+  res.summary_path = summary.string();
+  return res;
+}
+
+void merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path) {
+  // Find summary-K-of-N.csv files.
+  std::map<int, fs::path> shards;
+  int count = 0;
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+      const std::string name = e.path().filename().string();
+      int k = 0, m = 0;
+      char tail[8] = {0};
+      if (std::sscanf(name.c_str(), "summary-%d-of-%d.cs%1s", &k, &m, tail) == 3 && std::string(tail) == "v" &&
+          name == "summary-" + std::to_string(k) + "-of-" + std::to_string(m) + ".csv") {
+        if (count != 0 && m != count)
+          throw std::runtime_error(e.path().string() + ": shard of " + std::to_string(m) + ", but other shards are of " +
+                                   std::to_string(count));
+        count = m;
+        if (!shards.emplace(k, e.path()).second)
+          throw std::runtime_error(e.path().string() + ": shard " + std::to_string(k) + " found twice (also " +
+                                   shards[k].string() + ")");
+      }
+    }
+    if (ec) throw std::runtime_error(d + ": cannot read the directory: " + ec.message());
+  }
+  if (count == 0) throw std::runtime_error("no shard summaries (summary-K-of-N.csv) found");
+  std::string missing;
+  for (int k = 1; k <= count; ++k)
+    if (!shards.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+  if (!missing.empty())
+    throw std::runtime_error("shard(s) " + missing + " of " + std::to_string(count) + " missing (summary-K-of-" +
+                             std::to_string(count) + ".csv)");
+  std::vector<std::vector<std::string>> rows(static_cast<size_t>(count));
+  for (int k = 1; k <= count; ++k) {
+    std::ifstream in(shards[k], std::ios::binary);
+    std::string line;
+    if (!std::getline(in, line) || line != kSummaryColumns)
+      throw std::runtime_error(shards[k].string() + ":1: not a batch summary (header differs)");
+    while (std::getline(in, line)) rows[static_cast<size_t>(k - 1)].push_back(line);
+  }
+  // Shard k holds problems k-1, k-1+N, ...: interleave back into problem order.
+  for (int k = 1; k < count; ++k)
+    if (rows[static_cast<size_t>(k)].size() > rows[0].size() || rows[static_cast<size_t>(k)].size() + 1 < rows[0].size())
+      throw std::runtime_error(shards[k + 1].string() + ": " + std::to_string(rows[static_cast<size_t>(k)].size()) +
+                               " rows, inconsistent with shard 1's " + std::to_string(rows[0].size()));
+  io::write_file_atomic(out_path, [&](std::ostream& os) {
+    os << kSummaryColumns << '\n';
+    for (size_t j = 0; j < rows[0].size(); ++j)
+      for (int k = 0; k < count; ++k)
+        if (j < rows[static_cast<size_t>(k)].size()) os << rows[static_cast<size_t>(k)][j] << '\n';
+  });
+}
+
+std::vector<io::BatchProblem> generate_batch(const Robot& robot, long n, std::uint64_t seed, int jobs) {
+  std::vector<io::BatchProblem> out(static_cast<size_t>(n));
+  std::vector<char> found(static_cast<size_t>(n), 0);
+  std::atomic<long> next{0};
+  const int width = std::max(1, static_cast<int>(std::to_string(std::max(0L, n - 1)).size()));
+  auto worker = [&] {
+    for (long i; (i = next.fetch_add(1)) < n;) {
+      io::BatchProblem& p = out[static_cast<size_t>(i)];
+      found[static_cast<size_t>(i)] = generate_problem(robot, seed, i, GenerateOptions{}, p.request);
+      char id[32];
+      std::snprintf(id, sizeof id, "p%0*ld", width, i);
+      p.id = id;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  std::vector<io::BatchProblem> kept;
+  for (long i = 0; i < n; ++i)
+    if (found[static_cast<size_t>(i)]) kept.push_back(out[static_cast<size_t>(i)]);
+  return kept;
+}
+
+}  // namespace fivebar

@@ -1,0 +1,63 @@
+// Batch runs over a problem file: one output per problem written atomically, a summary row per
+// problem in problem order, worker threads with results independent of their number, shards for
+// clusters, resume after an interruption (README "Batch runs").
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "io/problem_file.hpp"
+#include "sim/trials.hpp"
+
+namespace fivebar {
+
+// Column order of summary.csv (README "Batch summary").
+inline constexpr const char* kSummaryColumns =
+    "id,status,message,start_x,start_y,singular_x,singular_y,end_x,end_y,t_cross,duration,peak_tau1,peak_tau2,"
+    "objective,solver_status,verdict,success_rate,file";
+
+struct BatchOptions {
+  std::string out_dir;             // created if missing
+  std::string format = "csv";      // per-problem output: csv or yaml
+  int jobs = 1;                    // worker threads (≥ 1)
+  bool simulate = false;           // replay each plan (multi-model law)
+  long trials = 1;                 // with simulate: > 1 runs that many sampled plants per problem
+  std::uint64_t seed = 1;          // of the sampled plants
+  int shard = 1, shards = 1;       // run problems i with i % shards == shard - 1
+  bool resume = false;             // reuse complete, valid outputs of an earlier run
+  const std::atomic<bool>* stop = nullptr;  // set (e.g. by a signal handler) to stop cleanly
+};
+
+struct BatchProgress {
+  long done = 0, total = 0, failed = 0, reused = 0;
+  double seconds = 0;
+};
+
+struct BatchResult {
+  long total = 0, ok = 0, failed = 0, reused = 0;
+  bool interrupted = false;
+  std::string summary_path;  // empty when interrupted (no partial summary is left)
+  double seconds = 0;
+};
+
+// Summary file name of a shard: summary.csv for 1/1, else summary-K-of-N.csv.
+std::string summary_name(int shard, int shards);
+
+// `progress` is called from the calling thread about every `progress_period` seconds and once
+// at the end. Throws io::TrajectoryFileError when the output directory is unusable.
+BatchResult run_batch(const Robot& robot, const std::string& robot_file, const std::vector<io::BatchProblem>& problems,
+                      const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress,
+                      double progress_period = 0.2);
+
+// Merges shard summaries found in `dirs` (summary-K-of-N.csv, all K of one N) into one summary in
+// problem order, byte-identical to an unsharded run's. Throws std::runtime_error naming what is
+// missing or inconsistent.
+void merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path);
+
+// Problems i = 0..n-1 generated from (seed, i) on `jobs` threads, ids "p" + zero-padded index.
+std::vector<io::BatchProblem> generate_batch(const Robot& robot, long n, std::uint64_t seed, int jobs);
+
+}  // namespace fivebar

@@ -9,7 +9,7 @@ function(fivebar_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-fivebar_test(test_model SOURCES test_kinematics.cpp test_dynamics.cpp test_singularity.cpp LIBS fivebar_model)
+fivebar_test(test_model SOURCES test_kinematics.cpp test_dynamics.cpp test_singularity.cpp test_workspace.cpp LIBS fivebar_model)
 fivebar_test(test_io SOURCES test_robot_file.cpp LIBS fivebar_io)
 fivebar_test(test_planner SOURCES test_planner.cpp LIBS fivebar_planner fivebar_io)
 fivebar_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS fivebar_io)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/cli_common.hpp"
+#include "apps/workspace_cli.hpp"
 #include "io/robot_file.hpp"
 #include "io/trajectory_file.hpp"
 #include "planner/plan.hpp"
@@ -41,9 +42,10 @@ int run(int argc, char** argv) {
   PlanRequest rq;
   double rate = -1;  // -1: the robot's control rate
   bool quiet = false;
-  app.add_option("--start", start_s, "start pose X,Y (m), at rest")->required();
-  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus")->required();
-  app.add_option("--end", end_s, "end pose X,Y (m), at rest")->required();
+  // Required unless --workspace (checked after parsing).
+  app.add_option("--start", start_s, "start pose X,Y (m), at rest");
+  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus");
+  app.add_option("--end", end_s, "end pose X,Y (m), at rest");
   app.add_option("--t-cross", rq.t_cross, "crossing time t_s (s)")->capture_default_str();
   app.add_option("--duration", rq.duration, "duration t_f (s)")->capture_default_str();
   app.add_option("--robot", robot_path, "robot file (default: the bundled IFMA five-bar)");
@@ -58,12 +60,17 @@ int run(int argc, char** argv) {
   app.add_option("-o,--output", out_path, "output file (.csv or .yaml); '-' writes CSV to stdout");
   app.add_option("--format", format, "csv or yaml (default: from the extension)");
   app.add_flag("-q,--quiet", quiet, "no summary on stderr");
+  cli::WorkspaceArgs workspace;
+  cli::add_workspace_options(app, workspace);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? cli::kOk : cli::kBadInput;
   }
+  if (workspace.enabled) return cli::run_workspace(app, workspace, robot_path, mode_s, out_path, quiet);
+  for (const char* name : {"--start", "--singular", "--end"})
+    if (app.count(name) == 0) throw cli::BadInput{"", std::string(name) + " is required (or --workspace)"};
 
   rq.start = cli::parse_pair("--start", start_s);
   rq.singular = cli::parse_pair("--singular", singular_s);

@@ -1,4 +1,4 @@
-add_library(fivebar_io robot_file.cpp trajectory_file.cpp)
+add_library(fivebar_io robot_file.cpp trajectory_file.cpp workspace_file.cpp)
 target_link_libraries(fivebar_io PUBLIC fivebar_model fivebar_planner PRIVATE yaml-cpp)
 # Where find_data_file() looks after $FIVEBAR_DATA_DIR and <exe>/../share/fivebar-plan.
 target_compile_definitions(fivebar_io PRIVATE

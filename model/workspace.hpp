@@ -18,7 +18,7 @@ struct WorkspaceOptions {
                              // (the planner's own check; ControlParams::max_cond_b), and the
                              // "clear" areas only count points with cond(B) ≤ this
   int locus_samples = 2048;  // type2_locus() samples per branch
-  int type1_samples = 4096;  // samples per Type 1 circle before the arc ends are bisected
+  int type1_samples = 2048;  // samples per Type 1 circle before the arc ends are bisected
   // Components of fewer than min_cells cells (specks of a sliver thinner than a cell) join the
   // nearest larger component of the same assembly mode within merge_radius cells.
   long min_cells = 16;

@@ -1,0 +1,116 @@
+#include "apps/workspace_cli.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "apps/cli_common.hpp"
+#include "io/robot_file.hpp"
+#include "io/trajectory_file.hpp"
+#include "io/workspace_file.hpp"
+#include "model/workspace.hpp"
+
+namespace fivebar::cli {
+namespace {
+
+std::string extension(const std::string& path) {
+  const auto dot = path.rfind('.');
+  const auto slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+void add_workspace_options(CLI::App& app, WorkspaceArgs& args) {
+  app.add_flag("--workspace", args.enabled,
+               "analyse the workspace instead of planning: aspects, Type 1/2 boundaries, gain by crossing "
+               "(-o FILE.yaml, --curves FILE.csv)");
+  app.add_option("--curves", args.curves, "with --workspace: write the Type 1 and Type 2 curves as CSV");
+  app.add_option("--resolution", args.resolution, "with --workspace: grid cell size (m)")->capture_default_str();
+  app.add_option("--refine", args.refine, "with --workspace: boundary cells resampled N x N")->capture_default_str();
+}
+
+int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::string& robot_arg, const std::string& mode_s,
+                  const std::string& out_path, bool quiet) {
+  static const char* const kAllowed[] = {"--workspace", "--curves", "--resolution", "--refine", "--robot",
+                                         "--working-mode", "--output", "--quiet"};
+  for (const CLI::Option* opt : app.get_options()) {
+    const std::string name = opt->get_name();
+    if (opt->count() == 0 || name.empty()) continue;
+    if (std::find(std::begin(kAllowed), std::end(kAllowed), name) == std::end(kAllowed))
+      throw BadInput{name, "does not apply to --workspace"};
+  }
+  if (!out_path.empty() && out_path != "-") {
+    const std::string ext = extension(out_path);
+    if (ext != ".yaml" && ext != ".yml")
+      throw BadInput{"-o", "'" + out_path + "': the workspace analysis is written as YAML (.yaml, .yml or '-')"};
+  }
+  if (!args.curves.empty()) {
+    if (extension(args.curves) != ".csv") throw BadInput{"--curves", "'" + args.curves + "': expected a .csv file"};
+    if (args.curves == out_path) throw BadInput{"--curves", "'" + args.curves + "' is also the -o file"};
+  }
+  if (!(args.resolution >= 1e-5) || !(args.resolution <= 0.1))
+    throw BadInput{"--resolution", std::to_string(args.resolution) + " m must be in [1e-5, 0.1]"};
+
+  const std::string robot_path = robot_arg.empty() ? io::default_robot_path() : robot_arg;
+  Robot robot = io::load_robot(robot_path);
+  if (!mode_s.empty()) {
+    const auto m = parse_working_mode(mode_s);
+    if (!m) throw BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
+    robot.working_mode = *m;
+  }
+  WorkspaceOptions opt;
+  opt.resolution = args.resolution;
+  opt.refine = args.refine;
+  opt.max_cond_b = robot.control.max_cond_b;
+  const Result<Workspace> res = analyze_workspace(robot.geometry, robot.working_mode, opt);
+  if (!res.ok()) return report("fivebar-plan", res.error.input, res.error.message, kBadInput);
+  const Workspace& ws = res.value;
+
+  const io::WorkspaceMeta meta{robot_path, robot, FIVEBAR_VERSION, args.curves};
+  auto write_yaml = [&](std::ostream& os) { io::write_workspace_yaml(os, meta, ws); };
+  // The curves go first: the likelier failure (a second path) then leaves no YAML behind.
+  if (!args.curves.empty())
+    io::write_file_atomic(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
+  if (out_path == "-") write_yaml(std::cout);
+  else if (!out_path.empty()) io::write_file_atomic(out_path, write_yaml);
+
+  if (!quiet) {
+    const double mcb = opt.max_cond_b;
+    std::fprintf(stderr, "fivebar-plan: workspace of %s (%s), working mode %s\n", robot.name.c_str(), robot_path.c_str(),
+                 to_string(ws.mode).c_str());
+    std::fprintf(stderr, "  grid           %.3g mm cells (%d x %d), boundary cells resampled %d x %d\n", opt.resolution * 1e3,
+                 ws.map.nx, ws.map.ny, opt.refine, opt.refine);
+    std::fprintf(stderr, "  reachable      %.6f m² (%.6f m² with cond(B) <= %g)\n", ws.reachable_area,
+                 ws.reachable_area_clear, mcb);
+    std::fprintf(stderr, "  aspects        %zu:", ws.aspects.size());
+    for (const Aspect& a : ws.aspects) std::fprintf(stderr, " #%d (%+d) %.6f m²", a.id, a.assembly, a.area);
+    std::fprintf(stderr, "\n");
+    if (ws.largest >= 0) {
+      const Aspect& big = ws.aspects[static_cast<size_t>(ws.largest)];
+      std::fprintf(stderr, "  largest        #%d, assembly mode %+d: %.6f m²\n", big.id, big.assembly, big.area);
+      std::fprintf(stderr, "  with crossing  aspects");
+      for (int a : ws.crossing_group) std::fprintf(stderr, " #%d", a);
+      std::fprintf(stderr, ": %.6f m², gain %+.2f %% (%+.2f %% counting only cond(B) <= %g)\n", ws.crossing_area,
+                   ws.gain_percent, ws.gain_percent_clear, mcb);
+    }
+    std::fprintf(stderr, "  Type 2 locus   %zu curve(s), %.4f m, of which %.4f m crossable (cond(B) <= %g)\n", ws.type2.size(),
+                 ws.type2_length, ws.type2_crossable_length, mcb);
+    std::fprintf(stderr, "  Type 1         %zu arc(s) bound the reachable set\n", ws.type1.size());
+    std::fprintf(stderr, "  error bound    %.2g m² on every area (%.2g m² on the cond(B) ones)\n", ws.area_error_bound,
+                 ws.area_clear_error_bound);
+    if (ws.unresolved_specks > 0)
+      std::fprintf(stderr, "  unresolved     %d sliver piece(s) thinner than the grid, %.2g m², in no aspect\n",
+                   ws.unresolved_specks, ws.unresolved_area);
+    if (!out_path.empty() && out_path != "-") std::fprintf(stderr, "  wrote          %s\n", out_path.c_str());
+    if (!args.curves.empty()) std::fprintf(stderr, "  wrote          %s\n", args.curves.c_str());
+    if (out_path.empty() && args.curves.empty()) std::fprintf(stderr, "  (no -o or --curves given: nothing written)\n");
+  }
+  return kOk;
+}
+
+}  // namespace fivebar::cli

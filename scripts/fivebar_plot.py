@@ -163,6 +163,16 @@ def robot_mass(robot_file):
         raise PlotError(f"{robot_file}: dynamics.m3.value is not a number") from None
 
 
+def robot_control(robot_file, key):
+    """control.<key> of a robot file, or None when the file has no such key (it is optional)."""
+    doc = load_yaml(robot_file, "robot")
+    v = (doc.get("control") or {}).get(key)
+    try:
+        return None if v is None else float(v)
+    except (TypeError, ValueError):
+        raise PlotError(f"{robot_file}: control.{key} is not a number") from None
+
+
 CURVE_COLUMNS = ["curve", "kind", "closed", "index", "x", "y", "crossable"]
 
 

@@ -74,8 +74,13 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
   const io::WorkspaceMeta meta{robot_path, robot, FIVEBAR_VERSION, args.curves};
   auto write_yaml = [&](std::ostream& os) { io::write_workspace_yaml(os, meta, ws); };
   // The curves go first: the likelier failure (a second path) then leaves no YAML behind.
-  if (!args.curves.empty())
-    io::write_file_atomic(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
+  if (!args.curves.empty()) {
+    try {
+      io::write_file_atomic(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
+    } catch (const io::TrajectoryFileError& e) {
+      throw BadInput{"--curves", e.what()};
+    }
+  }
   if (out_path == "-") write_yaml(std::cout);
   else if (!out_path.empty()) io::write_file_atomic(out_path, write_yaml);
 

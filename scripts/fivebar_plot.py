@@ -10,12 +10,7 @@ import subprocess
 import sys
 import tempfile
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.ticker  # noqa: E402,F401
-import numpy as np  # noqa: E402
+import numpy as np
 
 try:
     import yaml
@@ -40,12 +35,24 @@ class PlotError(Exception):
     """An input problem: printed as 'tool: error: ...', exit code 2."""
 
 
+def pyplot():
+    """matplotlib.pyplot on the Agg backend, imported only once the inputs have been read (an
+    input error then costs no matplotlib start-up)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker  # noqa: F401
+    return plt
+
+
 def style():
+    plt = pyplot()
     plt.rcParams.update({
         "figure.dpi": DPI, "savefig.dpi": DPI, "font.size": 9, "axes.titlesize": 10,
         "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False, "axes.spines.right": False,
         "legend.fontsize": 8, "legend.framealpha": 0.85, "lines.linewidth": 1.4,
     })
+    return plt
 
 
 def main(tool, body):
@@ -67,11 +74,15 @@ def save(fig, path):
     d = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(d):
         raise PlotError(f"-o: '{path}': directory '{d}' does not exist")
+    plt = pyplot()
     # Temporary file + rename: a failed run never leaves a partial figure.
     fd, tmp = tempfile.mkstemp(suffix=ext, dir=d)
     os.close(fd)
     try:
         fig.savefig(tmp, format=ext[1:])
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it 0600
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -229,6 +240,7 @@ class Workspace:
 
     def draw(self, ax, aspects=True, legend=True, alpha=1.0):
         """Aspects filled, Type 1 boundaries and the Type 2 locus (crossable solid, blocked grey)."""
+        import matplotlib.colors
         if aspects:
             n = max(1, len(self.aspects))
             rgba = np.zeros(self.labels.shape + (4,))

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages fivebar-plan needs. Non-interactive, idempotent, quiet when all is there.
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev
-      libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-numpy)
+      libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+      python3-yaml)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -101,6 +101,25 @@ TEST(Workspace, IfmaAspectsMatchMonteCarlo) {
   EXPECT_NEAR(ws.gain_percent, 31.8, 0.5);  // the README's figure
 }
 
+TEST(Workspace, ReachableAreaMatchesTheClosedForm) {
+  // For the IFMA robot the reachable set is the lens disc(A, l1 + l2) ∩ disc(E, l4 + l3) minus
+  // the two holes |C - A| < |l1 - l2| and |C - E| < |l4 - l3|, each wholly inside the lens.
+  const Geometry g = ifma_geometry();
+  const Workspace ws = analyze_workspace(g, WorkingMode{}).value;
+  const double r1 = g.l1 + g.l2, r2 = g.l4 + g.l3, d = g.a, h1 = std::abs(g.l1 - g.l2), h2 = std::abs(g.l4 - g.l3);
+  ASSERT_LT(d + h1, r2);
+  ASSERT_LT(d + h2, r1);
+  const double lens = r1 * r1 * std::acos((d * d + r1 * r1 - r2 * r2) / (2 * d * r1)) +
+                      r2 * r2 * std::acos((d * d + r2 * r2 - r1 * r1) / (2 * d * r2)) -
+                      0.5 * std::sqrt((-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2));
+  const double exact = lens - std::acos(-1.0) * (h1 * h1 + h2 * h2);  // 0.2803555 m²
+  EXPECT_NEAR(ws.reachable_area, exact, ws.area_error_bound);
+  // The bound is a worst case (all boundary samples wrong one way). The sample errors along a
+  // smooth boundary change sign at random, so their sum grows like √(boundary cells ≈ 1e4) times
+  // one sample area (h/refine)² = 1.6e-8 m², i.e. ~1.6e-6 m²; 1 % of the bound is 4× that.
+  EXPECT_NEAR(ws.reachable_area, exact, 0.01 * ws.area_error_bound);
+}
+
 TEST(Workspace, SecondRobotMatchesMonteCarlo) {
   const Geometry g{0.10, 0.12, 0.15, 0.14, 0.12};  // data/fivebar_small.yaml
   WorkspaceOptions o;

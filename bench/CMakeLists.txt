@@ -1,4 +1,4 @@
-add_executable(bench_fivebar bench_model.cpp bench_sim.cpp)
+add_executable(bench_fivebar bench_model.cpp bench_sim.cpp bench_workspace.cpp)
 target_link_libraries(bench_fivebar PRIVATE fivebar_planner fivebar_sim fivebar_io benchmark::benchmark)
 
 # The study behind the README's simulator table (not a benchmark; run by hand, ~1 min).

@@ -9,7 +9,7 @@ function(fivebar_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-fivebar_test(test_model SOURCES test_kinematics.cpp test_dynamics.cpp test_singularity.cpp LIBS fivebar_model)
+fivebar_test(test_model SOURCES test_kinematics.cpp test_dynamics.cpp test_singularity.cpp test_workspace.cpp LIBS fivebar_model)
 fivebar_test(test_io SOURCES test_robot_file.cpp LIBS fivebar_io)
 fivebar_test(test_planner SOURCES test_planner.cpp LIBS fivebar_planner fivebar_io)
 fivebar_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS fivebar_io)
@@ -17,3 +17,6 @@ add_test(NAME cli_fivebar_plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli
 fivebar_test(test_sim SOURCES test_sim.cpp LIBS fivebar_sim fivebar_io)
 add_test(NAME cli_fivebar_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_sim.sh
   $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
+add_test(NAME cli_workspace COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_workspace_cli.sh $<TARGET_FILE:fivebar-plan>)
+add_test(NAME plots_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.sh $<TARGET_FILE:fivebar-plan> figures)
+add_test(NAME plots_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.sh $<TARGET_FILE:fivebar-plan> errors)

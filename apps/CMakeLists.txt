@@ -1,5 +1,5 @@
-add_executable(fivebar-plan fivebar-plan.cpp workspace_cli.cpp)
-target_link_libraries(fivebar-plan PRIVATE fivebar_planner fivebar_sim fivebar_io CLI11::CLI11)
+add_executable(fivebar-plan fivebar-plan.cpp workspace_cli.cpp batch_cli.cpp)
+target_link_libraries(fivebar-plan PRIVATE fivebar_planner fivebar_sim fivebar_io fivebar_batch CLI11::CLI11)
 target_include_directories(fivebar-plan PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fivebar-plan PRIVATE FIVEBAR_VERSION="${PROJECT_VERSION}")
 install(TARGETS fivebar-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

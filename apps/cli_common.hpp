@@ -1,7 +1,10 @@
 // Small helpers shared by the command-line tools: option parsing of "X,Y" pairs, exit codes.
 #pragma once
 
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -33,6 +36,17 @@ inline Vec2 parse_pair(const std::string& option, const std::string& text) {
     if (!std::isfinite(v[i])) bad("is not finite");
   }
   return v;
+}
+
+// Refuses every option given on the command line that is not in `allowed` (long names, e.g.
+// "--robot"): "<option>: does not apply to <mode>".
+inline void refuse_options_except(const CLI::App& app, std::initializer_list<const char*> allowed, const std::string& mode) {
+  for (const CLI::Option* opt : app.get_options()) {
+    const std::string name = opt->get_name();
+    if (opt->count() == 0 || name.empty()) continue;
+    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; }) == allowed.end())
+      throw BadInput{name, "does not apply to " + mode};
+  }
 }
 
 inline int report(const std::string& tool, const std::string& input, const std::string& message, int code) {

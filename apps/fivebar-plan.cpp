@@ -5,6 +5,7 @@
 #include <iostream>
 #include <vector>
 
+#include "apps/batch_cli.hpp"
 #include "apps/cli_common.hpp"
 #include "apps/sim_summary.hpp"
 #include "apps/workspace_cli.hpp"
@@ -67,6 +68,8 @@ int run(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no summary on stderr");
   cli::WorkspaceArgs workspace;
   cli::add_workspace_options(app, workspace);
+  cli::BatchArgs batch;
+  cli::add_batch_options(app, batch);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -74,8 +77,14 @@ int run(int argc, char** argv) {
     return code == 0 ? cli::kOk : cli::kBadInput;
   }
   if (workspace.enabled) return cli::run_workspace(app, workspace, robot_path, mode_s, out_path, quiet);
+  if (batch.active()) return cli::run_batch_mode(app, batch, robot_path, mode_s, out_path, format, simulate_flag, quiet);
   for (const char* name : {"--start", "--singular", "--end"})
-    if (app.count(name) == 0) throw cli::BadInput{"", std::string(name) + " is required (or --workspace)"};
+    if (app.count(name) == 0)
+      throw cli::BadInput{"", std::string(name) + " is required (or --workspace, --batch, --generate, --merge)"};
+  cli::refuse_options_except(app, {"--start", "--singular", "--end", "--t-cross", "--duration", "--robot", "--working-mode",
+                                   "--criterion", "--vanish", "--degree", "--rest-acceleration", "--rate", "--snap",
+                                   "--locus-tolerance", "--output", "--format", "--simulate", "--quiet"},
+                             "planning one crossing");
 
   rq.start = cli::parse_pair("--start", start_s);
   rq.singular = cli::parse_pair("--singular", singular_s);

@@ -36,14 +36,8 @@ void add_workspace_options(CLI::App& app, WorkspaceArgs& args) {
 
 int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::string& robot_arg, const std::string& mode_s,
                   const std::string& out_path, bool quiet) {
-  static const char* const kAllowed[] = {"--workspace", "--curves", "--resolution", "--refine", "--robot",
-                                         "--working-mode", "--output", "--quiet"};
-  for (const CLI::Option* opt : app.get_options()) {
-    const std::string name = opt->get_name();
-    if (opt->count() == 0 || name.empty()) continue;
-    if (std::find(std::begin(kAllowed), std::end(kAllowed), name) == std::end(kAllowed))
-      throw BadInput{name, "does not apply to --workspace"};
-  }
+  refuse_options_except(app, {"--workspace", "--curves", "--resolution", "--refine", "--robot", "--working-mode", "--output", "--quiet"},
+                        "--workspace");
   if (!out_path.empty() && out_path != "-") {
     const std::string ext = extension(out_path);
     if (ext != ".yaml" && ext != ".yml")

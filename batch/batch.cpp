@@ -100,7 +100,7 @@ Outcome solve(const Robot& robot, const std::string& robot_file, const io::Batch
   io::write_file_atomic((fs::path(o.out_dir) / file).string(), [&](std::ostream& os) {
     if (o.format == "yaml") io::write_yaml(os, io::TrajectoryMeta{robot_file, robot, pl, FIVEBAR_VERSION}, samples);
     else io::write_csv(os, samples);
-  });
+  }, false);
   std::string verdict, success;
   bool ok = true;
   if (o.simulate) {
@@ -201,7 +201,7 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
         if (!reused) {
           out = solve(robot, robot_file, p, o);
           io::write_file_atomic((dir / kRowDir / (p.id + ".row")).string(),
-                                [&](std::ostream& os) { os << fp << '\n' << out.row << '\n'; });
+                                [&](std::ostream& os) { os << fp << '\n' << out.row << '\n'; }, false);
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);

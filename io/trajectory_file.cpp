@@ -553,7 +553,7 @@ LoadedTrajectory read_trajectory(const std::string& path) {
   return csv ? read_csv(text, r) : read_yaml(text, r);
 }
 
-void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer, bool durable) {
   if (path.empty()) throw TrajectoryFileError("write_file_atomic: empty path");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
@@ -582,7 +582,7 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
     throw TrajectoryFileError(path + ": writing temporary file '" + tmp + "' failed: " +
                               (err != 0 ? std::strerror(err) : "the stream reported an error"));
   }
-  if (!sync_path(tmp)) {
+  if (durable && !sync_path(tmp)) {
     const int err = errno;
     discard();
     throw TrajectoryFileError(path + ": flushing temporary file '" + tmp + "' to disk failed: " +
@@ -594,6 +594,7 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
     throw TrajectoryFileError(path + ": cannot replace with temporary file '" + tmp + "': " + std::strerror(err));
   }
   // Make the rename itself durable; failing here leaves a complete file, so it is not an error.
+  if (!durable) return;
   std::string dir = fs::path(path).parent_path().string();
   sync_path(dir.empty() ? std::string(".") : dir);
 }

@@ -70,7 +70,8 @@ LoadedTrajectory read_trajectory(const std::string& path);
 // disk, then rename(): on any failure no temporary is left behind and an existing file at `path`
 // is untouched. An exception from `writer` is rethrown after removing the temporary. Throws
 // TrajectoryFileError when the temporary cannot be created (directory missing or not writable),
-// written, or renamed.
-void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer);
+// written, or renamed. durable = false skips the fsync calls (batch runs: the rename still never
+// exposes a partial file to other processes; after a power loss --resume checks what it keeps).
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer, bool durable = true);
 
 }  // namespace fivebar::io

@@ -42,7 +42,7 @@ no_file "curves dir" w.yaml
 check "mode name" 2 "--working-mode: 'foo' is not one of" "$bin" --workspace --working-mode foo
 check "robot" 2 "--robot: " "$bin" --workspace --robot /nonexistent.yaml -o w.yaml
 no_file "robot" w.yaml
-check "plan still needs poses" 2 "--start is required (or --workspace)" "$bin" --end 0,0.1
+check "plan still needs poses" 2 "--start is required (or --workspace" "$bin" --end 0,0.1
 
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

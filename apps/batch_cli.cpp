@@ -1,0 +1,184 @@
+#include "apps/batch_cli.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "apps/cli_common.hpp"
+#include "batch/batch.hpp"
+#include "io/robot_file.hpp"
+#include "io/trajectory_file.hpp"
+
+namespace fivebar::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int s) {
+  g_signal = s;
+  g_stop.store(true);
+}
+
+std::string lower_ext(const std::string& p) {
+  const auto dot = p.rfind('.');
+  std::string e = dot == std::string::npos ? "" : p.substr(dot);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+Robot load(const std::string& path, const std::string& mode_s) {
+  Robot robot = io::load_robot(path);
+  if (!mode_s.empty()) {
+    const auto m = parse_working_mode(mode_s);
+    if (!m) throw BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
+    robot.working_mode = *m;
+  }
+  return robot;
+}
+
+int jobs_or_cores(int jobs) {
+  if (jobs < 0) throw BadInput{"--jobs", std::to_string(jobs) + " must be >= 1"};
+  return jobs == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : jobs;
+}
+
+// Progress on stderr: a bar redrawn in place on a terminal, a plain line every 10 s otherwise.
+struct Progress {
+  bool tty = isatty(2) != 0;
+  void operator()(const BatchProgress& p) const {
+    const double rate = p.seconds > 0 ? p.done / p.seconds : 0;
+    const double eta = rate > 0 ? (p.total - p.done) / rate : 0;
+    if (tty) {
+      const int width = 30, fill = p.total > 0 ? static_cast<int>(width * p.done / p.total) : width;
+      std::fprintf(stderr, "\r[%s%s] %ld/%ld  %.0f/s  ETA %.0f s  failed %ld ", std::string(static_cast<size_t>(fill), '#').c_str(),
+                   std::string(static_cast<size_t>(width - fill), '.').c_str(), p.done, p.total, rate, eta, p.failed);
+      if (p.done == p.total) std::fputc('\n', stderr);
+    } else {
+      std::fprintf(stderr, "fivebar-plan: %ld/%ld problems, %.0f/s, ETA %.0f s, %ld failed, %ld reused\n", p.done,
+                   p.total, rate, eta, p.failed, p.reused);
+    }
+  }
+};
+
+}  // namespace
+
+void add_batch_options(CLI::App& app, BatchArgs& a) {
+  app.add_option("--generate", a.generate, "write N random valid crossing problems (-o FILE.yaml|.csv, default stdout)");
+  app.add_option("--seed", a.seed, "with --generate or --batch --trials: seed")->capture_default_str();
+  app.add_option("--batch", a.batch, "plan every problem of a problem file (.yaml or .csv) into --out-dir");
+  app.add_option("--out-dir", a.out_dir, "with --batch: directory of the outputs and summary.csv");
+  app.add_option("--jobs", a.jobs, "worker threads (default: all cores); outputs do not depend on it");
+  app.add_option("--trials", a.trials, "with --batch --simulate: sampled plants per problem")->capture_default_str();
+  app.add_option("--shard", a.shard, "with --batch: run shard K of N (problems i with i mod N = K - 1)")->capture_default_str();
+  app.add_flag("--resume", a.resume, "with --batch: keep outputs of an earlier run that are complete and valid");
+  app.add_option("--merge", a.merge, "merge the shard summaries found in these directories (-o FILE, default DIR/summary.csv)")
+      ->expected(1, -1);
+}
+
+int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& robot_arg, const std::string& mode_s,
+                   const std::string& out_path, const std::string& format, bool simulate, bool quiet) {
+  const int modes = (a.generate > 0) + !a.batch.empty() + !a.merge.empty();
+  if (modes > 1) throw BadInput{"--generate", "--generate, --batch and --merge are separate runs; give one"};
+  if (app.count("--generate") && a.generate <= 0)
+    throw BadInput{"--generate", std::to_string(a.generate) + " must be a positive number of problems"};
+  const std::string robot_path = robot_arg.empty() ? io::default_robot_path() : robot_arg;
+
+  if (!a.merge.empty()) {
+    refuse_options_except(app, {"--merge", "--output", "--quiet"}, "--merge");
+    const std::string out = out_path.empty() ? a.merge.front() + "/summary.csv" : out_path;
+    try {
+      merge_summaries(a.merge, out);
+    } catch (const io::TrajectoryFileError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw BadInput{"--merge", e.what()};
+    }
+    if (!quiet) std::fprintf(stderr, "fivebar-plan: merged shard summaries into %s\n", out.c_str());
+    return kOk;
+  }
+
+  if (a.generate > 0) {
+    refuse_options_except(app, {"--generate", "--seed", "--jobs", "--robot", "--working-mode", "--output", "--quiet"},
+                          "--generate");
+    if (a.generate > 10000000) throw BadInput{"--generate", std::to_string(a.generate) + " must be at most 10^7"};
+    const std::string ext = out_path.empty() || out_path == "-" ? ".yaml" : lower_ext(out_path);
+    if (ext != ".yaml" && ext != ".yml" && ext != ".csv")
+      throw BadInput{"-o", "'" + out_path + "': problem files are .yaml, .yml or .csv"};
+    const Robot robot = load(robot_path, mode_s);
+    const std::vector<io::BatchProblem> probs = generate_batch(robot, a.generate, a.seed, jobs_or_cores(a.jobs));
+    std::ostringstream comment;
+    comment << probs.size() << " crossing problems generated by fivebar-plan " FIVEBAR_VERSION " --generate "
+            << a.generate << " --seed " << a.seed << " for " << robot.name << " (" << robot_path << ")";
+    auto write = [&](std::ostream& os) {
+      if (ext == ".csv") io::write_problems_csv(os, probs);
+      else io::write_problems_yaml(os, probs, comment.str());
+    };
+    if (out_path.empty() || out_path == "-") write(std::cout);
+    else io::write_file_atomic(out_path, write);
+    if (static_cast<long>(probs.size()) < a.generate)
+      std::fprintf(stderr, "fivebar-plan: warning: only %zu of %ld problems found\n", probs.size(), a.generate);
+    if (!quiet && !out_path.empty() && out_path != "-")
+      std::fprintf(stderr, "fivebar-plan: wrote %zu problems to %s\n", probs.size(), out_path.c_str());
+    return kOk;
+  }
+
+  // --batch
+  refuse_options_except(app,
+                        {"--batch", "--out-dir", "--jobs", "--simulate", "--trials", "--seed", "--shard", "--resume",
+                         "--format", "--robot", "--working-mode", "--quiet"},
+                        "--batch");
+  if (a.out_dir.empty()) throw BadInput{"--out-dir", "--batch needs --out-dir DIR"};
+  BatchOptions o;
+  o.out_dir = a.out_dir;
+  o.format = format.empty() ? "csv" : format;
+  if (o.format != "csv" && o.format != "yaml") throw BadInput{"--format", "'" + o.format + "' is not one of csv, yaml"};
+  o.jobs = jobs_or_cores(a.jobs);
+  o.simulate = simulate;
+  o.trials = a.trials;
+  if (a.trials < 1 || a.trials > 1000000) throw BadInput{"--trials", std::to_string(a.trials) + " must be in 1..10^6"};
+  if (app.count("--trials") && !simulate) throw BadInput{"--trials", "needs --simulate"};
+  o.seed = a.seed;
+  {
+    int k = 0, n = 0;
+    char rest = 0;
+    if (std::sscanf(a.shard.c_str(), "%d/%d%c", &k, &n, &rest) != 2 || n < 1 || k < 1 || k > n)
+      throw BadInput{"--shard", "'" + a.shard + "' is not K/N with 1 <= K <= N"};
+    o.shard = k, o.shards = n;
+  }
+  o.resume = a.resume;
+  o.stop = &g_stop;
+  const Robot robot = load(robot_path, mode_s);
+  std::vector<io::BatchProblem> problems;
+  try {
+    problems = io::load_problems(a.batch);
+  } catch (const io::ProblemFileError& e) {
+    throw BadInput{"--batch", e.what()};
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  Progress show;
+  BatchResult r;
+  try {
+    r = run_batch(robot, robot_path, problems, o, quiet ? std::function<void(const BatchProgress&)>() : show,
+                  show.tty ? 0.2 : 10.0);
+  } catch (const io::TrajectoryFileError& e) {
+    throw BadInput{"--out-dir", e.what()};
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (r.interrupted) {
+    std::fprintf(stderr, "fivebar-plan: interrupted: %ld of %ld problems done, no summary written; run again with --resume to finish\n",
+                 r.ok + r.failed, r.total);
+    return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
+  }
+  if (!quiet)
+    std::fprintf(stderr, "fivebar-plan: %ld problems (shard %d/%d): %ld ok, %ld failed, %ld reused, in %.2f s on %d job(s); summary %s\n",
+                 r.total, o.shard, o.shards, r.ok, r.failed, r.reused, r.seconds, o.jobs, r.summary_path.c_str());
+  return r.failed > 0 ? kNotValidated : kOk;
+}
+
+}  // namespace fivebar::cli

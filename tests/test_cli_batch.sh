@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# End-to-end checks of fivebar-plan --generate, --batch and --merge: only valid generated problems,
+# outputs independent of --jobs, shards that merge into the whole, resume after an interrupt equal
+# to an uninterrupted run, failing problems reported without stopping the batch, bad input.
+# Usage: test_cli_batch.sh PLAN_BIN DATA_DIR
+set -uo pipefail
+plan=$1 data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+fail=0 pass=0
+check() {  # name, expected exit code, expected stderr text, command...
+  local name=$1 code=$2 text=$3; shift 3
+  "$@" >out.txt 2>err.txt; local got=$?
+  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
+    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
+  else pass=$((pass + 1)); fi
+}
+ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi; }
+
+# --- generate: valid problems only, deterministic ---
+check "generate" 0 "wrote 60 problems" "$plan" --generate 60 --seed 5 -o gen.yaml
+check "generate again, 1 job" 0 "" "$plan" --generate 60 --seed 5 --jobs 1 -o gen1.yaml
+ok "generate is deterministic" 'cmp -s gen.yaml gen1.yaml'
+check "generate csv" 0 "" "$plan" --generate 5 --seed 5 -o gen.csv
+ok "csv is a prefix-stable subset" '[ "$(sed -n 2p gen.csv | cut -d, -f1)" = p0 ]'
+check "every generated problem plans" 0 "60 ok, 0 failed" "$plan" --batch gen.yaml --out-dir all --jobs 2
+ok "summary rows" '[ "$(wc -l < all/summary.csv)" = 61 ]'
+ok "summary header" '[ "$(head -1 all/summary.csv)" = "id,status,message,start_x,start_y,singular_x,singular_y,end_x,end_y,t_cross,duration,peak_tau1,peak_tau2,objective,solver_status,verdict,success_rate,file" ]'
+ok "60 trajectories" '[ "$(ls all/*.csv | grep -vc summary)" = 60 ]'
+
+# --- jobs: identical outputs ---
+check "one job" 0 "" "$plan" --batch gen.yaml --out-dir one --jobs 1 -q
+ok "jobs 1 == jobs 2" 'diff -r one all >/dev/null'
+
+# --- shards merge into the whole ---
+for k in 1 2 3; do check "shard $k" 0 "" "$plan" --batch gen.yaml --out-dir sh --shard $k/3 -q; done
+check "merge" 0 "merged" "$plan" --merge sh
+ok "merged == whole" 'cmp -s sh/summary.csv all/summary.csv'
+ok "shard files == whole" 'for f in all/p*.csv; do cmp -s "$f" "sh/${f#all/}" || exit 1; done'
+rm sh/summary-2-of-3.csv
+check "merge with a missing shard" 2 "shard(s) 2 of 3 missing" "$plan" --merge sh -o m.csv
+ok "no merged file" '[ ! -e m.csv ]'
+
+# --- a failing problem is reported and does not stop the others ---
+cat > mixed.yaml <<'Y'
+problems:
+  - {id: good, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1]}
+  - {id: paper, start: [0.1, 0.34], singular: [0.05475, 0.2], end: [0, 0.1]}
+  - {id: snapped, start: [0.1, 0.3], singular: [0.05475, 0.2], end: [0, 0.1], snap: true}
+Y
+check "mixed batch" 1 "2 ok, 1 failed" "$plan" --batch mixed.yaml --out-dir mixed --simulate
+ok "failure row" 'grep -q "^paper,unreachable,\"--start: (0.1, 0.34) is unreachable" mixed/summary.csv'
+ok "no file for the failure" '[ ! -e mixed/paper.csv ] && [ -e mixed/good.csv ] && [ -e mixed/snapped.csv ]'
+ok "verdict columns" 'grep -q "^good,ok,.*,validated,1,good.csv$" mixed/summary.csv'
+
+# --- interrupt, then resume == uninterrupted ---
+"$plan" --generate 40 --seed 9 -o slow.yaml -q
+"$plan" --batch slow.yaml --out-dir ref --simulate --trials 40 --jobs 2 -q; ref_code=$?
+ok "reference run: 0 or 1 (some problems may not validate on every plant)" '[ $ref_code = 0 ] || [ $ref_code = 1 ]'
+"$plan" --batch slow.yaml --out-dir cut --simulate --trials 40 --jobs 1 -q 2>cut.err &
+pid=$!
+sleep 0.7
+kill -INT $pid
+wait $pid; code=$?
+ok "interrupted exit 130" '[ $code = 130 ]'
+ok "interrupt message" 'grep -q "interrupted: .* run again with --resume" cut.err'
+ok "no summary after interrupt" '[ ! -e cut/summary.csv ]'
+ok "no temporary files" '! ls cut | grep -q "\.tmp\."'
+check "resume" "$ref_code" "reused" "$plan" --batch slow.yaml --out-dir cut --simulate --trials 40 --jobs 2 --resume
+ok "resumed == uninterrupted" 'diff -r ref cut >/dev/null'
+ok "resume reused something" 'grep "problems (shard" err.txt | grep -vq " 0 reused,"'
+echo garbage > cut/p05.csv
+check "resume redoes a damaged output" "$ref_code" "" "$plan" --batch slow.yaml --out-dir cut --simulate --trials 40 --resume -q
+ok "damaged output rebuilt" 'diff -r ref cut >/dev/null'
+
+# --- bad input: exit 2, named ---
+check "missing file" 2 "--batch: nope.yaml: cannot open file" "$plan" --batch nope.yaml --out-dir x
+check "no out dir" 2 "--out-dir" "$plan" --batch gen.yaml
+check "bad shard" 2 "--shard: '4/3' is not K/N" "$plan" --batch gen.yaml --out-dir x --shard 4/3
+check "trials without simulate" 2 "--trials: needs --simulate" "$plan" --batch gen.yaml --out-dir x --trials 3
+check "planning option" 2 "--t-cross: does not apply to --batch" "$plan" --batch gen.yaml --out-dir x --t-cross 0.3
+check "generate zero" 2 "--generate" "$plan" --generate 0
+check "duplicate ids" 2 "duplicate id (first defined on line 2)" "$plan" --batch "$data/../tests/data/problems/duplicate_id.yaml" --out-dir x
+check "unwritable out dir" 2 "--out-dir" "$plan" --batch gen.yaml --out-dir /proc/nope
+
+echo "$pass passed, $fail failed"
+[ "$fail" = 0 ]

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The plot scripts run headless on files the tools make in this run, write images of the expected
 # pixel size, and fail clearly (exit 2, the column named, no figure) on bad input.
-# Usage: test_plots.sh FIVEBAR_PLAN figures|errors (two CTest entries, so that they run in parallel)
+# Usage: test_plots.sh FIVEBAR_PLAN FIVEBAR_SIM figures|errors (two CTest entries, so that they run
+# in parallel)
 set -uo pipefail
-bin=$1 part=${2:-all}
+bin=$1 sim=$2 part=${3:-all}
 here=$(cd "$(dirname "$0")" && pwd)
 scripts="$here/../scripts"
 tmp=$(mktemp -d)
@@ -27,11 +28,14 @@ print("%dx%d" % struct.unpack(">II", d[16:24]) if d[:8] == b"\x89PNG\r\n\x1a\n" 
 }
 is_png() { ok "$1 is a ${2} PNG" "[ -s '$1' ] && [ \"\$(png_size '$1')\" = '$2' ]"; }
 
-# Inputs made by the tools (and two test helpers) in this run.
+# Inputs made by the tools in this run: the workspace, the example, its closed-loop replay on a
+# plant with model errors, and a small simulated batch (some problems fail on some plants).
 "$bin" --workspace -q -o ws.yaml --curves ws.csv || { echo "FAIL fivebar-plan --workspace"; exit 1; }
 "$bin" -q --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --rate 1000 -o traj.csv || { echo "FAIL plan"; exit 1; }
-/usr/bin/python3 "$here/make_sim_log.py" traj.csv sim.csv || { echo "FAIL make_sim_log"; exit 1; }
-/usr/bin/python3 "$here/make_summary.py" "$bin" batch --fake-verdicts || { echo "FAIL make_summary"; exit 1; }
+"$sim" -q traj.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05 --log sim.csv || { echo "FAIL fivebar-sim"; exit 1; }
+"$bin" -q --generate 12 --seed 2 -o problems.yaml || { echo "FAIL generate"; exit 1; }
+"$bin" -q --batch problems.yaml --out-dir batch --simulate --trials 10
+[ -s batch/summary.csv ] || { echo "FAIL batch"; exit 1; }
 
 if [ "$part" != errors ]; then
 check "workspace" 0 "" "$scripts/plot-workspace" ws.yaml -o ws.png

@@ -226,7 +226,7 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
   std::ofstream sum(tmp, std::ios::binary | std::ios::trunc);
   sum << kSummaryColumns << '\n';
   long written = 0;
-  double last_report = -1e9;
+  double last_report = 0;  // first report after one period
   {
     std::unique_lock<std::mutex> lock(mu);
     for (;;) {

@@ -12,3 +12,8 @@ fi
 cmake -S . -B "$dir" -DFIVEBAR_WERROR=ON "${extra[@]}" >/dev/null
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"
+# The batch's Slurm path on a one-node cluster started here (root only; ~20 s plus installing
+# slurm-wlm and munge once). FIVEBAR_SLURM_CHECK=0 skips it.
+if [ "${FIVEBAR_SANITIZE:-0}" != 1 ] && [ "${FIVEBAR_SLURM_CHECK:-1}" = 1 ] && [ "$(id -u)" = 0 ]; then
+  bash scripts/slurm/check-cluster.sh "$dir" 200
+fi

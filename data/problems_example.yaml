@@ -1,0 +1,22 @@
+# Example problem file for fivebar-plan --batch (README "Problem files"). SI units.
+format: fivebar-problems
+defaults:
+  duration: 1.0
+problems:
+  - id: example                      # the bundled example crossing
+    start: [0.1, 0.3]
+    singular: [0.0553109645, 0.2]
+    end: [0, 0.1]
+    t_cross: 0.5
+  - id: paper-point-snapped          # the paper's singular point, 0.15 mm off the locus, snapped
+    start: [0.1, 0.3]
+    singular: [0.05475, 0.2]
+    end: [0, 0.1]
+    snap: true
+  - id: early-crossing-rest          # earlier crossing, zero acceleration at both ends
+    start: [0.1, 0.3]
+    singular: [0.0553109645, 0.2]
+    end: [0, 0.1]
+    t_cross: 0.4
+    duration: 1.2
+    rest_acceleration: true

@@ -85,8 +85,9 @@ class ProblemYaml : public YamlReader {
     if (!list.IsSequence() || list.size() == 0) fail(list, "problems", "expected a non-empty list of problems, got " + describe(list));
     std::vector<BatchProblem> out;
     std::map<std::string, int> seen;
-    for (size_t i = 0; i < list.size(); ++i) {
-      const YAML::Node n = list[i];
+    size_t i = 0;
+    for (auto it = list.begin(); it != list.end(); ++it, ++i) {  // iterators: list[i] is O(i) in yaml-cpp
+      const YAML::Node n = *it;
       BatchProblem p = defaults;
       p.line = n.Mark().line + 1;
       const std::string at = "problems[" + std::to_string(i) + "]";

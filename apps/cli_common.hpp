@@ -9,6 +9,8 @@
 #include <iostream>
 #include <string>
 
+#include "io/robot_file.hpp"
+#include "io/trajectory_file.hpp"
 #include "model/kinematics.hpp"
 
 namespace fivebar::cli {
@@ -52,6 +54,36 @@ inline void refuse_options_except(const CLI::App& app, std::initializer_list<con
 inline int report(const std::string& tool, const std::string& input, const std::string& message, int code) {
   std::cerr << tool << ": error: " << (input.empty() ? "" : input + ": ") << message << "\n";
   return code;
+}
+
+// The robot file at `path` (empty: the bundled one, whose path is returned in `path`), with the
+// --working-mode override `mode` when not empty.
+inline Robot load_robot_for(std::string& path, const std::string& mode) {
+  if (path.empty()) path = io::default_robot_path();
+  Robot robot = io::load_robot(path);
+  if (!mode.empty()) {
+    const auto m = parse_working_mode(mode);
+    if (!m) throw BadInput{"--working-mode", "'" + mode + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
+    robot.working_mode = *m;
+  }
+  return robot;
+}
+
+// main() of the tools: runs `run` and maps what it throws to messages and exit codes (robot file
+// and trajectory file errors name `output_option` / --robot; anything else is internal).
+template <class Run>
+int guarded_main(const char* tool, const char* file_option, Run run) {
+  try {
+    return run();
+  } catch (const BadInput& e) {
+    return report(tool, e.input, e.message, kBadInput);
+  } catch (const io::RobotFileError& e) {
+    return report(tool, "--robot", e.what(), kBadInput);
+  } catch (const io::TrajectoryFileError& e) {
+    return report(tool, file_option, e.what(), kBadInput);
+  } catch (const std::exception& e) {
+    return report(tool, "", std::string("internal error: ") + e.what(), kInternal);
+  }
 }
 
 }  // namespace fivebar::cli

@@ -105,13 +105,7 @@ int run(int argc, char** argv) {
     if (out_path == "-" && format != "csv") throw cli::BadInput{"--format", "'-o -' writes CSV only"};
   }
 
-  if (robot_path.empty()) robot_path = io::default_robot_path();
-  Robot robot = io::load_robot(robot_path);
-  if (!mode_s.empty()) {
-    const auto m = parse_working_mode(mode_s);
-    if (!m) throw cli::BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
-    robot.working_mode = *m;
-  }
+  Robot robot = cli::load_robot_for(robot_path, mode_s);
   if (rate == -1) rate = robot.control.control_rate;
   if (!(rate > 0) || !(rate <= 1e6)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be in (0, 1 MHz]"};
 
@@ -170,15 +164,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const cli::BadInput& e) {
-    return cli::report("fivebar-plan", e.input, e.message, cli::kBadInput);
-  } catch (const io::RobotFileError& e) {
-    return cli::report("fivebar-plan", "--robot", e.what(), cli::kBadInput);
-  } catch (const io::TrajectoryFileError& e) {
-    return cli::report("fivebar-plan", "-o", e.what(), cli::kBadInput);
-  } catch (const std::exception& e) {
-    return cli::report("fivebar-plan", "", std::string("internal error: ") + e.what(), cli::kInternal);
-  }
+  return cli::guarded_main("fivebar-plan", "-o", [&] { return run(argc, argv); });
 }

@@ -70,13 +70,7 @@ int run(int argc, char** argv) {
     return code == 0 ? cli::kOk : cli::kBadInput;
   }
 
-  if (robot_path.empty()) robot_path = io::default_robot_path();
-  Robot robot = io::load_robot(robot_path);
-  if (!mode_s.empty()) {
-    const auto m = parse_working_mode(mode_s);
-    if (!m) throw cli::BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
-    robot.working_mode = *m;
-  }
+  Robot robot = cli::load_robot_for(robot_path, mode_s);
   SimOptions o = sim_options(robot);
   if (controller_s == "multi-model") o.controller = ControllerKind::multi_model;
   else if (controller_s == "single-model") o.controller = ControllerKind::single_model;
@@ -166,15 +160,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const cli::BadInput& e) {
-    return cli::report("fivebar-sim", e.input, e.message, cli::kBadInput);
-  } catch (const io::RobotFileError& e) {
-    return cli::report("fivebar-sim", "--robot", e.what(), cli::kBadInput);
-  } catch (const io::TrajectoryFileError& e) {
-    return cli::report("fivebar-sim", "", e.what(), cli::kBadInput);
-  } catch (const std::exception& e) {
-    return cli::report("fivebar-sim", "", std::string("internal error: ") + e.what(), cli::kInternal);
-  }
+  return cli::guarded_main("fivebar-sim", "", [&] { return run(argc, argv); });
 }

@@ -50,13 +50,8 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
   if (!(args.resolution >= 1e-5) || !(args.resolution <= 0.1))
     throw BadInput{"--resolution", std::to_string(args.resolution) + " m must be in [1e-5, 0.1]"};
 
-  const std::string robot_path = robot_arg.empty() ? io::default_robot_path() : robot_arg;
-  Robot robot = io::load_robot(robot_path);
-  if (!mode_s.empty()) {
-    const auto m = parse_working_mode(mode_s);
-    if (!m) throw BadInput{"--working-mode", "'" + mode_s + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
-    robot.working_mode = *m;
-  }
+  std::string robot_path = robot_arg;
+  Robot robot = load_robot_for(robot_path, mode_s);
   WorkspaceOptions opt;
   opt.resolution = args.resolution;
   opt.refine = args.refine;

@@ -2,21 +2,8 @@
 # End-to-end checks of fivebar-plan: exit codes, messages, atomic output. Usage: test_cli.sh BIN
 set -uo pipefail
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0 pass=0
 ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
-check() {  # name, expected exit code, expected stderr text, command...
-  local name=$1 code=$2 text=$3; shift 3
-  "$@" >out.txt 2>err.txt; local got=$?
-  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
-    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
-  else pass=$((pass + 1)); fi
-}
-no_file() {  # name, file
-  if [ -e "$2" ] || ls "$2".tmp.* >/dev/null 2>&1; then echo "FAIL $1: $2 left behind"; fail=$((fail + 1)); else pass=$((pass + 1)); fi
-}
+source "$(dirname "$0")/cli_lib.sh"
 
 check "plans the example" 0 "crossing planned and validated" "$bin" "${ex[@]}" -o a.csv
 [ "$(head -1 a.csv)" = "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,cond_a,model" ] && pass=$((pass+1)) || { echo "FAIL header"; fail=$((fail+1)); }
@@ -62,5 +49,4 @@ check "help example" 0 "crossing planned" "$bin" $example
 check "version" 0 "" "$bin" --version
 grep -q "fivebar-plan 0" out.txt && pass=$((pass+1)) || { echo "FAIL version text"; fail=$((fail+1)); }
 
-echo "$pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish

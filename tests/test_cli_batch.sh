@@ -5,18 +5,7 @@
 # Usage: test_cli_batch.sh PLAN_BIN DATA_DIR
 set -uo pipefail
 plan=$1 data=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0 pass=0
-check() {  # name, expected exit code, expected stderr text, command...
-  local name=$1 code=$2 text=$3; shift 3
-  "$@" >out.txt 2>err.txt; local got=$?
-  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
-    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
-  else pass=$((pass + 1)); fi
-}
-ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi; }
+source "$(dirname "$0")/cli_lib.sh"
 
 # --- generate: valid problems only, deterministic ---
 check "generate" 0 "wrote 60 problems" "$plan" --generate 60 --seed 5 -o gen.yaml
@@ -84,5 +73,4 @@ check "generate zero" 2 "--generate" "$plan" --generate 0
 check "duplicate ids" 2 "duplicate id (first defined on line 2)" "$plan" --batch "$data/../tests/data/problems/duplicate_id.yaml" --out-dir x
 check "unwritable out dir" 2 "--out-dir" "$plan" --batch gen.yaml --out-dir /proc/nope
 
-echo "$pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish

@@ -3,22 +3,8 @@
 # report files, bad input. Usage: test_cli_sim.sh PLAN_BIN SIM_BIN DATA_DIR
 set -uo pipefail
 plan=$1 sim=$2 data=$3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0 pass=0
 ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
-check() {  # name, expected exit code, expected stderr text, command...
-  local name=$1 code=$2 text=$3; shift 3
-  "$@" >out.txt 2>err.txt; local got=$?
-  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
-    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
-  else pass=$((pass + 1)); fi
-}
-ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi; }
-no_file() {  # name, file
-  if [ -e "$2" ] || ls "$2".tmp.* >/dev/null 2>&1; then echo "FAIL $1: $2 left behind"; fail=$((fail + 1)); else pass=$((pass + 1)); fi
-}
+source "$(dirname "$0")/cli_lib.sh"
 
 "$plan" "${ex[@]}" -o t.csv -q && "$plan" "${ex[@]}" -o t.yaml -q && "$plan" "${ex[@]}" --rate 1000 -o t1k.csv -q || { echo "FAIL planning"; exit 1; }
 
@@ -76,5 +62,4 @@ check "no trajectory" 2 "trajectory" "$sim"
 check "help" 0 "" "$sim" --help
 ok "help example" 'grep -q "fivebar-sim traj.yaml --plant sampled --trials 200" out.txt'
 
-echo "$pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish

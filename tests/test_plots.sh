@@ -7,20 +7,9 @@ set -uo pipefail
 bin=$1 sim=$2 part=${3:-all}
 here=$(cd "$(dirname "$0")" && pwd)
 scripts="$here/../scripts"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
+source "$here/cli_lib.sh"
 export MPLBACKEND=Agg FIVEBAR_PLAN="$bin" MPLCONFIGDIR="$tmp/mpl"
 unset DISPLAY
-fail=0 pass=0
-check() {  # name, expected exit code, expected stderr text, command...
-  local name=$1 code=$2 text=$3; shift 3
-  "$@" >out.txt 2>err.txt; local got=$?
-  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
-    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
-  else pass=$((pass + 1)); fi
-}
-ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi; }
 png_size() {  # prints WIDTHxHEIGHT of a PNG (IHDR), or nothing
   /usr/bin/python3 -c 'import struct,sys
 d=open(sys.argv[1],"rb").read(24)
@@ -47,7 +36,7 @@ is_png sim.png 1400x1300
 check "batch svg" 0 "" "$scripts/plot-batch" batch/summary.csv --workspace ws.yaml -o batch.svg
 ok "batch.svg is an SVG" "[ -s batch.svg ] && grep -q '<svg' batch.svg"
 fi
-[ "$part" = figures ] && { echo "$pass passed, $fail failed"; [ "$fail" = 0 ]; exit; }
+if [ "$part" = figures ]; then finish; exit; fi
 
 # Bad input: exit 2, a message naming the file and the column, no figure left.
 cut -d, -f1-6,8- traj.csv > no_ydd.csv
@@ -67,5 +56,4 @@ mkdir -p alone && cp "$scripts/plot-batch" "$scripts/fivebar_plot.py" alone/  # 
 check "no fivebar-plan" 2 "fivebar-plan not found" env FIVEBAR_PLAN= PATH=/usr/bin:/bin alone/plot-batch batch/summary.csv -o e8.png
 ok "no figures from errors" "! ls e*.png e*.jpg >/dev/null 2>&1"
 
-echo "$pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish

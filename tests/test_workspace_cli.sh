@@ -3,19 +3,7 @@
 set -uo pipefail
 bin=$1
 data=$(cd "$(dirname "$0")/../data" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0 pass=0
-check() {  # name, expected exit code, expected stderr text, command...
-  local name=$1 code=$2 text=$3; shift 3
-  "$@" >out.txt 2>err.txt; local got=$?
-  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
-    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
-  else pass=$((pass + 1)); fi
-}
-ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi; }
-no_file() { ok "$1: $2 left behind" "[ ! -e '$2' ] && ! ls '$2'.tmp.* >/dev/null 2>&1"; }
+source "$(dirname "$0")/cli_lib.sh"
 
 check "workspace" 0 "with crossing  aspects #0 #1 #2" "$bin" --workspace -o ws.yaml --curves ws.csv
 ok "yaml format" "grep -q '^format: fivebar-workspace' ws.yaml"
@@ -44,5 +32,4 @@ check "robot" 2 "--robot: " "$bin" --workspace --robot /nonexistent.yaml -o w.ya
 no_file "robot" w.yaml
 check "plan still needs poses" 2 "--start is required (or --workspace" "$bin" --end 0,0.1
 
-echo "$pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish

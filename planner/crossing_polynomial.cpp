@@ -5,7 +5,9 @@
 #include "planner/crossing_polynomial.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -119,105 +121,246 @@ CrossingSystem crossing_system(const CrossingConditions& c, int degree) {
   return s;
 }
 
+namespace {
+
+using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDegree + 1, kMaxDegree + 1>;
+using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDegree + 1, 1>;
+using Index = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxDegree + 1, 1>;
+
+double ipow(double w, int k) {  // w^k, k >= 0, by multiplication (relative error <= k ulp)
+  double p = 1;
+  for (int i = 0; i < k; ++i) p *= w;
+  return p;
+}
+double falling(int j, int d) {  // j! / (j - d)!
+  double f = 1;
+  for (int i = 0; i < d; ++i) f *= (j - i);
+  return f;
+}
+double dpow(int j, int d, double w) { return j < d ? 0.0 : falling(j, d) * ipow(w, j - d); }  // d^d w^j / dw^d
+
+enum class QpFail { none, dependent, not_unique };
+
+// min ½ zᵀH z + gᵀz subject to F z = f (F has full row rank, rows ≤ columns), by the null-space
+// method on unit-column-scaled variables: Fᵀ P = Q [R; 0], z = Q₁ y₁ + Q₂ y₂.
+// Rows and columns are scaled by the size of the terms that make up each entry (f_abs), not by the
+// entries themselves, so an entry that cancels to rounding noise stays negligible and a dependent
+// system shows up as a small pivot.
+QpFail solve_eqp(SmallMat f_mat, SmallMat f_abs, SmallVec f, const SmallMat& h, const SmallVec& g, SmallVec& z,
+                 int& rank) {
+  const int m = static_cast<int>(f_mat.rows()), n = static_cast<int>(f_mat.cols());
+  for (int i = 0; i < m; ++i) {
+    const double nrm = f_abs.row(i).norm();
+    if (nrm > 0) f_mat.row(i) /= nrm, f_abs.row(i) /= nrm, f[i] /= nrm;
+  }
+  SmallVec colscale(n);
+  for (int k = 0; k < n; ++k) {
+    const double nrm = f_abs.col(k).norm();
+    colscale[k] = nrm > 0 ? 1.0 / nrm : 1.0;
+    f_mat.col(k) *= colscale[k];
+  }
+  const SmallMat ft = f_mat.transpose();
+  Eigen::ColPivHouseholderQR<SmallMat> qr(ft);
+  qr.setThreshold(1e-13);
+  rank = static_cast<int>(qr.rank());
+  if (rank < m) return QpFail::dependent;
+  SmallMat qfull = SmallMat::Identity(n, n);
+  qfull.applyOnTheLeft(qr.householderQ());
+  const SmallMat rtop = qr.matrixR().topLeftCorner(m, m);
+  const SmallVec pf = qr.colsPermutation().transpose() * f;
+  const SmallVec y1 = rtop.transpose().template triangularView<Eigen::Lower>().solve(pf);
+  SmallVec y = qfull.leftCols(m) * y1;
+  if (n > m) {
+    const SmallMat hs = colscale.asDiagonal() * h * colscale.asDiagonal();
+    const SmallVec gs = colscale.cwiseProduct(g);
+    const SmallMat nsp = qfull.rightCols(n - m);
+    const SmallMat hr = nsp.transpose() * hs * nsp;
+    Eigen::LLT<SmallMat> llt(hr);
+    const double dmax = hr.diagonal().maxCoeff();
+    if (llt.info() != Eigen::Success || !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 1e-7 * std::sqrt(dmax)))
+      return QpFail::not_unique;
+    y += nsp * llt.solve(-(nsp.transpose() * (hs * y + gs)));
+  }
+  z = colscale.cwiseProduct(y);
+  return QpFail::none;
+}
+
+// One axis: x(w) = Σ c_k w^k with c_0 = xs, c_k = 0 for zero_lo ≤ k ≤ zero_hi (conditions at ts),
+// d^d x/dw^d = g[e][d] at w_e (e = 0: t = 0, e = 1: t = tf; d < r), minimum ∫ ẍ² dw.
+struct AxisProblem {
+  int degree = 8, r = 2, zero_lo = 2, zero_hi = 4;
+  double w[2] = {-1, 1};
+  double xs = 0;
+  double g[2][3] = {{0, 0, 0}, {0, 0, 0}};
+};
+
+// Solving the conditions as one system loses digits when ts nears 0 or tf: the end next to ts
+// (w_n, |w_n| = σ ≪ 1) and the conditions at ts form a cluster, and in any fixed basis (monomial,
+// Chebyshev) the scaled system has condition ~σ^-(r + zero count) (1e12 at σ = 1e-3 with the
+// defaults). The cluster is solved on its own instead: in u_k = c_k σ^k its r rows are σ-free
+// small integer matrices, so the r lowest free coefficients c_L follow as c_L = α + Γ c_H with
+// Γ_ih ∝ σ^(h - L_i) ≤ 1, exactly and without cancellation. The far end (|w_f| = 1) and the
+// minimum ∫ ẍ² then fix the remaining c_H in a well-scaled system.
+QpFail solve_axis(const AxisProblem& p, SmallVec& c, int& rank) {
+  const int n = p.degree, r = p.r;
+  Index u(n);
+  int nu = 0;
+  for (int k = 1; k <= n; ++k)
+    if (k < p.zero_lo || k > p.zero_hi) u[nu++] = k;
+  c.setZero(n + 1);
+  c[0] = p.xs;
+  for (int k = p.zero_lo; k <= std::min(p.zero_hi, n); ++k) c[k] = 0.0;
+  rank = 0;
+  if (nu < 2 * r) return QpFail::dependent;
+  const int near = std::abs(p.w[0]) <= std::abs(p.w[1]) ? 0 : 1, far = 1 - near;
+  const double wn = p.w[near], wf = p.w[far], sigma = std::abs(wn), sg = wn < 0 ? -1.0 : 1.0;
+  const int nh = nu - r;
+  // Cluster rows scaled by σ^d, in u_k = c_k σ^k: Σ_k u_k k!/(k-d)! sg^(k-d) = σ^d (g_d - [d = 0] xs).
+  SmallMat a(r, r), rhs(r, nh + 1);
+  for (int d = 0; d < r; ++d) {
+    for (int i = 0; i < r; ++i) a(d, i) = dpow(u[i], d, sg);
+    for (int h = 0; h < nh; ++h) rhs(d, 1 + h) = dpow(u[r + h], d, sg);
+    rhs(d, 0) = ipow(sigma, d) * (p.g[near][d] - (d == 0 ? p.xs : 0.0));
+  }
+  Eigen::FullPivLU<SmallMat> lu(a);
+  if (!lu.isInvertible()) return QpFail::dependent;  // never for the criteria here (det = m(m-1) or similar)
+  const SmallMat sol = lu.solve(rhs);
+  SmallVec alpha(r);
+  SmallMat gamma(r, nh);
+  for (int i = 0; i < r; ++i) {
+    const double inv = 1.0 / ipow(sigma, u[i]);
+    alpha[i] = sol(i, 0) * inv;
+    for (int h = 0; h < nh; ++h) gamma(i, h) = -sol(i, 1 + h) * ipow(sigma, u[r + h] - u[i]);
+  }
+  // Far rows over c_H with c_L substituted.
+  SmallMat fm(r, nh), fabs(r, nh);
+  SmallVec fv(r);
+  for (int d = 0; d < r; ++d) {
+    fv[d] = p.g[far][d] - (d == 0 ? p.xs : 0.0);
+    for (int i = 0; i < r; ++i) fv[d] -= dpow(u[i], d, wf) * alpha[i];
+    for (int h = 0; h < nh; ++h) {
+      double e = dpow(u[r + h], d, wf), mag = std::abs(e);
+      for (int i = 0; i < r; ++i) {
+        const double t = dpow(u[i], d, wf) * gamma(i, h);
+        e += t;
+        mag += std::abs(t);
+      }
+      fm(d, h) = e;
+      fabs(d, h) = mag;
+    }
+  }
+  // ∫ ẍ² dw over the free coefficients, then over c_H: c_U = P c_H + β, P = [Γ; I], β = [α; 0].
+  SmallMat q(nu, nu);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nu; ++j) {
+      const int ki = u[i], kj = u[j];
+      if (ki < 2 || kj < 2) {
+        q(i, j) = 0;
+        continue;
+      }
+      const int e = ki + kj - 3;
+      q(i, j) = falling(ki, 2) * falling(kj, 2) * (ipow(p.w[1], e) - ipow(p.w[0], e)) / e;
+    }
+  SmallMat pm = SmallMat::Zero(nu, nh);
+  pm.topRows(r) = gamma;
+  pm.bottomRows(nh).setIdentity();
+  SmallVec beta = SmallVec::Zero(nu);
+  beta.head(r) = alpha;
+  const SmallMat hh = pm.transpose() * q * pm;
+  const SmallVec gh = pm.transpose() * (q * beta);
+  SmallVec ch;
+  int far_rank = 0;
+  const QpFail fail = solve_eqp(fm, fabs, fv, hh, gh, ch, far_rank);
+  rank = r + far_rank;
+  if (fail != QpFail::none) return fail;
+  const SmallVec cl = alpha + gamma * ch;
+  for (int i = 0; i < r; ++i) c[u[i]] = cl[i];
+  for (int h = 0; h < nh; ++h) c[u[r + h]] = ch[h];
+  return QpFail::none;
+}
+
+}  // namespace
+
 Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degree) {
   using R = Result<CrossingPolynomial>;
   if (degree < 1 || degree > kMaxDegree)
     return R::failure(Status::bad_input, "--degree",
                       "degree " + std::to_string(degree) + " is outside 1.." + std::to_string(kMaxDegree));
-  const CrossingSystem s = crossing_system(c, degree);
-  const int n = static_cast<int>(s.e.cols()), m = static_cast<int>(s.e.rows());
-  if (m > n)
+  const int m = condition_count(c), ncoef = 2 * (degree + 1);
+  if (m > ncoef)
     return R::failure(Status::ill_posed, "--degree",
-                      "degree " + std::to_string(degree) + " has " + std::to_string(n) + " coefficients for " +
+                      "degree " + std::to_string(degree) + " has " + std::to_string(ncoef) + " coefficients for " +
                           std::to_string(m) + " conditions");
-  // Conditions at ts fix single coefficients (x(ts) = c0, ẍ(ts) ∝ c2, ...): set those exactly and
-  // eliminate them, so they hold to the last bit.
-  DynVector coeffs = DynVector::Zero(n);
-  Eigen::Matrix<int, Eigen::Dynamic, 1, 0, 2 * (kMaxDegree + 1), 1> fixed = decltype(fixed)::Zero(n);
-  Eigen::Matrix<int, Eigen::Dynamic, 1, 0, 2 * (kMaxDegree + 1), 1> single_row = decltype(single_row)::Zero(m);
-  for (int i = 0; i < m; ++i) {
-    int nz = 0, at = -1;
-    for (int j = 0; j < n; ++j)
-      if (s.e(i, j) != 0.0) ++nz, at = j;
-    if (nz == 1 && !fixed[at]) {
-      fixed[at] = 1;
-      single_row[i] = 1;
-      coeffs[at] = s.r[i] / s.e(i, at);
-    }
+  const double tsc = std::max(c.ts, c.tf - c.ts);
+  // The axes decouple: per axis for wp-zero; for the reciprocal criterion in the frame (t_s, t_s⊥),
+  // where it reads c_k·t_s = 0 (k = 2..2+N) and leaves the t_s⊥ component free. The boundary
+  // conditions and ∫‖ẍ‖² are the same in any orthonormal frame.
+  Vec2 e0(1, 0), e1(0, 1);
+  if (c.criterion == Criterion::reciprocal) {
+    const double len = c.null_direction.norm();
+    if (!(len > 0) || !std::isfinite(len))
+      return R::failure(Status::bad_input, "null_direction", "t_s must be a finite non-zero vector");
+    e0 = c.null_direction / len;
+    e1 = perp(e0);
   }
-  const int nf = fixed.sum(), mr = m - single_row.sum(), nr = n - nf;
-  // Reduced system over the remaining coefficients, columns scaled to unit norm.
-  DynMatrix e(mr, nr);
-  DynVector r(mr);
-  Eigen::Matrix<int, Eigen::Dynamic, 1, 0, 2 * (kMaxDegree + 1), 1> cols(nr);
-  for (int j = 0, k = 0; j < n; ++j)
-    if (!fixed[j]) cols[k++] = j;
-  for (int i = 0, row = 0; i < m; ++i) {
-    if (single_row[i]) continue;
-    r[row] = s.r[i] - s.e.row(i).dot(coeffs);
-    for (int k = 0; k < nr; ++k) e(row, k) = s.e(i, cols[k]);
-    ++row;
-  }
-  DynVector colscale(nr);
-  for (int k = 0; k < nr; ++k) {
-    const double nrm = e.col(k).norm();
-    colscale[k] = nrm > 0 ? 1.0 / nrm : 1.0;
-    e.col(k) *= colscale[k];
-  }
-  // Eᵀ P = Q [R; 0]: particular solution from R, null space from the trailing columns of Q.
-  const DynMatrix et = e.transpose();
-  Eigen::ColPivHouseholderQR<DynMatrix> qr(et);
-  qr.setThreshold(1e-13);
-  if (qr.rank() < mr)
-    return R::failure(Status::ill_posed, "--t-cross",
-                      "the " + std::to_string(m) + " crossing conditions are dependent at degree " +
-                          std::to_string(degree) + " with t_s/t_f = " + std::to_string(c.ts / c.tf) + " (rank " +
-                          std::to_string(qr.rank() + m - mr) + "); raise --degree or move t_s towards t_f/2");
-  DynMatrix qfull = DynMatrix::Identity(nr, nr);
-  qfull.applyOnTheLeft(qr.householderQ());
-  const DynMatrix rtop = qr.matrixR().topLeftCorner(mr, mr);
-  const DynVector pr = qr.colsPermutation().transpose() * r;
-  const DynVector y1 = rtop.transpose().template triangularView<Eigen::Lower>().solve(pr);
-  DynVector u = qfull.leftCols(mr) * y1;  // scaled reduced coefficients
-  if (nr > mr) {
-    // Minimum ∫‖ẍ‖² over the null space: Q in the reduced, scaled coordinates.
-    DynMatrix qr_cost(nr, nr);
-    DynVector lin(nr);
-    const DynVector qc = s.q * coeffs;  // cross term with the fixed coefficients
-    for (int a = 0; a < nr; ++a) {
-      lin[a] = qc[cols[a]] * colscale[a];
-      for (int b = 0; b < nr; ++b) qr_cost(a, b) = s.q(cols[a], cols[b]) * colscale[a] * colscale[b];
-    }
-    const DynMatrix nsp = qfull.rightCols(nr - mr);
-    const DynMatrix h = nsp.transpose() * qr_cost * nsp;
-    Eigen::LLT<DynMatrix> llt(h);
-    const double dmax = h.diagonal().maxCoeff();
-    if (llt.info() != Eigen::Success ||
-        !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 1e-7 * std::sqrt(dmax)))
+  SmallVec coef[2];
+  for (int axis = 0; axis < 2; ++axis) {
+    const Vec2& e = axis == 0 ? e0 : e1;
+    AxisProblem ap;
+    ap.degree = degree;
+    ap.r = c.rest_acceleration ? 3 : 2;
+    const bool zeros = c.criterion == Criterion::wp_zero || axis == 0;
+    ap.zero_lo = 2;
+    ap.zero_hi = zeros ? 2 + c.vanish : 1;
+    ap.w[0] = -c.ts / tsc;
+    ap.w[1] = (c.tf - c.ts) / tsc;
+    ap.xs = e.dot(c.singular);
+    ap.g[0][0] = e.dot(c.start);
+    ap.g[0][1] = e.dot(c.start_velocity) * tsc;
+    ap.g[1][0] = e.dot(c.end);
+    ap.g[1][1] = e.dot(c.end_velocity) * tsc;
+    int rank = 0;
+    const QpFail fail = solve_axis(ap, coef[axis], rank);
+    if (fail == QpFail::dependent)
+      return R::failure(Status::ill_posed, "--t-cross",
+                        "the " + std::to_string(m) + " crossing conditions are dependent at degree " +
+                            std::to_string(degree) + " with t_s/t_f = " + std::to_string(c.ts / c.tf) + " (the " +
+                            std::to_string(2 * ap.r) + " boundary conditions of axis " + std::to_string(axis + 1) +
+                            " have rank " + std::to_string(rank) + "); raise --degree");
+    if (fail == QpFail::not_unique)
       return R::failure(Status::ill_posed, "--degree",
                         "minimum acceleration does not fix the free coefficients uniquely at degree " +
                             std::to_string(degree));
-    const DynVector z = llt.solve(-(nsp.transpose() * (qr_cost * u + lin)));
-    u += nsp * z;
   }
-  for (int k = 0; k < nr; ++k) coeffs[cols[k]] = u[k] * colscale[k];
-  // The monomial basis loses digits when ts nears 0 or tf (coefficients grow like 1/σ^k): check
-  // every condition against the size of its terms and refuse an inaccurate answer.
+  DynVector coeffs(ncoef);
+  for (int k = 0; k <= degree; ++k) {
+    const Vec2 ck = k == 0                              ? c.singular
+                    : c.criterion == Criterion::wp_zero ? Vec2(coef[0][k], coef[1][k])
+                                                        : Vec2(coef[0][k] * e0 + coef[1][k] * e1);
+    coeffs[k] = ck.x();
+    coeffs[degree + 1 + k] = ck.y();
+  }
+  if (!coeffs.allFinite())
+    return R::failure(Status::ill_posed, "--t-cross",
+                      "t_s/t_f = " + sci(c.ts / c.tf) + " is so close to an end that the polynomial's coefficients overflow");
+  // Every condition against the size of its own terms (componentwise): the floor is the rounding
+  // of the terms themselves, ~deg·1e-16; a failure here is a solver defect, never a user error.
+  const CrossingSystem s = crossing_system(c, degree);
   for (int i = 0; i < m; ++i) {
     double terms = std::abs(s.r[i]);
-    for (int j = 0; j < n; ++j) terms = std::max(terms, std::abs(s.e(i, j) * coeffs[j]));
+    for (int j = 0; j < ncoef; ++j) terms = std::max(terms, std::abs(s.e(i, j) * coeffs[j]));
     const double resid = std::abs(s.e.row(i).dot(coeffs) - s.r[i]);
-    if (!(resid <= 1e-9 * std::max(terms, 1e-3)))
+    if (!(resid <= 1e-9 * terms))
       return R::failure(Status::ill_posed, "--t-cross",
                         "the crossing conditions cannot be met accurately at t_s/t_f = " +
                             std::to_string(c.ts / c.tf) + " with degree " + std::to_string(degree) + " and " +
                             std::to_string(c.vanish) + " vanishing derivatives (relative residual " +
-                            sci(resid / std::max(terms, 1e-3)) + "); move t_s towards t_f/2 or lower --vanish");
+                            sci(resid / terms) + " in condition " + std::to_string(i + 1) + ")");
   }
   CrossingPolynomial p;
   p.ts = c.ts;
   p.tf = c.tf;
-  p.tscale = s.tscale;
+  p.tscale = tsc;
   p.cx = coeffs.head(degree + 1);
   p.cy = coeffs.tail(degree + 1);
   return R::success(p);

@@ -70,23 +70,134 @@ TEST(CrossingPolynomial, AllConditionsHoldForEveryCrossingTime) {
   }
 }
 
-TEST(CrossingPolynomial, ExtremeCrossingTimesAreSolvedExactlyOrRefused) {
-  // The monomial basis around ts loses digits as ts nears 0 or tf: the solver either meets every
-  // condition to 1e-9 of its terms (checked inside solve_crossing) or refuses with ill_posed.
-  int solved = 0, refused = 0;
-  for (double sigma : {0.001, 0.005, 0.01, 0.02, 0.98, 0.99, 0.995, 0.999}) {
-    const Result<CrossingPolynomial> r = solve_crossing(conditions(sigma, 1.0), 8);
-    if (r.ok()) {
-      ++solved;
-      EXPECT_NEAR(r.value.derivative(0, 0).x(), 0.1, 1e-9 * std::max(1.0, r.value.cx.cwiseAbs().maxCoeff()));
-    } else {
-      ++refused;
-      EXPECT_EQ(r.error.status, Status::ill_posed);
-      EXPECT_EQ(r.error.input, "--t-cross");
-      EXPECT_NE(r.error.message.find("move t_s towards t_f/2"), std::string::npos) << r.error.message;
+namespace {
+
+// Conditions of the second robot (data/fivebar_small.yaml): across its best-conditioned locus point
+// along t_s (as in Plan.SecondRobotGeometryPlansToo).
+NearestLocusPoint small_robot_crossing(const Robot& robot) {
+  const auto curves = type2_locus(robot.geometry, robot.working_mode);
+  const LocusCurve* longest = &curves.at(0);
+  for (const auto& c : curves)
+    if (c.points.size() > longest->points.size()) longest = &c;
+  NearestLocusPoint best;
+  double best_cb = 1e300;
+  for (size_t i = 0; i < longest->points.size(); i += 10) {
+    const NearestLocusPoint n = nearest_locus_point(robot.geometry, robot.working_mode, longest->points[i]);
+    const double cb = cond_b(robot.geometry, n.pose);
+    if (n.found && cb < best_cb) best_cb = cb, best = n;
+  }
+  return best;
+}
+
+// d^order/dt^order of the polynomial at t, and the sum of the magnitudes of the terms Horner adds
+// up for it: floating-point evaluation of Σ c_k w^k errs by at most ~2·deg·2^-53 times that sum
+// (Higham, Accuracy and Stability, eq. 5.3), so no representation in this basis can do better.
+std::pair<Vec2, Vec2> value_and_terms(const CrossingPolynomial& p, double t, int order) {
+  const double w = (t - p.ts) / p.tscale;
+  Vec2 terms = Vec2::Zero();
+  for (int k = order; k <= p.degree(); ++k) {
+    double f = 1;
+    for (int j = 0; j < order; ++j) f *= (k - j);
+    terms += f * std::pow(std::abs(w), k - order) * Vec2(std::abs(p.cx[k]), std::abs(p.cy[k]));
+  }
+  return {p.derivative(t, order), terms / std::pow(p.tscale, order)};
+}
+
+// 1e-12 of the terms: 300 times the measured worst case (3.5e-14 over all criteria, degrees 8..14
+// and t_s/t_f in [1e-3, 0.999]) and 3 orders below the 1e-9; above the ~3e-15 floor.
+constexpr double kTermTol = 1e-12;
+void expect_holds(const CrossingPolynomial& p, double t, int order, const Vec2& want, const char* what) {
+  const auto [v, terms] = value_and_terms(p, t, order);
+  for (int axis = 0; axis < 2; ++axis)
+    EXPECT_LE(std::abs(v[axis] - want[axis]), kTermTol * std::max(terms[axis], std::abs(want[axis])))
+        << what << " axis " << axis << " at ts/tf = " << p.ts / p.tf << " (value " << v[axis] << ", terms "
+        << terms[axis] << ")";
+}
+
+}  // namespace
+
+TEST(CrossingPolynomial, EveryCrossingTimeFromOnePermilleToTheEndIsSolvedAccurately) {
+  // ts/tf from 1e-3 to 0.999 on the bundled example and on the second robot, with and without
+  // rest acceleration, both criteria: every condition holds to 1e-12 of its own terms (so the
+  // start pose next to an early ts holds to ~1e-14 m although the polynomial swings ~1e11 m away
+  // later, which is the physics: see the README), and the conditions at ts are exact.
+  const Robot small = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const NearestLocusPoint sp = small_robot_crossing(small);
+  const Vec2 sdir = null_direction(matrix_a(sp.pose));
+  std::vector<CrossingConditions> bases;
+  bases.push_back(conditions(0.5, 1.0));
+  CrossingConditions sc = conditions(0.5, 1.0);
+  sc.start = sp.pose.c - 0.02 * sdir;
+  sc.singular = sp.pose.c;
+  sc.end = sp.pose.c + 0.02 * sdir;
+  sc.tf = 0.8;
+  bases.push_back(sc);
+  int solved = 0;
+  for (const CrossingConditions& base : bases)
+    for (int variant = 0; variant < 3; ++variant)
+      for (double sigma : {1e-3, 2e-3, 5e-3, 0.01, 0.02, 0.05, 0.1, 0.3, 0.5, 0.7, 0.9, 0.95, 0.98, 0.99, 0.995, 0.998,
+                           0.999}) {
+        CrossingConditions c = base;
+        c.ts = sigma * c.tf;
+        c.rest_acceleration = variant == 1;
+        if (variant == 2) c.criterion = Criterion::reciprocal, c.null_direction = sdir;
+        const Result<CrossingPolynomial> r = solve_crossing(c, default_degree(c));
+        ASSERT_TRUE(r.ok()) << sigma << ": " << r.error.message;
+        ++solved;
+        const CrossingPolynomial& p = r.value;
+        expect_holds(p, 0, 0, c.start, "x(0)");
+        expect_holds(p, c.tf, 0, c.end, "x(tf)");
+        expect_holds(p, 0, 1, Vec2::Zero(), "xd(0)");
+        expect_holds(p, c.tf, 1, Vec2::Zero(), "xd(tf)");
+        if (c.rest_acceleration) {
+          expect_holds(p, 0, 2, Vec2::Zero(), "xdd(0)");
+          expect_holds(p, c.tf, 2, Vec2::Zero(), "xdd(tf)");
+        }
+        // At ts the conditions are single coefficients in w and hold exactly.
+        EXPECT_EQ(p.cx[0], c.singular.x());
+        EXPECT_EQ(p.cy[0], c.singular.y());
+        for (int k = 2; k <= 4; ++k) {
+          const Vec2 ck(p.cx[k], p.cy[k]);
+          if (c.criterion == Criterion::wp_zero) {
+            EXPECT_EQ(ck.x(), 0.0);
+            EXPECT_EQ(ck.y(), 0.0);
+          } else {
+            EXPECT_LE(std::abs(sdir.dot(ck)), 1e-15 * ck.norm()) << k;  // t_sᵀ dⁱw_p/dtⁱ = 0 (eq. 7-8)
+          }
+        }
+      }
+  EXPECT_EQ(solved, 2 * 3 * 17);
+}
+
+TEST(CrossingPolynomial, TheAnswerIsUniqueLinearInTheDataAndTimeSymmetric) {
+  // A unique minimiser of ∫‖ẍ‖² under linear conditions is a linear function of the data: the
+  // solution for the sum of two requests is the sum of the solutions. And reversing time
+  // (start <-> end, ts -> tf - ts) must give the same polynomial read backwards, although the
+  // solver then meets the cluster of conditions at the other end.
+  for (double sigma : {1e-3, 0.01, 0.1, 0.5, 0.9, 0.999}) {
+    CrossingConditions a = conditions(sigma, 1.0), b = conditions(sigma, 1.0), ab = conditions(sigma, 1.0);
+    b.start = Vec2(-0.02, 0.17), b.singular = Vec2(0.01, 0.21), b.end = Vec2(0.05, 0.25);
+    ab.start = a.start + b.start, ab.singular = a.singular + b.singular, ab.end = a.end + b.end;
+    const CrossingPolynomial pa = solve_crossing(a, 8).value, pb = solve_crossing(b, 8).value;
+    const Result<CrossingPolynomial> pab = solve_crossing(ab, 8);
+    ASSERT_TRUE(pab.ok()) << pab.error.message;
+    for (int k = 0; k <= 8; ++k) {
+      const double scale = std::abs(pa.cx[k]) + std::abs(pb.cx[k]) + std::abs(pa.cy[k]) + std::abs(pb.cy[k]);
+      EXPECT_LE(std::abs(pa.cx[k] + pb.cx[k] - pab.value.cx[k]), 1e-12 * scale) << sigma << " x" << k;
+      EXPECT_LE(std::abs(pa.cy[k] + pb.cy[k] - pab.value.cy[k]), 1e-12 * scale) << sigma << " y" << k;
+    }
+    CrossingConditions rev = a;
+    std::swap(rev.start, rev.end);
+    rev.ts = 1.0 - sigma;
+    const Result<CrossingPolynomial> pr = solve_crossing(rev, 8);
+    ASSERT_TRUE(pr.ok()) << pr.error.message;
+    for (double t : {0.0, 0.3 * sigma, sigma, 0.5, 0.9, 1.0}) {
+      const auto [v, terms] = value_and_terms(pa, t, 0);
+      const Vec2 back = pr.value.derivative(1.0 - t, 0);
+      for (int axis = 0; axis < 2; ++axis)
+        EXPECT_LE(std::abs(back[axis] - v[axis]), kTermTol * std::max(terms[axis], 1e-3)) << sigma << " t " << t;
     }
   }
-  EXPECT_EQ(solved + refused, 8);
 }
 
 TEST(CrossingPolynomial, DegreeSevenIsSingularAtHalfTimeAsNotesSay) {

@@ -132,6 +132,18 @@ Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
   const double inv_l12 = 1.0 / (g.l1 * g.l2 * g.l1 * g.l2), inv_l43 = 1.0 / (g.l4 * g.l3 * g.l4 * g.l3);
   const double min_sin2_allowed = 1.0 / (robot.control.max_cond_b * robot.control.max_cond_b);
   double min_sin2 = 1.0;
+  bool in_run = false, ts_run_done = false;
+  int run_start = 0;
+  Vec2 run_pose = Vec2::Zero();
+  double run_peak = 0, run_peak_t = 0;
+  auto graze = [&](double t, double t_end) {
+    return R::failure(Status::validation_failed, "trajectory",
+                      fmt("at t = %.4f s the path ", t) + "comes close to the Type 2 locus at " + point(run_pose) +
+                          " without crossing it: cond(A) exceeds cond_threshold " +
+                          fmt("%g", robot.control.cond_threshold) + fmt(" until t = %.4f s", t_end) +
+                          fmt(" (peak %.4g", run_peak) + fmt(" at t = %.4f s)", run_peak_t) +
+                          fmt(", away from the crossing at t_s = %g s; it may exceed it only around t_s", rq.t_cross));
+  };
   for (int i = 0; i <= n; ++i) {
     const double t = i * dt;
     Vec2 x, v, a;
@@ -152,7 +164,22 @@ Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
                             fmt(", too close to a Type 1 singularity: cond(B) = %.3g", cb) +
                             fmt(" > max_cond_b %g", robot.control.max_cond_b));
     }
-    if (cond_exceeds(matrix_a(r.pose), robot.control.cond_threshold)) ck.time_reduced += (i == 0 || i == n) ? dt / 2 : dt;
+    const bool high = cond_exceeds(matrix_a(r.pose), robot.control.cond_threshold);
+    if (high) ck.time_reduced += (i == 0 || i == n) ? dt / 2 : dt;
+    // cond(A) above the threshold must be a single interval around ts (the crossing): a run of
+    // high cond(A) anywhere else is a near-graze of the locus, where the reduced model would take
+    // over without a crossing and with w_p ≠ 0. (A run that crosses is reported as a crossing.)
+    if (high) {
+      const double ca = cond(matrix_a(r.pose));
+      if (!in_run) in_run = true, run_start = i, run_pose = x, run_peak = 0;
+      if (ca > run_peak) run_peak = ca, run_peak_t = t;
+    }
+    if (in_run && (!high || i == n)) {
+      in_run = false;
+      const double t_end = high ? t : t - dt;
+      if (run_start * dt - dt <= rq.t_cross && rq.t_cross <= t_end + dt && !ts_run_done) ts_run_done = true;
+      else return graze(run_start * dt, t_end);
+    }
     const int s = assembly_sign(r.pose);
     if (s != 0 && s != sign) {
       ++ck.crossings;

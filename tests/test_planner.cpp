@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "io/robot_file.hpp"
 #include "model/singularity.hpp"
@@ -289,6 +290,13 @@ TEST(Plan, BundledExamplePlansValidatesAndSamples) {
     EXPECT_TRUE(x.tau.allFinite());
   }
   EXPECT_GT(reduced, 0);
+  // The reduced model is used in one interval only, around ts (no near-graze elsewhere).
+  int first = -1, last = -1;
+  for (int k = 0; k < static_cast<int>(s.size()); ++k)
+    if (s[k].model == 2) last = k, first = first < 0 ? k : first;
+  EXPECT_EQ(last - first + 1, reduced);
+  EXPECT_LE(first, 500);
+  EXPECT_GE(last, 500);
   // The sample at ts is on the locus, in the reduced model, with zero platform acceleration.
   const Sample& mid = s[500];
   EXPECT_EQ(mid.model, 2);
@@ -409,4 +417,46 @@ TEST(Plan, SecondRobotGeometryPlansToo) {
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_EQ(r.value.check.crossings, 1);
   EXPECT_EQ(r.value.start_assembly, -r.value.end_assembly);
+}
+
+TEST(Plan, NearGrazeOfTheLocusAwayFromTsIsRejected) {
+  // With ts = 0.158 s the bundled example crosses at ts and later swings back to within cond(A) ≈ 30
+  // of the locus (t ≈ 0.68 s) without crossing it: one crossing, but a second interval in the
+  // reduced model, where w_p ≠ 0. The grid check must reject it and say where.
+  const Robot robot = ifma();
+  PlanRequest rq = example();
+  rq.t_cross = 0.158;
+  const Result<Plan> r = plan(robot, rq);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.status, Status::validation_failed);
+  EXPECT_EQ(r.error.input, "trajectory");
+  EXPECT_NE(r.error.message.find("comes close to the Type 2 locus"), std::string::npos) << r.error.message;
+  EXPECT_NE(r.error.message.find("without crossing it"), std::string::npos) << r.error.message;
+  double t = 0;
+  ASSERT_EQ(std::sscanf(r.error.message.c_str(), "at t = %lf s", &t), 1) << r.error.message;
+  EXPECT_GT(t, 0.6);
+  EXPECT_LT(t, 0.75);
+  // Independently: on the same polynomial cond(A) first exceeds the threshold at the reported grid
+  // time, in the end's assembly mode (no second crossing there).
+  CrossingConditions c = conditions(0.158, 1.0);
+  const CrossingPolynomial p = solve_crossing(c, 8).value;
+  auto cond_at = [&](double tt, int& sign) {
+    const IkmResult ik = inverse_kinematics(robot.geometry, robot.working_mode, p.derivative(tt, 0));
+    sign = assembly_sign(ik.pose);
+    return cond(matrix_a(ik.pose));
+  };
+  int sign = 0, sign_before = 0;
+  EXPECT_GT(cond_at(t, sign), robot.control.cond_threshold);
+  EXPECT_LE(cond_at(t - 1e-4, sign_before), robot.control.cond_threshold);
+  const IkmResult end = inverse_kinematics(robot.geometry, robot.working_mode, c.end);
+  EXPECT_EQ(sign, assembly_sign(end.pose));
+  EXPECT_EQ(sign_before, sign);
+  // Without the graze (a threshold it never reaches) the same path has exactly one crossing, at ts:
+  // before this check the planner accepted it and only counted the graze in time_reduced.
+  Robot lax = robot;
+  lax.control.cond_threshold = 1e6;
+  const Result<Plan> ok = plan(lax, rq);
+  ASSERT_TRUE(ok.ok()) << ok.error.message;
+  EXPECT_EQ(ok.value.check.crossings, 1);
+  EXPECT_NEAR(ok.value.check.crossing_time, 0.158, 1e-4);
 }

@@ -21,6 +21,13 @@ struct CrossingPolynomial {
   int degree() const { return static_cast<int>(cx.size()) - 1; }
   // Position, velocity, acceleration at t (Horner; no allocation).
   void evaluate(double t, Vec2& x, Vec2& v, Vec2& a) const;
+  // Position only (Horner; no allocation).
+  Vec2 position(double t) const {
+    const double w = (t - ts) / tscale;
+    double px = 0, py = 0;
+    for (int k = degree(); k >= 0; --k) px = px * w + cx[k], py = py * w + cy[k];
+    return Vec2(px, py);
+  }
   // d^order x / dt^order at t.
   Vec2 derivative(double t, int order) const;
 };

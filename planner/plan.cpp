@@ -39,6 +39,202 @@ std::string reach_message(const Geometry& g, WorkingMode mode, const Vec2& c, co
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
+// The grid check (README "What the planner checks") at every point t_i = i dt of a ≥ 10 kHz grid,
+// in time order, first violation reported. Two passes keep it exact and cheap:
+//  1. Reachability and Type 1 clearance at every point from |C - pivot|² alone: with θ the angle
+//     between the proximal and distal link, |C - pivot|² = lp² + ld² + 2 lp ld cos θ, so
+//     sin²θ = 1 - cos²θ (no IKM, no square root); unreachable points have |cos θ| > 1.
+//  2. det A (its sign: the crossings) and cond(A) > threshold ⇔ |det A| < (l2² + l3²)/(c + 1/c)
+//     (‖A‖_F² = l2² + l3²) need the IKM: evaluated every kStride points. Between two such nodes
+//     every grid point has the nodes' sign and |det A| above that bound whenever
+//     (|det_a| - D) + (|det_b| - D) > L h, with L a bound of |d det A/dt| on the interval:
+//     d det A/dt = (v - Ḃ)×(C - D) + (C - B)×(v - Ḋ), |Ḃ| = l1|q̇1| ≤ |v| / sin θ1 (A v = B q̇), so
+//     L = |v|max (l3 (1 + 1/sin θ1,min) + l2 (1 + 1/sin θ2,min)), with |v|max from the nodes' speeds
+//     plus max|ẍ|·h/2 and sin θ_min from the nodes' cos θ plus its largest change over h/2.
+//     Otherwise every point of the interval is evaluated, as before.
+constexpr int kStride = 16;
+
+struct GridNode {
+  double t = 0;
+  Vec2 x = Vec2::Zero(), v = Vec2::Zero();
+  Pose pose;
+  double det = 0;
+  bool high = false;
+};
+
+Error validate(const Robot& robot, Plan& out) {
+  const Geometry& g = robot.geometry;
+  const WorkingMode mode = out.mode;
+  const PlanRequest& rq = out.request;
+  const CrossingPolynomial& poly = out.poly;
+  const ControlParams& cp = robot.control;
+  auto fail = [](std::string m) { return Error{Status::validation_failed, "trajectory", std::move(m)}; };
+  const int n = static_cast<int>(std::ceil(rq.duration * rq.grid_rate));
+  const double dt = rq.duration / n;
+  PlanCheck& ck = out.check;
+  const double min_sin2_allowed = 1.0 / (cp.max_cond_b * cp.max_cond_b);
+  struct Leg {
+    Vec2 pivot;
+    double lp, ld, mid, inv2, inner, outer;
+  };
+  const Leg legs[2] = {
+      {joint_a(g), g.l1, g.l2, g.l1 * g.l1 + g.l2 * g.l2, 1.0 / (2 * g.l1 * g.l2), std::abs(g.l1 - g.l2), g.l1 + g.l2},
+      {joint_e(g), g.l4, g.l3, g.l4 * g.l4 + g.l3 * g.l3, 1.0 / (2 * g.l4 * g.l3), std::abs(g.l4 - g.l3), g.l4 + g.l3}};
+
+  // Pass 1: every point, reachability and sin²θ ≥ 1/max_cond_b² per leg. Blocks of kBlock points
+  // with independent Horner chains (the loop is otherwise latency-bound).
+  constexpr int kBlock = 8;
+  const int deg = poly.degree();
+  const double* cx = poly.cx.data();
+  const double* cy = poly.cy.data();
+  int first_bad = -1;
+  double d2min[2] = {1e300, 1e300}, d2max[2] = {0, 0}, min_sin2 = 1.0;
+  for (int i0 = 0; i0 <= n && first_bad < 0; i0 += kBlock) {
+    const int m = std::min(kBlock, n + 1 - i0);
+    double px[kBlock], py[kBlock], w[kBlock], s2[kBlock];
+    for (int j = 0; j < kBlock; ++j) {
+      w[j] = ((i0 + j) * dt - poly.ts) / poly.tscale;  // as CrossingPolynomial::position
+      px[j] = cx[deg];
+      py[j] = cy[deg];
+    }
+    for (int k = deg - 1; k >= 0; --k)
+      for (int j = 0; j < kBlock; ++j) px[j] = px[j] * w[j] + cx[k], py[j] = py[j] * w[j] + cy[k];
+    for (int j = 0; j < kBlock; ++j) {
+      s2[j] = 1.0;
+      for (int l = 0; l < 2; ++l) {
+        const double ex = px[j] - legs[l].pivot.x(), ey = py[j] - legs[l].pivot.y();
+        const double d2 = ex * ex + ey * ey;
+        const double c = (d2 - legs[l].mid) * legs[l].inv2;
+        s2[j] = std::min(s2[j], 1.0 - c * c);
+        if (j < m) d2min[l] = std::min(d2min[l], d2), d2max[l] = std::max(d2max[l], d2);
+      }
+    }
+    for (int j = 0; j < m; ++j) {
+      min_sin2 = std::min(min_sin2, s2[j]);
+      if (s2[j] < min_sin2_allowed) {
+        first_bad = i0 + j;
+        break;
+      }
+    }
+  }
+  // Pass 2 on the points before the first pass-1 violation.
+  const int last = first_bad < 0 ? n : first_bad - 1;
+  int sign = out.start_assembly;
+  bool in_run = false, ts_run_done = false;
+  int run_start = 0;
+  Vec2 run_pose = Vec2::Zero();
+  double run_peak = 0, run_peak_t = 0;
+  const double det_bound = (g.l2 * g.l2 + g.l3 * g.l3) / (cp.cond_threshold + 1.0 / cp.cond_threshold);
+  const double det_eps = 1e-12 * g.l2 * g.l3;  // rounding of det A and of the bound
+  auto node = [&](int i, GridNode& nd) {
+    nd.t = i * dt;
+    Vec2 a;
+    poly.evaluate(nd.t, nd.x, nd.v, a);
+    nd.pose = inverse_kinematics_elbows(g, mode, nd.x).pose;  // reachable: pass 1 checked it
+    nd.det = det_a(nd.pose);
+    nd.high = cond_exceeds(matrix_a(nd.pose), cp.cond_threshold);
+  };
+  auto graze = [&](double t, double t_end) {
+    return fail(fmt("at t = %.4f s the path ", t) + "comes close to the Type 2 locus at " + point(run_pose) +
+                " without crossing it: cond(A) exceeds cond_threshold " + fmt("%g", cp.cond_threshold) +
+                fmt(" until t = %.4f s", t_end) + fmt(" (peak %.4g", run_peak) + fmt(" at t = %.4f s)", run_peak_t) +
+                fmt(", away from the crossing at t_s = %g s; it may exceed it only around t_s", rq.t_cross));
+  };
+  // The checks of one grid point, in time order.
+  auto visit = [&](int i, const GridNode& nd) -> Error {
+    const double t = nd.t;
+    if (nd.high) ck.time_reduced += (i == 0 || i == n) ? dt / 2 : dt;
+    // cond(A) above the threshold must be a single interval around ts (the crossing): a run of
+    // high cond(A) anywhere else is a near-graze of the locus, where the reduced model would take
+    // over without a crossing and with w_p ≠ 0. (A run that crosses is reported as a crossing.)
+    if (nd.high) {
+      const double ca = cond(matrix_a(nd.pose));
+      if (!in_run) in_run = true, run_start = i, run_pose = nd.x, run_peak = 0;
+      if (ca > run_peak) run_peak = ca, run_peak_t = t;
+    }
+    if (in_run && (!nd.high || i == n)) {
+      in_run = false;
+      const double t_end = nd.high ? t : t - dt;
+      if (run_start * dt - dt <= rq.t_cross && rq.t_cross <= t_end + dt && !ts_run_done) ts_run_done = true;
+      else return graze(run_start * dt, t_end);
+    }
+    const int s = (nd.det > 0) - (nd.det < 0);
+    if (s != 0 && s != sign) {
+      ++ck.crossings;
+      ck.crossing_time = t - dt / 2;
+      sign = s;
+      if (ck.crossings > 1 || std::abs(ck.crossing_time - rq.t_cross) > dt)
+        return fail(fmt("at t = %.4f s the path ", ck.crossing_time) + "crosses the Type 2 locus at " + point(nd.x) +
+                    " (crossing " + std::to_string(ck.crossings) + "); " +
+                    fmt("the only crossing must be at t_s = %g s", rq.t_cross));
+    }
+    return Error{};
+  };
+  // max|ẍ| on [0, tf] from the coefficients (|w| ≤ 1 there).
+  double amax2 = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Coeffs& cf = axis == 0 ? poly.cx : poly.cy;
+    double s = 0;
+    for (int k = 2; k <= poly.degree(); ++k) s += k * (k - 1) * std::abs(cf[k]);
+    amax2 += s * s;
+  }
+  const double amax = std::sqrt(amax2) / (poly.tscale * poly.tscale);
+  auto certified = [&](const GridNode& a, const GridNode& b) {
+    if (!(a.det * b.det > 0)) return false;
+    const double h = b.t - a.t;
+    const double vmax = std::max(a.v.norm(), b.v.norm()) + amax * h / 2;
+    double lip = 0;
+    for (int l = 0; l < 2; ++l) {
+      const double da = (a.x - legs[l].pivot).norm(), db = (b.x - legs[l].pivot).norm();
+      const double ca = (da * da - legs[l].mid) * legs[l].inv2, cb = (db * db - legs[l].mid) * legs[l].inv2;
+      // |d|C - P|²/dt| ≤ 2 |C - P| |v| over half the interval from the nearer node.
+      const double dd2 = 2 * (std::max(da, db) + vmax * h / 2) * vmax * h / 2;
+      const double cmax = std::max(std::abs(ca), std::abs(cb)) + dd2 * legs[l].inv2;
+      if (!(cmax < 1)) return false;
+      const double smin = std::sqrt(1 - cmax * cmax);
+      lip += (l == 0 ? g.l3 : g.l2) * (1 + 1 / smin);
+    }
+    lip *= vmax;
+    return (std::abs(a.det) - det_bound) + (std::abs(b.det) - det_bound) > lip * h * (1 + 1e-9) + 4 * det_eps;
+  };
+  if (last >= 0) {
+    GridNode a, b, mid;
+    node(0, a);
+    Error e = visit(0, a);
+    if (e.status != Status::ok) return e;
+    for (int i0 = 0; i0 < last; i0 += kStride) {
+      const int i1 = std::min(i0 + kStride, last);
+      node(i1, b);
+      if (!certified(a, b))
+        for (int i = i0 + 1; i < i1; ++i) {
+          node(i, mid);
+          e = visit(i, mid);
+          if (e.status != Status::ok) return e;
+        }
+      e = visit(i1, b);
+      if (e.status != Status::ok) return e;
+      a = b;
+    }
+  }
+  if (first_bad >= 0) {
+    const double t = first_bad * dt;
+    const Vec2 x = poly.position(t);
+    const IkmResult r = inverse_kinematics_elbows(g, mode, x);
+    if (!r.ok()) return fail(fmt("at t = %.4f s the path ", t) + "leaves the workspace: " + reach_message(g, mode, x, r));
+    return fail(fmt("at t = %.4f s the path ", t) + "reaches " + point(x) +
+                fmt(", too close to a Type 1 singularity: cond(B) = %.3g", cond_b(g, r.pose)) +
+                fmt(" > max_cond_b %g", cp.max_cond_b));
+  }
+  // Workspace margin: min over the grid of min(outer - |C - P|, |C - P| - inner), per leg.
+  ck.min_margin = 1e300;
+  for (int l = 0; l < 2; ++l)
+    ck.min_margin = std::min({ck.min_margin, legs[l].outer - std::sqrt(d2max[l]), std::sqrt(d2min[l]) - legs[l].inner});
+  ck.max_cond_b = min_sin2 > 0 ? 1.0 / std::sqrt(min_sin2) : 1e300;
+  if (ck.crossings != 1)
+    return fail(fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", rq.t_cross));
+  return Error{};
+}
+
 }  // namespace
 
 Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
@@ -124,78 +320,8 @@ Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
   out.poly = poly.value;
 
   // --- dense-grid validation ---
-  const int n = static_cast<int>(std::ceil(rq.duration * rq.grid_rate));
-  const double dt = rq.duration / n;
-  PlanCheck& ck = out.check;
-  ck.min_margin = 1e300;
-  int sign = out.start_assembly;
-  const double inv_l12 = 1.0 / (g.l1 * g.l2 * g.l1 * g.l2), inv_l43 = 1.0 / (g.l4 * g.l3 * g.l4 * g.l3);
-  const double min_sin2_allowed = 1.0 / (robot.control.max_cond_b * robot.control.max_cond_b);
-  double min_sin2 = 1.0;
-  bool in_run = false, ts_run_done = false;
-  int run_start = 0;
-  Vec2 run_pose = Vec2::Zero();
-  double run_peak = 0, run_peak_t = 0;
-  auto graze = [&](double t, double t_end) {
-    return R::failure(Status::validation_failed, "trajectory",
-                      fmt("at t = %.4f s the path ", t) + "comes close to the Type 2 locus at " + point(run_pose) +
-                          " without crossing it: cond(A) exceeds cond_threshold " +
-                          fmt("%g", robot.control.cond_threshold) + fmt(" until t = %.4f s", t_end) +
-                          fmt(" (peak %.4g", run_peak) + fmt(" at t = %.4f s)", run_peak_t) +
-                          fmt(", away from the crossing at t_s = %g s; it may exceed it only around t_s", rq.t_cross));
-  };
-  for (int i = 0; i <= n; ++i) {
-    const double t = i * dt;
-    Vec2 x, v, a;
-    out.poly.evaluate(t, x, v, a);
-    const IkmResult r = inverse_kinematics_elbows(g, mode, x);
-    if (!r.ok())
-      return R::failure(Status::validation_failed, "trajectory",
-                        fmt("at t = %.4f s the path ", t) + "leaves the workspace: " + reach_message(g, mode, x, r));
-    ck.min_margin = std::min(ck.min_margin, r.margin);
-    // Type 1 clearance from sin² of the elbow angles (cond_b = 1 / min |sin|), no division.
-    const Vec2 bd = matrix_b(g, r.pose);
-    const double sin2 = std::min(bd.x() * bd.x() * inv_l12, bd.y() * bd.y() * inv_l43);
-    min_sin2 = std::min(min_sin2, sin2);
-    if (sin2 < min_sin2_allowed) {
-      const double cb = cond_b(g, r.pose);
-      return R::failure(Status::validation_failed, "trajectory",
-                        fmt("at t = %.4f s the path ", t) + "reaches " + point(x) +
-                            fmt(", too close to a Type 1 singularity: cond(B) = %.3g", cb) +
-                            fmt(" > max_cond_b %g", robot.control.max_cond_b));
-    }
-    const bool high = cond_exceeds(matrix_a(r.pose), robot.control.cond_threshold);
-    if (high) ck.time_reduced += (i == 0 || i == n) ? dt / 2 : dt;
-    // cond(A) above the threshold must be a single interval around ts (the crossing): a run of
-    // high cond(A) anywhere else is a near-graze of the locus, where the reduced model would take
-    // over without a crossing and with w_p ≠ 0. (A run that crosses is reported as a crossing.)
-    if (high) {
-      const double ca = cond(matrix_a(r.pose));
-      if (!in_run) in_run = true, run_start = i, run_pose = x, run_peak = 0;
-      if (ca > run_peak) run_peak = ca, run_peak_t = t;
-    }
-    if (in_run && (!high || i == n)) {
-      in_run = false;
-      const double t_end = high ? t : t - dt;
-      if (run_start * dt - dt <= rq.t_cross && rq.t_cross <= t_end + dt && !ts_run_done) ts_run_done = true;
-      else return graze(run_start * dt, t_end);
-    }
-    const int s = assembly_sign(r.pose);
-    if (s != 0 && s != sign) {
-      ++ck.crossings;
-      ck.crossing_time = t - dt / 2;
-      sign = s;
-      if (ck.crossings > 1 || std::abs(ck.crossing_time - rq.t_cross) > dt)
-        return R::failure(Status::validation_failed, "trajectory",
-                          fmt("at t = %.4f s the path ", ck.crossing_time) + "crosses the Type 2 locus at " + point(x) +
-                              " (crossing " + std::to_string(ck.crossings) + "); " +
-                              fmt("the only crossing must be at t_s = %g s", rq.t_cross));
-    }
-  }
-  ck.max_cond_b = min_sin2 > 0 ? 1.0 / std::sqrt(min_sin2) : 1e300;
-  if (ck.crossings != 1)
-    return R::failure(Status::validation_failed, "trajectory",
-                      fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", rq.t_cross));
+  Error e = validate(robot, out);
+  if (e.status != Status::ok) return R::failure(e.status, e.input, e.message);
   return R::success(out);
 }
 

@@ -460,3 +460,128 @@ TEST(Plan, NearGrazeOfTheLocusAwayFromTsIsRejected) {
   EXPECT_EQ(ok.value.check.crossings, 1);
   EXPECT_NEAR(ok.value.check.crossing_time, 0.158, 1e-4);
 }
+
+namespace {
+
+// The grid check as it was first written: every point of the 10 kHz grid through the full IKM,
+// in time order (reachability, Type 1, cond(A) runs, det A sign). plan() now skips most points
+// with a rigorous bound; it must find exactly what this finds.
+struct Reference {
+  bool ok = true;
+  std::string kind;  // which check failed first
+  double t = 0;      // its reported time
+  PlanCheck check;
+};
+Reference reference_check(const Robot& robot, const PlanRequest& rq) {
+  const Geometry& g = robot.geometry;
+  const WorkingMode mode = robot.working_mode;
+  CrossingConditions cc;
+  cc.start = rq.start, cc.singular = rq.singular, cc.end = rq.end, cc.ts = rq.t_cross, cc.tf = rq.duration;
+  cc.rest_acceleration = rq.rest_acceleration;
+  const CrossingPolynomial poly = solve_crossing(cc, default_degree(cc)).value;
+  Reference ref;
+  PlanCheck& ck = ref.check;
+  auto fail = [&](const char* kind, double t) {
+    ref.ok = false, ref.kind = kind, ref.t = t;
+    return ref;
+  };
+  const int n = static_cast<int>(std::ceil(rq.duration * rq.grid_rate));
+  const double dt = rq.duration / n;
+  ck.min_margin = 1e300;
+  int sign = assembly_sign(inverse_kinematics(g, mode, rq.start).pose);
+  double min_sin2 = 1.0;
+  bool in_run = false, ts_run_done = false;
+  int run_start = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * dt;
+    Vec2 x, v, a;
+    poly.evaluate(t, x, v, a);
+    const IkmResult r = inverse_kinematics_elbows(g, mode, x);
+    if (!r.ok()) return fail("leaves the workspace", t);
+    ck.min_margin = std::min(ck.min_margin, r.margin);
+    const double s = 1.0 / cond_b(g, r.pose);
+    min_sin2 = std::min(min_sin2, s * s);
+    if (cond_b(g, r.pose) > robot.control.max_cond_b) return fail("Type 1", t);
+    const bool high = cond(matrix_a(r.pose)) > robot.control.cond_threshold;
+    if (high) ck.time_reduced += (i == 0 || i == n) ? dt / 2 : dt;
+    if (high && !in_run) in_run = true, run_start = i;
+    if (in_run && (!high || i == n)) {
+      in_run = false;
+      const double t_end = high ? t : t - dt;
+      if (run_start * dt - dt <= rq.t_cross && rq.t_cross <= t_end + dt && !ts_run_done) ts_run_done = true;
+      else return fail("comes close to the Type 2 locus", run_start * dt);
+    }
+    const int sg = assembly_sign(r.pose);
+    if (sg != 0 && sg != sign) {
+      ++ck.crossings;
+      ck.crossing_time = t - dt / 2;
+      sign = sg;
+      if (ck.crossings > 1 || std::abs(ck.crossing_time - rq.t_cross) > dt) return fail("crosses the Type 2 locus", ck.crossing_time);
+    }
+  }
+  ck.max_cond_b = 1.0 / std::sqrt(min_sin2);
+  if (ck.crossings != 1) return fail("does not cross", 0);
+  return ref;
+}
+
+void expect_same_verdict(const Robot& robot, const PlanRequest& rq, int& failures_seen) {
+  const Reference ref = reference_check(robot, rq);
+  const Result<Plan> r = plan(robot, rq);
+  ASSERT_EQ(r.ok(), ref.ok) << "ts " << rq.t_cross << ": " << (r.ok() ? "plan ok" : r.error.message) << " / reference "
+                            << ref.kind << " at " << ref.t;
+  if (!ref.ok) {
+    ++failures_seen;
+    EXPECT_EQ(r.error.status, Status::validation_failed);
+    EXPECT_NE(r.error.message.find(ref.kind), std::string::npos) << r.error.message << " / reference " << ref.kind;
+    if (ref.kind != "does not cross") {
+      char at[32];
+      std::snprintf(at, sizeof at, "at t = %.4f s", ref.t);
+      EXPECT_EQ(r.error.message.rfind(at, 0), 0u) << r.error.message << " / reference " << at;
+    }
+    return;
+  }
+  const PlanCheck& a = r.value.check;
+  EXPECT_EQ(a.crossings, ref.check.crossings);
+  EXPECT_EQ(a.crossing_time, ref.check.crossing_time);
+  EXPECT_EQ(a.time_reduced, ref.check.time_reduced) << rq.t_cross;
+  EXPECT_NEAR(a.min_margin, ref.check.min_margin, 1e-12);  // |C - P| from d.norm() vs sqrt(d²)
+  EXPECT_NEAR(a.max_cond_b, ref.check.max_cond_b, 1e-9 * ref.check.max_cond_b);  // sin θ from B vs from cos θ
+}
+
+}  // namespace
+
+TEST(Plan, GridCheckFindsExactlyWhatTheFullGridFinds) {
+  // Every kind of outcome: valid plans, second crossings, near-grazes, Type 1 and workspace exits,
+  // on the bundled example over ts, with rest acceleration, and on the second robot.
+  const Robot robot = ifma();
+  int failures = 0, cases = 0;
+  for (int rest = 0; rest < 2; ++rest)
+    for (int k = 2; k <= 98; ++k) {
+      PlanRequest rq = example();
+      rq.t_cross = k / 100.0;
+      rq.rest_acceleration = rest;
+      expect_same_verdict(robot, rq, failures);
+      ++cases;
+    }
+  for (double ts : {0.156, 0.157, 0.158, 0.159, 0.16}) {  // around the graze of NearGrazeOfTheLocus...
+    PlanRequest rq = example();
+    rq.t_cross = ts;
+    expect_same_verdict(robot, rq, failures);
+    ++cases;
+  }
+  const Robot small = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const NearestLocusPoint sp = small_robot_crossing(small);
+  const Vec2 dir = null_direction(matrix_a(sp.pose));
+  for (double reach : {0.02, 0.05, 0.08})
+    for (int k = 1; k <= 9; ++k) {
+      PlanRequest rq;
+      rq.singular = sp.pose.c, rq.start = sp.pose.c - reach * dir, rq.end = sp.pose.c + reach * perp(dir) * 0.3 + reach * dir;
+      rq.t_cross = k / 10.0;
+      if (!plan(small, rq).ok() && plan(small, rq).error.status != Status::validation_failed) continue;
+      expect_same_verdict(small, rq, failures);
+      ++cases;
+    }
+  EXPECT_GT(cases, 200);
+  EXPECT_GT(failures, 50);
+  EXPECT_LT(failures, cases - 20);
+}

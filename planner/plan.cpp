@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "model/dynamics.hpp"
 #include "model/singularity.hpp"
@@ -40,23 +41,29 @@ std::string reach_message(const Geometry& g, WorkingMode mode, const Vec2& c, co
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
 // The grid check (README "What the planner checks") at every point t_i = i dt of a ≥ 10 kHz grid,
-// in time order, first violation reported. Two passes keep it exact and cheap:
-//  1. Reachability and Type 1 clearance at every point from |C - pivot|² alone: with θ the angle
-//     between the proximal and distal link, |C - pivot|² = lp² + ld² + 2 lp ld cos θ, so
-//     sin²θ = 1 - cos²θ (no IKM, no square root); unreachable points have |cos θ| > 1.
-//  2. det A (its sign: the crossings) and cond(A) > threshold ⇔ |det A| < (l2² + l3²)/(c + 1/c)
-//     (‖A‖_F² = l2² + l3²) need the IKM: evaluated every kStride points. Between two such nodes
-//     every grid point has the nodes' sign and |det A| above that bound whenever
-//     (|det_a| - D) + (|det_b| - D) > L h, with L a bound of |d det A/dt| on the interval:
-//     d det A/dt = (v - Ḃ)×(C - D) + (C - B)×(v - Ḋ), |Ḃ| = l1|q̇1| ≤ |v| / sin θ1 (A v = B q̇), so
-//     L = |v|max (l3 (1 + 1/sin θ1,min) + l2 (1 + 1/sin θ2,min)), with |v|max from the nodes' speeds
-//     plus max|ẍ|·h/2 and sin θ_min from the nodes' cos θ plus its largest change over h/2.
-//     Otherwise every point of the interval is evaluated, as before.
-constexpr int kStride = 16;
+// in time order, first violation reported: what evaluating every point through the IKM finds
+// (tests/test_planner.cpp compares with exactly that), at a fraction of the cost.
+//  - Reachability and Type 1 clearance from |C - P|² alone: with θ the angle between proximal and
+//    distal link, |C - P|² = lp² + ld² + 2 lp ld cos θ, so sin²θ = 1 - cos²θ; unreachable points
+//    have |cos θ| > 1. With ċ = (C - P)·v / (lp ld) and |c̈| ≤ (|v|² + |C - P| |ẍ|) / (lp ld),
+//    cos θ is L-Lipschitz on an interval between two nodes, L = max|ċ_node| + max|c̈| h/2.
+//  - det A (its sign: the crossings) and cond(A) > threshold ⇔ |det A| < D = (l2² + l3²)/(c + 1/c)
+//    (‖A‖_F² = l2² + l3²) need the IKM. d det A/dt = (v - Ḃ)×(C - D) + (C - B)×(v - Ḋ) with
+//    |Ḃ| = l1|q̇1| ≤ |v| / sin θ1 (A v = B q̇), so L = |v|max (l3 (1 + 1/sin θ1) + l2 (1 + 1/sin θ2))
+//    with the smallest sin θ the cos θ bound allows.
+// Evaluated through the IKM every kStride points (nodes); an L-Lipschitz f with f_a + f_b > L h
+// at the two nodes of an interval is positive at every point of it. Intervals without that
+// proof are evaluated point by point. The reported extremes (workspace margin, max cond(B)) are
+// found the same way: an interval is refined only if its bound (f_a + f_b + L h)/2 could beat the
+// best value found.
+constexpr int kStride = 64;
 
 struct GridNode {
+  int i = 0;
   double t = 0;
   Vec2 x = Vec2::Zero(), v = Vec2::Zero();
+  double c[2] = {0, 0}, cd[2] = {0, 0}, dist[2] = {0, 0};  // cos θ, its rate, |C - P| per leg
+  bool has_pose = false;
   Pose pose;
   double det = 0;
   bool high = false;
@@ -73,71 +80,110 @@ Error validate(const Robot& robot, Plan& out) {
   const double dt = rq.duration / n;
   PlanCheck& ck = out.check;
   const double min_sin2_allowed = 1.0 / (cp.max_cond_b * cp.max_cond_b);
+  const double c_allowed = std::sqrt(1.0 - min_sin2_allowed);  // |cos θ| ≤ this
   struct Leg {
     Vec2 pivot;
-    double lp, ld, mid, inv2, inner, outer;
+    double mid, inv2, inv1, inner, outer;  // lp² + ld², 1/(2 lp ld), 1/(lp ld), |lp - ld|, lp + ld
   };
-  const Leg legs[2] = {
-      {joint_a(g), g.l1, g.l2, g.l1 * g.l1 + g.l2 * g.l2, 1.0 / (2 * g.l1 * g.l2), std::abs(g.l1 - g.l2), g.l1 + g.l2},
-      {joint_e(g), g.l4, g.l3, g.l4 * g.l4 + g.l3 * g.l3, 1.0 / (2 * g.l4 * g.l3), std::abs(g.l4 - g.l3), g.l4 + g.l3}};
+  const Leg legs[2] = {{joint_a(g), g.l1 * g.l1 + g.l2 * g.l2, 0.5 / (g.l1 * g.l2), 1.0 / (g.l1 * g.l2),
+                        std::abs(g.l1 - g.l2), g.l1 + g.l2},
+                       {joint_e(g), g.l4 * g.l4 + g.l3 * g.l3, 0.5 / (g.l4 * g.l3), 1.0 / (g.l4 * g.l3),
+                        std::abs(g.l4 - g.l3), g.l4 + g.l3}};
+  auto cos_at = [&](const Vec2& x, int l) { return ((x - legs[l].pivot).squaredNorm() - legs[l].mid) * legs[l].inv2; };
+  auto sin2_at = [&](const Vec2& x) {
+    const double c0 = cos_at(x, 0), c1 = cos_at(x, 1);
+    return std::min(1.0 - c0 * c0, 1.0 - c1 * c1);
+  };
+  // max|ẍ| on [0, tf] from the coefficients (|w| ≤ 1 there).
+  double amax2 = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Coeffs& cf = axis == 0 ? poly.cx : poly.cy;
+    double sum = 0;
+    for (int k = 2; k <= poly.degree(); ++k) sum += k * (k - 1) * std::abs(cf[k]);
+    amax2 += sum * sum;
+  }
+  const double amax = std::sqrt(amax2) / (poly.tscale * poly.tscale);
 
-  // Pass 1: every point, reachability and sin²θ ≥ 1/max_cond_b² per leg. Blocks of kBlock points
-  // with independent Horner chains (the loop is otherwise latency-bound).
-  constexpr int kBlock = 8;
-  const int deg = poly.degree();
-  const double* cx = poly.cx.data();
-  const double* cy = poly.cy.data();
-  int first_bad = -1;
-  double d2min[2] = {1e300, 1e300}, d2max[2] = {0, 0}, min_sin2 = 1.0;
-  for (int i0 = 0; i0 <= n && first_bad < 0; i0 += kBlock) {
-    const int m = std::min(kBlock, n + 1 - i0);
-    double px[kBlock], py[kBlock], w[kBlock], s2[kBlock];
-    for (int j = 0; j < kBlock; ++j) {
-      w[j] = ((i0 + j) * dt - poly.ts) / poly.tscale;  // as CrossingPolynomial::position
-      px[j] = cx[deg];
-      py[j] = cy[deg];
-    }
-    for (int k = deg - 1; k >= 0; --k)
-      for (int j = 0; j < kBlock; ++j) px[j] = px[j] * w[j] + cx[k], py[j] = py[j] * w[j] + cy[k];
-    for (int j = 0; j < kBlock; ++j) {
-      s2[j] = 1.0;
-      for (int l = 0; l < 2; ++l) {
-        const double ex = px[j] - legs[l].pivot.x(), ey = py[j] - legs[l].pivot.y();
-        const double d2 = ex * ex + ey * ey;
-        const double c = (d2 - legs[l].mid) * legs[l].inv2;
-        s2[j] = std::min(s2[j], 1.0 - c * c);
-        if (j < m) d2min[l] = std::min(d2min[l], d2), d2max[l] = std::max(d2max[l], d2);
-      }
-    }
-    for (int j = 0; j < m; ++j) {
-      min_sin2 = std::min(min_sin2, s2[j]);
-      if (s2[j] < min_sin2_allowed) {
-        first_bad = i0 + j;
-        break;
-      }
+  // Nodes.
+  const int nn = (n + kStride - 1) / kStride + 1;
+  std::vector<GridNode> nodes(static_cast<size_t>(nn));
+  for (int j = 0; j < nn; ++j) {
+    GridNode& nd = nodes[static_cast<size_t>(j)];
+    nd.i = std::min(j * kStride, n);
+    nd.t = nd.i * dt;
+    Vec2 acc;
+    poly.evaluate(nd.t, nd.x, nd.v, acc);
+    for (int l = 0; l < 2; ++l) {
+      const Vec2 e = nd.x - legs[l].pivot;
+      nd.c[l] = cos_at(nd.x, l);
+      nd.cd[l] = e.dot(nd.v) * legs[l].inv1;
+      nd.dist[l] = e.norm();
     }
   }
-  // Pass 2 on the points before the first pass-1 violation.
+  // Bounds on an interval between nodes a and b: speed, and the Lipschitz constant of cos θ per leg.
+  struct Bounds {
+    double h, vmax, lc[2];
+  };
+  auto bounds = [&](const GridNode& a, const GridNode& b) {
+    Bounds bd;
+    bd.h = b.t - a.t;
+    bd.vmax = std::max(a.v.norm(), b.v.norm()) + amax * bd.h / 2;
+    for (int l = 0; l < 2; ++l) {
+      const double dmax = std::max(a.dist[l], b.dist[l]) + bd.vmax * bd.h / 2;
+      const double cdd = (bd.vmax * bd.vmax + dmax * amax) * legs[l].inv1;
+      bd.lc[l] = std::max(std::abs(a.cd[l]), std::abs(b.cd[l])) + cdd * bd.h / 2;
+    }
+    return bd;
+  };
+  const double eps = 1e-12;  // margin for the rounding of the evaluated values
+
+  // 1. First point outside the reachable, Type-1-clear band.
+  int first_bad = -1;
+  for (int j = 0; j < nn && first_bad < 0; ++j) {
+    const GridNode& a = nodes[static_cast<size_t>(j)];
+    if (sin2_at(a.x) < min_sin2_allowed) {
+      first_bad = a.i;
+      break;
+    }
+    if (j + 1 == nn) break;
+    const GridNode& b = nodes[static_cast<size_t>(j + 1)];
+    const Bounds bd = bounds(a, b);
+    bool proved = true;
+    for (int l = 0; l < 2; ++l)
+      proved = proved && (c_allowed - std::abs(a.c[l])) + (c_allowed - std::abs(b.c[l])) > bd.lc[l] * bd.h + eps;
+    if (!proved)
+      for (int i = a.i + 1; i < b.i; ++i)
+        if (sin2_at(poly.position(i * dt)) < min_sin2_allowed) {
+          first_bad = i;
+          break;
+        }
+  }
+
+  // 2. det A sign and cond(A) runs on the points before it.
   const int last = first_bad < 0 ? n : first_bad - 1;
   int sign = out.start_assembly;
   bool in_run = false, ts_run_done = false;
   int run_start = 0;
   Vec2 run_pose = Vec2::Zero();
-  double run_peak = 0, run_peak_t = 0;
   const double det_bound = (g.l2 * g.l2 + g.l3 * g.l3) / (cp.cond_threshold + 1.0 / cp.cond_threshold);
-  const double det_eps = 1e-12 * g.l2 * g.l3;  // rounding of det A and of the bound
-  auto node = [&](int i, GridNode& nd) {
-    nd.t = i * dt;
-    Vec2 a;
-    poly.evaluate(nd.t, nd.x, nd.v, a);
-    nd.pose = inverse_kinematics_elbows(g, mode, nd.x).pose;  // reachable: pass 1 checked it
+  const double det_eps = 1e-12 * g.l2 * g.l3;
+  auto with_pose = [&](GridNode& nd) {
+    if (nd.has_pose) return;
+    nd.pose = inverse_kinematics_elbows(g, mode, nd.x).pose;  // reachable: step 1 checked it
     nd.det = det_a(nd.pose);
     nd.high = cond_exceeds(matrix_a(nd.pose), cp.cond_threshold);
+    nd.has_pose = true;
   };
   auto graze = [&](double t, double t_end) {
+    // The peak of cond(A) over the run, at every grid point of it (only on this failure path).
+    double peak = 0, peak_t = t;
+    for (int i = run_start; i * dt <= t_end + dt / 2; ++i) {
+      const double ca = cond(matrix_a(inverse_kinematics_elbows(g, mode, poly.position(i * dt)).pose));
+      if (ca > peak) peak = ca, peak_t = i * dt;
+    }
     return fail(fmt("at t = %.4f s the path ", t) + "comes close to the Type 2 locus at " + point(run_pose) +
                 " without crossing it: cond(A) exceeds cond_threshold " + fmt("%g", cp.cond_threshold) +
-                fmt(" until t = %.4f s", t_end) + fmt(" (peak %.4g", run_peak) + fmt(" at t = %.4f s)", run_peak_t) +
+                fmt(" until t = %.4f s", t_end) + fmt(" (peak %.4g", peak) + fmt(" at t = %.4f s)", peak_t) +
                 fmt(", away from the crossing at t_s = %g s; it may exceed it only around t_s", rq.t_cross));
   };
   // The checks of one grid point, in time order.
@@ -147,11 +193,7 @@ Error validate(const Robot& robot, Plan& out) {
     // cond(A) above the threshold must be a single interval around ts (the crossing): a run of
     // high cond(A) anywhere else is a near-graze of the locus, where the reduced model would take
     // over without a crossing and with w_p ≠ 0. (A run that crosses is reported as a crossing.)
-    if (nd.high) {
-      const double ca = cond(matrix_a(nd.pose));
-      if (!in_run) in_run = true, run_start = i, run_pose = nd.x, run_peak = 0;
-      if (ca > run_peak) run_peak = ca, run_peak_t = t;
-    }
+    if (nd.high && !in_run) in_run = true, run_start = i, run_pose = nd.x;
     if (in_run && (!nd.high || i == n)) {
       in_run = false;
       const double t_end = nd.high ? t : t - dt;
@@ -170,50 +212,69 @@ Error validate(const Robot& robot, Plan& out) {
     }
     return Error{};
   };
-  // max|ẍ| on [0, tf] from the coefficients (|w| ≤ 1 there).
-  double amax2 = 0;
-  for (int axis = 0; axis < 2; ++axis) {
-    const Coeffs& cf = axis == 0 ? poly.cx : poly.cy;
-    double s = 0;
-    for (int k = 2; k <= poly.degree(); ++k) s += k * (k - 1) * std::abs(cf[k]);
-    amax2 += s * s;
-  }
-  const double amax = std::sqrt(amax2) / (poly.tscale * poly.tscale);
-  auto certified = [&](const GridNode& a, const GridNode& b) {
-    if (!(a.det * b.det > 0)) return false;
-    const double h = b.t - a.t;
-    const double vmax = std::max(a.v.norm(), b.v.norm()) + amax * h / 2;
+  // What the Lipschitz bound proves for all points between two nodes: 1 all low cond(A) with the
+  // nodes' sign, 2 all high cond(A) with the nodes' sign, 0 nothing.
+  auto det_proved = [&](const GridNode& a, const GridNode& b) {
+    if (!(a.det * b.det > 0)) return 0;
+    const Bounds bd = bounds(a, b);
     double lip = 0;
     for (int l = 0; l < 2; ++l) {
-      const double da = (a.x - legs[l].pivot).norm(), db = (b.x - legs[l].pivot).norm();
-      const double ca = (da * da - legs[l].mid) * legs[l].inv2, cb = (db * db - legs[l].mid) * legs[l].inv2;
-      // |d|C - P|²/dt| ≤ 2 |C - P| |v| over half the interval from the nearer node.
-      const double dd2 = 2 * (std::max(da, db) + vmax * h / 2) * vmax * h / 2;
-      const double cmax = std::max(std::abs(ca), std::abs(cb)) + dd2 * legs[l].inv2;
-      if (!(cmax < 1)) return false;
-      const double smin = std::sqrt(1 - cmax * cmax);
-      lip += (l == 0 ? g.l3 : g.l2) * (1 + 1 / smin);
+      const double cmax = std::max(std::abs(a.c[l]), std::abs(b.c[l])) + bd.lc[l] * bd.h / 2;
+      if (!(cmax < 1)) return 0;
+      lip += (l == 0 ? g.l3 : g.l2) * (1 + 1 / std::sqrt(1 - cmax * cmax));
     }
-    lip *= vmax;
-    return (std::abs(a.det) - det_bound) + (std::abs(b.det) - det_bound) > lip * h * (1 + 1e-9) + 4 * det_eps;
+    const double lh = lip * bd.vmax * bd.h * (1 + 1e-9) + 4 * det_eps;
+    const double da = std::abs(a.det), db = std::abs(b.det);
+    if ((da - det_bound) + (db - det_bound) > lh) return 1;
+    if ((det_bound - da) + (det_bound - db) > lh && da + db > lh) return 2;
+    return 0;
+  };
+  auto make_node = [&](int i, GridNode& nd) {
+    nd.i = i;
+    nd.t = i * dt;
+    Vec2 acc;
+    poly.evaluate(nd.t, nd.x, nd.v, acc);
+    for (int l = 0; l < 2; ++l) {
+      const Vec2 e = nd.x - legs[l].pivot;
+      nd.c[l] = cos_at(nd.x, l);
+      nd.cd[l] = e.dot(nd.v) * legs[l].inv1;
+      nd.dist[l] = e.norm();
+    }
+    nd.has_pose = false;
+    with_pose(nd);
+  };
+  // Points strictly between a and b (both visited by the caller), in time order: proved intervals
+  // at once, the others bisected down to single points.
+  auto between = [&](auto& self, const GridNode& a, const GridNode& b) -> Error {
+    if (b.i - a.i < 2) return Error{};
+    const int proof = det_proved(a, b);
+    if (proof == 1) return Error{};
+    if (proof == 2) {  // all high, same sign: the run goes on (a is high)
+      for (int i = a.i + 1; i < b.i; ++i) ck.time_reduced += dt;
+      return Error{};
+    }
+    GridNode m;
+    make_node((a.i + b.i) / 2, m);
+    Error e = self(self, a, m);
+    if (e.status != Status::ok) return e;
+    e = visit(m.i, m);
+    if (e.status != Status::ok) return e;
+    return self(self, m, b);
   };
   if (last >= 0) {
-    GridNode a, b, mid;
-    node(0, a);
-    Error e = visit(0, a);
+    with_pose(nodes[0]);
+    Error e = visit(0, nodes[0]);
     if (e.status != Status::ok) return e;
-    for (int i0 = 0; i0 < last; i0 += kStride) {
-      const int i1 = std::min(i0 + kStride, last);
-      node(i1, b);
-      if (!certified(a, b))
-        for (int i = i0 + 1; i < i1; ++i) {
-          node(i, mid);
-          e = visit(i, mid);
-          if (e.status != Status::ok) return e;
-        }
-      e = visit(i1, b);
+    for (int j = 0; j + 1 < nn && nodes[static_cast<size_t>(j)].i < last; ++j) {
+      const GridNode& a = nodes[static_cast<size_t>(j)];
+      GridNode stop;
+      GridNode* b = &nodes[static_cast<size_t>(j + 1)];
+      if (b->i > last) make_node(last, stop), b = &stop;  // the grid stops before the step-1 violation
+      with_pose(*b);
+      e = between(between, a, *b);
       if (e.status != Status::ok) return e;
-      a = b;
+      e = visit(b->i, *b);
+      if (e.status != Status::ok) return e;
     }
   }
   if (first_bad >= 0) {
@@ -225,13 +286,37 @@ Error validate(const Robot& robot, Plan& out) {
                 fmt(", too close to a Type 1 singularity: cond(B) = %.3g", cond_b(g, r.pose)) +
                 fmt(" > max_cond_b %g", cp.max_cond_b));
   }
-  // Workspace margin: min over the grid of min(outer - |C - P|, |C - P| - inner), per leg.
-  ck.min_margin = 1e300;
-  for (int l = 0; l < 2; ++l)
-    ck.min_margin = std::min({ck.min_margin, legs[l].outer - std::sqrt(d2max[l]), std::sqrt(d2min[l]) - legs[l].inner});
-  ck.max_cond_b = min_sin2 > 0 ? 1.0 / std::sqrt(min_sin2) : 1e300;
   if (ck.crossings != 1)
     return fail(fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", rq.t_cross));
+
+  // 3. Extremes of cos θ per leg over the grid (branch and bound on the node intervals):
+  // workspace margin min(outer - |C - P|, |C - P| - inner) and max cond(B) = 1 / min sin θ.
+  double cext[2][2];  // [leg][0: max cos θ, 1: max -cos θ]
+  for (int l = 0; l < 2; ++l) {
+    cext[l][0] = cext[l][1] = -2;
+    for (const GridNode& nd : nodes) cext[l][0] = std::max(cext[l][0], nd.c[l]), cext[l][1] = std::max(cext[l][1], -nd.c[l]);
+  }
+  for (int j = 0; j + 1 < nn; ++j) {
+    const GridNode& a = nodes[static_cast<size_t>(j)];
+    const GridNode& b = nodes[static_cast<size_t>(j + 1)];
+    const Bounds bd = bounds(a, b);
+    for (int l = 0; l < 2; ++l)
+      for (int sg = 0; sg < 2; ++sg) {
+        const double f = sg == 0 ? 1.0 : -1.0;
+        if (!((f * a.c[l] + f * b.c[l] + bd.lc[l] * bd.h) / 2 > cext[l][sg] - eps)) continue;
+        for (int i = a.i + 1; i < b.i; ++i) cext[l][sg] = std::max(cext[l][sg], f * cos_at(poly.position(i * dt), l));
+      }
+  }
+  ck.min_margin = 1e300;
+  double cmax_all = 0;
+  for (int l = 0; l < 2; ++l) {
+    const double two = 1.0 / legs[l].inv2;  // 2 lp ld
+    ck.min_margin = std::min({ck.min_margin, legs[l].outer - std::sqrt(legs[l].mid + two * cext[l][0]),
+                              std::sqrt(legs[l].mid - two * cext[l][1]) - legs[l].inner});
+    cmax_all = std::max({cmax_all, cext[l][0], cext[l][1]});
+  }
+  const double min_sin2 = 1.0 - cmax_all * cmax_all;
+  ck.max_cond_b = min_sin2 > 0 ? 1.0 / std::sqrt(min_sin2) : 1e300;
   return Error{};
 }
 

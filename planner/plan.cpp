@@ -104,13 +104,13 @@ Error validate(const Robot& robot, Plan& out) {
   }
   const double amax = std::sqrt(amax2) / (poly.tscale * poly.tscale);
 
-  // Nodes.
+  // Nodes at i = 0, kStride, 2 kStride, ..., n, recomputed by each step (no storage: a plan may be
+  // 3600 s long).
   const int nn = (n + kStride - 1) / kStride + 1;
-  std::vector<GridNode> nodes(static_cast<size_t>(nn));
-  for (int j = 0; j < nn; ++j) {
-    GridNode& nd = nodes[static_cast<size_t>(j)];
-    nd.i = std::min(j * kStride, n);
-    nd.t = nd.i * dt;
+  auto node_index = [&](int j) { return std::min(j * kStride, n); };
+  auto make_light = [&](int i, GridNode& nd) {
+    nd.i = i;
+    nd.t = i * dt;
     Vec2 acc;
     poly.evaluate(nd.t, nd.x, nd.v, acc);
     for (int l = 0; l < 2; ++l) {
@@ -119,7 +119,8 @@ Error validate(const Robot& robot, Plan& out) {
       nd.cd[l] = e.dot(nd.v) * legs[l].inv1;
       nd.dist[l] = e.norm();
     }
-  }
+    nd.has_pose = false;
+  };
   // Bounds on an interval between nodes a and b: speed, and the Lipschitz constant of cos θ per leg.
   struct Bounds {
     double h, vmax, lc[2];
@@ -137,26 +138,30 @@ Error validate(const Robot& robot, Plan& out) {
   };
   const double eps = 1e-12;  // margin for the rounding of the evaluated values
 
-  // 1. First point outside the reachable, Type-1-clear band.
+  // 1. First point outside the reachable, Type-1-clear band; the nodes' extremes of cos θ.
   int first_bad = -1;
-  for (int j = 0; j < nn && first_bad < 0; ++j) {
-    const GridNode& a = nodes[static_cast<size_t>(j)];
-    if (sin2_at(a.x) < min_sin2_allowed) {
-      first_bad = a.i;
-      break;
+  double cext[2][2] = {{-2, -2}, {-2, -2}};  // [leg][0: max cos θ, 1: max -cos θ]
+  {
+    GridNode a, b;
+    make_light(0, a);
+    for (int j = 0; j < nn; ++j) {
+      for (int l = 0; l < 2; ++l) cext[l][0] = std::max(cext[l][0], a.c[l]), cext[l][1] = std::max(cext[l][1], -a.c[l]);
+      if (sin2_at(a.x) < min_sin2_allowed) {
+        first_bad = a.i;
+        break;
+      }
+      if (j + 1 == nn) break;
+      make_light(node_index(j + 1), b);
+      const Bounds bd = bounds(a, b);
+      bool proved = true;
+      for (int l = 0; l < 2; ++l)
+        proved = proved && (c_allowed - std::abs(a.c[l])) + (c_allowed - std::abs(b.c[l])) > bd.lc[l] * bd.h + eps;
+      if (!proved)
+        for (int i = a.i + 1; i < b.i && first_bad < 0; ++i)
+          if (sin2_at(poly.position(i * dt)) < min_sin2_allowed) first_bad = i;
+      if (first_bad >= 0) break;
+      a = b;
     }
-    if (j + 1 == nn) break;
-    const GridNode& b = nodes[static_cast<size_t>(j + 1)];
-    const Bounds bd = bounds(a, b);
-    bool proved = true;
-    for (int l = 0; l < 2; ++l)
-      proved = proved && (c_allowed - std::abs(a.c[l])) + (c_allowed - std::abs(b.c[l])) > bd.lc[l] * bd.h + eps;
-    if (!proved)
-      for (int i = a.i + 1; i < b.i; ++i)
-        if (sin2_at(poly.position(i * dt)) < min_sin2_allowed) {
-          first_bad = i;
-          break;
-        }
   }
 
   // 2. det A sign and cond(A) runs on the points before it.
@@ -230,17 +235,7 @@ Error validate(const Robot& robot, Plan& out) {
     return 0;
   };
   auto make_node = [&](int i, GridNode& nd) {
-    nd.i = i;
-    nd.t = i * dt;
-    Vec2 acc;
-    poly.evaluate(nd.t, nd.x, nd.v, acc);
-    for (int l = 0; l < 2; ++l) {
-      const Vec2 e = nd.x - legs[l].pivot;
-      nd.c[l] = cos_at(nd.x, l);
-      nd.cd[l] = e.dot(nd.v) * legs[l].inv1;
-      nd.dist[l] = e.norm();
-    }
-    nd.has_pose = false;
+    make_light(i, nd);
     with_pose(nd);
   };
   // Points strictly between a and b (both visited by the caller), in time order: proved intervals
@@ -262,19 +257,17 @@ Error validate(const Robot& robot, Plan& out) {
     return self(self, m, b);
   };
   if (last >= 0) {
-    with_pose(nodes[0]);
-    Error e = visit(0, nodes[0]);
+    GridNode a, b;
+    make_node(0, a);
+    Error e = visit(0, a);
     if (e.status != Status::ok) return e;
-    for (int j = 0; j + 1 < nn && nodes[static_cast<size_t>(j)].i < last; ++j) {
-      const GridNode& a = nodes[static_cast<size_t>(j)];
-      GridNode stop;
-      GridNode* b = &nodes[static_cast<size_t>(j + 1)];
-      if (b->i > last) make_node(last, stop), b = &stop;  // the grid stops before the step-1 violation
-      with_pose(*b);
-      e = between(between, a, *b);
+    for (int j = 1; j < nn && a.i < last; ++j) {
+      make_node(std::min(node_index(j), last), b);  // the grid stops before the step-1 violation
+      e = between(between, a, b);
       if (e.status != Status::ok) return e;
-      e = visit(b->i, *b);
+      e = visit(b.i, b);
       if (e.status != Status::ok) return e;
+      a = b;
     }
   }
   if (first_bad >= 0) {
@@ -291,21 +284,20 @@ Error validate(const Robot& robot, Plan& out) {
 
   // 3. Extremes of cos θ per leg over the grid (branch and bound on the node intervals):
   // workspace margin min(outer - |C - P|, |C - P| - inner) and max cond(B) = 1 / min sin θ.
-  double cext[2][2];  // [leg][0: max cos θ, 1: max -cos θ]
-  for (int l = 0; l < 2; ++l) {
-    cext[l][0] = cext[l][1] = -2;
-    for (const GridNode& nd : nodes) cext[l][0] = std::max(cext[l][0], nd.c[l]), cext[l][1] = std::max(cext[l][1], -nd.c[l]);
-  }
-  for (int j = 0; j + 1 < nn; ++j) {
-    const GridNode& a = nodes[static_cast<size_t>(j)];
-    const GridNode& b = nodes[static_cast<size_t>(j + 1)];
-    const Bounds bd = bounds(a, b);
-    for (int l = 0; l < 2; ++l)
-      for (int sg = 0; sg < 2; ++sg) {
-        const double f = sg == 0 ? 1.0 : -1.0;
-        if (!((f * a.c[l] + f * b.c[l] + bd.lc[l] * bd.h) / 2 > cext[l][sg] - eps)) continue;
-        for (int i = a.i + 1; i < b.i; ++i) cext[l][sg] = std::max(cext[l][sg], f * cos_at(poly.position(i * dt), l));
-      }
+  {
+    GridNode a, b;
+    make_light(0, a);
+    for (int j = 1; j < nn; ++j) {
+      make_light(node_index(j), b);
+      const Bounds bd = bounds(a, b);
+      for (int l = 0; l < 2; ++l)
+        for (int sg = 0; sg < 2; ++sg) {
+          const double f = sg == 0 ? 1.0 : -1.0;
+          if (!((f * a.c[l] + f * b.c[l] + bd.lc[l] * bd.h) / 2 > cext[l][sg] - eps)) continue;
+          for (int i = a.i + 1; i < b.i; ++i) cext[l][sg] = std::max(cext[l][sg], f * cos_at(poly.position(i * dt), l));
+        }
+      a = b;
+    }
   }
   ck.min_margin = 1e300;
   double cmax_all = 0;

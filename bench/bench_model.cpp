@@ -68,6 +68,25 @@ static void BM_SolveCrossing(benchmark::State& st) {
 }
 BENCHMARK(BM_SolveCrossing);
 
+// The same solve with the crossing next to the start (ts/tf = 0.001): the clustered conditions.
+static void BM_SolveCrossingEarly(benchmark::State& st) {
+  CrossingConditions c;
+  c.start = Vec2(0.1, 0.3);
+  c.singular = Vec2(0.0553109645, 0.2);
+  c.end = Vec2(0.0, 0.1);
+  c.ts = 0.001;
+  for (auto _ : st) benchmark::DoNotOptimize(solve_crossing(c, 8));
+}
+BENCHMARK(BM_SolveCrossingEarly);
+
+// Plan + validate (10 kHz grid), no sampling.
+static void BM_PlanValidate(benchmark::State& st) {
+  const Robot r = ifma();
+  const PlanRequest rq = example();
+  for (auto _ : st) benchmark::DoNotOptimize(plan(r, rq));
+}
+BENCHMARK(BM_PlanValidate)->Unit(benchmark::kMicrosecond);
+
 // Plan + validate (10 kHz grid) + sample 1 s at 1 kHz with q, qd, qdd and tau (target ≤ 300 µs).
 static void BM_PlanValidateSample(benchmark::State& st) {
   const Robot r = ifma();

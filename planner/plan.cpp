@@ -332,6 +332,9 @@ Result<Plan> plan(const Robot& robot, const PlanRequest& rq) {
     return R::failure(Status::bad_input, "--vanish", std::to_string(rq.vanish) + " must be 0..6");
   if (!(rq.grid_rate >= 10000.0) || !(rq.grid_rate <= 1e7))
     return R::failure(Status::bad_input, "grid_rate", fmt("%g Hz", rq.grid_rate) + " must be in [10 kHz, 10 MHz]");
+  if (rq.grid_rate * rq.duration > 1e9)  // the grid index is an int
+    return R::failure(Status::bad_input, "grid_rate",
+                      fmt("%g Hz", rq.grid_rate) + fmt(" over %g s is more than 1e9 grid points", rq.duration));
   if (!(rq.locus_tolerance > 0) || !std::isfinite(rq.locus_tolerance))
     return R::failure(Status::bad_input, "locus_tolerance", fmt("%g m", rq.locus_tolerance) + " must be > 0");
 

@@ -365,6 +365,9 @@ TEST(Plan, RequestErrorsNameTheInput) {
   rq.end = Vec2(0.2822 / 2, 0.01);  // 1 cm above E: leg 2 folded too far
   cases.push_back({rq, Status::unreachable, "--end", "leg 2"});
   rq = example();
+  rq.duration = 3600, rq.t_cross = 1800, rq.grid_rate = 1e7;  // 3.6e10 grid points
+  cases.push_back({rq, Status::bad_input, "grid_rate", "more than 1e9 grid points"});
+  rq = example();
   rq.t_cross = 0.05;  // the polynomial then wanders back and forth across the locus
   cases.push_back({rq, Status::validation_failed, "trajectory", "crosses the Type 2 locus"});
   for (const Case& c : cases) {

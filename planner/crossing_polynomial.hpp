@@ -55,7 +55,10 @@ int default_degree(const CrossingConditions& c);
 
 // Linear system E c = r over the stacked coefficients [cx; cy] (rows scaled to unit norm), and the
 // Hessian Q of ∫‖ẍ‖² dw over [w(0), w(tf)]. This is what the optimiser's null-space
-// parametrisation c = c_p + N z builds on.
+// parametrisation c = c_p + N z builds on. Conditioning: with σ = min(ts, tf - ts)/T the scaled E
+// has condition number ~σ^-(rows at the nearer end + rows at ts - 2), about 1e12 at ts/tf = 1e-3
+// with the defaults (intrinsic to conditions clustered at two nearby times, in any fixed basis);
+// take c_p from solve_crossing, which solves the cluster separately, rather than from E alone.
 using DynMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2 * (kMaxDegree + 1), 2 * (kMaxDegree + 1)>;
 using DynVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * (kMaxDegree + 1), 1>;
 struct CrossingSystem {
@@ -67,7 +70,11 @@ struct CrossingSystem {
 CrossingSystem crossing_system(const CrossingConditions& c, int degree);
 
 // Solves the conditions with the free coefficients at minimum ∫‖ẍ‖² dt. Fails with ill_posed when
-// the conditions are dependent or the minimum is not unique.
+// the conditions are dependent or the minimum is not unique. Per axis (for the reciprocal
+// criterion in the frame (t_s, t_s⊥), where it decouples): the conditions at ts fix single
+// coefficients exactly; those at the end nearer ts are solved with them as a cluster in σ-scaled
+// coefficients, exactly; the far end and the minimum then fix the rest in a well-scaled system.
+// Every condition holds to ~1e-14 of its own terms for any ts/tf in [1e-3, 0.999] (tested).
 Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degree);
 
 }  // namespace fivebar

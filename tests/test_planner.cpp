@@ -572,6 +572,17 @@ TEST(Plan, GridCheckFindsExactlyWhatTheFullGridFinds) {
     expect_same_verdict(robot, rq, failures);
     ++cases;
   }
+  // Grazes shorter than the 64-point node spacing (0 to 4.5 ms above the threshold, near the end of
+  // the graze band at ts ≈ 0.1582959 s): only the interval proofs can find these between nodes.
+  int short_grazes = 0;
+  for (double ts : {0.1582959, 0.1582958, 0.158295, 0.158293}) {
+    PlanRequest rq = example();
+    rq.t_cross = ts;
+    expect_same_verdict(robot, rq, failures);
+    short_grazes += reference_check(robot, rq).kind == "comes close to the Type 2 locus";
+    ++cases;
+  }
+  EXPECT_GE(short_grazes, 3);
   const Robot small = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
   const NearestLocusPoint sp = small_robot_crossing(small);
   const Vec2 dir = null_direction(matrix_a(sp.pose));

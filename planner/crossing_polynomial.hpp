@@ -74,7 +74,7 @@ CrossingSystem crossing_system(const CrossingConditions& c, int degree);
 // criterion in the frame (t_s, t_s⊥), where it decouples): the conditions at ts fix single
 // coefficients exactly; those at the end nearer ts are solved with them as a cluster in σ-scaled
 // coefficients, exactly; the far end and the minimum then fix the rest in a well-scaled system.
-// Every condition holds to ~1e-14 of its own terms for any ts/tf in [1e-3, 0.999] (tested).
+// Every condition holds to 1e-12 of its own terms (3.5e-14 measured) for ts/tf in [1e-3, 0.999].
 Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degree);
 
 }  // namespace fivebar

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "io/robot_file.hpp"
 #include "model/singularity.hpp"
@@ -70,23 +71,134 @@ TEST(CrossingPolynomial, AllConditionsHoldForEveryCrossingTime) {
   }
 }
 
-TEST(CrossingPolynomial, ExtremeCrossingTimesAreSolvedExactlyOrRefused) {
-  // The monomial basis around ts loses digits as ts nears 0 or tf: the solver either meets every
-  // condition to 1e-9 of its terms (checked inside solve_crossing) or refuses with ill_posed.
-  int solved = 0, refused = 0;
-  for (double sigma : {0.001, 0.005, 0.01, 0.02, 0.98, 0.99, 0.995, 0.999}) {
-    const Result<CrossingPolynomial> r = solve_crossing(conditions(sigma, 1.0), 8);
-    if (r.ok()) {
-      ++solved;
-      EXPECT_NEAR(r.value.derivative(0, 0).x(), 0.1, 1e-9 * std::max(1.0, r.value.cx.cwiseAbs().maxCoeff()));
-    } else {
-      ++refused;
-      EXPECT_EQ(r.error.status, Status::ill_posed);
-      EXPECT_EQ(r.error.input, "--t-cross");
-      EXPECT_NE(r.error.message.find("move t_s towards t_f/2"), std::string::npos) << r.error.message;
+namespace {
+
+// Conditions of the second robot (data/fivebar_small.yaml): across its best-conditioned locus point
+// along t_s (as in Plan.SecondRobotGeometryPlansToo).
+NearestLocusPoint small_robot_crossing(const Robot& robot) {
+  const auto curves = type2_locus(robot.geometry, robot.working_mode);
+  const LocusCurve* longest = &curves.at(0);
+  for (const auto& c : curves)
+    if (c.points.size() > longest->points.size()) longest = &c;
+  NearestLocusPoint best;
+  double best_cb = 1e300;
+  for (size_t i = 0; i < longest->points.size(); i += 10) {
+    const NearestLocusPoint n = nearest_locus_point(robot.geometry, robot.working_mode, longest->points[i]);
+    const double cb = cond_b(robot.geometry, n.pose);
+    if (n.found && cb < best_cb) best_cb = cb, best = n;
+  }
+  return best;
+}
+
+// d^order/dt^order of the polynomial at t, and the sum of the magnitudes of the terms Horner adds
+// up for it: floating-point evaluation of Σ c_k w^k errs by at most ~2·deg·2^-53 times that sum
+// (Higham, Accuracy and Stability, eq. 5.3), so no representation in this basis can do better.
+std::pair<Vec2, Vec2> value_and_terms(const CrossingPolynomial& p, double t, int order) {
+  const double w = (t - p.ts) / p.tscale;
+  Vec2 terms = Vec2::Zero();
+  for (int k = order; k <= p.degree(); ++k) {
+    double f = 1;
+    for (int j = 0; j < order; ++j) f *= (k - j);
+    terms += f * std::pow(std::abs(w), k - order) * Vec2(std::abs(p.cx[k]), std::abs(p.cy[k]));
+  }
+  return {p.derivative(t, order), terms / std::pow(p.tscale, order)};
+}
+
+// 1e-12 of the terms: 300 times the measured worst case (3.5e-14 over all criteria, degrees 8..14
+// and t_s/t_f in [1e-3, 0.999]) and 3 orders below the 1e-9; above the ~3e-15 floor.
+constexpr double kTermTol = 1e-12;
+void expect_holds(const CrossingPolynomial& p, double t, int order, const Vec2& want, const char* what) {
+  const auto [v, terms] = value_and_terms(p, t, order);
+  for (int axis = 0; axis < 2; ++axis)
+    EXPECT_LE(std::abs(v[axis] - want[axis]), kTermTol * std::max(terms[axis], std::abs(want[axis])))
+        << what << " axis " << axis << " at ts/tf = " << p.ts / p.tf << " (value " << v[axis] << ", terms "
+        << terms[axis] << ")";
+}
+
+}  // namespace
+
+TEST(CrossingPolynomial, EveryCrossingTimeFromOnePermilleToTheEndIsSolvedAccurately) {
+  // ts/tf from 1e-3 to 0.999 on the bundled example and on the second robot, with and without
+  // rest acceleration, both criteria: every condition holds to 1e-12 of its own terms (so the
+  // start pose next to an early ts holds to ~1e-14 m although the polynomial swings ~1e11 m away
+  // later, which is the physics: see the README), and the conditions at ts are exact.
+  const Robot small = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const NearestLocusPoint sp = small_robot_crossing(small);
+  const Vec2 sdir = null_direction(matrix_a(sp.pose));
+  std::vector<CrossingConditions> bases;
+  bases.push_back(conditions(0.5, 1.0));
+  CrossingConditions sc = conditions(0.5, 1.0);
+  sc.start = sp.pose.c - 0.02 * sdir;
+  sc.singular = sp.pose.c;
+  sc.end = sp.pose.c + 0.02 * sdir;
+  sc.tf = 0.8;
+  bases.push_back(sc);
+  int solved = 0;
+  for (const CrossingConditions& base : bases)
+    for (int variant = 0; variant < 3; ++variant)
+      for (double sigma : {1e-3, 2e-3, 5e-3, 0.01, 0.02, 0.05, 0.1, 0.3, 0.5, 0.7, 0.9, 0.95, 0.98, 0.99, 0.995, 0.998,
+                           0.999}) {
+        CrossingConditions c = base;
+        c.ts = sigma * c.tf;
+        c.rest_acceleration = variant == 1;
+        if (variant == 2) c.criterion = Criterion::reciprocal, c.null_direction = sdir;
+        const Result<CrossingPolynomial> r = solve_crossing(c, default_degree(c));
+        ASSERT_TRUE(r.ok()) << sigma << ": " << r.error.message;
+        ++solved;
+        const CrossingPolynomial& p = r.value;
+        expect_holds(p, 0, 0, c.start, "x(0)");
+        expect_holds(p, c.tf, 0, c.end, "x(tf)");
+        expect_holds(p, 0, 1, Vec2::Zero(), "xd(0)");
+        expect_holds(p, c.tf, 1, Vec2::Zero(), "xd(tf)");
+        if (c.rest_acceleration) {
+          expect_holds(p, 0, 2, Vec2::Zero(), "xdd(0)");
+          expect_holds(p, c.tf, 2, Vec2::Zero(), "xdd(tf)");
+        }
+        // At ts the conditions are single coefficients in w and hold exactly.
+        EXPECT_EQ(p.cx[0], c.singular.x());
+        EXPECT_EQ(p.cy[0], c.singular.y());
+        for (int k = 2; k <= 4; ++k) {
+          const Vec2 ck(p.cx[k], p.cy[k]);
+          if (c.criterion == Criterion::wp_zero) {
+            EXPECT_EQ(ck.x(), 0.0);
+            EXPECT_EQ(ck.y(), 0.0);
+          } else {
+            EXPECT_LE(std::abs(sdir.dot(ck)), 1e-15 * ck.norm()) << k;  // t_sᵀ dⁱw_p/dtⁱ = 0 (eq. 7-8)
+          }
+        }
+      }
+  EXPECT_EQ(solved, 2 * 3 * 17);
+}
+
+TEST(CrossingPolynomial, TheAnswerIsUniqueLinearInTheDataAndTimeSymmetric) {
+  // A unique minimiser of ∫‖ẍ‖² under linear conditions is a linear function of the data: the
+  // solution for the sum of two requests is the sum of the solutions. And reversing time
+  // (start <-> end, ts -> tf - ts) must give the same polynomial read backwards, although the
+  // solver then meets the cluster of conditions at the other end.
+  for (double sigma : {1e-3, 0.01, 0.1, 0.5, 0.9, 0.999}) {
+    CrossingConditions a = conditions(sigma, 1.0), b = conditions(sigma, 1.0), ab = conditions(sigma, 1.0);
+    b.start = Vec2(-0.02, 0.17), b.singular = Vec2(0.01, 0.21), b.end = Vec2(0.05, 0.25);
+    ab.start = a.start + b.start, ab.singular = a.singular + b.singular, ab.end = a.end + b.end;
+    const CrossingPolynomial pa = solve_crossing(a, 8).value, pb = solve_crossing(b, 8).value;
+    const Result<CrossingPolynomial> pab = solve_crossing(ab, 8);
+    ASSERT_TRUE(pab.ok()) << pab.error.message;
+    for (int k = 0; k <= 8; ++k) {
+      const double scale = std::abs(pa.cx[k]) + std::abs(pb.cx[k]) + std::abs(pa.cy[k]) + std::abs(pb.cy[k]);
+      EXPECT_LE(std::abs(pa.cx[k] + pb.cx[k] - pab.value.cx[k]), 1e-12 * scale) << sigma << " x" << k;
+      EXPECT_LE(std::abs(pa.cy[k] + pb.cy[k] - pab.value.cy[k]), 1e-12 * scale) << sigma << " y" << k;
+    }
+    CrossingConditions rev = a;
+    std::swap(rev.start, rev.end);
+    rev.ts = 1.0 - sigma;
+    const Result<CrossingPolynomial> pr = solve_crossing(rev, 8);
+    ASSERT_TRUE(pr.ok()) << pr.error.message;
+    for (double t : {0.0, 0.3 * sigma, sigma, 0.5, 0.9, 1.0}) {
+      const auto [v, terms] = value_and_terms(pa, t, 0);
+      const Vec2 back = pr.value.derivative(1.0 - t, 0);
+      for (int axis = 0; axis < 2; ++axis)
+        EXPECT_LE(std::abs(back[axis] - v[axis]), kTermTol * std::max(terms[axis], 1e-3)) << sigma << " t " << t;
     }
   }
-  EXPECT_EQ(solved + refused, 8);
 }
 
 TEST(CrossingPolynomial, DegreeSevenIsSingularAtHalfTimeAsNotesSay) {
@@ -178,6 +290,13 @@ TEST(Plan, BundledExamplePlansValidatesAndSamples) {
     EXPECT_TRUE(x.tau.allFinite());
   }
   EXPECT_GT(reduced, 0);
+  // The reduced model is used in one interval only, around ts (no near-graze elsewhere).
+  int first = -1, last = -1;
+  for (int k = 0; k < static_cast<int>(s.size()); ++k)
+    if (s[k].model == 2) last = k, first = first < 0 ? k : first;
+  EXPECT_EQ(last - first + 1, reduced);
+  EXPECT_LE(first, 500);
+  EXPECT_GE(last, 500);
   // The sample at ts is on the locus, in the reduced model, with zero platform acceleration.
   const Sample& mid = s[500];
   EXPECT_EQ(mid.model, 2);
@@ -246,6 +365,9 @@ TEST(Plan, RequestErrorsNameTheInput) {
   rq.end = Vec2(0.2822 / 2, 0.01);  // 1 cm above E: leg 2 folded too far
   cases.push_back({rq, Status::unreachable, "--end", "leg 2"});
   rq = example();
+  rq.duration = 3600, rq.t_cross = 1800, rq.grid_rate = 1e7;  // 3.6e10 grid points
+  cases.push_back({rq, Status::bad_input, "grid_rate", "more than 1e9 grid points"});
+  rq = example();
   rq.t_cross = 0.05;  // the polynomial then wanders back and forth across the locus
   cases.push_back({rq, Status::validation_failed, "trajectory", "crosses the Type 2 locus"});
   for (const Case& c : cases) {
@@ -298,4 +420,182 @@ TEST(Plan, SecondRobotGeometryPlansToo) {
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_EQ(r.value.check.crossings, 1);
   EXPECT_EQ(r.value.start_assembly, -r.value.end_assembly);
+}
+
+TEST(Plan, NearGrazeOfTheLocusAwayFromTsIsRejected) {
+  // With ts = 0.158 s the bundled example crosses at ts and later swings back to within cond(A) ≈ 30
+  // of the locus (t ≈ 0.68 s) without crossing it: one crossing, but a second interval in the
+  // reduced model, where w_p ≠ 0. The grid check must reject it and say where.
+  const Robot robot = ifma();
+  PlanRequest rq = example();
+  rq.t_cross = 0.158;
+  const Result<Plan> r = plan(robot, rq);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.status, Status::validation_failed);
+  EXPECT_EQ(r.error.input, "trajectory");
+  EXPECT_NE(r.error.message.find("comes close to the Type 2 locus"), std::string::npos) << r.error.message;
+  EXPECT_NE(r.error.message.find("without crossing it"), std::string::npos) << r.error.message;
+  double t = 0;
+  ASSERT_EQ(std::sscanf(r.error.message.c_str(), "at t = %lf s", &t), 1) << r.error.message;
+  EXPECT_GT(t, 0.6);
+  EXPECT_LT(t, 0.75);
+  // Independently: on the same polynomial cond(A) first exceeds the threshold at the reported grid
+  // time, in the end's assembly mode (no second crossing there).
+  CrossingConditions c = conditions(0.158, 1.0);
+  const CrossingPolynomial p = solve_crossing(c, 8).value;
+  auto cond_at = [&](double tt, int& sign) {
+    const IkmResult ik = inverse_kinematics(robot.geometry, robot.working_mode, p.derivative(tt, 0));
+    sign = assembly_sign(ik.pose);
+    return cond(matrix_a(ik.pose));
+  };
+  int sign = 0, sign_before = 0;
+  EXPECT_GT(cond_at(t, sign), robot.control.cond_threshold);
+  EXPECT_LE(cond_at(t - 1e-4, sign_before), robot.control.cond_threshold);
+  const IkmResult end = inverse_kinematics(robot.geometry, robot.working_mode, c.end);
+  EXPECT_EQ(sign, assembly_sign(end.pose));
+  EXPECT_EQ(sign_before, sign);
+  // Without the graze (a threshold it never reaches) the same path has exactly one crossing, at ts:
+  // before this check the planner accepted it and only counted the graze in time_reduced.
+  Robot lax = robot;
+  lax.control.cond_threshold = 1e6;
+  const Result<Plan> ok = plan(lax, rq);
+  ASSERT_TRUE(ok.ok()) << ok.error.message;
+  EXPECT_EQ(ok.value.check.crossings, 1);
+  EXPECT_NEAR(ok.value.check.crossing_time, 0.158, 1e-4);
+}
+
+namespace {
+
+// The grid check as it was first written: every point of the 10 kHz grid through the full IKM,
+// in time order (reachability, Type 1, cond(A) runs, det A sign). plan() now skips most points
+// with a rigorous bound; it must find exactly what this finds.
+struct Reference {
+  bool ok = true;
+  std::string kind;  // which check failed first
+  double t = 0;      // its reported time
+  PlanCheck check;
+};
+Reference reference_check(const Robot& robot, const PlanRequest& rq) {
+  const Geometry& g = robot.geometry;
+  const WorkingMode mode = robot.working_mode;
+  CrossingConditions cc;
+  cc.start = rq.start, cc.singular = rq.singular, cc.end = rq.end, cc.ts = rq.t_cross, cc.tf = rq.duration;
+  cc.rest_acceleration = rq.rest_acceleration;
+  const CrossingPolynomial poly = solve_crossing(cc, default_degree(cc)).value;
+  Reference ref;
+  PlanCheck& ck = ref.check;
+  auto fail = [&](const char* kind, double t) {
+    ref.ok = false, ref.kind = kind, ref.t = t;
+    return ref;
+  };
+  const int n = static_cast<int>(std::ceil(rq.duration * rq.grid_rate));
+  const double dt = rq.duration / n;
+  ck.min_margin = 1e300;
+  int sign = assembly_sign(inverse_kinematics(g, mode, rq.start).pose);
+  double min_sin2 = 1.0;
+  bool in_run = false, ts_run_done = false;
+  int run_start = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * dt;
+    Vec2 x, v, a;
+    poly.evaluate(t, x, v, a);
+    const IkmResult r = inverse_kinematics_elbows(g, mode, x);
+    if (!r.ok()) return fail("leaves the workspace", t);
+    ck.min_margin = std::min(ck.min_margin, r.margin);
+    const double s = 1.0 / cond_b(g, r.pose);
+    min_sin2 = std::min(min_sin2, s * s);
+    if (cond_b(g, r.pose) > robot.control.max_cond_b) return fail("Type 1", t);
+    const bool high = cond(matrix_a(r.pose)) > robot.control.cond_threshold;
+    if (high) ck.time_reduced += (i == 0 || i == n) ? dt / 2 : dt;
+    if (high && !in_run) in_run = true, run_start = i;
+    if (in_run && (!high || i == n)) {
+      in_run = false;
+      const double t_end = high ? t : t - dt;
+      if (run_start * dt - dt <= rq.t_cross && rq.t_cross <= t_end + dt && !ts_run_done) ts_run_done = true;
+      else return fail("comes close to the Type 2 locus", run_start * dt);
+    }
+    const int sg = assembly_sign(r.pose);
+    if (sg != 0 && sg != sign) {
+      ++ck.crossings;
+      ck.crossing_time = t - dt / 2;
+      sign = sg;
+      if (ck.crossings > 1 || std::abs(ck.crossing_time - rq.t_cross) > dt) return fail("crosses the Type 2 locus", ck.crossing_time);
+    }
+  }
+  ck.max_cond_b = 1.0 / std::sqrt(min_sin2);
+  if (ck.crossings != 1) return fail("does not cross", 0);
+  return ref;
+}
+
+void expect_same_verdict(const Robot& robot, const PlanRequest& rq, int& failures_seen) {
+  const Reference ref = reference_check(robot, rq);
+  const Result<Plan> r = plan(robot, rq);
+  ASSERT_EQ(r.ok(), ref.ok) << "ts " << rq.t_cross << ": " << (r.ok() ? "plan ok" : r.error.message) << " / reference "
+                            << ref.kind << " at " << ref.t;
+  if (!ref.ok) {
+    ++failures_seen;
+    EXPECT_EQ(r.error.status, Status::validation_failed);
+    EXPECT_NE(r.error.message.find(ref.kind), std::string::npos) << r.error.message << " / reference " << ref.kind;
+    if (ref.kind != "does not cross") {
+      char at[32];
+      std::snprintf(at, sizeof at, "at t = %.4f s", ref.t);
+      EXPECT_EQ(r.error.message.rfind(at, 0), 0u) << r.error.message << " / reference " << at;
+    }
+    return;
+  }
+  const PlanCheck& a = r.value.check;
+  EXPECT_EQ(a.crossings, ref.check.crossings);
+  EXPECT_EQ(a.crossing_time, ref.check.crossing_time);
+  EXPECT_EQ(a.time_reduced, ref.check.time_reduced) << rq.t_cross;
+  EXPECT_NEAR(a.min_margin, ref.check.min_margin, 1e-12);  // |C - P| from d.norm() vs sqrt(d²)
+  EXPECT_NEAR(a.max_cond_b, ref.check.max_cond_b, 1e-9 * ref.check.max_cond_b);  // sin θ from B vs from cos θ
+}
+
+}  // namespace
+
+TEST(Plan, GridCheckFindsExactlyWhatTheFullGridFinds) {
+  // Every kind of outcome: valid plans, second crossings, near-grazes, Type 1 and workspace exits,
+  // on the bundled example over ts, with rest acceleration, and on the second robot.
+  const Robot robot = ifma();
+  int failures = 0, cases = 0;
+  for (int rest = 0; rest < 2; ++rest)
+    for (int k = 2; k <= 98; ++k) {
+      PlanRequest rq = example();
+      rq.t_cross = k / 100.0;
+      rq.rest_acceleration = rest;
+      expect_same_verdict(robot, rq, failures);
+      ++cases;
+    }
+  for (double ts : {0.156, 0.157, 0.158, 0.159, 0.16}) {  // around the graze of NearGrazeOfTheLocus...
+    PlanRequest rq = example();
+    rq.t_cross = ts;
+    expect_same_verdict(robot, rq, failures);
+    ++cases;
+  }
+  // Grazes shorter than the 64-point node spacing (0 to 4.5 ms above the threshold, near the end of
+  // the graze band at ts ≈ 0.1582959 s): only the interval proofs can find these between nodes.
+  int short_grazes = 0;
+  for (double ts : {0.1582959, 0.1582958, 0.158295, 0.158293}) {
+    PlanRequest rq = example();
+    rq.t_cross = ts;
+    expect_same_verdict(robot, rq, failures);
+    short_grazes += reference_check(robot, rq).kind == "comes close to the Type 2 locus";
+    ++cases;
+  }
+  EXPECT_GE(short_grazes, 3);
+  const Robot small = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const NearestLocusPoint sp = small_robot_crossing(small);
+  const Vec2 dir = null_direction(matrix_a(sp.pose));
+  for (double reach : {0.02, 0.05, 0.08})
+    for (int k = 1; k <= 9; ++k) {
+      PlanRequest rq;
+      rq.singular = sp.pose.c, rq.start = sp.pose.c - reach * dir, rq.end = sp.pose.c + reach * perp(dir) * 0.3 + reach * dir;
+      rq.t_cross = k / 10.0;
+      if (!plan(small, rq).ok() && plan(small, rq).error.status != Status::validation_failed) continue;
+      expect_same_verdict(small, rq, failures);
+      ++cases;
+    }
+  EXPECT_GT(cases, 200);
+  EXPECT_GT(failures, 50);
+  EXPECT_LT(failures, cases - 20);
 }

@@ -37,6 +37,7 @@ set(FIVEBAR_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/fivebar-plan")
 add_subdirectory(model)
 add_subdirectory(io)
 add_subdirectory(planner)
+add_subdirectory(problems)
 add_subdirectory(apps)
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fivebar-plan)

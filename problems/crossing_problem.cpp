@@ -1,0 +1,458 @@
+#include "problems/crossing_problem.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "model/kinematics.hpp"
+#include "problems/point_model.hpp"
+
+namespace fivebar::problems {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
+
+std::string fmt(const char* f, double a) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+
+// The planner's conditions for a plan (the same construction as planner/plan.cpp).
+CrossingConditions conditions_of(const Plan& p) {
+  CrossingConditions cc;
+  cc.start = p.request.start;
+  cc.singular = p.request.singular;
+  cc.end = p.request.end;
+  cc.ts = p.poly.ts;
+  cc.tf = p.poly.tf;
+  cc.criterion = p.request.criterion;
+  cc.vanish = p.request.vanish;
+  cc.rest_acceleration = p.request.rest_acceleration;
+  cc.null_direction = p.null_direction;
+  return cc;
+}
+
+}  // namespace
+
+const char* objective_name(Objective o) {
+  switch (o) {
+    case Objective::torque: return "torque";
+    case Objective::peak: return "peak";
+    case Objective::time: return "time";
+  }
+  return "?";
+}
+
+CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const ProblemSettings& settings)
+    : robot_(robot), settings_(settings), start_(start) {
+  robot_.working_mode = start.mode;
+  const int degree = start.poly.degree();
+  nc_ = degree + 1;
+  const int nn = 2 * nc_;
+  const CrossingSystem s = crossing_system(conditions_of(start), degree);
+  tf0_ = start.poly.tf;
+  ts0_ = start.poly.ts;
+  tscale0_ = start.poly.tscale;
+  cp_.resize(nn);
+  cp_ << start.poly.cx, start.poly.cy;
+  // Conditions at t_s that fix a single coefficient (x(ts) = c0, ẍ(ts) ∝ c2, ...) are met exactly
+  // by c_p; N has zero rows there so they stay exact. The rest: N = trailing columns of the QR of Eᵀ.
+  const int m = static_cast<int>(s.e.rows());
+  std::vector<char> fixed(nn, 0), single(m, 0);
+  for (int i = 0; i < m; ++i) {
+    int nz = 0, at = -1;
+    for (int j = 0; j < nn; ++j)
+      if (s.e(i, j) != 0.0) ++nz, at = j;
+    if (nz == 1 && !fixed[at]) fixed[at] = 1, single[i] = 1;
+  }
+  std::vector<int> cols, rows;
+  for (int j = 0; j < nn; ++j)
+    if (!fixed[j]) cols.push_back(j);
+  for (int i = 0; i < m; ++i)
+    if (!single[i]) rows.push_back(i);
+  const int nr = static_cast<int>(cols.size()), mr = static_cast<int>(rows.size());
+  Eigen::MatrixXd et(nr, mr);
+  for (int a = 0; a < nr; ++a)
+    for (int b = 0; b < mr; ++b) et(a, b) = s.e(rows[b], cols[a]);
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(et);
+  qr.setThreshold(1e-13);
+  const int rank = static_cast<int>(qr.rank());
+  k_ = nr - rank;
+  if (k_ <= 0) throw std::invalid_argument("CrossingProblem: the degree leaves no free coefficient");
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(nr, nr);
+  nullsp_ = Eigen::MatrixXd::Zero(nn, k_);
+  for (int a = 0; a < nr; ++a) nullsp_.row(cols[a]) = q.block(a, rank, 1, k_);
+  // Scale the basis so that Nᵀ Q N = I (Q: ∫‖d²x/dw²‖² dw of crossing_system): a unit step in z is a
+  // unit change of the acceleration energy in every direction, which keeps the solvers' steps and
+  // the L-BFGS model well scaled (the raw coefficient directions differ by orders of magnitude).
+  const Eigen::MatrixXd qn = nullsp_.transpose() * Eigen::MatrixXd(s.q) * nullsp_;
+  Eigen::LLT<Eigen::MatrixXd> llt(qn);
+  if (llt.info() == Eigen::Success)
+    nullsp_ = llt.matrixU().solve(nullsp_.transpose()).transpose();  // N L⁻ᵀ
+
+  n_ = k_;
+  if (settings_.objective == Objective::time) itf_ = n_++;
+  if (settings_.objective == Objective::peak) ip_ = n_++;
+
+  // Grid: uniform in t over [0, tf0], as w = (t - ts) / T.
+  const int ni = std::max(settings_.grid_intervals, 10);
+  const int np = ni + 1;
+  w_.resize(np);
+  weight_.resize(np);
+  base_.resize(np, 6);
+  grad_.assign(np, Eigen::MatrixXd(6, k_));
+  sign_.assign(np, 0);
+  for (int i = 0; i < np; ++i) {
+    const double t = tf0_ * i / ni;
+    const double w = (t - ts0_) / tscale0_;
+    w_[i] = w;
+    weight_[i] = (i == 0 || i == ni ? 0.5 : 1.0) / ni;
+    if (t < ts0_ - 0.25 * tf0_ / ni) sign_[i] = start.start_assembly;
+    if (t > ts0_ + 0.25 * tf0_ / ni) sign_[i] = start.end_assembly;
+    Eigen::RowVectorXd phi[3] = {Eigen::RowVectorXd::Zero(nc_), Eigen::RowVectorXd::Zero(nc_),
+                                 Eigen::RowVectorXd::Zero(nc_)};
+    for (int kk = 0; kk < nc_; ++kk) {
+      phi[0][kk] = std::pow(w, kk);
+      if (kk >= 1) phi[1][kk] = kk * std::pow(w, kk - 1);
+      if (kk >= 2) phi[2][kk] = kk * (kk - 1) * std::pow(w, kk - 2);
+    }
+    for (int d = 0; d < 3; ++d)
+      for (int axis = 0; axis < 2; ++axis) {
+        base_(i, 2 * d + axis) = phi[d].dot(cp_.segment(axis * nc_, nc_));
+        grad_[i].row(2 * d + axis) = phi[d] * nullsp_.middleRows(axis * nc_, nc_);
+      }
+  }
+  // Constraint rows.
+  const double lim = settings_.torque_limit;
+  for (int i = 0; i < np; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      if (settings_.objective == Objective::peak) {
+        cons_.push_back({ConstraintKind::peak_upper, i, j, 0.0, kInf});  // p - τ ≥ 0
+        cons_.push_back({ConstraintKind::peak_lower, i, j, 0.0, kInf});  // p + τ ≥ 0
+      } else {
+        cons_.push_back({ConstraintKind::torque, i, j, -lim, lim});
+      }
+    }
+    for (int j = 0; j < 2; ++j) cons_.push_back({ConstraintKind::clearance, i, j, settings_.min_sin2, kInf});
+    if (sign_[i] != 0) cons_.push_back({ConstraintKind::crossing, i, 0, 0.0, kInf});
+  }
+  xcache_.resize(n_);
+  df_.resize(n_);
+  g_.resize(num_rows());
+  jac_.resize(num_rows(), n_);
+  for (int r = 0; r < num_rows(); ++r) active_.push_back(r);
+  full_.assign(np, 1);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n_);
+  update_models(x0.data());  // z = 0: the closed form (t_f does not change the path)
+}
+
+bool CrossingProblem::update_models(const double* x) {
+  const Eigen::Map<const Eigen::VectorXd> z(x, k_);
+  bool changed = false;
+  for (size_t i = 0; i < w_.size(); ++i) {
+    const Eigen::Matrix<double, 6, 1> s = base_.row(static_cast<long>(i)).transpose() + grad_[i] * z;
+    const IkmResult ik = inverse_kinematics_elbows(robot_.geometry, robot_.working_mode, Vec2(s[0], s[1]));
+    const char full = ik.ok() && cond(matrix_a(ik.pose)) <= robot_.control.cond_threshold;  // as sample_at
+    changed |= full != full_[i];
+    full_[i] = full;
+  }
+  if (changed) cached_ = false;
+  return changed;
+}
+
+void CrossingProblem::bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  lower = Eigen::VectorXd::Constant(n_, -kInf);
+  upper = Eigen::VectorXd::Constant(n_, kInf);
+  if (itf_ >= 0) lower[itf_] = settings_.tf_min, upper[itf_] = settings_.tf_max;
+  if (ip_ >= 0) lower[ip_] = 0.0, upper[ip_] = settings_.torque_limit;
+}
+
+Eigen::VectorXd CrossingProblem::initial_point() {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n_);
+  if (itf_ >= 0) x[itf_] = std::min(std::max(tf0_, settings_.tf_min), settings_.tf_max);
+  if (ip_ >= 0) {
+    // p starts at the closed form's grid peak, so the start is feasible in the epigraph rows.
+    double peak = 0.0;
+    Eigen::VectorXd probe = x;
+    probe[ip_] = 0.0;
+    if (evaluate(probe.data(), false))
+      for (size_t r = 0; r < cons_.size(); ++r)
+        if (cons_[r].kind == ConstraintKind::peak_upper) peak = std::max(peak, -g_[static_cast<long>(r)]);
+    // Start strictly inside the epigraph (an interior point for Ipopt).
+    peak *= 1.01;
+    x[ip_] = std::min(peak, settings_.torque_limit);
+  }
+  double f0 = 0.0;
+  if (objective(x.data(), f0) && f0 > 0) objective_scale_ = f0;
+  return x;
+}
+
+void CrossingProblem::set_torque_limit(double limit) {
+  settings_.torque_limit = limit;
+  for (ConstraintInfo& c : cons_)
+    if (c.kind == ConstraintKind::torque) c.lower = -limit, c.upper = limit;
+  cached_ = false;
+}
+
+void CrossingProblem::set_min_sin2(double s) {
+  settings_.min_sin2 = s;
+  for (ConstraintInfo& c : cons_)
+    if (c.kind == ConstraintKind::clearance) c.lower = s;
+  cached_ = false;
+}
+
+double CrossingProblem::duration(const double* x) const { return itf_ >= 0 ? x[itf_] : tf0_; }
+
+CrossingPolynomial CrossingProblem::polynomial(const double* x) const {
+  const Eigen::Map<const Eigen::VectorXd> z(x, k_);
+  const Eigen::VectorXd c = cp_ + nullsp_ * z;
+  const double scale = duration(x) / tf0_;
+  CrossingPolynomial p;
+  p.tf = tf0_ * scale;
+  p.ts = ts0_ * scale;
+  p.tscale = tscale0_ * scale;
+  p.cx = c.head(nc_);
+  p.cy = c.tail(nc_);
+  return p;
+}
+
+bool CrossingProblem::evaluate(const double* x, bool derivatives) {
+  const Eigen::Map<const Eigen::VectorXd> xv(x, n_);
+  if (cached_ && xv == xcache_ && (cache_derivs_ || !derivatives)) return cache_ok_;
+  xcache_ = xv;
+  cached_ = true;
+  cache_derivs_ = derivatives;
+  cache_ok_ = false;
+  const Eigen::Map<const Eigen::VectorXd> z(x, k_);
+  const double tf = duration(x);
+  const double big_t = tscale0_ * tf / tf0_;
+  const double it1 = 1.0 / big_t, it2 = it1 * it1;
+  const int np = static_cast<int>(w_.size());
+  const Geometry& geo = robot_.geometry;
+  // Per-point outputs and their gradients in x: tau0, tau1, sin2_0, sin2_1, det.
+  Eigen::Matrix<double, 5, Eigen::Dynamic> grads = Eigen::Matrix<double, 5, Eigen::Dynamic>::Zero(5, n_);
+  Eigen::Matrix<double, 5, 1> vals;
+  f_ = 0.0;
+  df_.setZero();
+  size_t row = 0;
+  for (int i = 0; i < np; ++i) {
+    Eigen::Matrix<double, 6, 1> s = base_.row(i).transpose() + grad_[i] * z;  // w-derivatives
+    const Vec2 pos(s[0], s[1]), vel = Vec2(s[2], s[3]) * it1, acc = Vec2(s[4], s[5]) * it2;
+    // The frozen model, falling back to the reduced one should an iterate bring a "full" point
+    // near the locus (never at a converged point: update_models() then re-solves).
+    bool full = full_[i] != 0;
+    if (full) {
+      const IkmResult ik = inverse_kinematics_elbows(geo, robot_.working_mode, pos);
+      full = ik.ok() && !cond_exceeds(matrix_a(ik.pose), 100.0 * robot_.control.cond_threshold);
+    }
+    if (!derivatives) {
+      const double px[2] = {pos[0], pos[1]}, pv[2] = {vel[0], vel[1]}, pa[2] = {acc[0], acc[1]};
+      PointOutputs<double> o;
+      point_outputs(robot_, px, pv, pa, full, o);
+      vals << o.tau[0], o.tau[1], o.sin2[0], o.sin2[1], o.det;
+    } else {
+      Jet jx[2], jv[2], ja[2];
+      for (int d = 0; d < 2; ++d) {
+        jx[d] = Jet(pos[d], 6, d);
+        jv[d] = Jet(vel[d], 6, 2 + d);
+        ja[d] = Jet(acc[d], 6, 4 + d);
+      }
+      PointOutputs<Jet> o;
+      point_outputs(robot_, jx, jv, ja, full, o);
+      const Jet* outs[5] = {&o.tau[0], &o.tau[1], &o.sin2[0], &o.sin2[1], &o.det};
+      for (int r = 0; r < 5; ++r) {
+        const Eigen::Matrix<double, 6, 1>& dd = outs[r]->derivatives();
+        vals[r] = outs[r]->value();
+        // Chain rule to z: position rows as they are, velocity rows / T, acceleration rows / T².
+        grads.row(r).head(k_) = dd[0] * grad_[i].row(0) + dd[1] * grad_[i].row(1) +
+                                it1 * (dd[2] * grad_[i].row(2) + dd[3] * grad_[i].row(3)) +
+                                it2 * (dd[4] * grad_[i].row(4) + dd[5] * grad_[i].row(5));
+        if (itf_ >= 0)  // v ∝ 1 / tf, ẍ ∝ 1 / tf²
+          grads(r, itf_) = -(dd[2] * vel[0] + dd[3] * vel[1] + 2.0 * (dd[4] * acc[0] + dd[5] * acc[1])) / tf;
+      }
+      if (!grads.allFinite()) return false;
+    }
+    if (!vals.allFinite()) return false;
+    if (settings_.objective == Objective::torque) {
+      const double wt = weight_[i] * tf;
+      f_ += wt * (vals[0] * vals[0] + vals[1] * vals[1]);
+      if (derivatives) df_ += 2.0 * wt * (vals[0] * grads.row(0) + vals[1] * grads.row(1)).transpose();
+    }
+    // Rows of this point, in the constructor's order.
+    auto put = [&](double value, double sign, int r) {
+      g_[row] = value;
+      if (derivatives) jac_.row(row) = sign * grads.row(r);
+      ++row;
+    };
+    for (int j = 0; j < 2; ++j) {
+      if (settings_.objective == Objective::peak) {
+        put(x[ip_] - vals[j], -1.0, j);  // p - τ ≥ 0
+        if (derivatives) jac_(row - 1, ip_) = 1.0;
+        put(x[ip_] + vals[j], 1.0, j);   // p + τ ≥ 0
+        if (derivatives) jac_(row - 1, ip_) = 1.0;
+      } else {
+        put(vals[j], 1.0, j);
+      }
+    }
+    for (int j = 0; j < 2; ++j) put(vals[2 + j], 1.0, 2 + j);
+    if (sign_[i] != 0) put(sign_[i] * vals[4], sign_[i], 4);
+  }
+  if (settings_.objective == Objective::peak) {
+    f_ = x[ip_];
+    df_[ip_] = 1.0;
+  } else if (settings_.objective == Objective::time) {
+    f_ = tf;
+    df_[itf_] = 1.0;
+  }
+  cache_ok_ = std::isfinite(f_);
+  return cache_ok_;
+}
+
+bool CrossingProblem::objective(const double* x, double& f) {
+  if (!evaluate(x, false)) return false;
+  f = f_;
+  return true;
+}
+
+bool CrossingProblem::gradient(const double* x, double* g) {
+  if (!evaluate(x)) return false;
+  Eigen::Map<Eigen::VectorXd>(g, n_) = df_;
+  return true;
+}
+
+bool CrossingProblem::constraints(const double* x, double* g) {
+  if (!evaluate(x, false)) return false;
+  for (size_t r = 0; r < active_.size(); ++r) g[r] = g_[active_[r]];
+  return true;
+}
+
+bool CrossingProblem::jacobian(const double* x, double* jac) {
+  if (!evaluate(x)) return false;
+  for (size_t r = 0; r < active_.size(); ++r)
+    Eigen::Map<Eigen::RowVectorXd>(jac + r * static_cast<size_t>(n_), n_) = jac_.row(active_[r]);
+  return true;
+}
+
+double CrossingProblem::slack(int r) const {
+  const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
+  const double s = std::min(g_[r] - c.lower, c.upper - g_[r]);
+  switch (c.kind) {
+    case ConstraintKind::torque: return s / settings_.torque_limit;
+    case ConstraintKind::peak_upper:
+    case ConstraintKind::peak_lower: return s / settings_.torque_limit;
+    case ConstraintKind::clearance: return s / settings_.min_sin2;
+    case ConstraintKind::crossing: return s / 0.05;
+  }
+  return s;
+}
+
+void CrossingProblem::screen(const double* x, double fraction) {
+  active_.clear();
+  if (!evaluate(x, false)) {
+    for (int r = 0; r < num_rows(); ++r) active_.push_back(r);
+    return;
+  }
+  double peak = 0.0;
+  for (int r = 0; r < num_rows(); ++r)
+    if (cons_[static_cast<size_t>(r)].kind == ConstraintKind::torque) peak = std::max(peak, std::abs(g_[r]));
+  for (int r = 0; r < num_rows(); ++r) {
+    const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
+    bool keep = slack(r) < fraction;
+    if (settings_.objective == Objective::time && c.kind == ConstraintKind::torque)
+      keep = keep || std::abs(g_[r]) >= (1.0 - fraction) * peak;
+    if (keep) active_.push_back(r);
+  }
+  cached_ = false;
+}
+
+bool CrossingProblem::activate(const double* x, double fraction) {
+  if (!evaluate(x, false)) return false;
+  std::vector<char> in(cons_.size(), 0);
+  for (int r : active_) in[static_cast<size_t>(r)] = 1;
+  bool grew = false;
+  for (int r = 0; r < num_rows(); ++r)
+    if (!in[static_cast<size_t>(r)] && slack(r) < fraction) in[static_cast<size_t>(r)] = 1, grew = true;
+  if (grew) {
+    active_.clear();
+    for (int r = 0; r < num_rows(); ++r)
+      if (in[static_cast<size_t>(r)]) active_.push_back(r);
+    cached_ = false;
+  }
+  return grew;
+}
+
+double CrossingProblem::max_violation(const double* x, int& row) {
+  row = -1;
+  if (!evaluate(x, false)) return kInf;
+  double worst = 0.0, worst_rel = 0.0;
+  for (int r = 0; r < num_rows(); ++r) {
+    const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
+    const double v = std::max({c.lower - g_[r], g_[r] - c.upper, 0.0});
+    // Compare rows of different units relative to their scale (N·m, sin², sin).
+    double scale = 1.0;
+    if (c.kind == ConstraintKind::torque) scale = settings_.torque_limit;
+    if (c.kind == ConstraintKind::clearance) scale = settings_.min_sin2;
+    if (v > 0 && v / scale > worst_rel) worst_rel = v / scale, worst = v, row = r;
+  }
+  return worst;
+}
+
+double CrossingProblem::working_set_violation(const double* x) {
+  if (!evaluate(x, false)) return kInf;
+  double worst = 0.0;
+  for (int r : active_) {
+    const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
+    worst = std::max({worst, c.lower - g_[r], g_[r] - c.upper});
+  }
+  return worst;
+}
+
+double CrossingProblem::time_of(const double* x, int row) const {
+  const int i = cons_[static_cast<size_t>(row)].point;
+  return duration(x) * i / (static_cast<double>(w_.size()) - 1.0);
+}
+
+std::string CrossingProblem::describe(const double* x, int row) {
+  if (row < 0 || !evaluate(x, false)) return "no constraint is violated";
+  const ConstraintInfo& c = cons_[static_cast<size_t>(row)];
+  const double g = g_[row], t = time_of(x, row);
+  const std::string at = fmt("at t = %.4f s", t);
+  switch (c.kind) {
+    case ConstraintKind::torque:
+      return "torque limit of joint " + std::to_string(c.joint + 1) + " " + at + ": tau" +
+             std::to_string(c.joint + 1) + " = " + fmt("%.4g N·m", g) + " outside ±" + fmt("%.4g N·m", c.upper);
+    case ConstraintKind::peak_upper:
+    case ConstraintKind::peak_lower:
+      return "peak bound of joint " + std::to_string(c.joint + 1) + " " + at;
+    case ConstraintKind::clearance:
+      return "Type 1 clearance of leg " + std::to_string(c.joint + 1) + " " + at + ": cond(B) = " +
+             fmt("%.4g", g > 0 ? 1.0 / std::sqrt(g) : kInf) + " > max_cond_b " + fmt("%.4g", 1.0 / std::sqrt(c.lower));
+    case ConstraintKind::crossing:
+      return "single Type 2 crossing " + at + ": the path is in the wrong assembly mode (det A / (l2 l3) = " +
+             fmt("%.3g", -g) + " times the required sign)";
+  }
+  return "?";
+}
+
+double CrossingProblem::measure(const Robot& robot, WorkingMode mode, const CrossingPolynomial& poly, Objective o,
+                                double rate) {
+  if (o == Objective::time) return poly.tf;
+  const int n = static_cast<int>(std::ceil(poly.tf * rate));
+  const double dt = poly.tf / n;
+  double sum = 0.0, peak = 0.0;
+  Sample s;
+  for (int i = 0; i <= n; ++i) {
+    if (!sample_at(robot, mode, poly, i * dt, s)) return kInf;
+    sum += (i == 0 || i == n ? 0.5 : 1.0) * dt * s.tau.squaredNorm();
+    peak = std::max(peak, s.tau.cwiseAbs().maxCoeff());
+  }
+  return o == Objective::torque ? sum : peak;
+}
+
+}  // namespace fivebar::problems

@@ -1,0 +1,135 @@
+// One nonlinear program for optimised crossings (issue 5), shared by the Ipopt and NLopt adapters.
+//
+// Equalities are eliminated: the crossing conditions E c = r of planner/crossing_polynomial.hpp
+// (boundary conditions, crossing point, criterion and its derivatives) hold for every iterate
+// through the null-space parametrisation c = c_p + N z, with c_p the planner's closed form
+// (minimum ∫‖ẍ‖²) and N an orthonormal basis of ker E. Start and end are at rest, so E and r do
+// not depend on t_f at fixed t_s / t_f: the duration is a pure time scaling of the same path
+// (v ∝ 1/t_f, ẍ ∝ 1/t_f²) and enters with exact derivatives.
+//
+// Variables: z (the free coefficients, both axes), then t_f (objective time), then the epigraph
+// bound p (objective peak). Inequalities on a uniform grid of the path: |τ_i| ≤ limit (or ≤ p),
+// sin² of both elbow angles ≥ 1 / max_cond_b² (Type 1 clearance, which also keeps the path inside
+// the reachable annuli), and sign(det A) = the start's mode before t_s and the end's after it
+// (exactly one Type 2 crossing, at t_s). Derivatives are exact (AutoDiff through the model).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "model/robot.hpp"
+#include "planner/plan.hpp"
+
+namespace fivebar::problems {
+
+enum class Objective {
+  torque,  // ∫‖τ‖² dt at fixed t_f (N²·m²·s)
+  peak,    // max_i,t |τ_i(t)| at fixed t_f (epigraph form), N·m
+  time,    // t_f subject to the torque limit, s
+};
+const char* objective_name(Objective o);
+
+struct ProblemSettings {
+  Objective objective = Objective::torque;
+  double torque_limit = 20.0;   // N·m imposed on the grid (may be tightened below the user's limit)
+  double min_sin2 = 0.01;       // 1 / max_cond_b²
+  int grid_intervals = 200;     // uniform grid of the optimisation constraints and quadrature
+  double tf_min = 0.05, tf_max = 3600.0;  // s, bounds of t_f for the time objective
+};
+
+// A constraint row g_l ≤ g(x) ≤ g_u; kind says what it is for the messages.
+enum class ConstraintKind { torque, peak_upper, peak_lower, clearance, crossing };
+struct ConstraintInfo {
+  ConstraintKind kind;
+  int point = 0;  // grid index
+  int joint = 0;  // 0/1 for torque and clearance
+  double lower = 0, upper = 0;
+};
+
+class CrossingProblem {
+ public:
+  // `start` is a validated closed-form plan (planner/plan.hpp) whose degree has free coefficients.
+  CrossingProblem(const Robot& robot, const Plan& start, const ProblemSettings& settings);
+
+  int num_variables() const { return n_; }
+  // The solvers see the working set only: rows that are violated or near their bound (see
+  // screen() and activate()); every row is still evaluated and checked after each solve.
+  int num_constraints() const { return static_cast<int>(active_.size()); }
+  const ConstraintInfo& constraint(int r) const { return cons_[static_cast<size_t>(active_[static_cast<size_t>(r)])]; }
+  int num_rows() const { return static_cast<int>(cons_.size()); }
+  const ConstraintInfo& row(int r) const { return cons_[static_cast<size_t>(r)]; }
+  // Working set at x: rows whose slack is below `fraction` of their scale (torque limit, min sin²,
+  // or 0.05 for the crossing sign), plus, for the time objective, the torque rows within `fraction`
+  // of the largest torque (they all tighten together as t_f shrinks).
+  void screen(const double* x, double fraction = 0.3);
+  // The feedforward model (full eq. 15 / reduced eq. 16) of each grid point is frozen during a
+  // solve so that the objective and rows are smooth in x; this sets every point's model from x as
+  // sample_at would, and returns true if any changed (the caller then re-solves).
+  bool update_models(const double* x);
+  // Adds every row violated at x or within `fraction` of its bound; true if the set grew.
+  bool activate(const double* x, double fraction = 0.05);
+  int num_free() const { return k_; }
+  void bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const;
+  Eigen::VectorXd initial_point();  // z = 0 (the closed form), t_f, p = its grid peak
+
+  // All quantities at x; the result is cached until x changes. False if an evaluation is not finite.
+  bool objective(const double* x, double& f);
+  bool gradient(const double* x, double* g);
+  bool constraints(const double* x, double* g);
+  // Dense row-major m × n Jacobian of the working set.
+  bool jacobian(const double* x, double* jac);
+
+  // The trajectory of x as a CrossingPolynomial in real time (ts, tscale, tf scaled from the start).
+  CrossingPolynomial polynomial(const double* x) const;
+  double duration(const double* x) const;
+  // Largest violation of g_l ≤ g ≤ g_u over all rows at x (in the constraint's units) and which
+  // row (index into row()), -1 if none.
+  double max_violation(const double* x, int& row);
+  // Grid time of a row (index into row()) at x (s).
+  double time_of(const double* x, int row) const;
+  std::string describe(const double* x, int row);
+
+  // Objective at x evaluated by the planner's sample_at on a grid at `rate` (Hz): ∫‖τ‖² by the
+  // trapezoid rule, max |τ|, or t_f. Used for the summary and the tests.
+  static double measure(const Robot& robot, WorkingMode mode, const CrossingPolynomial& poly, Objective o,
+                        double rate);
+
+  const ProblemSettings& settings() const { return settings_; }
+  // Typical objective size (the objective at initial_point()); the adapters divide by it.
+  double objective_scale() const { return objective_scale_; }
+  // Largest violation of the working-set rows at x (their units).
+  double working_set_violation(const double* x);
+  void set_torque_limit(double limit);
+  void set_min_sin2(double s);
+
+ private:
+  bool evaluate(const double* x, bool derivatives = true);
+
+  Robot robot_;
+  ProblemSettings settings_;
+  Plan start_;
+  int k_ = 0, n_ = 0, nc_ = 0;  // free coefficients, variables, coefficients per axis
+  int itf_ = -1, ip_ = -1;       // index of t_f and p in x, -1 when absent
+  Eigen::VectorXd cp_;           // particular solution, [cx; cy]
+  Eigen::MatrixXd nullsp_;       // 2 nc × k
+  double objective_scale_ = 1.0;
+  double tf0_ = 1, ts0_ = 0.5, tscale0_ = 1;
+  std::vector<double> w_, weight_;  // grid in w = (t - ts) / T, trapezoid weights summing to 1
+  // Per point: position and its w-derivatives at z = 0 (6 values) and their z-gradients (6 × k).
+  Eigen::MatrixXd base_;   // N × 6: X, Y, X', Y', X'', Y'' (w-derivatives)
+  std::vector<Eigen::MatrixXd> grad_;  // N of 6 × k
+  std::vector<int> sign_;
+  std::vector<char> full_;  // frozen model of each point (1: full eq. 15)  // required assembly sign at each point, 0 where not constrained
+  std::vector<ConstraintInfo> cons_;
+  std::vector<int> active_;
+  double slack(int r) const;  // distance to the nearer bound, relative to the row's scale (< 0: violated)
+  // Cache.
+  Eigen::VectorXd xcache_;
+  bool cached_ = false, cache_ok_ = false, cache_derivs_ = false;
+  double f_ = 0;
+  Eigen::VectorXd df_, g_;
+  Eigen::MatrixXd jac_;
+};
+
+}  // namespace fivebar::problems

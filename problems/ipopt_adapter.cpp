@@ -1,0 +1,160 @@
+// Ipopt adapter: CrossingProblem as a TNLP with a dense Jacobian and a limited-memory Hessian.
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include "problems/solvers.hpp"
+
+namespace fivebar::problems {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+double to_ipopt(double b) {
+  if (b == std::numeric_limits<double>::infinity()) return 1e20;
+  if (b == -std::numeric_limits<double>::infinity()) return -1e20;
+  return b;
+}
+
+class Tnlp : public Ipopt::TNLP {
+ public:
+  Tnlp(CrossingProblem& p, const Eigen::VectorXd& x0) : p_(p), x0_(x0), x_(x0) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = p_.num_variables();
+    m = p_.num_constraints();
+    nnz_jac = n * m;
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    Eigen::VectorXd lo, up;
+    p_.bounds(lo, up);
+    for (Index i = 0; i < n; ++i) xl[i] = to_ipopt(lo[i]), xu[i] = to_ipopt(up[i]);
+    for (Index r = 0; r < m; ++r) {
+      const ConstraintInfo& c = p_.constraint(r);
+      gl[r] = to_ipopt(c.lower);
+      gu[r] = to_ipopt(c.upper);
+    }
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
+                          Number*) override {
+    if (init_z || init_lambda) return false;
+    if (init_x)
+      for (Index i = 0; i < n; ++i) x[i] = x0_[i];
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    ++evaluations_;
+    return p_.objective(x, f);
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* g) override { return p_.gradient(x, g); }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override { return p_.constraints(x, g); }
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* irow, Index* jcol, Number* values) override {
+    if (values == nullptr) {
+      for (Index r = 0, k = 0; r < m; ++r)
+        for (Index c = 0; c < n; ++c, ++k) irow[k] = r, jcol[k] = c;
+      return true;
+    }
+    return p_.jacobian(x, values);
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    objective_ = obj;
+  }
+
+  CrossingProblem& p_;
+  Eigen::VectorXd x0_, x_;
+  double objective_ = 0.0;
+  int evaluations_ = 0;
+};
+
+const char* status_name(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "unknown";
+}
+
+// Integer, then number, then string (Ipopt rejects a value of the wrong type).
+bool set_option(Ipopt::OptionsList& o, const std::string& key, const std::string& value) {
+  const char* s = value.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const long iv = std::strtol(s, &end, 10);
+  if (!value.empty() && *end == '\0' && errno == 0 && o.SetIntegerValue(key, static_cast<Index>(iv))) return true;
+  end = nullptr;
+  const double dv = std::strtod(s, &end);
+  if (!value.empty() && *end == '\0' && o.SetNumericValue(key, dv)) return true;
+  return o.SetStringValue(key, value);
+}
+
+}  // namespace
+
+SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& opt) {
+  SolveReport rep;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *app->Options();
+  o.SetStringValue("sb", "yes");  // no banner
+  o.SetIntegerValue("print_level", 0);
+  o.SetStringValue("hessian_approximation", "limited-memory");
+  o.SetNumericValue("tol", opt.tol);
+  // The feedforward model switch (cond(A) threshold) makes the objective piecewise smooth: the
+  // dual infeasibility stalls near 1e-6 of the scaled objective, so accept a few such iterates.
+  o.SetNumericValue("acceptable_tol", 100 * opt.tol);
+  o.SetIntegerValue("acceptable_iter", 5);
+  o.SetNumericValue("obj_scaling_factor", 1.0 / problem.objective_scale());
+  o.SetNumericValue("constr_viol_tol", opt.constraint_tol);
+  o.SetIntegerValue("max_iter", opt.max_iter);
+  for (const auto& [k, v] : opt.ipopt_options)
+    if (!set_option(o, k, v)) {
+      rep.bad_option = true;
+      rep.status = "Invalid_Option";
+      rep.message = "Ipopt rejects option '" + k + "' = '" + v + "' (unknown name or wrong value)";
+      return rep;
+    }
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    rep.status = "Invalid_Option";
+    rep.message = "Ipopt failed to initialise";
+    return rep;
+  }
+  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(problem, x0);
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  rep.status = status_name(st);
+  rep.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+  if (st == Ipopt::Invalid_Option) rep.bad_option = true;
+  rep.iterations = IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
+  rep.evaluations = nlp->evaluations_;
+  rep.x = nlp->x_;
+  rep.objective = nlp->objective_;
+  rep.message = rep.converged ? "optimal point found" : "Ipopt stopped with " + rep.status;
+  return rep;
+}
+
+}  // namespace fivebar::problems

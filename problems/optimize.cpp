@@ -73,7 +73,10 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
   so.tol = opt.tol;
   so.ipopt_options = opt.ipopt_options;
   double grid_limit = limit;
-  prob.screen(x.data());
+  // Working set: with the torque and peak objectives most rows stay far from their bounds; with the
+  // time objective every torque row tightens as t_f shrinks and re-solves with a grown set start
+  // badly, so all rows are kept.
+  if (opt.objective != Objective::time) prob.screen(x.data());
   int growths = 0, model_updates = 0;
   for (int round = 0;;) {
     Eigen::VectorXd lo, up;

@@ -1,5 +1,5 @@
-add_executable(fivebar-plan fivebar-plan.cpp)
-target_link_libraries(fivebar-plan PRIVATE fivebar_planner fivebar_io CLI11::CLI11)
+add_executable(fivebar-plan fivebar-plan.cpp optimize_cli.cpp)
+target_link_libraries(fivebar-plan PRIVATE fivebar_planner fivebar_problems fivebar_io CLI11::CLI11 yaml-cpp)
 target_include_directories(fivebar-plan PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fivebar-plan PRIVATE FIVEBAR_VERSION="${PROJECT_VERSION}")
 install(TARGETS fivebar-plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

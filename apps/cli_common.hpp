@@ -10,8 +10,8 @@
 
 namespace fivebar::cli {
 
-// 1 and 3 are reserved for the simulator's "not validated" and the optimiser's solver failure.
-enum Exit { kOk = 0, kBadInput = 2, kInternal = 4 };
+// 1 is reserved for the simulator's "not validated"; 3: the optimiser failed or the problem is infeasible.
+enum Exit { kOk = 0, kBadInput = 2, kSolverFailed = 3, kInternal = 4 };
 
 // Thrown for bad command-line values; main() prints it and exits with kBadInput.
 struct BadInput {

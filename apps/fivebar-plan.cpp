@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/cli_common.hpp"
+#include "apps/optimize_cli.hpp"
 #include "io/robot_file.hpp"
 #include "io/trajectory_file.hpp"
 #include "planner/plan.hpp"
@@ -17,8 +18,11 @@ namespace {
 const char* kExample =
     "Example (the bundled crossing; the singular point is snapped onto the locus):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.csv\n"
+    "Optimised (README \"Optimised crossings\"):\n"
+    "  fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --optimize torque\n"
     "Exit codes: 0 planned and validated, 2 bad input or infeasible request (message names the\n"
-    "input, its value and the reason). Columns and formats: see the README.\n";
+    "input, its value and the reason), 3 optimiser failure or infeasible limits. Columns and\n"
+    "formats: see the README.\n";
 
 struct Peaks {
   Vec2 tau = Vec2::Zero(), qd = Vec2::Zero();
@@ -58,6 +62,8 @@ int run(int argc, char** argv) {
   app.add_option("-o,--output", out_path, "output file (.csv or .yaml); '-' writes CSV to stdout");
   app.add_option("--format", format, "csv or yaml (default: from the extension)");
   app.add_flag("-q,--quiet", quiet, "no summary on stderr");
+  cli::OptimizeCli optimize_cli;
+  cli::add_optimize_options(app, optimize_cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +72,9 @@ int run(int argc, char** argv) {
   }
 
   rq.start = cli::parse_pair("--start", start_s);
+  if (singular_s == "auto")
+    throw cli::BadInput{"--singular", "'auto' (the crossing point as a decision variable along the locus) is not "
+                                      "implemented yet: give X,Y (with --snap to move it onto the locus)"};
   rq.singular = cli::parse_pair("--singular", singular_s);
   rq.end = cli::parse_pair("--end", end_s);
   if (criterion_s == "wp-zero") rq.criterion = Criterion::wp_zero;
@@ -94,9 +103,16 @@ int run(int argc, char** argv) {
   if (rate == -1) rate = robot.control.control_rate;
   if (!(rate > 0) || !(rate <= 1e6)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be in (0, 1 MHz]"};
 
-  const Result<Plan> res = plan(robot, rq);
-  if (!res.ok()) return cli::report("fivebar-plan", res.error.input, res.error.message, cli::kBadInput);
-  const Plan& p = res.value;
+  Plan p;
+  std::string optimization_yaml;
+  if (cli::optimize_requested(optimize_cli)) {
+    const int code = cli::run_optimize(optimize_cli, robot, rq, quiet, p, optimization_yaml);
+    if (code != cli::kOk) return code;
+  } else {
+    const Result<Plan> res = plan(robot, rq);
+    if (!res.ok()) return cli::report("fivebar-plan", res.error.input, res.error.message, cli::kBadInput);
+    p = res.value;
+  }
   std::vector<Sample> samples;
   if (!sample(robot, p, rate, samples)) return cli::report("fivebar-plan", "", "internal error: sampling failed", cli::kInternal);
 
@@ -105,7 +121,7 @@ int run(int argc, char** argv) {
   } else if (!out_path.empty()) {
     io::write_file_atomic(out_path, [&](std::ostream& os) {
       if (format == "csv") io::write_csv(os, samples);
-      else io::write_yaml(os, io::TrajectoryMeta{robot_path, robot, p, FIVEBAR_VERSION}, samples);
+      else io::write_yaml(os, io::TrajectoryMeta{robot_path, robot, p, FIVEBAR_VERSION}, samples, optimization_yaml);
     });
   }
   if (!quiet) {

@@ -529,6 +529,11 @@ void write_csv(std::ostream& os, const std::vector<Sample>& samples) {
 }
 
 void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<Sample>& samples) {
+  write_yaml(os, meta, samples, std::string());
+}
+
+void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<Sample>& samples,
+                const std::string& extra_yaml) {
   const Robot& rb = meta.robot;
   const Plan& p = meta.plan;
   const PlanRequest& rq = p.request;
@@ -606,6 +611,11 @@ void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<
   key_num(e, "max_cond_b", p.check.max_cond_b);
   key_num(e, "time_reduced", p.check.time_reduced);
   e << YAML::EndMap;
+
+  if (!extra_yaml.empty()) {
+    const YAML::Node extra = YAML::Load(extra_yaml);
+    for (const auto& kv : extra) e << YAML::Key << kv.first << YAML::Value << kv.second;
+  }
 
   double peak[4] = {0, 0, 0, 0};
   for (const Sample& s : samples) {

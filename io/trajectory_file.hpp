@@ -42,6 +42,10 @@ struct TrajectoryMeta {
 // list) and samples (one flow sequence per sample, in column order). Doubles carry 17
 // significant digits and round-trip bit-exactly.
 void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<Sample>& samples);
+// The same with the top-level keys of the YAML mapping `extra_yaml` (e.g. the optimiser's
+// "optimization" block) written after `check`; an empty string adds nothing.
+void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<Sample>& samples,
+                const std::string& extra_yaml);
 
 struct LoadedTrajectory {
   std::vector<Sample> samples;

@@ -267,6 +267,10 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
       best.summary.message = "no t_s in the search range gave a feasible optimum";
   }
   OptimizeSummary& sm = best.summary;
+  const double fs = std::max(robot.dynamics.fs1, robot.dynamics.fs2);
+  if (best.outcome == OptimizeResult::Outcome::failed && limit < fs)
+    sm.message += fmt("; the torque limit %g N·m is below the Coulomb friction ", limit) +
+                  fmt("max(fs1, fs2) = %g N·m, which any motion at speed must overcome", fs);
   sm.solver = opt.solver == Solver::ipopt ? "ipopt" : "nlopt (SLSQP)";
   sm.objective = objective_name(opt.objective);
   sm.objective_unit = unit_of(opt.objective);

@@ -1,0 +1,109 @@
+#include "apps/optimize_cli.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cstdio>
+#include <iostream>
+
+#include "apps/cli_common.hpp"
+#include "problems/optimize.hpp"
+
+namespace fivebar::cli {
+namespace {
+std::string g17(double x) {
+  if (!std::isfinite(x)) return x > 0 ? ".inf" : (x < 0 ? "-.inf" : ".nan");
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+  return std::string(buf, r.ptr);
+}
+}  // namespace
+
+void add_optimize_options(CLI::App& app, OptimizeCli& o) {
+  app.add_option("--optimize", o.objective,
+                 "optimise the free coefficients: torque (min ∫|tau|² dt), peak (min max |tau_i|), time (min t_f "
+                 "under the torque limit)");
+  app.add_option("--solver", o.solver, "ipopt or nlopt (SLSQP)")->capture_default_str();
+  app.add_flag("--free-ts", o.free_ts, "also optimise the crossing time t_s (outer search over t_s / t_f)");
+  app.add_option("--torque-limit", o.torque_limit, "torque limit per actuator (N·m; default: the robot's)");
+  app.add_option("--max-iter", o.max_iter, "solver iterations")->capture_default_str();
+  app.add_option("--ipopt-option", o.ipopt_options, "Ipopt option NAME=VALUE (repeatable)");
+}
+
+int run_optimize(const OptimizeCli& o, const Robot& robot, const PlanRequest& request, bool quiet, Plan& out,
+                 std::string& yaml) {
+  using namespace problems;
+  OptimizeOptions opt;
+  if (o.objective == "torque") opt.objective = Objective::torque;
+  else if (o.objective == "peak") opt.objective = Objective::peak;
+  else if (o.objective == "time") opt.objective = Objective::time;
+  else throw BadInput{"--optimize", "'" + o.objective + "' is not one of torque, peak, time"};
+  if (o.solver == "ipopt") opt.solver = Solver::ipopt;
+  else if (o.solver == "nlopt") opt.solver = Solver::nlopt;
+  else throw BadInput{"--solver", "'" + o.solver + "' is not one of ipopt, nlopt"};
+  if (!o.ipopt_options.empty() && opt.solver != Solver::ipopt)
+    throw BadInput{"--ipopt-option", "needs --solver ipopt"};
+  for (const std::string& kv : o.ipopt_options) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
+      throw BadInput{"--ipopt-option", "'" + kv + "' is not NAME=VALUE"};
+    opt.ipopt_options.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+  }
+  opt.degree = request.degree;
+  opt.free_ts = o.free_ts;
+  opt.torque_limit = o.torque_limit;
+  if (o.torque_limit != -1.0 && !(o.torque_limit > 0 && std::isfinite(o.torque_limit)))
+    throw BadInput{"--torque-limit", std::to_string(o.torque_limit) + " N·m must be a positive finite torque"};
+  opt.max_iter = o.max_iter;
+
+  const OptimizeResult res = optimize(robot, request, opt);
+  const OptimizeSummary& s = res.summary;
+  if (res.outcome == OptimizeResult::Outcome::bad_input)
+    return report("fivebar-plan", res.error.input, res.error.message, kBadInput);
+  if (!res.ok()) {
+    std::cerr << "fivebar-plan: error: --optimize " << s.objective << ": " << s.solver << " status " << s.status
+              << ": " << s.message << "\n"
+              << (quiet ? "" : s.full_report());
+    return kSolverFailed;
+  }
+  out = res.plan;
+  if (!quiet) std::cerr << "fivebar-plan: optimised (" << s.brief() << ")\n" << s.full_report();
+
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "optimization" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "problem" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "objective" << YAML::Value << s.objective;
+  e << YAML::Key << "objective_unit" << YAML::Value << s.objective_unit;
+  e << YAML::Key << "degree" << YAML::Value << s.degree;
+  e << YAML::Key << "free_coefficients" << YAML::Value << s.free_coefficients;
+  e << YAML::Key << "variables" << YAML::Value << s.variables;
+  e << YAML::Key << "constraints" << YAML::Value << s.constraints;
+  e << YAML::Key << "grid_intervals" << YAML::Value << s.grid_intervals;
+  e << YAML::Key << "torque_limit" << YAML::Value << g17(s.torque_limit);
+  e << YAML::EndMap;
+  e << YAML::Key << "solver" << YAML::Value << s.solver;
+  e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : s.options) e << YAML::Key << k << YAML::Value << v;
+  e << YAML::EndMap;
+  e << YAML::Key << "summary" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "status" << YAML::Value << s.status;
+  e << YAML::Key << "message" << YAML::Value << s.message;
+  e << YAML::Key << "iterations" << YAML::Value << s.iterations;
+  e << YAML::Key << "evaluations" << YAML::Value << s.evaluations;
+  e << YAML::Key << "solves" << YAML::Value << s.solves;
+  e << YAML::Key << "time" << YAML::Value << g17(s.time_s);
+  e << YAML::Key << "objective_initial" << YAML::Value << g17(s.objective_initial);
+  e << YAML::Key << "objective_final" << YAML::Value << g17(s.objective_final);
+  e << YAML::Key << "objective_closed_form" << YAML::Value << g17(s.objective_closed_form);
+  e << YAML::Key << "closed_form_degree" << YAML::Value << s.closed_form_degree;
+  e << YAML::Key << "grid_torque_limit" << YAML::Value << g17(s.grid_torque_limit);
+  e << YAML::Key << "peak_tau" << YAML::Value << g17(s.peak_tau);
+  e << YAML::Key << "torque_violation" << YAML::Value << g17(s.torque_violation);
+  e << YAML::Key << "max_cond_b" << YAML::Value << g17(s.max_cond_b);
+  e << YAML::Key << "crossings" << YAML::Value << s.crossings;
+  e << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  yaml = e.c_str();
+  return kOk;
+}
+
+}  // namespace fivebar::cli

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# End-to-end checks of fivebar-plan --optimize: exit codes, messages, no file on failure, YAML record.
+set -uo pipefail
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+fail=0 pass=0
+ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
+check() {  # name, expected exit code, expected stderr text, command...
+  local name=$1 code=$2 text=$3; shift 3
+  "$@" >out.txt 2>err.txt; local got=$?
+  if [ "$got" != "$code" ] || { [ -n "$text" ] && ! grep -qF -- "$text" err.txt; }; then
+    echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
+  else pass=$((pass + 1)); fi
+}
+no_file() {  # name, file
+  if [ -e "$2" ] || ls "$2".tmp.* >/dev/null 2>&1; then echo "FAIL $1: $2 left behind"; fail=$((fail + 1)); else pass=$((pass + 1)); fi
+}
+
+check "torque nlopt" 0 "optimum meets every limit on the validation grid" "$bin" "${ex[@]}" --optimize torque --solver nlopt -o t.yaml
+grep -q "^optimization:" t.yaml && grep -q "objective_final:" t.yaml && grep -q "nlopt.algorithm: LD_SLSQP" t.yaml \
+  && pass=$((pass+1)) || { echo "FAIL yaml optimization block"; fail=$((fail+1)); }
+grep -q "degree: 10" t.yaml && pass=$((pass+1)) || { echo "FAIL yaml degree"; fail=$((fail+1)); }
+check "torque ipopt csv" 0 "ipopt (Solve" "$bin" "${ex[@]}" --optimize torque -o t.csv
+[ "$(wc -l < t.csv)" = 252 ] && pass=$((pass+1)) || { echo "FAIL rows: $(wc -l < t.csv)"; fail=$((fail+1)); }
+check "ipopt option" 0 "" "$bin" "${ex[@]}" --optimize peak --solver ipopt --ipopt-option mu_strategy=adaptive -q
+
+# Infeasible: exit 3, solver status and the most violated constraint, no file.
+check "below friction" 3 "most violated constraint: torque limit of joint" "$bin" "${ex[@]}" --optimize torque --solver nlopt --torque-limit 2 -o f.csv
+grep -qF "below the Coulomb friction" err.txt && pass=$((pass+1)) || { echo "FAIL friction hint"; fail=$((fail+1)); }
+no_file "below friction" f.csv
+check "below friction ipopt" 3 "ipopt status Infeasible_Problem_Detected" "$bin" "${ex[@]}" --optimize torque --torque-limit 2 -o f.csv
+no_file "below friction ipopt" f.csv
+
+# Bad input: exit 2.
+check "objective" 2 "--optimize: 'speed' is not one of torque, peak, time" "$bin" "${ex[@]}" --optimize speed
+check "solver" 2 "--solver: 'cplex' is not one of ipopt, nlopt" "$bin" "${ex[@]}" --optimize torque --solver cplex
+check "option form" 2 "--ipopt-option: 'tol' is not NAME=VALUE" "$bin" "${ex[@]}" --optimize torque --ipopt-option tol
+check "unknown option" 2 "Ipopt rejects option 'no_such'" "$bin" "${ex[@]}" --optimize torque --ipopt-option no_such=1 -o g.csv
+no_file "unknown option" g.csv
+check "torque limit" 2 "--torque-limit" "$bin" "${ex[@]}" --optimize torque --torque-limit -5
+check "degree" 2 "--degree: 7 must be in 8..15" "$bin" "${ex[@]}" --optimize torque --degree 7
+check "singular auto" 2 "--singular: 'auto'" "$bin" --start 0.1,0.3 --singular auto --end 0,0.1 --optimize torque
+
+echo "$pass passed, $fail failed"
+[ "$fail" = 0 ]

@@ -1,0 +1,211 @@
+// Optimised crossings (issue 5): model chain, derivatives, objectives against the closed form,
+// Ipopt/NLopt agreement, crossing conditions, validation-grid limits, infeasibility.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "io/robot_file.hpp"
+#include "problems/optimize.hpp"
+#include "problems/point_model.hpp"
+#include "problems/validation.hpp"
+
+using namespace fivebar;
+using namespace fivebar::problems;
+
+namespace {
+
+Robot ifma() { return io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_ifma.yaml"); }
+
+PlanRequest example() { return PlanRequest{}; }  // the bundled example (0.1, 0.3) -> locus -> (0, 0.1)
+
+// Another crossing of the bundled robot: a different path, crossing point snapped onto the locus.
+PlanRequest other() {
+  PlanRequest rq;
+  rq.start = Vec2(0.08, 0.28);
+  rq.singular = Vec2(0.045, 0.2);
+  rq.end = Vec2(0.02, 0.12);
+  rq.snap = true;
+  rq.t_cross = 0.45;
+  return rq;
+}
+
+OptimizeResult run(const Robot& r, const PlanRequest& rq, Objective o, Solver s, double limit = -1) {
+  OptimizeOptions opt;
+  opt.objective = o;
+  opt.solver = s;
+  opt.torque_limit = limit;
+  return optimize(r, rq, opt);
+}
+
+// Every crossing condition of the planner (Sec. V-A, NOTES.md) in physical units.
+void expect_conditions(const Plan& p) {
+  const CrossingPolynomial& c = p.poly;
+  const PlanRequest& rq = p.request;
+  const double tf = c.tf, ts = c.ts;
+  EXPECT_LT((c.derivative(0, 0) - rq.start).norm(), 1e-8);
+  EXPECT_LT((c.derivative(tf, 0) - rq.end).norm(), 1e-8);
+  EXPECT_LT(c.derivative(0, 1).norm() * tf, 1e-8);   // velocities, as m per duration
+  EXPECT_LT(c.derivative(tf, 1).norm() * tf, 1e-8);
+  EXPECT_LT((c.derivative(ts, 0) - rq.singular).norm(), 1e-8);
+  for (int k = 2; k <= 2 + rq.vanish; ++k)  // ẍ = x⃛ = x⁗ = 0 at ts (eq. 14), scaled to metres
+    EXPECT_LT(c.derivative(ts, k).norm() * std::pow(tf, k), 1e-8) << "derivative " << k;
+}
+
+void expect_valid(const Robot& r, const OptimizeResult& res, double limit) {
+  ASSERT_TRUE(res.ok()) << res.summary.message << res.error.message;
+  expect_conditions(res.plan);
+  const GridCheck g = check_on_grid(r, res.plan, res.plan.poly, limit, 10000.0);
+  EXPECT_TRUE(g.ok) << g.message;
+  EXPECT_EQ(g.check.crossings, 1);
+  EXPECT_LE(g.peak_tau.maxCoeff(), limit);
+  EXPECT_LT(g.check.max_cond_b, r.control.max_cond_b);
+}
+
+// Peak |τ| of the planner's default closed form at a duration (same t_s / t_f).
+double closed_form_peak(const Robot& r, PlanRequest rq, double tf) {
+  rq.t_cross *= tf / rq.duration;
+  rq.duration = tf;
+  const Result<Plan> p = plan(r, rq);
+  if (!p.ok()) return INFINITY;
+  return check_on_grid(r, p.value, p.value.poly, 1e9, 10000.0).peak_tau.maxCoeff();
+}
+
+}  // namespace
+
+TEST(PointModel, ReproducesSampleAt) {
+  const Robot r = ifma();
+  const Result<Plan> p = plan(r, example());
+  ASSERT_TRUE(p.ok());
+  for (double t : {0.0, 0.1, 0.37, 0.49, 0.5, 0.51, 0.8, 1.0}) {
+    Sample s;
+    ASSERT_TRUE(sample_at(r, p.value.mode, p.value.poly, t, s));
+    const double x[2] = {s.x.x(), s.x.y()}, v[2] = {s.xd.x(), s.xd.y()}, a[2] = {s.xdd.x(), s.xdd.y()};
+    PointOutputs<double> o;
+    point_outputs(r, x, v, a, s.model == 1, o);
+    EXPECT_NEAR(o.tau[0], s.tau.x(), 1e-9 * (1 + std::abs(s.tau.x()))) << "t = " << t;
+    EXPECT_NEAR(o.tau[1], s.tau.y(), 1e-9 * (1 + std::abs(s.tau.y()))) << "t = " << t;
+  }
+}
+
+// Exact derivatives of the objective and of every row against central differences.
+TEST(CrossingProblem, DerivativesMatchFiniteDifferences) {
+  const Robot r = ifma();
+  const Result<Plan> p = [&] {
+    PlanRequest rq = example();
+    rq.degree = 10;
+    return plan(r, rq);
+  }();
+  ASSERT_TRUE(p.ok());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  for (Objective o : {Objective::torque, Objective::peak, Objective::time}) {
+    ProblemSettings st;
+    st.objective = o;
+    CrossingProblem prob(r, p.value, st);
+    Eigen::VectorXd x = prob.initial_point();
+    for (int i = 0; i < prob.num_free(); ++i) x[i] += u(rng);
+    if (o == Objective::time) x[prob.num_variables() - 1] = 0.8;
+    const int n = prob.num_variables(), m = prob.num_constraints();
+    ASSERT_EQ(m, prob.num_rows());  // no screening here: every row is checked
+    Eigen::VectorXd grad(n);
+    Eigen::MatrixXd jac(m, n);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jr(m, n);
+    ASSERT_TRUE(prob.gradient(x.data(), grad.data()));
+    ASSERT_TRUE(prob.jacobian(x.data(), jr.data()));
+    for (int j = 0; j < n; ++j) {
+      const double h = 1e-6;
+      Eigen::VectorXd xp = x, xm = x;
+      xp[j] += h;
+      xm[j] -= h;
+      double fp = 0, fm = 0;
+      Eigen::VectorXd gp(m), gm(m);
+      ASSERT_TRUE(prob.objective(xp.data(), fp) && prob.objective(xm.data(), fm));
+      ASSERT_TRUE(prob.constraints(xp.data(), gp.data()) && prob.constraints(xm.data(), gm.data()));
+      const double fd = (fp - fm) / (2 * h);
+      EXPECT_NEAR(grad[j], fd, 1e-6 * (1 + std::abs(fd))) << objective_name(o) << " variable " << j;
+      const Eigen::VectorXd gd = (gp - gm) / (2 * h);
+      for (int row = 0; row < m; ++row)
+        EXPECT_NEAR(jr(row, j), gd[row], 1e-5 * (1 + std::abs(gd[row]))) << objective_name(o) << " row " << row;
+    }
+  }
+}
+
+// ∫‖τ‖² below the planner's default closed form (degree 8, min ∫‖ẍ‖²). Measured on the bundled
+// example: 93.32 -> 85.93 N²·m²·s (-7.9 %); the bound asks for at least 5 %.
+TEST(Optimize, TorqueBelowClosedForm) {
+  const Robot r = ifma();
+  for (const PlanRequest& rq : {example(), other()}) {
+    const OptimizeResult res = run(r, rq, Objective::torque, Solver::nlopt);
+    expect_valid(r, res, r.control.torque_limit);
+    EXPECT_LT(res.summary.objective_final, 0.95 * res.summary.objective_closed_form);
+    EXPECT_LE(res.summary.objective_final, res.summary.objective_initial);
+  }
+}
+
+// Peak |τ| below the closed form's: bundled example 11.27 -> 9.56 N·m (-15 %); bound 10 %.
+TEST(Optimize, PeakLowersThePeak) {
+  const Robot r = ifma();
+  for (const PlanRequest& rq : {example(), other()}) {
+    const OptimizeResult res = run(r, rq, Objective::peak, Solver::nlopt);
+    expect_valid(r, res, r.control.torque_limit);
+    EXPECT_LT(res.summary.objective_final, 0.9 * res.summary.objective_closed_form);
+  }
+}
+
+// t_f below the shortest t_f at which the closed form still meets the limit (bisection).
+TEST(Optimize, TimeBeatsShortestClosedForm) {
+  const Robot r = ifma();
+  const double limit = r.control.torque_limit;
+  const PlanRequest rq = example();
+  double lo = 0.05, hi = 1.0;  // peak(hi) ≤ limit < peak(lo)
+  ASSERT_LE(closed_form_peak(r, rq, hi), limit);
+  ASSERT_GT(closed_form_peak(r, rq, lo), limit);
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (closed_form_peak(r, rq, mid) <= limit ? hi : lo) = mid;
+  }
+  const OptimizeResult res = run(r, rq, Objective::time, Solver::nlopt);
+  expect_valid(r, res, limit);
+  // Measured: closed form 0.4274 s, optimum 0.3915 s (-8.4 %).
+  EXPECT_LT(res.plan.poly.tf, 0.97 * hi) << "closed form shortest t_f " << hi;
+}
+
+// One formulation, two adapters: the optima agree within 1 % of the objective.
+TEST(Optimize, IpoptAndNloptAgree) {
+  const Robot r = ifma();
+  for (Objective o : {Objective::torque, Objective::peak}) {
+    const OptimizeResult a = run(r, example(), o, Solver::ipopt);
+    const OptimizeResult b = run(r, example(), o, Solver::nlopt);
+    expect_valid(r, a, r.control.torque_limit);
+    expect_valid(r, b, r.control.torque_limit);
+    EXPECT_NEAR(a.summary.objective_final, b.summary.objective_final, 0.01 * b.summary.objective_final)
+        << objective_name(o);
+  }
+}
+
+// A limit below the Coulomb friction: exit-3 material, with the worst row named.
+TEST(Optimize, InfeasibleLimitFails) {
+  const Robot r = ifma();
+  for (Solver s : {Solver::ipopt, Solver::nlopt}) {
+    const OptimizeResult res = run(r, example(), Objective::torque, s, 2.0);
+    EXPECT_EQ(res.outcome, OptimizeResult::Outcome::failed);
+    EXPECT_NE(res.summary.most_violated.find("torque limit of joint"), std::string::npos) << res.summary.message;
+    EXPECT_NE(res.summary.message.find("below the Coulomb friction"), std::string::npos) << res.summary.message;
+  }
+}
+
+TEST(Optimize, BadOptionsAreBadInput) {
+  const Robot r = ifma();
+  OptimizeOptions opt;
+  opt.degree = 7;
+  EXPECT_EQ(optimize(r, example(), opt).error.input, "--degree");
+  opt = OptimizeOptions{};
+  opt.torque_limit = 0.0;
+  EXPECT_EQ(optimize(r, example(), opt).error.input, "--torque-limit");
+  opt = OptimizeOptions{};
+  opt.ipopt_options = {{"no_such_option", "1"}};
+  const OptimizeResult res = optimize(r, example(), opt);
+  EXPECT_EQ(res.outcome, OptimizeResult::Outcome::bad_input);
+  EXPECT_EQ(res.error.input, "--ipopt-option");
+}

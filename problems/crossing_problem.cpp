@@ -16,6 +16,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
+using Jet2 = Eigen::AutoDiffScalar<Eigen::Matrix<Jet, 6, 1>>;  // second order: Jet of Jets
 
 std::string fmt(const char* f, double a) {
   char buf[160];
@@ -336,6 +337,92 @@ bool CrossingProblem::jacobian(const double* x, double* jac) {
   if (!evaluate(x)) return false;
   for (size_t r = 0; r < active_.size(); ++r)
     Eigen::Map<Eigen::RowVectorXd>(jac + r * static_cast<size_t>(n_), n_) = jac_.row(active_[r]);
+  return true;
+}
+
+bool CrossingProblem::hessian(const double* x, double obj_factor, const double* lambda, double* lower) {
+  const Eigen::Map<const Eigen::VectorXd> z(x, k_);
+  const double tf = duration(x);
+  const double big_t = tscale0_ * tf / tf0_;
+  const double it1 = 1.0 / big_t, it2 = it1 * it1;
+  const int np = static_cast<int>(w_.size());
+  // Multiplier of each point output (tau0, tau1, sin2_0, sin2_1, det) in the Lagrangian.
+  Eigen::Matrix<double, Eigen::Dynamic, 5> mu = Eigen::Matrix<double, Eigen::Dynamic, 5>::Zero(np, 5);
+  for (size_t a = 0; a < active_.size(); ++a) {
+    const ConstraintInfo& c = cons_[static_cast<size_t>(active_[a])];
+    switch (c.kind) {
+      case ConstraintKind::torque: mu(c.point, c.joint) += lambda[a]; break;
+      case ConstraintKind::peak_upper: mu(c.point, c.joint) -= lambda[a]; break;  // p - τ
+      case ConstraintKind::peak_lower: mu(c.point, c.joint) += lambda[a]; break;  // p + τ
+      case ConstraintKind::clearance: mu(c.point, 2 + c.joint) += lambda[a]; break;
+      case ConstraintKind::crossing: mu(c.point, 4) += sign_[c.point] * lambda[a]; break;
+    }
+  }
+  const bool torque_obj = settings_.objective == Objective::torque;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n_, n_);
+  for (int i = 0; i < np; ++i) {
+    const double wt = torque_obj ? obj_factor * weight_[i] * tf : 0.0;
+    if (mu.row(i).isZero() && wt == 0.0) continue;
+    const Eigen::Matrix<double, 6, 1> s = base_.row(i).transpose() + grad_[i] * z;
+    const Vec2 pos(s[0], s[1]), vel = Vec2(s[2], s[3]) * it1, acc = Vec2(s[4], s[5]) * it2;
+    bool full = full_[i] != 0;  // as evaluate()
+    if (full) {
+      const IkmResult ik = inverse_kinematics_elbows(robot_.geometry, robot_.working_mode, pos);
+      full = ik.ok() && !cond_exceeds(matrix_a(ik.pose), 100.0 * robot_.control.cond_threshold);
+    }
+    const double sv[6] = {pos[0], pos[1], vel[0], vel[1], acc[0], acc[1]};
+    Jet2 in[6];
+    for (int d = 0; d < 6; ++d) {
+      Eigen::Matrix<Jet, 6, 1> outer;
+      for (int e = 0; e < 6; ++e) outer[e] = Jet(d == e ? 1.0 : 0.0, Eigen::Matrix<double, 6, 1>::Zero());
+      in[d] = Jet2(Jet(sv[d], 6, d), outer);
+    }
+    const Jet2 jx[2] = {in[0], in[1]}, jv[2] = {in[2], in[3]}, ja[2] = {in[4], in[5]};
+    PointOutputs<Jet2> o;
+    point_outputs(robot_, jx, jv, ja, full, o);
+    const Jet2* outs[5] = {&o.tau[0], &o.tau[1], &o.sin2[0], &o.sin2[1], &o.det};
+    // φ(s) = Σ μ_r o_r + wt ‖τ‖²: gradient and Hessian in s.
+    Eigen::Matrix<double, 6, 1> gphi = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 6> hphi = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int r = 0; r < 5; ++r) {
+      Eigen::Matrix<double, 6, 1> g;
+      Eigen::Matrix<double, 6, 6> hr;
+      for (int d = 0; d < 6; ++d) {
+        g[d] = outs[r]->derivatives()[d].value();
+        hr.row(d) = outs[r]->derivatives()[d].derivatives().transpose();
+      }
+      double m = mu(i, r);
+      if (r < 2 && wt != 0.0) {
+        const double tau = outs[r]->value().value();
+        m += 2.0 * wt * tau;
+        hphi += 2.0 * wt * g * g.transpose();
+      }
+      gphi += m * g;
+      hphi += m * hr;
+    }
+    // s(y): positions G0 z, velocities G1 z / T, accelerations G2 z / T² (T ∝ t_f).
+    Eigen::MatrixXd js = Eigen::MatrixXd::Zero(6, n_);
+    js.block(0, 0, 2, k_) = grad_[i].topRows(2);
+    js.block(2, 0, 2, k_) = it1 * grad_[i].middleRows(2, 2);
+    js.block(4, 0, 2, k_) = it2 * grad_[i].bottomRows(2);
+    if (itf_ >= 0) {
+      js(2, itf_) = -vel[0] / tf, js(3, itf_) = -vel[1] / tf;
+      js(4, itf_) = -2.0 * acc[0] / tf, js(5, itf_) = -2.0 * acc[1] / tf;
+    }
+    h += js.transpose() * hphi * js;
+    if (itf_ >= 0) {  // curvature of s in t_f: v ∝ 1/t_f, a ∝ 1/t_f²
+      const double cv = gphi[2] * vel[0] + gphi[3] * vel[1], ca = gphi[4] * acc[0] + gphi[5] * acc[1];
+      h(itf_, itf_) += (2.0 * cv + 6.0 * ca) / (tf * tf);
+      const Eigen::RowVectorXd cross_term =
+          -(gphi[2] * js.row(2).head(k_) + gphi[3] * js.row(3).head(k_)) / tf -
+          2.0 * (gphi[4] * js.row(4).head(k_) + gphi[5] * js.row(5).head(k_)) / tf;
+      h.block(itf_, 0, 1, k_) += cross_term;
+      h.block(0, itf_, k_, 1) += cross_term.transpose();
+    }
+  }
+  if (!h.allFinite()) return false;
+  for (int a = 0, k = 0; a < n_; ++a)
+    for (int b = 0; b <= a; ++b) lower[k++] = h(a, b);
   return true;
 }
 

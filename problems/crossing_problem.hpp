@@ -58,6 +58,7 @@ class CrossingProblem {
   int num_constraints() const { return static_cast<int>(active_.size()); }
   const ConstraintInfo& constraint(int r) const { return cons_[static_cast<size_t>(active_[static_cast<size_t>(r)])]; }
   int num_rows() const { return static_cast<int>(cons_.size()); }
+  int global_row(int r) const { return active_[static_cast<size_t>(r)]; }  // working-set row -> row()
   const ConstraintInfo& row(int r) const { return cons_[static_cast<size_t>(r)]; }
   // Working set at x: rows whose slack is below `fraction` of their scale (torque limit, min sin²,
   // or 0.05 for the crossing sign), plus, for the time objective, the torque rows within `fraction`
@@ -79,6 +80,9 @@ class CrossingProblem {
   bool constraints(const double* x, double* g);
   // Dense row-major m × n Jacobian of the working set.
   bool jacobian(const double* x, double* jac);
+  // Exact Hessian of the Lagrangian obj_factor f + Σ λ_r g_r (r over the working set), dense lower
+  // triangle row by row (n(n+1)/2 values), by second-order AutoDiff through the model.
+  bool hessian(const double* x, double obj_factor, const double* lambda, double* lower);
 
   // The trajectory of x as a CrossingPolynomial in real time (ts, tscale, tf scaled from the start).
   CrossingPolynomial polynomial(const double* x) const;

@@ -22,13 +22,13 @@ double to_ipopt(double b) {
 
 class Tnlp : public Ipopt::TNLP {
  public:
-  Tnlp(CrossingProblem& p, const Eigen::VectorXd& x0) : p_(p), x0_(x0), x_(x0) {}
+  Tnlp(CrossingProblem& p, const Eigen::VectorXd& x0, const SolveReport* warm) : p_(p), x0_(x0), x_(x0), warm_(warm) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.num_variables();
     m = p_.num_constraints();
     nnz_jac = n * m;
-    nnz_h = 0;
+    nnz_h = n * (n + 1) / 2;
     style = C_STYLE;
     return true;
   }
@@ -43,11 +43,15 @@ class Tnlp : public Ipopt::TNLP {
     }
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
-                          Number*) override {
-    if (init_z || init_lambda) return false;
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl, Number* zu, Index m,
+                          bool init_lambda, Number* lambda) override {
+    if ((init_z || init_lambda) && warm_ == nullptr) return false;
     if (init_x)
       for (Index i = 0; i < n; ++i) x[i] = x0_[i];
+    if (init_z)
+      for (Index i = 0; i < n; ++i) zl[i] = warm_->z_lower[i], zu[i] = warm_->z_upper[i];
+    if (init_lambda)
+      for (Index r = 0; r < m; ++r) lambda[r] = warm_->lambda[p_.global_row(r)];
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
@@ -64,15 +68,29 @@ class Tnlp : public Ipopt::TNLP {
     }
     return p_.jacobian(x, values);
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index,
+              Index* irow, Index* jcol, Number* values) override {
+    if (values == nullptr) {
+      for (Index a = 0, k = 0; a < n; ++a)
+        for (Index b = 0; b <= a; ++b, ++k) irow[k] = a, jcol[k] = b;
+      return true;
+    }
+    return p_.hessian(x, obj_factor, lambda, values);
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* zl, const Number* zu, Index m,
+                         const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    zl_ = Eigen::Map<const Eigen::VectorXd>(zl, n);
+    zu_ = Eigen::Map<const Eigen::VectorXd>(zu, n);
+    lambda_ = Eigen::VectorXd::Zero(p_.num_rows());
+    for (Index r = 0; r < m; ++r) lambda_[p_.global_row(r)] = lambda[r];
     objective_ = obj;
   }
 
   CrossingProblem& p_;
-  Eigen::VectorXd x0_, x_;
+  Eigen::VectorXd x0_, x_, zl_, zu_, lambda_;
+  const SolveReport* warm_ = nullptr;
   double objective_ = 0.0;
   int evaluations_ = 0;
 };
@@ -123,7 +141,7 @@ SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, con
   Ipopt::OptionsList& o = *app->Options();
   o.SetStringValue("sb", "yes");  // no banner
   o.SetIntegerValue("print_level", 0);
-  o.SetStringValue("hessian_approximation", "limited-memory");
+  o.SetStringValue("hessian_approximation", opt.exact_hessian ? "exact" : "limited-memory");
   o.SetNumericValue("tol", opt.tol);
   // The feedforward model switch (cond(A) threshold) makes the objective piecewise smooth: the
   // dual infeasibility stalls near 1e-6 of the scaled objective, so accept a few such iterates.
@@ -132,6 +150,15 @@ SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, con
   o.SetNumericValue("obj_scaling_factor", 1.0 / problem.objective_scale());
   o.SetNumericValue("constr_viol_tol", opt.constraint_tol);
   o.SetIntegerValue("max_iter", opt.max_iter);
+  const bool warm = opt.warm != nullptr && opt.warm->lambda.size() == problem.num_rows() &&
+                    opt.warm->z_lower.size() == problem.num_variables();
+  if (warm) {  // re-solve near the last optimum: keep its multipliers and a small barrier
+    o.SetStringValue("warm_start_init_point", "yes");
+    o.SetNumericValue("mu_init", 1e-6);
+    o.SetNumericValue("warm_start_bound_push", 1e-9);
+    o.SetNumericValue("warm_start_slack_bound_push", 1e-9);
+    o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
+  }
   for (const auto& [k, v] : opt.ipopt_options)
     if (!set_option(o, k, v)) {
       rep.bad_option = true;
@@ -144,7 +171,7 @@ SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, con
     rep.message = "Ipopt failed to initialise";
     return rep;
   }
-  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(problem, x0);
+  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(problem, x0, warm ? opt.warm : nullptr);
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   rep.status = status_name(st);
   rep.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
@@ -152,6 +179,9 @@ SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, con
   rep.iterations = IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
   rep.evaluations = nlp->evaluations_;
   rep.x = nlp->x_;
+  rep.z_lower = nlp->zl_;
+  rep.z_upper = nlp->zu_;
+  rep.lambda = nlp->lambda_;
   rep.objective = nlp->objective_;
   rep.message = rep.converged ? "optimal point found" : "Ipopt stopped with " + rep.status;
   return rep;

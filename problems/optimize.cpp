@@ -76,13 +76,16 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
   // Working set: with the torque and peak objectives most rows stay far from their bounds; with the
   // time objective every torque row tightens as t_f shrinks and re-solves with a grown set start
   // badly, so all rows are kept.
-  if (opt.objective != Objective::time) prob.screen(x.data());
+  if (opt.objective != Objective::time) prob.screen(x.data(), opt.objective == Objective::peak ? 0.6 : 0.3);
   int growths = 0, model_updates = 0;
+  SolveReport last;
   for (int round = 0;;) {
     Eigen::VectorXd lo, up;
     prob.bounds(lo, up);
     x = x.cwiseMax(lo).cwiseMin(up);
     const SolveReport rep = solve(prob, x, so);
+    last = rep;
+    so.warm = &last;
     ++sm.solves;
     sm.iterations += rep.iterations;
     sm.evaluations += rep.evaluations;

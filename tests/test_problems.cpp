@@ -131,6 +131,49 @@ TEST(CrossingProblem, DerivativesMatchFiniteDifferences) {
   }
 }
 
+// Exact Lagrangian Hessian (second-order AutoDiff) against central differences of the gradients.
+TEST(CrossingProblem, HessianMatchesFiniteDifferences) {
+  const Robot r = ifma();
+  PlanRequest rq = example();
+  rq.degree = 10;
+  const Result<Plan> p = plan(r, rq);
+  ASSERT_TRUE(p.ok());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.02, 0.02), lam(-1.0, 1.0);
+  for (Objective o : {Objective::torque, Objective::peak, Objective::time}) {
+    ProblemSettings st;
+    st.objective = o;
+    CrossingProblem prob(r, p.value, st);
+    Eigen::VectorXd x = prob.initial_point();
+    for (int i = 0; i < prob.num_free(); ++i) x[i] += u(rng);
+    if (o == Objective::time) x[prob.num_variables() - 1] = 0.8;
+    const int n = prob.num_variables(), m = prob.num_constraints();
+    Eigen::VectorXd lambda(m);
+    for (int i = 0; i < m; ++i) lambda[i] = lam(rng);
+    const double sigma = 0.7;
+    // ∇L = σ ∇f + Jᵀ λ
+    auto grad_l = [&](const Eigen::VectorXd& y) {
+      Eigen::VectorXd g(n);
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j(m, n);
+      EXPECT_TRUE(prob.gradient(y.data(), g.data()) && prob.jacobian(y.data(), j.data()));
+      return Eigen::VectorXd(sigma * g + j.transpose() * lambda);
+    };
+    std::vector<double> lower(static_cast<size_t>(n * (n + 1) / 2));
+    ASSERT_TRUE(prob.hessian(x.data(), sigma, lambda.data(), lower.data()));
+    for (int b = 0; b < n; ++b) {
+      const double h = 1e-6;
+      Eigen::VectorXd xp = x, xm = x;
+      xp[b] += h;
+      xm[b] -= h;
+      const Eigen::VectorXd col = (grad_l(xp) - grad_l(xm)) / (2 * h);
+      for (int a = b; a < n; ++a) {
+        const double exact = lower[static_cast<size_t>(a * (a + 1) / 2 + b)];
+        EXPECT_NEAR(exact, col[a], 1e-5 * (1 + std::abs(col[a]))) << objective_name(o) << " (" << a << ", " << b << ")";
+      }
+    }
+  }
+}
+
 // ∫‖τ‖² below the planner's default closed form (degree 8, min ∫‖ẍ‖²). Measured on the bundled
 // example: 93.32 -> 85.93 N²·m²·s (-7.9 %); the bound asks for at least 5 %.
 TEST(Optimize, TorqueBelowClosedForm) {
@@ -174,7 +217,7 @@ TEST(Optimize, TimeBeatsShortestClosedForm) {
 // One formulation, two adapters: the optima agree within 1 % of the objective.
 TEST(Optimize, IpoptAndNloptAgree) {
   const Robot r = ifma();
-  for (Objective o : {Objective::torque, Objective::peak}) {
+  for (Objective o : {Objective::torque, Objective::peak, Objective::time}) {
     const OptimizeResult a = run(r, example(), o, Solver::ipopt);
     const OptimizeResult b = run(r, example(), o, Solver::nlopt);
     expect_valid(r, a, r.control.torque_limit);

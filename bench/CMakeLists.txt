@@ -1,2 +1,4 @@
 add_executable(bench_fivebar bench_model.cpp)
 target_link_libraries(bench_fivebar PRIVATE fivebar_planner benchmark::benchmark)
+add_executable(bench_problems bench_problems.cpp)
+target_link_libraries(bench_problems PRIVATE fivebar_problems fivebar_io benchmark::benchmark)

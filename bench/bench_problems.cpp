@@ -1,0 +1,44 @@
+// Optimised crossings (issue 5) on the bundled example: whole optimize() calls (closed-form start,
+// solves, 10 kHz validation, closed-form comparison). Counters: solver iterations and objective
+// evaluations per call. Figures in bench/README.md.
+#include <benchmark/benchmark.h>
+
+#include "io/robot_file.hpp"
+#include "problems/optimize.hpp"
+
+using namespace fivebar;
+using namespace fivebar::problems;
+
+namespace {
+void run(benchmark::State& st, Objective o, Solver s) {
+  const Robot r = io::load_robot(io::default_robot_path());
+  OptimizeOptions opt;
+  opt.objective = o;
+  opt.solver = s;
+  OptimizeResult res;
+  for (auto _ : st) {
+    res = optimize(r, PlanRequest{}, opt);
+    benchmark::DoNotOptimize(res.plan.poly.cx.data());
+  }
+  if (!res.ok()) st.SkipWithError(res.summary.message.c_str());
+  st.counters["iterations"] = res.summary.iterations;
+  st.counters["evaluations"] = res.summary.evaluations;
+  st.counters["solves"] = res.summary.solves;
+  st.counters["objective"] = res.summary.objective_final;
+}
+}  // namespace
+
+static void BM_OptimizeTorqueIpopt(benchmark::State& st) { run(st, Objective::torque, Solver::ipopt); }
+static void BM_OptimizeTorqueNlopt(benchmark::State& st) { run(st, Objective::torque, Solver::nlopt); }
+static void BM_OptimizePeakIpopt(benchmark::State& st) { run(st, Objective::peak, Solver::ipopt); }
+static void BM_OptimizePeakNlopt(benchmark::State& st) { run(st, Objective::peak, Solver::nlopt); }
+static void BM_OptimizeTimeIpopt(benchmark::State& st) { run(st, Objective::time, Solver::ipopt); }
+static void BM_OptimizeTimeNlopt(benchmark::State& st) { run(st, Objective::time, Solver::nlopt); }
+BENCHMARK(BM_OptimizeTorqueIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizeTorqueNlopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizePeakIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizePeakNlopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizeTimeIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizeTimeNlopt)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -210,8 +210,8 @@ TEST(Optimize, TimeBeatsShortestClosedForm) {
   }
   const OptimizeResult res = run(r, rq, Objective::time, Solver::nlopt);
   expect_valid(r, res, limit);
-  // Measured: closed form 0.4274 s, optimum 0.3915 s (-8.4 %).
-  EXPECT_LT(res.plan.poly.tf, 0.97 * hi) << "closed form shortest t_f " << hi;
+  // Measured: closed form 0.4851 s, optimum 0.3915 s (-19 %); the bound asks for 10 %.
+  EXPECT_LT(res.plan.poly.tf, 0.9 * hi) << "closed form shortest t_f " << hi;
 }
 
 // One formulation, two adapters: the optima agree within 1 % of the objective.

@@ -46,7 +46,7 @@ int run(int argc, char** argv) {
   double rate = -1;  // -1: the robot's control rate
   bool quiet = false;
   app.add_option("--start", start_s, "start pose X,Y (m), at rest")->required();
-  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus")->required();
+  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus, or auto with --optimize")->required();
   app.add_option("--end", end_s, "end pose X,Y (m), at rest")->required();
   app.add_option("--t-cross", rq.t_cross, "crossing time t_s (s)")->capture_default_str();
   app.add_option("--duration", rq.duration, "duration t_f (s)")->capture_default_str();
@@ -72,10 +72,12 @@ int run(int argc, char** argv) {
   }
 
   rq.start = cli::parse_pair("--start", start_s);
-  if (singular_s == "auto")
-    throw cli::BadInput{"--singular", "'auto' (the crossing point as a decision variable along the locus) is not "
-                                      "implemented yet: give X,Y (with --snap to move it onto the locus)"};
-  rq.singular = cli::parse_pair("--singular", singular_s);
+  if (singular_s == "auto") {  // the optimiser chooses the crossing point along the locus
+    if (!cli::optimize_requested(optimize_cli)) throw cli::BadInput{"--singular", "'auto' needs --optimize"};
+    optimize_cli.singular_auto = true;
+  } else {
+    rq.singular = cli::parse_pair("--singular", singular_s);
+  }
   rq.end = cli::parse_pair("--end", end_s);
   if (criterion_s == "wp-zero") rq.criterion = Criterion::wp_zero;
   else if (criterion_s == "reciprocal") rq.criterion = Criterion::reciprocal;

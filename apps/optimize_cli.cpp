@@ -51,6 +51,7 @@ int run_optimize(const OptimizeCli& o, const Robot& robot, const PlanRequest& re
   }
   opt.degree = request.degree;
   opt.free_ts = o.free_ts;
+  opt.singular_auto = o.singular_auto;
   opt.torque_limit = o.torque_limit;
   if (o.torque_limit != -1.0 && !(o.torque_limit > 0 && std::isfinite(o.torque_limit)))
     throw BadInput{"--torque-limit", std::to_string(o.torque_limit) + " N·m must be a positive finite torque"};

@@ -13,6 +13,7 @@ struct OptimizeCli {
   std::string objective;          // empty: no optimisation (closed form)
   std::string solver = "ipopt";
   bool free_ts = false;
+  bool singular_auto = false;     // --singular auto
   double torque_limit = -1.0;     // N·m; < 0: the robot's torque_limit
   int max_iter = 300;
   std::vector<std::string> ipopt_options;  // K=V

@@ -41,6 +41,27 @@ CrossingConditions conditions_of(const Plan& p) {
 
 }  // namespace
 
+bool locus_point(const Geometry& g, WorkingMode mode, LocusBranch br, double q1, Vec2& c, Vec2& dc, Vec2& ddc) {
+  Pose p;
+  if (!locus_pose(g, mode, br, q1, p)) return false;
+  const double rho = br.folded ? std::abs(g.l2 - g.l3) : g.l2 + g.l3;
+  const double k = ((br.folded && g.l3 > g.l2) ? -1.0 : 1.0) * g.l2 / rho;  // C = B + k (D - B)
+  const Vec2 db(-g.l1 * std::sin(q1), g.l1 * std::cos(q1)), ddb = -(p.b - joint_a(g));
+  // |D - E| = l4 and |D - B| = rho, differentiated once and twice.
+  Mat2 m;
+  m.row(0) = (p.d - joint_e(g)).transpose();
+  m.row(1) = (p.d - p.b).transpose();
+  const double det = m.determinant();
+  if (!(std::abs(det) > 1e-12)) return false;
+  const Mat2 mi = m.inverse();
+  const Vec2 dd = mi * Vec2(0.0, (p.d - p.b).dot(db));
+  const Vec2 ddd = mi * Vec2(-dd.squaredNorm(), (p.d - p.b).dot(ddb) - (dd - db).squaredNorm());
+  c = p.c;
+  dc = db + k * (dd - db);
+  ddc = ddb + k * (ddd - ddb);
+  return true;
+}
+
 const char* objective_name(Objective o) {
   switch (o) {
     case Objective::torque: return "torque";
@@ -98,6 +119,21 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
     nullsp_ = llt.matrixU().solve(nullsp_.transpose()).transpose();  // N L⁻ᵀ
 
   n_ = k_;
+  xs0_ = start.request.singular;
+  unit_ = Eigen::MatrixXd::Zero(nn, 2);
+  if (settings_.locus_variable) {
+    iq_ = n_++;
+    // Linear in the crossing point: particular solutions for a unit move of x_s (rest elsewhere).
+    for (int axis = 0; axis < 2; ++axis) {
+      CrossingConditions cu = conditions_of(start);
+      cu.start = cu.end = Vec2::Zero();
+      cu.singular = Vec2::Zero();
+      cu.singular[axis] = 1.0;
+      const Result<CrossingPolynomial> u = solve_crossing(cu, degree);
+      if (!u.ok()) throw std::invalid_argument("CrossingProblem: " + u.error.message);
+      unit_.col(axis) << u.value.cx, u.value.cy;
+    }
+  }
   if (settings_.objective == Objective::time) itf_ = n_++;
   if (settings_.objective == Objective::peak) ip_ = n_++;
 
@@ -108,6 +144,7 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
   weight_.resize(np);
   base_.resize(np, 6);
   grad_.assign(np, Eigen::MatrixXd(6, k_));
+  gu_.assign(np, Eigen::Matrix<double, 6, 2>::Zero());
   sign_.assign(np, 0);
   for (int i = 0; i < np; ++i) {
     const double t = tf0_ * i / ni;
@@ -127,6 +164,7 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
       for (int axis = 0; axis < 2; ++axis) {
         base_(i, 2 * d + axis) = phi[d].dot(cp_.segment(axis * nc_, nc_));
         grad_[i].row(2 * d + axis) = phi[d] * nullsp_.middleRows(axis * nc_, nc_);
+        gu_[i].row(2 * d + axis) = phi[d] * unit_.middleRows(axis * nc_, nc_);
       }
   }
   // Constraint rows.
@@ -154,10 +192,10 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
 }
 
 bool CrossingProblem::update_models(const double* x) {
-  const Eigen::Map<const Eigen::VectorXd> z(x, k_);
   bool changed = false;
   for (size_t i = 0; i < w_.size(); ++i) {
-    const Eigen::Matrix<double, 6, 1> s = base_.row(static_cast<long>(i)).transpose() + grad_[i] * z;
+    Eigen::Matrix<double, 6, 1> s, gq, gqq;
+    if (!point_s(static_cast<int>(i), x, s, gq, gqq)) return false;
     const IkmResult ik = inverse_kinematics_elbows(robot_.geometry, robot_.working_mode, Vec2(s[0], s[1]));
     const char full = ik.ok() && cond(matrix_a(ik.pose)) <= robot_.control.cond_threshold;  // as sample_at
     changed |= full != full_[i];
@@ -167,16 +205,40 @@ bool CrossingProblem::update_models(const double* x) {
   return changed;
 }
 
+bool CrossingProblem::point_s(int i, const double* x, Eigen::Matrix<double, 6, 1>& s, Eigen::Matrix<double, 6, 1>& gq,
+                              Eigen::Matrix<double, 6, 1>& gqq) const {
+  const Eigen::Map<const Eigen::VectorXd> z(x, k_);
+  s = base_.row(i).transpose() + grad_[static_cast<size_t>(i)] * z;
+  gq.setZero();
+  gqq.setZero();
+  if (iq_ < 0) return true;
+  Vec2 c, dc, ddc;
+  if (!locus_point(robot_.geometry, robot_.working_mode, settings_.branch, x[iq_], c, dc, ddc)) return false;
+  const Eigen::Matrix<double, 6, 2>& gu = gu_[static_cast<size_t>(i)];
+  s += gu * (c - xs0_);
+  gq = gu * dc;
+  gqq = gu * ddc;
+  return true;
+}
+
+Vec2 CrossingProblem::singular_point(const double* x) const {
+  Vec2 c = xs0_, dc, ddc;
+  if (iq_ >= 0) locus_point(robot_.geometry, robot_.working_mode, settings_.branch, x[iq_], c, dc, ddc);
+  return c;
+}
+
 void CrossingProblem::bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
   lower = Eigen::VectorXd::Constant(n_, -kInf);
   upper = Eigen::VectorXd::Constant(n_, kInf);
   if (itf_ >= 0) lower[itf_] = settings_.tf_min, upper[itf_] = settings_.tf_max;
   if (ip_ >= 0) lower[ip_] = 0.0, upper[ip_] = settings_.torque_limit;
+  if (iq_ >= 0) lower[iq_] = settings_.q1_min, upper[iq_] = settings_.q1_max;
 }
 
 Eigen::VectorXd CrossingProblem::initial_point() {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n_);
   if (itf_ >= 0) x[itf_] = std::min(std::max(tf0_, settings_.tf_min), settings_.tf_max);
+  if (iq_ >= 0) x[iq_] = settings_.q1;
   if (ip_ >= 0) {
     // p starts at the closed form's grid peak, so the start is feasible in the epigraph rows.
     double peak = 0.0;
@@ -212,7 +274,8 @@ double CrossingProblem::duration(const double* x) const { return itf_ >= 0 ? x[i
 
 CrossingPolynomial CrossingProblem::polynomial(const double* x) const {
   const Eigen::Map<const Eigen::VectorXd> z(x, k_);
-  const Eigen::VectorXd c = cp_ + nullsp_ * z;
+  Eigen::VectorXd c = cp_ + nullsp_ * z;
+  if (iq_ >= 0) c += unit_ * (singular_point(x) - xs0_);
   const double scale = duration(x) / tf0_;
   CrossingPolynomial p;
   p.tf = tf0_ * scale;
@@ -243,7 +306,8 @@ bool CrossingProblem::evaluate(const double* x, bool derivatives) {
   df_.setZero();
   size_t row = 0;
   for (int i = 0; i < np; ++i) {
-    Eigen::Matrix<double, 6, 1> s = base_.row(i).transpose() + grad_[i] * z;  // w-derivatives
+    Eigen::Matrix<double, 6, 1> s, gq, gqq;  // w-derivatives
+    if (!point_s(i, x, s, gq, gqq)) return false;
     const Vec2 pos(s[0], s[1]), vel = Vec2(s[2], s[3]) * it1, acc = Vec2(s[4], s[5]) * it2;
     // The frozen model, falling back to the reduced one should an iterate bring a "full" point
     // near the locus (never at a converged point: update_models() then re-solves).
@@ -274,6 +338,9 @@ bool CrossingProblem::evaluate(const double* x, bool derivatives) {
         grads.row(r).head(k_) = dd[0] * grad_[i].row(0) + dd[1] * grad_[i].row(1) +
                                 it1 * (dd[2] * grad_[i].row(2) + dd[3] * grad_[i].row(3)) +
                                 it2 * (dd[4] * grad_[i].row(4) + dd[5] * grad_[i].row(5));
+        if (iq_ >= 0)
+          grads(r, iq_) = dd[0] * gq[0] + dd[1] * gq[1] + it1 * (dd[2] * gq[2] + dd[3] * gq[3]) +
+                          it2 * (dd[4] * gq[4] + dd[5] * gq[5]);
         if (itf_ >= 0)  // v ∝ 1 / tf, ẍ ∝ 1 / tf²
           grads(r, itf_) = -(dd[2] * vel[0] + dd[3] * vel[1] + 2.0 * (dd[4] * acc[0] + dd[5] * acc[1])) / tf;
       }
@@ -363,7 +430,8 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
   for (int i = 0; i < np; ++i) {
     const double wt = torque_obj ? obj_factor * weight_[i] * tf : 0.0;
     if (mu.row(i).isZero() && wt == 0.0) continue;
-    const Eigen::Matrix<double, 6, 1> s = base_.row(i).transpose() + grad_[i] * z;
+    Eigen::Matrix<double, 6, 1> s, gq, gqq;
+    if (!point_s(i, x, s, gq, gqq)) return false;
     const Vec2 pos(s[0], s[1]), vel = Vec2(s[2], s[3]) * it1, acc = Vec2(s[4], s[5]) * it2;
     bool full = full_[i] != 0;  // as evaluate()
     if (full) {
@@ -405,6 +473,14 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
     js.block(0, 0, 2, k_) = grad_[i].topRows(2);
     js.block(2, 0, 2, k_) = it1 * grad_[i].middleRows(2, 2);
     js.block(4, 0, 2, k_) = it2 * grad_[i].bottomRows(2);
+    if (iq_ >= 0) {
+      js.block(0, iq_, 2, 1) = gq.head(2);
+      js.block(2, iq_, 2, 1) = it1 * gq.segment(2, 2);
+      js.block(4, iq_, 2, 1) = it2 * gq.tail(2);
+      // curvature of the locus: d²s/dq1²
+      h(iq_, iq_) += gphi[0] * gqq[0] + gphi[1] * gqq[1] + it1 * (gphi[2] * gqq[2] + gphi[3] * gqq[3]) +
+                     it2 * (gphi[4] * gqq[4] + gphi[5] * gqq[5]);
+    }
     if (itf_ >= 0) {
       js(2, itf_) = -vel[0] / tf, js(3, itf_) = -vel[1] / tf;
       js(4, itf_) = -2.0 * acc[0] / tf, js(5, itf_) = -2.0 * acc[1] / tf;
@@ -413,11 +489,13 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
     if (itf_ >= 0) {  // curvature of s in t_f: v ∝ 1/t_f, a ∝ 1/t_f²
       const double cv = gphi[2] * vel[0] + gphi[3] * vel[1], ca = gphi[4] * acc[0] + gphi[5] * acc[1];
       h(itf_, itf_) += (2.0 * cv + 6.0 * ca) / (tf * tf);
-      const Eigen::RowVectorXd cross_term =
-          -(gphi[2] * js.row(2).head(k_) + gphi[3] * js.row(3).head(k_)) / tf -
-          2.0 * (gphi[4] * js.row(4).head(k_) + gphi[5] * js.row(5).head(k_)) / tf;
-      h.block(itf_, 0, 1, k_) += cross_term;
-      h.block(0, itf_, k_, 1) += cross_term.transpose();
+      for (int j = 0; j < n_; ++j) {  // mixed t_f / (z, q1) terms: v and ẍ rows are linear in those
+        if (j == itf_) continue;
+        const double cross_term = -(gphi[2] * js(2, j) + gphi[3] * js(3, j)) / tf -
+                                  2.0 * (gphi[4] * js(4, j) + gphi[5] * js(5, j)) / tf;
+        h(itf_, j) += cross_term;
+        h(j, itf_) += cross_term;
+      }
     }
   }
   if (!h.allFinite()) return false;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "model/robot.hpp"
+#include "model/singularity.hpp"
 #include "planner/plan.hpp"
 
 namespace fivebar::problems {
@@ -36,7 +37,16 @@ struct ProblemSettings {
   double min_sin2 = 0.01;       // 1 / max_cond_b²
   int grid_intervals = 200;     // uniform grid of the optimisation constraints and quadrature
   double tf_min = 0.05, tf_max = 3600.0;  // s, bounds of t_f for the time objective
+  // --singular auto: the crossing point is the locus point of `branch` at the angle q1 (a decision
+  // variable in [q1_min, q1_max]; model/singularity.hpp locus_pose). wp-zero criterion only.
+  bool locus_variable = false;
+  LocusBranch branch;
+  double q1 = 0.0, q1_min = 0.0, q1_max = 0.0;  // rad
 };
+
+// Locus point of `br` at q1 and its first two derivatives in q1 (B on its circle, D by the circle
+// intersection of locus_pose, both differentiated through the two distance constraints).
+bool locus_point(const Geometry& g, WorkingMode mode, LocusBranch br, double q1, Vec2& c, Vec2& dc, Vec2& ddc);
 
 // A constraint row g_l ≤ g(x) ≤ g_u; kind says what it is for the messages.
 enum class ConstraintKind { torque, peak_upper, peak_lower, clearance, crossing };
@@ -86,6 +96,8 @@ class CrossingProblem {
 
   // The trajectory of x as a CrossingPolynomial in real time (ts, tscale, tf scaled from the start).
   CrossingPolynomial polynomial(const double* x) const;
+  // The crossing point at x (the start's, unless the locus angle is a variable).
+  Vec2 singular_point(const double* x) const;
   double duration(const double* x) const;
   // Largest violation of g_l ≤ g ≤ g_u over all rows at x (in the constraint's units) and which
   // row (index into row()), -1 if none.
@@ -114,7 +126,13 @@ class CrossingProblem {
   ProblemSettings settings_;
   Plan start_;
   int k_ = 0, n_ = 0, nc_ = 0;  // free coefficients, variables, coefficients per axis
-  int itf_ = -1, ip_ = -1;       // index of t_f and p in x, -1 when absent
+  int itf_ = -1, ip_ = -1, iq_ = -1;  // index of t_f, p and the locus angle q1 in x, -1 when absent
+  Eigen::MatrixXd unit_;         // 2 nc × 2: coefficients for a unit move of the crossing point
+  Vec2 xs0_ = Vec2::Zero();
+  std::vector<Eigen::Matrix<double, 6, 2>> gu_;  // per point: w-derivatives per unit move of x_s
+  // Per point: s = base + G z (+ Gu (x_s(q1) - x_s0)); gq, gqq: ds/dq1, d²s/dq1² (w-derivatives).
+  bool point_s(int i, const double* x, Eigen::Matrix<double, 6, 1>& s, Eigen::Matrix<double, 6, 1>& gq,
+               Eigen::Matrix<double, 6, 1>& gqq) const;
   Eigen::VectorXd cp_;           // particular solution, [cx; cy]
   Eigen::MatrixXd nullsp_;       // 2 nc × k
   double objective_scale_ = 1.0;

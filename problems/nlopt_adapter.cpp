@@ -89,7 +89,9 @@ SolveReport solve_nlopt(CrossingProblem& problem, const Eigen::VectorXd& x0, con
   o.set_upper_bounds(std::vector<double>(up.data(), up.data() + n));
   o.set_min_objective(objective, &c);
   o.add_inequality_mconstraint(constraints, &c, std::vector<double>(c.rows.size(), opt.constraint_tol));
-  o.set_ftol_rel(opt.tol);
+  // No ftol: SLSQP can take a step that changes only the other variables (f unchanged, e.g. t_f in
+  // the time objective) and NLopt would call that converged. Stop on the step size instead.
+  o.set_ftol_rel(0.0);
   o.set_xtol_rel(opt.tol);
   o.set_maxeval(20 * opt.max_iter);
   std::vector<double> x(x0.data(), x0.data() + n);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "model/singularity.hpp"
 #include "problems/validation.hpp"
 
 namespace fivebar::problems {
@@ -44,7 +45,71 @@ OptimizeResult bad(const std::string& input, const std::string& message) {
 }
 
 // One optimisation at the request's t_s / t_f.
-OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const OptimizeOptions& opt, double limit) {
+// Where the straight segment start -> end crosses the Type 2 locus, moved onto it; failing that,
+// the locus point nearest the segment's midpoint. Fills the locus fields of `loc`.
+bool initial_locus_point(const Robot& robot, const PlanRequest& rq, ProblemSettings& loc, Vec2& point,
+                         std::string& why) {
+  const Geometry& g = robot.geometry;
+  const WorkingMode mode = robot.working_mode;
+  auto sign_at = [&](const Vec2& p) {
+    const IkmResult ik = inverse_kinematics_elbows(g, mode, p);
+    return ik.ok() ? assembly_sign(ik.pose) : 0;
+  };
+  Vec2 guess = 0.5 * (rq.start + rq.end);
+  const int n = 400;
+  int prev = sign_at(rq.start);
+  for (int k = 1; k <= n; ++k) {
+    const Vec2 p = rq.start + (rq.end - rq.start) * (double(k) / n);
+    const int sg = sign_at(p);
+    if (sg != 0 && prev != 0 && sg != prev) {
+      Vec2 a = rq.start + (rq.end - rq.start) * (double(k - 1) / n), b = p;
+      for (int it = 0; it < 60; ++it) {
+        const Vec2 m = 0.5 * (a + b);
+        (sign_at(m) == prev ? a : b) = m;
+      }
+      guess = 0.5 * (a + b);
+      break;
+    }
+    if (sg != 0) prev = sg;
+  }
+  const NearestLocusPoint near = nearest_locus_point(g, mode, guess);
+  if (!near.found) {
+    why = "working mode " + to_string(mode) + " has no Type 2 locus";
+    return false;
+  }
+  const LocusBranch branches[4] = {{false, +1}, {false, -1}, {true, +1}, {true, -1}};
+  bool found = false;
+  for (const LocusBranch& br : branches) {
+    Pose p;
+    if (locus_pose(g, mode, br, near.pose.q.x(), p) && (p.c - near.pose.c).norm() < 1e-9) {
+      loc.branch = br;
+      found = true;
+      break;
+    }
+  }
+  if (!found) {
+    why = "internal error: the locus branch of the starting crossing point was not found";
+    return false;
+  }
+  loc.locus_variable = true;
+  loc.q1 = near.pose.q.x();
+  // Bounds of q1: as far as the branch exists and stays clear of Type 1 (cond(B) < 0.9 max_cond_b).
+  auto usable = [&](double q1) {
+    Pose p;
+    Vec2 c, dc, ddc;
+    return locus_pose(g, mode, loc.branch, q1, p) && cond_b(g, p) < 0.9 * robot.control.max_cond_b &&
+           locus_point(g, mode, loc.branch, q1, c, dc, ddc);
+  };
+  const double step = 0.002, reach = 0.6;
+  loc.q1_min = loc.q1_max = loc.q1;
+  while (loc.q1_max - loc.q1 < reach && usable(loc.q1_max + step)) loc.q1_max += step;
+  while (loc.q1 - loc.q1_min < reach && usable(loc.q1_min - step)) loc.q1_min -= step;
+  point = near.pose.c;
+  return true;
+}
+
+OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const OptimizeOptions& opt, double limit,
+                           const ProblemSettings& loc) {
   OptimizeResult res;
   OptimizeSummary& sm = res.summary;
   const Result<Plan> p0 = plan(robot, rq);
@@ -59,6 +124,9 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
   st.torque_limit = limit;
   st.min_sin2 = 1.0 / (robot.control.max_cond_b * robot.control.max_cond_b);
   st.grid_intervals = opt.grid_intervals;
+  st.locus_variable = loc.locus_variable;
+  st.branch = loc.branch;
+  st.q1 = loc.q1, st.q1_min = loc.q1_min, st.q1_max = loc.q1_max;
   CrossingProblem prob(robot, start, st);
   sm.variables = prob.num_variables();
   sm.constraints = prob.num_rows();
@@ -128,6 +196,12 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
       res.plan.request.duration = poly.tf;
       res.plan.request.degree = poly.degree();
       res.plan.check = chk.check;
+      if (st.locus_variable) {
+        res.plan.request.singular = prob.singular_point(x.data());
+        Pose lp;
+        if (locus_pose(robot.geometry, robot.working_mode, st.branch, x[prob.num_free()], lp))
+          res.plan.null_direction = null_direction(matrix_a(lp));
+      }
       sm.converged = true;
       sm.message = round == 0 ? "optimum meets every limit on the validation grid"
                               : "optimum meets every limit on the validation grid after " + std::to_string(round) +
@@ -214,9 +288,19 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
     return bad("--degree", std::to_string(rq.degree) + " must be in " + std::to_string(dmin) + ".." +
                                std::to_string(kMaxDegree) + " to leave free coefficients to optimise");
 
+  ProblemSettings loc;  // locus fields only
+  if (opt.singular_auto) {
+    if (request.criterion != Criterion::wp_zero)
+      return bad("--singular", "'auto' needs --criterion wp-zero (the reciprocal criterion depends on t_s at the point)");
+    Vec2 point;
+    std::string why;
+    if (!initial_locus_point(robot, request, loc, point, why)) return bad("--singular", "'auto': " + why);
+    rq.singular = point;
+    rq.snap = false;
+  }
   OptimizeResult best;
   if (!opt.free_ts) {
-    best = solve_fixed(robot, rq, opt, limit);
+    best = solve_fixed(robot, rq, opt, limit, loc);
   } else {
     // Outer search over σ = t_s / t_f: a scan, then golden section around the best (each point one
     // inner solve; failed inner solves count as +inf).
@@ -225,7 +309,7 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
     auto at = [&](double sigma, OptimizeResult& out) {
       PlanRequest r = rq;
       r.t_cross = sigma * tf;
-      out = solve_fixed(robot, r, opt, limit);
+      out = solve_fixed(robot, r, opt, limit, loc);
       solves += out.summary.solves;
       iters += out.summary.iterations;
       evals += out.summary.evaluations;
@@ -283,6 +367,8 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
   sm.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The planner's default closed form at the same t_s, t_f, for comparison.
   PlanRequest rc = request;
+  rc.singular = rq.singular;  // with --singular auto: the starting locus point
+  rc.snap = rq.snap;
   rc.degree = 0;
   const Result<Plan> pc = plan(robot, rc);
   if (pc.ok()) {
@@ -296,6 +382,7 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
                 {"solver", opt.solver == Solver::ipopt ? "ipopt" : "nlopt"},
                 {"degree", std::to_string(rq.degree)},
                 {"free_ts", opt.free_ts ? "true" : "false"},
+                {"singular_auto", opt.singular_auto ? "true" : "false"},
                 {"torque_limit", fmt("%.17g", limit)},
                 {"max_iter", std::to_string(opt.max_iter)},
                 {"tol", fmt("%.17g", opt.tol)},

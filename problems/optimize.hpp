@@ -21,6 +21,7 @@ struct OptimizeOptions {
   Solver solver = Solver::ipopt;
   int degree = 0;              // 0: the planner's default + 2 (3 free coefficients per axis)
   bool free_ts = false;        // also optimise t_s / t_f (outer golden-section search, see README)
+  bool singular_auto = false;  // the crossing point is a variable along the Type 2 locus (request.singular ignored)
   double torque_limit = -1.0;  // N·m; < 0: the robot's control.torque_limit
   int max_iter = 300;          // solver iterations (NLopt: 20× as objective evaluations)
   double tol = 1e-6;           // solver tolerance (on the objective scaled to 1 at the start)

@@ -24,7 +24,7 @@ grep -q "^optimization:" t.yaml && grep -q "objective_final:" t.yaml && grep -q 
 grep -q "degree: 10" t.yaml && pass=$((pass+1)) || { echo "FAIL yaml degree"; fail=$((fail+1)); }
 check "torque ipopt csv" 0 "ipopt (Solve" "$bin" "${ex[@]}" --optimize torque -o t.csv
 [ "$(wc -l < t.csv)" = 252 ] && pass=$((pass+1)) || { echo "FAIL rows: $(wc -l < t.csv)"; fail=$((fail+1)); }
-check "ipopt option" 0 "" "$bin" "${ex[@]}" --optimize peak --solver ipopt --ipopt-option mu_strategy=adaptive -q
+check "ipopt option" 0 "" "$bin" "${ex[@]}" --optimize torque --solver ipopt --ipopt-option mu_strategy=adaptive -q
 
 # Infeasible: exit 3, solver status and the most violated constraint, no file.
 check "below friction" 3 "most violated constraint: torque limit of joint" "$bin" "${ex[@]}" --optimize torque --solver nlopt --torque-limit 2 -o f.csv
@@ -41,7 +41,9 @@ check "unknown option" 2 "Ipopt rejects option 'no_such'" "$bin" "${ex[@]}" --op
 no_file "unknown option" g.csv
 check "torque limit" 2 "--torque-limit" "$bin" "${ex[@]}" --optimize torque --torque-limit -5
 check "degree" 2 "--degree: 7 must be in 8..15" "$bin" "${ex[@]}" --optimize torque --degree 7
-check "singular auto" 2 "--singular: 'auto'" "$bin" --start 0.1,0.3 --singular auto --end 0,0.1 --optimize torque
+check "singular auto needs optimize" 2 "--singular: 'auto' needs --optimize" "$bin" --start 0.1,0.3 --singular auto --end 0,0.1
+check "singular auto" 0 "optimum meets every limit" "$bin" --start 0.1,0.3 --singular auto --end 0,0.1 --optimize torque --solver nlopt -o a.yaml
+grep -q "singular_auto: true" a.yaml && pass=$((pass+1)) || { echo "FAIL yaml singular_auto"; fail=$((fail+1)); }
 
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -8,6 +8,7 @@
 #include "io/robot_file.hpp"
 #include "problems/optimize.hpp"
 #include "problems/point_model.hpp"
+#include "model/singularity.hpp"
 #include "problems/validation.hpp"
 
 using namespace fivebar;
@@ -71,7 +72,39 @@ double closed_form_peak(const Robot& r, PlanRequest rq, double tf) {
   return check_on_grid(r, p.value, p.value.poly, 1e9, 10000.0).peak_tau.maxCoeff();
 }
 
+// Locus settings for the example's crossing point (its branch and angle; ±0.2 rad).
+ProblemSettings locus_settings(const Robot& r, const Vec2& point) {
+  ProblemSettings st;
+  const NearestLocusPoint near = nearest_locus_point(r.geometry, r.working_mode, point);
+  const LocusBranch branches[4] = {{false, +1}, {false, -1}, {true, +1}, {true, -1}};
+  for (const LocusBranch& br : branches) {
+    Pose p;
+    if (locus_pose(r.geometry, r.working_mode, br, near.pose.q.x(), p) && (p.c - near.pose.c).norm() < 1e-9)
+      st.branch = br;
+  }
+  st.locus_variable = true;
+  st.q1 = near.pose.q.x();
+  st.q1_min = st.q1 - 0.2;
+  st.q1_max = st.q1 + 0.2;
+  return st;
+}
+
 }  // namespace
+
+TEST(LocusPoint, DerivativesMatchFiniteDifferences) {
+  const Robot r = ifma();
+  const ProblemSettings st = locus_settings(r, example().singular);
+  for (double dq : {-0.1, 0.0, 0.1}) {
+    const double q = st.q1 + dq, h = 1e-5;
+    Vec2 c, dc, ddc, cp, dcp, ddcp, cm, dcm, ddcm;
+    ASSERT_TRUE(locus_point(r.geometry, r.working_mode, st.branch, q, c, dc, ddc));
+    ASSERT_TRUE(locus_point(r.geometry, r.working_mode, st.branch, q + h, cp, dcp, ddcp));
+    ASSERT_TRUE(locus_point(r.geometry, r.working_mode, st.branch, q - h, cm, dcm, ddcm));
+    EXPECT_LT((dc - (cp - cm) / (2 * h)).norm(), 1e-8);
+    EXPECT_LT((ddc - (dcp - dcm) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT(nearest_locus_point(r.geometry, r.working_mode, c).distance, 1e-10);  // on the locus
+  }
+}
 
 TEST(PointModel, ReproducesSampleAt) {
   const Robot r = ifma();
@@ -99,13 +132,15 @@ TEST(CrossingProblem, DerivativesMatchFiniteDifferences) {
   ASSERT_TRUE(p.ok());
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.02, 0.02);
+  for (bool locus : {false, true})
   for (Objective o : {Objective::torque, Objective::peak, Objective::time}) {
-    ProblemSettings st;
+    ProblemSettings st = locus ? locus_settings(r, p.value.request.singular) : ProblemSettings{};
     st.objective = o;
     CrossingProblem prob(r, p.value, st);
     Eigen::VectorXd x = prob.initial_point();
     for (int i = 0; i < prob.num_free(); ++i) x[i] += u(rng);
     if (o == Objective::time) x[prob.num_variables() - 1] = 0.8;
+    if (locus) x[prob.num_free()] += 0.03;  // move the crossing point along the locus
     const int n = prob.num_variables(), m = prob.num_constraints();
     ASSERT_EQ(m, prob.num_rows());  // no screening here: every row is checked
     Eigen::VectorXd grad(n);
@@ -140,13 +175,15 @@ TEST(CrossingProblem, HessianMatchesFiniteDifferences) {
   ASSERT_TRUE(p.ok());
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.02, 0.02), lam(-1.0, 1.0);
+  for (bool locus : {false, true})
   for (Objective o : {Objective::torque, Objective::peak, Objective::time}) {
-    ProblemSettings st;
+    ProblemSettings st = locus ? locus_settings(r, p.value.request.singular) : ProblemSettings{};
     st.objective = o;
     CrossingProblem prob(r, p.value, st);
     Eigen::VectorXd x = prob.initial_point();
     for (int i = 0; i < prob.num_free(); ++i) x[i] += u(rng);
     if (o == Objective::time) x[prob.num_variables() - 1] = 0.8;
+    if (locus) x[prob.num_free()] += 0.03;
     const int n = prob.num_variables(), m = prob.num_constraints();
     Eigen::VectorXd lambda(m);
     for (int i = 0; i < m; ++i) lambda[i] = lam(rng);
@@ -251,4 +288,28 @@ TEST(Optimize, BadOptionsAreBadInput) {
   const OptimizeResult res = optimize(r, example(), opt);
   EXPECT_EQ(res.outcome, OptimizeResult::Outcome::bad_input);
   EXPECT_EQ(res.error.input, "--ipopt-option");
+}
+
+// --singular auto: the crossing point moves along the locus; it stays on it, every condition holds,
+// and the optimum is no worse than at the fixed point (measured: 85.93 -> 83.31 N²·m²·s for torque).
+TEST(Optimize, SingularAutoOnTheLocus) {
+  const Robot r = ifma();
+  for (Objective o : {Objective::torque, Objective::time}) {
+    OptimizeOptions opt;
+    opt.objective = o;
+    opt.solver = Solver::nlopt;
+    const OptimizeResult fixed = optimize(r, example(), opt);
+    opt.singular_auto = true;
+    PlanRequest rq = example();
+    rq.singular = Vec2(0.0, 0.0);  // ignored
+    const OptimizeResult b = optimize(r, rq, opt);
+    expect_valid(r, b, r.control.torque_limit);
+    EXPECT_LT(nearest_locus_point(r.geometry, r.working_mode, b.plan.request.singular).distance, 1e-9);
+    EXPECT_LE(b.summary.objective_final, fixed.summary.objective_final * (1 + 1e-6)) << objective_name(o);
+    if (o != Objective::torque) continue;  // Ipopt's time solve takes ~1 s: agreement on torque only
+    opt.solver = Solver::ipopt;
+    const OptimizeResult a = optimize(r, rq, opt);
+    expect_valid(r, a, r.control.torque_limit);
+    EXPECT_NEAR(a.summary.objective_final, b.summary.objective_final, 0.01 * b.summary.objective_final);
+  }
 }

@@ -24,6 +24,8 @@ grep -q "^optimization:" t.yaml && grep -q "objective_final:" t.yaml && grep -q 
 grep -q "degree: 10" t.yaml && pass=$((pass+1)) || { echo "FAIL yaml degree"; fail=$((fail+1)); }
 check "torque ipopt csv" 0 "ipopt (Solve" "$bin" "${ex[@]}" --optimize torque -o t.csv
 [ "$(wc -l < t.csv)" = 252 ] && pass=$((pass+1)) || { echo "FAIL rows: $(wc -l < t.csv)"; fail=$((fail+1)); }
+check "free ts" 0 "optimum meets every limit" "$bin" "${ex[@]}" --optimize torque --free-ts --solver nlopt -o ts.yaml
+grep -q "free_ts: true" ts.yaml && pass=$((pass+1)) || { echo "FAIL yaml free_ts"; fail=$((fail+1)); }
 check "ipopt option" 0 "" "$bin" "${ex[@]}" --optimize torque --solver ipopt --ipopt-option mu_strategy=adaptive -q
 
 # Infeasible: exit 3, solver status and the most violated constraint, no file.

@@ -9,6 +9,7 @@
 #include "apps/cli_common.hpp"
 #include "apps/sim_summary.hpp"
 #include "apps/workspace_cli.hpp"
+#include "apps/optimize_cli.hpp"
 #include "io/robot_file.hpp"
 #include "io/trajectory_file.hpp"
 #include "planner/plan.hpp"
@@ -20,9 +21,11 @@ namespace {
 const char* kExample =
     "Example (the bundled crossing; the singular point is snapped onto the locus):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.csv\n"
+    "Optimised (README \"Optimised crossings\"):\n"
+    "  fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --optimize torque\n"
     "Exit codes: 0 planned and validated, 1 --simulate did not validate it (the file is still\n"
     "written), 2 bad input or infeasible request (message names the input, its value and the\n"
-    "reason). Columns and formats: see the README.\n";
+    "reason), 3 optimiser failure or infeasible limits. Columns and formats: see the README.\n";
 
 struct Peaks {
   Vec2 tau = Vec2::Zero(), qd = Vec2::Zero();
@@ -45,9 +48,9 @@ int run(int argc, char** argv) {
   PlanRequest rq;
   double rate = -1;  // -1: the robot's control rate
   bool quiet = false, simulate_flag = false;
-  // Required unless --workspace (checked after parsing).
+  // Required unless --workspace, --batch, --generate or --merge (checked after parsing).
   app.add_option("--start", start_s, "start pose X,Y (m), at rest");
-  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus");
+  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus, or auto with --optimize");
   app.add_option("--end", end_s, "end pose X,Y (m), at rest");
   app.add_option("--t-cross", rq.t_cross, "crossing time t_s (s)")->capture_default_str();
   app.add_option("--duration", rq.duration, "duration t_f (s)")->capture_default_str();
@@ -70,6 +73,8 @@ int run(int argc, char** argv) {
   cli::add_workspace_options(app, workspace);
   cli::BatchArgs batch;
   cli::add_batch_options(app, batch);
+  cli::OptimizeCli optimize_cli;
+  cli::add_optimize_options(app, optimize_cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -83,11 +88,17 @@ int run(int argc, char** argv) {
       throw cli::BadInput{"", std::string(name) + " is required (or --workspace, --batch, --generate, --merge)"};
   cli::refuse_options_except(app, {"--start", "--singular", "--end", "--t-cross", "--duration", "--robot", "--working-mode",
                                    "--criterion", "--vanish", "--degree", "--rest-acceleration", "--rate", "--snap",
-                                   "--locus-tolerance", "--output", "--format", "--simulate", "--quiet"},
+                                   "--locus-tolerance", "--output", "--format", "--simulate", "--quiet", "--optimize",
+                                   "--solver", "--free-ts", "--torque-limit", "--max-iter", "--ipopt-option"},
                              "planning one crossing");
 
   rq.start = cli::parse_pair("--start", start_s);
-  rq.singular = cli::parse_pair("--singular", singular_s);
+  if (singular_s == "auto") {  // the optimiser chooses the crossing point along the locus
+    if (!cli::optimize_requested(optimize_cli)) throw cli::BadInput{"--singular", "'auto' needs --optimize"};
+    optimize_cli.singular_auto = true;
+  } else {
+    rq.singular = cli::parse_pair("--singular", singular_s);
+  }
   rq.end = cli::parse_pair("--end", end_s);
   if (criterion_s == "wp-zero") rq.criterion = Criterion::wp_zero;
   else if (criterion_s == "reciprocal") rq.criterion = Criterion::reciprocal;
@@ -109,9 +120,16 @@ int run(int argc, char** argv) {
   if (rate == -1) rate = robot.control.control_rate;
   if (!(rate > 0) || !(rate <= 1e6)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be in (0, 1 MHz]"};
 
-  const Result<Plan> res = plan(robot, rq);
-  if (!res.ok()) return cli::report("fivebar-plan", res.error.input, res.error.message, cli::kBadInput);
-  const Plan& p = res.value;
+  Plan p;
+  std::string optimization_yaml;
+  if (cli::optimize_requested(optimize_cli)) {
+    const int code = cli::run_optimize(optimize_cli, robot, rq, quiet, p, optimization_yaml);
+    if (code != cli::kOk) return code;
+  } else {
+    const Result<Plan> res = plan(robot, rq);
+    if (!res.ok()) return cli::report("fivebar-plan", res.error.input, res.error.message, cli::kBadInput);
+    p = res.value;
+  }
   std::vector<Sample> samples;
   if (!sample(robot, p, rate, samples)) return cli::report("fivebar-plan", "", "internal error: sampling failed", cli::kInternal);
 
@@ -120,7 +138,7 @@ int run(int argc, char** argv) {
   } else if (!out_path.empty()) {
     io::write_file_atomic(out_path, [&](std::ostream& os) {
       if (format == "csv") io::write_csv(os, samples);
-      else io::write_yaml(os, io::TrajectoryMeta{robot_path, robot, p, FIVEBAR_VERSION}, samples);
+      else io::write_yaml(os, io::TrajectoryMeta{robot_path, robot, p, FIVEBAR_VERSION}, samples, optimization_yaml);
     });
   }
   if (!quiet) {

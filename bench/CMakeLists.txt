@@ -4,3 +4,5 @@ target_link_libraries(bench_fivebar PRIVATE fivebar_planner fivebar_sim fivebar_
 # The study behind the README's simulator table (not a benchmark; run by hand, ~1 min).
 add_executable(sim_study sim_study.cpp)
 target_link_libraries(sim_study PRIVATE fivebar_sim fivebar_io)
+add_executable(bench_problems bench_problems.cpp)
+target_link_libraries(bench_problems PRIVATE fivebar_problems fivebar_io benchmark::benchmark)

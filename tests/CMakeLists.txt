@@ -22,3 +22,5 @@ add_test(NAME plots_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.
 add_test(NAME plots_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> errors)
 fivebar_test(test_problem_file SOURCES test_problem_file.cpp LIBS fivebar_io)
 add_test(NAME cli_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_batch.sh $<TARGET_FILE:fivebar-plan> ${PROJECT_SOURCE_DIR}/data)
+fivebar_test(test_problems SOURCES test_problems.cpp LIBS fivebar_problems fivebar_io)
+add_test(NAME cli_fivebar_plan_optimize COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_cli.sh $<TARGET_FILE:fivebar-plan>)

@@ -1,0 +1,401 @@
+#include "problems/optimize.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "model/singularity.hpp"
+#include "problems/validation.hpp"
+
+namespace fivebar::problems {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string fmt(const char* f, double a) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+
+const char* unit_of(Objective o) {
+  switch (o) {
+    case Objective::torque: return "N^2 m^2 s";
+    case Objective::peak: return "N m";
+    case Objective::time: return "s";
+  }
+  return "";
+}
+
+double measured(Objective o, const GridCheck& c, const CrossingPolynomial& p) {
+  switch (o) {
+    case Objective::torque: return c.integral_tau2;
+    case Objective::peak: return c.peak_tau.maxCoeff();
+    case Objective::time: return p.tf;
+  }
+  return kInf;
+}
+
+OptimizeResult bad(const std::string& input, const std::string& message) {
+  OptimizeResult r;
+  r.outcome = OptimizeResult::Outcome::bad_input;
+  r.error = Error{Status::bad_input, input, message};
+  return r;
+}
+
+// One optimisation at the request's t_s / t_f.
+// Where the straight segment start -> end crosses the Type 2 locus, moved onto it; failing that,
+// the locus point nearest the segment's midpoint. Fills the locus fields of `loc`.
+bool initial_locus_point(const Robot& robot, const PlanRequest& rq, ProblemSettings& loc, Vec2& point,
+                         std::string& why) {
+  const Geometry& g = robot.geometry;
+  const WorkingMode mode = robot.working_mode;
+  auto sign_at = [&](const Vec2& p) {
+    const IkmResult ik = inverse_kinematics_elbows(g, mode, p);
+    return ik.ok() ? assembly_sign(ik.pose) : 0;
+  };
+  Vec2 guess = 0.5 * (rq.start + rq.end);
+  const int n = 400;
+  int prev = sign_at(rq.start);
+  for (int k = 1; k <= n; ++k) {
+    const Vec2 p = rq.start + (rq.end - rq.start) * (double(k) / n);
+    const int sg = sign_at(p);
+    if (sg != 0 && prev != 0 && sg != prev) {
+      Vec2 a = rq.start + (rq.end - rq.start) * (double(k - 1) / n), b = p;
+      for (int it = 0; it < 60; ++it) {
+        const Vec2 m = 0.5 * (a + b);
+        (sign_at(m) == prev ? a : b) = m;
+      }
+      guess = 0.5 * (a + b);
+      break;
+    }
+    if (sg != 0) prev = sg;
+  }
+  const NearestLocusPoint near = nearest_locus_point(g, mode, guess);
+  if (!near.found) {
+    why = "working mode " + to_string(mode) + " has no Type 2 locus";
+    return false;
+  }
+  const LocusBranch branches[4] = {{false, +1}, {false, -1}, {true, +1}, {true, -1}};
+  bool found = false;
+  for (const LocusBranch& br : branches) {
+    Pose p;
+    if (locus_pose(g, mode, br, near.pose.q.x(), p) && (p.c - near.pose.c).norm() < 1e-9) {
+      loc.branch = br;
+      found = true;
+      break;
+    }
+  }
+  if (!found) {
+    why = "internal error: the locus branch of the starting crossing point was not found";
+    return false;
+  }
+  loc.locus_variable = true;
+  loc.q1 = near.pose.q.x();
+  // Bounds of q1: as far as the branch exists and stays clear of Type 1 (cond(B) < 0.9 max_cond_b).
+  auto usable = [&](double q1) {
+    Pose p;
+    Vec2 c, dc, ddc;
+    return locus_pose(g, mode, loc.branch, q1, p) && cond_b(g, p) < 0.9 * robot.control.max_cond_b &&
+           locus_point(g, mode, loc.branch, q1, c, dc, ddc);
+  };
+  const double step = 0.002, reach = 0.6;
+  loc.q1_min = loc.q1_max = loc.q1;
+  while (loc.q1_max - loc.q1 < reach && usable(loc.q1_max + step)) loc.q1_max += step;
+  while (loc.q1 - loc.q1_min < reach && usable(loc.q1_min - step)) loc.q1_min -= step;
+  point = near.pose.c;
+  return true;
+}
+
+OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const OptimizeOptions& opt, double limit,
+                           const ProblemSettings& loc) {
+  OptimizeResult res;
+  OptimizeSummary& sm = res.summary;
+  const Result<Plan> p0 = plan(robot, rq);
+  if (!p0.ok()) {
+    res.outcome = OptimizeResult::Outcome::bad_input;
+    res.error = p0.error;
+    return res;
+  }
+  const Plan& start = p0.value;
+  ProblemSettings st;
+  st.objective = opt.objective;
+  st.torque_limit = limit;
+  st.min_sin2 = 1.0 / (robot.control.max_cond_b * robot.control.max_cond_b);
+  st.grid_intervals = opt.grid_intervals;
+  st.locus_variable = loc.locus_variable;
+  st.branch = loc.branch;
+  st.q1 = loc.q1, st.q1_min = loc.q1_min, st.q1_max = loc.q1_max;
+  CrossingProblem prob(robot, start, st);
+  sm.variables = prob.num_variables();
+  sm.constraints = prob.num_rows();
+  sm.free_coefficients = prob.num_free();
+  sm.degree = start.poly.degree();
+  Eigen::VectorXd x = prob.initial_point();
+  const GridCheck c0 = check_on_grid(robot, start, prob.polynomial(x.data()), limit, opt.validation_rate);
+  sm.objective_initial = measured(opt.objective, c0, prob.polynomial(x.data()));
+  SolverOptions so;
+  so.solver = opt.solver;
+  so.max_iter = opt.max_iter;
+  so.tol = opt.tol;
+  so.ipopt_options = opt.ipopt_options;
+  double grid_limit = limit;
+  // Working set: with the torque and peak objectives most rows stay far from their bounds; with the
+  // time objective every torque row tightens as t_f shrinks and re-solves with a grown set start
+  // badly, so all rows are kept.
+  if (opt.objective != Objective::time) prob.screen(x.data(), opt.objective == Objective::peak ? 0.6 : 0.3);
+  int growths = 0, model_updates = 0;
+  SolveReport last;
+  for (int round = 0;;) {
+    Eigen::VectorXd lo, up;
+    prob.bounds(lo, up);
+    x = x.cwiseMax(lo).cwiseMin(up);
+    const SolveReport rep = solve(prob, x, so);
+    last = rep;
+    so.warm = &last;
+    ++sm.solves;
+    sm.iterations += rep.iterations;
+    sm.evaluations += rep.evaluations;
+    sm.status = rep.status;
+    if (rep.bad_option) return bad("--ipopt-option", rep.message);
+    x = rep.x;
+    const CrossingPolynomial poly = prob.polynomial(x.data());
+    if (!rep.converged) {
+      int row = -1;
+      prob.max_violation(x.data(), row);
+      sm.most_violated = prob.describe(x.data(), row);
+      sm.message = rep.message + "; most violated constraint: " + sm.most_violated;
+      res.outcome = OptimizeResult::Outcome::failed;
+      return res;
+    }
+    // Rows outside the working set that the optimum violates or nearly touches: add, re-solve.
+    if (growths < 30 && prob.activate(x.data())) {
+      ++growths;
+      continue;
+    }
+    // Grid points whose model (full / reduced) differs at the optimum from the frozen one: re-solve.
+    if (model_updates < 10 && prob.update_models(x.data())) {
+      ++model_updates;
+      continue;
+    }
+    const GridCheck chk = check_on_grid(robot, start, poly, limit, opt.validation_rate);
+    sm.objective_final = measured(opt.objective, chk, poly);
+    sm.peak_tau = chk.peak_tau.maxCoeff();
+    sm.torque_violation = std::max(0.0, chk.torque_excess);
+    sm.max_cond_b = chk.check.max_cond_b;
+    sm.crossings = chk.check.crossings;
+    sm.t_cross = poly.ts;
+    sm.duration = poly.tf;
+    sm.grid_torque_limit = grid_limit;
+    if (chk.ok) {
+      res.outcome = OptimizeResult::Outcome::ok;
+      res.plan = start;
+      res.plan.poly = poly;
+      res.plan.request.t_cross = poly.ts;
+      res.plan.request.duration = poly.tf;
+      res.plan.request.degree = poly.degree();
+      res.plan.check = chk.check;
+      if (st.locus_variable) {
+        res.plan.request.singular = prob.singular_point(x.data());
+        Pose lp;
+        if (locus_pose(robot.geometry, robot.working_mode, st.branch, x[prob.num_free()], lp))
+          res.plan.null_direction = null_direction(matrix_a(lp));
+      }
+      sm.converged = true;
+      sm.message = round == 0 ? "optimum meets every limit on the validation grid"
+                              : "optimum meets every limit on the validation grid after " + std::to_string(round) +
+                                    " tightening(s) of the optimisation grid";
+      return res;
+    }
+    // The coarse grid met the limits but the validation grid does not: tighten and re-solve.
+    const bool torque_only = chk.torque_excess > 0 && chk.min_sin2 >= st.min_sin2 && chk.check.crossings == 1 &&
+                             chk.message.find("feedforward torque") != std::string::npos;
+    const bool clearance = chk.min_sin2 < st.min_sin2;
+    if (round >= opt.max_tighten || !(torque_only || clearance)) {
+      sm.most_violated = "validation grid: " + chk.message;
+      sm.message = "the optimum breaks a limit on the " + fmt("%.0f Hz validation grid", opt.validation_rate) +
+                   (round >= opt.max_tighten ? " after " + std::to_string(round) + " tightening(s)" : std::string()) +
+                   ": " + chk.message;
+      res.outcome = OptimizeResult::Outcome::failed;
+      return res;
+    }
+    if (torque_only) {
+      grid_limit -= chk.torque_excess + 1e-3 * limit;
+      if (!(grid_limit > 0)) {
+        sm.most_violated = "validation grid: " + chk.message;
+        sm.message = "cannot tighten the torque limit further: " + chk.message;
+        res.outcome = OptimizeResult::Outcome::failed;
+        return res;
+      }
+      prob.set_torque_limit(grid_limit);
+    }
+    if (clearance) prob.set_min_sin2(prob.settings().min_sin2 * 1.05);
+    ++round;
+  }
+}
+
+}  // namespace
+
+std::string OptimizeSummary::brief() const {
+  return solver + ", " + objective + ": " + status + ", " + std::to_string(iterations) + " iterations, " +
+         fmt("%.2f ms, ", time_s * 1e3) + fmt("objective %.6g -> ", objective_initial) +
+         fmt("%.6g ", objective_final) + objective_unit;
+}
+
+std::string OptimizeSummary::full_report() const {
+  std::string s;
+  auto line = [&](const std::string& k, const std::string& v) {
+    s += "  " + k + std::string(k.size() < 21 ? 21 - k.size() : 1, ' ') + v + "\n";
+  };
+  line("solver", solver + " (" + status + ")");
+  line("objective", objective + " [" + objective_unit + "]");
+  line("initial", fmt("%.8g", objective_initial) + fmt(" (closed form at degree %.0f)", degree));
+  line("closed form", fmt("%.8g", objective_closed_form) + fmt(" (planner default, degree %.0f)", closed_form_degree));
+  line("final", fmt("%.8g", objective_final) + " (validation grid)");
+  line("iterations", std::to_string(iterations) + " in " + std::to_string(solves) + " solve(s), " +
+                         std::to_string(evaluations) + " objective evaluations");
+  line("time", fmt("%.2f ms", time_s * 1e3));
+  line("problem", std::to_string(variables) + " variables (" + std::to_string(free_coefficients) +
+                      " free coefficients), " + std::to_string(constraints) + " constraints on " +
+                      std::to_string(grid_intervals) + " grid intervals, degree " + std::to_string(degree));
+  line("t_s, t_f", fmt("%.6g s, ", t_cross) + fmt("%.6g s", duration));
+  line("torque limit", fmt("%.6g N·m", torque_limit) + fmt(" (grid limit %.6g N·m)", grid_torque_limit));
+  line("peak |tau|", fmt("%.6g N·m", peak_tau) + fmt(", violation %.3g N·m", torque_violation));
+  line("max cond(B)", fmt("%.4g", max_cond_b) + ", Type 2 crossings " + std::to_string(crossings));
+  line("outcome", message);
+  return s;
+}
+
+OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const OptimizeOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double limit = opt.torque_limit < 0 ? robot.control.torque_limit : opt.torque_limit;
+  if (!std::isfinite(limit) || !(limit > 0))
+    return bad("--torque-limit", fmt("%g N·m must be a positive finite torque", limit));
+  if (opt.max_iter < 1 || opt.max_iter > 100000)
+    return bad("--max-iter", std::to_string(opt.max_iter) + " must be in 1..100000");
+  if (opt.grid_intervals < 10 || opt.grid_intervals > 5000)
+    return bad("grid_intervals", std::to_string(opt.grid_intervals) + " must be in 10..5000");
+  if (!(opt.tol > 0) || !(opt.tol < 1)) return bad("tol", fmt("%g must be in (0, 1)", opt.tol));
+  CrossingConditions cc;
+  cc.vanish = request.vanish;
+  cc.rest_acceleration = request.rest_acceleration;
+  cc.criterion = request.criterion;
+  const int dmin = default_degree(cc);
+  PlanRequest rq = request;
+  rq.degree = opt.degree == 0 ? std::min(dmin + 2, kMaxDegree) : opt.degree;
+  if (rq.degree < dmin || rq.degree > kMaxDegree)
+    return bad("--degree", std::to_string(rq.degree) + " must be in " + std::to_string(dmin) + ".." +
+                               std::to_string(kMaxDegree) + " to leave free coefficients to optimise");
+
+  ProblemSettings loc;  // locus fields only
+  if (opt.singular_auto) {
+    if (request.criterion != Criterion::wp_zero)
+      return bad("--singular", "'auto' needs --criterion wp-zero (the reciprocal criterion depends on t_s at the point)");
+    Vec2 point;
+    std::string why;
+    if (!initial_locus_point(robot, request, loc, point, why)) return bad("--singular", "'auto': " + why);
+    rq.singular = point;
+    rq.snap = false;
+  }
+  OptimizeResult best;
+  if (!opt.free_ts) {
+    best = solve_fixed(robot, rq, opt, limit, loc);
+  } else {
+    // Outer search over σ = t_s / t_f: a scan, then golden section around the best (each point one
+    // inner solve; failed inner solves count as +inf).
+    const double tf = rq.duration;
+    int solves = 0, iters = 0, evals = 0;
+    auto at = [&](double sigma, OptimizeResult& out) {
+      PlanRequest r = rq;
+      r.t_cross = sigma * tf;
+      out = solve_fixed(robot, r, opt, limit, loc);
+      solves += out.summary.solves;
+      iters += out.summary.iterations;
+      evals += out.summary.evaluations;
+      return out.ok() ? out.summary.objective_final : kInf;
+    };
+    OptimizeResult first;
+    double fbest = at(rq.t_cross / tf, first);
+    double sbest = rq.t_cross / tf;
+    best = first;
+    for (int i = 0; i <= 8; ++i) {
+      const double sg = 0.3 + 0.05 * i;
+      OptimizeResult r;
+      const double f = at(sg, r);
+      if (f < fbest) fbest = f, sbest = sg, best = r;
+    }
+    if (std::isfinite(fbest)) {
+      const double g = 0.6180339887498949;
+      double lo = std::max(0.02, sbest - 0.05), hi = std::min(0.98, sbest + 0.05);
+      double s1 = hi - g * (hi - lo), s2 = lo + g * (hi - lo);
+      OptimizeResult r1, r2;
+      double f1 = at(s1, r1), f2 = at(s2, r2);
+      for (int it = 0; it < 8; ++it) {
+        if (f1 < fbest) fbest = f1, best = r1;
+        if (f2 < fbest) fbest = f2, best = r2;
+        if (f1 <= f2) {
+          hi = s2, s2 = s1, f2 = f1, r2 = r1;
+          s1 = hi - g * (hi - lo);
+          f1 = at(s1, r1);
+        } else {
+          lo = s1, s1 = s2, f1 = f2, r1 = r2;
+          s2 = lo + g * (hi - lo);
+          f2 = at(s2, r2);
+        }
+      }
+      if (f1 < fbest) fbest = f1, best = r1;
+      if (f2 < fbest) fbest = f2, best = r2;
+    }
+    best.summary.solves = solves;
+    best.summary.iterations = iters;
+    best.summary.evaluations = evals;
+    if (!best.ok() && best.outcome != OptimizeResult::Outcome::bad_input && best.summary.message.empty())
+      best.summary.message = "no t_s in the search range gave a feasible optimum";
+  }
+  OptimizeSummary& sm = best.summary;
+  const double fs = std::max(robot.dynamics.fs1, robot.dynamics.fs2);
+  if (best.outcome == OptimizeResult::Outcome::failed && limit < fs)
+    sm.message += fmt("; the torque limit %g N·m is below the Coulomb friction ", limit) +
+                  fmt("max(fs1, fs2) = %g N·m, which any motion at speed must overcome", fs);
+  sm.solver = opt.solver == Solver::ipopt ? "ipopt" : "nlopt (SLSQP)";
+  sm.objective = objective_name(opt.objective);
+  sm.objective_unit = unit_of(opt.objective);
+  sm.torque_limit = limit;
+  sm.grid_intervals = opt.grid_intervals;
+  sm.degree = rq.degree;
+  sm.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The planner's default closed form at the same t_s, t_f, for comparison.
+  PlanRequest rc = request;
+  rc.singular = rq.singular;  // with --singular auto: the starting locus point
+  rc.snap = rq.snap;
+  rc.degree = 0;
+  const Result<Plan> pc = plan(robot, rc);
+  if (pc.ok()) {
+    const GridCheck cc0 = check_on_grid(robot, pc.value, pc.value.poly, limit, opt.validation_rate);
+    sm.objective_closed_form = measured(opt.objective, cc0, pc.value.poly);
+    sm.closed_form_degree = pc.value.request.degree;
+  } else {
+    sm.objective_closed_form = kInf;
+  }
+  sm.options = {{"objective", sm.objective},
+                {"solver", opt.solver == Solver::ipopt ? "ipopt" : "nlopt"},
+                {"degree", std::to_string(rq.degree)},
+                {"free_ts", opt.free_ts ? "true" : "false"},
+                {"singular_auto", opt.singular_auto ? "true" : "false"},
+                {"torque_limit", fmt("%.17g", limit)},
+                {"max_iter", std::to_string(opt.max_iter)},
+                {"tol", fmt("%.17g", opt.tol)},
+                {"grid_intervals", std::to_string(opt.grid_intervals)},
+                {"max_tighten", std::to_string(opt.max_tighten)},
+                {"validation_rate", fmt("%.17g", opt.validation_rate)}};
+  if (opt.solver == Solver::ipopt) {
+    sm.options.push_back({"ipopt.hessian_approximation", "limited-memory"});
+    for (const auto& [k, v] : opt.ipopt_options) sm.options.push_back({"ipopt." + k, v});
+  } else {
+    sm.options.push_back({"nlopt.algorithm", "LD_SLSQP"});
+  }
+  return best;
+}
+
+}  // namespace fivebar::problems

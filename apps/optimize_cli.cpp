@@ -1,6 +1,7 @@
 #include "apps/optimize_cli.hpp"
 
-#include <yaml-cpp/yaml.h>
+#include "io/optimization_yaml.hpp"
+
 
 #include <charconv>
 #include <cstdio>
@@ -10,14 +11,6 @@
 #include "problems/optimize.hpp"
 
 namespace fivebar::cli {
-namespace {
-std::string g17(double x) {
-  if (!std::isfinite(x)) return x > 0 ? ".inf" : (x < 0 ? "-.inf" : ".nan");
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
-  return std::string(buf, r.ptr);
-}
-}  // namespace
 
 void add_optimize_options(CLI::App& app, OptimizeCli& o) {
   app.add_option("--optimize", o.objective,
@@ -70,40 +63,7 @@ int run_optimize(const OptimizeCli& o, const Robot& robot, const PlanRequest& re
   out = res.plan;
   if (!quiet) std::cerr << "fivebar-plan: optimised (" << s.brief() << ")\n" << s.full_report();
 
-  YAML::Emitter e;
-  e << YAML::BeginMap << YAML::Key << "optimization" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "problem" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "objective" << YAML::Value << s.objective;
-  e << YAML::Key << "objective_unit" << YAML::Value << s.objective_unit;
-  e << YAML::Key << "degree" << YAML::Value << s.degree;
-  e << YAML::Key << "free_coefficients" << YAML::Value << s.free_coefficients;
-  e << YAML::Key << "variables" << YAML::Value << s.variables;
-  e << YAML::Key << "constraints" << YAML::Value << s.constraints;
-  e << YAML::Key << "grid_intervals" << YAML::Value << s.grid_intervals;
-  e << YAML::Key << "torque_limit" << YAML::Value << g17(s.torque_limit);
-  e << YAML::EndMap;
-  e << YAML::Key << "solver" << YAML::Value << s.solver;
-  e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : s.options) e << YAML::Key << k << YAML::Value << v;
-  e << YAML::EndMap;
-  e << YAML::Key << "summary" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "status" << YAML::Value << s.status;
-  e << YAML::Key << "message" << YAML::Value << s.message;
-  e << YAML::Key << "iterations" << YAML::Value << s.iterations;
-  e << YAML::Key << "evaluations" << YAML::Value << s.evaluations;
-  e << YAML::Key << "solves" << YAML::Value << s.solves;
-  e << YAML::Key << "time" << YAML::Value << g17(s.time_s);
-  e << YAML::Key << "objective_initial" << YAML::Value << g17(s.objective_initial);
-  e << YAML::Key << "objective_final" << YAML::Value << g17(s.objective_final);
-  e << YAML::Key << "objective_closed_form" << YAML::Value << g17(s.objective_closed_form);
-  e << YAML::Key << "closed_form_degree" << YAML::Value << s.closed_form_degree;
-  e << YAML::Key << "grid_torque_limit" << YAML::Value << g17(s.grid_torque_limit);
-  e << YAML::Key << "peak_tau" << YAML::Value << g17(s.peak_tau);
-  e << YAML::Key << "torque_violation" << YAML::Value << g17(s.torque_violation);
-  e << YAML::Key << "max_cond_b" << YAML::Value << g17(s.max_cond_b);
-  e << YAML::Key << "crossings" << YAML::Value << s.crossings;
-  e << YAML::EndMap << YAML::EndMap << YAML::EndMap;
-  yaml = e.c_str();
+  yaml = io::optimization_yaml(s, true);
   return kOk;
 }
 

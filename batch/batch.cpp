@@ -15,10 +15,12 @@
 
 #include <unistd.h>
 
+#include "io/optimization_yaml.hpp"
 #include "io/text.hpp"
 #include "io/trajectory_file.hpp"
 #include "io/yaml_emit.hpp"
 #include "planner/generate.hpp"
+#include "problems/optimize.hpp"
 
 namespace fivebar {
 
@@ -43,7 +45,8 @@ std::string fingerprint(const Robot& r, const io::BatchProblem& p, const BatchOp
     << io::g17(q.singular.y()) << ',' << io::g17(q.end.x()) << ',' << io::g17(q.end.y()) << '|' << io::g17(q.t_cross)
     << ',' << io::g17(q.duration) << ',' << static_cast<int>(q.criterion) << ',' << q.vanish << ',' << q.degree << ','
     << q.rest_acceleration << ',' << q.snap << ',' << io::g17(q.locus_tolerance) << ',' << io::g17(q.grid_rate) << ','
-    << p.singular_auto << ',' << io::g17(rate) << '|' << o.format << ',' << o.simulate << ',' << o.trials << ','
+    << p.singular_auto << ',' << io::g17(rate) << ',' << p.optimize << ',' << p.solver << ','
+    << io::g17(p.torque_limit) << ',' << p.free_ts << ',' << p.max_iter << '|' << o.format << ',' << o.simulate << ',' << o.trials << ','
     << o.seed << '|' << r.name;
   const Geometry& g = r.geometry;
   const DynamicParams& d = r.dynamics;
@@ -68,24 +71,51 @@ struct Outcome {
 
 std::string row_of(const io::BatchProblem& p, const PlanRequest& solved, const std::string& status,
                    const std::string& message, const std::string& peaks, const std::string& verdict,
-                   const std::string& rate, const std::string& file) {
+                   const std::string& rate, const std::string& file, const std::string& objective = "",
+                   const std::string& solver_status = "") {
   const PlanRequest& q = solved;
   std::string r = io::csv_field(p.id) + ',' + status + ',' + io::csv_field(message) + ',' + num(q.start.x()) + ',' +
                   num(q.start.y()) + ',';
   r += p.singular_auto && status != "ok" && status != "not_validated" ? std::string("auto,auto,")
                                                                       : num(q.singular.x()) + ',' + num(q.singular.y()) + ',';
-  r += num(q.end.x()) + ',' + num(q.end.y()) + ',' + num(q.t_cross) + ',' + num(q.duration) + ',' + peaks + ",,," +
-       verdict + ',' + rate + ',' + file;
+  r += num(q.end.x()) + ',' + num(q.end.y()) + ',' + num(q.t_cross) + ',' + num(q.duration) + ',' + peaks + ',' +
+       objective + ',' + io::csv_field(solver_status) + ',' + verdict + ',' + rate + ',' + file;
   return r;
 }
 
 Outcome solve(const Robot& robot, const std::string& robot_file, const io::BatchProblem& p, const BatchOptions& o) {
   Outcome out;
-  if (p.singular_auto)
-    return {row_of(p, p.request, "bad_input", "singular: auto needs the optimiser (--optimize), not available in batch runs yet",
-                   ",", "", "", ""),
+  if (p.singular_auto && p.optimize.empty())
+    return {row_of(p, p.request, "bad_input", "singular: auto needs an optimize objective (torque, peak or time)", ",", "",
+                   "", ""),
             false};
-  const Result<Plan> res = plan(robot, p.request);
+  Result<Plan> res;
+  std::string objective, solver_status, yaml_block;
+  if (!p.optimize.empty()) {
+    problems::OptimizeOptions oo;
+    oo.objective = p.optimize == "peak" ? problems::Objective::peak
+                   : p.optimize == "time" ? problems::Objective::time
+                                          : problems::Objective::torque;
+    oo.solver = p.solver == "nlopt" ? problems::Solver::nlopt : problems::Solver::ipopt;
+    oo.degree = p.request.degree;
+    oo.free_ts = p.free_ts;
+    oo.singular_auto = p.singular_auto;
+    oo.torque_limit = p.torque_limit;
+    oo.max_iter = p.max_iter;
+    const problems::OptimizeResult opt = problems::optimize(robot, p.request, oo);
+    solver_status = opt.summary.status;
+    if (opt.outcome == problems::OptimizeResult::Outcome::bad_input)
+      return {row_of(p, p.request, "bad_input", opt.error.input + ": " + opt.error.message, ",", "", "", ""), false};
+    if (!opt.ok())
+      return {row_of(p, p.request, "solver_failed", opt.summary.message + (opt.summary.most_violated.empty() ? "" : "; most violated: " + opt.summary.most_violated),
+                     ",", "", "", "", "", solver_status),
+              false};
+    res = Result<Plan>::success(opt.plan);
+    objective = num(opt.summary.objective_final);
+    yaml_block = io::optimization_yaml(opt.summary, false);
+  } else {
+    res = plan(robot, p.request);
+  }
   if (!res.ok())
     return {row_of(p, p.request, to_string(res.error.status), res.error.input + ": " + res.error.message, ",", "", "", ""),
             false};
@@ -98,7 +128,7 @@ Outcome solve(const Robot& robot, const std::string& robot_file, const io::Batch
   for (const Sample& s : samples) peak = peak.cwiseMax(s.tau.cwiseAbs());
   const std::string file = p.id + (o.format == "yaml" ? ".yaml" : ".csv");
   io::write_file_atomic((fs::path(o.out_dir) / file).string(), [&](std::ostream& os) {
-    if (o.format == "yaml") io::write_yaml(os, io::TrajectoryMeta{robot_file, robot, pl, FIVEBAR_VERSION}, samples);
+    if (o.format == "yaml") io::write_yaml(os, io::TrajectoryMeta{robot_file, robot, pl, FIVEBAR_VERSION}, samples, yaml_block);
     else io::write_csv(os, samples);
   }, false);
   std::string verdict, success;
@@ -118,7 +148,8 @@ Outcome solve(const Robot& robot, const std::string& robot_file, const io::Batch
     verdict = ok ? "validated" : "not_validated";
   }
   out.ok = ok;
-  out.row = row_of(p, pl.request, ok ? "ok" : "not_validated", "", num(peak.x()) + ',' + num(peak.y()), verdict, success, file);
+  out.row = row_of(p, pl.request, ok ? "ok" : "not_validated", "", num(peak.x()) + ',' + num(peak.y()), verdict, success,
+                   file, objective, solver_status);
   return out;
 }
 

@@ -20,3 +20,15 @@ problems:
     t_cross: 0.4
     duration: 1.2
     rest_acceleration: true
+  - id: torque-optimal               # the optimiser instead of the closed form (issue 5)
+    start: [0.1, 0.3]
+    singular: [0.0553109645, 0.2]
+    end: [0, 0.1]
+    optimize: torque
+    solver: nlopt
+  - id: auto-crossing-point          # crossing point chosen along the locus by the optimiser
+    start: [0.1, 0.3]
+    singular: auto
+    end: [0, 0.1]
+    optimize: peak
+    solver: nlopt

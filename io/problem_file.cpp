@@ -20,9 +20,11 @@ namespace {
 
 // Option keys that a problem may set and `defaults` may set for all.
 const YamlReader::Keys kOptionKeys = {"t_cross", "duration", "criterion", "vanish", "degree", "rest_acceleration",
-                                      "snap", "locus_tolerance", "rate"};
+                                      "snap", "locus_tolerance", "rate", "optimize", "solver", "torque_limit",
+                                      "free_ts", "max_iter"};
 const YamlReader::Keys kProblemKeys = {"id", "start", "singular", "end", "t_cross", "duration", "criterion", "vanish",
-                                       "degree", "rest_acceleration", "snap", "locus_tolerance", "rate"};
+                                       "degree", "rest_acceleration", "snap", "locus_tolerance", "rate", "optimize",
+                                       "solver", "torque_limit", "free_ts", "max_iter"};
 
 bool valid_id(const std::string& id) {
   if (id.empty() || id.size() > 200 || id == "." || id == ".." || id == "summary") return false;
@@ -60,6 +62,24 @@ std::string set_option(BatchProblem& p, const std::string& key, const std::strin
     else return "expected wp-zero or reciprocal, got '" + text + "'";
     return "";
   }
+  if (key == "optimize") {
+    if (text != "torque" && text != "peak" && text != "time") return "expected torque, peak or time, got '" + text + "'";
+    p.optimize = text;
+    return "";
+  }
+  if (key == "solver") {
+    if (text != "ipopt" && text != "nlopt") return "expected ipopt or nlopt, got '" + text + "'";
+    p.solver = text;
+    return "";
+  }
+  if (key == "torque_limit") {
+    if (std::string e = need_number(); !e.empty()) return e;
+    if (!(x > 0)) return "must be > 0, got '" + text + "'";
+    p.torque_limit = x;
+    return "";
+  }
+  if (key == "free_ts") return need_bool(p.free_ts);
+  if (key == "max_iter") return need_int(1, 100000, p.max_iter);
   if (key == "vanish") return need_int(0, 6, r.vanish);
   if (key == "degree") return need_int(0, kMaxDegree, r.degree);
   if (key == "rest_acceleration") return need_bool(r.rest_acceleration);

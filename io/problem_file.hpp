@@ -21,6 +21,12 @@ struct BatchProblem {
   PlanRequest request;
   bool singular_auto = false;  // "singular: auto" (chosen along the locus by the optimiser)
   double rate = 0.0;        // output rate (Hz); 0: the robot's control rate
+  // Optimiser (README "Optimised crossings"); empty objective: the closed form.
+  std::string optimize;        // torque | peak | time
+  std::string solver = "ipopt";  // ipopt | nlopt
+  double torque_limit = -1.0;  // N·m; < 0: the robot's
+  bool free_ts = false;
+  int max_iter = 300;
   int line = 0;             // line of the problem in its file
 };
 

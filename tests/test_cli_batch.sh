@@ -43,6 +43,21 @@ ok "failure row" 'grep -q "^paper,unreachable,\"--start: (0.1, 0.34) is unreacha
 ok "no file for the failure" '[ ! -e mixed/paper.csv ] && [ -e mixed/good.csv ] && [ -e mixed/snapped.csv ]'
 ok "verdict columns" 'grep -q "^good,ok,.*,validated,1,good.csv$" mixed/summary.csv'
 
+# --- problems that ask for the optimiser ---
+cat > opt.yaml <<'Y'
+problems:
+  - {id: torque, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], optimize: torque, solver: nlopt}
+  - {id: auto, start: [0.1, 0.3], singular: auto, end: [0, 0.1], optimize: peak, solver: nlopt}
+  - {id: infeasible, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], optimize: torque, solver: nlopt, torque_limit: 2}
+  - {id: auto-closed, start: [0.1, 0.3], singular: auto, end: [0, 0.1]}
+Y
+check "optimiser batch" 1 "2 ok, 2 failed" "$plan" --batch opt.yaml --out-dir opt --format yaml
+ok "objective and solver status" 'grep -q "^torque,ok,.*,85\.92[0-9]*,XTOL_REACHED,,,torque.yaml$" opt/summary.csv'
+ok "auto crossing point chosen" 'grep "^auto,ok," opt/summary.csv | cut -d, -f6 | grep -qv auto'
+ok "infeasible limit" 'grep -q "^infeasible,solver_failed,.*below the Coulomb friction" opt/summary.csv'
+ok "auto needs an objective" 'grep -q "^auto-closed,bad_input,\"singular: auto needs an optimize objective" opt/summary.csv'
+ok "optimization block" 'grep -q "^optimization:" opt/torque.yaml && ! grep -q "^    time:" opt/torque.yaml'
+
 # --- interrupt, then resume == uninterrupted ---
 "$plan" --generate 40 --seed 9 -o slow.yaml -q
 "$plan" --batch slow.yaml --out-dir ref --simulate --trials 40 --jobs 2 -q; ref_code=$?

@@ -26,6 +26,11 @@ check "strict: saturation fails" 1 "NOT VALIDATED (saturated)" "$sim" t.csv --pl
 check "tight tolerance" 1 "NOT VALIDATED (final_error)" "$sim" t.csv --tolerance 1e-5
 check "plan --simulate" 0 "fivebar-sim: VALIDATED" "$plan" "${ex[@]}" --simulate
 check "delay, quantisation" 0 "VALIDATED" "$sim" t.csv --delay --encoder-resolution 1e-4
+# Optimised trajectories (issue 5) replayed with the multi-model law on the nominal plant.
+"$plan" "${ex[@]}" --optimize torque --solver nlopt -o opt_torque.yaml -q || { echo "FAIL optimise"; exit 1; }
+check "torque-optimal validated" 0 "VALIDATED: crossings 1 of 1" "$sim" opt_torque.yaml
+"$plan" "${ex[@]}" --optimize time --solver nlopt -o opt_time.yaml -q || { echo "FAIL optimise time"; exit 1; }
+check "time-optimal validated (it saturates)" 0 "VALIDATED: crossings 1 of 1" "$sim" opt_time.yaml
 
 # --- Monte Carlo: deterministic whatever --jobs ---
 "$sim" t.yaml --trials 40 --seed 3 --jobs 1 --report mc1.yaml 2>mc1.txt; c1=$?

@@ -138,6 +138,7 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
     if (std::sscanf(a.shard.c_str(), "%d/%d%c", &k, &n, &rest) != 2 || n < 1 || k < 1 || k > n)
       throw BadInput{"--shard", "'" + a.shard + "' is not K/N with 1 <= K <= N"};
     o.shard = k, o.shards = n;
+    o.sharded = app.count("--shard") > 0;
   }
   o.resume = a.resume;
   o.stop = &g_stop;

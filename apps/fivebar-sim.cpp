@@ -2,6 +2,7 @@
 // control on a true plant, and a verdict on the crossing (README "Simulation").
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -30,6 +31,7 @@ std::string where(const std::string& path, bool csv, long i) {
 }
 
 int run(int argc, char** argv) {
+  std::error_code ec_unused;
   CLI::App app{"Replay a five-bar trajectory in closed loop with computed torque control (paper eq. 13-16)\n"
                "and check that the true plant crosses the Type 2 singularity as planned."};
   app.set_version_flag("--version", "fivebar-sim " FIVEBAR_VERSION);
@@ -99,7 +101,12 @@ int run(int argc, char** argv) {
     throw cli::BadInput{"--robot", "sensing_rate / control_rate = " + std::to_string(ratio) + " must be an integer in 1..64"};
   o.tolerance = tolerance, o.hold = hold, o.substeps = substeps, o.encoder_resolution = encoder_resolution;
   o.delay = delay, o.strict = strict;
-  if (trials < 1 || trials > 10000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^7"};
+  if (trials < 1 || trials > 1000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^6"};
+  if (app.count("--trial") && trial < 0) throw cli::BadInput{"--trial", std::to_string(trial) + " must be >= 0"};
+  for (const std::string* out : {&log_path, &report_path})
+    if (!out->empty() && (*out == traj_path || std::filesystem::equivalent(*out, traj_path, ec_unused)))
+      throw cli::BadInput{out == &log_path ? "--log" : "--report", "'" + *out + "' is the trajectory file itself"};
+  if (!log_path.empty() && log_path == report_path) throw cli::BadInput{"--report", "'" + report_path + "' is also the --log file"};
   if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
   const Result<PlantSpec> spec = parse_plant_spec(plant_s);
   if (!spec.ok()) throw cli::BadInput{spec.error.input, spec.error.message};
@@ -135,7 +142,7 @@ int run(int argc, char** argv) {
   if (!rc.ok)
     throw cli::BadInput{rc.sample_index >= 0 ? where(traj_path, csv, rc.sample_index) : traj_path, rc.message};
 
-  io::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, spec.value, o, seed, jobs};
+  io::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, spec.value, o, seed, jobs, trial >= 0 ? trial : 0};
   bool validated = false;
   if (trials == 1) {
     const long index = trial >= 0 ? trial : 0;

@@ -36,6 +36,16 @@ std::string num(double x) {  // 9 significant digits: enough for a summary, stab
   return std::string(buf, r.ptr);
 }
 
+std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+std::string hex(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
 // FNV-1a over everything a problem's outputs depend on: a resumed run reuses a row only if its
 // problem, options and robot are unchanged.
 std::string fingerprint(const Robot& r, const io::BatchProblem& p, const BatchOptions& o, double rate) {
@@ -56,12 +66,10 @@ std::string fingerprint(const Robot& r, const io::BatchProblem& p, const BatchOp
                    r.uncertainty.m3, r.uncertainty.zz1, r.uncertainty.zz2, r.uncertainty.fs1, r.uncertainty.fs2,
                    r.uncertainty.fv1, r.uncertainty.fv2})
     s << ',' << io::g17(x);
-  s << ',' << r.working_mode.leg1 << r.working_mode.leg2;
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : s.str()) h = (h ^ ch) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  const Geometry& pr = r.precision;  // feeds the sampled plants
+  for (double x : {pr.a, pr.l1, pr.l2, pr.l3, pr.l4}) s << ',' << io::g17(x);
+  s << ',' << r.working_mode.leg1 << r.working_mode.leg2 << '|' << FIVEBAR_VERSION;
+  return hex(fnv1a(s.str()));
 }
 
 struct Outcome {
@@ -162,32 +170,41 @@ bool read_file(const fs::path& p, std::string& text) {
   return !in.bad();
 }
 
-// A row saved by an earlier run, if it matches `fp` and its trajectory file is complete and valid.
+// "<size> <fnv1a>" of a file's bytes, or "-" when it cannot be read.
+std::string content_id(const fs::path& p) {
+  std::string text;
+  if (!read_file(p, text)) return "-";
+  return std::to_string(text.size()) + " " + hex(fnv1a(text));
+}
+
+// The saved row of a problem: its fingerprint, the content id of its trajectory file ("-" if it
+// has none), the summary row.
+std::string row_record(const std::string& fp, const std::string& content, const std::string& row) {
+  return fp + '\n' + content + '\n' + row + '\n';
+}
+
+// A row saved by an earlier run, if it matches `fp` and its trajectory file is byte for byte the
+// one that run wrote (size and hash).
 bool reusable(const fs::path& dir, const io::BatchProblem& p, const std::string& fp, Outcome& out) {
   std::string text;
-  if (!read_file(dir / kRowDir / (p.id + ".row"), text)) return false;
-  const size_t nl = text.find('\n');
-  if (nl == std::string::npos || text.substr(0, nl) != fp || text.back() != '\n') return false;
-  out.row = text.substr(nl + 1, text.size() - nl - 2);
+  if (!read_file(dir / kRowDir / (p.id + ".row"), text) || text.empty() || text.back() != '\n') return false;
+  const size_t nl1 = text.find('\n'), nl2 = nl1 == std::string::npos ? nl1 : text.find('\n', nl1 + 1);
+  if (nl2 == std::string::npos || text.substr(0, nl1) != fp) return false;
+  const std::string content = text.substr(nl1 + 1, nl2 - nl1 - 1);
+  out.row = text.substr(nl2 + 1, text.size() - nl2 - 2);
   // Column 2 is the status; a planned problem names its file in the last column.
   const size_t c1 = out.row.find(',');
   const std::string status = out.row.substr(c1 + 1, out.row.find(',', c1 + 1) - c1 - 1);
   out.ok = status == "ok";
   const std::string file = out.row.substr(out.row.rfind(',') + 1);
-  if (!file.empty()) {
-    try {
-      io::read_trajectory((dir / file).string());
-    } catch (const std::exception&) {
-      return false;
-    }
-  }
-  return true;
+  if (file.empty()) return content == "-";
+  return content != "-" && content_id(dir / file) == content;
 }
 
 }  // namespace
 
-std::string summary_name(int shard, int shards) {
-  return shards == 1 ? "summary.csv" : "summary-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".csv";
+std::string summary_name(int shard, int shards, bool sharded) {
+  return !sharded ? "summary.csv" : "summary-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".csv";
 }
 
 BatchResult run_batch(const Robot& robot, const std::string& robot_file, const std::vector<io::BatchProblem>& all,
@@ -202,6 +219,20 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
   std::error_code ec;
   fs::create_directories(dir / kRowDir, ec);
   if (ec) throw io::TrajectoryFileError(o.out_dir + ": cannot create the output directory: " + ec.message());
+
+  // What identifies the run (every problem's fingerprint, in order, and the shard count): the
+  // merge refuses shards of different runs. A summary of an earlier run goes first, so that an
+  // interrupted run never leaves one that does not describe the directory.
+  const std::string name = summary_name(o.shard, o.shards, o.sharded);
+  {
+    std::uint64_t h = fnv1a(std::to_string(all.size()) + "/" + std::to_string(o.shards));
+    for (const io::BatchProblem& p : all)
+      h = fnv1a(fingerprint(robot, p, o, p.rate > 0 ? p.rate : robot.control.control_rate), h);
+    fs::remove(dir / name, ec);
+    io::write_file_atomic((dir / kRowDir / (name + ".run")).string(), [&](std::ostream& os) {
+      os << "run " << hex(h) << "\nproblems " << all.size() << "\nshards " << o.shards << "\nshard " << o.shard << '\n';
+    }, false);
+  }
 
   BatchResult res;
   res.total = static_cast<long>(mine.size());
@@ -231,8 +262,10 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
         reused = o.resume && reusable(dir, p, fp, out);
         if (!reused) {
           out = solve(robot, robot_file, p, o);
+          const std::string file = out.row.substr(out.row.rfind(',') + 1);
+          const std::string content = file.empty() ? "-" : content_id(dir / file);
           io::write_file_atomic((dir / kRowDir / (p.id + ".row")).string(),
-                                [&](std::ostream& os) { os << fp << '\n' << out.row << '\n'; }, false);
+                                [&](std::ostream& os) { os << row_record(fp, content, out.row); }, false);
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
@@ -252,7 +285,7 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
   for (int j = 0; j < nthreads; ++j) pool.emplace_back(worker);
 
   // Summary rows in problem order, streamed to a temporary file; renamed only when complete.
-  const fs::path summary = dir / summary_name(o.shard, o.shards);
+  const fs::path summary = dir / summary_name(o.shard, o.shards, o.sharded);
   const fs::path tmp = summary.string() + ".tmp." + std::to_string(::getpid());
   std::ofstream sum(tmp, std::ios::binary | std::ios::trunc);
   sum << kSummaryColumns << '\n';
@@ -310,25 +343,37 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
 }
 
 void merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path) {
-  // Find summary-K-of-N.csv files.
-  std::map<int, fs::path> shards;
+  struct Shard {
+    fs::path summary, dir;
+    std::string run;
+    long problems = 0;
+  };
+  std::map<int, Shard> shards;
   int count = 0;
   for (const std::string& d : dirs) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(d, ec)) {
       const std::string name = e.path().filename().string();
       int k = 0, m = 0;
-      char tail[8] = {0};
-      if (std::sscanf(name.c_str(), "summary-%d-of-%d.cs%1s", &k, &m, tail) == 3 && std::string(tail) == "v" &&
-          name == "summary-" + std::to_string(k) + "-of-" + std::to_string(m) + ".csv") {
-        if (count != 0 && m != count)
-          throw std::runtime_error(e.path().string() + ": shard of " + std::to_string(m) + ", but other shards are of " +
-                                   std::to_string(count));
-        count = m;
-        if (!shards.emplace(k, e.path()).second)
-          throw std::runtime_error(e.path().string() + ": shard " + std::to_string(k) + " found twice (also " +
-                                   shards[k].string() + ")");
+      if (std::sscanf(name.c_str(), "summary-%d-of-%d.csv", &k, &m) != 2 || name != summary_name(k, m, true)) continue;
+      if (count != 0 && m != count)
+        throw std::runtime_error(e.path().string() + ": a shard of " + std::to_string(m) + ", but other shards are of " +
+                                 std::to_string(count));
+      count = m;
+      Shard sh{e.path(), fs::path(d), "", 0};
+      std::string text;
+      if (!read_file(fs::path(d) / kRowDir / (name + ".run"), text))
+        throw std::runtime_error(e.path().string() + ": its run record " + kRowDir + "/" + name + ".run is missing");
+      std::istringstream in(text);
+      std::string key;
+      while (in >> key) {
+        if (key == "run") in >> sh.run;
+        else if (key == "problems") in >> sh.problems;
+        else in >> key;
       }
+      if (auto [it, fresh] = shards.emplace(k, sh); !fresh)
+        throw std::runtime_error(e.path().string() + ": shard " + std::to_string(k) + " found twice (also " +
+                                 it->second.summary.string() + ")");
     }
     if (ec) throw std::runtime_error(d + ": cannot read the directory: " + ec.message());
   }
@@ -339,19 +384,33 @@ void merge_summaries(const std::vector<std::string>& dirs, const std::string& ou
   if (!missing.empty())
     throw std::runtime_error("shard(s) " + missing + " of " + std::to_string(count) + " missing (summary-K-of-" +
                              std::to_string(count) + ".csv)");
+  const Shard& first = shards[1];
+  const fs::path out_dir = fs::absolute(fs::path(out_path)).parent_path();
   std::vector<std::vector<std::string>> rows(static_cast<size_t>(count));
   for (int k = 1; k <= count; ++k) {
-    std::ifstream in(shards[k], std::ios::binary);
+    const Shard& sh = shards[k];
+    if (sh.run != first.run || sh.problems != first.problems)
+      throw std::runtime_error(sh.summary.string() + ": from another run than " + first.summary.string() +
+                               " (different problems, options or robot)");
+    std::ifstream in(sh.summary, std::ios::binary);
     std::string line;
     if (!std::getline(in, line) || line != kSummaryColumns)
-      throw std::runtime_error(shards[k].string() + ":1: not a batch summary (header differs)");
-    while (std::getline(in, line)) rows[static_cast<size_t>(k - 1)].push_back(line);
+      throw std::runtime_error(sh.summary.string() + ":1: not a batch summary (header differs)");
+    const bool same_dir = fs::absolute(sh.dir).lexically_normal() == out_dir.lexically_normal();
+    while (std::getline(in, line)) {
+      // The file column is relative to the shard's directory; make it relative to the output's.
+      const size_t comma = line.rfind(',');
+      const std::string file = line.substr(comma + 1);
+      if (!same_dir && !file.empty())
+        line = line.substr(0, comma + 1) + fs::relative(fs::absolute(sh.dir) / file, out_dir).generic_string();
+      rows[static_cast<size_t>(k - 1)].push_back(line);
+    }
+    const long want = (first.problems - (k - 1) + count - 1) / count;  // i ≡ k-1 (mod N), 0 ≤ i < problems
+    if (static_cast<long>(rows[static_cast<size_t>(k - 1)].size()) != want)
+      throw std::runtime_error(sh.summary.string() + ": " + std::to_string(rows[static_cast<size_t>(k - 1)].size()) +
+                               " rows, expected " + std::to_string(want) + " (an unfinished or damaged shard)");
   }
   // Shard k holds problems k-1, k-1+N, ...: interleave back into problem order.
-  for (int k = 1; k < count; ++k)
-    if (rows[static_cast<size_t>(k)].size() > rows[0].size() || rows[static_cast<size_t>(k)].size() + 1 < rows[0].size())
-      throw std::runtime_error(shards[k + 1].string() + ": " + std::to_string(rows[static_cast<size_t>(k)].size()) +
-                               " rows, inconsistent with shard 1's " + std::to_string(rows[0].size()));
   io::write_file_atomic(out_path, [&](std::ostream& os) {
     os << kSummaryColumns << '\n';
     for (size_t j = 0; j < rows[0].size(); ++j)

@@ -27,6 +27,7 @@ struct BatchOptions {
   long trials = 1;                 // with simulate: > 1 runs that many sampled plants per problem
   std::uint64_t seed = 1;          // of the sampled plants
   int shard = 1, shards = 1;       // run problems i with i % shards == shard - 1
+  bool sharded = false;            // --shard given: summary-K-of-N.csv (even for 1/1), for --merge
   bool resume = false;             // reuse complete, valid outputs of an earlier run
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by a signal handler) to stop cleanly
 };
@@ -43,8 +44,8 @@ struct BatchResult {
   double seconds = 0;
 };
 
-// Summary file name of a shard: summary.csv for 1/1, else summary-K-of-N.csv.
-std::string summary_name(int shard, int shards);
+// Summary file name: summary.csv, or summary-K-of-N.csv for a sharded run.
+std::string summary_name(int shard, int shards, bool sharded);
 
 // `progress` is called from the calling thread about every `progress_period` seconds and once
 // at the end. Throws io::TrajectoryFileError when the output directory is unusable.

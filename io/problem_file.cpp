@@ -26,12 +26,20 @@ const YamlReader::Keys kProblemKeys = {"id", "start", "singular", "end", "t_cros
                                        "degree", "rest_acceleration", "snap", "locus_tolerance", "rate", "optimize",
                                        "solver", "torque_limit", "free_ts", "max_iter"};
 
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Ids name DIR/<id>.csv: no path characters, no leading dot (hidden files, "..") and nothing that
+// could be taken for a summary file (summary*.csv) on any file system.
 bool valid_id(const std::string& id) {
-  if (id.empty() || id.size() > 200 || id == "." || id == ".." || id == "summary") return false;
+  if (id.empty() || id.size() > 200 || id[0] == '.' || lower(id).compare(0, 7, "summary") == 0) return false;
   for (char c : id)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
   return true;
 }
+const char* kIdRule = "id must be letters, digits, '_', '-' or '.', not start with '.' or 'summary' (it names the output file)";
 
 // One option (a key of kOptionKeys) from text, shared by the YAML and CSV readers. Returns an
 // empty string on success, else the reason.
@@ -114,9 +122,9 @@ class ProblemYaml : public YamlReader {
       check_map(n, at, kProblemKeys);
       p.id = string(require(n, at, "id"), at + ".id");
       const std::string pre = "problem '" + p.id + "'";
-      if (!valid_id(p.id)) fail(n["id"], pre, "id must be letters, digits, '_', '-' or '.' (it names the output file)");
-      if (auto [it, fresh] = seen.emplace(p.id, p.line); !fresh)
-        fail(n["id"], pre, "duplicate id (first defined on line " + std::to_string(it->second) + ")");
+      if (!valid_id(p.id)) fail(n["id"], pre, kIdRule);
+      if (auto [it, fresh] = seen.emplace(lower(p.id), p.line); !fresh)
+        fail(n["id"], pre, "duplicate id, ignoring case (first defined on line " + std::to_string(it->second) + ")");
       p.request.start = pair(require(n, pre, "start"), pre + ".start");
       p.request.end = pair(require(n, pre, "end"), pre + ".end");
       const YAML::Node s = require(n, pre, "singular");
@@ -183,9 +191,9 @@ std::vector<BatchProblem> load_csv(const std::string& path) {
     p.line = line;
     p.id = std::string(trim(f[col["id"]]));
     const std::string pre = "problem '" + p.id + "': ";
-    if (!valid_id(p.id)) fail(line, pre + "id must be letters, digits, '_', '-' or '.' (it names the output file)");
-    if (auto [it, fresh] = seen.emplace(p.id, line); !fresh)
-      fail(line, pre + "duplicate id (first defined on line " + std::to_string(it->second) + ")");
+    if (!valid_id(p.id)) fail(line, pre + kIdRule);
+    if (auto [it, fresh] = seen.emplace(lower(p.id), line); !fresh)
+      fail(line, pre + "duplicate id, ignoring case (first defined on line " + std::to_string(it->second) + ")");
     auto num = [&](const char* c) {
       double x = 0;
       const std::string_view v = trim(f[col[c]]);

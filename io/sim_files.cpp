@@ -118,8 +118,14 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
   e << YAML::EndMap;
   e << YAML::Key << "plant" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "spec" << YAML::Value << info.plant.text;
-  if (single_plant) emit_dynamics(e, "dynamics", single_plant->dynamics);
-  if (trials) e << YAML::Key << "seed" << YAML::Value << info.seed;
+  if (single_plant) {
+    emit_dynamics(e, "dynamics", single_plant->dynamics);
+    e << YAML::Key << "geometry" << YAML::Value << YAML::Flow << YAML::BeginSeq << yaml_number(single_plant->geometry.a)
+      << yaml_number(single_plant->geometry.l1) << yaml_number(single_plant->geometry.l2)
+      << yaml_number(single_plant->geometry.l3) << yaml_number(single_plant->geometry.l4) << YAML::EndSeq;
+  }
+  if (trials || info.plant.kind == PlantSpec::Kind::sampled) e << YAML::Key << "seed" << YAML::Value << info.seed;
+  if (!trials && info.plant.kind == PlantSpec::Kind::sampled) e << YAML::Key << "trial" << YAML::Value << info.trial;
   e << YAML::EndMap;
   if (single) {
     e << YAML::Key << "verdict" << YAML::Value << YAML::BeginMap;
@@ -141,18 +147,20 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
     e << YAML::EndMap;
     e << YAML::Key << "columns" << YAML::Value << YAML::Flow << YAML::BeginSeq << "trial" << "validated" << "failure"
       << "final_error" << "peak_cmd1" << "peak_cmd2" << "peak_tau1" << "peak_tau2" << "saturated_steps"
-      << "rms_joint_error" << "time_reduced" << "m3" << "zz1" << "zz2" << "fs1" << "fs2" << "fv1" << "fv2"
-      << YAML::EndSeq;
+      << "rms_joint_error" << "time_reduced" << "m3" << "zz1" << "zz2" << "fs1" << "fs2" << "fv1" << "fv2" << "a"
+      << "l1" << "l2" << "l3" << "l4" << YAML::EndSeq;
     e << YAML::Key << "rows" << YAML::Value << YAML::BeginSeq;
     for (long i = 0; i < t.trials; ++i) {
       const SimReport& r = t.reports[static_cast<size_t>(i)];
-      const DynamicParams& d = t.plants[static_cast<size_t>(i)].dynamics;
+      const DynamicParams& d = t.plant_dynamics[static_cast<size_t>(i)];
+      const Geometry& g = t.plant_geometry[static_cast<size_t>(i)];
       e << YAML::Flow << YAML::BeginSeq << i << (r.validated ? 1 : 0) << to_string(r.failure)
         << yaml_number(r.final_error) << yaml_number(r.peak_commanded.x()) << yaml_number(r.peak_commanded.y())
         << yaml_number(r.peak_applied.x()) << yaml_number(r.peak_applied.y()) << r.saturated_steps
         << yaml_number(r.rms_joint_error) << yaml_number(r.time_reduced) << yaml_number(d.m3) << yaml_number(d.zz1)
         << yaml_number(d.zz2) << yaml_number(d.fs1) << yaml_number(d.fs2) << yaml_number(d.fv1)
-        << yaml_number(d.fv2) << YAML::EndSeq;
+        << yaml_number(d.fv2) << yaml_number(g.a) << yaml_number(g.l1) << yaml_number(g.l2) << yaml_number(g.l3)
+        << yaml_number(g.l4) << YAML::EndSeq;
     }
     e << YAML::EndSeq;
     e << YAML::EndMap;

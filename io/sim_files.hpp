@@ -24,6 +24,7 @@ struct SimRunInfo {
   SimOptions options;
   std::uint64_t seed = 1;
   int jobs = 1;
+  long trial = 0;      // the trial a single sampled replay is (--trial)
 };
 const char* controller_name(ControllerKind k);
 

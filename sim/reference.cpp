@@ -68,12 +68,25 @@ ReferenceCheck check_reference(const Robot& robot, const std::vector<Sample>& sa
                                const ReferenceTrajectory& ref, double rate) {
   ReferenceCheck c;
   char buf[256];
-  if (!samples.empty() && samples.front().xd.norm() > 1e-9) {
+  // At rest at both ends (1e-6 m/s: rounding in a user's file, far below any motion): the replay
+  // starts from rest and holds the end pose after it.
+  for (const bool first : {true, false}) {
+    const Sample& s = first ? samples.front() : samples.back();
+    if (samples.empty() || s.xd.norm() <= 1e-6) continue;
     c.ok = false;
-    c.sample_index = 0;
-    c.time = samples.front().t;
-    std::snprintf(buf, sizeof buf, "the trajectory does not start at rest: |(xd, yd)| = %.3g m/s at t = %g s",
-                  samples.front().xd.norm(), samples.front().t);
+    c.sample_index = first ? 0 : static_cast<long>(samples.size()) - 1;
+    c.time = s.t;
+    std::snprintf(buf, sizeof buf, "the trajectory does not %s at rest: |(xd, yd)| = %.3g m/s at t = %g s",
+                  first ? "start" : "end", s.xd.norm(), s.t);
+    c.message = buf;
+    return c;
+  }
+  if (!samples.empty() && !(samples.back().t - samples.front().t <= 3600.0)) {
+    c.ok = false;
+    c.sample_index = static_cast<long>(samples.size()) - 1;
+    c.time = samples.back().t;
+    std::snprintf(buf, sizeof buf, "the trajectory lasts %g s; at most 3600 s can be replayed",
+                  samples.back().t - samples.front().t);
     c.message = buf;
     return c;
   }

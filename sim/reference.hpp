@@ -31,8 +31,8 @@ class ReferenceTrajectory {
   double t0_ = 0.0, t1_ = 0.0;
 };
 
-// Checks a reference before a replay: it starts at rest (|ẋ| ≤ 1e-9 m/s, |ẍ| free), and the path
-// sampled at `rate` (Hz) stays reachable in the robot's working mode. `index` in the error's input
+// Checks a reference before a replay: it starts and ends at rest (|ẋ| ≤ 1e-6 m/s, ẍ free), lasts
+// at most 3600 s, and the path sampled at `rate` (Hz) stays reachable in the robot's working mode. `index` in the error's input
 // is the sample index where the file was wrong, or -1 for a time on the replay grid.
 struct ReferenceCheck {
   bool ok = true;

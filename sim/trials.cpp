@@ -26,6 +26,7 @@ Result<PlantSpec> parse_plant_spec(const std::string& text) {
   std::string rest = text.substr(prefix.size());
   if (rest.empty()) return R::failure(Status::bad_input, "--plant", "'" + text + "' lists no factor after 'scaled:'");
   size_t pos = 0;
+  std::vector<std::string> seen;
   while (pos <= rest.size()) {
     const size_t comma = rest.find(',', pos);
     const std::string item = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
@@ -37,6 +38,10 @@ Result<PlantSpec> parse_plant_spec(const std::string& text) {
     const double f = std::strtod(val.c_str(), &end);
     if (val.empty() || *end != '\0' || !std::isfinite(f) || f <= 0)
       return R::failure(Status::bad_input, "--plant", "factor '" + val + "' for " + name + " must be a finite number > 0");
+    for (const std::string& n : seen)
+      if (n == name || (n.size() == 2 && name.compare(0, 2, n) == 0) || (name.size() == 2 && n.compare(0, 2, name) == 0))
+        return R::failure(Status::bad_input, "--plant", "'" + name + "' in '" + text + "' is given twice (with '" + n + "')");
+    seen.push_back(name);
     DynamicParams& d = s.factors;
     if (name == "m3") d.m3 = f;
     else if (name == "zz1") d.zz1 = f;
@@ -91,12 +96,15 @@ TrialsSummary run_trials(const Robot& model, const PlantSpec& spec, const Refere
   TrialsSummary s;
   s.trials = trials;
   s.reports.resize(static_cast<size_t>(trials));
-  s.plants.resize(static_cast<size_t>(trials));
+  s.plant_dynamics.resize(static_cast<size_t>(trials));
+  s.plant_geometry.resize(static_cast<size_t>(trials));
   std::atomic<long> next{0};
   auto worker = [&] {
     for (long i; (i = next.fetch_add(1)) < trials;) {
-      s.plants[static_cast<size_t>(i)] = make_plant(model, spec, seed, i);
-      s.reports[static_cast<size_t>(i)] = simulate(model, s.plants[static_cast<size_t>(i)], ref, options);
+      const Robot plant = make_plant(model, spec, seed, i);
+      s.plant_dynamics[static_cast<size_t>(i)] = plant.dynamics;
+      s.plant_geometry[static_cast<size_t>(i)] = plant.geometry;
+      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, options);
     }
   };
   const int nthreads = static_cast<int>(std::max(1L, std::min<long>(jobs, trials)));

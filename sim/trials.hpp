@@ -40,7 +40,8 @@ struct TrialsSummary {
   Interval ci;
   std::array<long, 7> failures{};  // count per SimFailure (index = enum value)
   std::vector<SimReport> reports;  // one per trial, in trial order
-  std::vector<Robot> plants;       // the plant of each trial
+  std::vector<DynamicParams> plant_dynamics;  // the plant of each trial
+  std::vector<Geometry> plant_geometry;
   double seconds = 0;              // wall time
 };
 // Runs `trials` replays on plants make_plant(model, spec, seed, i), i = 0..trials-1, on `jobs`

@@ -27,6 +27,18 @@ for k in 1 2 3; do check "shard $k" 0 "" "$plan" --batch gen.yaml --out-dir sh -
 check "merge" 0 "merged" "$plan" --merge sh
 ok "merged == whole" 'cmp -s sh/summary.csv all/summary.csv'
 ok "shard files == whole" 'for f in all/p*.csv; do cmp -s "$f" "sh/${f#all/}" || exit 1; done'
+"$plan" --generate 60 --seed 6 -o other.yaml -q
+check "shard of another run" 0 "" "$plan" --batch other.yaml --out-dir sh_other --shard 2/3 -q
+
+mkdir -p mix/.fivebar-batch
+for k in 1 3; do cp sh/summary-$k-of-3.csv mix/; cp sh/.fivebar-batch/summary-$k-of-3.csv.run mix/.fivebar-batch/; done
+cp sh_other/summary-2-of-3.csv mix/; cp sh_other/.fivebar-batch/summary-2-of-3.csv.run mix/.fivebar-batch/
+check "merge refuses another run's shard" 2 "from another run" "$plan" --merge mix -o mixed.csv
+check "one-shard run" 0 "" "$plan" --batch gen.yaml --out-dir single --shard 1/1 -q
+check "one-shard merge" 0 "merged" "$plan" --merge single
+ok "one shard == whole" 'cmp -s single/summary.csv all/summary.csv'
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\nsummary-1-of-2,0.1,0.3,0.0553109645,0.2,0,0.1\n' > coll.csv
+check "id that names a summary" 2 "not start with '.' or 'summary'" "$plan" --batch coll.csv --out-dir coll
 rm sh/summary-2-of-3.csv
 check "merge with a missing shard" 2 "shard(s) 2 of 3 missing" "$plan" --merge sh -o m.csv
 ok "no merged file" '[ ! -e m.csv ]'
@@ -85,7 +97,7 @@ check "bad shard" 2 "--shard: '4/3' is not K/N" "$plan" --batch gen.yaml --out-d
 check "trials without simulate" 2 "--trials: needs --simulate" "$plan" --batch gen.yaml --out-dir x --trials 3
 check "planning option" 2 "--t-cross: does not apply to --batch" "$plan" --batch gen.yaml --out-dir x --t-cross 0.3
 check "generate zero" 2 "--generate" "$plan" --generate 0
-check "duplicate ids" 2 "duplicate id (first defined on line 2)" "$plan" --batch "$data/../tests/data/problems/duplicate_id.yaml" --out-dir x
+check "duplicate ids" 2 "duplicate id, ignoring case (first defined on line 2)" "$plan" --batch "$data/../tests/data/problems/duplicate_id.yaml" --out-dir x
 check "unwritable out dir" 2 "--out-dir" "$plan" --batch gen.yaml --out-dir /proc/nope
 
 finish

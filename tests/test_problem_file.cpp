@@ -79,12 +79,12 @@ TEST(ProblemFile, ErrorsNameFileLineProblemAndReason) {
     const char* file;
     const char* want;
   } cases[] = {
-      {"duplicate_id.yaml", "duplicate_id.yaml:6: problem 'a': duplicate id (first defined on line 2)"},
+      {"duplicate_id.yaml", "duplicate_id.yaml:6: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
       {"unknown_key.yaml", "unknown_key.yaml:6: problems[0].speed: unknown key 'speed'"},
       {"bad_value.yaml", "bad_value.yaml:5: problem 'a'.end[1]: must be finite, got '.nan'"},
       {"bad_default.yaml", "bad_default.yaml:2: defaults.vanish: must be in 0..6, got '9'"},
       {"bad_id.yaml", "bad_id.yaml:2: problem '../escape': id must be letters, digits"},
-      {"duplicate_id.csv", "duplicate_id.csv:3: problem 'a': duplicate id (first defined on line 2)"},
+      {"duplicate_id.csv", "duplicate_id.csv:3: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
       {"bad_number.csv", "bad_number.csv:2: problem 'a': end_x: expected a finite number, got 'zero'"},
       {"unknown_column.csv", "unknown_column.csv:1: unknown column 'speed'"},
       {"missing.yaml", "missing.yaml: cannot open file"},

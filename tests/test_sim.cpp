@@ -428,7 +428,8 @@ TEST(Trials, ResultsDoNotDependOnTheNumberOfJobs) {
   ASSERT_EQ(a.reports.size(), b.reports.size());
   for (size_t i = 0; i < a.reports.size(); ++i) {
     EXPECT_EQ(a.reports[i].final_error, b.reports[i].final_error);
-    EXPECT_EQ(a.plants[i].dynamics.m3, b.plants[i].dynamics.m3);
+    EXPECT_EQ(a.plant_dynamics[i].m3, b.plant_dynamics[i].m3);
+    EXPECT_EQ(a.plant_geometry[i].l2, b.plant_geometry[i].l2);
   }
   EXPECT_EQ(a.successes, b.successes);
 }
@@ -473,7 +474,8 @@ TEST(Trials, PlantSpecParsing) {
   EXPECT_EQ(s.value.factors.zz2, 1.05);
   EXPECT_EQ(s.value.factors.fs1, 0.95);
   EXPECT_EQ(s.value.factors.fs2, 1.0);
-  for (const char* bad : {"scaled:", "scaled:m4=1", "scaled:m3=-1", "scaled:m3=x", "scaled:m3", "sampledx", "scaled:m3=nan"}) {
+  for (const char* bad : {"scaled:", "scaled:m4=1", "scaled:m3=-1", "scaled:m3=x", "scaled:m3", "sampledx", "scaled:m3=nan",
+                          "scaled:m3=1.1,m3=0.9", "scaled:zz=1.1,zz1=1.2", "scaled:m3=1.1,m3"}) {
     const Result<PlantSpec> b = parse_plant_spec(bad);
     EXPECT_FALSE(b.ok()) << bad;
     EXPECT_EQ(b.error.input, "--plant");

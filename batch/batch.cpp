@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -72,9 +73,38 @@ std::string fingerprint(const Robot& r, const io::BatchProblem& p, const BatchOp
   return hex(fnv1a(s.str()));
 }
 
+bool read_file(const fs::path& p, std::string& text) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return !in.bad();
+}
+
+// "<size> <hash>" of some bytes: FNV-1a over 8-byte words (a file changed by a crash or by hand
+// will not match; this is not a cryptographic check).
+std::string content_id_of(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  size_t i = 0;
+  for (; i + 8 <= text.size(); i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, text.data() + i, 8);
+    h = (h ^ w) * 1099511628211ull;
+  }
+  for (; i < text.size(); ++i) h = (h ^ static_cast<unsigned char>(text[i])) * 1099511628211ull;
+  return std::to_string(text.size()) + " " + hex(h ^ (h >> 29));
+}
+// The same of a file, or "-" when it cannot be read.
+std::string content_id(const fs::path& p) {
+  std::string text;
+  return read_file(p, text) ? content_id_of(text) : "-";
+}
+
 struct Outcome {
-  std::string row;  // summary line without '\n'
+  std::string row;      // summary line without '\n'
   bool ok = false;
+  std::string content = "-";  // content_id of the trajectory file written, "-" if none
 };
 
 std::string row_of(const io::BatchProblem& p, const PlanRequest& solved, const std::string& status,
@@ -135,10 +165,13 @@ Outcome solve(const Robot& robot, const std::string& robot_file, const io::Batch
   Vec2 peak = Vec2::Zero();
   for (const Sample& s : samples) peak = peak.cwiseMax(s.tau.cwiseAbs());
   const std::string file = p.id + (o.format == "yaml" ? ".yaml" : ".csv");
-  io::write_file_atomic((fs::path(o.out_dir) / file).string(), [&](std::ostream& os) {
-    if (o.format == "yaml") io::write_yaml(os, io::TrajectoryMeta{robot_file, robot, pl, FIVEBAR_VERSION}, samples, yaml_block);
-    else io::write_csv(os, samples);
-  }, false);
+  std::ostringstream text;
+  if (o.format == "yaml") io::write_yaml(text, io::TrajectoryMeta{robot_file, robot, pl, FIVEBAR_VERSION}, samples, yaml_block);
+  else io::write_csv(text, samples);
+  const std::string bytes = text.str();
+  io::write_file_atomic((fs::path(o.out_dir) / file).string(),
+                        [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); }, false);
+  out.content = content_id_of(bytes);
   std::string verdict, success;
   bool ok = true;
   if (o.simulate) {
@@ -161,21 +194,6 @@ Outcome solve(const Robot& robot, const std::string& robot_file, const io::Batch
   return out;
 }
 
-bool read_file(const fs::path& p, std::string& text) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  text = ss.str();
-  return !in.bad();
-}
-
-// "<size> <fnv1a>" of a file's bytes, or "-" when it cannot be read.
-std::string content_id(const fs::path& p) {
-  std::string text;
-  if (!read_file(p, text)) return "-";
-  return std::to_string(text.size()) + " " + hex(fnv1a(text));
-}
 
 // The saved row of a problem: its fingerprint, the content id of its trajectory file ("-" if it
 // has none), the summary row.
@@ -262,10 +280,8 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
         reused = o.resume && reusable(dir, p, fp, out);
         if (!reused) {
           out = solve(robot, robot_file, p, o);
-          const std::string file = out.row.substr(out.row.rfind(',') + 1);
-          const std::string content = file.empty() ? "-" : content_id(dir / file);
           io::write_file_atomic((dir / kRowDir / (p.id + ".row")).string(),
-                                [&](std::ostream& os) { os << row_record(fp, content, out.row); }, false);
+                                [&](std::ostream& os) { os << row_record(fp, out.content, out.row); }, false);
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);

@@ -78,9 +78,10 @@ PROBLEMS=$work/problems.yaml OUT=$work/cluster FIVEBAR_PLAN=$bin \
   sbatch --wait --array=1-4 --chdir="$work" "$root/scripts/slurm/batch.sbatch"
 FIVEBAR_PLAN=$bin bash "$root/scripts/slurm/merge.sh" cluster
 rm cluster/summary-*-of-4.csv
-if diff -r local cluster >/dev/null; then
+# Everything but the run records (summary.csv.run vs summary-K-of-4.csv.run) must be equal.
+if diff -r -x '*.run' local cluster >/dev/null; then
   echo "check-cluster: OK: the 4-task Slurm array's merged outputs equal the local --jobs 2 run byte for byte ($nprob problems)"
   ok=1
 else
-  echo "check-cluster: FAILED: outputs differ (kept in $work)"; diff -rq local cluster | head; exit 1
+  echo "check-cluster: FAILED: outputs differ (kept in $work)"; diff -rq -x '*.run' local cluster | head; exit 1
 fi

@@ -71,8 +71,9 @@ ReferenceCheck check_reference(const Robot& robot, const std::vector<Sample>& sa
   // At rest at both ends (1e-6 m/s: rounding in a user's file, far below any motion): the replay
   // starts from rest and holds the end pose after it.
   for (const bool first : {true, false}) {
+    if (samples.empty()) break;
     const Sample& s = first ? samples.front() : samples.back();
-    if (samples.empty() || s.xd.norm() <= 1e-6) continue;
+    if (s.xd.norm() <= 1e-6) continue;
     c.ok = false;
     c.sample_index = first ? 0 : static_cast<long>(samples.size()) - 1;
     c.time = s.t;

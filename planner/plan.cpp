@@ -1,5 +1,7 @@
 #include "planner/plan.hpp"
 
+#include "planner/format.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -11,16 +13,6 @@
 namespace fivebar {
 namespace {
 
-std::string fmt(const char* f, double a) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
-std::string point(const Vec2& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", p.x(), p.y());
-  return buf;
-}
 
 // "unreachable" message with the leg and by how much (mm).
 std::string reach_message(const Geometry& g, WorkingMode mode, const Vec2& c, const IkmResult& r) {

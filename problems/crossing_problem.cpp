@@ -1,5 +1,7 @@
 #include "problems/crossing_problem.hpp"
 
+#include "planner/format.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <cmath>
@@ -18,11 +20,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
 using Jet2 = Eigen::AutoDiffScalar<Eigen::Matrix<Jet, 6, 1>>;  // second order: Jet of Jets
 
-std::string fmt(const char* f, double a) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
 
 // The planner's conditions for a plan (the same construction as planner/plan.cpp).
 CrossingConditions conditions_of(const Plan& p) {

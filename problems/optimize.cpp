@@ -1,5 +1,7 @@
 #include "problems/optimize.hpp"
 
+#include "planner/format.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,12 +14,6 @@ namespace fivebar::problems {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string fmt(const char* f, double a) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
 
 const char* unit_of(Objective o) {
   switch (o) {

@@ -1,22 +1,11 @@
 #include "problems/validation.hpp"
 
+#include "planner/format.hpp"
+
 #include <cmath>
 #include <cstdio>
 
 namespace fivebar::problems {
-namespace {
-std::string fmt(const char* f, double a) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
-std::string point(const Vec2& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", p.x(), p.y());
-  return buf;
-}
-}  // namespace
-
 GridCheck check_on_grid(const Robot& robot, const Plan& ref, const CrossingPolynomial& poly, double torque_limit,
                         double rate) {
   GridCheck out;

@@ -34,13 +34,29 @@ find_package(Threads REQUIRED)
 # Where the installed tools look for their bundled robot and examples.
 set(FIVEBAR_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/fivebar-plan")
 
+# One static library per layer (README "Layout"), each with a fivebar:: alias that is also its
+# exported name. Public headers live in include/fivebar/<layer>/; headers beside the sources are
+# private to the build tree.
+function(fivebar_library name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(fivebar_${name} ${L_SOURCES})
+  add_library(fivebar::${name} ALIAS fivebar_${name})
+  set_target_properties(fivebar_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(fivebar_${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_features(fivebar_${name} PUBLIC cxx_std_17)
+  target_link_libraries(fivebar_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+endfunction()
+
 add_subdirectory(model)
-add_subdirectory(io)
 add_subdirectory(planner)
 add_subdirectory(control)
 add_subdirectory(sim)
 add_subdirectory(problems)
-add_subdirectory(batch)
+add_subdirectory(io)
+add_subdirectory(report)
+add_subdirectory(pipeline)
 add_subdirectory(apps)
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fivebar-plan)

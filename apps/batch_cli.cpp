@@ -9,9 +9,9 @@
 #include <thread>
 
 #include "apps/cli_common.hpp"
-#include "batch/batch.hpp"
-#include "io/robot_file.hpp"
-#include "io/trajectory_file.hpp"
+#include <fivebar/pipeline/batch.hpp>
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/io/trajectory_file.hpp>
 
 namespace fivebar::cli {
 

@@ -9,9 +9,9 @@
 #include <iostream>
 #include <string>
 
-#include "io/robot_file.hpp"
-#include "io/trajectory_file.hpp"
-#include "model/kinematics.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/io/trajectory_file.hpp>
+#include <fivebar/model/kinematics.hpp>
 
 namespace fivebar::cli {
 

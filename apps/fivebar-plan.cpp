@@ -10,9 +10,9 @@
 #include "apps/sim_summary.hpp"
 #include "apps/workspace_cli.hpp"
 #include "apps/optimize_cli.hpp"
-#include "io/robot_file.hpp"
-#include "io/trajectory_file.hpp"
-#include "planner/plan.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/io/trajectory_file.hpp>
+#include <fivebar/planner/plan.hpp>
 
 using namespace fivebar;
 

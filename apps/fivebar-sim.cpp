@@ -9,9 +9,9 @@
 
 #include "apps/cli_common.hpp"
 #include "apps/sim_summary.hpp"
-#include "io/robot_file.hpp"
-#include "io/sim_files.hpp"
-#include "io/trajectory_file.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/report/sim_files.hpp>
+#include <fivebar/io/trajectory_file.hpp>
 
 using namespace fivebar;
 

@@ -1,6 +1,6 @@
 #include "apps/optimize_cli.hpp"
 
-#include "io/optimization_yaml.hpp"
+#include <fivebar/report/optimization_yaml.hpp>
 
 
 #include <charconv>
@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
-#include "problems/optimize.hpp"
+#include <fivebar/problems/optimize.hpp>
 
 namespace fivebar::cli {
 

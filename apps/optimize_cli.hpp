@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "planner/plan.hpp"
+#include <fivebar/planner/plan.hpp>
 
 namespace fivebar::cli {
 

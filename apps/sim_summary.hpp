@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "sim/trials.hpp"
+#include <fivebar/sim/trials.hpp>
 
 namespace fivebar::cli {
 

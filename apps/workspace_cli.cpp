@@ -6,10 +6,10 @@
 #include <string>
 
 #include "apps/cli_common.hpp"
-#include "io/robot_file.hpp"
-#include "io/trajectory_file.hpp"
-#include "io/workspace_file.hpp"
-#include "model/workspace.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/io/trajectory_file.hpp>
+#include <fivebar/io/workspace_file.hpp>
+#include <fivebar/model/workspace.hpp>
 
 namespace fivebar::cli {
 namespace {

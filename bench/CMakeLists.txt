@@ -1,8 +1,11 @@
 add_executable(bench_fivebar bench_model.cpp bench_sim.cpp bench_workspace.cpp)
-target_link_libraries(bench_fivebar PRIVATE fivebar_planner fivebar_sim fivebar_io benchmark::benchmark)
+target_link_libraries(bench_fivebar PRIVATE fivebar::planner fivebar::sim fivebar::io benchmark::benchmark)
 
 # The study behind the README's simulator table (not a benchmark; run by hand, ~1 min).
 add_executable(sim_study sim_study.cpp)
-target_link_libraries(sim_study PRIVATE fivebar_sim fivebar_io)
+target_link_libraries(sim_study PRIVATE fivebar::sim fivebar::io)
 add_executable(bench_problems bench_problems.cpp)
-target_link_libraries(bench_problems PRIVATE fivebar_problems fivebar_io benchmark::benchmark)
+target_link_libraries(bench_problems PRIVATE fivebar::optimize fivebar::io benchmark::benchmark)
+foreach(t bench_fivebar sim_study bench_problems)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
+endforeach()

@@ -1,8 +1,8 @@
 // Hot paths of the model and the planner (bench/README.md has the figures).
 #include <benchmark/benchmark.h>
 
-#include "model/dynamics.hpp"
-#include "planner/plan.hpp"
+#include <fivebar/model/dynamics.hpp>
+#include <fivebar/planner/plan.hpp>
 
 using namespace fivebar;
 

@@ -3,8 +3,8 @@
 // evaluations per call. Figures in bench/README.md.
 #include <benchmark/benchmark.h>
 
-#include "io/robot_file.hpp"
-#include "problems/optimize.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/problems/optimize.hpp>
 
 using namespace fivebar;
 using namespace fivebar::problems;

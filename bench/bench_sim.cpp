@@ -1,8 +1,8 @@
 // Hot paths of the simulator (bench/README.md has the figures).
 #include <benchmark/benchmark.h>
 
-#include "io/robot_file.hpp"
-#include "sim/trials.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/sim/trials.hpp>
 
 using namespace fivebar;
 

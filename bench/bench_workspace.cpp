@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-#include "model/workspace.hpp"
+#include <fivebar/model/workspace.hpp>
 
 using namespace fivebar;
 

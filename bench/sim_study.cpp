@@ -8,9 +8,9 @@
 #include <cstring>
 #include <string>
 
-#include "io/robot_file.hpp"
-#include "planner/generate.hpp"
-#include "sim/trials.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/planner/generate.hpp>
+#include <fivebar/sim/trials.hpp>
 
 using namespace fivebar;
 

@@ -1,2 +1,1 @@
-add_library(fivebar_control ctc.cpp)
-target_link_libraries(fivebar_control PUBLIC fivebar_model)
+fivebar_library(control SOURCES ctc.cpp PUBLIC fivebar::model)

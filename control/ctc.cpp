@@ -1,9 +1,9 @@
-#include "control/ctc.hpp"
+#include <fivebar/control/ctc.hpp>
 
 #include <algorithm>
 #include <cmath>
 
-#include "model/dynamics.hpp"
+#include <fivebar/model/dynamics.hpp>
 
 namespace fivebar {
 

@@ -1,4 +1,4 @@
-#include "io/problem_file.hpp"
+#include <fivebar/io/problem_file.hpp>
 
 #include <cerrno>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "io/robot_file.hpp"
+#include <fivebar/io/robot_file.hpp>
 #include "io/yaml_read.hpp"
 
 #include <yaml-cpp/yaml.h>

@@ -1,4 +1,4 @@
-#include "io/trajectory_file.hpp"
+#include <fivebar/io/trajectory_file.hpp>
 #include "io/text.hpp"
 #include "io/yaml_emit.hpp"
 

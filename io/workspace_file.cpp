@@ -1,4 +1,4 @@
-#include "io/workspace_file.hpp"
+#include <fivebar/io/workspace_file.hpp>
 
 #include <yaml-cpp/yaml.h>
 

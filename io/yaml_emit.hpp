@@ -4,8 +4,8 @@
 #include <string>
 #include <yaml-cpp/yaml.h>
 
-#include "model/kinematics.hpp"
-#include "model/robot.hpp"
+#include <fivebar/model/kinematics.hpp>
+#include <fivebar/model/robot.hpp>
 
 namespace fivebar::io {
 

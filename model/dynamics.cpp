@@ -1,4 +1,4 @@
-#include "model/dynamics.hpp"
+#include <fivebar/model/dynamics.hpp>
 
 #include <cmath>
 

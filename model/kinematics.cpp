@@ -1,4 +1,4 @@
-#include "model/kinematics.hpp"
+#include <fivebar/model/kinematics.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "model/singularity.hpp"
+#include <fivebar/model/singularity.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "model/workspace.hpp"
+#include <fivebar/model/workspace.hpp>
 
 #include <algorithm>
 #include <cmath>

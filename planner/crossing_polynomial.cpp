@@ -2,7 +2,7 @@
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-#include "planner/crossing_polynomial.hpp"
+#include <fivebar/planner/crossing_polynomial.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "model/kinematics.hpp"
+#include <fivebar/model/kinematics.hpp>
 
 namespace fivebar {
 

@@ -1,10 +1,10 @@
-#include "planner/generate.hpp"
+#include <fivebar/planner/generate.hpp>
 
 #include <algorithm>
 #include <cmath>
 
-#include "model/random.hpp"
-#include "model/singularity.hpp"
+#include <fivebar/model/random.hpp>
+#include <fivebar/model/singularity.hpp>
 
 namespace fivebar {
 

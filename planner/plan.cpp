@@ -1,4 +1,4 @@
-#include "planner/plan.hpp"
+#include <fivebar/planner/plan.hpp>
 
 #include "planner/format.hpp"
 
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "model/dynamics.hpp"
-#include "model/singularity.hpp"
+#include <fivebar/model/dynamics.hpp>
+#include <fivebar/model/singularity.hpp>
 
 namespace fivebar {
 namespace {

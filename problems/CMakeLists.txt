@@ -1,9 +1,9 @@
-# Optimised crossings (issue 5): one formulation (crossing_problem), two adapters (Ipopt, NLopt).
-add_library(fivebar_problems crossing_problem.cpp validation.cpp ipopt_adapter.cpp nlopt_adapter.cpp optimize.cpp)
-target_link_libraries(fivebar_problems PUBLIC fivebar_planner PRIVATE PkgConfig::IPOPT)
+# Optimised crossings: one formulation (crossing_problem), two adapters (Ipopt, NLopt).
 # nlopt.hpp is a header-only wrapper of the C library; prefer the C++ target where it is exported.
 if(TARGET NLopt::nlopt_cxx)
-  target_link_libraries(fivebar_problems PRIVATE NLopt::nlopt_cxx)
+  set(FIVEBAR_NLOPT NLopt::nlopt_cxx)
 else()
-  target_link_libraries(fivebar_problems PRIVATE NLopt::nlopt)
+  set(FIVEBAR_NLOPT NLopt::nlopt)
 endif()
+fivebar_library(optimize SOURCES crossing_problem.cpp validation.cpp ipopt_adapter.cpp nlopt_adapter.cpp optimize.cpp
+  PUBLIC fivebar::planner PRIVATE PkgConfig::IPOPT ${FIVEBAR_NLOPT})

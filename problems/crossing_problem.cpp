@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "model/kinematics.hpp"
+#include <fivebar/model/kinematics.hpp>
 #include "problems/point_model.hpp"
 
 namespace fivebar::problems {

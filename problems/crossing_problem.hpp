@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "model/robot.hpp"
-#include "model/singularity.hpp"
-#include "planner/plan.hpp"
+#include <fivebar/model/robot.hpp>
+#include <fivebar/model/singularity.hpp>
+#include <fivebar/planner/plan.hpp>
 
 namespace fivebar::problems {
 

@@ -1,4 +1,4 @@
-#include "problems/optimize.hpp"
+#include <fivebar/problems/optimize.hpp>
 
 #include "planner/format.hpp"
 
@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "model/singularity.hpp"
+#include <fivebar/model/singularity.hpp>
 #include "problems/validation.hpp"
 
 namespace fivebar::problems {

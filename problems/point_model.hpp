@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "model/robot.hpp"
+#include <fivebar/model/robot.hpp>
 
 namespace fivebar::problems {
 

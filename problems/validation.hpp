@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "planner/plan.hpp"
+#include <fivebar/planner/plan.hpp>
 
 namespace fivebar::problems {
 

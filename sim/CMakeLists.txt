@@ -1,2 +1,1 @@
-add_library(fivebar_sim reference.cpp plant.cpp simulate.cpp trials.cpp)
-target_link_libraries(fivebar_sim PUBLIC fivebar_control fivebar_planner Threads::Threads)
+fivebar_library(sim SOURCES plant.cpp reference.cpp simulate.cpp trials.cpp PUBLIC fivebar::control fivebar::planner Threads::Threads)

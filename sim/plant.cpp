@@ -1,6 +1,6 @@
-#include "sim/plant.hpp"
+#include <fivebar/sim/plant.hpp>
 
-#include "model/dynamics.hpp"
+#include <fivebar/model/dynamics.hpp>
 
 namespace fivebar {
 

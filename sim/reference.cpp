@@ -1,4 +1,4 @@
-#include "sim/reference.hpp"
+#include <fivebar/sim/reference.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sim/simulate.hpp"
+#include <fivebar/sim/simulate.hpp>
 
 #include <algorithm>
 #include <array>

@@ -1,6 +1,6 @@
-#include "sim/trials.hpp"
+#include <fivebar/sim/trials.hpp>
 
-#include "model/random.hpp"
+#include <fivebar/model/random.hpp>
 
 #include <atomic>
 #include <chrono>

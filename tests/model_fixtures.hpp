@@ -1,6 +1,6 @@
 // Shared fixtures for model tests: the IFMA geometry and dynamics (Table I, eq. 19).
 #pragma once
-#include "model/robot.hpp"
+#include <fivebar/model/robot.hpp>
 
 namespace fivebar::test {
 inline Geometry ifma_geometry() { return Geometry{0.2822, 0.2130, 0.1888, 0.1878, 0.2130}; }

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "model/dynamics.hpp"
-#include "model/singularity.hpp"
+#include <fivebar/model/dynamics.hpp>
+#include <fivebar/model/singularity.hpp>
 #include "model_fixtures.hpp"
 
 using namespace fivebar;

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "model/kinematics.hpp"
-#include "model/singularity.hpp"
+#include <fivebar/model/kinematics.hpp>
+#include <fivebar/model/singularity.hpp>
 #include "model_fixtures.hpp"
 
 using namespace fivebar;

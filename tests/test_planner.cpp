@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "io/robot_file.hpp"
-#include "model/singularity.hpp"
-#include "planner/plan.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/model/singularity.hpp>
+#include <fivebar/planner/plan.hpp>
 
 using namespace fivebar;
 

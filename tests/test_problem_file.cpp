@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/problem_file.hpp"
+#include <fivebar/io/problem_file.hpp>
 
 using namespace fivebar;
 using namespace fivebar::io;

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "io/robot_file.hpp"
-#include "problems/optimize.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/problems/optimize.hpp>
 #include "problems/point_model.hpp"
-#include "model/singularity.hpp"
+#include <fivebar/model/singularity.hpp>
 #include "problems/validation.hpp"
 
 using namespace fivebar;

@@ -1,5 +1,5 @@
 // Robot file loading and validation (io/robot_file.hpp), and data-file lookup.
-#include "io/robot_file.hpp"
+#include <fivebar/io/robot_file.hpp>
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -5,12 +5,12 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "control/ctc.hpp"
-#include "io/robot_file.hpp"
-#include "model/dynamics.hpp"
-#include "model/singularity.hpp"
-#include "planner/generate.hpp"
-#include "sim/trials.hpp"
+#include <fivebar/control/ctc.hpp>
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/model/dynamics.hpp>
+#include <fivebar/model/singularity.hpp>
+#include <fivebar/planner/generate.hpp>
+#include <fivebar/sim/trials.hpp>
 
 using namespace fivebar;
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "model/singularity.hpp"
+#include <fivebar/model/singularity.hpp>
 #include "model_fixtures.hpp"
 
 using namespace fivebar;

@@ -1,5 +1,5 @@
 // Trajectory files (io/trajectory_file.hpp): CSV and YAML writing, strict reading, atomic writes.
-#include "io/trajectory_file.hpp"
+#include <fivebar/io/trajectory_file.hpp>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "io/robot_file.hpp"
-#include "planner/plan.hpp"
+#include <fivebar/io/robot_file.hpp>
+#include <fivebar/planner/plan.hpp>
 
 namespace {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "model/workspace.hpp"
+#include <fivebar/model/workspace.hpp>
 #include "model_fixtures.hpp"
 
 using namespace fivebar;

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "model/robot.hpp"
+#include <fivebar/model/robot.hpp>
 
 namespace fivebar {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/trials.hpp"
+#include <fivebar/sim/trials.hpp>
 
 namespace fivebar::io {
 

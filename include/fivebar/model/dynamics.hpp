@@ -2,7 +2,7 @@
 // regular through Type 2 singularities. No function inverts A where it may be singular.
 #pragma once
 
-#include "model/kinematics.hpp"
+#include <fivebar/model/kinematics.hpp>
 
 namespace fivebar {
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "problems/optimize.hpp"
+#include <fivebar/problems/optimize.hpp>
 
 namespace fivebar::io {
 

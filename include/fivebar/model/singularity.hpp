@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "model/kinematics.hpp"
+#include <fivebar/model/kinematics.hpp>
 
 namespace fivebar {
 

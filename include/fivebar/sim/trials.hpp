@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "model/result.hpp"
-#include "sim/simulate.hpp"
+#include <fivebar/model/result.hpp>
+#include <fivebar/sim/simulate.hpp>
 
 namespace fivebar {
 

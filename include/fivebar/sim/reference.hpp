@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "model/result.hpp"
-#include "planner/crossing_polynomial.hpp"
-#include "planner/plan.hpp"
+#include <fivebar/model/result.hpp>
+#include <fivebar/planner/crossing_polynomial.hpp>
+#include <fivebar/planner/plan.hpp>
 
 namespace fivebar {
 

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "model/robot.hpp"
-#include "planner/crossing_polynomial.hpp"
+#include <fivebar/model/robot.hpp>
+#include <fivebar/planner/crossing_polynomial.hpp>
 
 namespace fivebar {
 

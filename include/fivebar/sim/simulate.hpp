@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "control/ctc.hpp"
-#include "sim/plant.hpp"
-#include "sim/reference.hpp"
+#include <fivebar/control/ctc.hpp>
+#include <fivebar/sim/plant.hpp>
+#include <fivebar/sim/reference.hpp>
 
 namespace fivebar {
 

@@ -4,8 +4,8 @@
 
 #include <limits>
 
-#include "model/kinematics.hpp"
-#include "model/robot.hpp"
+#include <fivebar/model/kinematics.hpp>
+#include <fivebar/model/robot.hpp>
 
 namespace fivebar {
 

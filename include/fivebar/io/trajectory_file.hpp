@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "model/robot.hpp"
-#include "planner/crossing_polynomial.hpp"
-#include "planner/plan.hpp"
+#include <fivebar/model/robot.hpp>
+#include <fivebar/planner/crossing_polynomial.hpp>
+#include <fivebar/planner/plan.hpp>
 
 namespace fivebar::io {
 

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "planner/plan.hpp"
+#include <fivebar/planner/plan.hpp>
 #include "problems/crossing_problem.hpp"
 #include "problems/solvers.hpp"
 

@@ -5,8 +5,8 @@
 #include <ostream>
 #include <string>
 
-#include "model/robot.hpp"
-#include "model/workspace.hpp"
+#include <fivebar/model/robot.hpp>
+#include <fivebar/model/workspace.hpp>
 
 namespace fivebar::io {
 

@@ -1,4 +1,4 @@
-#include "batch/batch.hpp"
+#include <fivebar/pipeline/batch.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -16,12 +16,12 @@
 
 #include <unistd.h>
 
-#include "io/optimization_yaml.hpp"
+#include <fivebar/report/optimization_yaml.hpp>
 #include "io/text.hpp"
-#include "io/trajectory_file.hpp"
+#include <fivebar/io/trajectory_file.hpp>
 #include "io/yaml_emit.hpp"
-#include "planner/generate.hpp"
-#include "problems/optimize.hpp"
+#include <fivebar/planner/generate.hpp>
+#include <fivebar/problems/optimize.hpp>
 
 namespace fivebar {
 

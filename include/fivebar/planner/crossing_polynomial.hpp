@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "model/kinematics.hpp"
-#include "model/result.hpp"
+#include <fivebar/model/kinematics.hpp>
+#include <fivebar/model/result.hpp>
 
 namespace fivebar {
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/result.hpp"
-#include "model/singularity.hpp"
+#include <fivebar/model/result.hpp>
+#include <fivebar/model/singularity.hpp>
 
 namespace fivebar {
 

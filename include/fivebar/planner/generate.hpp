@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "planner/plan.hpp"
+#include <fivebar/planner/plan.hpp>
 
 namespace fivebar {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "io/problem_file.hpp"
-#include "sim/trials.hpp"
+#include <fivebar/io/problem_file.hpp>
+#include <fivebar/sim/trials.hpp>
 
 namespace fivebar {
 

@@ -4,8 +4,8 @@
 // The assembly mode is carried by x itself: the plant crosses when det A at IKM(x) changes sign.
 #pragma once
 
-#include "model/kinematics.hpp"
-#include "model/robot.hpp"
+#include <fivebar/model/kinematics.hpp>
+#include <fivebar/model/robot.hpp>
 
 namespace fivebar {
 

@@ -1,4 +1,4 @@
-#include "io/optimization_yaml.hpp"
+#include <fivebar/report/optimization_yaml.hpp>
 
 #include <yaml-cpp/yaml.h>
 

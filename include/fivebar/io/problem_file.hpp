@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "planner/plan.hpp"
+#include <fivebar/planner/plan.hpp>
 
 namespace fivebar::io {
 

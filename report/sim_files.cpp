@@ -1,11 +1,11 @@
-#include "io/sim_files.hpp"
+#include <fivebar/report/sim_files.hpp>
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
 #include "io/yaml_emit.hpp"
-#include "io/trajectory_file.hpp"
+#include <fivebar/io/trajectory_file.hpp>
 
 namespace fivebar::io {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "model/robot.hpp"
+#include <fivebar/model/robot.hpp>
 
 namespace fivebar::io {
 

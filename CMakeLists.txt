@@ -50,6 +50,7 @@ function(fivebar_library name)
 endfunction()
 
 add_subdirectory(model)
+add_subdirectory(trajectory)
 add_subdirectory(planner)
 add_subdirectory(control)
 add_subdirectory(sim)

@@ -1,17 +1,20 @@
-// Small helpers shared by the command-line tools: option parsing of "X,Y" pairs, exit codes.
+// Small helpers shared by the command-line tools: option parsing of "X,Y" pairs, the library's field
+// names as the tools' flags, exit codes.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
-#include <initializer_list>
 #include <cstdlib>
+#include <cstring>
+#include <initializer_list>
 #include <iostream>
 #include <string>
+#include <utility>
 
 #include <fivebar/io/robot_file.hpp>
-#include <fivebar/io/trajectory_file.hpp>
 #include <fivebar/model/kinematics.hpp>
+#include <fivebar/model/result.hpp>
 
 namespace fivebar::cli {
 
@@ -22,6 +25,69 @@ enum Exit { kOk = 0, kNotValidated = 1, kBadInput = 2, kSolverFailed = 3, kInter
 struct BadInput {
   std::string input, message;
 };
+
+// The library's field names (model/result.hpp Error::field) as the tools' flags.
+inline constexpr std::pair<const char*, const char*> kFlags[] = {
+    {"PlanRequest::start", "--start"},
+    {"PlanRequest::singular", "--singular"},
+    {"PlanRequest::end", "--end"},
+    {"PlanRequest::t_cross", "--t-cross"},
+    {"PlanRequest::duration", "--duration"},
+    {"PlanRequest::criterion", "--criterion"},
+    {"PlanRequest::vanish", "--vanish"},
+    {"PlanRequest::degree", "--degree"},
+    {"PlanRequest::rest_acceleration", "--rest-acceleration"},
+    {"PlanOptions::snap", "--snap"},
+    {"PlanOptions::locus_tolerance", "--locus-tolerance"},
+    {"PlanOptions::grid_rate", "grid_rate"},
+    {"PathCheckOptions::grid_rate", "grid_rate"},
+    {"CrossingConditions::null_direction", "null_direction"},
+    {"OptimizeOptions::objective", "--optimize"},
+    {"OptimizeOptions::solver", "--solver"},
+    {"OptimizeOptions::degree", "--degree"},
+    {"OptimizeOptions::free_ts", "--free-ts"},
+    {"OptimizeOptions::singular_auto", "--singular"},
+    {"OptimizeOptions::torque_limit", "--torque-limit"},
+    {"OptimizeOptions::max_iter", "--max-iter"},
+    {"OptimizeOptions::ipopt_options", "--ipopt-option"},
+    {"OptimizeOptions::grid_intervals", "grid_intervals"},
+    {"OptimizeOptions::tol", "tol"},
+    {"Job::rate", "--rate"},
+    {"Job::output", "-o"},
+    {"CtcOptions::kind", "--controller"},
+    {"CtcOptions::cond_threshold", "--cond-threshold"},
+    {"CtcOptions::torque_limit", "--torque-limit"},
+    {"CtcOptions::kp", "--robot"},
+    {"CtcOptions::kd", "--robot"},
+    {"CtcOptions::coulomb_smoothing", "--robot"},
+    {"SimOptions::control_rate", "--robot"},
+    {"SimOptions::sensing_rate", "--robot"},
+    {"SimOptions::max_cond_b", "--robot"},
+    {"SimOptions::tolerance", "--tolerance"},
+    {"SimOptions::hold", "--hold"},
+    {"SimOptions::substeps", "--substeps"},
+    {"SimOptions::plant_friction_smoothing", "--plant-friction-smoothing"},
+    {"SimOptions::encoder_resolution", "--encoder-resolution"},
+    {"PlantSpec", "--plant"},
+    {"WorkspaceOptions::resolution", "--resolution"},
+    {"WorkspaceOptions::refine", "--refine"},
+};
+inline std::string flag_of(const std::string& field) {
+  for (const auto& [f, flag] : kFlags)
+    if (field == f) return flag;
+  return field;
+}
+// The message with every library field it names replaced by its flag ("pass --snap to ...").
+inline std::string with_flags(std::string m) {
+  for (const auto& [f, flag] : kFlags)
+    for (size_t pos; (pos = m.find(f)) != std::string::npos;) m.replace(pos, std::strlen(f), flag);
+  return m;
+}
+// A library refusal as the tool's BadInput (the field as its flag, or `input` when given).
+template <class Kind>
+BadInput bad_input(const Error<Kind>& e, const std::string& input = "") {
+  return BadInput{input.empty() ? flag_of(e.field) : input, with_flags(e.message)};
+}
 
 // Parses "X,Y" (metres). Names the option, the value and the reason on failure.
 inline Vec2 parse_pair(const std::string& option, const std::string& text) {
@@ -59,28 +125,29 @@ inline int report(const std::string& tool, const std::string& input, const std::
 // The robot file at `path` (empty: the bundled one, whose path is returned in `path`), with the
 // --working-mode override `mode` when not empty.
 inline Robot load_robot_for(std::string& path, const std::string& mode) {
-  if (path.empty()) path = io::default_robot_path();
-  Robot robot = io::load_robot(path);
+  if (path.empty()) {
+    const Result<std::string, io::IoFailure> found = io::default_robot_path();
+    if (!found.ok()) throw BadInput{"--robot", found.error.message};
+    path = found.value;
+  }
+  Result<Robot, io::IoFailure> robot = io::load_robot(path);
+  if (!robot.ok()) throw BadInput{"--robot", robot.error.message};
   if (!mode.empty()) {
     const auto m = parse_working_mode(mode);
     if (!m) throw BadInput{"--working-mode", "'" + mode + "' is not one of elbows-out, elbows-in, +-, -+, ++, --"};
-    robot.working_mode = *m;
+    robot.value.working_mode = *m;
   }
-  return robot;
+  return robot.value;
 }
 
-// main() of the tools: runs `run` and maps what it throws to messages and exit codes (robot file
-// and trajectory file errors name `output_option` / --robot; anything else is internal).
+// main() of the tools: runs `run` and maps what it throws to messages and exit codes (BadInput is
+// exit 2; anything else is internal).
 template <class Run>
-int guarded_main(const char* tool, const char* file_option, Run run) {
+int guarded_main(const char* tool, Run run) {
   try {
     return run();
   } catch (const BadInput& e) {
     return report(tool, e.input, e.message, kBadInput);
-  } catch (const io::RobotFileError& e) {
-    return report(tool, "--robot", e.what(), kBadInput);
-  } catch (const io::TrajectoryFileError& e) {
-    return report(tool, file_option, e.what(), kBadInput);
   } catch (const std::exception& e) {
     return report(tool, "", std::string("internal error: ") + e.what(), kInternal);
   }

@@ -7,12 +7,11 @@
 
 #include "apps/batch_cli.hpp"
 #include "apps/cli_common.hpp"
+#include "apps/optimize_cli.hpp"
 #include "apps/sim_summary.hpp"
 #include "apps/workspace_cli.hpp"
-#include "apps/optimize_cli.hpp"
-#include <fivebar/io/robot_file.hpp>
 #include <fivebar/io/trajectory_file.hpp>
-#include <fivebar/planner/plan.hpp>
+#include <fivebar/pipeline/pipeline.hpp>
 
 using namespace fivebar;
 
@@ -27,16 +26,37 @@ const char* kExample =
     "written), 2 bad input or infeasible request (message names the input, its value and the\n"
     "reason), 3 optimiser failure or infeasible limits. Columns and formats: see the README.\n";
 
-struct Peaks {
-  Vec2 tau = Vec2::Zero(), qd = Vec2::Zero();
-};
-Peaks peaks(const std::vector<Sample>& s) {
-  Peaks p;
-  for (const Sample& x : s) {
-    p.tau = p.tau.cwiseMax(x.tau.cwiseAbs());
-    p.qd = p.qd.cwiseMax(x.qd.cwiseAbs());
-  }
-  return p;
+// The planner's summary on stderr (README "Quick start").
+void print_summary(const Robot& robot, const std::string& robot_path, const pipeline::Outcome& out,
+                   const std::string& out_path, const char* format) {
+  const Plan& p = out.plan;
+  const PlanRequest& r = p.request;
+  const Crossing& c = p.trajectory.crossing;
+  std::fprintf(stderr, "fivebar-plan: crossing planned and validated on a %.0f kHz grid\n", p.options.grid_rate / 1e3);
+  std::fprintf(stderr, "  robot          %s (%s), working mode %s\n", robot.name.c_str(), robot_path.c_str(),
+               to_string(p.trajectory.mode).c_str());
+  std::fprintf(stderr, "  path           (%.6g, %.6g) -> (%.9g, %.9g) at t_s -> (%.6g, %.6g)\n", r.start.x(),
+               r.start.y(), r.singular.x(), r.singular.y(), r.end.x(), r.end.y());
+  if (p.snapped_by > 0) std::fprintf(stderr, "  snapped        singular point moved %.4f mm onto the locus\n", p.snapped_by * 1e3);
+  std::fprintf(stderr, "  polynomial     degree %d, %s, %d vanishing derivative(s)%s\n", r.degree,
+               r.criterion == Criterion::wp_zero ? "w_p = 0 (eq. 14)" : "t_s.w_p = 0 (eq. 7-8)", r.vanish,
+               r.rest_acceleration ? ", zero end accelerations" : "");
+  std::fprintf(stderr, "  crossing       t = %.4f s (planned %.4f s), assembly mode %+d -> %+d\n", p.check.crossing_time,
+               r.t_cross, c.start_assembly, c.end_assembly);
+  std::fprintf(stderr, "  peak |tau|     %.3f N·m (joint 1), %.3f N·m (joint 2); limit %.3g N·m\n", out.peak_tau.x(),
+               out.peak_tau.y(), robot.control.torque_limit);
+  if (out.peak_tau.maxCoeff() > robot.control.torque_limit)
+    std::fprintf(stderr, "  WARNING        the feedforward torque exceeds the robot's torque_limit %.3g N·m\n",
+                 robot.control.torque_limit);
+  std::fprintf(stderr, "  peak |qd|      %.3f rad/s (joint 1), %.3f rad/s (joint 2)\n", out.peak_qd.x(), out.peak_qd.y());
+  std::fprintf(stderr, "  reduced model  %.4f s with cond(A) > %g\n", p.check.time_reduced, robot.control.cond_threshold);
+  std::fprintf(stderr, "  clearance      max cond(B) %.3g (limit %g), workspace margin %.2f mm\n", p.check.max_cond_b,
+               robot.control.max_cond_b, p.check.min_margin * 1e3);
+  if (out_path.empty())
+    std::fprintf(stderr, "  (no -o given: trajectory not written)\n");
+  else if (out_path != "-")
+    std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, %s)\n", out_path.c_str(), out.samples.size(), out.rate,
+                 format);
 }
 
 int run(int argc, char** argv) {
@@ -46,6 +66,7 @@ int run(int argc, char** argv) {
   app.footer(kExample);
   std::string start_s, singular_s, end_s, robot_path, mode_s, criterion_s = "wp-zero", out_path, format;
   PlanRequest rq;
+  PlanOptions po;
   double rate = -1;  // -1: the robot's control rate
   bool quiet = false, simulate_flag = false;
   // Required unless --workspace, --batch, --generate or --merge (checked after parsing).
@@ -61,8 +82,8 @@ int run(int argc, char** argv) {
   app.add_option("--degree", rq.degree, "polynomial degree (default: one free coefficient per axis)");
   app.add_flag("--rest-acceleration", rq.rest_acceleration, "also zero acceleration at start and end (degree +2)");
   app.add_option("--rate", rate, "output sample rate (Hz; default: the robot's control rate)");
-  app.add_flag("--snap", rq.snap, "move an off-locus singular point to the nearest locus point");
-  app.add_option("--locus-tolerance", rq.locus_tolerance, "largest accepted distance to the locus (m)")->capture_default_str();
+  app.add_flag("--snap", po.snap, "move an off-locus singular point to the nearest locus point");
+  app.add_option("--locus-tolerance", po.locus_tolerance, "largest accepted distance to the locus (m)")->capture_default_str();
   app.add_option("-o,--output", out_path, "output file (.csv or .yaml); '-' writes CSV to stdout");
   app.add_option("--format", format, "csv or yaml (default: from the extension)");
   app.add_flag("--simulate", simulate_flag,
@@ -100,81 +121,51 @@ int run(int argc, char** argv) {
     rq.singular = cli::parse_pair("--singular", singular_s);
   }
   rq.end = cli::parse_pair("--end", end_s);
-  if (criterion_s == "wp-zero") rq.criterion = Criterion::wp_zero;
-  else if (criterion_s == "reciprocal") rq.criterion = Criterion::reciprocal;
+  if (const std::optional<Criterion> c = parse_criterion(criterion_s)) rq.criterion = *c;
   else throw cli::BadInput{"--criterion", "'" + criterion_s + "' is not one of wp-zero, reciprocal"};
+  std::optional<io::TrajectoryFormat> fmt;
   if (out_path.empty() && !format.empty()) throw cli::BadInput{"--format", "needs -o FILE"};
   if (!out_path.empty()) {
-    if (format.empty()) {
-      const auto dot = out_path.rfind('.');
-      const std::string ext = dot == std::string::npos ? "" : out_path.substr(dot);
-      if (out_path == "-" || ext == ".csv") format = "csv";
-      else if (ext == ".yaml" || ext == ".yml") format = "yaml";
-      else throw cli::BadInput{"-o", "cannot tell the format of '" + out_path + "' (use .csv, .yaml or --format)"};
-    }
-    if (format != "csv" && format != "yaml") throw cli::BadInput{"--format", "'" + format + "' is not one of csv, yaml"};
-    if (out_path == "-" && format != "csv") throw cli::BadInput{"--format", "'-o -' writes CSV only"};
+    if (!format.empty()) fmt = io::parse_trajectory_format(format);
+    else fmt = out_path == "-" ? io::TrajectoryFormat::csv : io::trajectory_format_of(out_path);
+    if (!fmt && format.empty())
+      throw cli::BadInput{"-o", "cannot tell the format of '" + out_path + "' (use .csv, .yaml or --format)"};
+    if (!fmt) throw cli::BadInput{"--format", "'" + format + "' is not one of csv, yaml"};
+    if (out_path == "-" && *fmt != io::TrajectoryFormat::csv) throw cli::BadInput{"--format", "'-o -' writes CSV only"};
   }
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
-  if (rate == -1) rate = robot.control.control_rate;
-  if (!(rate > 0) || !(rate <= 1e6)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be in (0, 1 MHz]"};
+  pipeline::Job job;
+  job.request = rq;
+  job.plan_options = po;
+  job.rate = rate == -1 ? 0.0 : rate;
+  if (rate != -1 && !(rate > 0 && rate <= 1e6)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be in (0, 1 MHz]"};
+  if (cli::optimize_requested(optimize_cli)) job.optimize = cli::optimize_options(optimize_cli, rq);
+  job.output = out_path;
+  job.format = fmt.value_or(io::TrajectoryFormat::csv);
+  job.stream = &std::cout;
+  job.robot_file = robot_path;
+  job.version = FIVEBAR_VERSION;
+  job.simulate = simulate_flag;
 
-  Plan p;
-  std::string optimization_yaml;
-  if (cli::optimize_requested(optimize_cli)) {
-    const int code = cli::run_optimize(optimize_cli, robot, rq, quiet, p, optimization_yaml);
+  const Result<pipeline::Outcome, pipeline::Failure> res = pipeline::run(robot, job);
+  const pipeline::Outcome& out = res.value;
+  using pipeline::Failure;
+  if (job.optimize && res.error.kind != Failure::bad_input) {
+    const int code = cli::print_optimization(*out.optimization, res.error.kind == Failure::solver_failed, quiet);
     if (code != cli::kOk) return code;
-  } else {
-    const Result<Plan> res = plan(robot, rq);
-    if (!res.ok()) return cli::report("fivebar-plan", res.error.input, res.error.message, cli::kBadInput);
-    p = res.value;
   }
-  std::vector<Sample> samples;
-  if (!sample(robot, p, rate, samples)) return cli::report("fivebar-plan", "", "internal error: sampling failed", cli::kInternal);
-
-  if (out_path == "-") {
-    io::write_csv(std::cout, samples);
-  } else if (!out_path.empty()) {
-    io::write_file_atomic(out_path, [&](std::ostream& os) {
-      if (format == "csv") io::write_csv(os, samples);
-      else io::write_yaml(os, io::TrajectoryMeta{robot_path, robot, p, FIVEBAR_VERSION}, samples, optimization_yaml);
-    });
+  if (!res.ok()) {
+    if (res.error.kind == Failure::write_failed) return cli::report("fivebar-plan", "-o", res.error.message, cli::kBadInput);
+    if (res.error.kind == Failure::internal_error)
+      return cli::report("fivebar-plan", "", "internal error: " + res.error.message, cli::kInternal);
+    const cli::BadInput b = cli::bad_input(res.error);
+    return cli::report("fivebar-plan", b.input, b.message, cli::kBadInput);
   }
-  if (!quiet) {
-    const Peaks pk = peaks(samples);
-    const PlanRequest& r = p.request;
-    std::fprintf(stderr, "fivebar-plan: crossing planned and validated on a %.0f kHz grid\n", r.grid_rate / 1e3);
-    std::fprintf(stderr, "  robot          %s (%s), working mode %s\n", robot.name.c_str(), robot_path.c_str(),
-                 to_string(p.mode).c_str());
-    std::fprintf(stderr, "  path           (%.6g, %.6g) -> (%.9g, %.9g) at t_s -> (%.6g, %.6g)\n", r.start.x(),
-                 r.start.y(), r.singular.x(), r.singular.y(), r.end.x(), r.end.y());
-    if (p.snapped_by > 0) std::fprintf(stderr, "  snapped        singular point moved %.4f mm onto the locus\n", p.snapped_by * 1e3);
-    std::fprintf(stderr, "  polynomial     degree %d, %s, %d vanishing derivative(s)%s\n", r.degree,
-                 r.criterion == Criterion::wp_zero ? "w_p = 0 (eq. 14)" : "t_s.w_p = 0 (eq. 7-8)", r.vanish,
-                 r.rest_acceleration ? ", zero end accelerations" : "");
-    std::fprintf(stderr, "  crossing       t = %.4f s (planned %.4f s), assembly mode %+d -> %+d\n",
-                 p.check.crossing_time, r.t_cross, p.start_assembly, p.end_assembly);
-    std::fprintf(stderr, "  peak |tau|     %.3f N·m (joint 1), %.3f N·m (joint 2); limit %.3g N·m\n", pk.tau.x(),
-                 pk.tau.y(), robot.control.torque_limit);
-    if (pk.tau.maxCoeff() > robot.control.torque_limit)
-      std::fprintf(stderr, "  WARNING        the feedforward torque exceeds the robot's torque_limit %.3g N·m\n",
-                   robot.control.torque_limit);
-    std::fprintf(stderr, "  peak |qd|      %.3f rad/s (joint 1), %.3f rad/s (joint 2)\n", pk.qd.x(), pk.qd.y());
-    std::fprintf(stderr, "  reduced model  %.4f s with cond(A) > %g\n", p.check.time_reduced, robot.control.cond_threshold);
-    std::fprintf(stderr, "  clearance      max cond(B) %.3g (limit %g), workspace margin %.2f mm\n", p.check.max_cond_b,
-                 robot.control.max_cond_b, p.check.min_margin * 1e3);
-    if (out_path.empty())
-      std::fprintf(stderr, "  (no -o given: trajectory not written)\n");
-    else if (out_path != "-")
-      std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, %s)\n", out_path.c_str(), samples.size(), rate,
-                   format.c_str());
-  }
+  if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format));
   if (simulate_flag) {
-    const SimOptions so = sim_options(robot);
-    const SimReport rep = simulate(robot, robot, ReferenceTrajectory::from_polynomial(p.poly), so);
-    if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep, so).c_str());
-    if (!rep.validated) return cli::kNotValidated;
+    if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(*out.replay, sim_options(robot)).c_str());
+    if (!out.validated) return cli::kNotValidated;
   }
   return cli::kOk;
 }
@@ -182,5 +173,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return cli::guarded_main("fivebar-plan", "-o", [&] { return run(argc, argv); });
+  return cli::guarded_main("fivebar-plan", [&] { return run(argc, argv); });
 }

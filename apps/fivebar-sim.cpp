@@ -9,9 +9,10 @@
 
 #include "apps/cli_common.hpp"
 #include "apps/sim_summary.hpp"
-#include <fivebar/io/robot_file.hpp>
-#include <fivebar/report/sim_files.hpp>
+#include <fivebar/io/atomic_file.hpp>
 #include <fivebar/io/trajectory_file.hpp>
+#include <fivebar/report/sim_files.hpp>
+#include <fivebar/sim/reference.hpp>
 
 using namespace fivebar;
 
@@ -37,7 +38,7 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", "fivebar-sim " FIVEBAR_VERSION);
   app.footer(kFooter);
   std::string traj_path, robot_path, controller_s = "multi-model", plant_s, mode_s, log_path, report_path;
-  double cond_threshold = NAN, torque_limit = NAN, tolerance = 1e-3, hold = 0.5, plant_smoothing = NAN;
+  double cond_threshold = 0, torque_limit = 0, tolerance = 1e-3, hold = 0.5, plant_smoothing = 0;
   double encoder_resolution = 0.0;
   int substeps = 0, jobs = 0;
   long trials = 1, trial = -1;
@@ -74,33 +75,17 @@ int run(int argc, char** argv) {
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
   SimOptions o = sim_options(robot);
-  if (controller_s == "multi-model") o.controller = ControllerKind::multi_model;
-  else if (controller_s == "single-model") o.controller = ControllerKind::single_model;
+  if (const std::optional<ControllerKind> k = parse_controller_kind(controller_s)) o.law.kind = *k;
   else throw cli::BadInput{"--controller", "'" + controller_s + "' is not one of multi-model, single-model"};
-  if (!std::isnan(cond_threshold)) {
-    if (!(cond_threshold >= 1) || !std::isfinite(cond_threshold))
-      throw cli::BadInput{"--cond-threshold", std::to_string(cond_threshold) + " must be a finite number >= 1"};
-    o.cond_threshold = cond_threshold;
-  }
-  if (!std::isnan(torque_limit)) {
+  if (app.count("--cond-threshold")) o.law.cond_threshold = cond_threshold;
+  if (app.count("--torque-limit")) {
     if (!(torque_limit >= 0)) throw cli::BadInput{"--torque-limit", std::to_string(torque_limit) + " N·m must be >= 0 (0: no limit)"};
-    o.torque_limit = torque_limit == 0 ? INFINITY : torque_limit;
+    o.law.torque_limit = torque_limit == 0 ? INFINITY : torque_limit;
   }
-  if (!(tolerance > 0) || !std::isfinite(tolerance)) throw cli::BadInput{"--tolerance", std::to_string(tolerance) + " m must be > 0"};
-  if (!(hold >= 0) || !(hold <= 3600)) throw cli::BadInput{"--hold", std::to_string(hold) + " s must be in [0, 3600]"};
-  if (substeps < 0 || substeps > 1000) throw cli::BadInput{"--substeps", std::to_string(substeps) + " must be in 1..1000 (0: auto)"};
-  if (!std::isnan(plant_smoothing)) {
-    if (!(plant_smoothing >= 0) || !std::isfinite(plant_smoothing))
-      throw cli::BadInput{"--plant-friction-smoothing", std::to_string(plant_smoothing) + " rad/s must be >= 0"};
-    o.plant_friction_smoothing = plant_smoothing;
-  }
-  if (!(encoder_resolution >= 0) || !(encoder_resolution < 0.1))
-    throw cli::BadInput{"--encoder-resolution", std::to_string(encoder_resolution) + " rad must be in [0, 0.1)"};
-  const double ratio = o.sensing_rate / o.control_rate;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1 || ratio > 64)
-    throw cli::BadInput{"--robot", "sensing_rate / control_rate = " + std::to_string(ratio) + " must be an integer in 1..64"};
+  if (app.count("--plant-friction-smoothing")) o.plant_friction_smoothing = plant_smoothing;
   o.tolerance = tolerance, o.hold = hold, o.substeps = substeps, o.encoder_resolution = encoder_resolution;
   o.delay = delay, o.strict = strict;
+  if (const Result<void, SimError> v = validate(o); !v.ok()) throw cli::bad_input(v.error);
   if (trials < 1 || trials > 1000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^6"};
   if (app.count("--trial") && trial < 0) throw cli::BadInput{"--trial", std::to_string(trial) + " must be >= 0"};
   for (const std::string* out : {&log_path, &report_path})
@@ -108,8 +93,8 @@ int run(int argc, char** argv) {
       throw cli::BadInput{out == &log_path ? "--log" : "--report", "'" + *out + "' is the trajectory file itself"};
   if (!log_path.empty() && log_path == report_path) throw cli::BadInput{"--report", "'" + report_path + "' is also the --log file"};
   if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
-  const Result<PlantSpec> spec = parse_plant_spec(plant_s);
-  if (!spec.ok()) throw cli::BadInput{spec.error.input, spec.error.message};
+  const Result<PlantSpec, SimError> spec = parse_plant_spec(plant_s);
+  if (!spec.ok()) throw cli::bad_input(spec.error);
   if (trials > 1 && spec.value.kind != PlantSpec::Kind::sampled)
     throw cli::BadInput{"--trials", std::to_string(trials) + " trials need --plant sampled (plant '" + plant_s + "' is the same in every trial)"};
   if (trial >= 0 && trials > 1) throw cli::BadInput{"--trial", "replays one trial; it cannot be combined with --trials"};
@@ -118,47 +103,39 @@ int run(int argc, char** argv) {
   if (!log_path.empty() && trials > 1) throw cli::BadInput{"--log", "logs one replay; use --trial I to log trial I of a Monte Carlo"};
 
   // --- trajectory ---
-  const io::LoadedTrajectory lt = io::read_trajectory(traj_path);
-  const bool csv = !lt.has_polynomial && traj_path.size() >= 4 &&
-                   (traj_path.substr(traj_path.size() - 4) == ".csv" || traj_path.substr(traj_path.size() - 4) == ".CSV");
-  if (lt.has_joint_columns) {  // the file's joints must be this robot's IKM of its poses
-    for (size_t i = 0; i < lt.samples.size(); ++i) {
-      const Sample& s = lt.samples[i];
-      const IkmResult r = inverse_kinematics(robot.geometry, robot.working_mode, s.x);
-      if (r.ok() && (r.pose.q - s.q).cwiseAbs().maxCoeff() > 1e-6) {
-        char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      "q = (%.6f, %.6f) rad but %s (working mode %s) needs (%.6f, %.6f) rad at (%.6g, %.6g): the "
-                      "trajectory was planned for another robot or working mode",
-                      s.q.x(), s.q.y(), robot.name.c_str(), to_string(robot.working_mode).c_str(), r.pose.q.x(),
-                      r.pose.q.y(), s.x.x(), s.x.y());
-        throw cli::BadInput{where(traj_path, csv, static_cast<long>(i)), buf};
-      }
-    }
-  }
-  const ReferenceTrajectory ref =
-      lt.has_polynomial ? ReferenceTrajectory::from_polynomial(lt.poly) : ReferenceTrajectory::from_samples(lt.samples);
-  const ReferenceCheck rc = check_reference(robot, lt.samples, ref, o.sensing_rate);
-  if (!rc.ok)
-    throw cli::BadInput{rc.sample_index >= 0 ? where(traj_path, csv, rc.sample_index) : traj_path, rc.message};
+  const Result<RecordedTrajectory, io::IoFailure> rec = io::read_trajectory(traj_path);
+  if (!rec.ok()) throw cli::BadInput{"", rec.error.message};
+  const bool csv = io::trajectory_format_of(traj_path) == io::TrajectoryFormat::csv;
+  const Result<ReferenceTrajectory, SimError> made = make_reference(robot, rec.value, o.sensing_rate);
+  if (!made.ok())
+    throw cli::BadInput{made.error.index >= 0 ? where(traj_path, csv, made.error.index) : traj_path, made.error.message};
+  const ReferenceTrajectory& ref = made.value;
 
-  io::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, spec.value, o, seed, jobs, trial >= 0 ? trial : 0};
+  auto write = [&](const char* option, const std::string& path, const std::function<void(std::ostream&)>& writer) {
+    if (const Result<void, io::WriteFailure> w = io::write_file_atomic(path, writer); !w.ok())
+      throw cli::BadInput{option, w.error.message};
+  };
+  report::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, spec.value, o, seed, jobs, trial >= 0 ? trial : 0};
   bool validated = false;
   if (trials == 1) {
     const long index = trial >= 0 ? trial : 0;
     const Robot plant = make_plant(robot, spec.value, seed, index);
     std::vector<SimLogRow> rows;
-    const SimReport rep = simulate(robot, plant, ref, o, log_path.empty() ? nullptr : &rows);
+    const Result<SimReport, SimError> run = simulate(robot, plant, ref, o, log_path.empty() ? nullptr : &rows);
+    if (!run.ok()) throw cli::bad_input(run.error);
+    const SimReport& rep = run.value;
     validated = rep.validated;
-    if (!log_path.empty()) io::write_file_atomic(log_path, [&](std::ostream& os) { io::write_sim_log(os, rows); });
+    if (!log_path.empty()) write("--log", log_path, [&](std::ostream& os) { report::write_sim_log(os, rows); });
     if (!report_path.empty())
-      io::write_file_atomic(report_path, [&](std::ostream& os) { io::write_sim_report(os, info, &rep, &plant, nullptr); });
+      write("--report", report_path, [&](std::ostream& os) { report::write_sim_report(os, info, &rep, &plant, nullptr); });
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep, o).c_str());
   } else {
-    const TrialsSummary t = run_trials(robot, spec.value, ref, o, trials, seed, jobs);
+    const Result<TrialsSummary, SimError> run = run_trials(robot, spec.value, ref, o, trials, seed, jobs);
+    if (!run.ok()) throw cli::bad_input(run.error);
+    const TrialsSummary& t = run.value;
     validated = t.successes == t.trials;
     if (!report_path.empty())
-      io::write_file_atomic(report_path, [&](std::ostream& os) { io::write_sim_report(os, info, nullptr, nullptr, &t); });
+      write("--report", report_path, [&](std::ostream& os) { report::write_sim_report(os, info, nullptr, nullptr, &t); });
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::trials_line(t, jobs).c_str());
   }
   return validated ? 0 : 1;
@@ -167,5 +144,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return cli::guarded_main("fivebar-sim", "", [&] { return run(argc, argv); });
+  return cli::guarded_main("fivebar-sim", [&] { return run(argc, argv); });
 }

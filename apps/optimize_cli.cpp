@@ -1,14 +1,8 @@
 #include "apps/optimize_cli.hpp"
 
-#include <fivebar/report/optimization_yaml.hpp>
-
-
-#include <charconv>
-#include <cstdio>
 #include <iostream>
 
 #include "apps/cli_common.hpp"
-#include <fivebar/problems/optimize.hpp>
 
 namespace fivebar::cli {
 
@@ -18,24 +12,19 @@ void add_optimize_options(CLI::App& app, OptimizeCli& o) {
                  "under the torque limit)");
   app.add_option("--solver", o.solver, "ipopt or nlopt (SLSQP)")->capture_default_str();
   app.add_flag("--free-ts", o.free_ts, "also optimise the crossing time t_s (outer search over t_s / t_f)");
-  app.add_option("--torque-limit", o.torque_limit, "torque limit per actuator (N·m; default: the robot's)");
+  o.torque_limit_option =
+      app.add_option("--torque-limit", o.torque_limit, "torque limit per actuator (N·m; default: the robot's)");
   app.add_option("--max-iter", o.max_iter, "solver iterations")->capture_default_str();
   app.add_option("--ipopt-option", o.ipopt_options, "Ipopt option NAME=VALUE (repeatable)");
 }
 
-int run_optimize(const OptimizeCli& o, const Robot& robot, const PlanRequest& request, bool quiet, Plan& out,
-                 std::string& yaml) {
+problems::OptimizeOptions optimize_options(const OptimizeCli& o, const PlanRequest& request) {
   using namespace problems;
   OptimizeOptions opt;
-  if (o.objective == "torque") opt.objective = Objective::torque;
-  else if (o.objective == "peak") opt.objective = Objective::peak;
-  else if (o.objective == "time") opt.objective = Objective::time;
+  if (const std::optional<Objective> ob = parse_objective(o.objective)) opt.objective = *ob;
   else throw BadInput{"--optimize", "'" + o.objective + "' is not one of torque, peak, time"};
-  if (o.solver == "ipopt") opt.solver = Solver::ipopt;
-  else if (o.solver == "nlopt") opt.solver = Solver::nlopt;
+  if (const std::optional<Solver> sv = parse_solver(o.solver)) opt.solver = *sv;
   else throw BadInput{"--solver", "'" + o.solver + "' is not one of ipopt, nlopt"};
-  if (!o.ipopt_options.empty() && opt.solver != Solver::ipopt)
-    throw BadInput{"--ipopt-option", "needs --solver ipopt"};
   for (const std::string& kv : o.ipopt_options) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
@@ -45,25 +34,20 @@ int run_optimize(const OptimizeCli& o, const Robot& robot, const PlanRequest& re
   opt.degree = request.degree;
   opt.free_ts = o.free_ts;
   opt.singular_auto = o.singular_auto;
-  opt.torque_limit = o.torque_limit;
-  if (o.torque_limit != -1.0 && !(o.torque_limit > 0 && std::isfinite(o.torque_limit)))
-    throw BadInput{"--torque-limit", std::to_string(o.torque_limit) + " N·m must be a positive finite torque"};
+  if (o.torque_limit_option && o.torque_limit_option->count() > 0) opt.torque_limit = o.torque_limit;
   opt.max_iter = o.max_iter;
+  if (const Result<void, OptimizeFailure> v = validate(opt); !v.ok()) throw bad_input(v.error);
+  return opt;
+}
 
-  const OptimizeResult res = optimize(robot, request, opt);
-  const OptimizeSummary& s = res.summary;
-  if (res.outcome == OptimizeResult::Outcome::bad_input)
-    return report("fivebar-plan", res.error.input, res.error.message, kBadInput);
-  if (!res.ok()) {
-    std::cerr << "fivebar-plan: error: --optimize " << s.objective << ": " << s.solver << " status " << s.status
-              << ": " << s.message << "\n"
-              << (quiet ? "" : s.full_report());
+int print_optimization(const problems::OptimizeSummary& s, bool failed, bool quiet) {
+  if (failed) {
+    std::cerr << "fivebar-plan: error: --optimize " << s.objective << ": " << s.solver << " status " << s.status << ": "
+              << with_flags(s.message) << "\n"
+              << (quiet ? "" : with_flags(s.full_report()));
     return kSolverFailed;
   }
-  out = res.plan;
   if (!quiet) std::cerr << "fivebar-plan: optimised (" << s.brief() << ")\n" << s.full_report();
-
-  yaml = io::optimization_yaml(s, true);
   return kOk;
 }
 

@@ -1,4 +1,4 @@
-// fivebar-plan --optimize ...: the optimiser's options, run and summary (README "Optimised crossings").
+// fivebar-plan --optimize ...: the optimiser's options and summary (README "Optimised crossings").
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <fivebar/planner/plan.hpp>
+#include <fivebar/problems/optimize.hpp>
 
 namespace fivebar::cli {
 
@@ -14,20 +15,22 @@ struct OptimizeCli {
   std::string solver = "ipopt";
   bool free_ts = false;
   bool singular_auto = false;     // --singular auto
-  double torque_limit = -1.0;     // N·m; < 0: the robot's torque_limit
+  double torque_limit = 0.0;      // N·m, when --torque-limit is given
   int max_iter = 300;
   std::vector<std::string> ipopt_options;  // K=V
+  const CLI::Option* torque_limit_option = nullptr;
 };
 
 // Registers --optimize, --solver, --free-ts, --torque-limit, --max-iter, --ipopt-option.
 void add_optimize_options(CLI::App& app, OptimizeCli& o);
 inline bool optimize_requested(const OptimizeCli& o) { return !o.objective.empty(); }
 
-// Optimises from the request (its --degree, 0 for the optimiser's default); on success fills `out`
-// and `yaml` (an "optimization" mapping for the YAML output) and prints the summary unless quiet.
-// Returns kOk, kBadInput (bad option or request, message printed) or kSolverFailed (solver status
-// and the most violated constraint printed).
-int run_optimize(const OptimizeCli& o, const Robot& robot, const PlanRequest& request, bool quiet, Plan& out,
-                 std::string& yaml);
+// The optimiser's options from the command line (the request's --degree, 0 for the optimiser's
+// default), checked by validate(OptimizeOptions); throws BadInput naming the option.
+problems::OptimizeOptions optimize_options(const OptimizeCli& o, const PlanRequest& request);
+
+// Prints the optimiser's summary (success, unless quiet) or its failure (status, message and, unless
+// quiet, the full report). Returns kOk, or kSolverFailed when `failed`.
+int print_optimization(const problems::OptimizeSummary& s, bool failed, bool quiet);
 
 }  // namespace fivebar::cli

@@ -6,22 +6,13 @@
 #include <string>
 
 #include "apps/cli_common.hpp"
-#include <fivebar/io/robot_file.hpp>
-#include <fivebar/io/trajectory_file.hpp>
+#include <fivebar/io/atomic_file.hpp>
+#include <fivebar/io/path.hpp>
 #include <fivebar/io/workspace_file.hpp>
 #include <fivebar/model/workspace.hpp>
 
 namespace fivebar::cli {
 namespace {
-
-std::string extension(const std::string& path) {
-  const auto dot = path.rfind('.');
-  const auto slash = path.rfind('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string ext = path.substr(dot);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 }  // namespace
 
@@ -39,12 +30,12 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
   refuse_options_except(app, {"--workspace", "--curves", "--resolution", "--refine", "--robot", "--working-mode", "--output", "--quiet"},
                         "--workspace");
   if (!out_path.empty() && out_path != "-") {
-    const std::string ext = extension(out_path);
+    const std::string ext = io::extension_of(out_path);
     if (ext != ".yaml" && ext != ".yml")
       throw BadInput{"-o", "'" + out_path + "': the workspace analysis is written as YAML (.yaml, .yml or '-')"};
   }
   if (!args.curves.empty()) {
-    if (extension(args.curves) != ".csv") throw BadInput{"--curves", "'" + args.curves + "': expected a .csv file"};
+    if (io::extension_of(args.curves) != ".csv") throw BadInput{"--curves", "'" + args.curves + "': expected a .csv file"};
     if (args.curves == out_path) throw BadInput{"--curves", "'" + args.curves + "' is also the -o file"};
   }
   if (!(args.resolution >= 1e-5) || !(args.resolution <= 0.1))
@@ -56,22 +47,24 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
   opt.resolution = args.resolution;
   opt.refine = args.refine;
   opt.max_cond_b = robot.control.max_cond_b;
-  const Result<Workspace> res = analyze_workspace(robot.geometry, robot.working_mode, opt);
-  if (!res.ok()) return report("fivebar-plan", res.error.input, res.error.message, kBadInput);
+  const Result<Workspace, WorkspaceFailure> res = analyze_workspace(robot.geometry, robot.working_mode, opt);
+  if (!res.ok()) throw bad_input(res.error);
   const Workspace& ws = res.value;
 
   const io::WorkspaceMeta meta{robot_path, robot, FIVEBAR_VERSION, args.curves};
   auto write_yaml = [&](std::ostream& os) { io::write_workspace_yaml(os, meta, ws); };
   // The curves go first: the likelier failure (a second path) then leaves no YAML behind.
   if (!args.curves.empty()) {
-    try {
-      io::write_file_atomic(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
-    } catch (const io::TrajectoryFileError& e) {
-      throw BadInput{"--curves", e.what()};
-    }
+    const Result<void, io::WriteFailure> w =
+        io::write_file_atomic(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
+    if (!w.ok()) throw BadInput{"--curves", w.error.message};
   }
-  if (out_path == "-") write_yaml(std::cout);
-  else if (!out_path.empty()) io::write_file_atomic(out_path, write_yaml);
+  if (out_path == "-") {
+    write_yaml(std::cout);
+  } else if (!out_path.empty()) {
+    if (const Result<void, io::WriteFailure> w = io::write_file_atomic(out_path, write_yaml); !w.ok())
+      throw BadInput{"-o", w.error.message};
+  }
 
   if (!quiet) {
     const double mcb = opt.max_cond_b;

@@ -3,7 +3,7 @@ target_link_libraries(bench_fivebar PRIVATE fivebar::planner fivebar::sim fiveba
 
 # The study behind the README's simulator table (not a benchmark; run by hand, ~1 min).
 add_executable(sim_study sim_study.cpp)
-target_link_libraries(sim_study PRIVATE fivebar::sim fivebar::io)
+target_link_libraries(sim_study PRIVATE fivebar::planner fivebar::sim fivebar::io)
 add_executable(bench_problems bench_problems.cpp)
 target_link_libraries(bench_problems PRIVATE fivebar::optimize fivebar::io benchmark::benchmark)
 foreach(t bench_fivebar sim_study bench_problems)

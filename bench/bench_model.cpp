@@ -93,8 +93,8 @@ static void BM_PlanValidateSample(benchmark::State& st) {
   const PlanRequest rq = example();
   std::vector<Sample> samples;
   for (auto _ : st) {
-    const Result<Plan> p = plan(r, rq);
-    sample(r, p.value, 1000.0, samples);
+    const Result<Plan, PlanFailure> p = plan(r, rq);
+    sample(r, p.value.trajectory, 1000.0, samples);
     benchmark::DoNotOptimize(samples.data());
   }
 }
@@ -103,10 +103,10 @@ BENCHMARK(BM_PlanValidateSample)->Unit(benchmark::kMicrosecond);
 // Sampling alone, 1 s at 1 kHz.
 static void BM_Sample1kHz(benchmark::State& st) {
   const Robot r = ifma();
-  const Result<Plan> p = plan(r, example());
+  const Result<Plan, PlanFailure> p = plan(r, example());
   std::vector<Sample> samples;
   for (auto _ : st) {
-    sample(r, p.value, 1000.0, samples);
+    sample(r, p.value.trajectory, 1000.0, samples);
     benchmark::DoNotOptimize(samples.data());
   }
 }

@@ -1,30 +1,31 @@
-// Optimised crossings (issue 5) on the bundled example: whole optimize() calls (closed-form start,
+// Optimised crossings (README "Optimised crossings") on the bundled example: whole optimize() calls (closed-form start,
 // solves, 10 kHz validation, closed-form comparison). Counters: solver iterations and objective
 // evaluations per call. Figures in bench/README.md.
 #include <benchmark/benchmark.h>
 
-#include <fivebar/io/robot_file.hpp>
 #include <fivebar/problems/optimize.hpp>
+
+#include "bench/bench_support.hpp"
 
 using namespace fivebar;
 using namespace fivebar::problems;
 
 namespace {
 void run(benchmark::State& st, Objective o, Solver s) {
-  const Robot r = io::load_robot(io::default_robot_path());
+  const Robot r = bench::bundled();
   OptimizeOptions opt;
   opt.objective = o;
   opt.solver = s;
-  OptimizeResult res;
+  Result<Optimized, OptimizeFailure> res;
   for (auto _ : st) {
     res = optimize(r, PlanRequest{}, opt);
-    benchmark::DoNotOptimize(res.plan.poly.cx.data());
+    benchmark::DoNotOptimize(res.value.plan.trajectory.poly.cx.data());
   }
-  if (!res.ok()) st.SkipWithError(res.summary.message.c_str());
-  st.counters["iterations"] = res.summary.iterations;
-  st.counters["evaluations"] = res.summary.evaluations;
-  st.counters["solves"] = res.summary.solves;
-  st.counters["objective"] = res.summary.objective_final;
+  if (!res.ok()) st.SkipWithError(res.value.summary.message.c_str());
+  st.counters["iterations"] = res.value.summary.iterations;
+  st.counters["evaluations"] = res.value.summary.evaluations;
+  st.counters["solves"] = res.value.summary.solves;
+  st.counters["objective"] = res.value.summary.objective_final;
 }
 }  // namespace
 

@@ -1,13 +1,15 @@
 // Hot paths of the simulator (bench/README.md has the figures).
 #include <benchmark/benchmark.h>
 
-#include <fivebar/io/robot_file.hpp>
+#include <fivebar/planner/plan.hpp>
 #include <fivebar/sim/trials.hpp>
+
+#include "bench/bench_support.hpp"
 
 using namespace fivebar;
 
 namespace {
-Robot bundled() { return io::load_robot(io::default_robot_path()); }
+using bench::bundled;
 }  // namespace
 
 // One control step of the multi-model law (DKM, A, B, J, J̇, eq. 11, eq. 15), far from the locus.
@@ -15,7 +17,7 @@ static void BM_CtcStep(benchmark::State& st) {
   const Robot r = bundled();
   const Plan p = plan(r, PlanRequest{}).value;
   Sample s;
-  sample_at(r, p.mode, p.poly, 0.2, s);
+  sample_at(r, p.trajectory, 0.2, s);
   const CtcLaw law(r, ctc_options(r, ControllerKind::multi_model));
   CtcMeasurement m{s.q + Vec2(1e-4, -1e-4), s.qd};
   for (auto _ : st) {
@@ -46,10 +48,10 @@ BENCHMARK(BM_PlantRk4Step);
 static void BM_Replay1500ms(benchmark::State& st) {
   const Robot r = bundled();
   const Plan p = plan(r, PlanRequest{}).value;
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   const SimOptions o = sim_options(r);
   for (auto _ : st) {
-    const SimReport rep = simulate(r, r, ref, o);
+    const SimReport rep = bench::replay(r, r, ref, o);
     benchmark::DoNotOptimize(rep);
   }
 }
@@ -59,11 +61,11 @@ BENCHMARK(BM_Replay1500ms)->Unit(benchmark::kMillisecond);
 static void BM_Trials1000Jobs2(benchmark::State& st) {
   const Robot r = bundled();
   const Plan p = plan(r, PlanRequest{}).value;
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   const SimOptions o = sim_options(r);
   const PlantSpec spec = parse_plant_spec("sampled").value;
   for (auto _ : st) {
-    const TrialsSummary t = run_trials(r, spec, ref, o, 1000, 1, static_cast<int>(st.range(0)));
+    const TrialsSummary t = bench::trials_of(r, spec, ref, o, 1000, 1, static_cast<int>(st.range(0)));
     benchmark::DoNotOptimize(t.successes);
   }
 }

@@ -13,7 +13,7 @@ static void BM_WorkspaceAnalysis(benchmark::State& st) {
   WorkspaceOptions o;
   o.resolution = static_cast<double>(st.range(0)) * 1e-4;  // 0.1 mm units
   for (auto _ : st) {
-    Result<Workspace> r = analyze_workspace(g, WorkingMode{}, o);
+    Result<Workspace, WorkspaceFailure> r = analyze_workspace(g, WorkingMode{}, o);
     benchmark::DoNotOptimize(r.value.gain_percent);
   }
   char label[64];

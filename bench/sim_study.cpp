@@ -8,9 +8,10 @@
 #include <cstring>
 #include <string>
 
-#include <fivebar/io/robot_file.hpp>
 #include <fivebar/planner/generate.hpp>
 #include <fivebar/sim/trials.hpp>
+
+#include "bench/bench_support.hpp"
 
 using namespace fivebar;
 
@@ -35,7 +36,7 @@ std::string failures(const std::array<long, 7>& f) {
 // Degree 5 through the example's poses (x, ẋ at the ends, x(ts), min ∫‖ẍ‖²): no w_p condition.
 CrossingPolynomial degree5(const Plan& ex) {
   CrossingPolynomial q;
-  q.ts = ex.poly.ts, q.tscale = ex.poly.tscale, q.tf = ex.poly.tf;
+  q.ts = ex.trajectory.poly.ts, q.tscale = ex.trajectory.poly.tscale, q.tf = ex.trajectory.poly.tf;
   const double w0 = -q.ts / q.tscale, w1 = (q.tf - q.ts) / q.tscale;
   Eigen::Matrix<double, 11, 11> kkt = Eigen::Matrix<double, 11, 11>::Zero();
   for (int k = 0; k < 6; ++k) {
@@ -63,9 +64,9 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--problems")) n_problems = std::atol(argv[i + 1]);
     if (!std::strcmp(argv[i], "--trials")) n_trials = std::atol(argv[i + 1]);
   }
-  const Robot r = io::load_robot(io::default_robot_path());
+  const Robot r = bench::bundled();
   const Plan ex = plan(r, PlanRequest{}).value;
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(ex.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(ex.trajectory);
   const PlantSpec sampled = parse_plant_spec("sampled").value;
   const char* scaled[] = {"scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05", "scaled:m3=1.1,zz=1.05,fs=0.95,fv=0.95"};
   const ControllerKind laws[] = {ControllerKind::multi_model, ControllerKind::single_model};
@@ -75,11 +76,11 @@ int main(int argc, char** argv) {
   for (ControllerKind law : laws) {
     for (const char* spec : {"nominal", scaled[0], scaled[1]}) {
       SimOptions o = sim_options(r);
-      o.controller = law;
+      o.law.kind = law;
       const Robot plant = make_plant(r, parse_plant_spec(spec).value, 0, 0);
-      const SimReport a = simulate(r, plant, ref, o);
-      o.torque_limit = INFINITY;
-      const SimReport b = simulate(r, plant, ref, o);
+      const SimReport a = bench::replay(r, plant, ref, o);
+      o.law.torque_limit = INFINITY;
+      const SimReport b = bench::replay(r, plant, ref, o);
       std::printf("| %s | %s | %s | %d | %.3f | %.3g / %.3g | %.3g / %.3g | %d | %.2f |\n", law_name(law), spec,
                   a.validated ? "validated" : to_string(a.failure), a.plant_crossings, a.final_error * 1e3,
                   a.peak_commanded.x(), a.peak_commanded.y(), b.peak_commanded.x(), b.peak_commanded.y(),
@@ -90,9 +91,9 @@ int main(int argc, char** argv) {
   for (ControllerKind law : laws) {
     for (bool delay : {false, true}) {
       SimOptions o = sim_options(r);
-      o.controller = law;
+      o.law.kind = law;
       o.delay = delay;
-      const TrialsSummary t = run_trials(r, sampled, ref, o, n_trials, 1, 2);
+      const TrialsSummary t = bench::trials_of(r, sampled, ref, o, n_trials, 1, 2);
       std::printf("| %s | %s | %s | %s |\n", law_name(law), delay ? "one-period delay" : "no delay",
                   rate(t.successes, t.trials).c_str(), failures(t.failures).c_str());
     }
@@ -103,9 +104,9 @@ int main(int argc, char** argv) {
   for (double eps : {0.05, 0.02, 0.01, 0.005}) {
     SimOptions o = sim_options(r);
     o.plant_friction_smoothing = eps;
-    const SimReport a = simulate(r, r, ref, o);
-    const SimReport b = simulate(r, make_plant(r, parse_plant_spec(scaled[0]).value, 0, 0), ref, o);
-    const TrialsSummary t = run_trials(r, sampled, ref, o, n_trials / 5, 1, 2);
+    const SimReport a = bench::replay(r, r, ref, o);
+    const SimReport b = bench::replay(r, make_plant(r, parse_plant_spec(scaled[0]).value, 0, 0), ref, o);
+    const TrialsSummary t = bench::trials_of(r, sampled, ref, o, n_trials / 5, 1, 2);
     std::printf("| %g | %.3g | %.3f%s | %.3f%s | %s |\n", eps, 1e3 / (o.sensing_rate * auto_substeps(eps)), a.final_error * 1e3,
                 a.validated ? "" : std::string(" (" + std::string(to_string(a.failure)) + ")").c_str(), b.final_error * 1e3,
                 b.validated ? "" : std::string(" (" + std::string(to_string(b.failure)) + ")").c_str(),
@@ -119,15 +120,15 @@ int main(int argc, char** argv) {
     rq.t_cross = ts;
     const Plan p = plan(r, rq).value;
     const CrossingPolynomial q5 = degree5(p);
-    const ReferenceTrajectory ref5 = ReferenceTrajectory::from_polynomial(q5);
+    const ReferenceTrajectory ref5 = ReferenceTrajectory::from_trajectory(Trajectory{q5, r.working_mode, {}});
     for (ControllerKind law : laws) {
       SimOptions o = sim_options(r);
-      o.controller = law;
-      const SimReport a = simulate(r, r, ref5, o);
-      const TrialsSummary t = run_trials(r, sampled, ref5, o, n_trials / 5, 1, 2);
-      o.torque_limit = INFINITY;
-      const SimReport b = simulate(r, r, ref5, o);
-      std::printf("| %.1f | %.3f | %s | %s | %s | %.3g |\n", ts, p.null_direction.dot(q5.derivative(ts, 2)), law_name(law),
+      o.law.kind = law;
+      const SimReport a = bench::replay(r, r, ref5, o);
+      const TrialsSummary t = bench::trials_of(r, sampled, ref5, o, n_trials / 5, 1, 2);
+      o.law.torque_limit = INFINITY;
+      const SimReport b = bench::replay(r, r, ref5, o);
+      std::printf("| %.1f | %.3f | %s | %s | %s | %.3g |\n", ts, p.trajectory.crossing.null_direction.dot(q5.derivative(ts, 2)), law_name(law),
                   a.validated ? "validated" : to_string(a.failure), rate(t.successes, t.trials).c_str(),
                   b.peak_commanded.maxCoeff());
     }
@@ -141,16 +142,16 @@ int main(int argc, char** argv) {
     std::array<long, 7> fails{};
     for (const PlanRequest& rq : problems) {
       const Plan p = plan(r, rq).value;
-      const ReferenceTrajectory rf = ReferenceTrajectory::from_polynomial(p.poly);
+      const ReferenceTrajectory rf = ReferenceTrajectory::from_trajectory(p.trajectory);
       SimOptions o = sim_options(r);
-      o.controller = law;
+      o.law.kind = law;
       for (int which = 0; which < 3; ++which) {
         const Robot plant = which == 0 ? r : make_plant(r, parse_plant_spec(scaled[which - 1]).value, 0, 0);
-        const SimReport rep = simulate(r, plant, rf, o);
+        const SimReport rep = bench::replay(r, plant, rf, o);
         (which == 0 ? nom : which == 1 ? s0 : s1) += rep.validated;
         ++fails[static_cast<size_t>(rep.failure)];
       }
-      const TrialsSummary t = run_trials(r, sampled, rf, o, n_trials / 10, 1, 2);
+      const TrialsSummary t = bench::trials_of(r, sampled, rf, o, n_trials / 10, 1, 2);
       for (size_t f = 1; f < fails.size(); ++f) fails[f] += t.failures[f];
       mc += t.successes;
       mcn += t.trials;

@@ -1,5 +1,7 @@
 #include <fivebar/io/problem_file.hpp>
 
+#include <yaml-cpp/yaml.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -8,23 +10,28 @@
 #include <map>
 #include <sstream>
 
+#include <fivebar/io/path.hpp>
+#include <fivebar/io/yaml_out.hpp>
+#include "io/file_error.hpp"
 #include "io/text.hpp"
-#include "io/yaml_emit.hpp"
 #include "io/yaml_read.hpp"
 
 namespace fivebar::io {
 
+const ProblemValue* ProblemRecord::option(const std::string& key) const {
+  for (const auto& [k, v] : options)
+    if (k == key) return &v;
+  return nullptr;
+}
+
 namespace {
 
-[[noreturn]] void raise_problem_error(const std::string& m) { throw ProblemFileError(m); }
-
-// Option keys that a problem may set and `defaults` may set for all.
 const YamlReader::Keys kOptionKeys = {"t_cross", "duration", "criterion", "vanish", "degree", "rest_acceleration",
                                       "snap", "locus_tolerance", "rate", "optimize", "solver", "torque_limit",
                                       "free_ts", "max_iter"};
-const YamlReader::Keys kProblemKeys = {"id", "start", "singular", "end", "t_cross", "duration", "criterion", "vanish",
-                                       "degree", "rest_acceleration", "snap", "locus_tolerance", "rate", "optimize",
-                                       "solver", "torque_limit", "free_ts", "max_iter"};
+const YamlReader::Keys kRecordKeys = {"id", "start", "singular", "end", "t_cross", "duration", "criterion", "vanish",
+                                      "degree", "rest_acceleration", "snap", "locus_tolerance", "rate", "optimize",
+                                      "solver", "torque_limit", "free_ts", "max_iter"};
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -41,100 +48,92 @@ bool valid_id(const std::string& id) {
 }
 const char* kIdRule = "id must be letters, digits, '_', '-' or '.', not start with '.' or 'summary' (it names the output file)";
 
-// One option (a key of kOptionKeys) from text, shared by the YAML and CSV readers. Returns an
-// empty string on success, else the reason.
-std::string set_option(BatchProblem& p, const std::string& key, const std::string& text, bool is_number, double x) {
-  PlanRequest& r = p.request;
-  auto need_number = [&]() -> std::string { return is_number ? "" : "expected a number, got '" + text + "'"; };
-  auto need_int = [&](int lo, int hi, int& out) -> std::string {
-    if (!is_number || x != std::floor(x)) return "expected an integer, got '" + text + "'";
-    if (x < lo || x > hi) return "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + text + "'";
-    out = static_cast<int>(x);
-    return "";
-  };
-  auto need_bool = [&](bool& out) -> std::string {
-    if (text == "true") out = true;
-    else if (text == "false") out = false;
-    else return "expected true or false, got '" + text + "'";
-    return "";
-  };
-  if (key == "t_cross" || key == "duration" || key == "locus_tolerance" || key == "rate") {
-    if (std::string e = need_number(); !e.empty()) return e;
-    if (!(x > 0)) return "must be > 0, got '" + text + "'";
-    (key == "t_cross" ? r.t_cross : key == "duration" ? r.duration : key == "rate" ? p.rate : r.locus_tolerance) = x;
-    return "";
+ProblemValueType type_of(const std::string& key) {
+  for (const ProblemKey& k : kProblemKeys)
+    if (key == k.key) return k.type;
+  return ProblemValueType::name;
+}
+
+// The value of `key` from its text: type-checked. Returns an empty string on success, else the reason.
+std::string typed(const std::string& key, const std::string& text, ProblemValue& v) {
+  v.type = type_of(key);
+  v.text = text;
+  double x = 0;
+  const bool is_number = parse_number(text, x) == Parse::ok && std::isfinite(x);
+  switch (v.type) {
+    case ProblemValueType::number:
+      if (!is_number) return "expected a number, got '" + text + "'";
+      v.number = x;
+      return "";
+    case ProblemValueType::integer:
+      if (!is_number || x != std::floor(x) || std::abs(x) > 1e9) return "expected an integer, got '" + text + "'";
+      v.number = x;
+      return "";
+    case ProblemValueType::boolean:
+      if (text == "true") v.number = 1;
+      else if (text == "false") v.number = 0;
+      else return "expected true or false, got '" + text + "'";
+      return "";
+    case ProblemValueType::name:
+      if (text.empty()) return "expected a value";
+      return "";
   }
-  if (key == "criterion") {
-    if (text == "wp-zero") r.criterion = Criterion::wp_zero;
-    else if (text == "reciprocal") r.criterion = Criterion::reciprocal;
-    else return "expected wp-zero or reciprocal, got '" + text + "'";
-    return "";
-  }
-  if (key == "optimize") {
-    if (text != "torque" && text != "peak" && text != "time") return "expected torque, peak or time, got '" + text + "'";
-    p.optimize = text;
-    return "";
-  }
-  if (key == "solver") {
-    if (text != "ipopt" && text != "nlopt") return "expected ipopt or nlopt, got '" + text + "'";
-    p.solver = text;
-    return "";
-  }
-  if (key == "torque_limit") {
-    if (std::string e = need_number(); !e.empty()) return e;
-    if (!(x > 0)) return "must be > 0, got '" + text + "'";
-    p.torque_limit = x;
-    return "";
-  }
-  if (key == "free_ts") return need_bool(p.free_ts);
-  if (key == "max_iter") return need_int(1, 100000, p.max_iter);
-  if (key == "vanish") return need_int(0, 6, r.vanish);
-  if (key == "degree") return need_int(0, kMaxDegree, r.degree);
-  if (key == "rest_acceleration") return need_bool(r.rest_acceleration);
-  if (key == "snap") return need_bool(r.snap);
   return "unknown option";
+}
+
+// Defaults overridden by a problem's own options, in kProblemKeys order.
+std::vector<std::pair<std::string, ProblemValue>> merged(const std::map<std::string, ProblemValue>& defaults,
+                                                         const std::map<std::string, ProblemValue>& own) {
+  std::vector<std::pair<std::string, ProblemValue>> out;
+  for (const ProblemKey& k : kProblemKeys) {
+    if (auto it = own.find(k.key); it != own.end()) out.emplace_back(k.key, it->second);
+    else if (auto d = defaults.find(k.key); d != defaults.end()) out.emplace_back(k.key, d->second);
+  }
+  return out;
 }
 
 class ProblemYaml : public YamlReader {
  public:
-  explicit ProblemYaml(std::string path) : YamlReader(std::move(path), raise_problem_error) {}
+  explicit ProblemYaml(std::string path) : YamlReader(std::move(path)) {}
 
-  std::vector<BatchProblem> load(const YAML::Node& root) {
+  std::vector<ProblemRecord> load(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
     check_map(root, "", {"format", "defaults", "problems"});
     if (const YAML::Node f = root["format"]; f.IsDefined() && string(f, "format") != "fivebar-problems")
       fail(f, "format", "expected 'fivebar-problems', got " + describe(f));
-    BatchProblem defaults;
+    std::map<std::string, ProblemValue> defaults;
     if (const YAML::Node d = root["defaults"]; d.IsDefined() && !d.IsNull()) {
       check_map(d, "defaults", kOptionKeys);
-      for (const auto& kv : d) option(defaults, kv.second, "defaults." + kv.first.Scalar(), kv.first.Scalar());
+      for (const auto& kv : d) defaults[kv.first.Scalar()] = option(kv.second, "defaults." + kv.first.Scalar(), kv.first.Scalar());
     }
     const YAML::Node list = require(root, "", "problems");
     if (!list.IsSequence() || list.size() == 0) fail(list, "problems", "expected a non-empty list of problems, got " + describe(list));
-    std::vector<BatchProblem> out;
+    std::vector<ProblemRecord> out;
     std::map<std::string, int> seen;
     size_t i = 0;
     for (auto it = list.begin(); it != list.end(); ++it, ++i) {  // iterators: list[i] is O(i) in yaml-cpp
       const YAML::Node n = *it;
-      BatchProblem p = defaults;
+      ProblemRecord p;
       p.line = n.Mark().line + 1;
       const std::string at = "problems[" + std::to_string(i) + "]";
-      check_map(n, at, kProblemKeys);
+      check_map(n, at, kRecordKeys);
       p.id = string(require(n, at, "id"), at + ".id");
       const std::string pre = "problem '" + p.id + "'";
       if (!valid_id(p.id)) fail(n["id"], pre, kIdRule);
-      if (auto [it, fresh] = seen.emplace(lower(p.id), p.line); !fresh)
-        fail(n["id"], pre, "duplicate id, ignoring case (first defined on line " + std::to_string(it->second) + ")");
-      p.request.start = pair(require(n, pre, "start"), pre + ".start");
-      p.request.end = pair(require(n, pre, "end"), pre + ".end");
+      if (auto [it2, fresh] = seen.emplace(lower(p.id), p.line); !fresh)
+        fail(n["id"], pre, "duplicate id, ignoring case (first defined on line " + std::to_string(it2->second) + ")");
+      p.start = pair(require(n, pre, "start"), pre + ".start");
+      p.end = pair(require(n, pre, "end"), pre + ".end");
       const YAML::Node s = require(n, pre, "singular");
       if (s.IsScalar() && s.Scalar() == "auto") p.singular_auto = true;
-      else p.request.singular = pair(s, pre + ".singular");
+      else p.singular = pair(s, pre + ".singular");
+      std::map<std::string, ProblemValue> own;
       for (const auto& kv : n) {
         const std::string k = kv.first.Scalar();
-        if (k != "id" && k != "start" && k != "end" && k != "singular") option(p, kv.second, pre + "." + k, k);
+        if (k != "id" && k != "start" && k != "end" && k != "singular") own[k] = option(kv.second, pre + "." + k, k);
       }
-      out.push_back(p);
+      p.options = merged(defaults, own);
+      out.push_back(std::move(p));
     }
     return out;
   }
@@ -144,24 +143,29 @@ class ProblemYaml : public YamlReader {
     if (!n.IsSequence() || n.size() != 2) fail(n, key, "expected [x, y] in metres, got " + describe(n));
     return Vec2(number(n[0], key + "[0]"), number(n[1], key + "[1]"));
   }
-  void option(BatchProblem& p, const YAML::Node& v, const std::string& key, const std::string& name) const {
-    if (!v.IsScalar()) fail(v, key, "expected a value, got " + describe(v));
-    double x = 0;
-    const bool is_num = parse_number(v.Scalar(), x) == Parse::ok && std::isfinite(x);
-    const std::string err = set_option(p, name, v.Scalar(), is_num, x);
-    if (!err.empty()) fail(v, key, err);
+  ProblemValue option(const YAML::Node& v, const std::string& where, const std::string& name) const {
+    if (!v.IsScalar()) fail(v, where, "expected a value, got " + describe(v));
+    ProblemValue pv;
+    pv.line = v.Mark().line + 1;
+    pv.where = where;
+    const std::string err = typed(name, v.Scalar(), pv);
+    if (!err.empty()) fail(v, where, err);
+    return pv;
   }
 };
 
-std::vector<BatchProblem> load_csv(const std::string& path) {
-  auto fail = [&](int line, const std::string& why) -> void { throw ProblemFileError(path + ":" + std::to_string(line) + ": " + why); };
+std::vector<ProblemRecord> load_csv(const std::string& path) {
+  auto fail = [&](int line, const std::string& why, IoFailure kind = IoFailure::invalid) -> void {
+    throw FileError(kind, "", path + ":" + std::to_string(line) + ": " + why);
+  };
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ProblemFileError(path + ": is a directory, not a problem file");
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(IoFailure::cannot_open, "", path + ": is a directory, not a problem file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ProblemFileError(path + ": cannot open file: " + std::strerror(errno));
+  if (!in) throw FileError(IoFailure::cannot_open, "", path + ": cannot open file: " + std::strerror(errno));
   std::string text;
   std::vector<std::string> names;
-  std::vector<BatchProblem> out;
+  std::vector<ProblemRecord> out;
   std::map<std::string, int> seen;
   int line = 0;
   const char* required[] = {"id", "start_x", "start_y", "singular_x", "singular_y", "end_x", "end_y"};
@@ -177,96 +181,132 @@ std::vector<BatchProblem> load_csv(const std::string& path) {
         bool known = false;
         for (const char* r : required) known |= n == r;
         for (const char* o : kOptionKeys) known |= n == o;
-        if (!known) fail(line, "unknown column " + show(n));
-        if (!col.emplace(n, i).second) fail(line, "duplicate column " + show(n));
+        if (!known) fail(line, "unknown column " + show(n), IoFailure::syntax_error);
+        if (!col.emplace(n, i).second) fail(line, "duplicate column " + show(n), IoFailure::syntax_error);
         names.push_back(n);
       }
       for (const char* r : required)
-        if (!col.count(r)) fail(line, std::string("missing column '") + r + "'");
+        if (!col.count(r)) fail(line, std::string("missing column '") + r + "'", IoFailure::syntax_error);
       continue;
     }
     if (f.size() != names.size())
       fail(line, "row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(names.size()));
-    BatchProblem p;
+    ProblemRecord p;
     p.line = line;
     p.id = std::string(trim(f[col["id"]]));
-    const std::string pre = "problem '" + p.id + "': ";
-    if (!valid_id(p.id)) fail(line, pre + kIdRule);
+    const std::string pre = "problem '" + p.id + "'";
+    if (!valid_id(p.id)) fail(line, pre + ": " + kIdRule);
     if (auto [it, fresh] = seen.emplace(lower(p.id), line); !fresh)
-      fail(line, pre + "duplicate id, ignoring case (first defined on line " + std::to_string(it->second) + ")");
+      fail(line, pre + ": duplicate id, ignoring case (first defined on line " + std::to_string(it->second) + ")");
     auto num = [&](const char* c) {
       double x = 0;
       const std::string_view v = trim(f[col[c]]);
-      if (parse_number(v, x) != Parse::ok || !std::isfinite(x)) fail(line, pre + c + ": expected a finite number, got " + show(v));
+      if (parse_number(v, x) != Parse::ok || !std::isfinite(x))
+        fail(line, pre + ": " + c + ": expected a finite number, got " + show(v));
       return x;
     };
-    p.request.start = Vec2(num("start_x"), num("start_y"));
-    p.request.end = Vec2(num("end_x"), num("end_y"));
+    p.start = Vec2(num("start_x"), num("start_y"));
+    p.end = Vec2(num("end_x"), num("end_y"));
     if (trim(f[col["singular_x"]]) == "auto" && trim(f[col["singular_y"]]) == "auto") p.singular_auto = true;
-    else p.request.singular = Vec2(num("singular_x"), num("singular_y"));
+    else p.singular = Vec2(num("singular_x"), num("singular_y"));
+    std::map<std::string, ProblemValue> own;
     for (const char* o : kOptionKeys) {
       const auto it = col.find(o);
       if (it == col.end()) continue;
       const std::string v(trim(f[it->second]));
       if (v.empty()) continue;  // file default
-      double x = 0;
-      const bool is_num = parse_number(v, x) == Parse::ok && std::isfinite(x);
-      const std::string err = set_option(p, o, v, is_num, x);
-      if (!err.empty()) fail(line, pre + o + ": " + err);
+      ProblemValue pv;
+      pv.line = line;
+      pv.where = pre + "." + o;
+      const std::string err = typed(o, v, pv);
+      if (!err.empty()) fail(line, pre + ": " + o + ": " + err);
+      own[o] = pv;
     }
-    out.push_back(p);
+    p.options = merged({}, own);
+    out.push_back(std::move(p));
   }
-  if (names.empty()) throw ProblemFileError(path + ": file is empty (expected a header line)");
-  if (out.empty()) throw ProblemFileError(path + ": no problems after the header");
+  if (names.empty()) throw FileError(IoFailure::syntax_error, "", path + ": file is empty (expected a header line)");
+  if (out.empty()) throw FileError(IoFailure::invalid, "", path + ": no problems after the header");
   return out;
+}
+
+// An option value as the writers print it.
+std::string text_of(const ProblemValue& v) {
+  switch (v.type) {
+    case ProblemValueType::number: return g17(v.number);
+    case ProblemValueType::integer: return std::to_string(static_cast<long>(v.number));
+    case ProblemValueType::boolean: return v.number != 0 ? "true" : "false";
+    case ProblemValueType::name: return v.text;
+  }
+  return v.text;
 }
 
 }  // namespace
 
-std::vector<BatchProblem> load_problems(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".csv") return load_csv(path);
-  if (ext != ".yaml" && ext != ".yml")
-    throw ProblemFileError(path + ": unknown extension '" + ext + "': expected .yaml, .yml or .csv");
-  ProblemYaml reader(path);
-  const YAML::Node doc = reader.load_single_document("a problem file");
-  try {
-    return reader.load(doc);
-  } catch (const YAML::Exception& e) {
-    reader.fail_at(e.mark, "", e.msg);
-  }
+Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::string& path) {
+  return catching<std::vector<ProblemRecord>>([&] {
+    const std::string ext = extension_of(path);
+    if (ext == ".csv") return load_csv(path);
+    if (ext != ".yaml" && ext != ".yml")
+      throw FileError(IoFailure::syntax_error, "", path + ": unknown extension '" + ext + "': expected .yaml, .yml or .csv");
+    ProblemYaml reader(path);
+    const YAML::Node doc = reader.load_single_document("a problem file");
+    try {
+      return reader.load(doc);
+    } catch (const YAML::Exception& e) {
+      reader.fail_at(e.mark, "", e.msg);
+    }
+  });
 }
 
-void write_problems_yaml(std::ostream& os, const std::vector<BatchProblem>& problems, const std::string& comment) {
-  YAML::Emitter e;
-  if (!comment.empty()) e << YAML::Comment(comment);
-  e << YAML::BeginMap;
-  e << YAML::Key << "format" << YAML::Value << "fivebar-problems";
-  e << YAML::Key << "problems" << YAML::Value << YAML::BeginSeq;
-  for (const BatchProblem& p : problems) {
-    const PlanRequest& r = p.request;
-    e << YAML::BeginMap;
-    e << YAML::Key << "id" << YAML::Value << p.id;
-    key_vec(e, "start", r.start);
-    if (p.singular_auto) e << YAML::Key << "singular" << YAML::Value << "auto";
-    else key_vec(e, "singular", r.singular);
-    key_vec(e, "end", r.end);
-    key_num(e, "t_cross", r.t_cross);
-    key_num(e, "duration", r.duration);
-    e << YAML::EndMap;
+void write_problems_yaml(std::ostream& os, const std::vector<ProblemRecord>& problems, const std::string& comment) {
+  YamlOut y;
+  if (!comment.empty()) y.comment(comment);
+  y.begin_map();
+  y.key("format").value("fivebar-problems");
+  y.key("problems").begin_seq();
+  for (const ProblemRecord& p : problems) {
+    y.begin_map();
+    y.key("id").value(p.id);
+    y.vec("start", p.start);
+    if (p.singular_auto) y.key("singular").value("auto");
+    else y.vec("singular", p.singular);
+    y.vec("end", p.end);
+    for (const auto& [k, v] : p.options) {
+      y.key(k);
+      switch (v.type) {
+        case ProblemValueType::number: y.number(v.number); break;
+        case ProblemValueType::integer: y.value(static_cast<long>(v.number)); break;
+        case ProblemValueType::boolean: y.value(v.number != 0); break;
+        case ProblemValueType::name: y.value(v.text); break;
+      }
+    }
+    y.end_map();
   }
-  e << YAML::EndSeq << YAML::EndMap;
-  os << e.c_str() << '\n';
+  y.end_seq().end_map();
+  os << y.str() << '\n';
 }
 
-void write_problems_csv(std::ostream& os, const std::vector<BatchProblem>& problems) {
-  os << "id,start_x,start_y,singular_x,singular_y,end_x,end_y,t_cross,duration\n";
-  for (const BatchProblem& p : problems) {
-    const PlanRequest& r = p.request;
-    os << p.id << ',' << g17(r.start.x()) << ',' << g17(r.start.y()) << ','
-       << (p.singular_auto ? "auto" : g17(r.singular.x())) << ',' << (p.singular_auto ? "auto" : g17(r.singular.y()))
-       << ',' << g17(r.end.x()) << ',' << g17(r.end.y()) << ',' << g17(r.t_cross) << ',' << g17(r.duration) << '\n';
+void write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& problems) {
+  std::vector<std::string> keys;
+  for (const ProblemKey& k : kProblemKeys)
+    for (const ProblemRecord& p : problems)
+      if (p.option(k.key)) {
+        keys.emplace_back(k.key);
+        break;
+      }
+  os << "id,start_x,start_y,singular_x,singular_y,end_x,end_y";
+  for (const std::string& k : keys) os << ',' << k;
+  os << '\n';
+  for (const ProblemRecord& p : problems) {
+    os << p.id << ',' << g17(p.start.x()) << ',' << g17(p.start.y()) << ','
+       << (p.singular_auto ? "auto" : g17(p.singular.x())) << ',' << (p.singular_auto ? "auto" : g17(p.singular.y()))
+       << ',' << g17(p.end.x()) << ',' << g17(p.end.y());
+    for (const std::string& k : keys) {
+      os << ',';
+      if (const ProblemValue* v = p.option(k)) os << text_of(*v);
+    }
+    os << '\n';
   }
 }
 

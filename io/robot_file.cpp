@@ -1,4 +1,5 @@
 #include <fivebar/io/robot_file.hpp>
+
 #include "io/yaml_read.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -37,11 +38,9 @@ std::string num(double x) {
 
 enum class Bound { kPositive, kNonNegative, kAboveOne };
 
-[[noreturn]] void raise_robot_error(const std::string& m) { throw RobotFileError(m); }
-
 class Loader : public YamlReader {
  public:
-  explicit Loader(std::string path) : YamlReader(std::move(path), raise_robot_error) {}
+  explicit Loader(std::string path) : YamlReader(std::move(path)) {}
 
   Robot load(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
@@ -169,18 +168,21 @@ class Loader : public YamlReader {
 
 }  // namespace
 
-Robot load_robot(const std::string& path) {
-  Loader loader(path);
-  const YAML::Node doc = loader.load_single_document("a robot file");
-  try {
-    return loader.load(doc);
-  } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway
-    loader.fail_at(e.mark, "", e.msg);
-  }
+Result<Robot, IoFailure> load_robot(const std::string& path) {
+  return catching<Robot>([&] {
+    Loader loader(path);
+    const YAML::Node doc = loader.load_single_document("a robot file");
+    try {
+      return loader.load(doc);
+    } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway
+      loader.fail_at(e.mark, "", e.msg);
+    }
+  });
 }
 
-std::string find_data_file(const std::string& name) {
-  if (name.empty()) throw RobotFileError("find_data_file: empty file name");
+Result<std::string, IoFailure> find_data_file(const std::string& name) {
+  using R = Result<std::string, IoFailure>;
+  if (name.empty()) return R::failure(IoFailure::cannot_open, "", "find_data_file: empty file name");
   std::vector<fs::path> dirs;
   if (const char* env = std::getenv("FIVEBAR_DATA_DIR"); env != nullptr && *env != '\0')
     dirs.emplace_back(env);
@@ -197,14 +199,14 @@ std::string find_data_file(const std::string& name) {
   std::string tried;
   for (const fs::path& d : dirs) {
     const fs::path p = (d / name).lexically_normal();
-    if (fs::is_regular_file(p, ec)) return p.string();
+    if (fs::is_regular_file(p, ec)) return R::success(p.string());
     tried += (tried.empty() ? "" : ", ") + p.string();
   }
-  throw RobotFileError("cannot find data file '" + name + "'; looked for " +
-                       (tried.empty() ? std::string("nothing") : tried) +
-                       " (set FIVEBAR_DATA_DIR to the directory holding it)");
+  return R::failure(IoFailure::cannot_open, "",
+                    "cannot find data file '" + name + "'; looked for " + (tried.empty() ? std::string("nothing") : tried) +
+                        " (set FIVEBAR_DATA_DIR to the directory holding it)");
 }
 
-std::string default_robot_path() { return find_data_file("fivebar_ifma.yaml"); }
+Result<std::string, IoFailure> default_robot_path() { return find_data_file("fivebar_ifma.yaml"); }
 
 }  // namespace fivebar::io

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <limits>
 
 namespace fivebar::io {
@@ -67,6 +68,18 @@ std::string csv_field(std::string_view s) {
     q += c;
   }
   return q + "\"";
+}
+
+std::string g17(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+  return std::string(buf, r.ptr);
+}
+
+std::string yaml_number(double x) {
+  if (std::isnan(x)) return ".nan";
+  if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
+  return g17(x);
 }
 
 }  // namespace fivebar::io

@@ -1,4 +1,4 @@
-// Small text helpers shared by the CSV readers and writers in io/.
+// io-private: small text helpers shared by the readers and writers (and the batch runner).
 #pragma once
 
 #include <string>
@@ -21,5 +21,9 @@ Parse parse_number(std::string_view s, double& out);
 std::vector<std::string_view> split(std::string_view line);
 // A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
 std::string csv_field(std::string_view s);
+// %.17g, independent of the C and C++ locales: doubles round-trip bit-exactly.
+std::string g17(double x);
+// g17, with the YAML 1.2 spellings .nan, .inf, -.inf for non-finite values.
+std::string yaml_number(double x);
 
 }  // namespace fivebar::io

@@ -1,9 +1,11 @@
 #include <fivebar/io/trajectory_file.hpp>
-#include "io/text.hpp"
-#include "io/yaml_emit.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include <fivebar/io/path.hpp>
+
+#include "io/file_error.hpp"
+#include "io/text.hpp"
+#include "io/yaml_out_access.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -94,10 +96,10 @@ class Reporter {
  public:
   explicit Reporter(std::string path) : path_(std::move(path)) {}
   // "<path>:<line>: <reason>"; line <= 0 leaves ":<line>" out.
-  [[noreturn]] void fail(int line, const std::string& reason) const {
+  [[noreturn]] void fail(int line, const std::string& reason, IoFailure kind = IoFailure::invalid) const {
     std::string msg = path_;
     if (line > 0) msg += ":" + std::to_string(line);
-    throw TrajectoryFileError(msg + ": " + reason);
+    throw FileError(kind, "", msg + ": " + reason);
   }
   [[noreturn]] void fail(const YAML::Node& at, const std::string& reason) const {
     fail(line_of(at), reason);
@@ -202,7 +204,7 @@ void check_count(const std::vector<Sample>& samples, const Reporter& r, int line
 // ---------------------------------------------------------------------------------------------
 // CSV
 
-LoadedTrajectory read_csv(const std::string& text, const Reporter& r) {
+RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
   std::string_view all(text);
   if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);  // UTF-8 byte order mark
   std::vector<std::string_view> lines;
@@ -215,21 +217,23 @@ LoadedTrajectory read_csv(const std::string& text, const Reporter& r) {
     pos = nl + 1;
   }
   while (!lines.empty() && blank(lines.back())) lines.pop_back();  // trailing blank lines
-  if (lines.empty()) r.fail(0, std::string("file is empty: expected a header line (") + kCsvColumns + ")");
+  if (lines.empty())
+    r.fail(0, std::string("file is empty: expected a header line (") + kCsvColumns + ")", IoFailure::syntax_error);
 
   // Header (line 1).
   if (blank(lines[0]))
-    r.fail(1, std::string("missing header: the first line is empty, expected column names (") + kCsvColumns + ")");
+    r.fail(1, std::string("missing header: the first line is empty, expected column names (") + kCsvColumns + ")",
+           IoFailure::syntax_error);
   const std::vector<std::string_view> head = split(lines[0]);
   double probe = 0.0;
   if (parse_number(head[0], probe) == Parse::ok)
-    r.fail(1, "missing header: the first line holds numbers, expected column names (" + std::string(kCsvColumns) +
-                  ")");
+    r.fail(1, "missing header: the first line holds numbers, expected column names (" + std::string(kCsvColumns) + ")",
+           IoFailure::syntax_error);
   std::vector<std::string> names;
   for (std::string_view h : head) names.emplace_back(trim(h));
   const Layout l = make_layout(names, r, 1);
 
-  LoadedTrajectory out;
+  RecordedTrajectory out;
   out.has_joint_columns = l.joints;
   out.has_torque_columns = l.torques;
   out.samples.reserve(lines.size() - 1);
@@ -256,7 +260,7 @@ class YamlReader {
  public:
   explicit YamlReader(const Reporter& r) : r_(r) {}
 
-  LoadedTrajectory read(const YAML::Node& root) {
+  RecordedTrajectory read(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) r_.fail(0, "file is empty");
     if (!root.IsMap()) r_.fail(root, "expected a map with keys format, version, columns, samples, ...");
     const YAML::Node format = require(root, "", "format");
@@ -265,7 +269,7 @@ class YamlReader {
     const YAML::Node version = require(root, "", "version");
     if (!version.IsScalar()) r_.fail(version, "version: expected a string, got " + describe(version));
 
-    LoadedTrajectory out;
+    RecordedTrajectory out;
     // Columns.
     const YAML::Node columns = require(root, "", "columns");
     if (!columns.IsSequence()) r_.fail(columns, "columns: expected a sequence of column names, got " + describe(columns));
@@ -307,19 +311,30 @@ class YamlReader {
     }
     check_count(out.samples, r_, Reporter::line_of(samples));
 
-    // Optional blocks.
-    if (const YAML::Node p = optional_map(root, "polynomial"); p.IsDefined()) {
-      out.poly = polynomial(p);
-      out.has_polynomial = true;
-      out.t_cross = out.poly.ts;
+    // Optional blocks: the working mode, and the exact trajectory with its crossing.
+    if (const YAML::Node rb = optional_map(root, "robot"); rb.IsDefined() && rb["working_mode"].IsDefined()) {
+      const YAML::Node m = rb["working_mode"];
+      const std::optional<WorkingMode> mode = plain(m) ? parse_working_mode(m.Scalar()) : std::nullopt;
+      if (!mode)
+        r_.fail(m, "robot.working_mode: expected one of elbows-out, elbows-in, +-, -+, ++, --, got " + describe(m));
+      out.working_mode = mode;
     }
+    Crossing crossing;
+    bool has_crossing = false;
     if (const YAML::Node rq = optional_map(root, "request"); rq.IsDefined() && rq["t_cross"].IsDefined())
-      out.t_cross = finite(rq["t_cross"], "request.t_cross");
+      crossing.time = finite(rq["t_cross"], "request.t_cross"), has_crossing = true;
     if (const YAML::Node c = optional_map(root, "crossing"); c.IsDefined()) {
-      out.t_cross = finite(require(c, "crossing", "time"), "crossing.time");
-      out.start_assembly = assembly(require(c, "crossing", "start_assembly"), "crossing.start_assembly");
-      out.end_assembly = assembly(require(c, "crossing", "end_assembly"), "crossing.end_assembly");
+      crossing.time = finite(require(c, "crossing", "time"), "crossing.time"), has_crossing = true;
+      crossing.start_assembly = assembly(require(c, "crossing", "start_assembly"), "crossing.start_assembly");
+      crossing.end_assembly = assembly(require(c, "crossing", "end_assembly"), "crossing.end_assembly");
+      if (const YAML::Node nd = c["null_direction"]; nd.IsDefined()) {
+        if (!nd.IsSequence() || nd.size() != 2)
+          r_.fail(nd, "crossing.null_direction: expected [x, y], got " + describe(nd));
+        crossing.null_direction = Vec2(finite(nd[0], "crossing.null_direction[0]"), finite(nd[1], "crossing.null_direction[1]"));
+      }
     }
+    if (has_crossing) out.crossing = crossing;
+    if (const YAML::Node p = optional_map(root, "polynomial"); p.IsDefined()) out.polynomial = polynomial(p);
     return out;
   }
 
@@ -397,41 +412,22 @@ class YamlReader {
   const Reporter& r_;
 };
 
-LoadedTrajectory read_yaml(const std::string& text, const Reporter& r) {
+RecordedTrajectory read_yaml(const std::string& text, const Reporter& r) {
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
-    r.fail(e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg + col);
+    r.fail(e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg + col, IoFailure::syntax_error);
   }
   if (docs.size() > 1)
-    r.fail(docs[1], "expected one YAML document, found " + std::to_string(docs.size()));
+    r.fail(Reporter::line_of(docs[1]), "expected one YAML document, found " + std::to_string(docs.size()),
+           IoFailure::syntax_error);
   try {
     return YamlReader(r).read(docs.empty() ? YAML::Node() : docs[0]);
   } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway
     r.fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
   }
-}
-
-// ---------------------------------------------------------------------------------------------
-// YAML writing helpers
-
-void key_coeffs(YAML::Emitter& e, const char* key, const Coeffs& c) {
-  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (Eigen::Index k = 0; k < c.size(); ++k) e << yaml_number(c[k]);
-  e << YAML::EndSeq;
-}
-
-const char* criterion_name(Criterion c) { return c == Criterion::reciprocal ? "reciprocal" : "wp-zero"; }
-
-// fsync of a path opened read-only (works for files and, on Linux, directories).
-bool sync_path(const std::string& p) {
-  const int fd = ::open(p.c_str(), O_RDONLY);
-  if (fd < 0) return false;
-  const bool ok = ::fsync(fd) == 0;
-  ::close(fd);
-  return ok;
 }
 
 }  // namespace
@@ -455,63 +451,41 @@ void write_csv(std::ostream& os, const std::vector<Sample>& samples) {
   }
 }
 
-void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<Sample>& samples) {
-  write_yaml(os, meta, samples, std::string());
+std::optional<TrajectoryFormat> trajectory_format_of(const std::string& path) {
+  const std::string ext = extension_of(path);
+  if (ext == ".csv") return TrajectoryFormat::csv;
+  if (ext == ".yaml" || ext == ".yml") return TrajectoryFormat::yaml;
+  return std::nullopt;
 }
 
-void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<Sample>& samples,
-                const std::string& extra_yaml) {
-  const Robot& rb = meta.robot;
-  const Plan& p = meta.plan;
-  const PlanRequest& rq = p.request;
+void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajectory& traj,
+                const std::vector<Sample>& samples, const YamlBlocks& blocks) {
+  const CrossingPolynomial& poly = traj.poly;
   YAML::Emitter e;
-  e << YAML::BeginMap;
-  e << YAML::Key << "format" << YAML::Value << "fivebar-trajectory";
-  e << YAML::Key << "version" << YAML::Value << meta.version;
+  YamlOut y = YamlOutAccess::wrap(e);
+  y.begin_map();
+  y.key("format").value("fivebar-trajectory");
+  y.key("version").value(meta.version);
+  y.robot("robot", meta.robot_file, meta.robot);
+  if (blocks) blocks(y, YamlSlot::after_robot);
 
-  emit_robot(e, "robot", meta.robot_file, rb);
-
-  e << YAML::Key << "request" << YAML::Value << YAML::BeginMap;
-  key_vec(e, "start", rq.start);
-  key_vec(e, "singular", rq.singular);
-  key_num(e, "singular_snapped_by", p.snapped_by);
-  key_vec(e, "end", rq.end);
-  key_num(e, "t_cross", rq.t_cross);
-  key_num(e, "duration", rq.duration);
-  e << YAML::Key << "criterion" << YAML::Value << criterion_name(rq.criterion);
-  e << YAML::Key << "vanish" << YAML::Value << rq.vanish;
-  e << YAML::Key << "degree" << YAML::Value << rq.degree;
-  e << YAML::Key << "rest_acceleration" << YAML::Value << rq.rest_acceleration;
-  e << YAML::EndMap;
-
-  e << YAML::Key << "polynomial" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "form" << YAML::Value << YAML::DoubleQuoted << "x(t) = sum_k c_k ((t - ts)/T)^k";
-  key_num(e, "ts", p.poly.ts);
-  key_num(e, "T", p.poly.tscale);
-  key_num(e, "tf", p.poly.tf);
-  key_coeffs(e, "x", p.poly.cx);
-  key_coeffs(e, "y", p.poly.cy);
-  e << YAML::EndMap;
-
-  e << YAML::Key << "crossing" << YAML::Value << YAML::BeginMap;
-  key_num(e, "time", rq.t_cross);
-  key_vec(e, "null_direction", p.null_direction);
-  e << YAML::Key << "start_assembly" << YAML::Value << p.start_assembly;
-  e << YAML::Key << "end_assembly" << YAML::Value << p.end_assembly;
-  e << YAML::EndMap;
-
-  e << YAML::Key << "check" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "crossings" << YAML::Value << p.check.crossings;
-  key_num(e, "crossing_time", p.check.crossing_time);
-  key_num(e, "min_margin", p.check.min_margin);
-  key_num(e, "max_cond_b", p.check.max_cond_b);
-  key_num(e, "time_reduced", p.check.time_reduced);
-  e << YAML::EndMap;
-
-  if (!extra_yaml.empty()) {
-    const YAML::Node extra = YAML::Load(extra_yaml);
-    for (const auto& kv : extra) e << YAML::Key << kv.first << YAML::Value << kv.second;
+  y.key("polynomial").begin_map();
+  y.key("form").quoted("x(t) = sum_k c_k ((t - ts)/T)^k");
+  y.num("ts", poly.ts).num("T", poly.tscale).num("tf", poly.tf);
+  for (const auto& [name, c] : {std::pair<const char*, const Coeffs*>{"x", &poly.cx}, {"y", &poly.cy}}) {
+    y.key(name).begin_seq(YamlOut::Style::flow);
+    for (Eigen::Index k = 0; k < c->size(); ++k) y.number((*c)[k]);
+    y.end_seq();
   }
+  y.end_map();
+
+  y.key("crossing").begin_map();
+  y.num("time", traj.crossing.time);
+  y.vec("null_direction", traj.crossing.null_direction);
+  y.key("start_assembly").value(traj.crossing.start_assembly);
+  y.key("end_assembly").value(traj.crossing.end_assembly);
+  y.end_map();
+  if (blocks) blocks(y, YamlSlot::after_crossing);
 
   double peak[4] = {0, 0, 0, 0};
   for (const Sample& s : samples) {
@@ -520,93 +494,48 @@ void write_yaml(std::ostream& os, const TrajectoryMeta& meta, const std::vector<
     peak[2] = std::max(peak[2], std::abs(s.qd.x()));
     peak[3] = std::max(peak[3], std::abs(s.qd.y()));
   }
-  e << YAML::Key << "peaks" << YAML::Value << YAML::BeginMap;
-  key_num(e, "tau1", peak[0]);
-  key_num(e, "tau2", peak[1]);
-  key_num(e, "q1d", peak[2]);
-  key_num(e, "q2d", peak[3]);
-  e << YAML::EndMap;
+  y.key("peaks").begin_map();
+  y.num("tau1", peak[0]).num("tau2", peak[1]).num("q1d", peak[2]).num("q2d", peak[3]);
+  y.end_map();
 
-  e << YAML::Key << "columns" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (const char* n : kNames) e << n;
-  e << YAML::EndSeq;
+  y.key("columns").begin_seq(YamlOut::Style::flow);
+  for (const char* n : kNames) y.value(n);
+  y.end_seq();
 
-  e << YAML::Key << "samples" << YAML::Value << YAML::BeginSeq;
+  y.key("samples").begin_seq();
   for (const Sample& s : samples) {
-    e << YAML::Flow << YAML::BeginSeq;
-    for (int col = 0; col < kModel; ++col) e << yaml_number(value(s, col));
-    e << s.model << YAML::EndSeq;
+    y.begin_seq(YamlOut::Style::flow);
+    for (int col = 0; col < kModel; ++col) y.number(value(s, col));
+    y.value(s.model).end_seq();
   }
-  e << YAML::EndSeq;
-  e << YAML::EndMap;
-  if (!e.good()) throw TrajectoryFileError("write_yaml: YAML emitter error: " + e.GetLastError());
+  y.end_seq();
+  y.end_map();
+  if (!y.good()) {
+    os.setstate(std::ios::badbit);
+    return;
+  }
   os << e.c_str() << '\n';
 }
 
-LoadedTrajectory read_trajectory(const std::string& path) {
-  const Reporter r(path);
-  std::string ext = fs::path(path).extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  const bool csv = ext == ".csv", yaml = ext == ".yaml" || ext == ".yml";
-  if (!csv && !yaml)
-    r.fail(0, "unknown extension " + (ext.empty() ? std::string("(none)") : show(ext)) +
-                  ": expected .csv, .yaml or .yml");
-
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) r.fail(0, "is a directory, not a trajectory file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) r.fail(0, std::string("cannot open file: ") + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) r.fail(0, std::string("cannot read file: ") + std::strerror(errno));
-  const std::string text = ss.str();
-  return csv ? read_csv(text, r) : read_yaml(text, r);
-}
-
-void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer, bool durable) {
-  if (path.empty()) throw TrajectoryFileError("write_file_atomic: empty path");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-  if (!os) {
-    const int err = errno;
-    throw TrajectoryFileError(path + ": cannot create temporary file '" + tmp + "': " + std::strerror(err) +
-                              " (is the directory there and writable?)");
-  }
-  auto discard = [&] {
-    if (os.is_open()) os.close();
-    std::remove(tmp.c_str());
-  };
-  try {
-    writer(os);
-  } catch (...) {
-    discard();
-    throw;
-  }
-  errno = 0;
-  os.flush();
-  const bool written = static_cast<bool>(os);
-  os.close();
-  if (!written || os.fail()) {
-    const int err = errno;
-    discard();
-    throw TrajectoryFileError(path + ": writing temporary file '" + tmp + "' failed: " +
-                              (err != 0 ? std::strerror(err) : "the stream reported an error"));
-  }
-  if (durable && !sync_path(tmp)) {
-    const int err = errno;
-    discard();
-    throw TrajectoryFileError(path + ": flushing temporary file '" + tmp + "' to disk failed: " +
-                              std::strerror(err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    discard();
-    throw TrajectoryFileError(path + ": cannot replace with temporary file '" + tmp + "': " + std::strerror(err));
-  }
-  // Make the rename itself durable; failing here leaves a complete file, so it is not an error.
-  if (!durable) return;
-  std::string dir = fs::path(path).parent_path().string();
-  sync_path(dir.empty() ? std::string(".") : dir);
+Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path) {
+  return catching<RecordedTrajectory>([&] {
+    const Reporter r(path);
+    const std::optional<TrajectoryFormat> format = trajectory_format_of(path);
+    if (!format) {
+      const std::string ext = extension_of(path);
+      r.fail(0, "unknown extension " + (ext.empty() ? std::string("(none)") : show(ext)) + ": expected .csv, .yaml or .yml",
+             IoFailure::syntax_error);
+    }
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) r.fail(0, "is a directory, not a trajectory file", IoFailure::cannot_open);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) r.fail(0, std::string("cannot open file: ") + std::strerror(errno), IoFailure::cannot_open);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) r.fail(0, std::string("cannot read file: ") + std::strerror(errno), IoFailure::cannot_open);
+    const std::string text = ss.str();
+    return *format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(text, r);
+  });
 }
 
 }  // namespace fivebar::io

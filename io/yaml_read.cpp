@@ -44,13 +44,12 @@ bool is_yaml_special(std::string s) {
   return false;
 }
 
-void YamlReader::fail_at(const YAML::Mark& m, const std::string& key, const std::string& reason) const {
+void YamlReader::fail_at(const YAML::Mark& m, const std::string& key, const std::string& reason, IoFailure kind) const {
   std::string msg = path_;
   if (!m.is_null()) msg += ":" + std::to_string(m.line + 1);
   msg += ": ";
   if (!key.empty()) msg += key + ": ";
-  raise_(msg + reason);
-  std::abort();  // raise_ throws
+  throw FileError(kind, key, msg + reason);
 }
 
 void YamlReader::check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const {
@@ -97,17 +96,19 @@ std::string YamlReader::string(const YAML::Node& n, const std::string& key) cons
 YAML::Node YamlReader::load_single_document(const char* what) const {
   const YAML::Mark none = YAML::Mark::null_mark();
   std::error_code ec;
-  if (std::filesystem::is_directory(path_, ec)) fail_at(none, "", std::string("is a directory, not ") + what);
+  if (std::filesystem::is_directory(path_, ec))
+    fail_at(none, "", std::string("is a directory, not ") + what, IoFailure::cannot_open);
   std::ifstream in(path_);
-  if (!in) fail_at(none, "", std::string("cannot open file: ") + std::strerror(errno));
+  if (!in) fail_at(none, "", std::string("cannot open file: ") + std::strerror(errno), IoFailure::cannot_open);
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(in);
   } catch (const YAML::Exception& e) {
     const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
-    fail_at(e.mark, "", "YAML syntax error: " + e.msg + col);
+    fail_at(e.mark, "", "YAML syntax error: " + e.msg + col, IoFailure::syntax_error);
   }
-  if (docs.size() > 1) fail_at(docs[1].Mark(), "", "expected one YAML document, found " + std::to_string(docs.size()));
+  if (docs.size() > 1)
+    fail_at(docs[1].Mark(), "", "expected one YAML document, found " + std::to_string(docs.size()), IoFailure::syntax_error);
   return docs.empty() ? YAML::Node() : docs[0];
 }
 

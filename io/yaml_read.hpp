@@ -1,5 +1,5 @@
-// Strict reading of YAML files shared by the loaders in io/ (robot files, problem files): every
-// failure throws with "<path>:<line>: <dotted.key>: <reason>".
+// io-private: strict reading of YAML files shared by the loaders (robot files, problem files):
+// every failure throws FileError with "<path>:<line>: <dotted.key>: <reason>".
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -7,6 +7,8 @@
 #include <initializer_list>
 #include <string>
 #include <vector>
+
+#include "io/file_error.hpp"
 
 namespace fivebar::io {
 
@@ -21,10 +23,10 @@ inline std::string dotted(const std::string& prefix, const std::string& key) {
 class YamlReader {
  public:
   using Keys = std::initializer_list<const char*>;
-  using Raise = void (*)(const std::string& message);  // throws the loader's error type
-  YamlReader(std::string path, Raise raise) : path_(std::move(path)), raise_(raise) {}
+  explicit YamlReader(std::string path) : path_(std::move(path)) {}
 
-  [[noreturn]] void fail_at(const YAML::Mark& m, const std::string& key, const std::string& reason) const;
+  [[noreturn]] void fail_at(const YAML::Mark& m, const std::string& key, const std::string& reason,
+                            IoFailure kind = IoFailure::invalid) const;
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& reason) const {
     fail_at(at.Mark(), key, reason);
   }
@@ -41,7 +43,6 @@ class YamlReader {
 
  private:
   std::string path_;
-  Raise raise_;
 };
 
 }  // namespace fivebar::io

@@ -84,18 +84,18 @@ int AspectMap::at(const Vec2& p) const {
   return at(static_cast<int>(fi), static_cast<int>(fj));
 }
 
-Result<Workspace> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt) {
-  using R = Result<Workspace>;
+Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt) {
+  using R = Result<Workspace, WorkspaceFailure>;
   if (!(opt.resolution > 0) || !std::isfinite(opt.resolution))
-    return R::failure(Status::bad_input, "--resolution", std::to_string(opt.resolution) + " m must be a positive number");
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::resolution", std::to_string(opt.resolution) + " m must be a positive number");
   if (opt.refine < 1 || opt.refine > 64)
-    return R::failure(Status::bad_input, "--refine", std::to_string(opt.refine) + " must be in 1..64");
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::refine", std::to_string(opt.refine) + " must be in 1..64");
   if (!(opt.max_cond_b >= 1.0))
-    return R::failure(Status::bad_input, "max_cond_b", std::to_string(opt.max_cond_b) + " must be at least 1");
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::max_cond_b", std::to_string(opt.max_cond_b) + " must be at least 1");
   if (opt.min_cells < 1 || opt.merge_radius < 0 || opt.merge_radius > 256)
-    return R::failure(Status::bad_input, "min_cells", "min_cells must be at least 1 and merge_radius in 0..256");
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::min_cells", "min_cells must be at least 1 and merge_radius in 0..256");
   if (opt.locus_samples < 16 || opt.type1_samples < 16)
-    return R::failure(Status::bad_input, "samples", "locus and Type 1 samples must be at least 16");
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::locus_samples", "locus and Type 1 samples must be at least 16");
 
   Workspace ws;
   ws.mode = mode;
@@ -108,10 +108,10 @@ Result<Workspace> analyze_workspace(const Geometry& g, WorkingMode mode, const W
   // Grid over the bounding box of disc(A, out1) ∩ disc(E, out2), one empty cell of margin.
   const double x_lo = std::max(pa.x() - out1, pe.x() - out2), x_hi = std::min(pa.x() + out1, pe.x() + out2);
   const double y_hi = std::min(out1, out2);
-  if (!(x_lo < x_hi)) return R::failure(Status::bad_input, "geometry", "the two legs' reachable discs do not overlap");
+  if (!(x_lo < x_hi)) return R::failure(WorkspaceFailure::bad_input, "Robot::geometry", "the two legs' reachable discs do not overlap");
   const double cells_x = std::ceil((x_hi - x_lo) / h) + 2, cells_y = std::ceil(2 * y_hi / h) + 2;
   if (cells_x * cells_y > 5e7)
-    return R::failure(Status::bad_input, "--resolution",
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::resolution",
                       std::to_string(h) + " m gives " + std::to_string(cells_x * cells_y) + " cells (limit 5e7)");
   AspectMap& map = ws.map;
   map.h = h;

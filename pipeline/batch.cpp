@@ -16,14 +16,11 @@
 
 #include <unistd.h>
 
-#include <fivebar/report/optimization_yaml.hpp>
-#include "io/text.hpp"
-#include <fivebar/io/trajectory_file.hpp>
-#include "io/yaml_emit.hpp"
+#include <fivebar/io/atomic_file.hpp>
 #include <fivebar/planner/generate.hpp>
-#include <fivebar/problems/optimize.hpp>
+#include "io/text.hpp"
 
-namespace fivebar {
+namespace fivebar::pipeline {
 
 namespace fs = std::filesystem;
 
@@ -49,16 +46,18 @@ std::string hex(std::uint64_t h) {
 
 // FNV-1a over everything a problem's outputs depend on: a resumed run reuses a row only if its
 // problem, options and robot are unchanged.
-std::string fingerprint(const Robot& r, const io::BatchProblem& p, const BatchOptions& o, double rate) {
+std::string fingerprint(const Robot& r, const BatchProblem& p, const BatchOptions& o, double rate) {
   std::ostringstream s;
   const PlanRequest& q = p.request;
+  const PlanOptions& po = p.plan_options;
+  const problems::OptimizeOptions& oo = p.optimize_options;
   s << p.id << '|' << io::g17(q.start.x()) << ',' << io::g17(q.start.y()) << ',' << io::g17(q.singular.x()) << ','
     << io::g17(q.singular.y()) << ',' << io::g17(q.end.x()) << ',' << io::g17(q.end.y()) << '|' << io::g17(q.t_cross)
     << ',' << io::g17(q.duration) << ',' << static_cast<int>(q.criterion) << ',' << q.vanish << ',' << q.degree << ','
-    << q.rest_acceleration << ',' << q.snap << ',' << io::g17(q.locus_tolerance) << ',' << io::g17(q.grid_rate) << ','
-    << p.singular_auto << ',' << io::g17(rate) << ',' << p.optimize << ',' << p.solver << ','
-    << io::g17(p.torque_limit) << ',' << p.free_ts << ',' << p.max_iter << '|' << o.format << ',' << o.simulate << ',' << o.trials << ','
-    << o.seed << '|' << r.name;
+    << q.rest_acceleration << ',' << po.snap << ',' << io::g17(po.locus_tolerance) << ',' << io::g17(po.grid_rate) << ','
+    << p.singular_auto << ',' << io::g17(rate) << ',' << (p.optimize ? to_string(oo.objective) : "") << ','
+    << to_string(oo.solver) << ',' << io::g17(oo.torque_limit.value_or(-1.0)) << ',' << oo.free_ts << ','
+    << oo.max_iter << '|' << o.format << ',' << o.simulate << ',' << o.trials << ',' << o.seed << '|' << r.name;
   const Geometry& g = r.geometry;
   const DynamicParams& d = r.dynamics;
   const ControlParams& c = r.control;
@@ -101,13 +100,13 @@ std::string content_id(const fs::path& p) {
   return read_file(p, text) ? content_id_of(text) : "-";
 }
 
-struct Outcome {
+struct Row {
   std::string row;      // summary line without '\n'
   bool ok = false;
   std::string content = "-";  // content_id of the trajectory file written, "-" if none
 };
 
-std::string row_of(const io::BatchProblem& p, const PlanRequest& solved, const std::string& status,
+std::string row_of(const BatchProblem& p, const PlanRequest& solved, const std::string& status,
                    const std::string& message, const std::string& peaks, const std::string& verdict,
                    const std::string& rate, const std::string& file, const std::string& objective = "",
                    const std::string& solver_status = "") {
@@ -121,76 +120,58 @@ std::string row_of(const io::BatchProblem& p, const PlanRequest& solved, const s
   return r;
 }
 
-Outcome solve(const Robot& robot, const std::string& robot_file, const io::BatchProblem& p, const BatchOptions& o) {
-  Outcome out;
-  if (p.singular_auto && p.optimize.empty())
+// A problem's failure as it reads in the summary: the problem-file key at fault, then the reason.
+std::string message_of(const Error<Failure>& e) {
+  return with_problem_keys((e.field.empty() ? "" : problem_key_of(e.field) + ": ") + e.message);
+}
+
+Row solve(const Robot& robot, const std::string& robot_file, const BatchProblem& p, const BatchOptions& o) {
+  Row out;
+  if (p.singular_auto && !p.optimize)
     return {row_of(p, p.request, "bad_input", "singular: auto needs an optimize objective (torque, peak or time)", ",", "",
                    "", ""),
             false};
-  Result<Plan> res;
-  std::string objective, solver_status, yaml_block;
-  if (!p.optimize.empty()) {
-    problems::OptimizeOptions oo;
-    oo.objective = p.optimize == "peak" ? problems::Objective::peak
-                   : p.optimize == "time" ? problems::Objective::time
-                                          : problems::Objective::torque;
-    oo.solver = p.solver == "nlopt" ? problems::Solver::nlopt : problems::Solver::ipopt;
-    oo.degree = p.request.degree;
-    oo.free_ts = p.free_ts;
-    oo.singular_auto = p.singular_auto;
-    oo.torque_limit = p.torque_limit;
-    oo.max_iter = p.max_iter;
-    const problems::OptimizeResult opt = problems::optimize(robot, p.request, oo);
-    solver_status = opt.summary.status;
-    if (opt.outcome == problems::OptimizeResult::Outcome::bad_input)
-      return {row_of(p, p.request, "bad_input", opt.error.input + ": " + opt.error.message, ",", "", "", ""), false};
-    if (!opt.ok())
-      return {row_of(p, p.request, "solver_failed", opt.summary.message + (opt.summary.most_violated.empty() ? "" : "; most violated: " + opt.summary.most_violated),
+  Job job;
+  job.request = p.request;
+  job.plan_options = p.plan_options;
+  if (p.optimize) job.optimize = p.optimize_options;
+  job.rate = p.rate;
+  const std::string file = p.id + (o.format == "yaml" ? ".yaml" : ".csv");
+  job.output = (fs::path(o.out_dir) / file).string();
+  job.format = o.format == "yaml" ? io::TrajectoryFormat::yaml : io::TrajectoryFormat::csv;
+  job.durable = false;
+  job.optimizer_timing = false;
+  job.robot_file = robot_file;
+  job.version = FIVEBAR_VERSION;
+  job.simulate = o.simulate;
+  job.trials = o.trials;
+  job.seed = o.seed;
+  const Result<Outcome, Failure> res = run(robot, job);
+  const std::string solver_status = res.value.optimization ? res.value.optimization->status : "";
+  if (!res.ok()) {
+    const Error<Failure>& e = res.error;
+    if (e.kind == Failure::write_failed) throw std::runtime_error(e.message);
+    if (e.kind == Failure::solver_failed) {
+      const problems::OptimizeSummary& sm = *res.value.optimization;
+      return {row_of(p, p.request, "solver_failed", sm.message + (sm.most_violated.empty() ? "" : "; most violated: " + sm.most_violated),
                      ",", "", "", "", "", solver_status),
               false};
-    res = Result<Plan>::success(opt.plan);
-    objective = num(opt.summary.objective_final);
-    yaml_block = io::optimization_yaml(opt.summary, false);
-  } else {
-    res = plan(robot, p.request);
-  }
-  if (!res.ok())
-    return {row_of(p, p.request, to_string(res.error.status), res.error.input + ": " + res.error.message, ",", "", "", ""),
-            false};
-  const Plan& pl = res.value;
-  std::vector<Sample> samples;
-  const double rate = p.rate > 0 ? p.rate : robot.control.control_rate;
-  if (!sample(robot, pl, rate, samples))
-    return {row_of(p, pl.request, "internal_error", "sampling failed", ",", "", "", ""), false};
-  Vec2 peak = Vec2::Zero();
-  for (const Sample& s : samples) peak = peak.cwiseMax(s.tau.cwiseAbs());
-  const std::string file = p.id + (o.format == "yaml" ? ".yaml" : ".csv");
-  std::ostringstream text;
-  if (o.format == "yaml") io::write_yaml(text, io::TrajectoryMeta{robot_file, robot, pl, FIVEBAR_VERSION}, samples, yaml_block);
-  else io::write_csv(text, samples);
-  const std::string bytes = text.str();
-  io::write_file_atomic((fs::path(o.out_dir) / file).string(),
-                        [&](std::ostream& os) { os.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); }, false);
-  out.content = content_id_of(bytes);
-  std::string verdict, success;
-  bool ok = true;
-  if (o.simulate) {
-    const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(pl.poly);
-    const SimOptions so = sim_options(robot);
-    if (o.trials <= 1) {
-      const SimReport rep = simulate(robot, robot, ref, so);
-      ok = rep.validated;
-      success = ok ? "1" : "0";
-    } else {
-      const TrialsSummary t = run_trials(robot, parse_plant_spec("sampled").value, ref, so, o.trials, o.seed, 1);
-      ok = t.successes == t.trials;
-      success = num(t.rate);
     }
-    verdict = ok ? "validated" : "not_validated";
+    if (e.kind == Failure::internal_error)
+      return {row_of(p, res.value.plan.request, "internal_error", e.message, ",", "", "", ""), false};
+    return {row_of(p, p.request, to_string(e.kind), message_of(e), ",", "", "", ""), false};
   }
-  out.ok = ok;
-  out.row = row_of(p, pl.request, ok ? "ok" : "not_validated", "", num(peak.x()) + ',' + num(peak.y()), verdict, success,
-                   file, objective, solver_status);
+  const Outcome& r = res.value;
+  out.content = content_id_of(r.text);
+  std::string verdict, success;
+  if (o.simulate) {
+    success = r.trials ? num(r.trials->rate) : (r.validated ? "1" : "0");
+    verdict = r.validated ? "validated" : "not_validated";
+  }
+  out.ok = r.validated;
+  const std::string objective = r.optimization ? num(r.optimization->objective_final) : "";
+  out.row = row_of(p, r.plan.request, r.validated ? "ok" : "not_validated", "", num(r.peak_tau.x()) + ',' + num(r.peak_tau.y()),
+                   verdict, success, file, objective, solver_status);
   return out;
 }
 
@@ -203,7 +184,7 @@ std::string row_record(const std::string& fp, const std::string& content, const 
 
 // A row saved by an earlier run, if it matches `fp` and its trajectory file is byte for byte the
 // one that run wrote (size and hash).
-bool reusable(const fs::path& dir, const io::BatchProblem& p, const std::string& fp, Outcome& out) {
+bool reusable(const fs::path& dir, const BatchProblem& p, const std::string& fp, Row& out) {
   std::string text;
   if (!read_file(dir / kRowDir / (p.id + ".row"), text) || text.empty() || text.back() != '\n') return false;
   const size_t nl1 = text.find('\n'), nl2 = nl1 == std::string::npos ? nl1 : text.find('\n', nl1 + 1);
@@ -225,18 +206,26 @@ std::string summary_name(int shard, int shards, bool sharded) {
   return !sharded ? "summary.csv" : "summary-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".csv";
 }
 
-BatchResult run_batch(const Robot& robot, const std::string& robot_file, const std::vector<io::BatchProblem>& all,
-                      const BatchOptions& o, const std::function<void(const BatchProgress&)>& progress,
-                      double progress_period) {
+namespace {
+
+// Writes `path` atomically or throws (inside the batch; run_batch returns it as write_failed).
+void write_or_throw(const std::string& path, const std::function<void(std::ostream&)>& writer, bool durable) {
+  const Result<void, io::WriteFailure> w = io::write_file_atomic(path, writer, durable);
+  if (!w.ok()) throw std::runtime_error(w.error.message);
+}
+
+BatchResult run_batch_or_throw(const Robot& robot, const std::string& robot_file, const std::vector<BatchProblem>& all,
+                               const BatchOptions& o, const std::function<void(const BatchProgress&)>& progress,
+                               double progress_period) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  std::vector<const io::BatchProblem*> mine;
+  std::vector<const BatchProblem*> mine;
   for (size_t i = 0; i < all.size(); ++i)
     if (static_cast<int>(i % static_cast<size_t>(o.shards)) == o.shard - 1) mine.push_back(&all[i]);
   const fs::path dir(o.out_dir);
   std::error_code ec;
   fs::create_directories(dir / kRowDir, ec);
-  if (ec) throw io::TrajectoryFileError(o.out_dir + ": cannot create the output directory: " + ec.message());
+  if (ec) throw std::runtime_error(o.out_dir + ": cannot create the output directory: " + ec.message());
 
   // What identifies the run (every problem's fingerprint, in order, and the shard count): the
   // merge refuses shards of different runs. A summary of an earlier run goes first, so that an
@@ -244,10 +233,10 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
   const std::string name = summary_name(o.shard, o.shards, o.sharded);
   {
     std::uint64_t h = fnv1a(std::to_string(all.size()) + "/" + std::to_string(o.shards));
-    for (const io::BatchProblem& p : all)
+    for (const BatchProblem& p : all)
       h = fnv1a(fingerprint(robot, p, o, p.rate > 0 ? p.rate : robot.control.control_rate), h);
     fs::remove(dir / name, ec);
-    io::write_file_atomic((dir / kRowDir / (name + ".run")).string(), [&](std::ostream& os) {
+    write_or_throw((dir / kRowDir / (name + ".run")).string(), [&](std::ostream& os) {
       os << "run " << hex(h) << "\nproblems " << all.size() << "\nshards " << o.shards << "\nshard " << o.shard << '\n';
     }, false);
   }
@@ -257,7 +246,7 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
   const long n = res.total;
   std::mutex mu;
   std::condition_variable cv;
-  std::map<long, Outcome> finished;  // done but not yet written to the summary (a small window)
+  std::map<long, Row> finished;  // done but not yet written to the summary (a small window)
   std::atomic<long> next{0};
   std::exception_ptr error;
   const int nthreads = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max(1L, n))));
@@ -271,17 +260,17 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
       }
       const long i = next.fetch_add(1);
       if (i >= n) break;
-      const io::BatchProblem& p = *mine[static_cast<size_t>(i)];
+      const BatchProblem& p = *mine[static_cast<size_t>(i)];
       const double rate = p.rate > 0 ? p.rate : robot.control.control_rate;
       const std::string fp = fingerprint(robot, p, o, rate);
-      Outcome out;
+      Row out;
       bool reused = false;
       try {
         reused = o.resume && reusable(dir, p, fp, out);
         if (!reused) {
           out = solve(robot, robot_file, p, o);
-          io::write_file_atomic((dir / kRowDir / (p.id + ".row")).string(),
-                                [&](std::ostream& os) { os << row_record(fp, out.content, out.row); }, false);
+          write_or_throw((dir / kRowDir / (p.id + ".row")).string(),
+                         [&](std::ostream& os) { os << row_record(fp, out.content, out.row); }, false);
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
@@ -311,7 +300,7 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
     std::unique_lock<std::mutex> lock(mu);
     for (;;) {
       while (!finished.empty() && finished.begin()->first == written) {
-        const Outcome& out = finished.begin()->second;
+        const Row& out = finished.begin()->second;
         sum << out.row << '\n';
         (out.ok ? res.ok : res.failed) += 1;
         finished.erase(finished.begin());
@@ -347,18 +336,22 @@ BatchResult run_batch(const Robot& robot, const std::string& robot_file, const s
   }
   if (!good) {
     fs::remove(tmp, ec);
-    throw io::TrajectoryFileError(summary.string() + ": cannot write the summary");
+    throw std::runtime_error(summary.string() + ": cannot write the summary");
   }
   fs::rename(tmp, summary, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw io::TrajectoryFileError(summary.string() + ": cannot rename the summary into place");
+    throw std::runtime_error(summary.string() + ": cannot rename the summary into place");
   }
   res.summary_path = summary.string();
   return res;
 }
 
-void merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path) {
+struct MergeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out_path) {
   struct Shard {
     fs::path summary, dir;
     std::string run;
@@ -373,13 +366,13 @@ void merge_summaries(const std::vector<std::string>& dirs, const std::string& ou
       int k = 0, m = 0;
       if (std::sscanf(name.c_str(), "summary-%d-of-%d.csv", &k, &m) != 2 || name != summary_name(k, m, true)) continue;
       if (count != 0 && m != count)
-        throw std::runtime_error(e.path().string() + ": a shard of " + std::to_string(m) + ", but other shards are of " +
+        throw MergeError(e.path().string() + ": a shard of " + std::to_string(m) + ", but other shards are of " +
                                  std::to_string(count));
       count = m;
       Shard sh{e.path(), fs::path(d), "", 0};
       std::string text;
       if (!read_file(fs::path(d) / kRowDir / (name + ".run"), text))
-        throw std::runtime_error(e.path().string() + ": its run record " + kRowDir + "/" + name + ".run is missing");
+        throw MergeError(e.path().string() + ": its run record " + kRowDir + "/" + name + ".run is missing");
       std::istringstream in(text);
       std::string key;
       while (in >> key) {
@@ -388,17 +381,17 @@ void merge_summaries(const std::vector<std::string>& dirs, const std::string& ou
         else in >> key;
       }
       if (auto [it, fresh] = shards.emplace(k, sh); !fresh)
-        throw std::runtime_error(e.path().string() + ": shard " + std::to_string(k) + " found twice (also " +
+        throw MergeError(e.path().string() + ": shard " + std::to_string(k) + " found twice (also " +
                                  it->second.summary.string() + ")");
     }
-    if (ec) throw std::runtime_error(d + ": cannot read the directory: " + ec.message());
+    if (ec) throw MergeError(d + ": cannot read the directory: " + ec.message());
   }
-  if (count == 0) throw std::runtime_error("no shard summaries (summary-K-of-N.csv) found");
+  if (count == 0) throw MergeError("no shard summaries (summary-K-of-N.csv) found");
   std::string missing;
   for (int k = 1; k <= count; ++k)
     if (!shards.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
   if (!missing.empty())
-    throw std::runtime_error("shard(s) " + missing + " of " + std::to_string(count) + " missing (summary-K-of-" +
+    throw MergeError("shard(s) " + missing + " of " + std::to_string(count) + " missing (summary-K-of-" +
                              std::to_string(count) + ".csv)");
   const Shard& first = shards[1];
   const fs::path out_dir = fs::absolute(fs::path(out_path)).parent_path();
@@ -406,12 +399,12 @@ void merge_summaries(const std::vector<std::string>& dirs, const std::string& ou
   for (int k = 1; k <= count; ++k) {
     const Shard& sh = shards[k];
     if (sh.run != first.run || sh.problems != first.problems)
-      throw std::runtime_error(sh.summary.string() + ": from another run than " + first.summary.string() +
+      throw MergeError(sh.summary.string() + ": from another run than " + first.summary.string() +
                                " (different problems, options or robot)");
     std::ifstream in(sh.summary, std::ios::binary);
     std::string line;
     if (!std::getline(in, line) || line != kSummaryColumns)
-      throw std::runtime_error(sh.summary.string() + ":1: not a batch summary (header differs)");
+      throw MergeError(sh.summary.string() + ":1: not a batch summary (header differs)");
     const bool same_dir = fs::absolute(sh.dir).lexically_normal() == out_dir.lexically_normal();
     while (std::getline(in, line)) {
       // The file column is relative to the shard's directory; make it relative to the output's.
@@ -423,27 +416,57 @@ void merge_summaries(const std::vector<std::string>& dirs, const std::string& ou
     }
     const long want = (first.problems - (k - 1) + count - 1) / count;  // i ≡ k-1 (mod N), 0 ≤ i < problems
     if (static_cast<long>(rows[static_cast<size_t>(k - 1)].size()) != want)
-      throw std::runtime_error(sh.summary.string() + ": " + std::to_string(rows[static_cast<size_t>(k - 1)].size()) +
+      throw MergeError(sh.summary.string() + ": " + std::to_string(rows[static_cast<size_t>(k - 1)].size()) +
                                " rows, expected " + std::to_string(want) + " (an unfinished or damaged shard)");
   }
   // Shard k holds problems k-1, k-1+N, ...: interleave back into problem order.
-  io::write_file_atomic(out_path, [&](std::ostream& os) {
+  write_or_throw(out_path, [&](std::ostream& os) {
     os << kSummaryColumns << '\n';
     for (size_t j = 0; j < rows[0].size(); ++j)
       for (int k = 0; k < count; ++k)
         if (j < rows[static_cast<size_t>(k)].size()) os << rows[static_cast<size_t>(k)][j] << '\n';
-  });
+  }, true);
 }
 
-std::vector<io::BatchProblem> generate_batch(const Robot& robot, long n, std::uint64_t seed, int jobs) {
-  std::vector<io::BatchProblem> out(static_cast<size_t>(n));
+}  // namespace
+
+Result<BatchResult, Failure> run_batch(const Robot& robot, const std::string& robot_file,
+                                       const std::vector<BatchProblem>& problems, const BatchOptions& options,
+                                       const std::function<void(const BatchProgress&)>& progress,
+                                       double progress_period) {
+  using R = Result<BatchResult, Failure>;
+  try {
+    return R::success(run_batch_or_throw(robot, robot_file, problems, options, progress, progress_period));
+  } catch (const std::runtime_error& e) {
+    return R::failure(Failure::write_failed, "BatchOptions::out_dir", e.what());
+  }
+}
+
+Result<void, Failure> merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path) {
+  using R = Result<void, Failure>;
+  try {
+    merge_or_throw(dirs, out_path);
+    return R::success();
+  } catch (const MergeError& e) {
+    return R::failure(Failure::bad_input, "dirs", e.what());
+  } catch (const std::runtime_error& e) {
+    return R::failure(Failure::write_failed, "out_path", e.what());
+  }
+}
+
+
+
+std::vector<BatchProblem> generate_batch(const Robot& robot, long n, std::uint64_t seed, int jobs) {
+  std::vector<BatchProblem> out(static_cast<size_t>(n));
   std::vector<char> found(static_cast<size_t>(n), 0);
   std::atomic<long> next{0};
   const int width = std::max(1, static_cast<int>(std::to_string(std::max(0L, n - 1)).size()));
   auto worker = [&] {
     for (long i; (i = next.fetch_add(1)) < n;) {
-      io::BatchProblem& p = out[static_cast<size_t>(i)];
-      found[static_cast<size_t>(i)] = generate_problem(robot, seed, i, GenerateOptions{}, p.request);
+      BatchProblem& p = out[static_cast<size_t>(i)];
+      const std::optional<PlanRequest> rq = generate_problem(robot, seed, i);
+      found[static_cast<size_t>(i)] = rq.has_value();
+      if (rq) p.request = *rq;
       char id[32];
       std::snprintf(id, sizeof id, "p%0*ld", width, i);
       p.id = id;
@@ -453,10 +476,10 @@ std::vector<io::BatchProblem> generate_batch(const Robot& robot, long n, std::ui
   for (int j = 1; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
-  std::vector<io::BatchProblem> kept;
+  std::vector<BatchProblem> kept;
   for (long i = 0; i < n; ++i)
     if (found[static_cast<size_t>(i)]) kept.push_back(out[static_cast<size_t>(i)]);
   return kept;
 }
 
-}  // namespace fivebar
+}  // namespace fivebar::pipeline

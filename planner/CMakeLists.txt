@@ -1,1 +1,1 @@
-fivebar_library(planner SOURCES crossing_polynomial.cpp plan.cpp generate.cpp PUBLIC fivebar::model)
+fivebar_library(planner SOURCES crossing_polynomial.cpp check.cpp plan.cpp generate.cpp PUBLIC fivebar::trajectory)

@@ -14,35 +14,6 @@
 
 namespace fivebar {
 
-void CrossingPolynomial::evaluate(double t, Vec2& x, Vec2& v, Vec2& a) const {
-  const double w = (t - ts) / tscale;
-  const int n = degree();
-  double p0x = 0, p1x = 0, p2x = 0, p0y = 0, p1y = 0, p2y = 0;
-  for (int k = n; k >= 0; --k) {  // Horner for the value and two derivatives in w
-    p2x = p2x * w + 2 * p1x;
-    p1x = p1x * w + p0x;
-    p0x = p0x * w + cx[k];
-    p2y = p2y * w + 2 * p1y;
-    p1y = p1y * w + p0y;
-    p0y = p0y * w + cy[k];
-  }
-  const double it = 1.0 / tscale;
-  x = Vec2(p0x, p0y);
-  v = Vec2(p1x, p1y) * it;
-  a = Vec2(p2x, p2y) * (it * it);
-}
-
-Vec2 CrossingPolynomial::derivative(double t, int order) const {
-  const double w = (t - ts) / tscale;
-  Vec2 out = Vec2::Zero();
-  for (int k = degree(); k >= order; --k) {
-    double f = 1;
-    for (int j = 0; j < order; ++j) f *= (k - j);
-    out = out * w + f * Vec2(cx[k], cy[k]);
-  }
-  return out / std::pow(tscale, order);
-}
-
 namespace {
 std::string sci(double v) {
   char buf[32];
@@ -281,14 +252,14 @@ QpFail solve_axis(const AxisProblem& p, SmallVec& c, int& rank) {
 
 }  // namespace
 
-Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degree) {
-  using R = Result<CrossingPolynomial>;
+Result<CrossingPolynomial, PlanFailure> solve_crossing(const CrossingConditions& c, int degree) {
+  using R = Result<CrossingPolynomial, PlanFailure>;
   if (degree < 1 || degree > kMaxDegree)
-    return R::failure(Status::bad_input, "--degree",
+    return R::failure(PlanFailure::bad_input, "PlanRequest::degree",
                       "degree " + std::to_string(degree) + " is outside 1.." + std::to_string(kMaxDegree));
   const int m = condition_count(c), ncoef = 2 * (degree + 1);
   if (m > ncoef)
-    return R::failure(Status::ill_posed, "--degree",
+    return R::failure(PlanFailure::ill_posed, "PlanRequest::degree",
                       "degree " + std::to_string(degree) + " has " + std::to_string(ncoef) + " coefficients for " +
                           std::to_string(m) + " conditions");
   const double tsc = std::max(c.ts, c.tf - c.ts);
@@ -299,7 +270,7 @@ Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degre
   if (c.criterion == Criterion::reciprocal) {
     const double len = c.null_direction.norm();
     if (!(len > 0) || !std::isfinite(len))
-      return R::failure(Status::bad_input, "null_direction", "t_s must be a finite non-zero vector");
+      return R::failure(PlanFailure::bad_input, "CrossingConditions::null_direction", "t_s must be a finite non-zero vector");
     e0 = c.null_direction / len;
     e1 = perp(e0);
   }
@@ -322,13 +293,13 @@ Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degre
     int rank = 0;
     const QpFail fail = solve_axis(ap, coef[axis], rank);
     if (fail == QpFail::dependent)
-      return R::failure(Status::ill_posed, "--t-cross",
+      return R::failure(PlanFailure::ill_posed, "PlanRequest::t_cross",
                         "the " + std::to_string(m) + " crossing conditions are dependent at degree " +
                             std::to_string(degree) + " with t_s/t_f = " + std::to_string(c.ts / c.tf) + " (the " +
                             std::to_string(2 * ap.r) + " boundary conditions of axis " + std::to_string(axis + 1) +
-                            " have rank " + std::to_string(rank) + "); raise --degree");
+                            " have rank " + std::to_string(rank) + "); raise PlanRequest::degree");
     if (fail == QpFail::not_unique)
-      return R::failure(Status::ill_posed, "--degree",
+      return R::failure(PlanFailure::ill_posed, "PlanRequest::degree",
                         "minimum acceleration does not fix the free coefficients uniquely at degree " +
                             std::to_string(degree));
   }
@@ -341,7 +312,7 @@ Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degre
     coeffs[degree + 1 + k] = ck.y();
   }
   if (!coeffs.allFinite())
-    return R::failure(Status::ill_posed, "--t-cross",
+    return R::failure(PlanFailure::ill_posed, "PlanRequest::t_cross",
                       "t_s/t_f = " + sci(c.ts / c.tf) + " is so close to an end that the polynomial's coefficients overflow");
   // Every condition against the size of its own terms (componentwise): the floor is the rounding
   // of the terms themselves, ~deg·1e-16; a failure here is a solver defect, never a user error.
@@ -351,7 +322,7 @@ Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degre
     for (int j = 0; j < ncoef; ++j) terms = std::max(terms, std::abs(s.e(i, j) * coeffs[j]));
     const double resid = std::abs(s.e.row(i).dot(coeffs) - s.r[i]);
     if (!(resid <= 1e-9 * terms))
-      return R::failure(Status::ill_posed, "--t-cross",
+      return R::failure(PlanFailure::ill_posed, "PlanRequest::t_cross",
                         "the crossing conditions cannot be met accurately at t_s/t_f = " +
                             std::to_string(c.ts / c.tf) + " with degree " + std::to_string(degree) + " and " +
                             std::to_string(c.vanish) + " vanishing derivatives (relative residual " +

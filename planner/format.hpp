@@ -1,6 +1,8 @@
-// Number and point formatting for the messages of the planner and the optimiser.
+// Number, point and reach formatting for the messages of the planner and the optimiser (private to
+// the build tree).
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -19,6 +21,22 @@ inline std::string point(const Vec2& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", p.x(), p.y());
   return buf;
+}
+
+// "unreachable" message with the leg and by how much (mm).
+inline std::string reach_message(const Geometry& g, WorkingMode mode, const Vec2& c, const IkmResult& r) {
+  const bool leg1 = r.leg == 1;
+  const Vec2 pivot = leg1 ? joint_a(g) : joint_e(g);
+  const double lp = leg1 ? g.l1 : g.l4, ld = leg1 ? g.l2 : g.l3;
+  const char* name = leg1 ? "A" : "E";
+  std::string m = point(c) + " is unreachable in working mode " + to_string(mode) + ": |C - " + name + "| = " +
+                  fmt("%.5f", (c - pivot).norm()) + " m ";
+  if (r.status == Reach::too_far)
+    m += "> l" + std::string(leg1 ? "1 + l2" : "4 + l3") + " = " + fmt("%.5f", lp + ld) + " m, ";
+  else
+    m += "< |l" + std::string(leg1 ? "1 - l2" : "4 - l3") + "| = " + fmt("%.5f", std::abs(lp - ld)) + " m, ";
+  m += "out of reach by " + fmt("%.3f", r.violation * 1e3) + " mm (leg " + std::to_string(r.leg) + ")";
+  return m;
 }
 
 }  // namespace fivebar

@@ -20,8 +20,8 @@ bool det_on_segment(const Robot& r, const Vec2& a, const Vec2& b, double s, doub
 
 }  // namespace
 
-bool generate_problem(const Robot& robot, std::uint64_t seed, long index, const GenerateOptions& o,
-                      PlanRequest& out) {
+std::optional<PlanRequest> generate_problem(const Robot& robot, std::uint64_t seed, long index,
+                                           const GenerateOptions& o) {
   const Geometry& g = robot.geometry;
   const double reach = std::max(g.l1 + g.l2, g.l4 + g.l3);
   Rng rng = Rng::stream(seed, static_cast<std::uint64_t>(index));
@@ -71,27 +71,25 @@ bool generate_problem(const Robot& robot, std::uint64_t seed, long index, const 
     rq.singular = near.pose.c;
     rq.duration = tf;
     rq.t_cross = tf * std::clamp(s, 0.35, 0.65);  // the crossing time follows the distance, kept central
-    const Result<Plan> p = plan(robot, rq);
+    const Result<Plan, PlanFailure> p = plan(robot, rq);
     if (!p.ok() || p.value.check.time_reduced > o.max_time_reduced) continue;
     if (o.within_torque_limit) {
       std::vector<Sample> samples;
-      if (!sample(robot, p.value, robot.control.control_rate, samples)) continue;
+      if (!sample(robot, p.value.trajectory, robot.control.control_rate, samples)) continue;
       double peak = 0;
       for (const Sample& x : samples) peak = std::max(peak, x.tau.cwiseAbs().maxCoeff());
       if (peak > robot.control.torque_limit) continue;
     }
-    out = p.value.request;
-    return true;
+    return p.value.request;
   }
-  return false;
+  return std::nullopt;
 }
 
 std::vector<PlanRequest> generate_problems(const Robot& robot, long n, std::uint64_t seed, const GenerateOptions& o) {
   std::vector<PlanRequest> out;
   out.reserve(static_cast<size_t>(std::max(0L, n)));
   for (long i = 0; i < n; ++i) {
-    PlanRequest rq;
-    if (generate_problem(robot, seed, i, o, rq)) out.push_back(rq);
+    if (std::optional<PlanRequest> rq = generate_problem(robot, seed, i, o)) out.push_back(*rq);
   }
   return out;
 }

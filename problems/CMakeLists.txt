@@ -5,5 +5,5 @@ if(TARGET NLopt::nlopt_cxx)
 else()
   set(FIVEBAR_NLOPT NLopt::nlopt)
 endif()
-fivebar_library(optimize SOURCES crossing_problem.cpp validation.cpp ipopt_adapter.cpp nlopt_adapter.cpp optimize.cpp
+fivebar_library(optimize SOURCES crossing_problem.cpp ipopt_adapter.cpp nlopt_adapter.cpp optimize.cpp
   PUBLIC fivebar::planner PRIVATE PkgConfig::IPOPT ${FIVEBAR_NLOPT})

@@ -27,12 +27,12 @@ CrossingConditions conditions_of(const Plan& p) {
   cc.start = p.request.start;
   cc.singular = p.request.singular;
   cc.end = p.request.end;
-  cc.ts = p.poly.ts;
-  cc.tf = p.poly.tf;
+  cc.ts = p.trajectory.poly.ts;
+  cc.tf = p.trajectory.poly.tf;
   cc.criterion = p.request.criterion;
   cc.vanish = p.request.vanish;
   cc.rest_acceleration = p.request.rest_acceleration;
-  cc.null_direction = p.null_direction;
+  cc.null_direction = p.trajectory.crossing.null_direction;
   return cc;
 }
 
@@ -59,27 +59,19 @@ bool locus_point(const Geometry& g, WorkingMode mode, LocusBranch br, double q1,
   return true;
 }
 
-const char* objective_name(Objective o) {
-  switch (o) {
-    case Objective::torque: return "torque";
-    case Objective::peak: return "peak";
-    case Objective::time: return "time";
-  }
-  return "?";
-}
 
 CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const ProblemSettings& settings)
     : robot_(robot), settings_(settings), start_(start) {
-  robot_.working_mode = start.mode;
-  const int degree = start.poly.degree();
+  robot_.working_mode = start.trajectory.mode;
+  const int degree = start.trajectory.poly.degree();
   nc_ = degree + 1;
   const int nn = 2 * nc_;
   const CrossingSystem s = crossing_system(conditions_of(start), degree);
-  tf0_ = start.poly.tf;
-  ts0_ = start.poly.ts;
-  tscale0_ = start.poly.tscale;
+  tf0_ = start.trajectory.poly.tf;
+  ts0_ = start.trajectory.poly.ts;
+  tscale0_ = start.trajectory.poly.tscale;
   cp_.resize(nn);
-  cp_ << start.poly.cx, start.poly.cy;
+  cp_ << start.trajectory.poly.cx, start.trajectory.poly.cy;
   // Conditions at t_s that fix a single coefficient (x(ts) = c0, ẍ(ts) ∝ c2, ...) are met exactly
   // by c_p; N has zero rows there so they stay exact. The rest: N = trailing columns of the QR of Eᵀ.
   const int m = static_cast<int>(s.e.rows());
@@ -126,7 +118,7 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
       cu.start = cu.end = Vec2::Zero();
       cu.singular = Vec2::Zero();
       cu.singular[axis] = 1.0;
-      const Result<CrossingPolynomial> u = solve_crossing(cu, degree);
+      const Result<CrossingPolynomial, PlanFailure> u = solve_crossing(cu, degree);
       if (!u.ok()) throw std::invalid_argument("CrossingProblem: " + u.error.message);
       unit_.col(axis) << u.value.cx, u.value.cy;
     }
@@ -148,8 +140,8 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
     const double w = (t - ts0_) / tscale0_;
     w_[i] = w;
     weight_[i] = (i == 0 || i == ni ? 0.5 : 1.0) / ni;
-    if (t < ts0_ - 0.25 * tf0_ / ni) sign_[i] = start.start_assembly;
-    if (t > ts0_ + 0.25 * tf0_ / ni) sign_[i] = start.end_assembly;
+    if (t < ts0_ - 0.25 * tf0_ / ni) sign_[i] = start.trajectory.crossing.start_assembly;
+    if (t > ts0_ + 0.25 * tf0_ / ni) sign_[i] = start.trajectory.crossing.end_assembly;
     Eigen::RowVectorXd phi[3] = {Eigen::RowVectorXd::Zero(nc_), Eigen::RowVectorXd::Zero(nc_),
                                  Eigen::RowVectorXd::Zero(nc_)};
     for (int kk = 0; kk < nc_; ++kk) {
@@ -600,21 +592,6 @@ std::string CrossingProblem::describe(const double* x, int row) {
              fmt("%.3g", -g) + " times the required sign)";
   }
   return "?";
-}
-
-double CrossingProblem::measure(const Robot& robot, WorkingMode mode, const CrossingPolynomial& poly, Objective o,
-                                double rate) {
-  if (o == Objective::time) return poly.tf;
-  const int n = static_cast<int>(std::ceil(poly.tf * rate));
-  const double dt = poly.tf / n;
-  double sum = 0.0, peak = 0.0;
-  Sample s;
-  for (int i = 0; i <= n; ++i) {
-    if (!sample_at(robot, mode, poly, i * dt, s)) return kInf;
-    sum += (i == 0 || i == n ? 0.5 : 1.0) * dt * s.tau.squaredNorm();
-    peak = std::max(peak, s.tau.cwiseAbs().maxCoeff());
-  }
-  return o == Objective::torque ? sum : peak;
 }
 
 }  // namespace fivebar::problems

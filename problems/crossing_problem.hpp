@@ -1,4 +1,4 @@
-// One nonlinear program for optimised crossings (issue 5), shared by the Ipopt and NLopt adapters.
+// One nonlinear program for optimised crossings (README "Optimised crossings"), shared by the Ipopt and NLopt adapters.
 //
 // Equalities are eliminated: the crossing conditions E c = r of planner/crossing_polynomial.hpp
 // (boundary conditions, crossing point, criterion and its derivatives) hold for every iterate
@@ -21,15 +21,10 @@
 #include <fivebar/model/robot.hpp>
 #include <fivebar/model/singularity.hpp>
 #include <fivebar/planner/plan.hpp>
+#include <fivebar/problems/optimize.hpp>
 
 namespace fivebar::problems {
 
-enum class Objective {
-  torque,  // ∫‖τ‖² dt at fixed t_f (N²·m²·s)
-  peak,    // max_i,t |τ_i(t)| at fixed t_f (epigraph form), N·m
-  time,    // t_f subject to the torque limit, s
-};
-const char* objective_name(Objective o);
 
 struct ProblemSettings {
   Objective objective = Objective::torque;
@@ -106,11 +101,6 @@ class CrossingProblem {
   double time_of(const double* x, int row) const;
   std::string describe(const double* x, int row);
 
-  // Objective at x evaluated by the planner's sample_at on a grid at `rate` (Hz): ∫‖τ‖² by the
-  // trapezoid rule, max |τ|, or t_f. Used for the summary and the tests.
-  static double measure(const Robot& robot, WorkingMode mode, const CrossingPolynomial& poly, Objective o,
-                        double rate);
-
   const ProblemSettings& settings() const { return settings_; }
   // Typical objective size (the objective at initial_point()); the adapters divide by it.
   double objective_scale() const { return objective_scale_; }
@@ -141,8 +131,8 @@ class CrossingProblem {
   // Per point: position and its w-derivatives at z = 0 (6 values) and their z-gradients (6 × k).
   Eigen::MatrixXd base_;   // N × 6: X, Y, X', Y', X'', Y'' (w-derivatives)
   std::vector<Eigen::MatrixXd> grad_;  // N of 6 × k
-  std::vector<int> sign_;
-  std::vector<char> full_;  // frozen model of each point (1: full eq. 15)  // required assembly sign at each point, 0 where not constrained
+  std::vector<int> sign_;   // required assembly sign at each point, 0 where not constrained
+  std::vector<char> full_;  // frozen model of each point (1: full eq. 15)
   std::vector<ConstraintInfo> cons_;
   std::vector<int> active_;
   double slack(int r) const;  // distance to the nearer bound, relative to the row's scale (< 0: violated)

@@ -1,30 +1,24 @@
 #include <fivebar/problems/optimize.hpp>
 
 #include "planner/format.hpp"
+#include "problems/crossing_problem.hpp"
+#include "problems/solvers.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include <fivebar/model/singularity.hpp>
-#include "problems/validation.hpp"
 
 namespace fivebar::problems {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+using Outcome = Result<Optimized, OptimizeFailure>;
 
-const char* unit_of(Objective o) {
-  switch (o) {
-    case Objective::torque: return "N^2 m^2 s";
-    case Objective::peak: return "N m";
-    case Objective::time: return "s";
-  }
-  return "";
-}
-
-double measured(Objective o, const GridCheck& c, const CrossingPolynomial& p) {
+double measured(Objective o, const PathCheck& c, const CrossingPolynomial& p) {
   switch (o) {
     case Objective::torque: return c.integral_tau2;
     case Objective::peak: return c.peak_tau.maxCoeff();
@@ -33,11 +27,31 @@ double measured(Objective o, const GridCheck& c, const CrossingPolynomial& p) {
   return kInf;
 }
 
-OptimizeResult bad(const std::string& input, const std::string& message) {
-  OptimizeResult r;
-  r.outcome = OptimizeResult::Outcome::bad_input;
-  r.error = Error{Status::bad_input, input, message};
+Outcome bad(const std::string& field, const std::string& message) {
+  return Outcome::failure(OptimizeFailure::bad_input, field, message);
+}
+
+// A failure that keeps the summary of what the solver did.
+Outcome failed(Optimized v) {
+  Outcome r = Outcome::failure(OptimizeFailure::solver_failed, "", v.summary.message);
+  r.value = std::move(v);
   return r;
+}
+
+// The path checker of the planner with torque accounting: the optimiser's only validation.
+Result<PathCheck, PlanFailure> check_on_grid(const Robot& robot, const Trajectory& traj, double limit, double rate) {
+  PathCheckOptions o;
+  o.grid_rate = rate;
+  o.torques = true;
+  o.torque_limit = limit;
+  return check_path(robot, traj, o);
+}
+// The start's trajectory with another polynomial (whose t_s is the crossing time: `time` scales it).
+Trajectory with_poly(const Trajectory& t, const CrossingPolynomial& p) {
+  Trajectory out = t;
+  out.poly = p;
+  out.crossing.time = p.ts;
+  return out;
 }
 
 // One optimisation at the request's t_s / t_f.
@@ -104,16 +118,12 @@ bool initial_locus_point(const Robot& robot, const PlanRequest& rq, ProblemSetti
   return true;
 }
 
-OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const OptimizeOptions& opt, double limit,
-                           const ProblemSettings& loc) {
-  OptimizeResult res;
+Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, const OptimizeOptions& opt,
+                    double limit, const ProblemSettings& loc) {
+  Optimized res;
   OptimizeSummary& sm = res.summary;
-  const Result<Plan> p0 = plan(robot, rq);
-  if (!p0.ok()) {
-    res.outcome = OptimizeResult::Outcome::bad_input;
-    res.error = p0.error;
-    return res;
-  }
+  const Result<Plan, PlanFailure> p0 = plan(robot, rq, po);
+  if (!p0.ok()) return Outcome::failure(rekind(p0.error, OptimizeFailure::bad_input));
   const Plan& start = p0.value;
   ProblemSettings st;
   st.objective = opt.objective;
@@ -127,10 +137,11 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
   sm.variables = prob.num_variables();
   sm.constraints = prob.num_rows();
   sm.free_coefficients = prob.num_free();
-  sm.degree = start.poly.degree();
+  sm.degree = start.trajectory.poly.degree();
   Eigen::VectorXd x = prob.initial_point();
-  const GridCheck c0 = check_on_grid(robot, start, prob.polynomial(x.data()), limit, opt.validation_rate);
-  sm.objective_initial = measured(opt.objective, c0, prob.polynomial(x.data()));
+  const CrossingPolynomial poly0 = prob.polynomial(x.data());
+  const PathCheck c0 = check_on_grid(robot, with_poly(start.trajectory, poly0), limit, opt.validation_rate).value;
+  sm.objective_initial = measured(opt.objective, c0, poly0);
   SolverOptions so;
   so.solver = opt.solver;
   so.max_iter = opt.max_iter;
@@ -154,7 +165,7 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
     sm.iterations += rep.iterations;
     sm.evaluations += rep.evaluations;
     sm.status = rep.status;
-    if (rep.bad_option) return bad("--ipopt-option", rep.message);
+    if (rep.bad_option) return bad("OptimizeOptions::ipopt_options", rep.message);
     x = rep.x;
     const CrossingPolynomial poly = prob.polynomial(x.data());
     if (!rep.converged) {
@@ -162,8 +173,7 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
       prob.max_violation(x.data(), row);
       sm.most_violated = prob.describe(x.data(), row);
       sm.message = rep.message + "; most violated constraint: " + sm.most_violated;
-      res.outcome = OptimizeResult::Outcome::failed;
-      return res;
+      return failed(std::move(res));
     }
     // Rows outside the working set that the optimum violates or nearly touches: add, re-solve.
     if (growths < 30 && prob.activate(x.data())) {
@@ -175,54 +185,55 @@ OptimizeResult solve_fixed(const Robot& robot, const PlanRequest& rq, const Opti
       ++model_updates;
       continue;
     }
-    const GridCheck chk = check_on_grid(robot, start, poly, limit, opt.validation_rate);
+    const Result<PathCheck, PlanFailure> checked = check_on_grid(robot, with_poly(start.trajectory, poly), limit,
+                                                                 opt.validation_rate);
+    const PathCheck& chk = checked.value;
     sm.objective_final = measured(opt.objective, chk, poly);
     sm.peak_tau = chk.peak_tau.maxCoeff();
     sm.torque_violation = std::max(0.0, chk.torque_excess);
-    sm.max_cond_b = chk.check.max_cond_b;
-    sm.crossings = chk.check.crossings;
+    sm.max_cond_b = chk.max_cond_b;
+    sm.crossings = chk.crossings;
     sm.t_cross = poly.ts;
     sm.duration = poly.tf;
     sm.grid_torque_limit = grid_limit;
-    if (chk.ok) {
-      res.outcome = OptimizeResult::Outcome::ok;
+    if (checked.ok()) {
       res.plan = start;
-      res.plan.poly = poly;
+      res.plan.trajectory.poly = poly;
+      res.plan.trajectory.crossing.time = poly.ts;
       res.plan.request.t_cross = poly.ts;
       res.plan.request.duration = poly.tf;
       res.plan.request.degree = poly.degree();
-      res.plan.check = chk.check;
+      res.plan.check = chk;
       if (st.locus_variable) {
         res.plan.request.singular = prob.singular_point(x.data());
         Pose lp;
         if (locus_pose(robot.geometry, robot.working_mode, st.branch, x[prob.num_free()], lp))
-          res.plan.null_direction = null_direction(matrix_a(lp));
+          res.plan.trajectory.crossing.null_direction = null_direction(matrix_a(lp));
       }
       sm.converged = true;
       sm.message = round == 0 ? "optimum meets every limit on the validation grid"
                               : "optimum meets every limit on the validation grid after " + std::to_string(round) +
                                     " tightening(s) of the optimisation grid";
-      return res;
+      return Outcome::success(std::move(res));
     }
-    // The coarse grid met the limits but the validation grid does not: tighten and re-solve.
-    const bool torque_only = chk.torque_excess > 0 && chk.min_sin2 >= st.min_sin2 && chk.check.crossings == 1 &&
-                             chk.message.find("feedforward torque") != std::string::npos;
-    const bool clearance = chk.min_sin2 < st.min_sin2;
+    // The coarse grid met the limits but the validation grid does not: tighten and re-solve. Only a
+    // torque or Type 1 violation can be tightened away; a graze or a wrong crossing cannot.
+    const std::string& why = checked.error.message;
+    const bool torque_only = chk.violation == PathViolation::torque;
+    const bool clearance = chk.violation == PathViolation::type1;
     if (round >= opt.max_tighten || !(torque_only || clearance)) {
-      sm.most_violated = "validation grid: " + chk.message;
+      sm.most_violated = "validation grid: " + why;
       sm.message = "the optimum breaks a limit on the " + fmt("%.0f Hz validation grid", opt.validation_rate) +
                    (round >= opt.max_tighten ? " after " + std::to_string(round) + " tightening(s)" : std::string()) +
-                   ": " + chk.message;
-      res.outcome = OptimizeResult::Outcome::failed;
-      return res;
+                   ": " + why;
+      return failed(std::move(res));
     }
     if (torque_only) {
       grid_limit -= chk.torque_excess + 1e-3 * limit;
       if (!(grid_limit > 0)) {
-        sm.most_violated = "validation grid: " + chk.message;
-        sm.message = "cannot tighten the torque limit further: " + chk.message;
-        res.outcome = OptimizeResult::Outcome::failed;
-        return res;
+        sm.most_violated = "validation grid: " + why;
+        sm.message = "cannot tighten the torque limit further: " + why;
+        return failed(std::move(res));
       }
       prob.set_torque_limit(grid_limit);
     }
@@ -263,61 +274,119 @@ std::string OptimizeSummary::full_report() const {
   return s;
 }
 
-OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const OptimizeOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const double limit = opt.torque_limit < 0 ? robot.control.torque_limit : opt.torque_limit;
-  if (!std::isfinite(limit) || !(limit > 0))
-    return bad("--torque-limit", fmt("%g N·m must be a positive finite torque", limit));
+const char* to_string(Objective o) {
+  switch (o) {
+    case Objective::torque: return "torque";
+    case Objective::peak: return "peak";
+    case Objective::time: return "time";
+  }
+  return "?";
+}
+std::optional<Objective> parse_objective(std::string_view s) {
+  for (Objective o : {Objective::torque, Objective::peak, Objective::time})
+    if (s == to_string(o)) return o;
+  return std::nullopt;
+}
+const char* unit_of(Objective o) {
+  switch (o) {
+    case Objective::torque: return "N^2 m^2 s";
+    case Objective::peak: return "N m";
+    case Objective::time: return "s";
+  }
+  return "";
+}
+const char* to_string(Solver s) { return s == Solver::ipopt ? "ipopt" : "nlopt"; }
+std::optional<Solver> parse_solver(std::string_view s) {
+  if (s == "ipopt") return Solver::ipopt;
+  if (s == "nlopt") return Solver::nlopt;
+  return std::nullopt;
+}
+
+Result<void, OptimizeFailure> validate(const OptimizeOptions& opt) {
+  using R = Result<void, OptimizeFailure>;
+  if (opt.torque_limit && !(std::isfinite(*opt.torque_limit) && *opt.torque_limit > 0))
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::torque_limit",
+                      fmt("%g N·m must be a positive finite torque", *opt.torque_limit));
+  if (opt.degree != 0 && (opt.degree < 1 || opt.degree > kMaxDegree))
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::degree",
+                      std::to_string(opt.degree) + " must be 0 (the default) or at most " + std::to_string(kMaxDegree));
   if (opt.max_iter < 1 || opt.max_iter > 100000)
-    return bad("--max-iter", std::to_string(opt.max_iter) + " must be in 1..100000");
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::max_iter",
+                      std::to_string(opt.max_iter) + " must be in 1..100000");
   if (opt.grid_intervals < 10 || opt.grid_intervals > 5000)
-    return bad("grid_intervals", std::to_string(opt.grid_intervals) + " must be in 10..5000");
-  if (!(opt.tol > 0) || !(opt.tol < 1)) return bad("tol", fmt("%g must be in (0, 1)", opt.tol));
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::grid_intervals",
+                      std::to_string(opt.grid_intervals) + " must be in 10..5000");
+  if (!(opt.tol > 0) || !(opt.tol < 1))
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::tol", fmt("%g must be in (0, 1)", opt.tol));
+  if (opt.max_tighten < 0 || opt.max_tighten > 100)
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::max_tighten",
+                      std::to_string(opt.max_tighten) + " must be in 0..100");
+  if (!(opt.validation_rate >= 10000.0) || !(opt.validation_rate <= 1e7))
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::validation_rate",
+                      fmt("%g Hz", opt.validation_rate) + " must be in [10 kHz, 10 MHz]");
+  if (!opt.ipopt_options.empty() && opt.solver != Solver::ipopt)
+    return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::ipopt_options", "needs OptimizeOptions::solver ipopt");
+  for (const auto& [k, v] : opt.ipopt_options)
+    if (k.empty() || v.empty())
+      return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::ipopt_options",
+                        "'" + k + "=" + v + "' is not NAME=VALUE");
+  return R::success();
+}
+
+Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanRequest& request, const OptimizeOptions& opt,
+                                            const PlanOptions& plan_options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (Result<void, OptimizeFailure> v = validate(opt); !v.ok()) return Outcome::failure(v.error);
+  const double limit = opt.torque_limit.value_or(robot.control.torque_limit);
+  if (!std::isfinite(limit) || !(limit > 0))
+    return bad("OptimizeOptions::torque_limit", fmt("%g N·m must be a positive finite torque", limit));
   CrossingConditions cc;
   cc.vanish = request.vanish;
   cc.rest_acceleration = request.rest_acceleration;
   cc.criterion = request.criterion;
   const int dmin = default_degree(cc);
   PlanRequest rq = request;
+  PlanOptions po = plan_options;
   rq.degree = opt.degree == 0 ? std::min(dmin + 2, kMaxDegree) : opt.degree;
   if (rq.degree < dmin || rq.degree > kMaxDegree)
-    return bad("--degree", std::to_string(rq.degree) + " must be in " + std::to_string(dmin) + ".." +
-                               std::to_string(kMaxDegree) + " to leave free coefficients to optimise");
+    return bad("OptimizeOptions::degree", std::to_string(rq.degree) + " must be in " + std::to_string(dmin) + ".." +
+                                              std::to_string(kMaxDegree) + " to leave free coefficients to optimise");
 
   ProblemSettings loc;  // locus fields only
   if (opt.singular_auto) {
     if (request.criterion != Criterion::wp_zero)
-      return bad("--singular", "'auto' needs --criterion wp-zero (the reciprocal criterion depends on t_s at the point)");
+      return bad("OptimizeOptions::singular_auto",
+                 "'auto' needs PlanRequest::criterion wp-zero (the reciprocal criterion depends on t_s at the point)");
     Vec2 point;
     std::string why;
-    if (!initial_locus_point(robot, request, loc, point, why)) return bad("--singular", "'auto': " + why);
+    if (!initial_locus_point(robot, request, loc, point, why)) return bad("OptimizeOptions::singular_auto", "'auto': " + why);
     rq.singular = point;
-    rq.snap = false;
+    po.snap = false;
   }
-  OptimizeResult best;
+  Outcome best;
   if (!opt.free_ts) {
-    best = solve_fixed(robot, rq, opt, limit, loc);
+    best = solve_fixed(robot, rq, po, opt, limit, loc);
   } else {
     // Outer search over σ = t_s / t_f: a scan, then golden section around the best (each point one
     // inner solve; failed inner solves count as +inf).
     const double tf = rq.duration;
     int solves = 0, iters = 0, evals = 0;
-    auto at = [&](double sigma, OptimizeResult& out) {
+    auto at = [&](double sigma, Outcome& out) {
       PlanRequest r = rq;
       r.t_cross = sigma * tf;
-      out = solve_fixed(robot, r, opt, limit, loc);
-      solves += out.summary.solves;
-      iters += out.summary.iterations;
-      evals += out.summary.evaluations;
-      return out.ok() ? out.summary.objective_final : kInf;
+      out = solve_fixed(robot, r, po, opt, limit, loc);
+      solves += out.value.summary.solves;
+      iters += out.value.summary.iterations;
+      evals += out.value.summary.evaluations;
+      return out.ok() ? out.value.summary.objective_final : kInf;
     };
-    OptimizeResult first;
+    Outcome first;
     double fbest = at(rq.t_cross / tf, first);
     double sbest = rq.t_cross / tf;
     best = first;
     for (int i = 0; i <= 8; ++i) {
       const double sg = 0.3 + 0.05 * i;
-      OptimizeResult r;
+      Outcome r;
       const double f = at(sg, r);
       if (f < fbest) fbest = f, sbest = sg, best = r;
     }
@@ -325,7 +394,7 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
       const double g = 0.6180339887498949;
       double lo = std::max(0.02, sbest - 0.05), hi = std::min(0.98, sbest + 0.05);
       double s1 = hi - g * (hi - lo), s2 = lo + g * (hi - lo);
-      OptimizeResult r1, r2;
+      Outcome r1, r2;
       double f1 = at(s1, r1), f2 = at(s2, r2);
       for (int it = 0; it < 8; ++it) {
         if (f1 < fbest) fbest = f1, best = r1;
@@ -343,19 +412,21 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
       if (f1 < fbest) fbest = f1, best = r1;
       if (f2 < fbest) fbest = f2, best = r2;
     }
-    best.summary.solves = solves;
-    best.summary.iterations = iters;
-    best.summary.evaluations = evals;
-    if (!best.ok() && best.outcome != OptimizeResult::Outcome::bad_input && best.summary.message.empty())
-      best.summary.message = "no t_s in the search range gave a feasible optimum";
+    best.value.summary.solves = solves;
+    best.value.summary.iterations = iters;
+    best.value.summary.evaluations = evals;
+    if (best.error.kind == OptimizeFailure::solver_failed && best.value.summary.message.empty())
+      best.value.summary.message = best.error.message = "no t_s in the search range gave a feasible optimum";
   }
-  OptimizeSummary& sm = best.summary;
+  OptimizeSummary& sm = best.value.summary;
   const double fs = std::max(robot.dynamics.fs1, robot.dynamics.fs2);
-  if (best.outcome == OptimizeResult::Outcome::failed && limit < fs)
+  if (best.error.kind == OptimizeFailure::solver_failed && limit < fs) {
     sm.message += fmt("; the torque limit %g N·m is below the Coulomb friction ", limit) +
                   fmt("max(fs1, fs2) = %g N·m, which any motion at speed must overcome", fs);
+    best.error.message = sm.message;
+  }
   sm.solver = opt.solver == Solver::ipopt ? "ipopt" : "nlopt (SLSQP)";
-  sm.objective = objective_name(opt.objective);
+  sm.objective = to_string(opt.objective);
   sm.objective_unit = unit_of(opt.objective);
   sm.torque_limit = limit;
   sm.grid_intervals = opt.grid_intervals;
@@ -363,19 +434,18 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
   sm.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The planner's default closed form at the same t_s, t_f, for comparison.
   PlanRequest rc = request;
-  rc.singular = rq.singular;  // with --singular auto: the starting locus point
-  rc.snap = rq.snap;
+  rc.singular = rq.singular;  // with singular_auto: the starting locus point
   rc.degree = 0;
-  const Result<Plan> pc = plan(robot, rc);
+  const Result<Plan, PlanFailure> pc = plan(robot, rc, po);
   if (pc.ok()) {
-    const GridCheck cc0 = check_on_grid(robot, pc.value, pc.value.poly, limit, opt.validation_rate);
-    sm.objective_closed_form = measured(opt.objective, cc0, pc.value.poly);
+    const PathCheck cc0 = check_on_grid(robot, pc.value.trajectory, limit, opt.validation_rate).value;
+    sm.objective_closed_form = measured(opt.objective, cc0, pc.value.trajectory.poly);
     sm.closed_form_degree = pc.value.request.degree;
   } else {
     sm.objective_closed_form = kInf;
   }
   sm.options = {{"objective", sm.objective},
-                {"solver", opt.solver == Solver::ipopt ? "ipopt" : "nlopt"},
+                {"solver", to_string(opt.solver)},
                 {"degree", std::to_string(rq.degree)},
                 {"free_ts", opt.free_ts ? "true" : "false"},
                 {"singular_auto", opt.singular_auto ? "true" : "false"},
@@ -386,8 +456,15 @@ OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const Op
                 {"max_tighten", std::to_string(opt.max_tighten)},
                 {"validation_rate", fmt("%.17g", opt.validation_rate)}};
   if (opt.solver == Solver::ipopt) {
-    sm.options.push_back({"ipopt.hessian_approximation", "limited-memory"});
-    for (const auto& [k, v] : opt.ipopt_options) sm.options.push_back({"ipopt." + k, v});
+    // What Ipopt ran with: the exact Hessian (SolverOptions::exact_hessian), unless an
+    // --ipopt-option set it, and every option the user passed, each key once.
+    std::vector<std::pair<std::string, std::string>> ipopt = {{"hessian_approximation", "exact"}};
+    for (const auto& kv : opt.ipopt_options) {
+      auto it = std::find_if(ipopt.begin(), ipopt.end(), [&](const auto& e) { return e.first == kv.first; });
+      if (it != ipopt.end()) it->second = kv.second;
+      else ipopt.push_back(kv);
+    }
+    for (const auto& [k, v] : ipopt) sm.options.push_back({"ipopt." + k, v});
   } else {
     sm.options.push_back({"nlopt.algorithm", "LD_SLSQP"});
   }

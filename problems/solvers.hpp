@@ -1,4 +1,5 @@
-// The two adapters of CrossingProblem: Ipopt (TNLP, limited-memory Hessian) and NLopt (SLSQP).
+// The two adapters of CrossingProblem: Ipopt (TNLP, exact Lagrangian Hessian by default) and NLopt
+// (SLSQP). Private to the optimiser.
 #pragma once
 
 #include <Eigen/Core>
@@ -7,11 +8,10 @@
 #include <vector>
 
 #include "problems/crossing_problem.hpp"
+#include <fivebar/problems/optimize.hpp>
 
 namespace fivebar::problems {
 
-enum class Solver { ipopt, nlopt };
-const char* solver_name(Solver s);
 
 struct SolveReport;
 

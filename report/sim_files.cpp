@@ -1,13 +1,61 @@
 #include <fivebar/report/sim_files.hpp>
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 
-#include "io/yaml_emit.hpp"
-#include <fivebar/io/trajectory_file.hpp>
+#include <fivebar/io/yaml_out.hpp>
+#include "io/text.hpp"
 
-namespace fivebar::io {
+namespace fivebar::report {
+namespace {
+
+using io::g17;
+using io::YamlOut;
+
+void emit_dynamics(YamlOut& y, const char* key, const DynamicParams& d) {
+  y.key(key).begin_map(YamlOut::Style::flow);
+  y.num("m3", d.m3).num("zz1", d.zz1).num("zz2", d.zz2).num("fs1", d.fs1).num("fs2", d.fs2).num("fv1", d.fv1);
+  y.num("fv2", d.fv2);
+  y.end_map();
+}
+
+void emit_verdict(YamlOut& y, const SimReport& r) {
+  y.key("validated").value(r.validated);
+  y.key("failure").value(to_string(r.failure));
+  y.key("crossing").begin_map();
+  y.key("crossed").value(r.crossed);
+  y.key("planned_crossings").value(r.planned_crossings);
+  y.key("plant_crossings").value(r.plant_crossings);
+  y.key("planned_final_assembly").value(r.planned_final_assembly);
+  y.key("final_assembly").value(r.final_assembly);
+  y.num("crossing_time", r.crossing_time);
+  y.end_map();
+  y.key("final").begin_map();
+  y.num("position_error", r.final_error).num("joint_error", r.final_joint_error);
+  y.key("within_tolerance").value(r.within_tolerance);
+  y.end_map();
+  y.key("safety").begin_map();
+  y.key("left_workspace").value(r.left_workspace);
+  y.key("type1").value(r.type1);
+  y.key("diverged").value(r.diverged);
+  y.num("max_cond_b", r.max_cond_b).num("stop_time", r.stop_time);
+  y.key("stop_reason").value(r.stop_reason);
+  y.end_map();
+  y.key("torques").begin_map();
+  y.vec("peak_commanded", r.peak_commanded).vec("peak_applied", r.peak_applied);
+  y.key("saturated_steps").value(r.saturated_steps);
+  y.key("control_steps").value(r.control_steps);
+  y.num("max_jump", r.max_torque_jump);
+  y.end_map();
+  y.key("tracking").begin_map();
+  y.num("rms_joint_error", r.rms_joint_error).num("max_joint_error", r.max_joint_error);
+  y.num("rms_cartesian_error", r.rms_cart_error).num("max_cartesian_error", r.max_cart_error);
+  y.end_map();
+  y.num("time_reduced", r.time_reduced);
+  y.key("dkm_failures").value(r.dkm_failures);
+  y.num("duration", r.duration);
+}
+
+}  // namespace
 
 void write_sim_log(std::ostream& os, const std::vector<SimLogRow>& rows) {
   os << kSimLogColumns << '\n';
@@ -27,147 +75,82 @@ void write_sim_log(std::ostream& os, const std::vector<SimLogRow>& rows) {
   }
 }
 
-const char* controller_name(ControllerKind k) {
-  return k == ControllerKind::single_model ? "single-model" : "multi-model";
-}
-
-namespace {
-
-void emit_dynamics(YAML::Emitter& e, const char* key, const DynamicParams& d) {
-  e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
-  key_num(e, "m3", d.m3);
-  key_num(e, "zz1", d.zz1);
-  key_num(e, "zz2", d.zz2);
-  key_num(e, "fs1", d.fs1);
-  key_num(e, "fs2", d.fs2);
-  key_num(e, "fv1", d.fv1);
-  key_num(e, "fv2", d.fv2);
-  e << YAML::EndMap;
-}
-
-void emit_verdict(YAML::Emitter& e, const SimReport& r) {
-  e << YAML::Key << "validated" << YAML::Value << r.validated;
-  e << YAML::Key << "failure" << YAML::Value << to_string(r.failure);
-  e << YAML::Key << "crossing" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "crossed" << YAML::Value << r.crossed;
-  e << YAML::Key << "planned_crossings" << YAML::Value << r.planned_crossings;
-  e << YAML::Key << "plant_crossings" << YAML::Value << r.plant_crossings;
-  e << YAML::Key << "planned_final_assembly" << YAML::Value << r.planned_final_assembly;
-  e << YAML::Key << "final_assembly" << YAML::Value << r.final_assembly;
-  key_num(e, "crossing_time", r.crossing_time);
-  e << YAML::EndMap;
-  e << YAML::Key << "final" << YAML::Value << YAML::BeginMap;
-  key_num(e, "position_error", r.final_error);
-  key_num(e, "joint_error", r.final_joint_error);
-  e << YAML::Key << "within_tolerance" << YAML::Value << r.within_tolerance;
-  e << YAML::EndMap;
-  e << YAML::Key << "safety" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "left_workspace" << YAML::Value << r.left_workspace;
-  e << YAML::Key << "type1" << YAML::Value << r.type1;
-  e << YAML::Key << "diverged" << YAML::Value << r.diverged;
-  key_num(e, "max_cond_b", r.max_cond_b);
-  key_num(e, "stop_time", r.stop_time);
-  e << YAML::Key << "stop_reason" << YAML::Value << r.stop_reason;
-  e << YAML::EndMap;
-  e << YAML::Key << "torques" << YAML::Value << YAML::BeginMap;
-  key_vec(e, "peak_commanded", r.peak_commanded);
-  key_vec(e, "peak_applied", r.peak_applied);
-  e << YAML::Key << "saturated_steps" << YAML::Value << r.saturated_steps;
-  e << YAML::Key << "control_steps" << YAML::Value << r.control_steps;
-  key_num(e, "max_jump", r.max_torque_jump);
-  e << YAML::EndMap;
-  e << YAML::Key << "tracking" << YAML::Value << YAML::BeginMap;
-  key_num(e, "rms_joint_error", r.rms_joint_error);
-  key_num(e, "max_joint_error", r.max_joint_error);
-  key_num(e, "rms_cartesian_error", r.rms_cart_error);
-  key_num(e, "max_cartesian_error", r.max_cart_error);
-  e << YAML::EndMap;
-  key_num(e, "time_reduced", r.time_reduced);
-  e << YAML::Key << "dkm_failures" << YAML::Value << r.dkm_failures;
-  key_num(e, "duration", r.duration);
-}
-
-}  // namespace
-
 void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport* single, const Robot* single_plant,
                       const TrialsSummary* trials) {
   const SimOptions& o = info.options;
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  e << YAML::Key << "format" << YAML::Value << "fivebar-sim-report";
-  e << YAML::Key << "version" << YAML::Value << info.version;
-  e << YAML::Key << "trajectory" << YAML::Value << info.trajectory;
-  emit_robot(e, "robot", info.robot_file, info.model);
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "law" << YAML::Value << controller_name(o.controller);
-  key_num(e, "cond_threshold", o.cond_threshold);
-  key_num(e, "torque_limit", o.torque_limit);
-  e << YAML::Key << "delay" << YAML::Value << o.delay;
-  e << YAML::EndMap;
-  e << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
-  key_num(e, "control_rate", o.control_rate);
-  key_num(e, "sensing_rate", o.sensing_rate);
-  e << YAML::Key << "integrator" << YAML::Value << "rk4";
-  key_num(e, "step", 1.0 / (o.sensing_rate * (o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing))));
-  key_num(e, "plant_friction_smoothing", o.plant_friction_smoothing);
-  key_num(e, "encoder_resolution", o.encoder_resolution);
-  key_num(e, "hold", o.hold);
-  key_num(e, "tolerance", o.tolerance);
-  key_num(e, "max_cond_b", o.max_cond_b);
-  e << YAML::Key << "strict" << YAML::Value << o.strict;
-  e << YAML::EndMap;
-  e << YAML::Key << "plant" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "spec" << YAML::Value << info.plant.text;
+  YamlOut y;
+  y.begin_map();
+  y.key("format").value("fivebar-sim-report");
+  y.key("version").value(info.version);
+  y.key("trajectory").value(info.trajectory);
+  y.robot("robot", info.robot_file, info.model);
+  y.key("controller").begin_map();
+  y.key("law").value(to_string(o.law.kind));
+  y.num("cond_threshold", o.law.cond_threshold).num("torque_limit", o.law.torque_limit);
+  y.key("delay").value(o.delay);
+  y.end_map();
+  y.key("simulation").begin_map();
+  y.num("control_rate", o.control_rate).num("sensing_rate", o.sensing_rate);
+  y.key("integrator").value("rk4");
+  y.num("step", 1.0 / (o.sensing_rate * (o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing))));
+  y.num("plant_friction_smoothing", o.plant_friction_smoothing).num("encoder_resolution", o.encoder_resolution);
+  y.num("hold", o.hold).num("tolerance", o.tolerance).num("max_cond_b", o.max_cond_b);
+  y.key("strict").value(o.strict);
+  y.end_map();
+  y.key("plant").begin_map();
+  y.key("spec").value(info.plant.text);
   if (single_plant) {
-    emit_dynamics(e, "dynamics", single_plant->dynamics);
-    e << YAML::Key << "geometry" << YAML::Value << YAML::Flow << YAML::BeginSeq << yaml_number(single_plant->geometry.a)
-      << yaml_number(single_plant->geometry.l1) << yaml_number(single_plant->geometry.l2)
-      << yaml_number(single_plant->geometry.l3) << yaml_number(single_plant->geometry.l4) << YAML::EndSeq;
+    emit_dynamics(y, "dynamics", single_plant->dynamics);
+    const Geometry& g = single_plant->geometry;
+    y.key("geometry").begin_seq(YamlOut::Style::flow).number(g.a).number(g.l1).number(g.l2).number(g.l3).number(g.l4).end_seq();
   }
-  if (trials || info.plant.kind == PlantSpec::Kind::sampled) e << YAML::Key << "seed" << YAML::Value << info.seed;
-  if (!trials && info.plant.kind == PlantSpec::Kind::sampled) e << YAML::Key << "trial" << YAML::Value << info.trial;
-  e << YAML::EndMap;
+  if (trials || info.plant.kind == PlantSpec::Kind::sampled) y.key("seed").value(static_cast<unsigned long long>(info.seed));
+  if (!trials && info.plant.kind == PlantSpec::Kind::sampled) y.key("trial").value(info.trial);
+  y.end_map();
   if (single) {
-    e << YAML::Key << "verdict" << YAML::Value << YAML::BeginMap;
-    emit_verdict(e, *single);
-    e << YAML::EndMap;
+    y.key("verdict").begin_map();
+    emit_verdict(y, *single);
+    y.end_map();
   }
   if (trials) {
     const TrialsSummary& t = *trials;
-    e << YAML::Key << "trials" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "count" << YAML::Value << t.trials;
-    e << YAML::Key << "jobs" << YAML::Value << info.jobs;
-    e << YAML::Key << "validated" << YAML::Value << t.successes;
-    key_num(e, "success_rate", t.rate);
-    e << YAML::Key << "wilson95" << YAML::Value << YAML::Flow << YAML::BeginSeq << yaml_number(t.ci.lo)
-      << yaml_number(t.ci.hi) << YAML::EndSeq;
-    e << YAML::Key << "failures" << YAML::Value << YAML::BeginMap;
+    y.key("trials").begin_map();
+    y.key("count").value(t.trials);
+    y.key("jobs").value(info.jobs);
+    y.key("validated").value(t.successes);
+    y.num("success_rate", t.rate);
+    y.key("wilson95").begin_seq(YamlOut::Style::flow).number(t.ci.lo).number(t.ci.hi).end_seq();
+    y.key("failures").begin_map();
     for (int f = 1; f < static_cast<int>(t.failures.size()); ++f)
-      e << YAML::Key << to_string(static_cast<SimFailure>(f)) << YAML::Value << t.failures[static_cast<size_t>(f)];
-    e << YAML::EndMap;
-    e << YAML::Key << "columns" << YAML::Value << YAML::Flow << YAML::BeginSeq << "trial" << "validated" << "failure"
-      << "final_error" << "peak_cmd1" << "peak_cmd2" << "peak_tau1" << "peak_tau2" << "saturated_steps"
-      << "rms_joint_error" << "time_reduced" << "m3" << "zz1" << "zz2" << "fs1" << "fs2" << "fv1" << "fv2" << "a"
-      << "l1" << "l2" << "l3" << "l4" << YAML::EndSeq;
-    e << YAML::Key << "rows" << YAML::Value << YAML::BeginSeq;
+      y.key(to_string(static_cast<SimFailure>(f))).value(t.failures[static_cast<size_t>(f)]);
+    y.end_map();
+    y.key("columns").begin_seq(YamlOut::Style::flow);
+    for (const char* c : {"trial", "validated", "failure", "final_error", "peak_cmd1", "peak_cmd2", "peak_tau1",
+                          "peak_tau2", "saturated_steps", "rms_joint_error", "time_reduced", "m3", "zz1", "zz2", "fs1",
+                          "fs2", "fv1", "fv2", "a", "l1", "l2", "l3", "l4"})
+      y.value(c);
+    y.end_seq();
+    y.key("rows").begin_seq();
     for (long i = 0; i < t.trials; ++i) {
       const SimReport& r = t.reports[static_cast<size_t>(i)];
       const DynamicParams& d = t.plant_dynamics[static_cast<size_t>(i)];
       const Geometry& g = t.plant_geometry[static_cast<size_t>(i)];
-      e << YAML::Flow << YAML::BeginSeq << i << (r.validated ? 1 : 0) << to_string(r.failure)
-        << yaml_number(r.final_error) << yaml_number(r.peak_commanded.x()) << yaml_number(r.peak_commanded.y())
-        << yaml_number(r.peak_applied.x()) << yaml_number(r.peak_applied.y()) << r.saturated_steps
-        << yaml_number(r.rms_joint_error) << yaml_number(r.time_reduced) << yaml_number(d.m3) << yaml_number(d.zz1)
-        << yaml_number(d.zz2) << yaml_number(d.fs1) << yaml_number(d.fs2) << yaml_number(d.fv1)
-        << yaml_number(d.fv2) << yaml_number(g.a) << yaml_number(g.l1) << yaml_number(g.l2) << yaml_number(g.l3)
-        << yaml_number(g.l4) << YAML::EndSeq;
+      y.begin_seq(YamlOut::Style::flow).value(i).value(r.validated ? 1 : 0).value(to_string(r.failure));
+      y.number(r.final_error).number(r.peak_commanded.x()).number(r.peak_commanded.y());
+      y.number(r.peak_applied.x()).number(r.peak_applied.y()).value(r.saturated_steps);
+      y.number(r.rms_joint_error).number(r.time_reduced).number(d.m3).number(d.zz1).number(d.zz2).number(d.fs1);
+      y.number(d.fs2).number(d.fv1).number(d.fv2).number(g.a).number(g.l1).number(g.l2).number(g.l3).number(g.l4);
+      y.end_seq();
     }
-    e << YAML::EndSeq;
-    e << YAML::EndMap;
+    y.end_seq();
+    y.end_map();
   }
-  e << YAML::EndMap;
-  if (!e.good()) throw TrajectoryFileError("write_sim_report: YAML emitter error: " + e.GetLastError());
-  os << e.c_str() << '\n';
+  y.end_map();
+  if (!y.good()) {
+    os.setstate(std::ios::badbit);
+    return;
+  }
+  os << y.str() << '\n';
 }
 
-}  // namespace fivebar::io
+}  // namespace fivebar::report

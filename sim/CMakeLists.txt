@@ -1,1 +1,1 @@
-fivebar_library(sim SOURCES plant.cpp reference.cpp simulate.cpp trials.cpp PUBLIC fivebar::control fivebar::planner Threads::Threads)
+fivebar_library(sim SOURCES plant.cpp reference.cpp simulate.cpp trials.cpp PUBLIC fivebar::control fivebar::trajectory Threads::Threads)

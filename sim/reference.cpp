@@ -6,12 +6,14 @@
 
 namespace fivebar {
 
-ReferenceTrajectory ReferenceTrajectory::from_polynomial(const CrossingPolynomial& poly) {
+ReferenceTrajectory ReferenceTrajectory::from_trajectory(const Trajectory& traj) {
   ReferenceTrajectory r;
   r.has_poly_ = true;
-  r.poly_ = poly;
+  r.poly_ = traj.poly;
+  r.crossing_ = traj.crossing;
+  r.has_crossing_ = traj.crossing.start_assembly != 0 && traj.crossing.end_assembly != 0;
   r.t0_ = 0.0;
-  r.t1_ = poly.tf;
+  r.t1_ = traj.poly.tf;
   return r;
 }
 
@@ -64,62 +66,95 @@ void ReferenceTrajectory::evaluate(double t, Vec2& x, Vec2& v, Vec2& a) const {
   a = (e0 * p0 + e1 * v0 + e2 * a0 + e3 * p1 + e4 * v1 + e5 * a1) / (h * h);
 }
 
-ReferenceCheck check_reference(const Robot& robot, const std::vector<Sample>& samples,
-                               const ReferenceTrajectory& ref, double rate) {
-  ReferenceCheck c;
-  char buf[256];
+Result<ReferenceTrajectory, SimError> make_reference(const Robot& robot, const RecordedTrajectory& rec, double rate) {
+  using R = Result<ReferenceTrajectory, SimError>;
+  const std::vector<Sample>& samples = rec.samples;
+  char buf[320];
+  auto bad = [&](long index) { return R::failure(SimError::bad_trajectory, "trajectory", buf, index); };
+  const Geometry& g = robot.geometry;
+  const WorkingMode mode = robot.working_mode;
+  if (samples.size() < 2) {
+    std::snprintf(buf, sizeof buf, "has %zu sample(s), need at least 2", samples.size());
+    return bad(-1);
+  }
+  if (rec.working_mode && *rec.working_mode != mode) {
+    std::snprintf(buf, sizeof buf,
+                  "was planned in working mode %s, but %s is in working mode %s: the trajectory was planned for "
+                  "another working mode",
+                  to_string(*rec.working_mode).c_str(), robot.name.c_str(), to_string(mode).c_str());
+    return bad(-1);
+  }
+  if (rec.has_joint_columns) {  // the file's joints must be this robot's IKM of its poses
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Sample& s = samples[i];
+      const IkmResult r = inverse_kinematics(g, mode, s.x);
+      if (r.ok() && (r.pose.q - s.q).cwiseAbs().maxCoeff() > 1e-6) {
+        std::snprintf(buf, sizeof buf,
+                      "q = (%.6f, %.6f) rad but %s (working mode %s) needs (%.6f, %.6f) rad at (%.6g, %.6g): the "
+                      "trajectory was planned for another robot or working mode",
+                      s.q.x(), s.q.y(), robot.name.c_str(), to_string(mode).c_str(), r.pose.q.x(), r.pose.q.y(),
+                      s.x.x(), s.x.y());
+        return bad(static_cast<long>(i));
+      }
+    }
+  }
   // At rest at both ends (1e-6 m/s: rounding in a user's file, far below any motion): the replay
   // starts from rest and holds the end pose after it.
   for (const bool first : {true, false}) {
-    if (samples.empty()) break;
     const Sample& s = first ? samples.front() : samples.back();
     if (s.xd.norm() <= 1e-6) continue;
-    c.ok = false;
-    c.sample_index = first ? 0 : static_cast<long>(samples.size()) - 1;
-    c.time = s.t;
     std::snprintf(buf, sizeof buf, "the trajectory does not %s at rest: |(xd, yd)| = %.3g m/s at t = %g s",
                   first ? "start" : "end", s.xd.norm(), s.t);
-    c.message = buf;
-    return c;
+    return bad(first ? 0 : static_cast<long>(samples.size()) - 1);
   }
-  if (!samples.empty() && !(samples.back().t - samples.front().t <= 3600.0)) {
-    c.ok = false;
-    c.sample_index = static_cast<long>(samples.size()) - 1;
-    c.time = samples.back().t;
+  if (!(samples.back().t - samples.front().t <= 3600.0)) {
     std::snprintf(buf, sizeof buf, "the trajectory lasts %g s; at most 3600 s can be replayed",
                   samples.back().t - samples.front().t);
-    c.message = buf;
-    return c;
+    return bad(static_cast<long>(samples.size()) - 1);
   }
   for (size_t i = 0; i < samples.size(); ++i) {
-    const IkmResult r = inverse_kinematics_elbows(robot.geometry, robot.working_mode, samples[i].x);
+    const IkmResult r = inverse_kinematics_elbows(g, mode, samples[i].x);
     if (!r.ok()) {
-      c.ok = false;
-      c.sample_index = static_cast<long>(i);
-      c.time = samples[i].t;
       std::snprintf(buf, sizeof buf, "(%.6g, %.6g) at t = %g s is out of reach of %s (working mode %s) by %.3f mm",
-                    samples[i].x.x(), samples[i].x.y(), samples[i].t, robot.name.c_str(),
-                    to_string(robot.working_mode).c_str(), r.violation * 1e3);
-      c.message = buf;
-      return c;
+                    samples[i].x.x(), samples[i].x.y(), samples[i].t, robot.name.c_str(), to_string(mode).c_str(),
+                    r.violation * 1e3);
+      return bad(static_cast<long>(i));
     }
   }
+  ReferenceTrajectory ref = ReferenceTrajectory::from_samples(samples);
+  if (std::optional<Trajectory> exact = rec.exact()) {
+    exact->mode = mode;
+    ref = ReferenceTrajectory::from_trajectory(*exact);
+  } else if (rec.crossing) {
+    ref.set_crossing(*rec.crossing);
+  }
   const long n = static_cast<long>(std::ceil((ref.t_end() - ref.t_begin()) * rate));
+  int first_sign = 0, last_sign = 0;
   for (long k = 0; k <= n; ++k) {
     const double t = std::min(ref.t_end(), ref.t_begin() + k / rate);
     Vec2 x, v, a;
     ref.evaluate(t, x, v, a);
-    const IkmResult r = inverse_kinematics_elbows(robot.geometry, robot.working_mode, x);
+    const IkmResult r = inverse_kinematics_elbows(g, mode, x);
     if (!r.ok()) {
-      c.ok = false;
-      c.time = t;
-      std::snprintf(buf, sizeof buf, "between samples, the interpolated path reaches (%.6g, %.6g) at t = %g s, out of reach by %.3f mm",
+      std::snprintf(buf, sizeof buf,
+                    "between samples, the interpolated path reaches (%.6g, %.6g) at t = %g s, out of reach by %.3f mm",
                     x.x(), x.y(), t, r.violation * 1e3);
-      c.message = buf;
-      return c;
+      return bad(-1);
     }
+    const int s = assembly_sign(r.pose);
+    if (k == 0) first_sign = s;
+    last_sign = s;
   }
-  return c;
+  // A recorded crossing must be the one this robot sees along the path (else the verdict would
+  // judge the plant against a crossing that the reference does not make).
+  if (const Crossing* c = ref.crossing(); c && (first_sign != c->start_assembly || last_sign != c->end_assembly)) {
+    std::snprintf(buf, sizeof buf,
+                  "records a crossing from assembly mode %+d to %+d, but on %s (working mode %s) the path goes from "
+                  "%+d to %+d: the trajectory was planned for another robot or working mode",
+                  c->start_assembly, c->end_assembly, robot.name.c_str(), to_string(mode).c_str(), first_sign, last_sign);
+    return bad(-1);
+  }
+  return R::success(ref);
 }
 
 }  // namespace fivebar

@@ -7,16 +7,56 @@
 #include <limits>
 
 namespace fivebar {
+namespace {
+constexpr int kMaxPerControl = 64;  // sensing periods per control period (validate checks it)
+}  // namespace
 
-SimOptions sim_options(const Robot& robot) {
+SimOptions sim_options(const Robot& robot, ControllerKind law) {
   SimOptions o;
-  o.cond_threshold = robot.control.cond_threshold;
-  o.torque_limit = robot.control.torque_limit;
+  o.law = ctc_options(robot, law);
   o.control_rate = robot.control.control_rate;
   o.sensing_rate = robot.control.sensing_rate;
   o.plant_friction_smoothing = robot.control.coulomb_smoothing;
   o.max_cond_b = robot.control.max_cond_b;
   return o;
+}
+
+Result<void, SimError> validate(const SimOptions& o) {
+  using R = Result<void, SimError>;
+  auto bad = [](const char* field, const std::string& message) { return R::failure(SimError::bad_option, field, message); };
+  char buf[160];
+  auto num = [&](double x) {
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return std::string(buf);
+  };
+  const CtcOptions& l = o.law;
+  if (!(l.cond_threshold >= 1) || !std::isfinite(l.cond_threshold))
+    return bad("CtcOptions::cond_threshold", num(l.cond_threshold) + " must be a finite number >= 1");
+  if (!(l.torque_limit > 0)) return bad("CtcOptions::torque_limit", num(l.torque_limit) + " N·m must be > 0 (+inf: no limit)");
+  if (!(l.kp > 0) || !std::isfinite(l.kp)) return bad("CtcOptions::kp", num(l.kp) + " 1/s² must be a finite number > 0");
+  if (!(l.kd > 0) || !std::isfinite(l.kd)) return bad("CtcOptions::kd", num(l.kd) + " 1/s must be a finite number > 0");
+  if (!(l.coulomb_smoothing >= 0) || !std::isfinite(l.coulomb_smoothing))
+    return bad("CtcOptions::coulomb_smoothing", num(l.coulomb_smoothing) + " rad/s must be >= 0");
+  if (!(o.control_rate > 0) || !std::isfinite(o.control_rate))
+    return bad("SimOptions::control_rate", num(o.control_rate) + " Hz must be a finite rate > 0");
+  if (!(o.sensing_rate > 0) || !std::isfinite(o.sensing_rate))
+    return bad("SimOptions::sensing_rate", num(o.sensing_rate) + " Hz must be a finite rate > 0");
+  const double ratio = o.sensing_rate / o.control_rate;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1 || ratio > kMaxPerControl)
+    return bad("SimOptions::sensing_rate", "sensing_rate / control_rate = " + num(ratio) +
+                                               " must be an integer in 1..64");
+  if (o.substeps < 0 || o.substeps > 1000)
+    return bad("SimOptions::substeps", std::to_string(o.substeps) + " must be in 1..1000 (0: auto)");
+  if (!(o.plant_friction_smoothing >= 0) || !std::isfinite(o.plant_friction_smoothing))
+    return bad("SimOptions::plant_friction_smoothing", num(o.plant_friction_smoothing) + " rad/s must be >= 0");
+  if (!(o.encoder_resolution >= 0) || !(o.encoder_resolution < 0.1))
+    return bad("SimOptions::encoder_resolution", num(o.encoder_resolution) + " rad must be in [0, 0.1)");
+  if (!(o.hold >= 0) || !(o.hold <= 3600)) return bad("SimOptions::hold", num(o.hold) + " s must be in [0, 3600]");
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+    return bad("SimOptions::tolerance", num(o.tolerance) + " m must be > 0");
+  if (!(o.max_cond_b > 1) || !std::isfinite(o.max_cond_b))
+    return bad("SimOptions::max_cond_b", num(o.max_cond_b) + " must be a finite number > 1");
+  return R::success();
 }
 
 int auto_substeps(double smoothing) {
@@ -37,9 +77,14 @@ const char* to_string(SimFailure f) {
   return "?";
 }
 
+std::optional<SimFailure> parse_sim_failure(std::string_view s) {
+  for (int f = 0; f <= static_cast<int>(SimFailure::saturated); ++f)
+    if (s == to_string(static_cast<SimFailure>(f))) return static_cast<SimFailure>(f);
+  return std::nullopt;
+}
+
 namespace {
 
-constexpr int kMaxPerControl = 64;  // sensing periods per control period (checked by callers)
 constexpr double kStopCondB = 1e3;  // the plant's K = B⁻¹A is no longer meaningful beyond this
 
 // Tracks sign changes, ignoring exact zeros (a pose exactly on the locus).
@@ -58,18 +103,16 @@ inline double quantise(double q, double res) { return res > 0 ? res * std::round
 
 }  // namespace
 
-SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
-                   const SimOptions& o, std::vector<SimLogRow>* log) {
+Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
+                                     const SimOptions& o, std::vector<SimLogRow>* log) {
+  if (Result<void, SimError> v = validate(o); !v.ok()) return Result<SimReport, SimError>::failure(v.error);
   SimReport rep;
   const double hs = 1.0 / o.sensing_rate;
   const int per = std::clamp(static_cast<int>(std::lround(o.sensing_rate / o.control_rate)), 1, kMaxPerControl);
   const int substeps = o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing);
   const double h = hs / substeps;
 
-  CtcOptions co = ctc_options(model, o.controller);
-  co.cond_threshold = o.cond_threshold;
-  co.torque_limit = o.torque_limit;
-  const CtcLaw law(model, co);
+  const CtcLaw law(model, o.law);
   const Plant plant(truth, o.plant_friction_smoothing);
 
   const double t0 = ref.t_begin();
@@ -180,8 +223,15 @@ SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajec
   rep.duration = (rep.stop_time >= 0 ? rep.stop_time : t0 + n * hs) - t0;
   rep.rms_joint_error = rows ? std::sqrt(sum_q2 / rows) : 0.0;
   rep.rms_cart_error = rows ? std::sqrt(sum_x2 / rows) : 0.0;
-  rep.planned_crossings = planned_sign.changes;
-  rep.planned_final_assembly = planned_sign.last;
+  // The plan's own record of its crossing when the reference has one (the same as counting the
+  // reference's sign changes for a plan the path checker passed), else what the reference does.
+  if (const Crossing* c = ref.crossing()) {
+    rep.planned_crossings = c->start_assembly != c->end_assembly ? 1 : 0;
+    rep.planned_final_assembly = c->end_assembly;
+  } else {
+    rep.planned_crossings = planned_sign.changes;
+    rep.planned_final_assembly = planned_sign.last;
+  }
   rep.plant_crossings = plant_sign.changes;
   rep.final_assembly = plant_sign.last;
   const bool ran = rep.stop_time < 0;
@@ -194,7 +244,7 @@ SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajec
   else if (!rep.within_tolerance) rep.failure = SimFailure::final_error;
   else if (o.strict && rep.saturated_steps > 0) rep.failure = SimFailure::saturated;
   rep.validated = rep.failure == SimFailure::none;
-  return rep;
+  return Result<SimReport, SimError>::success(rep);
 }
 
 }  // namespace fivebar

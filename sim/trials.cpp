@@ -10,8 +10,8 @@
 
 namespace fivebar {
 
-Result<PlantSpec> parse_plant_spec(const std::string& text) {
-  using R = Result<PlantSpec>;
+Result<PlantSpec, SimError> parse_plant_spec(const std::string& text) {
+  using R = Result<PlantSpec, SimError>;
   PlantSpec s;
   s.text = text;
   if (text == "nominal") return R::success(s);
@@ -21,10 +21,10 @@ Result<PlantSpec> parse_plant_spec(const std::string& text) {
   }
   const std::string prefix = "scaled:";
   if (text.compare(0, prefix.size(), prefix) != 0)
-    return R::failure(Status::bad_input, "--plant", "'" + text + "' is not one of nominal, sampled, scaled:NAME=F,...");
+    return R::failure(SimError::bad_option, "PlantSpec", "'" + text + "' is not one of nominal, sampled, scaled:NAME=F,...");
   s.kind = PlantSpec::Kind::scaled;
   std::string rest = text.substr(prefix.size());
-  if (rest.empty()) return R::failure(Status::bad_input, "--plant", "'" + text + "' lists no factor after 'scaled:'");
+  if (rest.empty()) return R::failure(SimError::bad_option, "PlantSpec", "'" + text + "' lists no factor after 'scaled:'");
   size_t pos = 0;
   std::vector<std::string> seen;
   while (pos <= rest.size()) {
@@ -32,15 +32,15 @@ Result<PlantSpec> parse_plant_spec(const std::string& text) {
     const std::string item = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     const size_t eq = item.find('=');
     if (eq == std::string::npos)
-      return R::failure(Status::bad_input, "--plant", "'" + item + "' in '" + text + "' is not NAME=FACTOR");
+      return R::failure(SimError::bad_option, "PlantSpec", "'" + item + "' in '" + text + "' is not NAME=FACTOR");
     const std::string name = item.substr(0, eq), val = item.substr(eq + 1);
     char* end = nullptr;
     const double f = std::strtod(val.c_str(), &end);
     if (val.empty() || *end != '\0' || !std::isfinite(f) || f <= 0)
-      return R::failure(Status::bad_input, "--plant", "factor '" + val + "' for " + name + " must be a finite number > 0");
+      return R::failure(SimError::bad_option, "PlantSpec", "factor '" + val + "' for " + name + " must be a finite number > 0");
     for (const std::string& n : seen)
       if (n == name || (n.size() == 2 && name.compare(0, 2, n) == 0) || (name.size() == 2 && n.compare(0, 2, name) == 0))
-        return R::failure(Status::bad_input, "--plant", "'" + name + "' in '" + text + "' is given twice (with '" + n + "')");
+        return R::failure(SimError::bad_option, "PlantSpec", "'" + name + "' in '" + text + "' is given twice (with '" + n + "')");
     seen.push_back(name);
     DynamicParams& d = s.factors;
     if (name == "m3") d.m3 = f;
@@ -54,7 +54,7 @@ Result<PlantSpec> parse_plant_spec(const std::string& text) {
     else if (name == "fv2") d.fv2 = f;
     else if (name == "fv") d.fv1 = d.fv2 = f;
     else
-      return R::failure(Status::bad_input, "--plant",
+      return R::failure(SimError::bad_option, "PlantSpec",
                         "unknown parameter '" + name + "' (m3, zz1, zz2, fs1, fs2, fv1, fv2, zz, fs, fv)");
     if (comma == std::string::npos) break;
     pos = comma + 1;
@@ -90,8 +90,13 @@ Interval wilson_interval(long k, long n, double z) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-TrialsSummary run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
-                         const SimOptions& options, long trials, std::uint64_t seed, int jobs) {
+Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
+                                           const SimOptions& options, long trials, std::uint64_t seed, int jobs) {
+  using R = Result<TrialsSummary, SimError>;
+  if (Result<void, SimError> v = validate(options); !v.ok()) return R::failure(v.error);
+  if (trials < 1 || trials > 1000000)
+    return R::failure(SimError::bad_option, "trials", std::to_string(trials) + " must be in 1..10^6");
+  if (jobs < 1) return R::failure(SimError::bad_option, "jobs", std::to_string(jobs) + " must be >= 1");
   const auto start = std::chrono::steady_clock::now();
   TrialsSummary s;
   s.trials = trials;
@@ -104,7 +109,7 @@ TrialsSummary run_trials(const Robot& model, const PlantSpec& spec, const Refere
       const Robot plant = make_plant(model, spec, seed, i);
       s.plant_dynamics[static_cast<size_t>(i)] = plant.dynamics;
       s.plant_geometry[static_cast<size_t>(i)] = plant.geometry;
-      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, options);
+      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, options).value;  // options validated above
     }
   };
   const int nthreads = static_cast<int>(std::max(1L, std::min<long>(jobs, trials)));
@@ -119,7 +124,7 @@ TrialsSummary run_trials(const Robot& model, const PlantSpec& spec, const Refere
   s.rate = trials > 0 ? static_cast<double>(s.successes) / trials : 0.0;
   s.ci = wilson_interval(s.successes, trials);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return s;
+  return R::success(std::move(s));
 }
 
 }  // namespace fivebar

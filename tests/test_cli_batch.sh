@@ -51,7 +51,7 @@ problems:
   - {id: snapped, start: [0.1, 0.3], singular: [0.05475, 0.2], end: [0, 0.1], snap: true}
 Y
 check "mixed batch" 1 "2 ok, 1 failed" "$plan" --batch mixed.yaml --out-dir mixed --simulate
-ok "failure row" 'grep -q "^paper,unreachable,\"--start: (0.1, 0.34) is unreachable" mixed/summary.csv'
+ok "failure row names the problem-file key" 'grep -q "^paper,unreachable,\"start: (0.1, 0.34) is unreachable" mixed/summary.csv'
 ok "no file for the failure" '[ ! -e mixed/paper.csv ] && [ -e mixed/good.csv ] && [ -e mixed/snapped.csv ]'
 ok "verdict columns" 'grep -q "^good,ok,.*,validated,1,good.csv$" mixed/summary.csv'
 

@@ -3,15 +3,16 @@
 #include <cmath>
 #include <cstdio>
 
-#include <fivebar/io/robot_file.hpp>
 #include <fivebar/model/singularity.hpp>
 #include <fivebar/planner/plan.hpp>
+
+#include "robot_fixtures.hpp"
 
 using namespace fivebar;
 
 namespace {
 
-Robot ifma() { return io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_ifma.yaml"); }
+using test::ifma;
 
 // The bundled example: the locus point at y = 0.2 (x found by bisection on det A, to 1e-10 m).
 PlanRequest example() {
@@ -46,7 +47,7 @@ TEST(CrossingPolynomial, AllConditionsHoldForEveryCrossingTime) {
       c.rest_acceleration = rest;
       const int deg = default_degree(c);
       EXPECT_EQ(deg, rest ? 10 : 8);
-      const Result<CrossingPolynomial> r = solve_crossing(c, deg);
+      const Result<CrossingPolynomial, PlanFailure> r = solve_crossing(c, deg);
       ASSERT_TRUE(r.ok()) << r.error.message;
       const CrossingPolynomial& p = r.value;
       // Scale of the derivative conditions: the largest coefficient times T^-order.
@@ -122,7 +123,7 @@ TEST(CrossingPolynomial, EveryCrossingTimeFromOnePermilleToTheEndIsSolvedAccurat
   // rest acceleration, both criteria: every condition holds to 1e-12 of its own terms (so the
   // start pose next to an early ts holds to ~1e-14 m although the polynomial swings ~1e11 m away
   // later, which is the physics: see the README), and the conditions at ts are exact.
-  const Robot small = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const Robot small = test::small_robot();
   const NearestLocusPoint sp = small_robot_crossing(small);
   const Vec2 sdir = null_direction(matrix_a(sp.pose));
   std::vector<CrossingConditions> bases;
@@ -142,7 +143,7 @@ TEST(CrossingPolynomial, EveryCrossingTimeFromOnePermilleToTheEndIsSolvedAccurat
         c.ts = sigma * c.tf;
         c.rest_acceleration = variant == 1;
         if (variant == 2) c.criterion = Criterion::reciprocal, c.null_direction = sdir;
-        const Result<CrossingPolynomial> r = solve_crossing(c, default_degree(c));
+        const Result<CrossingPolynomial, PlanFailure> r = solve_crossing(c, default_degree(c));
         ASSERT_TRUE(r.ok()) << sigma << ": " << r.error.message;
         ++solved;
         const CrossingPolynomial& p = r.value;
@@ -180,7 +181,7 @@ TEST(CrossingPolynomial, TheAnswerIsUniqueLinearInTheDataAndTimeSymmetric) {
     b.start = Vec2(-0.02, 0.17), b.singular = Vec2(0.01, 0.21), b.end = Vec2(0.05, 0.25);
     ab.start = a.start + b.start, ab.singular = a.singular + b.singular, ab.end = a.end + b.end;
     const CrossingPolynomial pa = solve_crossing(a, 8).value, pb = solve_crossing(b, 8).value;
-    const Result<CrossingPolynomial> pab = solve_crossing(ab, 8);
+    const Result<CrossingPolynomial, PlanFailure> pab = solve_crossing(ab, 8);
     ASSERT_TRUE(pab.ok()) << pab.error.message;
     for (int k = 0; k <= 8; ++k) {
       const double scale = std::abs(pa.cx[k]) + std::abs(pb.cx[k]) + std::abs(pa.cy[k]) + std::abs(pb.cy[k]);
@@ -190,7 +191,7 @@ TEST(CrossingPolynomial, TheAnswerIsUniqueLinearInTheDataAndTimeSymmetric) {
     CrossingConditions rev = a;
     std::swap(rev.start, rev.end);
     rev.ts = 1.0 - sigma;
-    const Result<CrossingPolynomial> pr = solve_crossing(rev, 8);
+    const Result<CrossingPolynomial, PlanFailure> pr = solve_crossing(rev, 8);
     ASSERT_TRUE(pr.ok()) << pr.error.message;
     for (double t : {0.0, 0.3 * sigma, sigma, 0.5, 0.9, 1.0}) {
       const auto [v, terms] = value_and_terms(pa, t, 0);
@@ -203,9 +204,9 @@ TEST(CrossingPolynomial, TheAnswerIsUniqueLinearInTheDataAndTimeSymmetric) {
 
 TEST(CrossingPolynomial, DegreeSevenIsSingularAtHalfTimeAsNotesSay) {
   // With 8 coefficients for 8 conditions the system is singular at ts = tf/2 (NOTES.md).
-  const Result<CrossingPolynomial> r = solve_crossing(conditions(0.5, 1.0), 7);
+  const Result<CrossingPolynomial, PlanFailure> r = solve_crossing(conditions(0.5, 1.0), 7);
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error.status, Status::ill_posed);
+  EXPECT_EQ(r.error.kind, PlanFailure::ill_posed);
   EXPECT_NE(r.error.message.find("dependent"), std::string::npos) << r.error.message;
   // ... and square (unique) away from it.
   EXPECT_TRUE(solve_crossing(conditions(0.4, 1.0), 7).ok());
@@ -247,7 +248,7 @@ TEST(CrossingPolynomial, ReciprocalCriterionOnlyConstrainsTheNullDirection) {
   CrossingConditions c = conditions(0.5, 1.0);
   c.criterion = Criterion::reciprocal;
   c.null_direction = Vec2(0.6, 0.8);
-  const Result<CrossingPolynomial> r = solve_crossing(c, default_degree(c));
+  const Result<CrossingPolynomial, PlanFailure> r = solve_crossing(c, default_degree(c));
   ASSERT_TRUE(r.ok()) << r.error.message;
   for (int order = 2; order <= 4; ++order) {
     const Vec2 d = r.value.derivative(0.5, order);
@@ -267,14 +268,14 @@ TEST(CrossingPolynomial, ReciprocalCriterionOnlyConstrainsTheNullDirection) {
 
 TEST(Plan, BundledExamplePlansValidatesAndSamples) {
   const Robot robot = ifma();
-  const Result<Plan> r = plan(robot, example());
+  const Result<Plan, PlanFailure> r = plan(robot, example());
   ASSERT_TRUE(r.ok()) << r.error.message;
   const Plan& p = r.value;
   EXPECT_EQ(p.check.crossings, 1);
   EXPECT_NEAR(p.check.crossing_time, 0.5, 1e-4);
-  EXPECT_EQ(p.start_assembly, -p.end_assembly);
+  EXPECT_EQ(p.trajectory.crossing.start_assembly, -p.trajectory.crossing.end_assembly);
   std::vector<Sample> s;
-  sample(robot, p, 1000.0, s);
+  sample(robot, p.trajectory, 1000.0, s);
   ASSERT_EQ(s.size(), 1001u);
   EXPECT_DOUBLE_EQ(s.back().t, 1.0);
   const Geometry& g = robot.geometry;
@@ -306,9 +307,9 @@ TEST(Plan, BundledExamplePlansValidatesAndSamples) {
   const double h = 1e-5;
   for (double t : {0.1, 0.37, 0.5, 0.52, 0.9}) {
     Sample a, m, b;
-    ASSERT_TRUE(sample_at(robot, p.mode, p.poly, t - h, a));
-    ASSERT_TRUE(sample_at(robot, p.mode, p.poly, t, m));
-    ASSERT_TRUE(sample_at(robot, p.mode, p.poly, t + h, b));
+    ASSERT_TRUE(sample_at(robot, p.trajectory, t - h, a));
+    ASSERT_TRUE(sample_at(robot, p.trajectory, t, m));
+    ASSERT_TRUE(sample_at(robot, p.trajectory, t + h, b));
     EXPECT_LT(((b.q - a.q) / (2 * h) - m.qd).norm(), 1e-6 * std::max(1.0, m.qd.norm())) << t;
     EXPECT_LT(((b.qd - a.qd) / (2 * h) - m.qdd).norm(), 1e-5 * std::max(1.0, m.qdd.norm())) << t;
   }
@@ -318,23 +319,24 @@ TEST(Plan, PaperEquation26GetsAClearAnswer) {
   PlanRequest rq = example();
   rq.start = Vec2(0.1, 0.34);
   rq.singular = Vec2(0.05475, 0.2);
-  const Result<Plan> r = plan(ifma(), rq);
+  const Result<Plan, PlanFailure> r = plan(ifma(), rq);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error.status, Status::unreachable);
-  EXPECT_EQ(r.error.input, "--start");
-  // |C - A| = 0.41681 m > l1 + l2 = 0.40180 m: out by 15.008 mm (NOTES.md).
+  EXPECT_EQ(r.error.kind, PlanFailure::unreachable);
+  EXPECT_EQ(r.error.field, "PlanRequest::start");
+  // |C - A| = 0.41681 m > l1 + l2 = 0.40180 m: out by 15.008 mm (README "Where the physics and the paper disagree").
   EXPECT_NE(r.error.message.find("0.41681"), std::string::npos) << r.error.message;
   EXPECT_NE(r.error.message.find("15.008 mm"), std::string::npos) << r.error.message;
   // With a reachable start, the paper's singular point is reported off the locus...
   rq.start = Vec2(0.1, 0.3);
-  const Result<Plan> off = plan(ifma(), rq);
+  const Result<Plan, PlanFailure> off = plan(ifma(), rq);
   ASSERT_FALSE(off.ok());
-  EXPECT_EQ(off.error.status, Status::off_locus);
+  EXPECT_EQ(off.error.kind, PlanFailure::off_locus);
   EXPECT_NE(off.error.message.find("0.1538 mm"), std::string::npos) << off.error.message;
-  EXPECT_NE(off.error.message.find("--snap"), std::string::npos);
-  // ... and --snap moves it there and plans.
-  rq.snap = true;
-  const Result<Plan> snapped = plan(ifma(), rq);
+  EXPECT_NE(off.error.message.find("PlanOptions::snap"), std::string::npos);
+  // ... and snap moves it there and plans.
+  PlanOptions po;
+  po.snap = true;
+  const Result<Plan, PlanFailure> snapped = plan(ifma(), rq, po);
   ASSERT_TRUE(snapped.ok()) << snapped.error.message;
   EXPECT_NEAR(snapped.value.snapped_by, 1.538e-4, 1e-7);
   EXPECT_LT(nearest_locus_point(ifma().geometry, WorkingMode{}, snapped.value.request.singular).distance, 1e-12);
@@ -344,37 +346,40 @@ TEST(Plan, RequestErrorsNameTheInput) {
   const Robot robot = ifma();
   struct Case {
     PlanRequest rq;
-    Status status;
-    const char* input;
+    PlanFailure kind;
+    const char* field;
     const char* text;
+    PlanOptions po = {};
   };
   std::vector<Case> cases;
   PlanRequest rq = example();
   rq.end = Vec2(0.1, 0.25);  // same side as the start
-  cases.push_back({rq, Status::same_assembly_mode, "--end", "same assembly mode"});
+  cases.push_back({rq, PlanFailure::same_assembly_mode, "PlanRequest::end", "same assembly mode"});
   rq = example();
   rq.t_cross = 1.0;
-  cases.push_back({rq, Status::bad_input, "--t-cross", "strictly between"});
+  cases.push_back({rq, PlanFailure::bad_input, "PlanRequest::t_cross", "strictly between"});
   rq = example();
   rq.start = Vec2(std::nan(""), 0.3);
-  cases.push_back({rq, Status::bad_input, "--start", "not a finite"});
+  cases.push_back({rq, PlanFailure::bad_input, "PlanRequest::start", "not a finite"});
   rq = example();
   rq.degree = 7;
-  cases.push_back({rq, Status::bad_input, "--degree", "must be in 8..15"});
+  cases.push_back({rq, PlanFailure::bad_input, "PlanRequest::degree", "must be in 8..15"});
   rq = example();
   rq.end = Vec2(0.2822 / 2, 0.01);  // 1 cm above E: leg 2 folded too far
-  cases.push_back({rq, Status::unreachable, "--end", "leg 2"});
+  cases.push_back({rq, PlanFailure::unreachable, "PlanRequest::end", "leg 2"});
   rq = example();
-  rq.duration = 3600, rq.t_cross = 1800, rq.grid_rate = 1e7;  // 3.6e10 grid points
-  cases.push_back({rq, Status::bad_input, "grid_rate", "more than 1e9 grid points"});
+  rq.duration = 3600, rq.t_cross = 1800;
+  PlanOptions fine;
+  fine.grid_rate = 1e7;  // 3.6e10 grid points
+  cases.push_back({rq, PlanFailure::bad_input, "PlanOptions::grid_rate", "more than 1e9 grid points", fine});
   rq = example();
   rq.t_cross = 0.05;  // the polynomial then wanders back and forth across the locus
-  cases.push_back({rq, Status::validation_failed, "trajectory", "crosses the Type 2 locus"});
+  cases.push_back({rq, PlanFailure::validation_failed, "trajectory", "crosses the Type 2 locus"});
   for (const Case& c : cases) {
-    const Result<Plan> r = plan(robot, c.rq);
+    const Result<Plan, PlanFailure> r = plan(robot, c.rq, c.po);
     ASSERT_FALSE(r.ok()) << c.text;
-    EXPECT_EQ(r.error.status, c.status) << r.error.message;
-    EXPECT_EQ(r.error.input, c.input) << r.error.message;
+    EXPECT_EQ(r.error.kind, c.kind) << r.error.message;
+    EXPECT_EQ(r.error.field, c.field) << r.error.message;
     EXPECT_NE(r.error.message.find(c.text), std::string::npos) << r.error.message;
   }
 }
@@ -388,7 +393,7 @@ TEST(Plan, ExtremeCrossingTimesWhereThePathIsValid) {
     rq.start = Vec2(0.06, 0.23);
     rq.end = Vec2(0.05, 0.17);
     rq.t_cross = ts;
-    const Result<Plan> r = plan(robot, rq);
+    const Result<Plan, PlanFailure> r = plan(robot, rq);
     ASSERT_TRUE(r.ok()) << ts << ": " << r.error.message;
     EXPECT_NEAR(r.value.check.crossing_time, ts, 1e-4);
   }
@@ -396,7 +401,7 @@ TEST(Plan, ExtremeCrossingTimesWhereThePathIsValid) {
 
 TEST(Plan, SecondRobotGeometryPlansToo) {
   // Any five-bar geometry: the made-up small robot, crossing its own locus along t_s.
-  const Robot robot = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const Robot robot = test::small_robot();
   const auto curves = type2_locus(robot.geometry, robot.working_mode);
   ASSERT_FALSE(curves.empty());
   // A locus point well clear of Type 1: the best-conditioned point of the longest curve.
@@ -416,10 +421,10 @@ TEST(Plan, SecondRobotGeometryPlansToo) {
   rq.singular = best.pose.c;
   rq.start = best.pose.c - 0.02 * ts;
   rq.end = best.pose.c + 0.02 * ts;
-  const Result<Plan> r = plan(robot, rq);
+  const Result<Plan, PlanFailure> r = plan(robot, rq);
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_EQ(r.value.check.crossings, 1);
-  EXPECT_EQ(r.value.start_assembly, -r.value.end_assembly);
+  EXPECT_EQ(r.value.trajectory.crossing.start_assembly, -r.value.trajectory.crossing.end_assembly);
 }
 
 TEST(Plan, NearGrazeOfTheLocusAwayFromTsIsRejected) {
@@ -429,10 +434,11 @@ TEST(Plan, NearGrazeOfTheLocusAwayFromTsIsRejected) {
   const Robot robot = ifma();
   PlanRequest rq = example();
   rq.t_cross = 0.158;
-  const Result<Plan> r = plan(robot, rq);
+  const Result<Plan, PlanFailure> r = plan(robot, rq);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error.status, Status::validation_failed);
-  EXPECT_EQ(r.error.input, "trajectory");
+  EXPECT_EQ(r.error.kind, PlanFailure::validation_failed);
+  EXPECT_EQ(r.error.field, "trajectory");
+  EXPECT_EQ(r.value.check.violation, PathViolation::graze);
   EXPECT_NE(r.error.message.find("comes close to the Type 2 locus"), std::string::npos) << r.error.message;
   EXPECT_NE(r.error.message.find("without crossing it"), std::string::npos) << r.error.message;
   double t = 0;
@@ -458,7 +464,7 @@ TEST(Plan, NearGrazeOfTheLocusAwayFromTsIsRejected) {
   // before this check the planner accepted it and only counted the graze in time_reduced.
   Robot lax = robot;
   lax.control.cond_threshold = 1e6;
-  const Result<Plan> ok = plan(lax, rq);
+  const Result<Plan, PlanFailure> ok = plan(lax, rq);
   ASSERT_TRUE(ok.ok()) << ok.error.message;
   EXPECT_EQ(ok.value.check.crossings, 1);
   EXPECT_NEAR(ok.value.check.crossing_time, 0.158, 1e-4);
@@ -473,7 +479,7 @@ struct Reference {
   bool ok = true;
   std::string kind;  // which check failed first
   double t = 0;      // its reported time
-  PlanCheck check;
+  PathCheck check;
 };
 Reference reference_check(const Robot& robot, const PlanRequest& rq) {
   const Geometry& g = robot.geometry;
@@ -483,12 +489,12 @@ Reference reference_check(const Robot& robot, const PlanRequest& rq) {
   cc.rest_acceleration = rq.rest_acceleration;
   const CrossingPolynomial poly = solve_crossing(cc, default_degree(cc)).value;
   Reference ref;
-  PlanCheck& ck = ref.check;
+  PathCheck& ck = ref.check;
   auto fail = [&](const char* kind, double t) {
     ref.ok = false, ref.kind = kind, ref.t = t;
     return ref;
   };
-  const int n = static_cast<int>(std::ceil(rq.duration * rq.grid_rate));
+  const int n = static_cast<int>(std::ceil(rq.duration * PlanOptions{}.grid_rate));
   const double dt = rq.duration / n;
   ck.min_margin = 1e300;
   int sign = assembly_sign(inverse_kinematics(g, mode, rq.start).pose);
@@ -529,12 +535,12 @@ Reference reference_check(const Robot& robot, const PlanRequest& rq) {
 
 void expect_same_verdict(const Robot& robot, const PlanRequest& rq, int& failures_seen) {
   const Reference ref = reference_check(robot, rq);
-  const Result<Plan> r = plan(robot, rq);
+  const Result<Plan, PlanFailure> r = plan(robot, rq);
   ASSERT_EQ(r.ok(), ref.ok) << "ts " << rq.t_cross << ": " << (r.ok() ? "plan ok" : r.error.message) << " / reference "
                             << ref.kind << " at " << ref.t;
   if (!ref.ok) {
     ++failures_seen;
-    EXPECT_EQ(r.error.status, Status::validation_failed);
+    EXPECT_EQ(r.error.kind, PlanFailure::validation_failed);
     EXPECT_NE(r.error.message.find(ref.kind), std::string::npos) << r.error.message << " / reference " << ref.kind;
     if (ref.kind != "does not cross") {
       char at[32];
@@ -543,7 +549,7 @@ void expect_same_verdict(const Robot& robot, const PlanRequest& rq, int& failure
     }
     return;
   }
-  const PlanCheck& a = r.value.check;
+  const PathCheck& a = r.value.check;
   EXPECT_EQ(a.crossings, ref.check.crossings);
   EXPECT_EQ(a.crossing_time, ref.check.crossing_time);
   EXPECT_EQ(a.time_reduced, ref.check.time_reduced) << rq.t_cross;
@@ -583,7 +589,7 @@ TEST(Plan, GridCheckFindsExactlyWhatTheFullGridFinds) {
     ++cases;
   }
   EXPECT_GE(short_grazes, 3);
-  const Robot small = io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_small.yaml");
+  const Robot small = test::small_robot();
   const NearestLocusPoint sp = small_robot_crossing(small);
   const Vec2 dir = null_direction(matrix_a(sp.pose));
   for (double reach : {0.02, 0.05, 0.08})
@@ -591,7 +597,7 @@ TEST(Plan, GridCheckFindsExactlyWhatTheFullGridFinds) {
       PlanRequest rq;
       rq.singular = sp.pose.c, rq.start = sp.pose.c - reach * dir, rq.end = sp.pose.c + reach * perp(dir) * 0.3 + reach * dir;
       rq.t_cross = k / 10.0;
-      if (!plan(small, rq).ok() && plan(small, rq).error.status != Status::validation_failed) continue;
+      if (!plan(small, rq).ok() && plan(small, rq).error.kind != PlanFailure::validation_failed) continue;
       expect_same_verdict(small, rq, failures);
       ++cases;
     }

@@ -1,29 +1,38 @@
-// Problem files: what they hold, and every error naming the file, the line and the problem.
+// Problem files: what they hold, and every error naming the file, the line and the problem. The
+// format (keys, types, ids) is io's; the ranges are the planner's and the optimiser's validate(),
+// applied by the batch layer's loader.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
 #include <fivebar/io/problem_file.hpp>
+#include <fivebar/pipeline/problems.hpp>
 
 using namespace fivebar;
-using namespace fivebar::io;
+using namespace fivebar::pipeline;
 
 namespace {
 const std::string kDir = FIVEBAR_TEST_DATA_DIR "/problems/";
 
-std::string error_of(const std::string& file) {
-  try {
-    load_problems(kDir + file);
-  } catch (const ProblemFileError& e) {
-    return e.what();
-  }
-  return "(no error)";
+std::vector<BatchProblem> load(const std::string& path) {
+  const Result<std::vector<BatchProblem>, io::IoFailure> r = load_problems(path);
+  EXPECT_TRUE(r.ok()) << r.error.message;
+  return r.value;
+}
+std::string error_of(const std::string& path) {
+  const Result<std::vector<BatchProblem>, io::IoFailure> r = load_problems(path);
+  return r.ok() ? "(no error)" : r.error.message;
+}
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
 }
 }  // namespace
 
 TEST(ProblemFile, YamlDefaultsAndOverrides) {
-  const std::vector<BatchProblem> p = load_problems(kDir + "good.yaml");
+  const std::vector<BatchProblem> p = load(kDir + "good.yaml");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[0].id, "example");
   EXPECT_EQ(p[0].request.start, Vec2(0.1, 0.3));
@@ -37,31 +46,47 @@ TEST(ProblemFile, YamlDefaultsAndOverrides) {
   EXPECT_EQ(p[1].request.criterion, Criterion::reciprocal);
   EXPECT_EQ(p[1].request.vanish, 1);
   EXPECT_EQ(p[1].request.degree, 9);
-  EXPECT_TRUE(p[1].request.snap);
+  EXPECT_TRUE(p[1].plan_options.snap);
+}
+
+TEST(ProblemFile, RecordsKeepWhereEachValueWasWritten) {
+  const Result<std::vector<io::ProblemRecord>, io::IoFailure> r = io::read_problem_file(kDir + "good.yaml");
+  ASSERT_TRUE(r.ok()) << r.error.message;
+  const io::ProblemValue* rate = r.value[0].option("rate");
+  ASSERT_NE(rate, nullptr);
+  EXPECT_EQ(rate->where, "defaults.rate");
+  EXPECT_EQ(rate->line, 6);
+  const io::ProblemValue* tc = r.value[0].option("t_cross");
+  ASSERT_NE(tc, nullptr);
+  EXPECT_EQ(tc->where, "problem 'example'.t_cross");
+  EXPECT_EQ(r.value[1].option("criterion")->text, "reciprocal");
+  EXPECT_EQ(r.value[1].option("criterion")->type, io::ProblemValueType::name);
 }
 
 TEST(ProblemFile, CsvWithEmptyFieldsForDefaults) {
-  const std::vector<BatchProblem> p = load_problems(kDir + "good.csv");
+  const std::vector<BatchProblem> p = load(kDir + "good.csv");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[0].request.t_cross, PlanRequest{}.t_cross);
-  EXPECT_FALSE(p[0].request.snap);
+  EXPECT_FALSE(p[0].plan_options.snap);
   EXPECT_EQ(p[1].request.t_cross, 0.45);
-  EXPECT_TRUE(p[1].request.snap);
+  EXPECT_TRUE(p[1].plan_options.snap);
   EXPECT_EQ(p[1].line, 3);
 }
 
 TEST(ProblemFile, WrittenFilesReadBackExactly) {
-  std::vector<BatchProblem> p = load_problems(kDir + "good.yaml");
+  std::vector<BatchProblem> p = load(kDir + "good.yaml");
   p[1].singular_auto = false;
   p[1].request.singular = Vec2(0.1 / 3, 2.0 / 7);
+  p[1].request.criterion = Criterion::wp_zero;
+  p[1].request.degree = 0;
   for (const char* ext : {".yaml", ".csv"}) {
     const std::string path = ::testing::TempDir() + "/roundtrip" + ext;
     {
       std::ofstream os(path);
-      if (std::string(ext) == ".csv") write_problems_csv(os, p);
-      else write_problems_yaml(os, p, "comment");
+      if (std::string(ext) == ".csv") io::write_problems_csv(os, records_of(p));
+      else io::write_problems_yaml(os, records_of(p), "comment");
     }
-    const std::vector<BatchProblem> q = load_problems(path);
+    const std::vector<BatchProblem> q = load(path);
     ASSERT_EQ(q.size(), p.size());
     for (size_t i = 0; i < p.size(); ++i) {
       EXPECT_EQ(q[i].id, p[i].id);
@@ -76,21 +101,36 @@ TEST(ProblemFile, WrittenFilesReadBackExactly) {
 
 TEST(ProblemFile, ErrorsNameFileLineProblemAndReason) {
   struct Case {
-    const char* file;
+    std::string path;
     const char* want;
   } cases[] = {
-      {"duplicate_id.yaml", "duplicate_id.yaml:6: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
-      {"unknown_key.yaml", "unknown_key.yaml:6: problems[0].speed: unknown key 'speed'"},
-      {"bad_value.yaml", "bad_value.yaml:5: problem 'a'.end[1]: must be finite, got '.nan'"},
-      {"bad_default.yaml", "bad_default.yaml:2: defaults.vanish: must be in 0..6, got '9'"},
-      {"bad_id.yaml", "bad_id.yaml:2: problem '../escape': id must be letters, digits"},
-      {"duplicate_id.csv", "duplicate_id.csv:3: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
-      {"bad_number.csv", "bad_number.csv:2: problem 'a': end_x: expected a finite number, got 'zero'"},
-      {"unknown_column.csv", "unknown_column.csv:1: unknown column 'speed'"},
-      {"missing.yaml", "missing.yaml: cannot open file"},
+      {kDir + "duplicate_id.yaml", "duplicate_id.yaml:6: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
+      {kDir + "unknown_key.yaml", "unknown_key.yaml:6: problems[0].speed: unknown key 'speed'"},
+      {kDir + "bad_value.yaml", "bad_value.yaml:5: problem 'a'.end[1]: must be finite, got '.nan'"},
+      // A range rule of the planner (validate(PlanRequest)), at the line of the default that set it.
+      {kDir + "bad_default.yaml", "bad_default.yaml:2: defaults.vanish: 9 must be 0..6"},
+      {kDir + "bad_id.yaml", "bad_id.yaml:2: problem '../escape': id must be letters, digits"},
+      {kDir + "duplicate_id.csv", "duplicate_id.csv:3: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
+      {kDir + "bad_number.csv", "bad_number.csv:2: problem 'a': end_x: expected a finite number, got 'zero'"},
+      {kDir + "unknown_column.csv", "unknown_column.csv:1: unknown column 'speed'"},
+      {kDir + "missing.yaml", "missing.yaml: cannot open file"},
+      // Types are io's, values the planner's and the optimiser's.
+      {write_temp("int.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], vanish: 1.5}\n"),
+       "int.yaml:2: problem 'a'.vanish: expected an integer, got '1.5'"},
+      {write_temp("late.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1],\n"
+                               "     t_cross: 1.5}\n"),
+       "late.yaml:3: problem 'a'.t_cross: 1.5 s must lie strictly between 0 and the duration 1 s"},
+      {write_temp("deg.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], degree: 5}\n"),
+       "deg.yaml:2: problem 'a'.degree: 5 must be in 8..15 (at least the 8 conditions per axis)"},
+      {write_temp("crit.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], criterion: w}\n"),
+       "crit.yaml:2: problem 'a'.criterion: expected wp-zero or reciprocal, got 'w'"},
+      {write_temp("lim.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], torque_limit: -3}\n"),
+       "lim.yaml:2: problem 'a'.torque_limit: -3 N·m must be a positive finite torque"},
+      {write_temp("rate.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,rate\na,0.1,0.3,0.05,0.2,0,0.1,0\n"),
+       "rate.csv:2: problem 'a'.rate: 0 Hz must be in (0, 1 MHz]"},
   };
   for (const Case& c : cases) {
-    const std::string e = error_of(c.file);
-    EXPECT_NE(e.find(c.want), std::string::npos) << c.file << ": " << e;
+    const std::string e = error_of(c.path);
+    EXPECT_NE(e.find(c.want), std::string::npos) << c.path << ": " << e;
   }
 }

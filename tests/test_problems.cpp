@@ -5,18 +5,34 @@
 #include <cmath>
 #include <random>
 
-#include <fivebar/io/robot_file.hpp>
 #include <fivebar/problems/optimize.hpp>
 #include "problems/point_model.hpp"
 #include <fivebar/model/singularity.hpp>
-#include "problems/validation.hpp"
+#include "problems/crossing_problem.hpp"
+#include "robot_fixtures.hpp"
 
 using namespace fivebar;
 using namespace fivebar::problems;
 
 namespace {
 
-Robot ifma() { return io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_ifma.yaml"); }
+using test::ifma;
+using Outcome = Result<Optimized, OptimizeFailure>;
+
+// The example's point is a little off the locus: every plan here snaps it.
+PlanOptions snapping() {
+  PlanOptions po;
+  po.snap = true;
+  return po;
+}
+
+// The planner's path checker with torque accounting on the 10 kHz grid (what the optimiser validates with).
+Result<PathCheck, PlanFailure> check_on_grid(const Robot& r, const Trajectory& t, double limit) {
+  PathCheckOptions o;
+  o.torques = true;
+  o.torque_limit = limit;
+  return check_path(r, t, o);
+}
 
 PlanRequest example() { return PlanRequest{}; }  // the bundled example (0.1, 0.3) -> locus -> (0, 0.1)
 
@@ -26,22 +42,21 @@ PlanRequest other() {
   rq.start = Vec2(0.08, 0.28);
   rq.singular = Vec2(0.045, 0.2);
   rq.end = Vec2(0.02, 0.12);
-  rq.snap = true;
   rq.t_cross = 0.45;
   return rq;
 }
 
-OptimizeResult run(const Robot& r, const PlanRequest& rq, Objective o, Solver s, double limit = -1) {
+Outcome run(const Robot& r, const PlanRequest& rq, Objective o, Solver s, double limit = -1) {
   OptimizeOptions opt;
   opt.objective = o;
   opt.solver = s;
-  opt.torque_limit = limit;
-  return optimize(r, rq, opt);
+  if (limit > 0) opt.torque_limit = limit;
+  return optimize(r, rq, opt, snapping());
 }
 
-// Every crossing condition of the planner (Sec. V-A, NOTES.md) in physical units.
+// Every crossing condition of the planner (Sec. V-A; README "Optimised crossings") in physical units.
 void expect_conditions(const Plan& p) {
-  const CrossingPolynomial& c = p.poly;
+  const CrossingPolynomial& c = p.trajectory.poly;
   const PlanRequest& rq = p.request;
   const double tf = c.tf, ts = c.ts;
   EXPECT_LT((c.derivative(0, 0) - rq.start).norm(), 1e-8);
@@ -53,23 +68,23 @@ void expect_conditions(const Plan& p) {
     EXPECT_LT(c.derivative(ts, k).norm() * std::pow(tf, k), 1e-8) << "derivative " << k;
 }
 
-void expect_valid(const Robot& r, const OptimizeResult& res, double limit) {
-  ASSERT_TRUE(res.ok()) << res.summary.message << res.error.message;
-  expect_conditions(res.plan);
-  const GridCheck g = check_on_grid(r, res.plan, res.plan.poly, limit, 10000.0);
-  EXPECT_TRUE(g.ok) << g.message;
-  EXPECT_EQ(g.check.crossings, 1);
-  EXPECT_LE(g.peak_tau.maxCoeff(), limit);
-  EXPECT_LT(g.check.max_cond_b, r.control.max_cond_b);
+void expect_valid(const Robot& r, const Outcome& res, double limit) {
+  ASSERT_TRUE(res.ok()) << res.value.summary.message << res.error.message;
+  expect_conditions(res.value.plan);
+  const Result<PathCheck, PlanFailure> g = check_on_grid(r, res.value.plan.trajectory, limit);
+  EXPECT_TRUE(g.ok()) << g.error.message;
+  EXPECT_EQ(g.value.crossings, 1);
+  EXPECT_LE(g.value.peak_tau.maxCoeff(), limit);
+  EXPECT_LT(g.value.max_cond_b, r.control.max_cond_b);
 }
 
 // Peak |τ| of the planner's default closed form at a duration (same t_s / t_f).
 double closed_form_peak(const Robot& r, PlanRequest rq, double tf) {
   rq.t_cross *= tf / rq.duration;
   rq.duration = tf;
-  const Result<Plan> p = plan(r, rq);
+  const Result<Plan, PlanFailure> p = plan(r, rq, snapping());
   if (!p.ok()) return INFINITY;
-  return check_on_grid(r, p.value, p.value.poly, 1e9, 10000.0).peak_tau.maxCoeff();
+  return check_on_grid(r, p.value.trajectory, 1e9).value.peak_tau.maxCoeff();
 }
 
 // Locus settings for the example's crossing point (its branch and angle; ±0.2 rad).
@@ -108,11 +123,11 @@ TEST(LocusPoint, DerivativesMatchFiniteDifferences) {
 
 TEST(PointModel, ReproducesSampleAt) {
   const Robot r = ifma();
-  const Result<Plan> p = plan(r, example());
+  const Result<Plan, PlanFailure> p = plan(r, example(), snapping());
   ASSERT_TRUE(p.ok());
   for (double t : {0.0, 0.1, 0.37, 0.49, 0.5, 0.51, 0.8, 1.0}) {
     Sample s;
-    ASSERT_TRUE(sample_at(r, p.value.mode, p.value.poly, t, s));
+    ASSERT_TRUE(sample_at(r, p.value.trajectory, t, s));
     const double x[2] = {s.x.x(), s.x.y()}, v[2] = {s.xd.x(), s.xd.y()}, a[2] = {s.xdd.x(), s.xdd.y()};
     PointOutputs<double> o;
     point_outputs(r, x, v, a, s.model == 1, o);
@@ -124,10 +139,10 @@ TEST(PointModel, ReproducesSampleAt) {
 // Exact derivatives of the objective and of every row against central differences.
 TEST(CrossingProblem, DerivativesMatchFiniteDifferences) {
   const Robot r = ifma();
-  const Result<Plan> p = [&] {
+  const Result<Plan, PlanFailure> p = [&] {
     PlanRequest rq = example();
     rq.degree = 10;
-    return plan(r, rq);
+    return plan(r, rq, snapping());
   }();
   ASSERT_TRUE(p.ok());
   std::mt19937 rng(7);
@@ -158,10 +173,10 @@ TEST(CrossingProblem, DerivativesMatchFiniteDifferences) {
       ASSERT_TRUE(prob.objective(xp.data(), fp) && prob.objective(xm.data(), fm));
       ASSERT_TRUE(prob.constraints(xp.data(), gp.data()) && prob.constraints(xm.data(), gm.data()));
       const double fd = (fp - fm) / (2 * h);
-      EXPECT_NEAR(grad[j], fd, 1e-6 * (1 + std::abs(fd))) << objective_name(o) << " variable " << j;
+      EXPECT_NEAR(grad[j], fd, 1e-6 * (1 + std::abs(fd))) << to_string(o) << " variable " << j;
       const Eigen::VectorXd gd = (gp - gm) / (2 * h);
       for (int row = 0; row < m; ++row)
-        EXPECT_NEAR(jr(row, j), gd[row], 1e-5 * (1 + std::abs(gd[row]))) << objective_name(o) << " row " << row;
+        EXPECT_NEAR(jr(row, j), gd[row], 1e-5 * (1 + std::abs(gd[row]))) << to_string(o) << " row " << row;
     }
   }
 }
@@ -171,7 +186,7 @@ TEST(CrossingProblem, HessianMatchesFiniteDifferences) {
   const Robot r = ifma();
   PlanRequest rq = example();
   rq.degree = 10;
-  const Result<Plan> p = plan(r, rq);
+  const Result<Plan, PlanFailure> p = plan(r, rq);
   ASSERT_TRUE(p.ok());
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.02, 0.02), lam(-1.0, 1.0);
@@ -205,7 +220,7 @@ TEST(CrossingProblem, HessianMatchesFiniteDifferences) {
       const Eigen::VectorXd col = (grad_l(xp) - grad_l(xm)) / (2 * h);
       for (int a = b; a < n; ++a) {
         const double exact = lower[static_cast<size_t>(a * (a + 1) / 2 + b)];
-        EXPECT_NEAR(exact, col[a], 1e-5 * (1 + std::abs(col[a]))) << objective_name(o) << " (" << a << ", " << b << ")";
+        EXPECT_NEAR(exact, col[a], 1e-5 * (1 + std::abs(col[a]))) << to_string(o) << " (" << a << ", " << b << ")";
       }
     }
   }
@@ -216,10 +231,10 @@ TEST(CrossingProblem, HessianMatchesFiniteDifferences) {
 TEST(Optimize, TorqueBelowClosedForm) {
   const Robot r = ifma();
   for (const PlanRequest& rq : {example(), other()}) {
-    const OptimizeResult res = run(r, rq, Objective::torque, Solver::nlopt);
+    const Outcome res = run(r, rq, Objective::torque, Solver::nlopt);
     expect_valid(r, res, r.control.torque_limit);
-    EXPECT_LT(res.summary.objective_final, 0.95 * res.summary.objective_closed_form);
-    EXPECT_LE(res.summary.objective_final, res.summary.objective_initial);
+    EXPECT_LT(res.value.summary.objective_final, 0.95 * res.value.summary.objective_closed_form);
+    EXPECT_LE(res.value.summary.objective_final, res.value.summary.objective_initial);
   }
 }
 
@@ -227,9 +242,9 @@ TEST(Optimize, TorqueBelowClosedForm) {
 TEST(Optimize, PeakLowersThePeak) {
   const Robot r = ifma();
   for (const PlanRequest& rq : {example(), other()}) {
-    const OptimizeResult res = run(r, rq, Objective::peak, Solver::nlopt);
+    const Outcome res = run(r, rq, Objective::peak, Solver::nlopt);
     expect_valid(r, res, r.control.torque_limit);
-    EXPECT_LT(res.summary.objective_final, 0.9 * res.summary.objective_closed_form);
+    EXPECT_LT(res.value.summary.objective_final, 0.9 * res.value.summary.objective_closed_form);
   }
 }
 
@@ -245,22 +260,22 @@ TEST(Optimize, TimeBeatsShortestClosedForm) {
     const double mid = 0.5 * (lo + hi);
     (closed_form_peak(r, rq, mid) <= limit ? hi : lo) = mid;
   }
-  const OptimizeResult res = run(r, rq, Objective::time, Solver::nlopt);
+  const Outcome res = run(r, rq, Objective::time, Solver::nlopt);
   expect_valid(r, res, limit);
   // Measured: closed form 0.4851 s, optimum 0.3915 s (-19 %); the bound asks for 10 %.
-  EXPECT_LT(res.plan.poly.tf, 0.9 * hi) << "closed form shortest t_f " << hi;
+  EXPECT_LT(res.value.plan.trajectory.poly.tf, 0.9 * hi) << "closed form shortest t_f " << hi;
 }
 
 // One formulation, two adapters: the optima agree within 1 % of the objective.
 TEST(Optimize, IpoptAndNloptAgree) {
   const Robot r = ifma();
   for (Objective o : {Objective::torque, Objective::peak, Objective::time}) {
-    const OptimizeResult a = run(r, example(), o, Solver::ipopt);
-    const OptimizeResult b = run(r, example(), o, Solver::nlopt);
+    const Outcome a = run(r, example(), o, Solver::ipopt);
+    const Outcome b = run(r, example(), o, Solver::nlopt);
     expect_valid(r, a, r.control.torque_limit);
     expect_valid(r, b, r.control.torque_limit);
-    EXPECT_NEAR(a.summary.objective_final, b.summary.objective_final, 0.01 * b.summary.objective_final)
-        << objective_name(o);
+    EXPECT_NEAR(a.value.summary.objective_final, b.value.summary.objective_final, 0.01 * b.value.summary.objective_final)
+        << to_string(o);
   }
 }
 
@@ -268,10 +283,10 @@ TEST(Optimize, IpoptAndNloptAgree) {
 TEST(Optimize, InfeasibleLimitFails) {
   const Robot r = ifma();
   for (Solver s : {Solver::ipopt, Solver::nlopt}) {
-    const OptimizeResult res = run(r, example(), Objective::torque, s, 2.0);
-    EXPECT_EQ(res.outcome, OptimizeResult::Outcome::failed);
-    EXPECT_NE(res.summary.most_violated.find("torque limit of joint"), std::string::npos) << res.summary.message;
-    EXPECT_NE(res.summary.message.find("below the Coulomb friction"), std::string::npos) << res.summary.message;
+    const Outcome res = run(r, example(), Objective::torque, s, 2.0);
+    EXPECT_EQ(res.error.kind, OptimizeFailure::solver_failed);
+    EXPECT_NE(res.value.summary.most_violated.find("torque limit of joint"), std::string::npos) << res.value.summary.message;
+    EXPECT_NE(res.value.summary.message.find("below the Coulomb friction"), std::string::npos) << res.value.summary.message;
   }
 }
 
@@ -279,15 +294,26 @@ TEST(Optimize, BadOptionsAreBadInput) {
   const Robot r = ifma();
   OptimizeOptions opt;
   opt.degree = 7;
-  EXPECT_EQ(optimize(r, example(), opt).error.input, "--degree");
+  EXPECT_EQ(optimize(r, example(), opt, snapping()).error.field, "OptimizeOptions::degree");
   opt = OptimizeOptions{};
   opt.torque_limit = 0.0;
-  EXPECT_EQ(optimize(r, example(), opt).error.input, "--torque-limit");
+  EXPECT_EQ(optimize(r, example(), opt, snapping()).error.field, "OptimizeOptions::torque_limit");
+  EXPECT_EQ(validate(opt).error.field, "OptimizeOptions::torque_limit");  // the same rule, before any solve
+  opt = OptimizeOptions{};
+  opt.solver = Solver::nlopt;
+  opt.ipopt_options = {{"max_iter", "3"}};
+  EXPECT_EQ(validate(opt).error.field, "OptimizeOptions::ipopt_options");
   opt = OptimizeOptions{};
   opt.ipopt_options = {{"no_such_option", "1"}};
-  const OptimizeResult res = optimize(r, example(), opt);
-  EXPECT_EQ(res.outcome, OptimizeResult::Outcome::bad_input);
-  EXPECT_EQ(res.error.input, "--ipopt-option");
+  const Outcome res = optimize(r, example(), opt, snapping());
+  EXPECT_EQ(res.error.kind, OptimizeFailure::bad_input);
+  EXPECT_EQ(res.error.field, "OptimizeOptions::ipopt_options");
+  // A request the planner refuses is bad input, with the planner's field.
+  PlanRequest far = example();
+  far.start = Vec2(0.1, 0.34);
+  const Outcome refused = optimize(r, far, OptimizeOptions{}, snapping());
+  EXPECT_EQ(refused.error.kind, OptimizeFailure::bad_input);
+  EXPECT_EQ(refused.error.field, "PlanRequest::start");
 }
 
 // --singular auto: the crossing point moves along the locus; it stays on it, every condition holds,
@@ -298,18 +324,43 @@ TEST(Optimize, SingularAutoOnTheLocus) {
     OptimizeOptions opt;
     opt.objective = o;
     opt.solver = Solver::nlopt;
-    const OptimizeResult fixed = optimize(r, example(), opt);
+    const Outcome fixed = optimize(r, example(), opt, snapping());
     opt.singular_auto = true;
     PlanRequest rq = example();
     rq.singular = Vec2(0.0, 0.0);  // ignored
-    const OptimizeResult b = optimize(r, rq, opt);
+    const Outcome b = optimize(r, rq, opt, snapping());
     expect_valid(r, b, r.control.torque_limit);
-    EXPECT_LT(nearest_locus_point(r.geometry, r.working_mode, b.plan.request.singular).distance, 1e-9);
-    EXPECT_LE(b.summary.objective_final, fixed.summary.objective_final * (1 + 1e-6)) << objective_name(o);
+    EXPECT_LT(nearest_locus_point(r.geometry, r.working_mode, b.value.plan.request.singular).distance, 1e-9);
+    EXPECT_LE(b.value.summary.objective_final, fixed.value.summary.objective_final * (1 + 1e-6)) << to_string(o);
     if (o != Objective::torque) continue;  // Ipopt's time solve takes ~1 s: agreement on torque only
     opt.solver = Solver::ipopt;
-    const OptimizeResult a = optimize(r, rq, opt);
+    const Outcome a = optimize(r, rq, opt, snapping());
     expect_valid(r, a, r.control.torque_limit);
-    EXPECT_NEAR(a.summary.objective_final, b.summary.objective_final, 0.01 * b.summary.objective_final);
+    EXPECT_NEAR(a.value.summary.objective_final, b.value.summary.objective_final, 0.01 * b.value.summary.objective_final);
   }
+}
+
+// The optimiser validates with the planner's own path checker, near-graze check included: a time
+// optimum whose path swings back to within cond(A) > 30 of the locus away from t_s (0.68-0.75 s,
+// peak cond(A) 139) used to pass the optimiser's brute-force copy of the grid check, which had no
+// graze check. It is now refused, with the planner's message. (Found by a search over 2 500
+// optimisations of the bundled example: t_s = 0.24 s, degree 11, 15 N·m, time, Ipopt.)
+TEST(Optimize, AnOptimumThatGrazesTheLocusIsRefused) {
+  const Robot r = ifma();
+  PlanRequest rq;  // the bundled example, crossing early
+  rq.t_cross = 0.24;
+  OptimizeOptions opt;
+  opt.objective = Objective::time;
+  opt.solver = Solver::ipopt;
+  opt.degree = 11;
+  opt.torque_limit = 15.0;
+  const Outcome res = optimize(r, rq, opt);
+  ASSERT_FALSE(res.ok());
+  EXPECT_EQ(res.error.kind, OptimizeFailure::solver_failed);
+  const std::string& why = res.value.summary.most_violated;
+  EXPECT_NE(why.find("comes close to the Type 2 locus"), std::string::npos) << why;
+  EXPECT_NE(why.find("without crossing it"), std::string::npos) << why;
+  // The same rule as the planner's: its closed form at this t_s is valid (no graze), so the start
+  // of the optimisation passed the same checker.
+  EXPECT_TRUE(plan(r, rq).ok());
 }

@@ -18,22 +18,27 @@ namespace fs = std::filesystem;
 using fivebar::ControlParams;
 using fivebar::Robot;
 using fivebar::WorkingMode;
-using fivebar::io::RobotFileError;
+using fivebar::io::IoFailure;
 
 std::string test_file(const std::string& name) { return std::string(FIVEBAR_TEST_DATA_DIR) + "/" + name; }
 std::string bundled_file(const std::string& name) {
   return std::string(FIVEBAR_BUNDLED_DATA_DIR) + "/" + name;
 }
 
-// what() of the RobotFileError that loading `path` throws ("" and a failure if none is thrown).
+// The message of the refusal to load `path` ("" and a failure if it loads).
 std::string load_error(const std::string& path) {
-  try {
-    fivebar::io::load_robot(path);
-  } catch (const RobotFileError& e) {
-    return e.what();
+  const fivebar::Result<Robot, IoFailure> r = fivebar::io::load_robot(path);
+  if (r.ok()) {
+    ADD_FAILURE() << path << " loaded without error";
+    return "";
   }
-  ADD_FAILURE() << path << " loaded without error";
-  return "";
+  EXPECT_NE(r.error.kind, IoFailure::ok);
+  return r.error.message;
+}
+Robot load(const std::string& path) {
+  const fivebar::Result<Robot, IoFailure> r = fivebar::io::load_robot(path);
+  EXPECT_TRUE(r.ok()) << r.error.message;
+  return r.value;
 }
 
 // Sets (or, with nullopt, unsets) an environment variable for one scope.
@@ -75,7 +80,7 @@ void expect_default_control(const ControlParams& c) {
 // ---------------------------------------------------------------- valid files
 
 TEST(RobotFile, LoadsBundledIfmaRobot) {
-  const Robot r = fivebar::io::load_robot(bundled_file("fivebar_ifma.yaml"));
+  const Robot r = load(bundled_file("fivebar_ifma.yaml"));
   EXPECT_EQ(r.name, "IFMA five-bar");
   EXPECT_DOUBLE_EQ(r.geometry.a, 0.2822);
   EXPECT_DOUBLE_EQ(r.geometry.l1, 0.2130);
@@ -113,7 +118,7 @@ TEST(RobotFile, LoadsBundledIfmaRobot) {
 }
 
 TEST(RobotFile, LoadsBundledSmallRobot) {
-  const Robot r = fivebar::io::load_robot(bundled_file("fivebar_small.yaml"));
+  const Robot r = load(bundled_file("fivebar_small.yaml"));
   EXPECT_EQ(r.name, "small five-bar (hypothetical)");
   EXPECT_DOUBLE_EQ(r.geometry.a, 0.10);
   EXPECT_DOUBLE_EQ(r.geometry.l1, 0.12);
@@ -134,7 +139,7 @@ TEST(RobotFile, LoadsBundledSmallRobot) {
 }
 
 TEST(RobotFile, OptionalKeysTakeDefaults) {
-  const Robot r = fivebar::io::load_robot(test_file("minimal.yaml"));
+  const Robot r = load(test_file("minimal.yaml"));
   EXPECT_EQ(r.name, "minimal five-bar");
   EXPECT_EQ(r.working_mode, (WorkingMode{-1, -1}));  // "--"
   EXPECT_DOUBLE_EQ(r.geometry.a, 0.25);
@@ -147,7 +152,7 @@ TEST(RobotFile, OptionalKeysTakeDefaults) {
 }
 
 TEST(RobotFile, PartialControlSectionKeepsOtherDefaults) {
-  const Robot r = fivebar::io::load_robot(test_file("partial_control.yaml"));
+  const Robot r = load(test_file("partial_control.yaml"));
   EXPECT_EQ(r.working_mode, (WorkingMode{-1, +1}));  // "-+"
   EXPECT_DOUBLE_EQ(r.dynamics.fv2, 6.75);           // written "+6.75"
   EXPECT_DOUBLE_EQ(r.uncertainty.m3, 0.02);
@@ -187,6 +192,7 @@ TEST_P(RobotFileErrors, NamesFileLineKeyAndReason) {
   if (*c.key != '\0') prefix += std::string(c.key) + ": ";
   EXPECT_EQ(msg.rfind(prefix, 0), 0u) << "message: " << msg << "\nexpected prefix: " << prefix;
   EXPECT_NE(msg.find(c.reason), std::string::npos) << "message: " << msg << "\nexpected: " << c.reason;
+  EXPECT_EQ(fivebar::io::load_robot(path).error.field, c.key);  // the field names the key alone
 }
 
 const ErrorCase kErrorCases[] = {
@@ -296,31 +302,31 @@ TEST_F(FindDataFile, LooksInEnvironmentDirFirst) {
   const std::string probe = write("probe.yaml", "x: 1\n");
   const std::string copy = write("fivebar_ifma.yaml", "name: shadow\n");
   ScopedEnv env("FIVEBAR_DATA_DIR", dir_.string());
-  EXPECT_EQ(fivebar::io::find_data_file("probe.yaml"), probe);
-  EXPECT_EQ(fivebar::io::find_data_file("fivebar_ifma.yaml"), copy);  // shadows the bundled one
-  EXPECT_EQ(fivebar::io::default_robot_path(), copy);
+  EXPECT_EQ(fivebar::io::find_data_file("probe.yaml").value, probe);
+  EXPECT_EQ(fivebar::io::find_data_file("fivebar_ifma.yaml").value, copy);  // shadows the bundled one
+  EXPECT_EQ(fivebar::io::default_robot_path().value, copy);
 }
 
 TEST_F(FindDataFile, FallsBackToBundledData) {
   ScopedEnv env("FIVEBAR_DATA_DIR", dir_.string());  // exists, but holds no robot file
-  const std::string path = fivebar::io::default_robot_path();
+  const std::string path = fivebar::io::default_robot_path().value;
   EXPECT_TRUE(fs::is_regular_file(path)) << path;
-  EXPECT_EQ(fivebar::io::load_robot(path).name, "IFMA five-bar");
+  EXPECT_EQ(load(path).name, "IFMA five-bar");
 }
 
 TEST_F(FindDataFile, WorksWithoutEnvironment) {
   ScopedEnv env("FIVEBAR_DATA_DIR", std::nullopt);
-  const std::string path = fivebar::io::find_data_file("fivebar_small.yaml");
-  EXPECT_EQ(fivebar::io::load_robot(path).name, "small five-bar (hypothetical)");
+  const std::string path = fivebar::io::find_data_file("fivebar_small.yaml").value;
+  EXPECT_EQ(load(path).name, "small five-bar (hypothetical)");
 }
 
 TEST_F(FindDataFile, MissingFileListsWhereItLooked) {
   ScopedEnv env("FIVEBAR_DATA_DIR", dir_.string());
-  try {
-    fivebar::io::find_data_file("no_such_data_file.yaml");
-    FAIL() << "no error";
-  } catch (const RobotFileError& e) {
-    const std::string msg = e.what();
+  const fivebar::Result<std::string, IoFailure> found = fivebar::io::find_data_file("no_such_data_file.yaml");
+  ASSERT_FALSE(found.ok()) << "no error";
+  EXPECT_EQ(found.error.kind, IoFailure::cannot_open);
+  {
+    const std::string msg = found.error.message;
     EXPECT_NE(msg.find("cannot find data file 'no_such_data_file.yaml'"), std::string::npos) << msg;
     EXPECT_NE(msg.find((dir_ / "no_such_data_file.yaml").lexically_normal().string()), std::string::npos)
         << msg;

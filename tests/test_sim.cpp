@@ -6,21 +6,37 @@
 #include <cmath>
 
 #include <fivebar/control/ctc.hpp>
-#include <fivebar/io/robot_file.hpp>
 #include <fivebar/model/dynamics.hpp>
 #include <fivebar/model/singularity.hpp>
 #include <fivebar/planner/generate.hpp>
+#include <fivebar/sim/reference.hpp>
 #include <fivebar/sim/trials.hpp>
+
+#include "robot_fixtures.hpp"
 
 using namespace fivebar;
 
 namespace {
 
-Robot ifma() { return io::load_robot(FIVEBAR_BUNDLED_DATA_DIR "/fivebar_ifma.yaml"); }
+using test::ifma;
+
+// replay() and trials_of() of options the tests know to be valid.
+SimReport replay(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref, const SimOptions& o,
+                 std::vector<SimLogRow>* log = nullptr) {
+  const Result<SimReport, SimError> r = simulate(model, truth, ref, o, log);
+  EXPECT_TRUE(r.ok()) << r.error.message;
+  return r.value;
+}
+TrialsSummary trials_of(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref, const SimOptions& o,
+                        long n, std::uint64_t seed, int jobs) {
+  const Result<TrialsSummary, SimError> r = run_trials(model, spec, ref, o, n, seed, jobs);
+  EXPECT_TRUE(r.ok()) << r.error.message;
+  return r.value;
+}
 
 Plan example_plan(const Robot& r) {
   PlanRequest rq;  // the bundled example (defaults of PlanRequest)
-  const Result<Plan> p = plan(r, rq);
+  const Result<Plan, PlanFailure> p = plan(r, rq);
   EXPECT_TRUE(p.ok()) << p.error.message;
   return p.value;
 }
@@ -31,7 +47,7 @@ Robot scaled_plant(const Robot& r) {  // the issue's model errors: m3 +10 %, ine
 
 double peak_qd(const Robot& r, const Plan& p) {
   std::vector<Sample> s;
-  sample(r, p, 1000.0, s);
+  sample(r, p.trajectory, 1000.0, s);
   double m = 0;
   for (const Sample& x : s) m = std::max(m, x.qd.cwiseAbs().maxCoeff());
   return m;
@@ -84,10 +100,13 @@ TEST(Reference, RejectsATrajectoryThatDoesNotStartAtRest) {
   s[0].x = s[1].x = Vec2(0.0, 0.25);
   s[1].t = 0.1;
   s[0].xd = Vec2(0.01, 0);
-  const ReferenceCheck c = check_reference(r, s, ReferenceTrajectory::from_samples(s), 1000);
-  EXPECT_FALSE(c.ok);
-  EXPECT_EQ(c.sample_index, 0);
-  EXPECT_NE(c.message.find("does not start at rest"), std::string::npos) << c.message;
+  RecordedTrajectory rec;
+  rec.samples = s;
+  const Result<ReferenceTrajectory, SimError> c = make_reference(r, rec, 1000);
+  EXPECT_FALSE(c.ok());
+  EXPECT_EQ(c.error.kind, SimError::bad_trajectory);
+  EXPECT_EQ(c.error.index, 0);
+  EXPECT_NE(c.error.message.find("does not start at rest"), std::string::npos) << c.error.message;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -129,7 +148,7 @@ TEST(Ctc, WithoutErrorItReproducesThePlannersFeedforward) {
     const CtcLaw law(r, ctc_options(r, kind));
     for (double t : {0.1, 0.3, 0.45, 0.7, 0.9}) {
       Sample s;
-      ASSERT_TRUE(sample_at(r, p.mode, p.poly, t, s));
+      ASSERT_TRUE(sample_at(r, p.trajectory, t, s));
       const CtcCommand c = law.step({s.x, s.q, s.qd, s.qdd}, {s.q, s.qd});
       if (s.model == 2 && kind == ControllerKind::single_model) continue;  // compared below
       EXPECT_EQ(c.model, s.model) << "t = " << t;
@@ -147,7 +166,7 @@ TEST(Ctc, AtTheCrossingTheSingleModelDegeneratesAndTheMultiModelDoesNot) {
   // At the crossing, with a velocity error of 0.01 rad/s (a realistic estimation error): the
   // estimated pose is the singular one.
   Sample s;
-  ASSERT_TRUE(sample_at(r, p.mode, p.poly, p.request.t_cross, s));
+  ASSERT_TRUE(sample_at(r, p.trajectory, p.request.t_cross, s));
   const Vec2 e_qd(0.01, -0.01);
   const CtcMeasurement m{s.q, s.qd - e_qd};
   const CtcCommand multi = CtcLaw(r, ctc_options(r, ControllerKind::multi_model)).step({s.x, s.q, s.qd, s.qdd}, m);
@@ -173,7 +192,7 @@ TEST(Ctc, SaturatesAtTheLimitAndReportsBothTorques) {
   o.torque_limit = 1.0;
   const Plan p = example_plan(r);
   Sample s;
-  ASSERT_TRUE(sample_at(r, p.mode, p.poly, 0.2, s));
+  ASSERT_TRUE(sample_at(r, p.trajectory, 0.2, s));
   const CtcCommand c = CtcLaw(r, o).step({s.x, s.q, s.qd, s.qdd}, {s.q, s.qd});
   EXPECT_TRUE(c.saturated);
   for (int i = 0; i < 2; ++i) {
@@ -188,7 +207,7 @@ TEST(Ctc, MeasuredJointsOutsideTheDkmDomainUseTheReducedModel) {
   const Robot r = ifma();
   const Plan p = example_plan(r);
   Sample s;
-  ASSERT_TRUE(sample_at(r, p.mode, p.poly, p.request.t_cross, s));
+  ASSERT_TRUE(sample_at(r, p.trajectory, p.request.t_cross, s));
   const Vec2 q_apart = s.q + Vec2(0.01, -0.01);
   ASSERT_FALSE(direct_kinematics(r.geometry, q_apart).ok());
   const CtcCommand c = CtcLaw(r, ctc_options(r, ControllerKind::multi_model)).step({s.x, s.q, s.qd, s.qdd}, {q_apart, s.qd});
@@ -204,12 +223,12 @@ TEST(Simulate, BundledCrossingIsValidatedOnTheNominalPlant) {
   const Robot r = ifma();
   const Plan p = example_plan(r);
   const SimOptions o = sim_options(r);
-  const SimReport rep = simulate(r, r, ReferenceTrajectory::from_polynomial(p.poly), o);
+  const SimReport rep = replay(r, r, ReferenceTrajectory::from_trajectory(p.trajectory), o);
   EXPECT_TRUE(rep.validated) << to_string(rep.failure) << " " << rep.stop_reason;
   EXPECT_TRUE(rep.crossed);
   EXPECT_EQ(rep.planned_crossings, 1);
   EXPECT_EQ(rep.plant_crossings, 1);
-  EXPECT_EQ(rep.final_assembly, p.end_assembly);
+  EXPECT_EQ(rep.final_assembly, p.trajectory.crossing.end_assembly);
   EXPECT_NEAR(rep.crossing_time, p.request.t_cross, 0.02);
   EXPECT_EQ(rep.saturated_steps, 0);
   EXPECT_GT(rep.time_reduced, 0.0);
@@ -230,7 +249,7 @@ TEST(Simulate, TrackingErrorShrinksWithTheControlPeriod) {
   const Plan p = example_plan(r);
   SimOptions o = sim_options(r);
   o.control_rate = o.sensing_rate = 20000;
-  const SimReport rep = simulate(r, r, ReferenceTrajectory::from_polynomial(p.poly), o);
+  const SimReport rep = replay(r, r, ReferenceTrajectory::from_trajectory(p.trajectory), o);
   EXPECT_TRUE(rep.validated);
   EXPECT_LT(rep.max_joint_error, 2 * peak_qd(r, p) / o.control_rate);
 }
@@ -238,15 +257,15 @@ TEST(Simulate, TrackingErrorShrinksWithTheControlPeriod) {
 TEST(Simulate, WithModelErrorsTheMultiModelCrossesAndTheSingleModelTurnsBack) {
   const Robot r = ifma();
   const Plan p = example_plan(r);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   SimOptions o = sim_options(r);
-  const SimReport multi = simulate(r, scaled_plant(r), ref, o);
-  o.controller = ControllerKind::single_model;
-  const SimReport single = simulate(r, scaled_plant(r), ref, o);
+  const SimReport multi = replay(r, scaled_plant(r), ref, o);
+  o.law.kind = ControllerKind::single_model;
+  const SimReport single = replay(r, scaled_plant(r), ref, o);
   EXPECT_TRUE(multi.validated) << to_string(multi.failure);
   EXPECT_FALSE(single.validated);
   EXPECT_EQ(single.failure, SimFailure::not_crossed);
-  EXPECT_EQ(single.final_assembly, p.start_assembly);  // it stayed in its start assembly mode
+  EXPECT_EQ(single.final_assembly, p.trajectory.crossing.start_assembly);  // it stayed in its start assembly mode
   // NOTES.md: the joints track while the platform turns back: the same joint angles close in
   // the other assembly mode, so the joint error ends small while the platform is far away.
   EXPECT_LT(single.final_joint_error, 1e-3);
@@ -256,13 +275,13 @@ TEST(Simulate, WithModelErrorsTheMultiModelCrossesAndTheSingleModelTurnsBack) {
 TEST(Simulate, WithoutATorqueLimitTheSingleModelCommandsOrdersOfMagnitudeMore) {
   const Robot r = ifma();
   const Plan p = example_plan(r);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   SimOptions o = sim_options(r);
-  o.torque_limit = INFINITY;
+  o.law.torque_limit = INFINITY;
   auto near_peak = [&](ControllerKind k) {  // peak |τ_cmd| where cond(A) > threshold
-    o.controller = k;
+    o.law.kind = k;
     std::vector<SimLogRow> log;
-    simulate(r, r, ref, o, &log);
+    replay(r, r, ref, o, &log);
     double m = 0;
     for (const SimLogRow& row : log)
       if (row.cond_a > r.control.cond_threshold) m = std::max(m, row.tau_cmd.cwiseAbs().maxCoeff());
@@ -278,12 +297,12 @@ TEST(Simulate, SampledPlantsMultiModelBeatsSingleModel) {
   // 200 plants drawn from the identification uncertainty (seed 1), same plants for both laws.
   const Robot r = ifma();
   const Plan p = example_plan(r);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   PlantSpec spec = parse_plant_spec("sampled").value;
   SimOptions o = sim_options(r);
-  const TrialsSummary multi = run_trials(r, spec, ref, o, 200, 1, 2);
-  o.controller = ControllerKind::single_model;
-  const TrialsSummary single = run_trials(r, spec, ref, o, 200, 1, 2);
+  const TrialsSummary multi = trials_of(r, spec, ref, o, 200, 1, 2);
+  o.law.kind = ControllerKind::single_model;
+  const TrialsSummary single = trials_of(r, spec, ref, o, 200, 1, 2);
   // Disjoint Wilson 95 % intervals: the difference is not sampling noise.
   EXPECT_GT(multi.ci.lo, single.ci.hi) << multi.successes << " vs " << single.successes;
   RecordProperty("multi_validated", std::to_string(multi.successes));
@@ -296,14 +315,14 @@ TEST(Simulate, RandomCrossingsWithModelErrors) {
   ASSERT_EQ(problems.size(), 6u);
   int multi_ok = 0, single_ok = 0;
   for (const PlanRequest& rq : problems) {
-    const Result<Plan> p = plan(r, rq);
+    const Result<Plan, PlanFailure> p = plan(r, rq);
     ASSERT_TRUE(p.ok()) << p.error.message;
-    const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.value.poly);
+    const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.value.trajectory);
     SimOptions o = sim_options(r);
-    EXPECT_TRUE(simulate(r, r, ref, o).validated) << "nominal plant";
-    multi_ok += simulate(r, scaled_plant(r), ref, o).validated;
-    o.controller = ControllerKind::single_model;
-    single_ok += simulate(r, scaled_plant(r), ref, o).validated;
+    EXPECT_TRUE(replay(r, r, ref, o).validated) << "nominal plant";
+    multi_ok += replay(r, scaled_plant(r), ref, o).validated;
+    o.law.kind = ControllerKind::single_model;
+    single_ok += replay(r, scaled_plant(r), ref, o).validated;
   }
   EXPECT_EQ(multi_ok, 6);
   EXPECT_LT(single_ok, multi_ok);
@@ -315,15 +334,15 @@ TEST(Simulate, HalvingTheStepChangesTheFinalStateByFarLessThanTheTolerance) {
   // depends on the final error at 1 mm, so 1e-6 m (1/1000 of it) is the accuracy we need.
   const Robot r = ifma();
   const Plan p = example_plan(r);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   SimOptions o = sim_options(r);
   EXPECT_EQ(auto_substeps(o.plant_friction_smoothing), 1);
   std::vector<SimLogRow> coarse, fine;
   for (auto* plant : {new Robot(r), new Robot(scaled_plant(r))}) {
     o.substeps = 1;
-    simulate(r, *plant, ref, o, &coarse);
+    replay(r, *plant, ref, o, &coarse);
     o.substeps = 2;
-    simulate(r, *plant, ref, o, &fine);
+    replay(r, *plant, ref, o, &fine);
     ASSERT_EQ(coarse.size(), fine.size());
     EXPECT_LT((coarse.back().x - fine.back().x).norm(), 1e-6);
     delete plant;
@@ -335,11 +354,11 @@ TEST(Simulate, SharperPlantFrictionLeavesTheRobotStuckFurtherFromTheGoal) {
   // under-compensated at low speed and sticks before the goal (README, "Friction").
   const Robot r = ifma();
   const Plan p = example_plan(r);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   SimOptions o = sim_options(r);
-  const SimReport matched = simulate(r, r, ref, o);
+  const SimReport matched = replay(r, r, ref, o);
   o.plant_friction_smoothing = 0.005;
-  const SimReport sharp = simulate(r, r, ref, o);
+  const SimReport sharp = replay(r, r, ref, o);
   EXPECT_TRUE(sharp.crossed);
   EXPECT_GT(sharp.final_error, 5 * matched.final_error);
   RecordProperty("final_error_sharp_friction", std::to_string(sharp.final_error));
@@ -351,7 +370,7 @@ namespace {
 // w_p at ts.
 CrossingPolynomial degree5_through(const Plan& ex) {
   CrossingPolynomial q;
-  q.ts = ex.poly.ts, q.tscale = ex.poly.tscale, q.tf = ex.poly.tf;
+  q.ts = ex.trajectory.poly.ts, q.tscale = ex.trajectory.poly.tscale, q.tf = ex.trajectory.poly.tf;
   const double w0 = -q.ts / q.tscale, w1 = (q.tf - q.ts) / q.tscale;
   Eigen::Matrix<double, 5, 6> m;
   Eigen::Matrix<double, 6, 6> hess;  // ∫ ẍ² dw in w: c_j c_k j(j-1) k(k-1) w^(j+k-4)
@@ -387,7 +406,7 @@ TEST(Simulate, ADegreeFiveTrajectoryViolatesTheCriterion) {
   const Robot r = ifma();
   PlanRequest rq;
   rq.t_cross = 0.4;
-  const Result<Plan> planned = plan(r, rq);
+  const Result<Plan, PlanFailure> planned = plan(r, rq);
   ASSERT_TRUE(planned.ok()) << planned.error.message;
   const Plan& ex = planned.value;
   const CrossingPolynomial q = degree5_through(ex);
@@ -398,14 +417,14 @@ TEST(Simulate, ADegreeFiveTrajectoryViolatesTheCriterion) {
   EXPECT_NEAR(q.derivative(q.tf, 1).norm(), 0, 1e-12);
   // The crossing criterion does not hold: w_p = m3 ẍ ≠ 0 at ts, also along t_s (eq. 7).
   const Vec2 acc_ts = q.derivative(q.ts, 2);
-  const double along_ts = std::abs(ex.null_direction.dot(acc_ts));
+  const double along_ts = std::abs(ex.trajectory.crossing.null_direction.dot(acc_ts));
   EXPECT_GT(along_ts, 0.1);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(q);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(Trajectory{q, r.working_mode, {}});
   SimOptions o = sim_options(r);
-  const SimReport multi = simulate(r, r, ref, o);
-  o.controller = ControllerKind::single_model;
-  o.torque_limit = INFINITY;
-  const SimReport single = simulate(r, r, ref, o);
+  const SimReport multi = replay(r, r, ref, o);
+  o.law.kind = ControllerKind::single_model;
+  o.law.torque_limit = INFINITY;
+  const SimReport single = replay(r, r, ref, o);
   // What the simulator shows (README): the multi-model law still crosses (the reduced model
   // ignores w_p near the locus and the platform coasts through); the single model's command
   // explodes.
@@ -421,10 +440,10 @@ TEST(Simulate, ADegreeFiveTrajectoryViolatesTheCriterion) {
 TEST(Trials, ResultsDoNotDependOnTheNumberOfJobs) {
   const Robot r = ifma();
   const Plan p = example_plan(r);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_polynomial(p.poly);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   const PlantSpec spec = parse_plant_spec("sampled").value;
-  const TrialsSummary a = run_trials(r, spec, ref, sim_options(r), 16, 42, 1);
-  const TrialsSummary b = run_trials(r, spec, ref, sim_options(r), 16, 42, 2);
+  const TrialsSummary a = trials_of(r, spec, ref, sim_options(r), 16, 42, 1);
+  const TrialsSummary b = trials_of(r, spec, ref, sim_options(r), 16, 42, 2);
   ASSERT_EQ(a.reports.size(), b.reports.size());
   for (size_t i = 0; i < a.reports.size(); ++i) {
     EXPECT_EQ(a.reports[i].final_error, b.reports[i].final_error);
@@ -467,7 +486,7 @@ TEST(Trials, WilsonIntervalMatchesPublishedValues) {
 }
 
 TEST(Trials, PlantSpecParsing) {
-  const Result<PlantSpec> s = parse_plant_spec("scaled:m3=1.1,zz=1.05,fs1=0.95,fv=1.05");
+  const Result<PlantSpec, SimError> s = parse_plant_spec("scaled:m3=1.1,zz=1.05,fs1=0.95,fv=1.05");
   ASSERT_TRUE(s.ok()) << s.error.message;
   EXPECT_EQ(s.value.factors.m3, 1.1);
   EXPECT_EQ(s.value.factors.zz1, 1.05);
@@ -476,8 +495,9 @@ TEST(Trials, PlantSpecParsing) {
   EXPECT_EQ(s.value.factors.fs2, 1.0);
   for (const char* bad : {"scaled:", "scaled:m4=1", "scaled:m3=-1", "scaled:m3=x", "scaled:m3", "sampledx", "scaled:m3=nan",
                           "scaled:m3=1.1,m3=0.9", "scaled:zz=1.1,zz1=1.2", "scaled:m3=1.1,m3"}) {
-    const Result<PlantSpec> b = parse_plant_spec(bad);
+    const Result<PlantSpec, SimError> b = parse_plant_spec(bad);
     EXPECT_FALSE(b.ok()) << bad;
-    EXPECT_EQ(b.error.input, "--plant");
+    EXPECT_EQ(b.error.field, "PlantSpec");
+    EXPECT_EQ(b.error.kind, SimError::bad_option);
   }
 }

@@ -19,7 +19,9 @@
 #include <string>
 #include <vector>
 
-#include <fivebar/io/robot_file.hpp>
+#include <fivebar/io/atomic_file.hpp>
+#include <fivebar/report/plan_file.hpp>
+#include "robot_fixtures.hpp"
 #include <fivebar/planner/plan.hpp>
 
 namespace {
@@ -30,9 +32,20 @@ using fivebar::PlanRequest;
 using fivebar::Robot;
 using fivebar::Sample;
 using fivebar::Vec2;
-using fivebar::io::LoadedTrajectory;
-using fivebar::io::TrajectoryFileError;
-using fivebar::io::TrajectoryMeta;
+using fivebar::RecordedTrajectory;
+using fivebar::io::TrajectoryYamlMeta;
+using fivebar::io::WriteFailure;
+
+// read_trajectory's value, failing the test (and returning an empty record) if it refuses the file.
+RecordedTrajectory read_ok(const std::string& p) {
+  const fivebar::Result<RecordedTrajectory, fivebar::io::IoFailure> r = fivebar::io::read_trajectory(p);
+  EXPECT_TRUE(r.ok()) << r.error.message;
+  return r.value;
+}
+void write_ok(const std::string& p, const std::function<void(std::ostream&)>& writer) {
+  const fivebar::Result<void, WriteFailure> w = fivebar::io::write_file_atomic(p, writer);
+  EXPECT_TRUE(w.ok()) << w.error.message;
+}
 
 testing::AssertionResult Contains(const std::string& text, const std::string& part) {
   if (text.find(part) != std::string::npos) return testing::AssertionSuccess();
@@ -92,16 +105,16 @@ class TrajectoryIo : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     robot_file_ = std::string(FIVEBAR_BUNDLED_DATA_DIR) + "/fivebar_ifma.yaml";
-    robot_ = fivebar::io::load_robot(robot_file_);
+    robot_ = fivebar::test::load_robot(robot_file_);
     PlanRequest rq;
     rq.start = Vec2(0.1, 0.3);
     rq.singular = Vec2(0.0553109645, 0.2);
     rq.end = Vec2(0.0, 0.1);
-    const fivebar::Result<Plan> r = fivebar::plan(robot_, rq);
+    const fivebar::Result<Plan, fivebar::PlanFailure> r = fivebar::plan(robot_, rq);
     plan_ok_ = r.ok();
-    plan_error_ = r.error.input + ": " + r.error.message;
+    plan_error_ = r.error.field + ": " + r.error.message;
     plan_ = r.value;
-    if (plan_ok_) fivebar::sample(robot_, plan_, 250.0, samples_);
+    if (plan_ok_) fivebar::sample(robot_, plan_.trajectory, 250.0, samples_);
   }
 
   void SetUp() override {
@@ -121,7 +134,9 @@ class TrajectoryIo : public testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  TrajectoryMeta meta() const { return TrajectoryMeta{robot_file_, robot_, plan_, "0.1.0-test"}; }
+  TrajectoryYamlMeta meta() const { return TrajectoryYamlMeta{robot_file_, robot_, "0.1.0-test"}; }
+  // The trajectory YAML as fivebar-plan writes it (io's document with the plan's blocks).
+  void write_plan_yaml(std::ostream& os) const { fivebar::report::write_plan_yaml(os, meta(), plan_, samples_); }
 
   std::string csv_text() const {
     std::ostringstream os;
@@ -130,23 +145,22 @@ class TrajectoryIo : public testing::Test {
   }
   std::string yaml_text() const {
     std::ostringstream os;
-    fivebar::io::write_yaml(os, meta(), samples_);
+    write_plan_yaml(os);
     return os.str();
   }
 
-  // what() of the TrajectoryFileError that reading `text` saved as `name` throws.
+  // The message of the refusal to read `text` saved as `name`.
   std::string read_error_of(const std::string& name, const std::string& text) {
     write_text(path(name), text);
     return read_error(path(name));
   }
   static std::string read_error(const std::string& p) {
-    try {
-      fivebar::io::read_trajectory(p);
-    } catch (const TrajectoryFileError& e) {
-      return e.what();
+    const fivebar::Result<RecordedTrajectory, fivebar::io::IoFailure> r = fivebar::io::read_trajectory(p);
+    if (r.ok()) {
+      ADD_FAILURE() << p << " loaded without error";
+      return "";
     }
-    ADD_FAILURE() << p << " loaded without error";
-    return "";
+    return r.error.message;
   }
 
   // A small valid CSV: header and three rows of the seven required columns.
@@ -204,30 +218,30 @@ TEST_F(TrajectoryIo, CsvParsesWithPlainCommaSplit) {
 
 TEST_F(TrajectoryIo, CsvRoundTripIsBitExact) {
   const std::string p = path("traj.csv");
-  fivebar::io::write_file_atomic(p, [&](std::ostream& os) { fivebar::io::write_csv(os, samples_); });
-  const LoadedTrajectory t = fivebar::io::read_trajectory(p);
+  write_ok(p, [&](std::ostream& os) { fivebar::io::write_csv(os, samples_); });
+  const RecordedTrajectory t = read_ok(p);
   expect_bit_exact(t.samples, samples_);
   EXPECT_TRUE(t.has_joint_columns);
   EXPECT_TRUE(t.has_torque_columns);
-  EXPECT_FALSE(t.has_polynomial);
-  EXPECT_EQ(t.t_cross, 0.0);
-  EXPECT_EQ(t.start_assembly, 0);
-  EXPECT_EQ(t.end_assembly, 0);
+  EXPECT_FALSE(t.polynomial);
+  EXPECT_FALSE(t.crossing);
+  EXPECT_FALSE(t.working_mode);
+  EXPECT_FALSE(t.exact());
 }
 
 TEST_F(TrajectoryIo, CsvWithCrlfNoFinalNewlineOrTrailingBlankLinesLoads) {
   std::string crlf;
   for (char ch : csv_text()) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
   write_text(path("crlf.csv"), crlf);
-  expect_bit_exact(fivebar::io::read_trajectory(path("crlf.csv")).samples, samples_);
+  expect_bit_exact(read_ok(path("crlf.csv")).samples, samples_);
 
   std::string bare = csv_text();
   bare.pop_back();
   write_text(path("bare.csv"), bare);
-  expect_bit_exact(fivebar::io::read_trajectory(path("bare.csv")).samples, samples_);
+  expect_bit_exact(read_ok(path("bare.csv")).samples, samples_);
 
   write_text(path("blank.CSV"), crlf + "\r\n\n  \r\n");
-  expect_bit_exact(fivebar::io::read_trajectory(path("blank.CSV")).samples, samples_);
+  expect_bit_exact(read_ok(path("blank.CSV")).samples, samples_);
 }
 
 TEST_F(TrajectoryIo, UserCsvWithShuffledRequiredColumnsLoads) {
@@ -236,7 +250,7 @@ TEST_F(TrajectoryIo, UserCsvWithShuffledRequiredColumnsLoads) {
              "6,0,3,1,5,4,2\r\n"
              "-6,0.25,-3,-1,-5,-4,-2\r\n"
              "1e-3, 0.5 ,+2,0.125,7E2,-0,3.5");
-  const LoadedTrajectory t = fivebar::io::read_trajectory(path("user.csv"));
+  const RecordedTrajectory t = read_ok(path("user.csv"));
   ASSERT_EQ(t.samples.size(), 3u);
   EXPECT_FALSE(t.has_joint_columns);
   EXPECT_FALSE(t.has_torque_columns);
@@ -259,7 +273,7 @@ TEST_F(TrajectoryIo, UserCsvWithShuffledRequiredColumnsLoads) {
 TEST_F(TrajectoryIo, CsvWithJointButNoTorqueColumnsLoads) {
   write_text(path("joints.csv"),
              "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd\n0,0,0,0,0,0,0,1,2,3,4,5,6\n1,0,0,0,0,0,0,0,0,0,0,0,0\n");
-  const LoadedTrajectory t = fivebar::io::read_trajectory(path("joints.csv"));
+  const RecordedTrajectory t = read_ok(path("joints.csv"));
   EXPECT_TRUE(t.has_joint_columns);
   EXPECT_FALSE(t.has_torque_columns);
   EXPECT_EQ(t.samples[0].qdd, Vec2(5, 6));
@@ -271,11 +285,11 @@ TEST_F(TrajectoryIo, CondAMayBeInfinite) {
   s[1].model = 2;
   std::ostringstream csv, yaml;
   fivebar::io::write_csv(csv, s);
-  fivebar::io::write_yaml(yaml, meta(), s);
+  fivebar::io::write_yaml(yaml, meta(), plan_.trajectory, s);
   write_text(path("inf.csv"), csv.str());
   write_text(path("inf.yaml"), yaml.str());
-  expect_bit_exact(fivebar::io::read_trajectory(path("inf.csv")).samples, s);
-  expect_bit_exact(fivebar::io::read_trajectory(path("inf.yaml")).samples, s);
+  expect_bit_exact(read_ok(path("inf.csv")).samples, s);
+  expect_bit_exact(read_ok(path("inf.yaml")).samples, s);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -399,14 +413,18 @@ TEST_F(TrajectoryIo, CsvWithFewerThanTwoRowsIsReported) {
 
 TEST_F(TrajectoryIo, YamlRoundTripIsBitExact) {
   const std::string p = path("traj.yaml");
-  fivebar::io::write_file_atomic(p, [&](std::ostream& os) { fivebar::io::write_yaml(os, meta(), samples_); });
-  const LoadedTrajectory t = fivebar::io::read_trajectory(p);
+  write_ok(p, [&](std::ostream& os) { write_plan_yaml(os); });
+  const RecordedTrajectory t = read_ok(p);
   expect_bit_exact(t.samples, samples_);
   EXPECT_TRUE(t.has_joint_columns);
   EXPECT_TRUE(t.has_torque_columns);
-  ASSERT_TRUE(t.has_polynomial);
-  const fivebar::CrossingPolynomial& a = t.poly;
-  const fivebar::CrossingPolynomial& b = plan_.poly;
+  const std::optional<fivebar::Trajectory> exact = t.exact();
+  ASSERT_TRUE(exact);
+  ASSERT_TRUE(t.crossing);
+  ASSERT_TRUE(t.working_mode);
+  EXPECT_EQ(*t.working_mode, plan_.trajectory.mode);
+  const fivebar::CrossingPolynomial& a = exact->poly;
+  const fivebar::CrossingPolynomial& b = plan_.trajectory.poly;
   EXPECT_EQ(bits(a.ts), bits(b.ts));
   EXPECT_EQ(bits(a.tscale), bits(b.tscale));
   EXPECT_EQ(bits(a.tf), bits(b.tf));
@@ -416,23 +434,41 @@ TEST_F(TrajectoryIo, YamlRoundTripIsBitExact) {
     EXPECT_EQ(bits(a.cx[k]), bits(b.cx[k])) << "x coefficient " << k;
     EXPECT_EQ(bits(a.cy[k]), bits(b.cy[k])) << "y coefficient " << k;
   }
-  EXPECT_EQ(t.t_cross, plan_.request.t_cross);
-  EXPECT_EQ(t.start_assembly, plan_.start_assembly);
-  EXPECT_EQ(t.end_assembly, plan_.end_assembly);
-  EXPECT_NE(t.start_assembly, t.end_assembly);
+  const fivebar::Crossing& c = t.crossing.value(), &pc = plan_.trajectory.crossing;
+  EXPECT_EQ(c.time, plan_.request.t_cross);
+  EXPECT_EQ(c.start_assembly, pc.start_assembly);
+  EXPECT_EQ(c.end_assembly, pc.end_assembly);
+  EXPECT_NE(c.start_assembly, c.end_assembly);
+  EXPECT_EQ(bits(c.null_direction.x()), bits(pc.null_direction.x()));
+  EXPECT_EQ(bits(c.null_direction.y()), bits(pc.null_direction.y()));
 
   const std::string yml = path("traj.yml");
   fs::copy_file(p, yml);
-  expect_bit_exact(fivebar::io::read_trajectory(yml).samples, samples_);
+  expect_bit_exact(read_ok(yml).samples, samples_);
+}
+
+TEST_F(TrajectoryIo, IoYamlAloneCarriesTheTrajectory) {
+  // io's writer without the plan's blocks: the trajectory value round-trips, request and check are absent.
+  std::ostringstream os;
+  fivebar::io::write_yaml(os, meta(), plan_.trajectory, samples_);
+  EXPECT_FALSE(Contains(os.str(), "\nrequest:\n"));
+  EXPECT_FALSE(Contains(os.str(), "\ncheck:\n"));
+  write_text(path("io.yaml"), os.str());
+  const std::optional<fivebar::Trajectory> t = read_ok(path("io.yaml")).exact();
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->mode, plan_.trajectory.mode);
+  EXPECT_EQ(t->crossing.time, plan_.trajectory.crossing.time);
+  EXPECT_EQ(t->crossing.end_assembly, plan_.trajectory.crossing.end_assembly);
+  EXPECT_EQ(bits(t->poly.cx[3]), bits(plan_.trajectory.poly.cx[3]));
 }
 
 TEST_F(TrajectoryIo, YamlPolynomialReproducesSamples) {
   write_text(path("poly.yaml"), yaml_text());
-  const LoadedTrajectory t = fivebar::io::read_trajectory(path("poly.yaml"));
-  ASSERT_TRUE(t.has_polynomial);
+  const RecordedTrajectory t = read_ok(path("poly.yaml"));
+  ASSERT_TRUE(t.polynomial);
   for (const Sample& s : t.samples) {
     Vec2 x, v, a;
-    t.poly.evaluate(s.t, x, v, a);
+    t.polynomial->evaluate(s.t, x, v, a);
     EXPECT_LE((x - s.x).cwiseAbs().maxCoeff(), 1e-12) << "t = " << s.t;
     EXPECT_LE((v - s.xd).cwiseAbs().maxCoeff(), 1e-12) << "t = " << s.t;
     EXPECT_LE((a - s.xdd).cwiseAbs().maxCoeff(), 1e-12) << "t = " << s.t;
@@ -468,14 +504,16 @@ TEST_F(TrajectoryIo, YamlDocumentHasTheDescribedKeys) {
 
 TEST_F(TrajectoryIo, MinimalYamlLoads) {
   write_text(path("min.yaml"), small_yaml());
-  const LoadedTrajectory t = fivebar::io::read_trajectory(path("min.yaml"));
+  const RecordedTrajectory t = read_ok(path("min.yaml"));
   EXPECT_EQ(t.samples.size(), 2u);
   EXPECT_FALSE(t.has_joint_columns);
   EXPECT_FALSE(t.has_torque_columns);
-  EXPECT_FALSE(t.has_polynomial);
-  EXPECT_EQ(t.t_cross, 0.0);
+  EXPECT_FALSE(t.polynomial);
+  EXPECT_FALSE(t.crossing);
   write_text(path("req.yaml"), small_yaml() + "request:\n  t_cross: 0.25\n");
-  EXPECT_EQ(fivebar::io::read_trajectory(path("req.yaml")).t_cross, 0.25);
+  ASSERT_TRUE(read_ok(path("req.yaml")).crossing);
+  EXPECT_EQ(read_ok(path("req.yaml")).crossing->time, 0.25);
+  EXPECT_EQ(read_ok(path("req.yaml")).crossing->start_assembly, 0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -554,9 +592,9 @@ TEST_F(TrajectoryIo, YamlNumericChecksApply) {
 
 TEST_F(TrajectoryIo, AtomicWriteCreatesTheFileAndLeavesNoTemporary) {
   const std::string p = path("out.csv");
-  fivebar::io::write_file_atomic(p, [&](std::ostream& os) { fivebar::io::write_csv(os, samples_); });
+  write_ok(p, [&](std::ostream& os) { fivebar::io::write_csv(os, samples_); });
   EXPECT_EQ(read_text(p), csv_text());
-  fivebar::io::write_file_atomic(p, [](std::ostream& os) { os << "replaced\n"; });
+  write_ok(p, [](std::ostream& os) { os << "replaced\n"; });
   EXPECT_EQ(read_text(p), "replaced\n");
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir_)) {
@@ -594,16 +632,14 @@ TEST_F(TrajectoryIo, AtomicWriteKeepsTheOldFileWhenTheWriterThrows) {
 
 TEST_F(TrajectoryIo, AtomicWriteToAMissingDirectoryThrows) {
   const std::string p = path("no/such/dir/out.csv");
-  try {
-    fivebar::io::write_file_atomic(p, [](std::ostream& os) { os << "x"; });
-    ADD_FAILURE() << "no exception";
-  } catch (const TrajectoryFileError& e) {
-    EXPECT_TRUE(Contains(e.what(), p + ": cannot create temporary file"));
-    EXPECT_TRUE(Contains(e.what(), "No such file or directory"));
-  }
+  const fivebar::Result<void, WriteFailure> w = fivebar::io::write_file_atomic(p, [](std::ostream& os) { os << "x"; });
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error.kind, WriteFailure::cannot_create);
+  EXPECT_TRUE(Contains(w.error.message, p + ": cannot create temporary file"));
+  EXPECT_TRUE(Contains(w.error.message, "No such file or directory"));
   write_text(path("plain_file"), "not a directory\n");
-  EXPECT_THROW(fivebar::io::write_file_atomic(path("plain_file/out.csv"), [](std::ostream& os) { os << "x"; }),
-               TrajectoryFileError);
+  EXPECT_EQ(fivebar::io::write_file_atomic(path("plain_file/out.csv"), [](std::ostream& os) { os << "x"; }).error.kind,
+            WriteFailure::cannot_create);
   EXPECT_EQ(read_text(path("plain_file")), "not a directory\n");
 }
 
@@ -616,16 +652,15 @@ TEST_F(TrajectoryIo, AtomicWriteToAReadOnlyDirectoryThrows) {
     fs::permissions(ro, fs::perms::owner_all);
     GTEST_SKIP() << "directory permissions are not enforced for this user";
   }
-  EXPECT_THROW(fivebar::io::write_file_atomic((ro / "old.csv").string(), [](std::ostream& os) { os << "new\n"; }),
-               TrajectoryFileError);
+  EXPECT_FALSE(fivebar::io::write_file_atomic((ro / "old.csv").string(), [](std::ostream& os) { os << "new\n"; }).ok());
   EXPECT_EQ(read_text((ro / "old.csv").string()), "old\n");
   fs::permissions(ro, fs::perms::owner_all);
 }
 
 TEST_F(TrajectoryIo, AtomicWriteOntoADirectoryThrowsAndCleansUp) {
   fs::create_directory(path("target.csv"));
-  EXPECT_THROW(fivebar::io::write_file_atomic(path("target.csv"), [](std::ostream& os) { os << "x"; }),
-               TrajectoryFileError);
+  EXPECT_EQ(fivebar::io::write_file_atomic(path("target.csv"), [](std::ostream& os) { os << "x"; }).error.kind,
+            WriteFailure::rename_failed);
   EXPECT_TRUE(fs::is_directory(path("target.csv")));
   EXPECT_FALSE(fs::exists(path("target.csv") + ".tmp." + std::to_string(::getpid())));
 }

@@ -67,7 +67,7 @@ double sum_area(const Workspace& ws, int assembly) {
 
 TEST(Workspace, IfmaAspectsMatchMonteCarlo) {
   const Geometry g = ifma_geometry();
-  const Result<Workspace> r = analyze_workspace(g, WorkingMode{});
+  const Result<Workspace, WorkspaceFailure> r = analyze_workspace(g, WorkingMode{});
   ASSERT_TRUE(r.ok()) << r.error.message;
   const Workspace& ws = r.value;
   // Three aspects: the large outer one (+1), the oval the bundled example crosses into (-1, above
@@ -124,7 +124,7 @@ TEST(Workspace, SecondRobotMatchesMonteCarlo) {
   const Geometry g{0.10, 0.12, 0.15, 0.14, 0.12};  // data/fivebar_small.yaml
   WorkspaceOptions o;
   o.resolution = 5e-4;
-  const Result<Workspace> r = analyze_workspace(g, WorkingMode{}, o);
+  const Result<Workspace, WorkspaceFailure> r = analyze_workspace(g, WorkingMode{}, o);
   ASSERT_TRUE(r.ok()) << r.error.message;
   const Workspace& ws = r.value;
   ASSERT_FALSE(ws.aspects.empty());
@@ -239,12 +239,12 @@ TEST(Workspace, RejectsBadOptions) {
   const Geometry g = ifma_geometry();
   WorkspaceOptions o;
   o.resolution = 0;
-  EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.status, Status::bad_input);
+  EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.kind, WorkspaceFailure::bad_input);
   o.resolution = std::nan("");
-  EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.input, "--resolution");
+  EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.field, "WorkspaceOptions::resolution");
   o.resolution = 1e-6;  // 4e11 cells
   EXPECT_NE(analyze_workspace(g, WorkingMode{}, o).error.message.find("limit"), std::string::npos);
   o = WorkspaceOptions{};
   o.refine = 0;
-  EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.input, "--refine");
+  EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.field, "WorkspaceOptions::refine");
 }

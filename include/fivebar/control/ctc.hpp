@@ -3,6 +3,8 @@
 #pragma once
 
 #include <limits>
+#include <optional>
+#include <string_view>
 
 #include <fivebar/model/kinematics.hpp>
 #include <fivebar/model/robot.hpp>
@@ -13,17 +15,25 @@ enum class ControllerKind {
   multi_model,   // eq. 15 where cond(A) ≤ threshold at the estimated pose, eq. 16 (τ = w_b) above
   single_model,  // eq. 15 always: degenerates near a Type 2 singularity (the paper's point)
 };
+// "multi-model", "single-model".
+inline const char* to_string(ControllerKind k) { return k == ControllerKind::single_model ? "single-model" : "multi-model"; }
+inline std::optional<ControllerKind> parse_controller_kind(std::string_view s) {
+  if (s == "multi-model") return ControllerKind::multi_model;
+  if (s == "single-model") return ControllerKind::single_model;
+  return std::nullopt;
+}
 
+// Defaults are the robot file's (ControlParams), except the torque limit: none.
 struct CtcOptions {
   ControllerKind kind = ControllerKind::multi_model;
-  double kp = 1150.0;             // 1/s², eq. 11
-  double kd = 70.0;               // 1/s
-  double cond_threshold = 30.0;   // cond(A) above which the multi-model law uses eq. 16
+  double kp = ControlParams{}.kp;  // 1/s², Kp of eq. 11
+  double kd = ControlParams{}.kd;  // 1/s, Kd of eq. 11
+  double cond_threshold = ControlParams{}.cond_threshold;  // cond(A) above which the multi-model law uses eq. 16
   double torque_limit = std::numeric_limits<double>::infinity();  // N·m per actuator; inf: none
-  double coulomb_smoothing = 0.05;  // rad/s, the model's sign(qd) = tanh(qd / this)
+  double coulomb_smoothing = ControlParams{}.coulomb_smoothing;  // rad/s, the model's sign(qd) = tanh(qd / this)
 };
 // Options from the robot file's control section (gains, threshold, limit, smoothing).
-CtcOptions ctc_options(const Robot& robot, ControllerKind kind);
+CtcOptions ctc_options(const Robot& robot, ControllerKind kind = ControllerKind::multi_model);
 
 // Desired state at the control instant: joints (what the law tracks) and pose (the DKM hint).
 struct CtcReference {

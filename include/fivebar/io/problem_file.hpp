@@ -1,41 +1,65 @@
-// Problem files for batch runs (README "Problem files"): YAML with file-wide defaults and a list
-// of problems, or CSV for the simple case. Strict: unknown keys, duplicate ids and bad values are
-// errors naming the file, the line and the problem.
+// Problem files for batch runs (README "Problem files"): YAML with file-wide defaults and a list of
+// problems, or CSV for the simple case. This is the format only: keys, types, ids and lines. What
+// the values mean, and their ranges, is the planner's and the optimiser's (validate()); the batch
+// layer (pipeline/problems.hpp) turns each record into a problem and maps a refusal back to the
+// file, the line and the key.
 #pragma once
 
+#include <optional>
 #include <ostream>
-#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include <fivebar/planner/plan.hpp>
+#include <fivebar/io/error.hpp>
+#include <fivebar/model/kinematics.hpp>
+#include <fivebar/model/result.hpp>
 
 namespace fivebar::io {
 
-struct ProblemFileError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// The option keys a problem (or `defaults`) may set, and what each holds.
+enum class ProblemValueType { number, integer, boolean, name };
+struct ProblemKey {
+  const char* key;
+  ProblemValueType type;
+};
+inline constexpr ProblemKey kProblemKeys[] = {
+    {"t_cross", ProblemValueType::number},      {"duration", ProblemValueType::number},
+    {"criterion", ProblemValueType::name},      {"vanish", ProblemValueType::integer},
+    {"degree", ProblemValueType::integer},      {"rest_acceleration", ProblemValueType::boolean},
+    {"snap", ProblemValueType::boolean},        {"locus_tolerance", ProblemValueType::number},
+    {"rate", ProblemValueType::number},         {"optimize", ProblemValueType::name},
+    {"solver", ProblemValueType::name},         {"torque_limit", ProblemValueType::number},
+    {"free_ts", ProblemValueType::boolean},     {"max_iter", ProblemValueType::integer}};
+
+// One option value as written, type-checked.
+struct ProblemValue {
+  ProblemValueType type = ProblemValueType::number;
+  double number = 0.0;  // number; integer (an exact integer); boolean (0 or 1)
+  std::string text;     // as written (the name, for ProblemValueType::name)
+  int line = 0;         // where it was written
+  std::string where;    // how messages name it: "defaults.vanish" or "problem 'p1'.vanish"
 };
 
-struct BatchProblem {
-  std::string id;           // [A-Za-z0-9_.-]+, unique: names the output file
-  PlanRequest request;
-  bool singular_auto = false;  // "singular: auto" (chosen along the locus by the optimiser)
-  double rate = 0.0;        // output rate (Hz); 0: the robot's control rate
-  // Optimiser (README "Optimised crossings"); empty objective: the closed form.
-  std::string optimize;        // torque | peak | time
-  std::string solver = "ipopt";  // ipopt | nlopt
-  double torque_limit = -1.0;  // N·m; < 0: the robot's
-  bool free_ts = false;
-  int max_iter = 300;
-  int line = 0;             // line of the problem in its file
+struct ProblemRecord {
+  std::string id;  // [A-Za-z0-9_.-]+, unique ignoring case, not starting with '.' or "summary": names the output file
+  int line = 0;    // line of the problem in its file
+  Vec2 start = Vec2::Zero(), end = Vec2::Zero();  // m
+  bool singular_auto = false;                     // "singular: auto" (chosen by the optimiser)
+  Vec2 singular = Vec2::Zero();                   // m, when not auto
+  // The options in effect, in kProblemKeys order: the file's defaults, overridden by the problem's.
+  std::vector<std::pair<std::string, ProblemValue>> options;
+  const ProblemValue* option(const std::string& key) const;
 };
 
-// .yaml/.yml or .csv by extension. Throws ProblemFileError.
-std::vector<BatchProblem> load_problems(const std::string& path);
+// .yaml/.yml or .csv by extension, in any case. Strict: unknown keys or columns, wrong types, duplicate
+// ids are refused; the message reads "<path>:<line>: <where>: <reason>".
+Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::string& path);
 
-// A YAML problem file that load_problems reads back exactly (17 significant digits).
-void write_problems_yaml(std::ostream& os, const std::vector<BatchProblem>& problems, const std::string& comment);
-// The CSV form (id, poses, t_cross, duration).
-void write_problems_csv(std::ostream& os, const std::vector<BatchProblem>& problems);
+// A YAML problem file that read_problem_file reads back exactly (17 significant digits): id, start,
+// singular (or auto), end, then the options of each record.
+void write_problems_yaml(std::ostream& os, const std::vector<ProblemRecord>& problems, const std::string& comment);
+// The CSV form: id, the poses, then one column per option key any record sets.
+void write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& problems);
 
 }  // namespace fivebar::io

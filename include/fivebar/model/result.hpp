@@ -1,4 +1,8 @@
-// A value or an error (Ruckig-style result instead of exceptions on the hot path).
+// One error vocabulary for the whole library (README "Using the library"): a function that can
+// refuse its input returns Result<T, Kind>, a value or an Error with an enum kind, the field at
+// fault and a message. Each layer has its own Kind enum (PlanFailure, OptimizeFailure, SimError,
+// IoFailure, ...), whose first enumerator is `ok`, with to_string and parse beside it. Nothing in
+// the library API throws (Ruckig-style results instead of exceptions on the hot path).
 #pragma once
 
 #include <string>
@@ -6,44 +10,53 @@
 
 namespace fivebar {
 
-enum class Status {
-  ok,
-  bad_input,          // malformed or non-finite numbers, inconsistent options
-  unreachable,        // a pose outside the working mode's workspace
-  off_locus,          // the singular point is not on the Type 2 locus
-  same_assembly_mode, // start and end do not lie on opposite sides of the locus
-  ill_posed,          // the polynomial conditions have no unique solution
-  validation_failed,  // the solved trajectory breaks a check on the dense grid
-};
-
-inline const char* to_string(Status s) {
-  switch (s) {
-    case Status::ok: return "ok";
-    case Status::bad_input: return "bad_input";
-    case Status::unreachable: return "unreachable";
-    case Status::off_locus: return "off_locus";
-    case Status::same_assembly_mode: return "same_assembly_mode";
-    case Status::ill_posed: return "ill_posed";
-    case Status::validation_failed: return "validation_failed";
-  }
-  return "?";
-}
-
+template <class Kind>
 struct Error {
-  Status status = Status::ok;
-  std::string input;    // which input is at fault (e.g. "--start"), empty if none
-  std::string message;  // names the value and the reason
+  Kind kind{};          // Kind::ok (the value-initialised enumerator) when there is no error
+  std::string field;    // the input at fault by its library name ("PlanRequest::t_cross"), or empty;
+                        // the command-line tools print their own flag for it
+  std::string message;  // the value, the reason and, where there is one, the fix
+  long index = -1;      // position in a sequence input (sample, row, problem), -1 if none
+  bool ok() const { return kind == Kind{}; }
 };
 
-template <class T>
+template <class T, class Kind>
 struct Result {
-  T value{};
-  Error error;
-  bool ok() const { return error.status == Status::ok; }
-  static Result success(T v) { return Result{std::move(v), Error{}}; }
-  static Result failure(Status s, std::string input, std::string message) {
-    return Result{T{}, Error{s, std::move(input), std::move(message)}};
+  T value{};  // the result; on failure what was measured before it (documented where it matters)
+  Error<Kind> error;
+  bool ok() const { return error.ok(); }
+  explicit operator bool() const { return ok(); }
+  static Result success(T v) {
+    Result r;
+    r.value = std::move(v);
+    return r;
+  }
+  static Result failure(Error<Kind> e) {
+    Result r;
+    r.error = std::move(e);
+    return r;
+  }
+  static Result failure(Kind k, std::string field, std::string message, long index = -1) {
+    return failure(Error<Kind>{k, std::move(field), std::move(message), index});
   }
 };
+
+template <class Kind>
+struct Result<void, Kind> {
+  Error<Kind> error;
+  bool ok() const { return error.ok(); }
+  explicit operator bool() const { return ok(); }
+  static Result success() { return Result{}; }
+  static Result failure(Error<Kind> e) { return Result{std::move(e)}; }
+  static Result failure(Kind k, std::string field, std::string message, long index = -1) {
+    return failure(Error<Kind>{k, std::move(field), std::move(message), index});
+  }
+};
+
+// The same error under another layer's kind (a planner refusal reported by the optimiser, ...).
+template <class To, class From>
+Error<To> rekind(const Error<From>& e, To kind) {
+  return Error<To>{kind, e.field, e.message, e.index};
+}
 
 }  // namespace fivebar

@@ -8,7 +8,7 @@
 
 namespace fivebar {
 
-// Frame (NOTES.md): A = (-a/2, 0), E = (a/2, 0); AB = l1, BC = l2, CD = l3, ED = l4. Metres.
+// Frame (README "Conventions"): A = (-a/2, 0), E = (a/2, 0); AB = l1, BC = l2, CD = l3, ED = l4. Metres.
 struct Geometry {
   double a = 0.0;
   double l1 = 0.0;
@@ -18,7 +18,7 @@ struct Geometry {
 };
 
 // Inverse-kinematics branch. leg1 = +1: B lies left of the line A->C; leg2 = -1: D lies right of
-// the line E->C. Default (+1, -1) is "elbows out" (NOTES.md).
+// the line E->C. Default (+1, -1) is "elbows out" (README "Conventions").
 struct WorkingMode {
   int leg1 = +1;
   int leg2 = -1;
@@ -49,10 +49,12 @@ struct DynamicParams {
   double fv2 = 0.0;  // viscous friction, joint 2
 };
 
-// Controller and validation defaults (paper Sec. IV-B, V-B; NOTES.md).
+// Controller and validation parameters of the robot file's `control` section. The defaults below
+// are the library's only copy of them: CtcOptions, SimOptions and WorkspaceOptions take theirs from
+// here (paper Sec. IV-B, V-B; README "Where the physics and the paper disagree" for the gains).
 struct ControlParams {
-  double kp = 1150.0;               // 1/s², eq. 18
-  double kd = 70.0;                 // 1/s, eq. 18
+  double kp = 1150.0;               // 1/s², Kp of eq. 11 (the paper's value, eq. 18)
+  double kd = 70.0;                 // 1/s, Kd of eq. 11 (eq. 18)
   double control_rate = 250.0;      // Hz
   double sensing_rate = 1000.0;     // Hz
   double cond_threshold = 30.0;     // cond(A) above which the reduced model (eq. 16) is used

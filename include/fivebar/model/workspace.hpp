@@ -7,15 +7,19 @@
 #include <vector>
 
 #include <fivebar/model/result.hpp>
+#include <fivebar/model/robot.hpp>
 #include <fivebar/model/singularity.hpp>
 
 namespace fivebar {
 
+enum class WorkspaceFailure { ok, bad_input };
+inline const char* to_string(WorkspaceFailure f) { return f == WorkspaceFailure::ok ? "ok" : "bad_input"; }
+
 struct WorkspaceOptions {
   double resolution = 1e-3;  // m, side of a grid cell (default 1 mm)
   int refine = 8;            // cells on a region boundary are resampled with refine × refine points
-  double max_cond_b = 10.0;  // Type 1 clearance: a locus point is crossable where cond(B) ≤ this
-                             // (the planner's own check; ControlParams::max_cond_b), and the
+  double max_cond_b = ControlParams{}.max_cond_b;  // Type 1 clearance: a locus point is crossable where
+                             // cond(B) ≤ this (the planner's own check), and the
                              // "clear" areas only count points with cond(B) ≤ this
   int locus_samples = 2048;  // type2_locus() samples per branch
   int type1_samples = 2048;  // samples per Type 1 circle before the arc ends are bisected
@@ -102,6 +106,6 @@ struct Workspace {
 
 // The analysis of `mode` on a grid covering the reachable set. Returns bad_input for a
 // non-positive or non-finite resolution, a refine outside 1..64, or a grid above 5e7 cells.
-Result<Workspace> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt = {});
+Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt = {});
 
 }  // namespace fivebar

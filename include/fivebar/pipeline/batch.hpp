@@ -9,10 +9,11 @@
 #include <string>
 #include <vector>
 
-#include <fivebar/io/problem_file.hpp>
-#include <fivebar/sim/trials.hpp>
+#include <fivebar/model/result.hpp>
+#include <fivebar/pipeline/pipeline.hpp>
+#include <fivebar/pipeline/problems.hpp>
 
-namespace fivebar {
+namespace fivebar::pipeline {
 
 // Column order of summary.csv (README "Batch summary").
 inline constexpr const char* kSummaryColumns =
@@ -47,18 +48,21 @@ struct BatchResult {
 // Summary file name: summary.csv, or summary-K-of-N.csv for a sharded run.
 std::string summary_name(int shard, int shards, bool sharded);
 
+// Every problem through the pipeline (pipeline.hpp), one output file and one summary row each.
 // `progress` is called from the calling thread about every `progress_period` seconds and once
-// at the end. Throws io::TrajectoryFileError when the output directory is unusable.
-BatchResult run_batch(const Robot& robot, const std::string& robot_file, const std::vector<io::BatchProblem>& problems,
-                      const BatchOptions& options, const std::function<void(const BatchProgress&)>& progress,
-                      double progress_period = 0.2);
+// at the end. Fails with write_failed (field "BatchOptions::out_dir") when the output directory is
+// unusable; a problem that fails is a row of the summary, not a failure of the run.
+Result<BatchResult, Failure> run_batch(const Robot& robot, const std::string& robot_file,
+                                       const std::vector<BatchProblem>& problems, const BatchOptions& options,
+                                       const std::function<void(const BatchProgress&)>& progress,
+                                       double progress_period = 0.2);
 
 // Merges shard summaries found in `dirs` (summary-K-of-N.csv, all K of one N) into one summary in
-// problem order, byte-identical to an unsharded run's. Throws std::runtime_error naming what is
-// missing or inconsistent.
-void merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path);
+// problem order, byte-identical to an unsharded run's. Fails with bad_input naming what is missing
+// or inconsistent, or write_failed.
+Result<void, Failure> merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path);
 
 // Problems i = 0..n-1 generated from (seed, i) on `jobs` threads, ids "p" + zero-padded index.
-std::vector<io::BatchProblem> generate_batch(const Robot& robot, long n, std::uint64_t seed, int jobs);
+std::vector<BatchProblem> generate_batch(const Robot& robot, long n, std::uint64_t seed, int jobs);
 
-}  // namespace fivebar
+}  // namespace fivebar::pipeline

@@ -1,41 +1,31 @@
-// Crossing polynomials (paper eq. 25, Sec. V-A; NOTES.md): per axis x(t) = Σ c_k w^k with the
-// well-scaled time w = (t - ts) / T, T = max(ts, tf - ts), so |w| ≤ 1 on [0, tf] and the
-// conditions at the crossing involve single coefficients.
+// The crossing conditions of a polynomial (paper eq. 25, Sec. V-A; README "Where the physics and
+// the paper disagree") and their solution: boundary positions and velocities, the crossing point at
+// t_s, and the criterion at t_s, w_p = 0 with its derivatives (eq. 14) or t_sᵀ·dⁱw_p/dtⁱ = 0
+// (eq. 7-8); the free coefficients at minimum ∫‖ẍ‖² dt.
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
+#include <string_view>
 
 #include <fivebar/model/kinematics.hpp>
 #include <fivebar/model/result.hpp>
+#include <fivebar/planner/failure.hpp>
+#include <fivebar/trajectory/polynomial.hpp>
 
 namespace fivebar {
-
-constexpr int kMaxDegree = 15;
-using Coeffs = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDegree + 1, 1>;
-
-struct CrossingPolynomial {
-  double ts = 0.0;     // crossing time (s)
-  double tscale = 1.0; // T (s)
-  double tf = 0.0;     // duration (s)
-  Coeffs cx, cy;       // coefficients of w^0 .. w^degree, in metres
-  int degree() const { return static_cast<int>(cx.size()) - 1; }
-  // Position, velocity, acceleration at t (Horner; no allocation).
-  void evaluate(double t, Vec2& x, Vec2& v, Vec2& a) const;
-  // Position only (Horner; no allocation).
-  Vec2 position(double t) const {
-    const double w = (t - ts) / tscale;
-    double px = 0, py = 0;
-    for (int k = degree(); k >= 0; --k) px = px * w + cx[k], py = py * w + cy[k];
-    return Vec2(px, py);
-  }
-  // d^order x / dt^order at t.
-  Vec2 derivative(double t, int order) const;
-};
 
 enum class Criterion {
   wp_zero,     // eq. 14: w_p = 0 and its first N derivatives at ts (ẍ = x⃛ = ... = 0 per axis)
   reciprocal,  // eq. 7-8: t_sᵀ dⁱw_p/dtⁱ = 0, i = 0..N (couples the axes)
 };
+// "wp-zero", "reciprocal".
+inline const char* to_string(Criterion c) { return c == Criterion::reciprocal ? "reciprocal" : "wp-zero"; }
+inline std::optional<Criterion> parse_criterion(std::string_view s) {
+  if (s == "wp-zero") return Criterion::wp_zero;
+  if (s == "reciprocal") return Criterion::reciprocal;
+  return std::nullopt;
+}
 
 struct CrossingConditions {
   Vec2 start, singular, end;      // m
@@ -75,6 +65,6 @@ CrossingSystem crossing_system(const CrossingConditions& c, int degree);
 // coefficients exactly; those at the end nearer ts are solved with them as a cluster in σ-scaled
 // coefficients, exactly; the far end and the minimum then fix the rest in a well-scaled system.
 // Every condition holds to 1e-12 of its own terms (3.5e-14 measured) for ts/tf in [1e-3, 0.999].
-Result<CrossingPolynomial> solve_crossing(const CrossingConditions& c, int degree);
+Result<CrossingPolynomial, PlanFailure> solve_crossing(const CrossingConditions& c, int degree);
 
 }  // namespace fivebar

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <fivebar/planner/plan.hpp>
@@ -25,8 +26,8 @@ struct GenerateOptions {
 // Returns fewer than n problems only if max_attempts_per_problem is exhausted.
 std::vector<PlanRequest> generate_problems(const Robot& robot, long n, std::uint64_t seed,
                                            const GenerateOptions& options = {});
-// One problem: (seed, index) -> request. False if no valid problem was found.
-bool generate_problem(const Robot& robot, std::uint64_t seed, long index, const GenerateOptions& options,
-                      PlanRequest& out);
+// One problem: (seed, index) -> request; none if max_attempts_per_problem found no valid one.
+std::optional<PlanRequest> generate_problem(const Robot& robot, std::uint64_t seed, long index,
+                                           const GenerateOptions& options = {});
 
 }  // namespace fivebar

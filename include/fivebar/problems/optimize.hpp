@@ -1,19 +1,48 @@
-// Optimised crossings (issue 5): optimize(robot, request, options) -> OptimizeResult.
+// Optimised crossings (README "Optimised crossings"): optimize(robot, request, options) ->
+// Result<Optimized, OptimizeFailure>.
 //
-// Starts from the planner's closed form at the chosen degree, solves CrossingProblem with Ipopt or
-// NLopt, checks the result on the 10 kHz validation grid, and tightens the grid limits and
-// re-solves (warm) when the validation grid breaks a limit the optimisation grid met.
+// Starts from the planner's closed form at the chosen degree, solves one nonlinear program over the
+// free coefficients with Ipopt or NLopt, checks the result with the planner's path checker
+// (planner/check.hpp) with torque accounting on the 10 kHz validation grid, and tightens the grid
+// limits and re-solves (warm) when the validation grid breaks a limit the optimisation grid met.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include <fivebar/model/result.hpp>
 #include <fivebar/planner/plan.hpp>
-#include "problems/crossing_problem.hpp"
-#include "problems/solvers.hpp"
 
 namespace fivebar::problems {
+
+enum class Objective {
+  torque,  // ∫‖τ‖² dt at fixed t_f (N²·m²·s)
+  peak,    // max_i,t |τ_i(t)| at fixed t_f (epigraph form), N·m
+  time,    // t_f subject to the torque limit, s
+};
+// "torque", "peak", "time".
+const char* to_string(Objective o);
+std::optional<Objective> parse_objective(std::string_view s);
+// "N^2 m^2 s", "N m", "s".
+const char* unit_of(Objective o);
+
+enum class Solver { ipopt, nlopt };
+// "ipopt", "nlopt".
+const char* to_string(Solver s);
+std::optional<Solver> parse_solver(std::string_view s);
+
+enum class OptimizeFailure {
+  ok,
+  bad_input,      // a bad option, or the planner refuses the request (its field and message)
+  solver_failed,  // the solver stopped without an optimum, or the optimum breaks a limit on the
+                  // validation grid (summary.most_violated says which)
+};
+inline const char* to_string(OptimizeFailure f) {
+  return f == OptimizeFailure::ok ? "ok" : f == OptimizeFailure::bad_input ? "bad_input" : "solver_failed";
+}
 
 // Ceres-style options; every field has a documented default.
 struct OptimizeOptions {
@@ -22,14 +51,17 @@ struct OptimizeOptions {
   int degree = 0;              // 0: the planner's default + 2 (3 free coefficients per axis)
   bool free_ts = false;        // also optimise t_s / t_f (outer golden-section search, see README)
   bool singular_auto = false;  // the crossing point is a variable along the Type 2 locus (request.singular ignored)
-  double torque_limit = -1.0;  // N·m; < 0: the robot's control.torque_limit
-  int max_iter = 300;          // solver iterations (NLopt: 20× as objective evaluations)
-  double tol = 1e-6;           // solver tolerance (on the objective scaled to 1 at the start)
-  int grid_intervals = 200;    // optimisation grid (constraints and quadrature) over [0, t_f]
+  std::optional<double> torque_limit;  // N·m, > 0; none: the robot's control.torque_limit
+  int max_iter = 300;          // solver iterations, 1..100000 (NLopt: 20× as objective evaluations)
+  double tol = 1e-6;           // solver tolerance (on the objective scaled to 1 at the start), (0, 1)
+  int grid_intervals = 200;    // optimisation grid (constraints and quadrature) over [0, t_f], 10..5000
   int max_tighten = 4;         // re-solves with tightened grid limits
-  double validation_rate = 10000.0;  // Hz
-  std::vector<std::pair<std::string, std::string>> ipopt_options;  // --ipopt-option K=V
+  double validation_rate = 10000.0;  // Hz, the path checker's grid for the result
+  std::vector<std::pair<std::string, std::string>> ipopt_options;  // NAME, VALUE; solver ipopt only
 };
+// The range rules of the options alone (kind bad_input, field "OptimizeOptions::max_iter", ...).
+// optimize() also checks them against the request (degree, criterion) and the robot (torque limit).
+Result<void, OptimizeFailure> validate(const OptimizeOptions& options);
 
 struct OptimizeSummary {
   std::string solver;             // "ipopt" or "nlopt (SLSQP)"
@@ -61,15 +93,12 @@ struct OptimizeSummary {
   std::string full_report() const;    // several lines, Ceres-like
 };
 
-struct OptimizeResult {
-  enum class Outcome { ok, bad_input, failed };
-  Outcome outcome = Outcome::failed;
-  Error error;      // bad_input: the planner's or the options' error (input, message)
-  Plan plan;        // ok: the optimised plan (request.t_cross / duration / degree updated)
-  OptimizeSummary summary;
-  bool ok() const { return outcome == Outcome::ok; }
+struct Optimized {
+  Plan plan;                // the optimised plan (request.t_cross / duration / degree updated)
+  OptimizeSummary summary;  // also filled on failure: what the solver did and why it stopped
 };
 
-OptimizeResult optimize(const Robot& robot, const PlanRequest& request, const OptimizeOptions& options);
+Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanRequest& request,
+                                            const OptimizeOptions& options, const PlanOptions& plan_options = {});
 
 }  // namespace fivebar::problems

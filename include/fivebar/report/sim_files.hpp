@@ -9,7 +9,7 @@
 
 #include <fivebar/sim/trials.hpp>
 
-namespace fivebar::io {
+namespace fivebar::report {
 
 inline constexpr const char* kSimLogColumns =
     "t,x_des,y_des,x,y,q1_des,q2_des,q1,q2,e_q1,e_q2,e_cart,tau1_cmd,tau2_cmd,tau1,tau2,cond_a,model,assembly,"
@@ -26,11 +26,10 @@ struct SimRunInfo {
   int jobs = 1;
   long trial = 0;      // the trial a single sampled replay is (--trial)
 };
-const char* controller_name(ControllerKind k);
 
 // format: fivebar-sim-report. `single` for one replay (with its plant), or `trials` for a Monte
-// Carlo (aggregate, then one row per trial).
+// Carlo (aggregate, then one row per trial). An emitter error sets os's badbit.
 void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport* single, const Robot* single_plant,
                       const TrialsSummary* trials);
 
-}  // namespace fivebar::io
+}  // namespace fivebar::report

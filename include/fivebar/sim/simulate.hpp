@@ -3,32 +3,40 @@
 // rate with zero-order hold, a hold at the end pose, and a verdict judged on the true plant.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fivebar/control/ctc.hpp>
+#include <fivebar/model/result.hpp>
+#include <fivebar/sim/error.hpp>
 #include <fivebar/sim/plant.hpp>
 #include <fivebar/sim/reference.hpp>
 
 namespace fivebar {
 
+// Ceres-style options; sim_options(robot) fills every default from the robot file (ControlParams,
+// the library's one copy of them).
 struct SimOptions {
-  ControllerKind controller = ControllerKind::multi_model;
-  double cond_threshold = 30.0;      // multi-model switch on cond(A) at the estimated pose
-  double torque_limit = 20.0;        // N·m; +inf: no limit
-  double control_rate = 250.0;       // Hz (ZOH between control instants)
-  double sensing_rate = 1000.0;      // Hz, a multiple of the control rate
-  int substeps = 0;                  // RK4 steps per sensing period; 0: auto_substeps() (README, convergence study)
-  double plant_friction_smoothing = 0.05;  // rad/s, plant's Coulomb tanh(qd / this); 0: exact sign
-  double encoder_resolution = 0.0;   // rad per count; 0: ideal encoders
+  // The control law: kind, gains, the multi-model switch on cond(A) at the estimated pose, the
+  // torque limit (N·m per actuator; +inf: none) and the model's Coulomb smoothing.
+  CtcOptions law;
+  double control_rate = ControlParams{}.control_rate;  // Hz (ZOH between control instants)
+  double sensing_rate = ControlParams{}.sensing_rate;  // Hz, an integer multiple (1..64) of the control rate
+  int substeps = 0;                  // RK4 steps per sensing period, 0..1000; 0: auto_substeps() (README, convergence study)
+  double plant_friction_smoothing = ControlParams{}.coulomb_smoothing;  // rad/s, plant's Coulomb tanh(qd / this); 0: exact sign
+  double encoder_resolution = 0.0;   // rad per count, [0, 0.1); 0: ideal encoders
   bool delay = false;                // apply each command one control period late
-  double hold = 0.5;                 // s at the end pose after t_f before judging
-  double tolerance = 1e-3;           // m, final position error allowed
-  double max_cond_b = 10.0;          // Type 1 clearance the plant must keep (the planner's)
+  double hold = 0.5;                 // s at the end pose after t_f before judging, [0, 3600]
+  double tolerance = 1e-3;           // m, final position error allowed (> 0)
+  double max_cond_b = ControlParams{}.max_cond_b;  // Type 1 clearance the plant must keep (the planner's)
   bool strict = false;               // also require that the torque never saturated
 };
-// Defaults from the robot file (rates, threshold, limit, smoothing, clearance).
-SimOptions sim_options(const Robot& robot);
+// Every default from the robot file (gains, rates, threshold, torque limit, smoothing, clearance).
+SimOptions sim_options(const Robot& robot, ControllerKind law = ControllerKind::multi_model);
+// The range rules of SimOptions (kind bad_option, field "SimOptions::hold", "CtcOptions::cond_threshold", ...).
+Result<void, SimError> validate(const SimOptions& options);
 // RK4 steps per sensing period for a plant friction smoothing (rad/s), from the convergence study
 // in the README: ceil(0.05 / smoothing), 1..64 (64 for the exact sign, which never converges).
 int auto_substeps(double plant_friction_smoothing);
@@ -43,6 +51,7 @@ enum class SimFailure {
   saturated,       // --strict only: the torque limit was reached
 };
 const char* to_string(SimFailure f);
+std::optional<SimFailure> parse_sim_failure(std::string_view s);
 
 // Verdict and figures (Ceres-style summary); all from the true plant unless named otherwise.
 struct SimReport {
@@ -83,9 +92,11 @@ struct SimLogRow {
   int model = 1, assembly = 0, assembly_des = 0;
 };
 
-// Replays `ref` on the plant `truth` with a law built on the nominal `model`. The reference must
-// pass check_reference(). `log`, when given, receives one row per sensing period.
-SimReport simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
-                   const SimOptions& options, std::vector<SimLogRow>* log = nullptr);
+// Replays `ref` on the plant `truth` with a law built on the nominal `model` (options.law). The
+// reference should come from make_reference() (or be known to lie in the workspace). `log`, when
+// given, receives one row per sensing period. Refused (bad_option) only when validate() refuses the
+// options; a failed crossing is a verdict in the report, not an error.
+Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
+                                     const SimOptions& options, std::vector<SimLogRow>* log = nullptr);
 
 }  // namespace fivebar

@@ -20,8 +20,9 @@ struct PlantSpec {
   std::string text = "nominal";                // as given
 };
 // "nominal", "sampled", or "scaled:NAME=F,..." with NAME in m3, zz1, zz2, fs1, fs2, fv1, fv2 and
-// zz, fs, fv for both joints; F a finite factor > 0. Errors name --plant, the entry and why.
-Result<PlantSpec> parse_plant_spec(const std::string& text);
+// zz, fs, fv for both joints; F a finite factor > 0. Errors (bad_option, field "PlantSpec") name
+// the entry and why.
+Result<PlantSpec, SimError> parse_plant_spec(const std::string& text);
 
 // The true robot of trial `trial`. sampled: every dynamic parameter ~ N(value, uncertainty) and
 // every length ~ N(value, precision), each truncated at 3σ, from a generator seeded by
@@ -44,9 +45,10 @@ struct TrialsSummary {
   std::vector<Geometry> plant_geometry;
   double seconds = 0;              // wall time
 };
-// Runs `trials` replays on plants make_plant(model, spec, seed, i), i = 0..trials-1, on `jobs`
-// threads (≥ 1). Results are identical for any `jobs`.
-TrialsSummary run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
-                         const SimOptions& options, long trials, std::uint64_t seed, int jobs);
+// Runs `trials` (1..10^6) replays on plants make_plant(model, spec, seed, i), i = 0..trials-1, on
+// `jobs` threads (≥ 1). Results are identical for any `jobs`. Refused (bad_option) for options that
+// validate() refuses or counts out of range.
+Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
+                                           const SimOptions& options, long trials, std::uint64_t seed, int jobs);
 
 }  // namespace fivebar

@@ -1,0 +1,39 @@
+// Atomic file writing: a temporary file in the same directory (path + ".tmp.<pid>"), flushed to
+// disk, then rename(), so that a failed write leaves no file and never replaces a good one.
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+#include <fivebar/model/result.hpp>
+
+namespace fivebar::io {
+
+enum class WriteFailure {
+  ok,
+  cannot_create,  // the temporary cannot be created (directory missing or not writable, empty path)
+  write_failed,   // writing or closing the temporary failed (disk full, ...)
+  sync_failed,    // flushing the temporary to disk failed
+  rename_failed,  // the temporary cannot replace `path`
+};
+inline const char* to_string(WriteFailure f) {
+  switch (f) {
+    case WriteFailure::ok: return "ok";
+    case WriteFailure::cannot_create: return "cannot_create";
+    case WriteFailure::write_failed: return "write_failed";
+    case WriteFailure::sync_failed: return "sync_failed";
+    case WriteFailure::rename_failed: return "rename_failed";
+  }
+  return "?";
+}
+
+// Writes `path` through `writer`. On any failure no temporary is left behind and an existing file
+// at `path` is untouched; the message names the path, the temporary and the reason. An exception
+// from `writer` is rethrown after removing the temporary. durable = false skips the fsync calls
+// (batch runs: the rename still never exposes a partial file to other processes; after a power
+// loss --resume checks what it keeps).
+Result<void, WriteFailure> write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer,
+                                             bool durable = true);
+
+}  // namespace fivebar::io

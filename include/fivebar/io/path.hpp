@@ -1,0 +1,12 @@
+// File-name rules shared by every reader and writer.
+#pragma once
+
+#include <string>
+
+namespace fivebar::io {
+
+// The extension of the file name, lower-cased, with its dot (".csv"); "" when the name has none
+// (a dot in a directory name does not count). Every format is chosen by this, in any case.
+std::string extension_of(const std::string& path);
+
+}  // namespace fivebar::io

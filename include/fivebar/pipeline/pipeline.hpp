@@ -1,0 +1,76 @@
+// The one pipeline of the tools (README "Usage", "Batch runs"): plan -> (optimise) -> sample ->
+// write -> (simulate), used by `fivebar-plan` for one crossing and by the batch runner for each
+// problem of a file.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fivebar/io/trajectory_file.hpp>
+#include <fivebar/model/result.hpp>
+#include <fivebar/planner/plan.hpp>
+#include <fivebar/problems/optimize.hpp>
+#include <fivebar/sim/trials.hpp>
+
+namespace fivebar::pipeline {
+
+// Why a job stopped: the planner's refusals by name, then the optimiser's and the output's. These
+// are the batch summary's status words (README "Batch summary").
+enum class Failure {
+  ok,
+  bad_input,
+  unreachable,
+  off_locus,
+  same_assembly_mode,
+  ill_posed,
+  validation_failed,
+  solver_failed,   // the optimiser found no optimum meeting every limit
+  write_failed,    // the output could not be written
+  internal_error,  // sampling failed on a checked path (a defect)
+};
+const char* to_string(Failure f);
+std::optional<Failure> parse_failure(std::string_view s);
+
+struct Job {
+  PlanRequest request;
+  PlanOptions plan_options;
+  std::optional<problems::OptimizeOptions> optimize;  // none: the planner's closed form
+  double rate = 0.0;  // Hz, output sample rate in (0, 1 MHz]; 0: the robot's control rate
+  // Output: none when `output` is empty; "-" writes to `stream`. Files are written atomically.
+  std::string output;
+  io::TrajectoryFormat format = io::TrajectoryFormat::csv;
+  std::ostream* stream = nullptr;  // for output "-"
+  bool durable = true;             // fsync the output (off in batches: resume re-checks outputs)
+  bool optimizer_timing = true;    // the optimiser's wall time in the YAML record (off in batches)
+  std::string robot_file;          // recorded in the YAML output
+  std::string version;             // recorded in the YAML output
+  // Replay after writing: the nominal plant (trials 1), or `trials` plants sampled from the robot
+  // file's uncertainty with `seed`; the multi-model law with the robot file's settings.
+  bool simulate = false;
+  long trials = 1;  // 1..10^6
+  std::uint64_t seed = 1;
+  int sim_jobs = 1;  // threads for the trials
+};
+// The range rules of a job beyond those of its request and options (rate, trials, sim_jobs).
+Result<void, Failure> validate(const Job& job);
+
+struct Outcome {
+  Plan plan;
+  std::optional<problems::OptimizeSummary> optimization;  // with Job::optimize, also on solver_failed
+  std::vector<Sample> samples;                            // at Job::rate
+  double rate = 0.0;                                      // Hz, the rate used
+  Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero();   // max |.| over the samples
+  std::string text;                                       // the output written (empty if none)
+  std::optional<SimReport> replay;                        // simulate with trials 1
+  std::optional<TrialsSummary> trials;                    // simulate with trials > 1
+  bool validated = true;                                  // the replay (every trial) validated
+};
+
+// Runs the job. On failure the value holds what was done before (the optimiser's summary).
+Result<Outcome, Failure> run(const Robot& robot, const Job& job);
+
+}  // namespace fivebar::pipeline

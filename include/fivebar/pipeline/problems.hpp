@@ -1,0 +1,40 @@
+// Batch problems (README "Problem files"): the records of a problem file (io/problem_file.hpp)
+// turned into planner requests and optimiser options, each checked by the planner's and the
+// optimiser's own validate(), a refusal mapped back to the file, line and key.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <fivebar/io/error.hpp>
+#include <fivebar/io/problem_file.hpp>
+#include <fivebar/model/result.hpp>
+#include <fivebar/planner/plan.hpp>
+#include <fivebar/problems/optimize.hpp>
+
+namespace fivebar::pipeline {
+
+struct BatchProblem {
+  std::string id;              // names the output file (io::ProblemRecord::id)
+  int line = 0;                // line of the problem in its file
+  PlanRequest request;
+  PlanOptions plan_options;    // snap, locus_tolerance
+  bool singular_auto = false;  // "singular: auto" (chosen along the locus by the optimiser)
+  double rate = 0.0;           // output rate (Hz); 0: the robot's control rate
+  bool optimize = false;       // "optimize: <objective>" given
+  problems::OptimizeOptions optimize_options;  // objective, solver, torque_limit, free_ts, max_iter
+};
+
+// Reads and checks a problem file. Failures are io's (syntax, keys, types) or IoFailure::invalid
+// for a value the planner or the optimiser refuses: "<path>:<line>: problem 'p1'.vanish: 9 must be 0..6".
+Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string& path);
+
+// The problem-file records of problems (id, poses, t_cross, duration), for --generate.
+std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems);
+
+// How a problem file names a library field ("PlanRequest::t_cross" -> "t_cross"), and the message
+// with every field it names so replaced.
+std::string problem_key_of(const std::string& field);
+std::string with_problem_keys(std::string message);
+
+}  // namespace fivebar::pipeline

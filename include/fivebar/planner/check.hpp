@@ -1,0 +1,73 @@
+// The one path checker (README "What the planner checks"): every point t_i = i·dt of a grid of at
+// least 10 kHz over [0, t_f], in time order, first violation reported with its time and pose. The
+// planner runs it on its closed form, the optimiser on its optimum (then with torque accounting).
+// It decides exactly what evaluating every grid point through the IKM decides
+// (tests/test_planner.cpp compares with that brute force), at a fraction of the cost.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string_view>
+
+#include <fivebar/model/result.hpp>
+#include <fivebar/model/robot.hpp>
+#include <fivebar/planner/failure.hpp>
+#include <fivebar/trajectory/trajectory.hpp>
+
+namespace fivebar {
+
+struct PathCheckOptions {
+  double grid_rate = 10000.0;  // Hz, in [10 kHz, 10 MHz]
+  // Also evaluate sample_at's feedforward torque at every grid point: its peak, ∫‖τ‖² dt and the
+  // check against torque_limit. Every point is then evaluated, and the workspace margin and
+  // cond(B) extremes are read from those evaluations instead of being bounded between nodes.
+  bool torques = false;
+  double torque_limit = std::numeric_limits<double>::infinity();  // N·m, with torques
+};
+
+// Which check failed.
+enum class PathViolation {
+  none,
+  workspace,    // the path leaves the reachable workspace of the working mode
+  type1,        // cond(B) exceeds the robot's max_cond_b
+  crossing,     // det A changes sign away from t_s, or more than once
+  no_crossing,  // det A never changes sign (the path only touches the locus)
+  graze,        // cond(A) exceeds cond_threshold away from t_s without a crossing (near-graze)
+  torque,       // with torques: the feedforward torque exceeds the limit
+};
+inline const char* to_string(PathViolation v) {
+  switch (v) {
+    case PathViolation::none: return "none";
+    case PathViolation::workspace: return "workspace";
+    case PathViolation::type1: return "type1";
+    case PathViolation::crossing: return "crossing";
+    case PathViolation::no_crossing: return "no_crossing";
+    case PathViolation::graze: return "graze";
+    case PathViolation::torque: return "torque";
+  }
+  return "?";
+}
+std::optional<PathViolation> parse_path_violation(std::string_view s);
+
+// What the check measured (on failure: up to the violation).
+struct PathCheck {
+  PathViolation violation = PathViolation::none;
+  int crossings = 0;            // sign changes of det A
+  double crossing_time = 0.0;   // s, where the sign changed
+  double min_margin = 0.0;      // m, smallest distance inside the reachable annuli
+  double max_cond_b = 0.0;      // Type 1 measure
+  double time_reduced = 0.0;    // s with cond(A) > threshold (reduced model)
+  // With PathCheckOptions::torques:
+  Vec2 peak_tau = Vec2::Zero();  // max |τ_i| (N·m)
+  double peak_time = 0.0;        // s, where the larger of the two peaks is
+  double torque_excess = 0.0;    // max_i |τ_i| - limit (N·m; ≤ 0 when the limit holds)
+  double integral_tau2 = 0.0;    // ∫‖τ‖² dt, trapezoid rule on the grid (N²·m²·s)
+};
+
+// Checks `trajectory` (its mode, its crossing time and start assembly sign) for `robot`. The
+// failure kind is PlanFailure::validation_failed (bad_input for bad options), with field
+// "trajectory" and the message; value.violation says which check failed.
+Result<PathCheck, PlanFailure> check_path(const Robot& robot, const Trajectory& trajectory,
+                                          const PathCheckOptions& options = {});
+
+}  // namespace fivebar

@@ -1,0 +1,136 @@
+#include <fivebar/pipeline/pipeline.hpp>
+
+#include <sstream>
+
+#include <fivebar/io/atomic_file.hpp>
+#include <fivebar/report/plan_file.hpp>
+#include <fivebar/sim/reference.hpp>
+
+namespace fivebar::pipeline {
+
+const char* to_string(Failure f) {
+  switch (f) {
+    case Failure::ok: return "ok";
+    case Failure::bad_input: return "bad_input";
+    case Failure::unreachable: return "unreachable";
+    case Failure::off_locus: return "off_locus";
+    case Failure::same_assembly_mode: return "same_assembly_mode";
+    case Failure::ill_posed: return "ill_posed";
+    case Failure::validation_failed: return "validation_failed";
+    case Failure::solver_failed: return "solver_failed";
+    case Failure::write_failed: return "write_failed";
+    case Failure::internal_error: return "internal_error";
+  }
+  return "?";
+}
+
+std::optional<Failure> parse_failure(std::string_view s) {
+  for (int f = 0; f <= static_cast<int>(Failure::internal_error); ++f)
+    if (s == to_string(static_cast<Failure>(f))) return static_cast<Failure>(f);
+  return std::nullopt;
+}
+
+namespace {
+
+using R = Result<Outcome, Failure>;
+
+Failure failure_of(PlanFailure f) {
+  switch (f) {
+    case PlanFailure::ok: return Failure::ok;
+    case PlanFailure::bad_input: return Failure::bad_input;
+    case PlanFailure::unreachable: return Failure::unreachable;
+    case PlanFailure::off_locus: return Failure::off_locus;
+    case PlanFailure::same_assembly_mode: return Failure::same_assembly_mode;
+    case PlanFailure::ill_posed: return Failure::ill_posed;
+    case PlanFailure::validation_failed: return Failure::validation_failed;
+  }
+  return Failure::internal_error;
+}
+
+R failed(Outcome out, Error<Failure> e) {
+  R r = R::failure(std::move(e));
+  r.value = std::move(out);
+  return r;
+}
+
+}  // namespace
+
+Result<void, Failure> validate(const Job& job) {
+  using V = Result<void, Failure>;
+  if (!(job.rate == 0.0) && !(job.rate > 0 && job.rate <= 1e6))
+    return V::failure(Failure::bad_input, "Job::rate", std::to_string(job.rate) + " Hz must be in (0, 1 MHz]");
+  if (job.simulate && (job.trials < 1 || job.trials > 1000000))
+    return V::failure(Failure::bad_input, "Job::trials", std::to_string(job.trials) + " must be in 1..10^6");
+  if (job.sim_jobs < 1) return V::failure(Failure::bad_input, "Job::sim_jobs", std::to_string(job.sim_jobs) + " must be >= 1");
+  if (job.output == "-" && !job.stream) return V::failure(Failure::bad_input, "Job::stream", "output '-' needs a stream");
+  return V::success();
+}
+
+Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
+  Outcome out;
+  if (Result<void, Failure> v = validate(job); !v.ok()) return R::failure(v.error);
+  // Plan, or optimise from the planner's closed form.
+  if (job.optimize) {
+    Result<problems::Optimized, problems::OptimizeFailure> opt =
+        problems::optimize(robot, job.request, *job.optimize, job.plan_options);
+    out.optimization = opt.value.summary;
+    if (!opt.ok())
+      return failed(std::move(out), rekind(opt.error, opt.error.kind == problems::OptimizeFailure::bad_input
+                                                          ? Failure::bad_input
+                                                          : Failure::solver_failed));
+    out.plan = std::move(opt.value.plan);
+  } else {
+    Result<Plan, PlanFailure> p = plan(robot, job.request, job.plan_options);
+    if (!p.ok()) return failed(std::move(out), rekind(p.error, failure_of(p.error.kind)));
+    out.plan = std::move(p.value);
+  }
+  // Sample.
+  out.rate = job.rate > 0 ? job.rate : robot.control.control_rate;
+  if (!sample(robot, out.plan.trajectory, out.rate, out.samples))
+    return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "sampling failed"});
+  for (const Sample& s : out.samples) {
+    out.peak_tau = out.peak_tau.cwiseMax(s.tau.cwiseAbs());
+    out.peak_qd = out.peak_qd.cwiseMax(s.qd.cwiseAbs());
+  }
+  // Write.
+  if (!job.output.empty()) {
+    std::ostringstream text;
+    if (job.format == io::TrajectoryFormat::yaml)
+      report::write_plan_yaml(text, io::TrajectoryYamlMeta{job.robot_file, robot, job.version}, out.plan, out.samples,
+                              out.optimization ? &*out.optimization : nullptr, job.optimizer_timing);
+    else
+      io::write_csv(text, out.samples);
+    out.text = text.str();
+    if (job.output == "-") {
+      job.stream->write(out.text.data(), static_cast<std::streamsize>(out.text.size()));
+      job.stream->flush();
+      if (!*job.stream)
+        return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", "writing to the stream failed"});
+    } else {
+      const Result<void, io::WriteFailure> w = io::write_file_atomic(
+          job.output, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); },
+          job.durable);
+      if (!w.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", w.error.message});
+    }
+  }
+  // Simulate.
+  if (job.simulate) {
+    const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(out.plan.trajectory);
+    const SimOptions so = sim_options(robot);
+    if (job.trials <= 1) {
+      Result<SimReport, SimError> rep = simulate(robot, robot, ref, so);
+      if (!rep.ok()) return failed(std::move(out), rekind(rep.error, Failure::bad_input));
+      out.replay = rep.value;
+      out.validated = out.replay->validated;
+    } else {
+      Result<TrialsSummary, SimError> t =
+          run_trials(robot, parse_plant_spec("sampled").value, ref, so, job.trials, job.seed, job.sim_jobs);
+      if (!t.ok()) return failed(std::move(out), rekind(t.error, Failure::bad_input));
+      out.trials = std::move(t.value);
+      out.validated = out.trials->successes == out.trials->trials;
+    }
+  }
+  return R::success(std::move(out));
+}
+
+}  // namespace fivebar::pipeline

@@ -1,0 +1,139 @@
+#include <fivebar/pipeline/problems.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <utility>
+
+namespace fivebar::pipeline {
+namespace {
+
+// Library field -> problem-file key. Fields with no key of their own keep their library name.
+constexpr std::pair<const char*, const char*> kKeys[] = {
+    {"PlanRequest::start", "start"},
+    {"PlanRequest::singular", "singular"},
+    {"PlanRequest::end", "end"},
+    {"PlanRequest::t_cross", "t_cross"},
+    {"PlanRequest::duration", "duration"},
+    {"PlanRequest::criterion", "criterion"},
+    {"PlanRequest::vanish", "vanish"},
+    {"PlanRequest::degree", "degree"},
+    {"PlanRequest::rest_acceleration", "rest_acceleration"},
+    {"PlanOptions::snap", "snap"},
+    {"PlanOptions::locus_tolerance", "locus_tolerance"},
+    {"OptimizeOptions::objective", "optimize"},
+    {"OptimizeOptions::solver", "solver"},
+    {"OptimizeOptions::torque_limit", "torque_limit"},
+    {"OptimizeOptions::free_ts", "free_ts"},
+    {"OptimizeOptions::max_iter", "max_iter"},
+    {"OptimizeOptions::degree", "degree"},
+    {"OptimizeOptions::singular_auto", "singular"},
+    {"Job::rate", "rate"},
+};
+
+using Loaded = Result<std::vector<BatchProblem>, io::IoFailure>;
+
+}  // namespace
+
+std::string problem_key_of(const std::string& field) {
+  for (const auto& [f, k] : kKeys)
+    if (field == f) return k;
+  return field;
+}
+
+std::string with_problem_keys(std::string m) {
+  for (const auto& [f, k] : kKeys)
+    for (size_t pos; (pos = m.find(f)) != std::string::npos;) m.replace(pos, std::strlen(f), k);
+  return m;
+}
+
+Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string& path) {
+  Result<std::vector<io::ProblemRecord>, io::IoFailure> recs = io::read_problem_file(path);
+  if (!recs.ok()) return Loaded::failure(recs.error);
+  std::vector<BatchProblem> out;
+  out.reserve(recs.value.size());
+  for (const io::ProblemRecord& rec : recs.value) {
+    const std::string pre = "problem '" + rec.id + "'";
+    // "<path>:<line>: <where>: <reason>" for the value of `key` (or the problem when not written).
+    auto refuse = [&](const std::string& key, const std::string& reason) {
+      const io::ProblemValue* v = rec.option(key);
+      const int line = v ? v->line : rec.line;
+      const std::string where = v ? v->where : pre + "." + key;
+      return Loaded::failure(io::IoFailure::invalid, key,
+                             path + ":" + std::to_string(line) + ": " + where + ": " + with_problem_keys(reason));
+    };
+    BatchProblem p;
+    p.id = rec.id;
+    p.line = rec.line;
+    p.request.start = rec.start;
+    p.request.end = rec.end;
+    p.singular_auto = rec.singular_auto;
+    if (!rec.singular_auto) p.request.singular = rec.singular;
+    problems::OptimizeOptions& oo = p.optimize_options;
+    for (const auto& [key, v] : rec.options) {
+      const double x = v.number;
+      if (key == "t_cross") p.request.t_cross = x;
+      else if (key == "duration") p.request.duration = x;
+      else if (key == "vanish") p.request.vanish = static_cast<int>(x);
+      else if (key == "degree") p.request.degree = static_cast<int>(x);
+      else if (key == "rest_acceleration") p.request.rest_acceleration = x != 0;
+      else if (key == "snap") p.plan_options.snap = x != 0;
+      else if (key == "locus_tolerance") p.plan_options.locus_tolerance = x;
+      else if (key == "rate") p.rate = x;
+      else if (key == "torque_limit") oo.torque_limit = x;
+      else if (key == "free_ts") oo.free_ts = x != 0;
+      else if (key == "max_iter") oo.max_iter = static_cast<int>(x);
+      else if (key == "criterion") {
+        const std::optional<Criterion> c = parse_criterion(v.text);
+        if (!c) return refuse(key, "expected wp-zero or reciprocal, got '" + v.text + "'");
+        p.request.criterion = *c;
+      } else if (key == "optimize") {
+        const std::optional<problems::Objective> o = problems::parse_objective(v.text);
+        if (!o) return refuse(key, "expected torque, peak or time, got '" + v.text + "'");
+        oo.objective = *o;
+        p.optimize = true;
+      } else if (key == "solver") {
+        const std::optional<problems::Solver> s = problems::parse_solver(v.text);
+        if (!s) return refuse(key, "expected ipopt or nlopt, got '" + v.text + "'");
+        oo.solver = *s;
+      }
+    }
+    oo.degree = p.request.degree;
+    oo.singular_auto = p.singular_auto;
+    if (rec.option("rate") && !(p.rate > 0 && p.rate <= 1e6)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", p.rate);
+      return refuse("rate", buf);
+    }
+    if (Result<void, PlanFailure> e = validate(p.request); !e.ok())
+      return refuse(problem_key_of(e.error.field), e.error.message);
+    if (Result<void, PlanFailure> e = validate(p.plan_options); !e.ok())
+      return refuse(problem_key_of(e.error.field), e.error.message);
+    if (Result<void, problems::OptimizeFailure> e = validate(oo); !e.ok())
+      return refuse(problem_key_of(e.error.field), e.error.message);
+    out.push_back(std::move(p));
+  }
+  return Loaded::success(std::move(out));
+}
+
+std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems) {
+  std::vector<io::ProblemRecord> out;
+  out.reserve(problems.size());
+  for (const BatchProblem& p : problems) {
+    io::ProblemRecord r;
+    r.id = p.id;
+    r.start = p.request.start;
+    r.end = p.request.end;
+    r.singular_auto = p.singular_auto;
+    r.singular = p.request.singular;
+    io::ProblemValue v;
+    v.type = io::ProblemValueType::number;
+    v.number = p.request.t_cross;
+    r.options.emplace_back("t_cross", v);
+    v.number = p.request.duration;
+    r.options.emplace_back("duration", v);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace fivebar::pipeline

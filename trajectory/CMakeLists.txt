@@ -1,0 +1,1 @@
+fivebar_library(trajectory SOURCES polynomial.cpp trajectory.cpp PUBLIC fivebar::model)

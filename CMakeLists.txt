@@ -12,6 +12,7 @@ option(FIVEBAR_WERROR "Treat warnings as errors" OFF)
 option(FIVEBAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FIVEBAR_BUILD_TESTS "Build the tests" ON)
 option(FIVEBAR_BUILD_BENCH "Build the benchmarks" ON)
+option(FIVEBAR_BUILD_EXAMPLES "Build the examples (examples/, also a consumer of the installed package)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FIVEBAR_WERROR)
@@ -47,6 +48,7 @@ function(fivebar_library name)
     PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_features(fivebar_${name} PUBLIC cxx_std_17)
   target_link_libraries(fivebar_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  set_property(GLOBAL APPEND PROPERTY FIVEBAR_LIBRARIES fivebar_${name})
 endfunction()
 
 add_subdirectory(model)
@@ -60,7 +62,34 @@ add_subdirectory(report)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
 
+# --- The installed package (README "Using the library"): libraries, headers, the CMake package
+# fivebar (components = the layers), the tools, data/ and the plot scripts.
+include(CMakePackageConfigHelpers)
+set(FIVEBAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fivebar)
+get_property(fivebar_libraries GLOBAL PROPERTY FIVEBAR_LIBRARIES)
+install(TARGETS ${fivebar_libraries} EXPORT fivebarTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/fivebar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT fivebarTargets NAMESPACE fivebar:: DESTINATION ${FIVEBAR_CMAKE_DIR})
+configure_package_config_file(cmake/fivebarConfig.cmake.in ${PROJECT_BINARY_DIR}/fivebarConfig.cmake
+                              INSTALL_DESTINATION ${FIVEBAR_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/fivebarConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fivebarConfig.cmake ${PROJECT_BINARY_DIR}/fivebarConfigVersion.cmake
+        DESTINATION ${FIVEBAR_CMAKE_DIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fivebar-plan)
+# The plot scripts beside their module, and as fivebar-plot-* commands.
+set(FIVEBAR_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/fivebar-plan/scripts)
+install(PROGRAMS scripts/plot-trajectory scripts/plot-workspace scripts/plot-batch DESTINATION ${FIVEBAR_SCRIPTS_DIR})
+install(FILES scripts/fivebar_plot.py DESTINATION ${FIVEBAR_SCRIPTS_DIR})
+foreach(script plot-trajectory plot-workspace plot-batch)
+  install(CODE "file(MAKE_DIRECTORY \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+    execute_process(COMMAND \${CMAKE_COMMAND} -E create_symlink ../${FIVEBAR_SCRIPTS_DIR}/${script}
+                    \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/fivebar-${script}\")")
+endforeach()
+
+if(FIVEBAR_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 
 if(FIVEBAR_BUILD_TESTS)
   enable_testing()

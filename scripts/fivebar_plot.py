@@ -314,9 +314,11 @@ class Workspace:
 
 def find_fivebar_plan():
     exe = os.environ.get("FIVEBAR_PLAN") or shutil.which("fivebar-plan")
-    if not exe:
-        cand = os.path.join(SCRIPT_DIR, "..", "build", "apps", "fivebar-plan")
-        exe = cand if os.path.isfile(cand) else None
+    # Then the build tree beside scripts/, or the installed prefix (share/fivebar-plan/scripts -> bin).
+    for cand in (os.path.join(SCRIPT_DIR, "..", "build", "apps", "fivebar-plan"),
+                 os.path.join(SCRIPT_DIR, "..", "..", "..", "bin", "fivebar-plan")):
+        if not exe and os.path.isfile(cand):
+            exe = cand
     if not exe:
         raise PlotError("fivebar-plan not found (set FIVEBAR_PLAN, put it on PATH, or give --workspace WS.yaml)")
     return exe

@@ -25,3 +25,9 @@ fivebar_test(test_problem_file SOURCES test_problem_file.cpp LIBS fivebar::pipel
 add_test(NAME cli_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_batch.sh $<TARGET_FILE:fivebar-plan> ${PROJECT_SOURCE_DIR}/data)
 fivebar_test(test_problems SOURCES test_problems.cpp LIBS fivebar::optimize fivebar::io)
 add_test(NAME cli_fivebar_plan_optimize COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_cli.sh $<TARGET_FILE:fivebar-plan>)
+# The installed package and an out-of-tree consumer (~30 s). Sanitizer builds are not installed.
+if(NOT FIVEBAR_SANITIZE)
+  add_test(NAME install_and_consume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+else()
+  message(STATUS "fivebar: install_and_consume is skipped in the sanitizer build (the package is installed from a plain build)")
+endif()

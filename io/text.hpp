@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include <fivebar/io/numbers.hpp>
+
 namespace fivebar::io {
 
 // Without leading and trailing spaces and tabs.
@@ -19,11 +21,6 @@ enum class Parse { ok, bad, out_of_range };
 Parse parse_number(std::string_view s, double& out);
 // Fields of a CSV line split at every comma (no quoting).
 std::vector<std::string_view> split(std::string_view line);
-// A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
-std::string csv_field(std::string_view s);
-// %.17g, independent of the C and C++ locales: doubles round-trip bit-exactly.
-std::string g17(double x);
-// g17, with the YAML 1.2 spellings .nan, .inf, -.inf for non-finite values.
-std::string yaml_number(double x);
+
 
 }  // namespace fivebar::io

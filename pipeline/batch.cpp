@@ -18,7 +18,7 @@
 
 #include <fivebar/io/atomic_file.hpp>
 #include <fivebar/planner/generate.hpp>
-#include "io/text.hpp"
+#include <fivebar/io/numbers.hpp>
 
 namespace fivebar::pipeline {
 

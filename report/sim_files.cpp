@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include <fivebar/io/yaml_out.hpp>
-#include "io/text.hpp"
+#include <fivebar/io/numbers.hpp>
 
 namespace fivebar::report {
 namespace {

@@ -31,3 +31,6 @@ if(NOT FIVEBAR_SANITIZE)
 else()
   message(STATUS "fivebar: install_and_consume is skipped in the sanitizer build (the package is installed from a plain build)")
 endif()
+# Layers include in one direction only (README "Layout"); the checker's own planted violations.
+add_test(NAME check_layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME check_layers_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py --self-test)

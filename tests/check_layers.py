@@ -11,8 +11,7 @@ import os, re, sys, tempfile
 # Library groups an include can belong to (see lib_group()).
 EMBEDDED = {"std-io", "system", "third-party", "yaml-cpp", "ipopt", "nlopt", "cli11"}  # Eigen only
 HEAVY = {"yaml-cpp", "ipopt", "nlopt", "cli11"}
-LAYERS = ["model", "trajectory", "planner", "control", "sim", "problems", "io", "report",
-          "pipeline"]
+LAYERS = ["model", "trajectory", "planner", "control", "sim", "problems", "io", "report", "pipeline"]
 # layer -> (layers it may include, library groups it may not include)
 RULES = {
     "model":      ({"model"}, EMBEDDED),
@@ -30,29 +29,27 @@ RULES = {
 # Library groups allowed only in some files of a layer: group -> (layer, where)
 # where: "cpp" = the layer's .cpp files only; "private" = its .cpp and private headers.
 ONLY_IN = {"ipopt": ("problems", "cpp"), "nlopt": ("problems", "cpp"), "yaml-cpp": ("io", "private")}
-UNCHECKED = {"tests", "bench", "scripts"}            # walked by nobody
-TOP_DIRS = set(LAYERS) | {"apps", "examples", "include"} | UNCHECKED
+TOP_DIRS = set(LAYERS) | {"apps", "examples", "include", "tests", "bench", "scripts"}  # tests.. unchecked
 SOURCE_EXT = (".hpp", ".cpp", ".h", ".hh", ".cc", ".cxx", ".ipp")
 
 IO_HEADERS = {"iostream", "fstream", "cstdio", "ostream", "istream", "sstream", "filesystem",
               "stdio.h"}
-STD_HEADERS = set("""algorithm any array atomic bit bitset cassert cctype cerrno cfenv cfloat
-charconv chrono cinttypes climits clocale cmath codecvt complex condition_variable csetjmp
-csignal cstdarg cstddef cstdint cstdlib cstring ctime cuchar cwchar cwctype deque exception
-execution forward_list functional future initializer_list iomanip ios iosfwd iterator limits
-list locale map memory memory_resource mutex new numeric optional queue random ratio regex
-scoped_allocator set shared_mutex stack stdexcept streambuf string string_view system_error
-thread tuple type_traits typeindex typeinfo unordered_map unordered_set utility valarray
-variant vector assert.h math.h stddef.h stdint.h stdlib.h string.h""".split())
+STD_HEADERS = set("""algorithm any array atomic bit bitset cassert cctype cerrno cfenv cfloat charconv
+chrono cinttypes climits clocale cmath codecvt complex condition_variable csetjmp csignal cstdarg
+cstddef cstdint cstdlib cstring ctime cuchar cwchar cwctype deque exception execution forward_list
+functional future initializer_list iomanip ios iosfwd iterator limits list locale map memory
+memory_resource mutex new numeric optional queue random ratio regex scoped_allocator set shared_mutex
+stack stdexcept streambuf string string_view system_error thread tuple type_traits typeindex typeinfo
+unordered_map unordered_set utility valarray variant vector assert.h math.h stddef.h stdint.h
+stdlib.h string.h""".split())
 LIB_PATTERNS = [  # (regex on the include name, group)
     (r"(unsupported/)?Eigen/", "eigen"), (r"yaml-cpp/", "yaml-cpp"),
     (r"coin(-or)?/|Ip[A-Z]\w*\.hpp$", "ipopt"), (r"nlopt\.h(pp)?$", "nlopt"),
     (r"CLI/|CLI11\.hpp$", "cli11"),
     (r"(unistd|fcntl|pthread|dlfcn|signal|errno|time)\.h$|sys/|arpa/|netinet/", "system"),
 ]
-LIB_LABEL = {"std-io": "standard I/O", "system": "OS header", "third-party": "third-party",
-             "eigen": "Eigen", "yaml-cpp": "yaml-cpp", "ipopt": "Ipopt", "nlopt": "nlopt",
-             "cli11": "CLI11"}
+LIB_LABEL = {"std-io": "standard I/O", "system": "OS header", "third-party": "third-party", "eigen": "Eigen",
+             "yaml-cpp": "yaml-cpp", "ipopt": "Ipopt", "nlopt": "nlopt", "cli11": "CLI11"}
 
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
@@ -85,18 +82,13 @@ def includes(path):
     with open(path, encoding="utf-8", errors="replace") as f:
         for num, line in enumerate(f, 1):
             code = ""
-            while line:
+            for tok in re.split(r"(/\*|\*/|//)", line):
                 if in_block:
-                    end = line.find("*/")
-                    in_block, line = (True, "") if end < 0 else (False, line[end + 2:])
-                    continue
-                start, sl = line.find("/*"), line.find("//")
-                if sl >= 0 and (start < 0 or sl < start):
-                    code, line = code + line[:sl], ""
-                elif start >= 0:
-                    code, line, in_block = code + line[:start] + " ", line[start + 2:], True
+                    in_block = tok != "*/"
+                elif tok == "//":
+                    break
                 else:
-                    code, line = code + line, ""
+                    in_block, code = tok == "/*", code + (" " if tok == "/*" else tok)
             directive = re.match(r"\s*#\s*(\w+)\s*(\S*)", code)
             word = directive.group(1) if directive else ""
             if if0:
@@ -136,7 +128,7 @@ def check_include(layer, rel, is_public, target):
     allowed, forbidden = RULES[layer]
     broken = []
     if kind == "layer":
-        if what not in RULES:
+        if what not in TOP_DIRS:
             broken.append(f"there is no layer '{what}'")
         elif what not in allowed:
             broken.append(f"{layer} may include only {', '.join(sorted(allowed))}")

@@ -13,6 +13,9 @@ grep -q "^polynomial:" a.yaml && pass=$((pass+1)) || { echo "FAIL yaml polynomia
 check "stdout csv" 0 "" "$bin" "${ex[@]}" -o - -q
 [ "$(head -1 out.txt | cut -d, -f1)" = t ] && [ ! -s err.txt ] && pass=$((pass+1)) || { echo "FAIL -o - / --quiet"; fail=$((fail+1)); }
 check "rate" 0 "1001 samples at 1000 Hz" "$bin" "${ex[@]}" --rate 1000 -o r.csv
+check "extension in any case" 0 "wrote          X.CSV (251 samples at 250 Hz, csv)" "$bin" "${ex[@]}" -o X.CSV
+ok "X.CSV is the CSV" 'cmp -s X.CSV a.csv'
+check "fix named by its flag" 2 "pass --snap to move there" "$bin" --start 0.1,0.3 --singular 0.05475,0.2 --end 0,0.1
 
 # Bad input: exit 2, the input named, no file written.
 check "eq. 26 start" 2 "--start: (0.1, 0.34) is unreachable in working mode +-: |C - A| = 0.41681 m > l1 + l2 = 0.40180 m, out of reach by 15.008 mm" \

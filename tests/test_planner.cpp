@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include <fivebar/model/singularity.hpp>
+#include <fivebar/planner/generate.hpp>
 #include <fivebar/planner/plan.hpp>
 
 #include "robot_fixtures.hpp"
@@ -604,4 +605,132 @@ TEST(Plan, GridCheckFindsExactlyWhatTheFullGridFinds) {
   EXPECT_GT(cases, 200);
   EXPECT_GT(failures, 50);
   EXPECT_LT(failures, cases - 20);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The path checker on its own (planner/check.hpp)
+
+// With torque accounting every grid point goes through sample_at: the peak, ∫‖τ‖² dt and the
+// extremes must be exactly those of a loop over every point, and the geometric verdict and its
+// measures the same as without it.
+TEST(PathCheck, TorqueAccountingMatchesEveryGridPoint) {
+  const Robot robot = ifma();
+  std::vector<PlanRequest> requests;
+  for (double ts : {0.3, 0.5, 0.6}) {
+    PlanRequest rq = example();
+    rq.t_cross = ts;
+    requests.push_back(rq);
+  }
+  for (const PlanRequest& rq : generate_problems(robot, 4, 11)) requests.push_back(rq);
+  ASSERT_GE(requests.size(), 6u);
+  const Geometry& g = robot.geometry;
+  for (const PlanRequest& rq : requests) {
+    const Result<Plan, PlanFailure> p = plan(robot, rq);
+    ASSERT_TRUE(p.ok()) << p.error.message;
+    const Trajectory& traj = p.value.trajectory;
+    PathCheckOptions o;
+    o.torques = true;
+    const Result<PathCheck, PlanFailure> c = check_path(robot, traj, o);
+    ASSERT_TRUE(c.ok()) << c.error.message;
+    // Every point of the 10 kHz grid.
+    const int n = static_cast<int>(std::ceil(traj.poly.tf * o.grid_rate));
+    const double dt = traj.poly.tf / n;
+    Vec2 peak = Vec2::Zero();
+    double integral = 0, margin = 1e300, min_sin = 1;
+    Sample s;
+    for (int i = 0; i <= n; ++i) {
+      ASSERT_TRUE(sample_at(robot, traj, i * dt, s));
+      peak = peak.cwiseMax(s.tau.cwiseAbs());
+      integral += (i == 0 || i == n ? 0.5 : 1.0) * dt * s.tau.squaredNorm();
+      const IkmResult ik = inverse_kinematics_elbows(g, traj.mode, s.x);
+      margin = std::min(margin, ik.margin);
+      min_sin = std::min(min_sin, 1.0 / cond_b(g, ik.pose));
+    }
+    EXPECT_EQ(c.value.peak_tau, peak);
+    EXPECT_EQ(c.value.integral_tau2, integral);
+    EXPECT_EQ(c.value.min_margin, margin);
+    EXPECT_NEAR(c.value.max_cond_b, 1.0 / min_sin, 1e-12 * c.value.max_cond_b);
+    EXPECT_EQ(c.value.torque_excess, peak.maxCoeff() - o.torque_limit);
+    // Without torques: the same verdict and measures (extremes bounded instead of evaluated).
+    const PathCheck& plain = p.value.check;
+    EXPECT_EQ(plain.crossings, c.value.crossings);
+    EXPECT_EQ(plain.crossing_time, c.value.crossing_time);
+    EXPECT_EQ(plain.time_reduced, c.value.time_reduced);
+    EXPECT_NEAR(plain.min_margin, c.value.min_margin, 1e-12);
+    EXPECT_NEAR(plain.max_cond_b, c.value.max_cond_b, 1e-9 * c.value.max_cond_b);
+    EXPECT_EQ(plain.peak_tau, Vec2::Zero());  // not accounted
+    // The limit, just below and just above the peak.
+    o.torque_limit = 0.999 * peak.maxCoeff();
+    const Result<PathCheck, PlanFailure> over = check_path(robot, traj, o);
+    ASSERT_FALSE(over.ok());
+    EXPECT_EQ(over.error.kind, PlanFailure::validation_failed);
+    EXPECT_EQ(over.value.violation, PathViolation::torque);
+    EXPECT_NE(over.error.message.find("exceeds the torque limit"), std::string::npos) << over.error.message;
+    o.torque_limit = 1.001 * peak.maxCoeff();
+    EXPECT_TRUE(check_path(robot, traj, o).ok());
+  }
+}
+
+TEST(PathCheck, ViolationKindsAndOptions) {
+  const Robot robot = ifma();
+  PlanRequest rq = example();
+  // The kinds the optimiser branches on, from plans the planner refuses.
+  rq.t_cross = 0.158;  // a near-graze (NearGrazeOfTheLocusAwayFromTsIsRejected)
+  EXPECT_EQ(plan(robot, rq).value.check.violation, PathViolation::graze);
+  rq.t_cross = 0.05;  // wanders back and forth across the locus
+  EXPECT_EQ(plan(robot, rq).value.check.violation, PathViolation::crossing);
+  for (PathViolation v : {PathViolation::none, PathViolation::workspace, PathViolation::type1, PathViolation::crossing,
+                          PathViolation::no_crossing, PathViolation::graze, PathViolation::torque})
+    EXPECT_EQ(parse_path_violation(to_string(v)), v);
+  // Options: the grid must be at least 10 kHz.
+  const Plan p = plan(robot, example()).value;
+  PathCheckOptions o;
+  o.grid_rate = 5000;
+  const Result<PathCheck, PlanFailure> c = check_path(robot, p.trajectory, o);
+  EXPECT_EQ(c.error.kind, PlanFailure::bad_input);
+  EXPECT_EQ(c.error.field, "PathCheckOptions::grid_rate");
+}
+
+// validate() holds each range rule of a request and of the options once; plan() applies it.
+TEST(Validate, RequestAndOptionRules) {
+  struct Case {
+    void (*change)(PlanRequest&, PlanOptions&);
+    const char* field;
+    const char* text;
+  };
+  const Case cases[] = {
+      {[](PlanRequest& r, PlanOptions&) { r.end.x() = INFINITY; }, "PlanRequest::end", "not a finite pose"},
+      {[](PlanRequest& r, PlanOptions&) { r.duration = 0; }, "PlanRequest::duration", "(0, 3600]"},
+      {[](PlanRequest& r, PlanOptions&) { r.duration = 4000, r.t_cross = 1; }, "PlanRequest::duration", "(0, 3600]"},
+      {[](PlanRequest& r, PlanOptions&) { r.t_cross = -0.1; }, "PlanRequest::t_cross", "strictly between 0"},
+      {[](PlanRequest& r, PlanOptions&) { r.vanish = 7; }, "PlanRequest::vanish", "7 must be 0..6"},
+      {[](PlanRequest& r, PlanOptions&) { r.degree = 16; }, "PlanRequest::degree", "16 must be in 8..15"},
+      {[](PlanRequest& r, PlanOptions&) { r.rest_acceleration = true, r.degree = 9; }, "PlanRequest::degree",
+       "9 must be in 10..15"},
+      {[](PlanRequest&, PlanOptions& o) { o.grid_rate = 9999; }, "PlanOptions::grid_rate", "[10 kHz, 10 MHz]"},
+      {[](PlanRequest&, PlanOptions& o) { o.locus_tolerance = 0; }, "PlanOptions::locus_tolerance", "must be > 0"},
+      {[](PlanRequest&, PlanOptions& o) { o.locus_tolerance = NAN; }, "PlanOptions::locus_tolerance", "must be > 0"},
+  };
+  const Robot robot = ifma();
+  EXPECT_TRUE(validate(example()).ok());
+  EXPECT_TRUE(validate(PlanOptions{}).ok());
+  for (const Case& c : cases) {
+    PlanRequest rq = example();
+    PlanOptions po;
+    c.change(rq, po);
+    const Result<void, PlanFailure> v = validate(rq).ok() ? validate(po) : validate(rq);
+    EXPECT_FALSE(v.ok()) << c.field;
+    EXPECT_EQ(v.error.kind, PlanFailure::bad_input);
+    EXPECT_EQ(v.error.field, c.field);
+    EXPECT_NE(v.error.message.find(c.text), std::string::npos) << v.error.message;
+    const Result<Plan, PlanFailure> p = plan(robot, rq, po);  // the planner refuses the same way
+    EXPECT_EQ(p.error.field, c.field);
+    EXPECT_EQ(p.error.message, v.error.message);
+  }
+  for (PlanFailure f : {PlanFailure::ok, PlanFailure::bad_input, PlanFailure::unreachable, PlanFailure::off_locus,
+                        PlanFailure::same_assembly_mode, PlanFailure::ill_posed, PlanFailure::validation_failed})
+    EXPECT_EQ(parse_plan_failure(to_string(f)), f);
+  EXPECT_EQ(parse_criterion("reciprocal"), Criterion::reciprocal);
+  EXPECT_EQ(parse_criterion(to_string(Criterion::wp_zero)), Criterion::wp_zero);
+  EXPECT_FALSE(parse_criterion("wp_zero"));
 }

@@ -501,3 +501,84 @@ TEST(Trials, PlantSpecParsing) {
     EXPECT_EQ(b.error.kind, SimError::bad_option);
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The library's checks of a replay (formerly fivebar-sim's): options, and the recorded trajectory
+// against the robot.
+
+TEST(Simulate, OptionsAreValidated) {
+  const Robot r = ifma();
+  EXPECT_TRUE(validate(sim_options(r)).ok());
+  struct Case {
+    void (*change)(SimOptions&);
+    const char* field;
+    const char* text;
+  };
+  const Case cases[] = {
+      {[](SimOptions& o) { o.law.cond_threshold = 0.5; }, "CtcOptions::cond_threshold", "0.5 must be a finite number >= 1"},
+      {[](SimOptions& o) { o.law.torque_limit = 0; }, "CtcOptions::torque_limit", "must be > 0"},
+      {[](SimOptions& o) { o.sensing_rate = 625; }, "SimOptions::sensing_rate", "sensing_rate / control_rate = 2.5 must be an integer"},
+      {[](SimOptions& o) { o.sensing_rate = 250 * 65; }, "SimOptions::sensing_rate", "must be an integer in 1..64"},
+      {[](SimOptions& o) { o.hold = -1; }, "SimOptions::hold", "[0, 3600]"},
+      {[](SimOptions& o) { o.tolerance = NAN; }, "SimOptions::tolerance", "must be > 0"},
+      {[](SimOptions& o) { o.substeps = 1001; }, "SimOptions::substeps", "1..1000"},
+      {[](SimOptions& o) { o.encoder_resolution = 0.2; }, "SimOptions::encoder_resolution", "[0, 0.1)"},
+  };
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  for (const Case& c : cases) {
+    SimOptions o = sim_options(r);
+    c.change(o);
+    const Result<void, SimError> v = validate(o);
+    EXPECT_EQ(v.error.kind, SimError::bad_option) << c.field;
+    EXPECT_EQ(v.error.field, c.field);
+    EXPECT_NE(v.error.message.find(c.text), std::string::npos) << v.error.message;
+    EXPECT_EQ(simulate(r, r, ref, o).error.field, c.field);  // simulate and run_trials refuse alike
+    EXPECT_EQ(run_trials(r, parse_plant_spec("sampled").value, ref, o, 2, 1, 1).error.field, c.field);
+  }
+  EXPECT_EQ(run_trials(r, parse_plant_spec("sampled").value, ref, sim_options(r), 0, 1, 1).error.field, "trials");
+}
+
+TEST(Reference, RecordedTrajectoryMustFitTheRobot) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  RecordedTrajectory rec;
+  sample(r, p.trajectory, 250.0, rec.samples);
+  rec.has_joint_columns = true;
+  rec.working_mode = p.trajectory.mode;
+  rec.polynomial = p.trajectory.poly;
+  rec.crossing = p.trajectory.crossing;
+  const Result<ReferenceTrajectory, SimError> ok = make_reference(r, rec, 1000);
+  ASSERT_TRUE(ok.ok()) << ok.error.message;
+  ASSERT_NE(ok.value.crossing(), nullptr);  // the replay judges against the recorded crossing
+  EXPECT_EQ(ok.value.crossing()->end_assembly, p.trajectory.crossing.end_assembly);
+  // Another working mode recorded than the robot's.
+  RecordedTrajectory other = rec;
+  other.working_mode = WorkingMode{-1, +1};
+  Result<ReferenceTrajectory, SimError> e = make_reference(r, other, 1000);
+  EXPECT_EQ(e.error.kind, SimError::bad_trajectory);
+  EXPECT_NE(e.error.message.find("was planned in working mode -+"), std::string::npos) << e.error.message;
+  // A recorded crossing that this robot's path does not make.
+  other = rec;
+  Crossing swapped = p.trajectory.crossing;
+  std::swap(swapped.start_assembly, swapped.end_assembly);
+  other.crossing = swapped;
+  e = make_reference(r, other, 1000);
+  EXPECT_NE(e.error.message.find("records a crossing from assembly mode -1 to +1"), std::string::npos) << e.error.message;
+  // Joint columns of another robot: the first sample that differs, by index.
+  Robot longer = r;
+  longer.geometry.l1 += 0.002;
+  e = make_reference(longer, rec, 1000);
+  EXPECT_EQ(e.error.index, 0);
+  EXPECT_NE(e.error.message.find("planned for another robot or working mode"), std::string::npos) << e.error.message;
+  // Samples only (a CSV): no crossing recorded, the verdict counts the reference's own sign changes.
+  RecordedTrajectory csv;
+  csv.samples = rec.samples;
+  const Result<ReferenceTrajectory, SimError> s = make_reference(r, csv, 1000);
+  ASSERT_TRUE(s.ok()) << s.error.message;
+  EXPECT_EQ(s.value.crossing(), nullptr);
+  const SimReport a = replay(r, r, s.value, sim_options(r)), b = replay(r, r, ok.value, sim_options(r));
+  EXPECT_EQ(a.planned_crossings, b.planned_crossings);
+  EXPECT_EQ(a.planned_final_assembly, b.planned_final_assembly);
+  EXPECT_TRUE(a.validated && b.validated);
+}

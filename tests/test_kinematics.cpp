@@ -65,7 +65,7 @@ TEST(Kinematics, IkmDkmRoundTripAllModes) {
 
 TEST(Kinematics, UnreachableSaysByHowMuch) {
   const Geometry g = ifma_geometry();
-  // The paper's eq. 26 start: |C - A| = 0.4168 m > l1 + l2 = 0.4018 m (NOTES.md).
+  // The paper's eq. 26 start: |C - A| = 0.4168 m > l1 + l2 = 0.4018 m (README "Where the physics and the paper disagree").
   const IkmResult r = inverse_kinematics(g, WorkingMode{}, Vec2(0.1, 0.34));
   EXPECT_EQ(r.status, Reach::too_far);
   EXPECT_EQ(r.leg, 1);

@@ -204,7 +204,7 @@ TEST(CrossingPolynomial, TheAnswerIsUniqueLinearInTheDataAndTimeSymmetric) {
 }
 
 TEST(CrossingPolynomial, DegreeSevenIsSingularAtHalfTimeAsNotesSay) {
-  // With 8 coefficients for 8 conditions the system is singular at ts = tf/2 (NOTES.md).
+  // With 8 coefficients for 8 conditions the system is singular at ts = tf/2 (README "Where the physics and the paper disagree").
   const Result<CrossingPolynomial, PlanFailure> r = solve_crossing(conditions(0.5, 1.0), 7);
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.error.kind, PlanFailure::ill_posed);

@@ -1,4 +1,4 @@
-// Optimised crossings (issue 5): model chain, derivatives, objectives against the closed form,
+// Optimised crossings (README "Optimised crossings"): model chain, derivatives, objectives against the closed form,
 // Ipopt/NLopt agreement, crossing conditions, validation-grid limits, infeasibility.
 #include <gtest/gtest.h>
 

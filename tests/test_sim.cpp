@@ -266,7 +266,7 @@ TEST(Simulate, WithModelErrorsTheMultiModelCrossesAndTheSingleModelTurnsBack) {
   EXPECT_FALSE(single.validated);
   EXPECT_EQ(single.failure, SimFailure::not_crossed);
   EXPECT_EQ(single.final_assembly, p.trajectory.crossing.start_assembly);  // it stayed in its start assembly mode
-  // NOTES.md: the joints track while the platform turns back: the same joint angles close in
+  // README "What the simulator shows": the joints track while the platform turns back: the same joint angles close in
   // the other assembly mode, so the joint error ends small while the platform is far away.
   EXPECT_LT(single.final_joint_error, 1e-3);
   EXPECT_GT(single.final_error, 0.1);

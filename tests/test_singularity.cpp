@@ -8,7 +8,7 @@ using fivebar::test::ifma_geometry;
 
 TEST(Locus, PassesWhereNotesSayAndPaperPointIsOff) {
   const Geometry g = ifma_geometry();
-  // NOTES.md: at y = 0.2 the locus of the default mode passes x ≈ 0.0553.
+  // README "Where the physics and the paper disagree": at y = 0.2 the locus of the default mode passes x ≈ 0.0553.
   const NearestLocusPoint n = nearest_locus_point(g, WorkingMode{}, Vec2(0.0553, 0.2));
   ASSERT_TRUE(n.found);
   EXPECT_LT(n.distance, 1e-5);

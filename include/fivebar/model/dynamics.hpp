@@ -1,5 +1,6 @@
-// Dynamic model of eq. 19-24 (typos corrected, NOTES.md) and a task-space forward model that stays
-// regular through Type 2 singularities. No function inverts A where it may be singular.
+// Dynamic model of eq. 19-24 (typos corrected: README "Where the physics and the paper disagree")
+// and a task-space forward model that stays regular through Type 2 singularities. No function
+// inverts A where it may be singular.
 #pragma once
 
 #include <fivebar/model/kinematics.hpp>
@@ -30,7 +31,7 @@ inline Vec2 inverse_dynamics_reduced(const DynamicParams& p, const Vec2& qd, con
 void mass_and_bias(const DynamicParams& p, const Mat2& j, const Mat2& j_dot, const Vec2& qd, double smoothing,
                    Mat2& m, Vec2& h);
 
-// Task-space forward model (NOTES.md): (m3 I + Kᵀ Z K) v̇ = Kᵀ (τ - τ_f(K v) - Z K̇ v).
+// Task-space forward model (README "Simulation", plant): (m3 I + Kᵀ Z K) v̇ = Kᵀ (τ - τ_f(K v) - Z K̇ v).
 // The mass matrix is ≥ m3 I, so this is finite at and across Type 2 singularities.
 Vec2 forward_dynamics_task(const DynamicParams& p, const Mat2& k, const Mat2& k_dot, const Vec2& v,
                            const Vec2& tau, double smoothing);

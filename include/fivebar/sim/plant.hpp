@@ -1,4 +1,4 @@
-// The true robot for the simulator: the task-space forward model of NOTES.md,
+// The true robot for the simulator: the task-space forward model of README "Simulation" (plant),
 //   (m3 I + Kᵀ Z K) v̇ = Kᵀ (τ - τ_f(K v) - Z K̇ v),   K = B⁻¹A,
 // which stays regular through Type 2 singularities, integrated by fixed-step RK4 on (x, v).
 // The assembly mode is carried by x itself: the plant crosses when det A at IKM(x) changes sign.

@@ -42,7 +42,7 @@ function(fivebar_library name)
   cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(fivebar_${name} ${L_SOURCES})
   add_library(fivebar::${name} ALIAS fivebar_${name})
-  set_target_properties(fivebar_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(fivebar_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(fivebar_${name}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR})

@@ -24,6 +24,11 @@ const ProblemValue* ProblemRecord::option(const std::string& key) const {
   return nullptr;
 }
 
+std::string ProblemRecord::where(const std::string& key) const {
+  const ProblemValue* v = option(key);
+  return (v && v->from_defaults ? std::string("defaults") : "problem '" + id + "'") + "." + key;
+}
+
 namespace {
 
 const YamlReader::Keys kOptionKeys = {"t_cross", "duration", "criterion", "vanish", "degree", "rest_acceleration",
@@ -57,7 +62,7 @@ ProblemValueType type_of(const std::string& key) {
 // The value of `key` from its text: type-checked. Returns an empty string on success, else the reason.
 std::string typed(const std::string& key, const std::string& text, ProblemValue& v) {
   v.type = type_of(key);
-  v.text = text;
+  if (v.type == ProblemValueType::name) v.text = text;
   double x = 0;
   const bool is_number = parse_number(text, x) == Parse::ok && std::isfinite(x);
   switch (v.type) {
@@ -104,7 +109,10 @@ class ProblemYaml : public YamlReader {
     std::map<std::string, ProblemValue> defaults;
     if (const YAML::Node d = root["defaults"]; d.IsDefined() && !d.IsNull()) {
       check_map(d, "defaults", kOptionKeys);
-      for (const auto& kv : d) defaults[kv.first.Scalar()] = option(kv.second, "defaults." + kv.first.Scalar(), kv.first.Scalar());
+      for (const auto& kv : d) {
+        defaults[kv.first.Scalar()] = option(kv.second, "defaults." + kv.first.Scalar(), kv.first.Scalar());
+        defaults[kv.first.Scalar()].from_defaults = true;
+      }
     }
     const YAML::Node list = require(root, "", "problems");
     if (!list.IsSequence() || list.size() == 0) fail(list, "problems", "expected a non-empty list of problems, got " + describe(list));
@@ -147,7 +155,6 @@ class ProblemYaml : public YamlReader {
     if (!v.IsScalar()) fail(v, where, "expected a value, got " + describe(v));
     ProblemValue pv;
     pv.line = v.Mark().line + 1;
-    pv.where = where;
     const std::string err = typed(name, v.Scalar(), pv);
     if (!err.empty()) fail(v, where, err);
     return pv;
@@ -217,7 +224,6 @@ std::vector<ProblemRecord> load_csv(const std::string& path) {
       if (v.empty()) continue;  // file default
       ProblemValue pv;
       pv.line = line;
-      pv.where = pre + "." + o;
       const std::string err = typed(o, v, pv);
       if (!err.empty()) fail(line, pre + ": " + o + ": " + err);
       own[o] = pv;

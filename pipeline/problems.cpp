@@ -52,14 +52,12 @@ Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string
   std::vector<BatchProblem> out;
   out.reserve(recs.value.size());
   for (const io::ProblemRecord& rec : recs.value) {
-    const std::string pre = "problem '" + rec.id + "'";
     // "<path>:<line>: <where>: <reason>" for the value of `key` (or the problem when not written).
     auto refuse = [&](const std::string& key, const std::string& reason) {
       const io::ProblemValue* v = rec.option(key);
-      const int line = v ? v->line : rec.line;
-      const std::string where = v ? v->where : pre + "." + key;
       return Loaded::failure(io::IoFailure::invalid, key,
-                             path + ":" + std::to_string(line) + ": " + where + ": " + with_problem_keys(reason));
+                             path + ":" + std::to_string(v ? v->line : rec.line) + ": " + rec.where(key) + ": " +
+                                 with_problem_keys(reason));
     };
     BatchProblem p;
     p.id = rec.id;

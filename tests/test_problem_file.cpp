@@ -54,11 +54,12 @@ TEST(ProblemFile, RecordsKeepWhereEachValueWasWritten) {
   ASSERT_TRUE(r.ok()) << r.error.message;
   const io::ProblemValue* rate = r.value[0].option("rate");
   ASSERT_NE(rate, nullptr);
-  EXPECT_EQ(rate->where, "defaults.rate");
+  EXPECT_EQ(r.value[0].where("rate"), "defaults.rate");
   EXPECT_EQ(rate->line, 6);
   const io::ProblemValue* tc = r.value[0].option("t_cross");
   ASSERT_NE(tc, nullptr);
-  EXPECT_EQ(tc->where, "problem 'example'.t_cross");
+  EXPECT_EQ(r.value[0].where("t_cross"), "problem 'example'.t_cross");
+  EXPECT_EQ(tc->text, "");  // a number keeps its value, not its text
   EXPECT_EQ(r.value[1].option("criterion")->text, "reciprocal");
   EXPECT_EQ(r.value[1].option("criterion")->type, io::ProblemValueType::name);
 }

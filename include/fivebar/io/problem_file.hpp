@@ -35,10 +35,10 @@ inline constexpr ProblemKey kProblemKeys[] = {
 // One option value as written, type-checked.
 struct ProblemValue {
   ProblemValueType type = ProblemValueType::number;
-  double number = 0.0;  // number; integer (an exact integer); boolean (0 or 1)
-  std::string text;     // as written (the name, for ProblemValueType::name)
-  int line = 0;         // where it was written
-  std::string where;    // how messages name it: "defaults.vanish" or "problem 'p1'.vanish"
+  double number = 0.0;         // number; integer (an exact integer); boolean (0 or 1)
+  std::string text;            // the name, for ProblemValueType::name (empty otherwise)
+  int line = 0;                // where it was written
+  bool from_defaults = false;  // written in the file's `defaults`
 };
 
 struct ProblemRecord {
@@ -50,6 +50,8 @@ struct ProblemRecord {
   // The options in effect, in kProblemKeys order: the file's defaults, overridden by the problem's.
   std::vector<std::pair<std::string, ProblemValue>> options;
   const ProblemValue* option(const std::string& key) const;
+  // How messages name the value of `key`: "defaults.vanish" or "problem 'p1'.vanish".
+  std::string where(const std::string& key) const;
 };
 
 // .yaml/.yml or .csv by extension, in any case. Strict: unknown keys or columns, wrong types, duplicate

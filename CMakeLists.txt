@@ -42,7 +42,13 @@ function(fivebar_library name)
   cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(fivebar_${name} ${L_SOURCES})
   add_library(fivebar::${name} ALIAS fivebar_${name})
-  set_target_properties(fivebar_${name} PROPERTIES EXPORT_NAME ${name})
+  # Position-independent (a consumer may link them into a shared object) without the cost of
+  # -fPIC alone: GCC would treat every global function as interposable and stop inlining within
+  # a unit (+2 % instructions on sampling, bench/README.md).
+  set_target_properties(fivebar_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(fivebar_${name} PRIVATE -fno-semantic-interposition)
+  endif()
   target_include_directories(fivebar_${name}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR})

@@ -74,6 +74,7 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
     refuse_options_except(app, {"--merge", "--output", "--quiet"}, "--merge");
     const std::string out = out_path.empty() ? a.merge.front() + "/summary.csv" : out_path;
     const Result<void, pipeline::Failure> m = pipeline::merge_summaries(a.merge, out);
+    if (m.error.kind == pipeline::Failure::internal_error) throw std::runtime_error(m.error.message);  // exit 4
     if (!m.ok()) throw BadInput{m.error.kind == pipeline::Failure::write_failed ? "-o" : "--merge", m.error.message};
     if (!quiet) std::fprintf(stderr, "fivebar-plan: merged shard summaries into %s\n", out.c_str());
     return kOk;
@@ -143,6 +144,7 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   const Result<pipeline::BatchResult, pipeline::Failure> run = pipeline::run_batch(
       robot, robot_path, problems.value, o, quiet ? std::function<void(const pipeline::BatchProgress&)>() : show,
       show.tty ? 0.2 : 10.0);
+  if (run.error.kind == pipeline::Failure::internal_error) throw std::runtime_error(run.error.message);  // exit 4
   if (!run.ok()) throw BadInput{"--out-dir", run.error.message};
   const pipeline::BatchResult& r = run.value;
   std::signal(SIGINT, SIG_DFL);

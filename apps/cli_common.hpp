@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <initializer_list>
@@ -87,6 +88,13 @@ inline std::string with_flags(std::string m) {
 template <class Kind>
 BadInput bad_input(const Error<Kind>& e, const std::string& input = "") {
   return BadInput{input.empty() ? flag_of(e.field) : input, with_flags(e.message)};
+}
+
+// A number as messages print it: %g ("1", "0.5", "1e+09").
+inline std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
 }
 
 // Parses "X,Y" (metres). Names the option, the value and the reason on failure.

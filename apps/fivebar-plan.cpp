@@ -67,7 +67,7 @@ int run(int argc, char** argv) {
   std::string start_s, singular_s, end_s, robot_path, mode_s, criterion_s = "wp-zero", out_path, format;
   PlanRequest rq;
   PlanOptions po;
-  double rate = -1;  // -1: the robot's control rate
+  double rate = 0;  // when --rate is given
   bool quiet = false, simulate_flag = false;
   // Required unless --workspace, --batch, --generate or --merge (checked after parsing).
   app.add_option("--start", start_s, "start pose X,Y (m), at rest");
@@ -138,8 +138,8 @@ int run(int argc, char** argv) {
   pipeline::Job job;
   job.request = rq;
   job.plan_options = po;
-  job.rate = rate == -1 ? 0.0 : rate;
-  if (rate != -1 && !(rate > 0 && rate <= 1e6)) throw cli::BadInput{"--rate", std::to_string(rate) + " Hz must be in (0, 1 MHz]"};
+  job.rate = app.count("--rate") ? rate : 0.0;  // 0: the robot's control rate
+  if (app.count("--rate") && !(rate > 0)) throw cli::BadInput{"--rate", cli::number(rate) + " Hz must be in (0, 1 MHz]"};
   if (cli::optimize_requested(optimize_cli)) job.optimize = cli::optimize_options(optimize_cli, rq);
   job.output = out_path;
   job.format = fmt.value_or(io::TrajectoryFormat::csv);
@@ -147,6 +147,7 @@ int run(int argc, char** argv) {
   job.robot_file = robot_path;
   job.version = FIVEBAR_VERSION;
   job.simulate = simulate_flag;
+  if (const Result<void, pipeline::Failure> v = pipeline::validate(job); !v.ok()) throw cli::bad_input(v.error);
 
   const Result<pipeline::Outcome, pipeline::Failure> res = pipeline::run(robot, job);
   const pipeline::Outcome& out = res.value;

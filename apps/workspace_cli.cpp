@@ -38,14 +38,13 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
     if (io::extension_of(args.curves) != ".csv") throw BadInput{"--curves", "'" + args.curves + "': expected a .csv file"};
     if (args.curves == out_path) throw BadInput{"--curves", "'" + args.curves + "' is also the -o file"};
   }
-  if (!(args.resolution >= 1e-5) || !(args.resolution <= 0.1))
-    throw BadInput{"--resolution", std::to_string(args.resolution) + " m must be in [1e-5, 0.1]"};
-
-  std::string robot_path = robot_arg;
-  Robot robot = load_robot_for(robot_path, mode_s);
   WorkspaceOptions opt;
   opt.resolution = args.resolution;
   opt.refine = args.refine;
+  if (const Result<void, WorkspaceFailure> v = validate(opt); !v.ok()) throw bad_input(v.error);
+
+  std::string robot_path = robot_arg;
+  Robot robot = load_robot_for(robot_path, mode_s);
   opt.max_cond_b = robot.control.max_cond_b;
   const Result<Workspace, WorkspaceFailure> res = analyze_workspace(robot.geometry, robot.working_mode, opt);
   if (!res.ok()) throw bad_input(res.error);

@@ -36,7 +36,7 @@ std::string num(double x) {
   return os.str();
 }
 
-enum class Bound { kPositive, kNonNegative, kAboveOne };
+enum class Bound { kPositive, kNonNegative, kAboveOne, kAtLeastOne };
 
 class Loader : public YamlReader {
  public:
@@ -61,6 +61,7 @@ class Loader : public YamlReader {
     if (b == Bound::kPositive && !(x > 0.0)) fail(n, key, "must be > 0, got " + describe(n));
     if (b == Bound::kNonNegative && !(x >= 0.0)) fail(n, key, "must be >= 0, got " + describe(n));
     if (b == Bound::kAboveOne && !(x > 1.0)) fail(n, key, "must be > 1, got " + describe(n));
+    if (b == Bound::kAtLeastOne && !(x >= 1.0)) fail(n, key, "must be >= 1, got " + describe(n));
     return x;
   }
 
@@ -147,20 +148,20 @@ class Loader : public YamlReader {
     optional(s, "kd", Bound::kPositive, c.kd);
     optional(s, "control_rate", Bound::kPositive, c.control_rate);
     optional(s, "sensing_rate", Bound::kPositive, c.sensing_rate);
-    optional(s, "cond_threshold", Bound::kPositive, c.cond_threshold);
+    optional(s, "cond_threshold", Bound::kAtLeastOne, c.cond_threshold);  // kMinCondThreshold
     optional(s, "torque_limit", Bound::kPositive, c.torque_limit);
     optional(s, "max_cond_b", Bound::kAboveOne, c.max_cond_b);
     optional(s, "coulomb_smoothing", Bound::kPositive, c.coulomb_smoothing);
 
     const double ratio = c.sensing_rate / c.control_rate;
-    const double k = std::round(ratio);
-    if (k < 1.0 || std::abs(ratio - k) > 1e-9 * k) {
+    if (!rates_compatible(c.sensing_rate, c.control_rate)) {
       // Blame sensing_rate if given, else control_rate (one of them is, defaults are consistent).
       const bool has_sensing = s["sensing_rate"].IsDefined();
       const YAML::Node at = has_sensing ? s["sensing_rate"] : s["control_rate"];
       fail(at, has_sensing ? "control.sensing_rate" : "control.control_rate",
-           "sensing_rate = " + num(c.sensing_rate) + " must be an integer multiple of control_rate = " +
-               num(c.control_rate) + " (ratio " + num(ratio) + ")");
+           "sensing_rate = " + num(c.sensing_rate) + " must be an integer multiple, 1 to " +
+               std::to_string(kMaxSensingPerControl) + " times, of control_rate = " + num(c.control_rate) +
+               " (ratio " + num(ratio) + ")");
     }
   }
 

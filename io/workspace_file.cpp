@@ -178,7 +178,10 @@ void write_workspace_yaml(std::ostream& os, const WorkspaceMeta& meta, const Wor
   }
   e << YAML::EndSeq << YAML::EndMap;
   e << YAML::EndMap;
-  if (!e.good()) throw std::runtime_error("write_workspace_yaml: YAML emitter error: " + e.GetLastError());
+  if (!e.good()) {  // a defect: the atomic writer reports the stream's failure
+    os.setstate(std::ios::badbit);
+    return;
+  }
   os << e.c_str() << '\n';
 }
 

@@ -1,6 +1,7 @@
 #include <fivebar/model/workspace.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -84,10 +85,12 @@ int AspectMap::at(const Vec2& p) const {
   return at(static_cast<int>(fi), static_cast<int>(fj));
 }
 
-Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt) {
-  using R = Result<Workspace, WorkspaceFailure>;
-  if (!(opt.resolution > 0) || !std::isfinite(opt.resolution))
-    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::resolution", std::to_string(opt.resolution) + " m must be a positive number");
+Result<void, WorkspaceFailure> validate(const WorkspaceOptions& opt) {
+  using R = Result<void, WorkspaceFailure>;
+  char buf[32];
+  const std::string res(buf, std::to_chars(buf, buf + sizeof buf, opt.resolution).ptr);  // shortest form
+  if (!(opt.resolution >= 1e-5) || !(opt.resolution <= 0.1))
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::resolution", res + " m must be in [1e-5, 0.1]");
   if (opt.refine < 1 || opt.refine > 64)
     return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::refine", std::to_string(opt.refine) + " must be in 1..64");
   if (!(opt.max_cond_b >= 1.0))
@@ -96,6 +99,12 @@ Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, Working
     return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::min_cells", "min_cells must be at least 1 and merge_radius in 0..256");
   if (opt.locus_samples < 16 || opt.type1_samples < 16)
     return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::locus_samples", "locus and Type 1 samples must be at least 16");
+  return R::success();
+}
+
+Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt) {
+  using R = Result<Workspace, WorkspaceFailure>;
+  if (Result<void, WorkspaceFailure> v = validate(opt); !v.ok()) return R::failure(v.error);
 
   Workspace ws;
   ws.mode = mode;

@@ -28,6 +28,11 @@ namespace {
 
 constexpr const char* kRowDir = ".fivebar-batch";  // per-problem summary rows, for --resume
 
+// An output that cannot be written: the run stops and run_batch reports write_failed.
+struct WriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 std::string num(double x) {  // 9 significant digits: enough for a summary, stable across runs
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 9);
@@ -58,6 +63,7 @@ std::string fingerprint(const Robot& r, const BatchProblem& p, const BatchOption
     << p.singular_auto << ',' << io::g17(rate) << ',' << (p.optimize ? to_string(oo.objective) : "") << ','
     << to_string(oo.solver) << ',' << io::g17(oo.torque_limit.value_or(-1.0)) << ',' << oo.free_ts << ','
     << oo.max_iter << '|' << o.format << ',' << o.simulate << ',' << o.trials << ',' << o.seed << '|' << r.name;
+  if (!p.refusal.ok()) s << "|refused " << p.refusal.message;  // a refused problem's row is its message
   const Geometry& g = r.geometry;
   const DynamicParams& d = r.dynamics;
   const ControlParams& c = r.control;
@@ -127,6 +133,7 @@ std::string message_of(const Error<Failure>& e) {
 
 Row solve(const Robot& robot, const std::string& robot_file, const BatchProblem& p, const BatchOptions& o) {
   Row out;
+  if (!p.refusal.ok()) return {row_of(p, p.request, to_string(p.refusal.kind), p.refusal.message, ",", "", "", ""), false};
   if (p.singular_auto && !p.optimize)
     return {row_of(p, p.request, "bad_input", "singular: auto needs an optimize objective (torque, peak or time)", ",", "",
                    "", ""),
@@ -150,7 +157,7 @@ Row solve(const Robot& robot, const std::string& robot_file, const BatchProblem&
   const std::string solver_status = res.value.optimization ? res.value.optimization->status : "";
   if (!res.ok()) {
     const Error<Failure>& e = res.error;
-    if (e.kind == Failure::write_failed) throw std::runtime_error(e.message);
+    if (e.kind == Failure::write_failed) throw WriteError(e.message);
     if (e.kind == Failure::solver_failed) {
       const problems::OptimizeSummary& sm = *res.value.optimization;
       return {row_of(p, p.request, "solver_failed", sm.message + (sm.most_violated.empty() ? "" : "; most violated: " + sm.most_violated),
@@ -208,10 +215,10 @@ std::string summary_name(int shard, int shards, bool sharded) {
 
 namespace {
 
-// Writes `path` atomically or throws (inside the batch; run_batch returns it as write_failed).
+// Writes `path` atomically or throws WriteError (inside the batch; run_batch returns it as write_failed).
 void write_or_throw(const std::string& path, const std::function<void(std::ostream&)>& writer, bool durable) {
   const Result<void, io::WriteFailure> w = io::write_file_atomic(path, writer, durable);
-  if (!w.ok()) throw std::runtime_error(w.error.message);
+  if (!w.ok()) throw WriteError(w.error.message);
 }
 
 BatchResult run_batch_or_throw(const Robot& robot, const std::string& robot_file, const std::vector<BatchProblem>& all,
@@ -225,7 +232,7 @@ BatchResult run_batch_or_throw(const Robot& robot, const std::string& robot_file
   const fs::path dir(o.out_dir);
   std::error_code ec;
   fs::create_directories(dir / kRowDir, ec);
-  if (ec) throw std::runtime_error(o.out_dir + ": cannot create the output directory: " + ec.message());
+  if (ec) throw WriteError(o.out_dir + ": cannot create the output directory: " + ec.message());
 
   // What identifies the run (every problem's fingerprint, in order, and the shard count): the
   // merge refuses shards of different runs. A summary of an earlier run goes first, so that an
@@ -336,12 +343,12 @@ BatchResult run_batch_or_throw(const Robot& robot, const std::string& robot_file
   }
   if (!good) {
     fs::remove(tmp, ec);
-    throw std::runtime_error(summary.string() + ": cannot write the summary");
+    throw WriteError(summary.string() + ": cannot write the summary");
   }
   fs::rename(tmp, summary, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw std::runtime_error(summary.string() + ": cannot rename the summary into place");
+    throw WriteError(summary.string() + ": cannot rename the summary into place");
   }
   res.summary_path = summary.string();
   return res;
@@ -437,8 +444,10 @@ Result<BatchResult, Failure> run_batch(const Robot& robot, const std::string& ro
   using R = Result<BatchResult, Failure>;
   try {
     return R::success(run_batch_or_throw(robot, robot_file, problems, options, progress, progress_period));
-  } catch (const std::runtime_error& e) {
+  } catch (const WriteError& e) {
     return R::failure(Failure::write_failed, "BatchOptions::out_dir", e.what());
+  } catch (const std::exception& e) {  // a defect, not the directory's fault
+    return R::failure(Failure::internal_error, "", e.what());
   }
 }
 
@@ -449,8 +458,10 @@ Result<void, Failure> merge_summaries(const std::vector<std::string>& dirs, cons
     return R::success();
   } catch (const MergeError& e) {
     return R::failure(Failure::bad_input, "dirs", e.what());
-  } catch (const std::runtime_error& e) {
+  } catch (const WriteError& e) {
     return R::failure(Failure::write_failed, "out_path", e.what());
+  } catch (const std::exception& e) {
+    return R::failure(Failure::internal_error, "", e.what());
   }
 }
 

@@ -1,5 +1,6 @@
 #include <fivebar/pipeline/pipeline.hpp>
 
+#include <cstdio>
 #include <sstream>
 
 #include <fivebar/io/atomic_file.hpp>
@@ -57,10 +58,14 @@ R failed(Outcome out, Error<Failure> e) {
 
 Result<void, Failure> validate(const Job& job) {
   using V = Result<void, Failure>;
-  if (!(job.rate == 0.0) && !(job.rate > 0 && job.rate <= 1e6))
-    return V::failure(Failure::bad_input, "Job::rate", std::to_string(job.rate) + " Hz must be in (0, 1 MHz]");
-  if (job.simulate && (job.trials < 1 || job.trials > 1000000))
-    return V::failure(Failure::bad_input, "Job::trials", std::to_string(job.trials) + " must be in 1..10^6");
+  if (!(job.rate == 0.0) && !(job.rate > 0 && job.rate <= kMaxRate)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", job.rate);
+    return V::failure(Failure::bad_input, "Job::rate", buf);
+  }
+  if (job.simulate)
+    if (Result<void, SimError> t = validate_trials(job.trials, job.sim_jobs); !t.ok())
+      return V::failure(rekind(t.error, Failure::bad_input));
   if (job.sim_jobs < 1) return V::failure(Failure::bad_input, "Job::sim_jobs", std::to_string(job.sim_jobs) + " must be >= 1");
   if (job.output == "-" && !job.stream) return V::failure(Failure::bad_input, "Job::stream", "output '-' needs a stream");
   return V::success();
@@ -100,6 +105,7 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
                               out.optimization ? &*out.optimization : nullptr, job.optimizer_timing);
     else
       io::write_csv(text, out.samples);
+    if (!text) return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "rendering the output failed"});
     out.text = text.str();
     if (job.output == "-") {
       job.stream->write(out.text.data(), static_cast<std::streamsize>(out.text.size()));

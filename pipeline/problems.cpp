@@ -46,19 +46,69 @@ std::string with_problem_keys(std::string m) {
   return m;
 }
 
+namespace {
+
+// The problem's values, each checked by the layer that owns its rule; the first refusal, or none.
+Error<Failure> convert(const io::ProblemRecord& rec, BatchProblem& p) {
+  auto refuse = [&](const std::string& key, const std::string& reason) {
+    const io::ProblemValue* v = rec.option(key);
+    return Error<Failure>{Failure::bad_input, key,
+                          (v && v->from_defaults ? "defaults." : "") + key + ": " + with_problem_keys(reason)};
+  };
+  problems::OptimizeOptions& oo = p.optimize_options;
+  for (const auto& [key, v] : rec.options) {
+    const double x = v.number;
+    if (key == "t_cross") p.request.t_cross = x;
+    else if (key == "duration") p.request.duration = x;
+    else if (key == "vanish") p.request.vanish = static_cast<int>(x);
+    else if (key == "degree") p.request.degree = static_cast<int>(x);
+    else if (key == "rest_acceleration") p.request.rest_acceleration = x != 0;
+    else if (key == "snap") p.plan_options.snap = x != 0;
+    else if (key == "locus_tolerance") p.plan_options.locus_tolerance = x;
+    else if (key == "rate") p.rate = x;
+    else if (key == "torque_limit") oo.torque_limit = x;
+    else if (key == "free_ts") oo.free_ts = x != 0;
+    else if (key == "max_iter") oo.max_iter = static_cast<int>(x);
+    else if (key == "criterion") {
+      const std::optional<Criterion> c = parse_criterion(v.text);
+      if (!c) return refuse(key, "expected wp-zero or reciprocal, got '" + v.text + "'");
+      p.request.criterion = *c;
+    } else if (key == "optimize") {
+      const std::optional<problems::Objective> o = problems::parse_objective(v.text);
+      if (!o) return refuse(key, "expected torque, peak or time, got '" + v.text + "'");
+      oo.objective = *o;
+      p.optimize = true;
+    } else if (key == "solver") {
+      const std::optional<problems::Solver> s = problems::parse_solver(v.text);
+      if (!s) return refuse(key, "expected ipopt or nlopt, got '" + v.text + "'");
+      oo.solver = *s;
+    }
+  }
+  oo.degree = p.request.degree;
+  oo.singular_auto = p.singular_auto;
+  if (rec.option("rate") && !(p.rate > 0)) {  // 0 would mean "the robot's rate" to the job
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", p.rate);
+    return refuse("rate", buf);
+  }
+  Job job;
+  job.rate = p.rate;
+  if (Result<void, Failure> e = validate(job); !e.ok()) return refuse(problem_key_of(e.error.field), e.error.message);
+  if (Result<void, PlanFailure> e = validate(p.request, p.plan_options); !e.ok())
+    return refuse(problem_key_of(e.error.field), e.error.message);
+  if (Result<void, problems::OptimizeFailure> e = validate(oo); !e.ok())
+    return refuse(problem_key_of(e.error.field), e.error.message);
+  return {};
+}
+
+}  // namespace
+
 Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string& path) {
   Result<std::vector<io::ProblemRecord>, io::IoFailure> recs = io::read_problem_file(path);
   if (!recs.ok()) return Loaded::failure(recs.error);
   std::vector<BatchProblem> out;
   out.reserve(recs.value.size());
   for (const io::ProblemRecord& rec : recs.value) {
-    // "<path>:<line>: <where>: <reason>" for the value of `key` (or the problem when not written).
-    auto refuse = [&](const std::string& key, const std::string& reason) {
-      const io::ProblemValue* v = rec.option(key);
-      return Loaded::failure(io::IoFailure::invalid, key,
-                             path + ":" + std::to_string(v ? v->line : rec.line) + ": " + rec.where(key) + ": " +
-                                 with_problem_keys(reason));
-    };
     BatchProblem p;
     p.id = rec.id;
     p.line = rec.line;
@@ -66,48 +116,7 @@ Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string
     p.request.end = rec.end;
     p.singular_auto = rec.singular_auto;
     if (!rec.singular_auto) p.request.singular = rec.singular;
-    problems::OptimizeOptions& oo = p.optimize_options;
-    for (const auto& [key, v] : rec.options) {
-      const double x = v.number;
-      if (key == "t_cross") p.request.t_cross = x;
-      else if (key == "duration") p.request.duration = x;
-      else if (key == "vanish") p.request.vanish = static_cast<int>(x);
-      else if (key == "degree") p.request.degree = static_cast<int>(x);
-      else if (key == "rest_acceleration") p.request.rest_acceleration = x != 0;
-      else if (key == "snap") p.plan_options.snap = x != 0;
-      else if (key == "locus_tolerance") p.plan_options.locus_tolerance = x;
-      else if (key == "rate") p.rate = x;
-      else if (key == "torque_limit") oo.torque_limit = x;
-      else if (key == "free_ts") oo.free_ts = x != 0;
-      else if (key == "max_iter") oo.max_iter = static_cast<int>(x);
-      else if (key == "criterion") {
-        const std::optional<Criterion> c = parse_criterion(v.text);
-        if (!c) return refuse(key, "expected wp-zero or reciprocal, got '" + v.text + "'");
-        p.request.criterion = *c;
-      } else if (key == "optimize") {
-        const std::optional<problems::Objective> o = problems::parse_objective(v.text);
-        if (!o) return refuse(key, "expected torque, peak or time, got '" + v.text + "'");
-        oo.objective = *o;
-        p.optimize = true;
-      } else if (key == "solver") {
-        const std::optional<problems::Solver> s = problems::parse_solver(v.text);
-        if (!s) return refuse(key, "expected ipopt or nlopt, got '" + v.text + "'");
-        oo.solver = *s;
-      }
-    }
-    oo.degree = p.request.degree;
-    oo.singular_auto = p.singular_auto;
-    if (rec.option("rate") && !(p.rate > 0 && p.rate <= 1e6)) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", p.rate);
-      return refuse("rate", buf);
-    }
-    if (Result<void, PlanFailure> e = validate(p.request); !e.ok())
-      return refuse(problem_key_of(e.error.field), e.error.message);
-    if (Result<void, PlanFailure> e = validate(p.plan_options); !e.ok())
-      return refuse(problem_key_of(e.error.field), e.error.message);
-    if (Result<void, problems::OptimizeFailure> e = validate(oo); !e.ok())
-      return refuse(problem_key_of(e.error.field), e.error.message);
+    p.refusal = convert(rec, p);
     out.push_back(std::move(p));
   }
   return Loaded::success(std::move(out));

@@ -23,7 +23,7 @@
 #include <string>
 
 #include <fivebar/model/dynamics.hpp>
-#include "planner/format.hpp"
+#include <fivebar/planner/format.hpp>
 
 namespace fivebar {
 
@@ -95,14 +95,24 @@ class PathChecker {
 
   Outcome run() {
     reach_and_clearance();
-    if (Error<PlanFailure> e = crossings(); !e.ok()) return failed(e);
-    if (first_bad_ >= 0) return failed(out_of_band());
-    if (ck_.crossings != 1) {
+    Error<PlanFailure> e = crossings();
+    if (e.ok() && first_bad_ >= 0) e = out_of_band();
+    if (e.ok() && ck_.crossings != 1) {
       ck_.violation = PathViolation::no_crossing;
-      return failed(fail(fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", t_cross())));
+      e = fail(fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", t_cross()));
+    }
+    if (!e.ok()) {
+      // With torque accounting the figures are still measured over the grid (up to where the path
+      // leaves the workspace), so that a refusal reports real peaks, not zeros.
+      if (opt_.torques) {
+        const PathViolation v = ck_.violation;
+        torques();
+        ck_.violation = v;
+      }
+      return failed(e);
     }
     if (opt_.torques) {
-      if (Error<PlanFailure> e = torques(); !e.ok()) return failed(e);
+      if (Error<PlanFailure> t = torques(); !t.ok()) return failed(t);
     } else {
       extremes();
     }
@@ -384,15 +394,29 @@ class PathChecker {
 
 }  // namespace
 
+bool valid_grid_rate(double hz) { return hz >= kMinGridRate && hz <= kMaxGridRate; }
+bool valid_grid_size(double hz, double duration) { return hz * duration <= kMaxGridPoints; }
+
 Result<PathCheck, PlanFailure> check_path(const Robot& robot, const Trajectory& trajectory,
                                           const PathCheckOptions& options) {
   using R = Result<PathCheck, PlanFailure>;
-  if (!(options.grid_rate >= 10000.0) || !(options.grid_rate <= 1e7))
+  const CrossingPolynomial& p = trajectory.poly;
+  const Crossing& c = trajectory.crossing;
+  if (!valid_grid_rate(options.grid_rate))
     return R::failure(PlanFailure::bad_input, "PathCheckOptions::grid_rate",
                       fmt("%g Hz", options.grid_rate) + " must be in [10 kHz, 10 MHz]");
-  if (!(trajectory.poly.tf > 0) || !(options.grid_rate * trajectory.poly.tf <= 1e9))  // the grid index is an int
+  if (!(p.tf > 0) || !std::isfinite(p.tf) || p.degree() < 0)
+    return R::failure(PlanFailure::bad_input, "Trajectory::poly", fmt("t_f = %g s must be a duration > 0", p.tf));
+  if (!valid_grid_size(options.grid_rate, p.tf))  // the grid index is an int
     return R::failure(PlanFailure::bad_input, "PathCheckOptions::grid_rate",
-                      fmt("%g Hz", options.grid_rate) + fmt(" over %g s is more than 1e9 grid points", trajectory.poly.tf));
+                      fmt("%g Hz", options.grid_rate) + fmt(" over %g s is more than 1e9 grid points", p.tf));
+  if (!(c.time > 0 && c.time < p.tf) || !(std::abs(c.time - p.ts) <= 1e-12 * p.tf))
+    return R::failure(PlanFailure::bad_input, "Trajectory::crossing",
+                      fmt("the crossing time %.17g s", c.time) + fmt(" must be the polynomial's t_s = %.17g s", p.ts) +
+                          fmt(", inside (0, %g s)", p.tf));
+  if (c.start_assembly != 1 && c.start_assembly != -1)
+    return R::failure(PlanFailure::bad_input, "Trajectory::crossing",
+                      "the start assembly mode " + std::to_string(c.start_assembly) + " must be +1 or -1");
   return PathChecker(robot, trajectory, options).run();
 }
 

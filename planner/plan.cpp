@@ -4,7 +4,7 @@
 #include <string>
 
 #include <fivebar/model/singularity.hpp>
-#include "planner/format.hpp"
+#include <fivebar/planner/format.hpp>
 
 namespace fivebar {
 namespace {
@@ -115,7 +115,7 @@ Result<void, PlanFailure> validate(const PlanRequest& rq) {
 }
 
 Result<void, PlanFailure> validate(const PlanOptions& po) {
-  if (!(po.grid_rate >= 10000.0) || !(po.grid_rate <= 1e7))
+  if (!valid_grid_rate(po.grid_rate))
     return Refusal::failure(PlanFailure::bad_input, "PlanOptions::grid_rate",
                             fmt("%g Hz", po.grid_rate) + " must be in [10 kHz, 10 MHz]");
   if (!(po.locus_tolerance > 0) || !std::isfinite(po.locus_tolerance))
@@ -124,13 +124,18 @@ Result<void, PlanFailure> validate(const PlanOptions& po) {
   return Refusal::success();
 }
 
+Result<void, PlanFailure> validate(const PlanRequest& rq, const PlanOptions& po) {
+  if (Refusal e = validate(rq); !e.ok()) return e;
+  if (Refusal e = validate(po); !e.ok()) return e;
+  if (!valid_grid_size(po.grid_rate, rq.duration))  // the grid index is an int
+    return Refusal::failure(PlanFailure::bad_input, "PlanOptions::grid_rate",
+                            fmt("%g Hz", po.grid_rate) + fmt(" over %g s is more than 1e9 grid points", rq.duration));
+  return Refusal::success();
+}
+
 Result<Plan, PlanFailure> plan(const Robot& robot, const PlanRequest& rq, const PlanOptions& po) {
   using R = Result<Plan, PlanFailure>;
-  if (Refusal e = validate(rq); !e.ok()) return R::failure(e.error);
-  if (Refusal e = validate(po); !e.ok()) return R::failure(e.error);
-  if (po.grid_rate * rq.duration > 1e9)  // the grid index is an int
-    return R::failure(PlanFailure::bad_input, "PlanOptions::grid_rate",
-                      fmt("%g Hz", po.grid_rate) + fmt(" over %g s is more than 1e9 grid points", rq.duration));
+  if (Refusal e = validate(rq, po); !e.ok()) return R::failure(e.error);
 
   Plan out;
   out.request = rq;

@@ -1,6 +1,6 @@
 #include "problems/crossing_problem.hpp"
 
-#include "planner/format.hpp"
+#include <fivebar/planner/format.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>

@@ -1,6 +1,6 @@
 #include <fivebar/problems/optimize.hpp>
 
-#include "planner/format.hpp"
+#include <fivebar/planner/format.hpp>
 #include "problems/crossing_problem.hpp"
 #include "problems/solvers.hpp"
 
@@ -187,6 +187,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
     }
     const Result<PathCheck, PlanFailure> checked = check_on_grid(robot, with_poly(start.trajectory, poly), limit,
                                                                  opt.validation_rate);
+    if (checked.error.kind == PlanFailure::bad_input) return Outcome::failure(rekind(checked.error, OptimizeFailure::bad_input));
     const PathCheck& chk = checked.value;
     sm.objective_final = measured(opt.objective, chk, poly);
     sm.peak_tau = chk.peak_tau.maxCoeff();
@@ -321,7 +322,7 @@ Result<void, OptimizeFailure> validate(const OptimizeOptions& opt) {
   if (opt.max_tighten < 0 || opt.max_tighten > 100)
     return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::max_tighten",
                       std::to_string(opt.max_tighten) + " must be in 0..100");
-  if (!(opt.validation_rate >= 10000.0) || !(opt.validation_rate <= 1e7))
+  if (!valid_grid_rate(opt.validation_rate))
     return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::validation_rate",
                       fmt("%g Hz", opt.validation_rate) + " must be in [10 kHz, 10 MHz]");
   if (!opt.ipopt_options.empty() && opt.solver != Solver::ipopt)
@@ -340,6 +341,11 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
   const double limit = opt.torque_limit.value_or(robot.control.torque_limit);
   if (!std::isfinite(limit) || !(limit > 0))
     return bad("OptimizeOptions::torque_limit", fmt("%g N·m must be a positive finite torque", limit));
+  if (Result<void, PlanFailure> v = validate(request, plan_options); !v.ok())
+    return Outcome::failure(rekind(v.error, OptimizeFailure::bad_input));
+  if (!valid_grid_size(opt.validation_rate, request.duration))
+    return bad("OptimizeOptions::validation_rate",
+               fmt("%g Hz", opt.validation_rate) + fmt(" over %g s is more than 1e9 grid points", request.duration));
   CrossingConditions cc;
   cc.vanish = request.vanish;
   cc.rest_acceleration = request.rest_acceleration;
@@ -458,7 +464,8 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
   if (opt.solver == Solver::ipopt) {
     // What Ipopt ran with: the exact Hessian (SolverOptions::exact_hessian), unless an
     // --ipopt-option set it, and every option the user passed, each key once.
-    std::vector<std::pair<std::string, std::string>> ipopt = {{"hessian_approximation", "exact"}};
+    std::vector<std::pair<std::string, std::string>> ipopt = {
+        {"hessian_approximation", SolverOptions{}.exact_hessian ? "exact" : "limited-memory"}};
     for (const auto& kv : opt.ipopt_options) {
       auto it = std::find_if(ipopt.begin(), ipopt.end(), [&](const auto& e) { return e.first == kv.first; });
       if (it != ipopt.end()) it->second = kv.second;

@@ -8,7 +8,7 @@
 
 namespace fivebar {
 namespace {
-constexpr int kMaxPerControl = 64;  // sensing periods per control period (validate checks it)
+constexpr int kMaxPerControl = kMaxSensingPerControl;  // sensing periods per control period (validate checks it)
 }  // namespace
 
 SimOptions sim_options(const Robot& robot, ControllerKind law) {
@@ -30,7 +30,7 @@ Result<void, SimError> validate(const SimOptions& o) {
     return std::string(buf);
   };
   const CtcOptions& l = o.law;
-  if (!(l.cond_threshold >= 1) || !std::isfinite(l.cond_threshold))
+  if (!(l.cond_threshold >= kMinCondThreshold) || !std::isfinite(l.cond_threshold))
     return bad("CtcOptions::cond_threshold", num(l.cond_threshold) + " must be a finite number >= 1");
   if (!(l.torque_limit > 0)) return bad("CtcOptions::torque_limit", num(l.torque_limit) + " N·m must be > 0 (+inf: no limit)");
   if (!(l.kp > 0) || !std::isfinite(l.kp)) return bad("CtcOptions::kp", num(l.kp) + " 1/s² must be a finite number > 0");
@@ -41,10 +41,9 @@ Result<void, SimError> validate(const SimOptions& o) {
     return bad("SimOptions::control_rate", num(o.control_rate) + " Hz must be a finite rate > 0");
   if (!(o.sensing_rate > 0) || !std::isfinite(o.sensing_rate))
     return bad("SimOptions::sensing_rate", num(o.sensing_rate) + " Hz must be a finite rate > 0");
-  const double ratio = o.sensing_rate / o.control_rate;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1 || ratio > kMaxPerControl)
-    return bad("SimOptions::sensing_rate", "sensing_rate / control_rate = " + num(ratio) +
-                                               " must be an integer in 1..64");
+  if (!rates_compatible(o.sensing_rate, o.control_rate))
+    return bad("SimOptions::sensing_rate", "sensing_rate / control_rate = " + num(o.sensing_rate / o.control_rate) +
+                                               " must be an integer in 1.." + std::to_string(kMaxSensingPerControl));
   if (o.substeps < 0 || o.substeps > 1000)
     return bad("SimOptions::substeps", std::to_string(o.substeps) + " must be in 1..1000 (0: auto)");
   if (!(o.plant_friction_smoothing >= 0) || !std::isfinite(o.plant_friction_smoothing))

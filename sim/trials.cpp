@@ -90,13 +90,19 @@ Interval wilson_interval(long k, long n, double z) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+Result<void, SimError> validate_trials(long trials, int jobs) {
+  using R = Result<void, SimError>;
+  if (trials < 1 || trials > kMaxTrials)
+    return R::failure(SimError::bad_option, "trials", std::to_string(trials) + " must be in 1..10^6");
+  if (jobs < 1) return R::failure(SimError::bad_option, "jobs", std::to_string(jobs) + " must be >= 1");
+  return R::success();
+}
+
 Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
                                            const SimOptions& options, long trials, std::uint64_t seed, int jobs) {
   using R = Result<TrialsSummary, SimError>;
   if (Result<void, SimError> v = validate(options); !v.ok()) return R::failure(v.error);
-  if (trials < 1 || trials > 1000000)
-    return R::failure(SimError::bad_option, "trials", std::to_string(trials) + " must be in 1..10^6");
-  if (jobs < 1) return R::failure(SimError::bad_option, "jobs", std::to_string(jobs) + " must be >= 1");
+  if (Result<void, SimError> v = validate_trials(trials, jobs); !v.ok()) return R::failure(v.error);
   const auto start = std::chrono::steady_clock::now();
   TrialsSummary s;
   s.trials = trials;

@@ -136,6 +136,9 @@ def check_include(layer, rel, is_public, target):
             broken.append("a public header may include only public headers <fivebar/...>")
         elif layer == "examples" and not target_public and what != "examples":
             broken.append("examples build against the installed package: public headers only")
+        elif (not target_public and what != layer and what in LAYERS
+              and layer not in ("apps", "examples")):
+            broken.append(f"a private header of {what} is {what}'s alone: make it public or move it")
         return broken
     if what in forbidden:
         broken.append(f"{LIB_LABEL[what]} is not allowed in {layer}"
@@ -211,7 +214,7 @@ def self_test():
         "io/text.cpp": '#include "io/text.hpp"\n#include <yaml-cpp/yaml.h>\n#include <fstream>\n',
         "problems/ipopt_adapter.cpp": '#include <coin/IpTNLP.hpp>\n#include <nlopt.hpp>\n'
                                       '#include "problems/solvers.hpp"\n',
-        "pipeline/run.cpp": '#include <fivebar/sim/sim.hpp>\n#include "io/text.hpp"\n',
+        "pipeline/run.cpp": '#include <fivebar/sim/sim.hpp>\n#include <fivebar/io/path.hpp>\n',
         "apps/main.cpp": '#include <CLI/CLI.hpp>\n#include "apps/cli.hpp"\n#include "io/text.hpp"\n',
         "examples/demo.cpp": '#include <fivebar/planner/plan.hpp>\n#include "demo_util.hpp"\n',
         "examples/demo_util.hpp": "#include <iostream>\n",
@@ -230,6 +233,7 @@ def self_test():
         "problems/solvers.hpp:2": ("#pragma once\n#include <coin/IpTNLP.hpp>\n", "Ipopt only in problems/*.cpp"),
         "examples/peek.cpp:1": ('#include "io/text.hpp"\n', "installed package"),
         "report/plan_file.cpp:1": ("#include <CLI/CLI.hpp>\n", "CLI11 is not allowed"),
+        "report/sim_files.cpp:1": ('#include "io/text.hpp"\n', "a private header of io is io's alone"),
         "include/fivebar/estimation/kf.hpp:1": ("\n", "not a layer"),
         "estimation/kf.cpp:1": ("\n", "not in the layer table"),
         "include/fivebar/trajectory/spline.hpp:1": ("\n", "no source directory"),

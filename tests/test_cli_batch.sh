@@ -54,6 +54,16 @@ check "mixed batch" 1 "2 ok, 1 failed" "$plan" --batch mixed.yaml --out-dir mixe
 ok "failure row names the problem-file key" 'grep -q "^paper,unreachable,\"start: (0.1, 0.34) is unreachable" mixed/summary.csv'
 ok "no file for the failure" '[ ! -e mixed/paper.csv ] && [ -e mixed/good.csv ] && [ -e mixed/snapped.csv ]'
 ok "verdict columns" 'grep -q "^good,ok,.*,validated,1,good.csv$" mixed/summary.csv'
+cat > refused.yaml <<'Y'
+problems:
+  - {id: good, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1]}
+  - {id: late, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], t_cross: 1.5}
+  - {id: fast, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], rate: 1e9}
+Y
+check "a refused value refuses its problem only" 1 "1 ok, 2 failed" "$plan" --batch refused.yaml --out-dir refused
+ok "refusal row" 'grep -q "^late,bad_input,t_cross: 1.5 s must lie strictly between 0 and the duration 1 s," refused/summary.csv'
+ok "rate refusal row" 'grep -q "^fast,bad_input,\"rate: 1e+09 Hz must be in (0, 1 MHz\]\"" refused/summary.csv || grep -q "^fast,bad_input,rate: 1e+09 Hz" refused/summary.csv'
+ok "no file for a refused problem" '[ ! -e refused/late.csv ] && [ -e refused/good.csv ]'
 
 # --- problems that ask for the optimiser ---
 cat > opt.yaml <<'Y'

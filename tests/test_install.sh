@@ -16,7 +16,8 @@ for f in include/fivebar/planner/plan.hpp include/fivebar/control/ctc.hpp includ
          share/fivebar-plan/scripts/fivebar_plot.py; do
   ok "installed $f" "[ -f '$prefix/$f' ]"
 done
-ok "no private header installed" "! find '$prefix/include' -name text.hpp -o -name format.hpp -o -name crossing_problem.hpp | grep -q ."
+ok "no private header installed" "! find '$prefix/include' -name text.hpp -o -name file_error.hpp -o -name yaml_read.hpp -o -name crossing_problem.hpp -o -name solvers.hpp | grep -q ."
+ok "fivebar-sim links no solver" "! ldd '$prefix/bin/fivebar-sim' | grep -qiE 'ipopt|nlopt|mumps'"
 ok "fivebar-plot-trajectory command" "[ -x '$prefix/bin/fivebar-plot-trajectory' ] && '$prefix/bin/fivebar-plot-trajectory' --help >/dev/null"
 
 # The examples as a consumer of the installed package.

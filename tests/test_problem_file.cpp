@@ -108,30 +108,54 @@ TEST(ProblemFile, ErrorsNameFileLineProblemAndReason) {
       {kDir + "duplicate_id.yaml", "duplicate_id.yaml:6: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
       {kDir + "unknown_key.yaml", "unknown_key.yaml:6: problems[0].speed: unknown key 'speed'"},
       {kDir + "bad_value.yaml", "bad_value.yaml:5: problem 'a'.end[1]: must be finite, got '.nan'"},
-      // A range rule of the planner (validate(PlanRequest)), at the line of the default that set it.
-      {kDir + "bad_default.yaml", "bad_default.yaml:2: defaults.vanish: 9 must be 0..6"},
+      // Types are io's, and a wrong type stops the file at its line.
+      {write_temp("int.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], vanish: 1.5}\n"),
+       "int.yaml:2: problem 'a'.vanish: expected an integer, got '1.5'"},
       {kDir + "bad_id.yaml", "bad_id.yaml:2: problem '../escape': id must be letters, digits"},
       {kDir + "duplicate_id.csv", "duplicate_id.csv:3: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
       {kDir + "bad_number.csv", "bad_number.csv:2: problem 'a': end_x: expected a finite number, got 'zero'"},
       {kDir + "unknown_column.csv", "unknown_column.csv:1: unknown column 'speed'"},
       {kDir + "missing.yaml", "missing.yaml: cannot open file"},
-      // Types are io's, values the planner's and the optimiser's.
-      {write_temp("int.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], vanish: 1.5}\n"),
-       "int.yaml:2: problem 'a'.vanish: expected an integer, got '1.5'"},
-      {write_temp("late.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1],\n"
-                               "     t_cross: 1.5}\n"),
-       "late.yaml:3: problem 'a'.t_cross: 1.5 s must lie strictly between 0 and the duration 1 s"},
-      {write_temp("deg.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], degree: 5}\n"),
-       "deg.yaml:2: problem 'a'.degree: 5 must be in 8..15 (at least the 8 conditions per axis)"},
-      {write_temp("crit.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], criterion: w}\n"),
-       "crit.yaml:2: problem 'a'.criterion: expected wp-zero or reciprocal, got 'w'"},
-      {write_temp("lim.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], torque_limit: -3}\n"),
-       "lim.yaml:2: problem 'a'.torque_limit: -3 N·m must be a positive finite torque"},
-      {write_temp("rate.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,rate\na,0.1,0.3,0.05,0.2,0,0.1,0\n"),
-       "rate.csv:2: problem 'a'.rate: 0 Hz must be in (0, 1 MHz]"},
   };
   for (const Case& c : cases) {
     const std::string e = error_of(c.path);
     EXPECT_NE(e.find(c.want), std::string::npos) << c.path << ": " << e;
   }
+}
+
+// A value that the planner, the optimiser or the job refuses refuses its problem alone: the batch
+// writes its bad_input row and runs the others (README "Problem files").
+TEST(ProblemFile, RefusedValuesRefuseTheirProblemOnly) {
+  struct Case {
+    std::string text;  // the problem's own options
+    const char* key;
+    const char* message;
+  } cases[] = {
+      {"t_cross: 1.5", "t_cross", "t_cross: 1.5 s must lie strictly between 0 and the duration 1 s"},
+      {"degree: 5", "degree", "degree: 5 must be in 8..15 (at least the 8 conditions per axis)"},
+      {"criterion: w", "criterion", "criterion: expected wp-zero or reciprocal, got 'w'"},
+      {"torque_limit: -3", "torque_limit", "torque_limit: -3 N·m must be a positive finite torque"},
+      {"rate: 0", "rate", "rate: 0 Hz must be in (0, 1 MHz]"},
+      {"rate: 1e9", "rate", "rate: 1e+09 Hz must be in (0, 1 MHz]"},
+      {"duration: 4000", "duration", "duration: 4000 s must be a time in (0, 3600] s"},
+      {"locus_tolerance: 0", "locus_tolerance", "locus_tolerance: 0 m must be > 0"},
+      {"max_iter: 0", "max_iter", "max_iter: 0 must be in 1..100000"},
+  };
+  std::string yaml = "problems:\n  - {id: good, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1]}\n";
+  for (size_t i = 0; i < std::size(cases); ++i)
+    yaml += "  - {id: p" + std::to_string(i) + ", start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], " +
+            cases[i].text + "}\n";
+  const std::vector<BatchProblem> p = load(write_temp("refused.yaml", yaml));
+  ASSERT_EQ(p.size(), std::size(cases) + 1);
+  EXPECT_TRUE(p[0].refusal.ok());
+  for (size_t i = 0; i < std::size(cases); ++i) {
+    const Error<Failure>& e = p[i + 1].refusal;
+    EXPECT_EQ(e.kind, Failure::bad_input) << cases[i].text;
+    EXPECT_EQ(e.field, cases[i].key);
+    EXPECT_EQ(e.message, cases[i].message);
+  }
+  // A file-wide default is named as such, on every problem that takes it.
+  const std::vector<BatchProblem> d = load(kDir + "bad_default.yaml");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].refusal.message, "defaults.vanish: 9 must be 0..6");
 }

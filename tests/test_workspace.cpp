@@ -242,7 +242,10 @@ TEST(Workspace, RejectsBadOptions) {
   EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.kind, WorkspaceFailure::bad_input);
   o.resolution = std::nan("");
   EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.field, "WorkspaceOptions::resolution");
-  o.resolution = 1e-6;  // 4e11 cells
+  o.resolution = 1e-6;  // below the range
+  EXPECT_NE(analyze_workspace(g, WorkingMode{}, o).error.message.find("1e-06 m must be in [1e-5, 0.1]"), std::string::npos);
+  EXPECT_EQ(validate(o).error.field, "WorkspaceOptions::resolution");  // the same rule, before any grid
+  o.resolution = 1e-5;  // in range, but 6e9 cells
   EXPECT_NE(analyze_workspace(g, WorkingMode{}, o).error.message.find("limit"), std::string::npos);
   o = WorkspaceOptions{};
   o.refine = 0;

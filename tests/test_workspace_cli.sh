@@ -21,7 +21,7 @@ check "yaml only" 2 "-o: 'w.csv': the workspace analysis is written as YAML" "$b
 no_file "yaml only" w.csv
 check "plan option" 2 "--start: does not apply to --workspace" "$bin" --workspace --start 0.1,0.3 -o w.yaml
 no_file "plan option" w.yaml
-check "resolution" 2 "--resolution: 0.000000 m must be in [1e-5, 0.1]" "$bin" --workspace --resolution 0 -o w.yaml
+check "resolution" 2 "--resolution: 0 m must be in [1e-5, 0.1]" "$bin" --workspace --resolution 0 -o w.yaml
 check "refine" 2 "--refine: 100 must be in 1..64" "$bin" --workspace --refine 100 -o w.yaml
 no_file "refine" w.yaml
 check "curves ext" 2 "--curves: 'c.txt': expected a .csv file" "$bin" --workspace --curves c.txt

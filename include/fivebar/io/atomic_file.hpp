@@ -3,6 +3,8 @@
 #pragma once
 
 #include <functional>
+#include <optional>
+#include <string_view>
 #include <ostream>
 #include <string>
 
@@ -26,6 +28,12 @@ inline const char* to_string(WriteFailure f) {
     case WriteFailure::rename_failed: return "rename_failed";
   }
   return "?";
+}
+inline std::optional<WriteFailure> parse_write_failure(std::string_view s) {
+  for (WriteFailure f : {WriteFailure::ok, WriteFailure::cannot_create, WriteFailure::write_failed,
+                         WriteFailure::sync_failed, WriteFailure::rename_failed})
+    if (s == to_string(f)) return f;
+  return std::nullopt;
 }
 
 // Writes `path` through `writer`. On any failure no temporary is left behind and an existing file

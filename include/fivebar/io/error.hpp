@@ -3,6 +3,9 @@
 // is the key or column at fault, when there is one.
 #pragma once
 
+#include <optional>
+#include <string_view>
+
 namespace fivebar::io {
 
 enum class IoFailure {
@@ -19,6 +22,11 @@ inline const char* to_string(IoFailure f) {
     case IoFailure::invalid: return "invalid";
   }
   return "?";
+}
+inline std::optional<IoFailure> parse_io_failure(std::string_view s) {
+  for (IoFailure f : {IoFailure::ok, IoFailure::cannot_open, IoFailure::syntax_error, IoFailure::invalid})
+    if (s == to_string(f)) return f;
+  return std::nullopt;
 }
 
 }  // namespace fivebar::io

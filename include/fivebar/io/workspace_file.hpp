@@ -31,7 +31,7 @@ struct WorkspaceMeta {
 
 // YAML document: format: fivebar-workspace, version, robot, options, reachable, largest_aspect,
 // crossing (aspects, area, gain), aspects, links, type2, type1, map (run-length encoded labels).
-// Numbers in the shortest form that reads back to the same double.
+// Numbers in the shortest form that reads back to the same double. An emitter error sets os's badbit.
 void write_workspace_yaml(std::ostream& os, const WorkspaceMeta& meta, const Workspace& ws);
 
 }  // namespace fivebar::io

@@ -34,6 +34,7 @@ enum class Reach {
   too_far,    // |C - pivot| > proximal + distal
   too_close,  // |C - pivot| < |proximal - distal|
 };
+inline const char* to_string(Reach r) { return r == Reach::ok ? "ok" : r == Reach::too_far ? "too_far" : "too_close"; }
 
 // Inverse kinematics. On failure `leg` (1 or 2) names the first leg that cannot reach and
 // `violation` says by how much (m, > 0). On success `margin` is the smallest distance (m) by which
@@ -99,6 +100,15 @@ double cond_b(const Geometry& g, const Pose& p);
 Vec2 null_direction(const Mat2& a);
 
 enum class Singularity { none, type1, type2, type3 };
+inline const char* to_string(Singularity s) {
+  switch (s) {
+    case Singularity::none: return "none";
+    case Singularity::type1: return "type1";
+    case Singularity::type2: return "type2";
+    case Singularity::type3: return "type3";
+  }
+  return "?";
+}
 // Classification with thresholds on cond(B) and cond(A).
 Singularity classify(const Geometry& g, const Pose& p, double max_cond_a, double max_cond_b);
 

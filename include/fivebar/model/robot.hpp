@@ -2,6 +2,7 @@
 // controller defaults. Per-evaluation data lives elsewhere (kinematics.hpp, dynamics.hpp).
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -62,6 +63,17 @@ struct ControlParams {
   double max_cond_b = 10.0;         // Type 1 clearance: cond(B) must stay below this
   double coulomb_smoothing = 0.05;  // rad/s: sign(qd) is replaced by tanh(qd / this)
 };
+
+// Rules of ControlParams shared by the robot-file reader and the simulator's options (one place):
+// cond(A) ≥ 1 for every matrix, so a threshold below 1 would mean "always the reduced model"; the
+// sensing rate is an integer multiple, 1..64, of the control rate (the simulator's oversampling).
+inline constexpr double kMinCondThreshold = 1.0;
+inline constexpr int kMaxSensingPerControl = 64;
+inline bool rates_compatible(double sensing_rate, double control_rate) {
+  const double ratio = sensing_rate / control_rate;
+  const double k = static_cast<double>(static_cast<long long>(ratio + 0.5));
+  return ratio >= 1 - 1e-9 && ratio <= kMaxSensingPerControl + 1e-9 && std::abs(ratio - k) <= 1e-9 * k;
+}
 
 struct Robot {
   std::string name;

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include <fivebar/model/result.hpp>
@@ -14,9 +16,14 @@ namespace fivebar {
 
 enum class WorkspaceFailure { ok, bad_input };
 inline const char* to_string(WorkspaceFailure f) { return f == WorkspaceFailure::ok ? "ok" : "bad_input"; }
+inline std::optional<WorkspaceFailure> parse_workspace_failure(std::string_view s) {
+  if (s == "ok") return WorkspaceFailure::ok;
+  if (s == "bad_input") return WorkspaceFailure::bad_input;
+  return std::nullopt;
+}
 
 struct WorkspaceOptions {
-  double resolution = 1e-3;  // m, side of a grid cell (default 1 mm)
+  double resolution = 1e-3;  // m, side of a grid cell (default 1 mm), in [1e-5, 0.1]
   int refine = 8;            // cells on a region boundary are resampled with refine × refine points
   double max_cond_b = ControlParams{}.max_cond_b;  // Type 1 clearance: a locus point is crossable where
                              // cond(B) ≤ this (the planner's own check), and the
@@ -104,8 +111,10 @@ struct Workspace {
   AspectMap map;
 };
 
-// The analysis of `mode` on a grid covering the reachable set. Returns bad_input for a
-// non-positive or non-finite resolution, a refine outside 1..64, or a grid above 5e7 cells.
+// The range rules of the options (kind bad_input, field "WorkspaceOptions::resolution", ...).
+Result<void, WorkspaceFailure> validate(const WorkspaceOptions& options);
+// The analysis of `mode` on a grid covering the reachable set. Returns bad_input for options that
+// validate() refuses, or a grid above 5e7 cells.
 Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt = {});
 
 }  // namespace fivebar

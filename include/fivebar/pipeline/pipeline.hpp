@@ -35,6 +35,8 @@ enum class Failure {
 const char* to_string(Failure f);
 std::optional<Failure> parse_failure(std::string_view s);
 
+inline constexpr double kMaxRate = 1e6;  // Hz, the highest output sample rate
+
 struct Job {
   PlanRequest request;
   PlanOptions plan_options;

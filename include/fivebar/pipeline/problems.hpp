@@ -9,6 +9,7 @@
 #include <fivebar/io/error.hpp>
 #include <fivebar/io/problem_file.hpp>
 #include <fivebar/model/result.hpp>
+#include <fivebar/pipeline/pipeline.hpp>
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/problems/optimize.hpp>
 
@@ -23,10 +24,15 @@ struct BatchProblem {
   double rate = 0.0;           // output rate (Hz); 0: the robot's control rate
   bool optimize = false;       // "optimize: <objective>" given
   problems::OptimizeOptions optimize_options;  // objective, solver, torque_limit, free_ts, max_iter
+  // A value of this problem that the planner's, the optimiser's or the job's validate() refuses
+  // (or an unknown name): the batch reports it as the problem's bad_input row and goes on. The
+  // field is the problem-file key; the message names it ("t_cross: 1.5 s must lie strictly between
+  // 0 and the duration 1 s", "defaults.vanish: 9 must be 0..6" for a file-wide default).
+  Error<Failure> refusal;
 };
 
-// Reads and checks a problem file. Failures are io's (syntax, keys, types) or IoFailure::invalid
-// for a value the planner or the optimiser refuses: "<path>:<line>: problem 'p1'.vanish: 9 must be 0..6".
+// Reads a problem file and checks every problem. Fails only on the file's format (io's syntax,
+// keys, types, ids); a refused value refuses its problem alone (BatchProblem::refusal).
 Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string& path);
 
 // The problem-file records of problems (id, poses, t_cross, duration), for --generate.

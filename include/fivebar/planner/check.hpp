@@ -16,8 +16,14 @@
 
 namespace fivebar {
 
+// The grid's bounds, for every option that sets it (PlanOptions, OptimizeOptions, PathCheckOptions).
+inline constexpr double kMinGridRate = 1e4, kMaxGridRate = 1e7;  // Hz
+inline constexpr double kMaxGridPoints = 1e9;                    // over the duration (an int index)
+bool valid_grid_rate(double hz);
+bool valid_grid_size(double hz, double duration);
+
 struct PathCheckOptions {
-  double grid_rate = 10000.0;  // Hz, in [10 kHz, 10 MHz]
+  double grid_rate = kMinGridRate;  // Hz, in [10 kHz, 10 MHz]
   // Also evaluate sample_at's feedforward torque at every grid point: its peak, ∫‖τ‖² dt and the
   // check against torque_limit. Every point is then evaluated, and the workspace margin and
   // cond(B) extremes are read from those evaluations instead of being bounded between nodes.
@@ -49,7 +55,8 @@ inline const char* to_string(PathViolation v) {
 }
 std::optional<PathViolation> parse_path_violation(std::string_view s);
 
-// What the check measured (on failure: up to the violation).
+// What the check measured. On a refusal: the grid up to the violation; with torques, the torque
+// figures and the extremes of the whole grid (up to where the path leaves the workspace).
 struct PathCheck {
   PathViolation violation = PathViolation::none;
   int crossings = 0;            // sign changes of det A
@@ -65,8 +72,9 @@ struct PathCheck {
 };
 
 // Checks `trajectory` (its mode, its crossing time and start assembly sign) for `robot`. The
-// failure kind is PlanFailure::validation_failed (bad_input for bad options), with field
-// "trajectory" and the message; value.violation says which check failed.
+// failure kind is PlanFailure::validation_failed with field "trajectory", the message and
+// value.violation saying which check failed; bad_input for bad options, or for a trajectory whose
+// crossing time is not its polynomial's t_s or whose start assembly sign is not ±1.
 Result<PathCheck, PlanFailure> check_path(const Robot& robot, const Trajectory& trajectory,
                                           const PathCheckOptions& options = {});
 

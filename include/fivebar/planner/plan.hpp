@@ -26,7 +26,7 @@ struct PlanRequest {
 struct PlanOptions {
   bool snap = false;              // move an off-locus singular point to the nearest locus point
   double locus_tolerance = 1e-6;  // m, largest accepted distance of the singular point to the locus
-  double grid_rate = 10000.0;     // Hz, the path checker's grid (≥ 10 kHz, independent of output)
+  double grid_rate = kMinGridRate;  // Hz, the path checker's grid (≥ 10 kHz, independent of output)
 };
 
 struct Plan {
@@ -42,6 +42,8 @@ struct Plan {
 // locus_tolerance > 0, grid_rate in [10 kHz, 10 MHz]. Kind bad_input, field "PlanRequest::vanish" etc.
 Result<void, PlanFailure> validate(const PlanRequest& request);
 Result<void, PlanFailure> validate(const PlanOptions& options);
+// Both, and the rule that joins them: at most 1e9 grid points over the duration.
+Result<void, PlanFailure> validate(const PlanRequest& request, const PlanOptions& options);
 
 // Validates the request and options, checks the poses against the robot (reachable, on the locus,
 // opposite assembly modes), solves the polynomials and runs the path checker. When the path

@@ -43,6 +43,11 @@ enum class OptimizeFailure {
 inline const char* to_string(OptimizeFailure f) {
   return f == OptimizeFailure::ok ? "ok" : f == OptimizeFailure::bad_input ? "bad_input" : "solver_failed";
 }
+inline std::optional<OptimizeFailure> parse_optimize_failure(std::string_view s) {
+  for (OptimizeFailure f : {OptimizeFailure::ok, OptimizeFailure::bad_input, OptimizeFailure::solver_failed})
+    if (s == to_string(f)) return f;
+  return std::nullopt;
+}
 
 // Ceres-style options; every field has a documented default.
 struct OptimizeOptions {
@@ -56,7 +61,7 @@ struct OptimizeOptions {
   double tol = 1e-6;           // solver tolerance (on the objective scaled to 1 at the start), (0, 1)
   int grid_intervals = 200;    // optimisation grid (constraints and quadrature) over [0, t_f], 10..5000
   int max_tighten = 4;         // re-solves with tightened grid limits
-  double validation_rate = 10000.0;  // Hz, the path checker's grid for the result
+  double validation_rate = kMinGridRate;  // Hz, the path checker's grid for the result
   std::vector<std::pair<std::string, std::string>> ipopt_options;  // NAME, VALUE; solver ipopt only
 };
 // The range rules of the options alone (kind bad_input, field "OptimizeOptions::max_iter", ...).

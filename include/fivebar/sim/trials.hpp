@@ -19,6 +19,9 @@ struct PlantSpec {
   DynamicParams factors{1, 1, 1, 1, 1, 1, 1};  // scaled: multiplies each nominal parameter
   std::string text = "nominal";                // as given
 };
+inline const char* to_string(PlantSpec::Kind k) {
+  return k == PlantSpec::Kind::nominal ? "nominal" : k == PlantSpec::Kind::scaled ? "scaled" : "sampled";
+}
 // "nominal", "sampled", or "scaled:NAME=F,..." with NAME in m3, zz1, zz2, fs1, fs2, fv1, fv2 and
 // zz, fs, fv for both joints; F a finite factor > 0. Errors (bad_option, field "PlantSpec") name
 // the entry and why.
@@ -45,6 +48,10 @@ struct TrialsSummary {
   std::vector<Geometry> plant_geometry;
   double seconds = 0;              // wall time
 };
+// The bounds of a Monte Carlo: 1..10^6 trials on jobs ≥ 1 threads (fields "trials", "jobs").
+inline constexpr long kMaxTrials = 1000000;
+Result<void, SimError> validate_trials(long trials, int jobs);
+
 // Runs `trials` (1..10^6) replays on plants make_plant(model, spec, seed, i), i = 0..trials-1, on
 // `jobs` threads (≥ 1). Results are identical for any `jobs`. Refused (bad_option) for options that
 // validate() refuses or counts out of range.

@@ -1,5 +1,5 @@
-// Number, point and reach formatting for the messages of the planner and the optimiser (private to
-// the build tree).
+// Number, point and reach formatting of the messages of the planner and of the layers above it
+// (the optimiser): one wording for "unreachable by how much", "(x, y)" and numbers.
 #pragma once
 
 #include <cmath>

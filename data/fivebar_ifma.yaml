@@ -1,6 +1,6 @@
 # IFMA five-bar prototype (Briot et al., "Design of a Controller for Enlarging Parallel Robots
 # Workspace through Type 2 Singularity Crossing"). SI units throughout.
-# Frame (../shared/NOTES.md): origin midway between the actuated joints A = (-a/2, 0) and
+# Frame (README "Conventions"): origin midway between the actuated joints A = (-a/2, 0) and
 # E = (a/2, 0), x along AE, y up; q1 (at A) and q2 (at E) from +x, counter-clockwise positive.
 name: IFMA five-bar
 
@@ -15,8 +15,9 @@ geometry:
 # Inverse-kinematics branch: elbows-out ("+-": B left of A->C, D right of E->C), elbows-in ("-+"), "++", "--".
 working_mode: elbows-out
 
-# Identified dynamic model, eq. 19 (typos corrected, NOTES.md). The paper's "±" is taken as one
-# standard deviation. fv1's ±0.018 is the published value; it is probably a typo for ±0.18.
+# Identified dynamic model, eq. 19 (typos corrected: README "Where the physics and the paper
+# disagree"). The paper's "±" is taken as one standard deviation. fv1's ±0.018 is the published
+# value; it is probably a typo for ±0.18.
 dynamics:
   m3:  {value: 0.40,    uncertainty: 0.02}      # kg, equivalent mass at C
   zz1: {value: 1.83e-2, uncertainty: 6.97e-4}   # kg·m²

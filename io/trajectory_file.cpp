@@ -96,10 +96,15 @@ class Reporter {
  public:
   explicit Reporter(std::string path) : path_(std::move(path)) {}
   // "<path>:<line>: <reason>"; line <= 0 leaves ":<line>" out.
-  [[noreturn]] void fail(int line, const std::string& reason, IoFailure kind = IoFailure::invalid) const {
+  [[noreturn]] void fail(int line, const std::string& reason, IoFailure kind = IoFailure::invalid,
+                          const std::string& key = "") const {
     std::string msg = path_;
     if (line > 0) msg += ":" + std::to_string(line);
-    throw FileError(kind, "", msg + ": " + reason);
+    throw FileError(kind, key, msg + ": " + reason);
+  }
+  // The same for the value of a column or a key (the failure's field).
+  [[noreturn]] void fail_at(int line, const std::string& key, const std::string& reason) const {
+    fail(line, reason, IoFailure::invalid, key);
   }
   [[noreturn]] void fail(const YAML::Node& at, const std::string& reason) const {
     fail(line_of(at), reason);
@@ -170,17 +175,17 @@ void fill_row(const Layout& l, const std::vector<std::string_view>& f, const Rep
     const std::string col = where + "column '" + kNames[c] + "': ";
     double v = 0.0;
     const Parse p = parse_number(text, v);
-    if (p == Parse::out_of_range) r.fail(line, col + "number out of range, got " + show(text));
-    if (p == Parse::bad) r.fail(line, col + "expected a number, got " + show(text));
+    if (p == Parse::out_of_range) r.fail_at(line, kNames[c], col + "number out of range, got " + show(text));
+    if (p == Parse::bad) r.fail_at(line, kNames[c], col + "expected a number, got " + show(text));
     if (c == kModel) {
-      if (v != 1.0 && v != 2.0) r.fail(line, col + "must be 1 (full model) or 2 (reduced model), got " + show(text));
+      if (v != 1.0 && v != 2.0) r.fail_at(line, kNames[c], col + "must be 1 (full model) or 2 (reduced model), got " + show(text));
       s.model = static_cast<int>(v);
     } else if (c == kCondA) {
       // cond(A) is +inf where A is exactly singular.
-      if (std::isnan(v) || v < 0.0) r.fail(line, col + "must be a number >= 0 or inf, got " + show(text));
+      if (std::isnan(v) || v < 0.0) r.fail_at(line, kNames[c], col + "must be a number >= 0 or inf, got " + show(text));
       s.cond_a = v;
     } else {
-      if (!std::isfinite(v)) r.fail(line, col + "must be finite, got " + show(text));
+      if (!std::isfinite(v)) r.fail_at(line, kNames[c], col + "must be finite, got " + show(text));
       *slot(s, c) = v;
     }
   }
@@ -362,18 +367,18 @@ class YamlReader {
   }
 
   double finite(const YAML::Node& n, const std::string& key) const {
-    if (!plain(n)) r_.fail(n, key + ": expected a number, got " + describe(n));
+    if (!plain(n)) r_.fail_at(Reporter::line_of(n), key, key + ": expected a number, got " + describe(n));
     double v = 0.0;
     const Parse p = parse_number(n.Scalar(), v);
-    if (p == Parse::out_of_range) r_.fail(n, key + ": number out of range, got " + describe(n));
-    if (p == Parse::bad) r_.fail(n, key + ": expected a number, got " + describe(n));
-    if (!std::isfinite(v)) r_.fail(n, key + ": must be finite, got " + describe(n));
+    if (p == Parse::out_of_range) r_.fail_at(Reporter::line_of(n), key, key + ": number out of range, got " + describe(n));
+    if (p == Parse::bad) r_.fail_at(Reporter::line_of(n), key, key + ": expected a number, got " + describe(n));
+    if (!std::isfinite(v)) r_.fail_at(Reporter::line_of(n), key, key + ": must be finite, got " + describe(n));
     return v;
   }
 
   int assembly(const YAML::Node& n, const std::string& key) const {
     const double v = finite(n, key);
-    if (v != -1.0 && v != 0.0 && v != 1.0) r_.fail(n, key + ": must be -1, 0 or 1, got " + describe(n));
+    if (v != -1.0 && v != 0.0 && v != 1.0) r_.fail_at(Reporter::line_of(n), key, key + ": must be -1, 0 or 1, got " + describe(n));
     return static_cast<int>(v);
   }
 

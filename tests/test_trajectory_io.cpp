@@ -666,3 +666,17 @@ TEST_F(TrajectoryIo, AtomicWriteOntoADirectoryThrowsAndCleansUp) {
 }
 
 }  // namespace
+
+// A refused value names its column or key as the failure's field too.
+TEST_F(TrajectoryIo, RefusalsNameTheColumnOrKey) {
+  write_text(path("nan.csv"), std::string(kRequired) + "\n0,0,0,0,0,0,0\n1,0,0,0,0,0,nan\n");
+  fivebar::Result<RecordedTrajectory, fivebar::io::IoFailure> r = fivebar::io::read_trajectory(path("nan.csv"));
+  EXPECT_EQ(r.error.kind, fivebar::io::IoFailure::invalid);
+  EXPECT_EQ(r.error.field, "ydd");
+  write_text(path("cross.yaml"), small_yaml() + "crossing:\n  time: 0.5\n  start_assembly: 2\n  end_assembly: 1\n");
+  r = fivebar::io::read_trajectory(path("cross.yaml"));
+  EXPECT_EQ(r.error.field, "crossing.start_assembly");
+  write_text(path("syntax.yaml"), "format: [\n");
+  EXPECT_EQ(fivebar::io::read_trajectory(path("syntax.yaml")).error.kind, fivebar::io::IoFailure::syntax_error);
+  EXPECT_EQ(fivebar::io::read_trajectory(path("none.csv")).error.kind, fivebar::io::IoFailure::cannot_open);
+}

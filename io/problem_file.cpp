@@ -256,7 +256,8 @@ Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::strin
     if (ext != ".yaml" && ext != ".yml")
       throw FileError(IoFailure::syntax_error, "", path + ": unknown extension '" + ext + "': expected .yaml, .yml or .csv");
     ProblemYaml reader(path);
-    const YAML::Node doc = reader.load_single_document("a problem file");
+    const YAML::Node doc = reader.load_single_document(
+        "a YAML problem file", kMaxYamlProblemFileBytes, " (about 100 000 problems; a CSV problem file has no limit)");
     try {
       return reader.load(doc);
     } catch (const YAML::Exception& e) {

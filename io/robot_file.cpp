@@ -172,7 +172,7 @@ class Loader : public YamlReader {
 Result<Robot, IoFailure> load_robot(const std::string& path) {
   return catching<Robot>([&] {
     Loader loader(path);
-    const YAML::Node doc = loader.load_single_document("a robot file");
+    const YAML::Node doc = loader.load_single_document("a robot file", kMaxRobotFileBytes);
     try {
       return loader.load(doc);
     } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway

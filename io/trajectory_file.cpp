@@ -4,6 +4,7 @@
 
 #include "io/file_error.hpp"
 #include "io/text.hpp"
+#include "io/yaml_read.hpp"
 #include "io/yaml_out_access.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -27,6 +28,9 @@ namespace fivebar::io {
 namespace {
 
 namespace fs = std::filesystem;
+
+// What yaml-cpp may hold of a trajectory YAML (its samples aside when they are in the plain form).
+constexpr size_t kMaxYamlBytes = 16u << 20;
 
 // ---------------------------------------------------------------------------------------------
 // Columns
@@ -261,9 +265,75 @@ RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
 // ---------------------------------------------------------------------------------------------
 // YAML
 
-class YamlReader {
+// The `samples:` block of a trajectory YAML read without yaml-cpp: one flow sequence of plain
+// numbers per line ("  - [0, 0.1, ...]"), as write_yaml writes it. yaml-cpp would hold every
+// value as a node (~30 bytes of memory per byte of file, 10 s for 30 MB); this reads the rows as
+// text, in bounded memory. Any line of another form leaves the block to yaml-cpp (`simple` false).
+struct SampleBlock {
+  bool simple = false;
+  size_t begin = 0, end = 0;  // byte range of the block's rows in the text
+  int header_line = 0;        // line of "samples:"
+  struct Row {
+    int line;
+    std::vector<std::string_view> fields;
+  };
+  std::vector<Row> rows;
+};
+
+SampleBlock find_sample_block(const std::string& text) {
+  SampleBlock b;
+  size_t pos = 0;
+  int lineno = 0;
+  auto next_line = [&](std::string_view& ln, size_t& start) {
+    if (pos >= text.size()) return false;
+    start = pos;
+    size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) nl = text.size();
+    ln = std::string_view(text.data() + pos, nl - pos);
+    if (!ln.empty() && ln.back() == '\r') ln.remove_suffix(1);
+    pos = nl + 1;
+    ++lineno;
+    return true;
+  };
+  std::string_view ln;
+  size_t start = 0;
+  while (next_line(ln, start)) {
+    if (ln.compare(0, 8, "samples:") != 0) continue;
+    const std::string_view after = trim(ln.substr(8));
+    if (!after.empty()) return b;  // an inline value or a comment: yaml-cpp's
+    b.header_line = lineno;
+    b.begin = pos;
+    break;
+  }
+  if (b.header_line == 0) return b;
+  b.end = b.begin;
+  while (next_line(ln, start)) {
+    const std::string_view t = trim(ln);
+    if (t.empty() || t[0] == '#') {
+      b.end = pos;
+      continue;
+    }
+    if (ln[0] != ' ' && ln[0] != '-') break;  // the next top-level key
+    // "- [a, b, ...]" with plain numbers and nothing after the ']'.
+    if (t.size() < 4 || t[0] != '-' || (t[1] != ' ' && t[1] != '\t')) return b;
+    std::string_view seq = trim(t.substr(1));
+    if (seq.size() < 2 || seq.front() != '[' || seq.back() != ']') return b;
+    seq = seq.substr(1, seq.size() - 2);
+    SampleBlock::Row row{lineno, split(seq)};
+    for (std::string_view& f : row.fields) {
+      f = trim(f);
+      if (f.empty() || f.find_first_of("[]{}\"'&*!|>%@`#:") != std::string_view::npos) return b;
+    }
+    b.rows.push_back(std::move(row));
+    b.end = pos;
+  }
+  b.simple = !b.rows.empty();
+  return b;
+}
+
+class TrajectoryYaml {
  public:
-  explicit YamlReader(const Reporter& r) : r_(r) {}
+  explicit TrajectoryYaml(const Reporter& r, const SampleBlock* block = nullptr) : r_(r), block_(block) {}
 
   RecordedTrajectory read(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) r_.fail(0, "file is empty");
@@ -287,8 +357,23 @@ class YamlReader {
     out.has_joint_columns = l.joints;
     out.has_torque_columns = l.torques;
 
-    // Samples.
+    // Samples: read as text when the block is in the plain form, else from yaml-cpp's nodes.
     const YAML::Node samples = require(root, "", "samples");
+    if (block_) {
+      out.samples.reserve(block_->rows.size());
+      for (size_t i = 0; i < block_->rows.size(); ++i) {
+        const SampleBlock::Row& row = block_->rows[i];
+        const std::string where = "samples[" + std::to_string(i) + "]: ";
+        if (static_cast<int>(row.fields.size()) != l.count)
+          r_.fail(row.line, where + "has " + std::to_string(row.fields.size()) + " values, expected " +
+                                std::to_string(l.count) + " (one per column)");
+        Sample s;
+        fill_row(l, row.fields, r_, row.line, where, s);
+        check_time(out.samples, s, r_, row.line, where);
+        out.samples.push_back(s);
+      }
+      check_count(out.samples, r_, block_->rows.front().line);
+    } else {
     if (!samples.IsSequence())
       r_.fail(samples, "samples: expected a sequence of rows, got " + describe(samples));
     std::vector<std::string> text;
@@ -315,6 +400,7 @@ class YamlReader {
       out.samples.push_back(s);
     }
     check_count(out.samples, r_, Reporter::line_of(samples));
+    }
 
     // Optional blocks: the working mode, and the exact trajectory with its crossing.
     if (const YAML::Node rb = optional_map(root, "robot"); rb.IsDefined() && rb["working_mode"].IsDefined()) {
@@ -415,21 +501,31 @@ class YamlReader {
   }
 
   const Reporter& r_;
+  const SampleBlock* block_;
 };
 
-RecordedTrajectory read_yaml(const std::string& text, const Reporter& r) {
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
-    r.fail(e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg + col, IoFailure::syntax_error);
+RecordedTrajectory read_yaml(const std::string& path, const std::string& text, const Reporter& r) {
+  // The sample rows in the plain form are read as text; yaml-cpp sees the rest, the block's lines
+  // blanked (so that every line keeps its number) and the key given an empty sequence.
+  const SampleBlock block = find_sample_block(text);
+  std::string header;
+  if (block.simple) {
+    header.reserve(text.size() - (block.end - block.begin) + 64);
+    header.append(text, 0, block.begin);
+    header.insert(header.size() - (header.size() >= 2 && header[header.size() - 2] == '\r' ? 2 : 1), " []");
+    for (size_t i = block.begin; i < block.end; ++i)
+      if (text[i] == '\n') header += '\n';
+    header.append(text, block.end, std::string::npos);
   }
-  if (docs.size() > 1)
-    r.fail(Reporter::line_of(docs[1]), "expected one YAML document, found " + std::to_string(docs.size()),
-           IoFailure::syntax_error);
+  const std::string& doc = block.simple ? header : text;
+  if (doc.size() > kMaxYamlBytes)
+    r.fail(0, "is " + size_text(static_cast<double>(text.size())) +
+                  ", too large for a trajectory YAML whose samples are not one flow sequence of plain numbers "
+                  "per line (write it as fivebar-plan does, or as CSV)",
+           IoFailure::invalid);
+  const YAML::Node root = load_one_document(path, doc);
   try {
-    return YamlReader(r).read(docs.empty() ? YAML::Node() : docs[0]);
+    return TrajectoryYaml(r, block.simple ? &block : nullptr).read(root);
   } catch (const YAML::Exception& e) {  // not expected; keep the path in the message anyway
     r.fail(e.mark.is_null() ? 0 : e.mark.line + 1, e.msg);
   }
@@ -539,7 +635,7 @@ Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path) {
     ss << in.rdbuf();
     if (in.bad()) r.fail(0, std::string("cannot read file: ") + std::strerror(errno), IoFailure::cannot_open);
     const std::string text = ss.str();
-    return *format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(text, r);
+    return *format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(path, text, r);
   });
 }
 

@@ -4,10 +4,13 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
+#include <string_view>
 
 namespace fivebar::io {
 
@@ -93,23 +96,85 @@ std::string YamlReader::string(const YAML::Node& n, const std::string& key) cons
   return n.Scalar();
 }
 
-YAML::Node YamlReader::load_single_document(const char* what) const {
+YAML::Node load_one_document(const std::string& path, const std::string& text) {
+  auto fail = [&](int line, const std::string& message) {
+    throw FileError(IoFailure::syntax_error, "", path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
+  };
+  // Documents by their markers: '---' at the start of a line opens one (the first may open with
+  // it too), '...' closes one; content after either starts another.
+  int documents = 0, second_line = 0, first_line = 0;
+  bool in_document = false, open_marker = false;
+  std::string first_text;
+  int lineno = 0;
+  for (size_t pos = 0; pos < text.size();) {
+    size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) nl = text.size();
+    std::string_view ln(text.data() + pos, nl - pos);
+    pos = nl + 1;
+    ++lineno;
+    if (!ln.empty() && ln.back() == '\r') ln.remove_suffix(1);
+    auto marker = [&](const char* m) {
+      return ln.size() >= 3 && ln.compare(0, 3, m) == 0 && (ln.size() == 3 || ln[3] == ' ' || ln[3] == '\t');
+    };
+    std::string_view rest = ln;
+    if (marker("---")) {
+      if (in_document) in_document = false;
+      open_marker = true;
+      rest = ln.substr(3);
+    } else if (marker("...")) {
+      in_document = false;
+      open_marker = false;
+      continue;
+    } else if (!in_document && !open_marker && !ln.empty() && ln[0] == '%') {
+      continue;  // a directive
+    }
+    size_t b = rest.find_first_not_of(" \t");
+    if (b == std::string_view::npos || rest[b] == '#') continue;  // blank or a comment
+    if (!in_document) {
+      ++documents;
+      if (documents == 1) first_line = lineno, first_text = std::string(rest.substr(b, 40));
+      if (documents == 2) second_line = lineno;
+      in_document = true;
+      open_marker = false;
+    }
+  }
+  if (documents > 1) fail(second_line, "expected one YAML document, found " + std::to_string(documents));
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
+    fail(e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg + col);
+  }
+  const bool null_word = first_text == "~" || first_text == "null" || first_text == "Null" || first_text == "NULL";
+  if (documents == 1 && (!root.IsDefined() || root.IsNull()) && !null_word)
+    fail(first_line, "YAML syntax error: no YAML document can start with '" + first_text + "'");
+  return root;
+}
+
+std::string size_text(double bytes) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, bytes >= 1 << 20 ? "%.1f MiB" : "%.0f KiB", bytes / (bytes >= 1 << 20 ? 1 << 20 : 1 << 10));
+  return buf;
+}
+
+YAML::Node YamlReader::load_single_document(const char* what, size_t max_bytes, const char* hint) const {
   const YAML::Mark none = YAML::Mark::null_mark();
   std::error_code ec;
   if (std::filesystem::is_directory(path_, ec))
     fail_at(none, "", std::string("is a directory, not ") + what, IoFailure::cannot_open);
-  std::ifstream in(path_);
+  // yaml-cpp holds the whole document as nodes, some 70 bytes for each byte of a problem file:
+  // refuse what would not fit, before reading it.
+  const auto size = std::filesystem::file_size(path_, ec);
+  if (!ec && size > max_bytes)
+    fail_at(none, "", "is " + size_text(static_cast<double>(size)) + ", more than the " +
+                          size_text(static_cast<double>(max_bytes)) + " " + what + " may be" + hint,
+            IoFailure::invalid);
+  std::ifstream in(path_, std::ios::binary);
   if (!in) fail_at(none, "", std::string("cannot open file: ") + std::strerror(errno), IoFailure::cannot_open);
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(in);
-  } catch (const YAML::Exception& e) {
-    const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
-    fail_at(e.mark, "", "YAML syntax error: " + e.msg + col, IoFailure::syntax_error);
-  }
-  if (docs.size() > 1)
-    fail_at(docs[1].Mark(), "", "expected one YAML document, found " + std::to_string(docs.size()), IoFailure::syntax_error);
-  return docs.empty() ? YAML::Node() : docs[0];
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_one_document(path_, ss.str());
 }
 
 }  // namespace fivebar::io

@@ -12,6 +12,16 @@
 
 namespace fivebar::io {
 
+// The single YAML document of `text` (read from `path`, for messages). yaml-cpp's LoadAll loops for
+// ever on some malformed input (a file holding only ',' is one), so the documents are counted from
+// their marker lines ('---', '...') and the first is loaded alone with YAML::Load, which cannot
+// loop; content that yaml-cpp reads as nothing is a syntax error, not an empty file. Throws
+// FileError (syntax_error) naming the path and the line.
+YAML::Node load_one_document(const std::string& path, const std::string& text);
+
+// "1.5 MiB", "12 KiB".
+std::string size_text(double bytes);
+
 // How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
 std::string describe(const YAML::Node& n);
 // YAML 1.2 spellings of infinity and NaN, optionally signed.
@@ -37,8 +47,9 @@ class YamlReader {
   double number(const YAML::Node& n, const std::string& key) const;
   // A non-empty scalar.
   std::string string(const YAML::Node& n, const std::string& key) const;
-  // The single document of the file (read from disk), or a failure naming the file.
-  YAML::Node load_single_document(const char* what) const;
+  // The single document of the file (read from disk, at most max_bytes), or a failure naming the
+  // file (`hint` is added to the size refusal).
+  YAML::Node load_single_document(const char* what, size_t max_bytes, const char* hint = "") const;
   const std::string& path() const { return path_; }
 
  private:

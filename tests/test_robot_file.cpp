@@ -271,6 +271,22 @@ INSTANTIATE_TEST_SUITE_P(Cases, RobotFileErrors, testing::ValuesIn(kErrorCases),
                            return n;
                          });
 
+TEST(RobotFile, MalformedAndOversizedFilesAreAnsweredAtOnce) {
+  // A lone ',' sends yaml-cpp's LoadAll into a loop that grows memory; the reader answers.
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/comma.yaml") << ",";
+  EXPECT_NE(load_error(dir + "/comma.yaml").find("comma.yaml:1: YAML syntax error: no YAML document can start with ','"),
+            std::string::npos);
+  EXPECT_EQ(fivebar::io::load_robot(dir + "/comma.yaml").error.kind, IoFailure::syntax_error);
+  // A robot file is a few kB: 2 MB of it is refused before parsing.
+  {
+    std::ofstream big(dir + "/big.yaml");
+    for (int i = 0; i < 80000; ++i) big << "# padding padding padding\n";
+  }
+  EXPECT_NE(load_error(dir + "/big.yaml").find("more than the 1.0 MiB a robot file may be"), std::string::npos)
+      << load_error(dir + "/big.yaml");
+}
+
 TEST(RobotFile, DirectoryIsNotARobotFile) {
   const std::string msg = load_error(FIVEBAR_TEST_DATA_DIR);
   EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;

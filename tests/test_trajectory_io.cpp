@@ -680,3 +680,27 @@ TEST_F(TrajectoryIo, RefusalsNameTheColumnOrKey) {
   EXPECT_EQ(fivebar::io::read_trajectory(path("syntax.yaml")).error.kind, fivebar::io::IoFailure::syntax_error);
   EXPECT_EQ(fivebar::io::read_trajectory(path("none.csv")).error.kind, fivebar::io::IoFailure::cannot_open);
 }
+
+// Sample rows in the plain form are read as text, the rest by yaml-cpp: both readings agree bit for
+// bit (a comment after `samples:` sends the same rows through yaml-cpp), and a lone ',' (which
+// sends yaml-cpp's LoadAll into a loop) is a syntax error.
+TEST_F(TrajectoryIo, PlainSampleRowsReadAsYamlCppReadsThem) {
+  const std::string y = yaml_text();
+  write_text(path("plain.yaml"), y);
+  std::string slow = y;
+  slow.replace(slow.find("\nsamples:\n"), 10, "\nsamples: # through yaml-cpp\n");
+  write_text(path("slow.yaml"), slow);
+  const RecordedTrajectory a = read_ok(path("plain.yaml")), b = read_ok(path("slow.yaml"));
+  expect_bit_exact(a.samples, b.samples);
+  expect_bit_exact(a.samples, samples_);
+  // An error in a plain row has the line yaml-cpp would give.
+  std::string bad = y;
+  const size_t row3 = bad.find("\n  - [", bad.find("\n  - [", bad.find("\nsamples:\n") + 1) + 1);
+  bad.insert(bad.find('[', row3) + 1, "x");
+  int line = 1;
+  for (size_t i = 0; i < row3 + 1; ++i) line += bad[i] == '\n';
+  EXPECT_TRUE(Contains(read_error_of("bad.yaml", bad), "bad.yaml:" + std::to_string(line) + ": samples[1]: column 't': expected a number"))
+      << read_error_of("bad.yaml", bad);
+  EXPECT_TRUE(Contains(read_error_of("comma.yaml", ","), "comma.yaml:1: YAML syntax error: no YAML document can start with ','"));
+  EXPECT_TRUE(Contains(read_error_of("two.yaml", small_yaml() + "---\nformat: x\n"), "two.yaml:8: expected one YAML document, found 2"));
+}

@@ -5,6 +5,7 @@
 // file, the line and the key.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -53,6 +54,10 @@ struct ProblemRecord {
   // How messages name the value of `key`: "defaults.vanish" or "problem 'p1'.vanish".
   std::string where(const std::string& key) const;
 };
+
+// yaml-cpp holds a YAML file as nodes, ~70 bytes a byte: a YAML problem file may be 16 MiB (about
+// 100 000 problems, ~1 GB while it loads); CSV problem files are read line by line, with no limit.
+inline constexpr size_t kMaxYamlProblemFileBytes = 16u << 20;
 
 // .yaml/.yml or .csv by extension, in any case. Strict: unknown keys or columns, wrong types, duplicate
 // ids are refused; the message reads "<path>:<line>: <where>: <reason>".

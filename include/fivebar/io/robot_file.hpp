@@ -2,6 +2,7 @@
 // validation, and lookup of the bundled data files.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include <fivebar/io/error.hpp>
@@ -9,6 +10,9 @@
 #include <fivebar/model/robot.hpp>
 
 namespace fivebar::io {
+
+// A robot file is a few kB; a larger one is refused before it is parsed.
+inline constexpr size_t kMaxRobotFileBytes = 1 << 20;
 
 // Loads and validates a robot file: every required key present, no unknown keys, numbers finite
 // and in range, a known working mode, a geometry that can close. The message reads

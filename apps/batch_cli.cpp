@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <filesystem>
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -14,6 +16,8 @@
 #include <fivebar/pipeline/batch.hpp>
 
 namespace fivebar::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -73,6 +77,12 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   if (!a.merge.empty()) {
     refuse_options_except(app, {"--merge", "--output", "--quiet"}, "--merge");
     const std::string out = out_path.empty() ? a.merge.front() + "/summary.csv" : out_path;
+    for (const std::string& d : a.merge) {  // never over one of its own shards or run records
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(d, ec))
+        if (e.path().filename().string().rfind("summary-", 0) == 0)
+          refuse_output_over_inputs(out_path.empty() ? "--merge" : "-o", out, {{"--merge shard", e.path().string()}});
+    }
     const Result<void, pipeline::Failure> m = pipeline::merge_summaries(a.merge, out);
     if (m.error.kind == pipeline::Failure::internal_error) throw std::runtime_error(m.error.message);  // exit 4
     if (!m.ok()) throw BadInput{m.error.kind == pipeline::Failure::write_failed ? "-o" : "--merge", m.error.message};
@@ -88,6 +98,7 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
     if (ext != ".yaml" && ext != ".yml" && ext != ".csv")
       throw BadInput{"-o", "'" + out_path + "': problem files are .yaml, .yml or .csv"};
     const Robot robot = load_robot_for(robot_path, mode_s);
+    refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}});
     const std::vector<pipeline::BatchProblem> probs = pipeline::generate_batch(robot, a.generate, a.seed, jobs_or_cores(a.jobs));
     const std::vector<io::ProblemRecord> records = pipeline::records_of(probs);
     std::ostringstream comment;
@@ -98,7 +109,8 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
       else io::write_problems_yaml(os, records, comment.str());
     };
     if (out_path.empty() || out_path == "-") {
-      write(std::cout);
+      if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, write); !w.ok())
+        throw BadInput{"-o", w.error.message};
     } else if (const Result<void, io::WriteFailure> w = io::write_file_atomic(out_path, write); !w.ok()) {
       throw BadInput{"-o", w.error.message};
     }
@@ -138,6 +150,13 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   const Robot robot = load_robot_for(robot_path, mode_s);
   const Result<std::vector<pipeline::BatchProblem>, io::IoFailure> problems = pipeline::load_problems(a.batch);
   if (!problems.ok()) throw BadInput{"--batch", problems.error.message};
+  // No output of the run (a trajectory, the summary) may be the problem file or the robot file.
+  const fs::path dir(o.out_dir);
+  refuse_output_over_inputs("--out-dir", (dir / pipeline::summary_name(o.shard, o.shards, o.sharded)).string(),
+                            {{"--batch", a.batch}, {"--robot", robot_path}});
+  for (const pipeline::BatchProblem& p : problems.value)
+    refuse_output_over_inputs("--out-dir", (dir / (p.id + (o.format == "yaml" ? ".yaml" : ".csv"))).string(),
+                              {{"--batch", a.batch}, {"--robot", robot_path}});
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   Progress show;

@@ -8,11 +8,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <initializer_list>
 #include <iostream>
 #include <string>
 #include <utility>
 
+#include <fivebar/io/path.hpp>
 #include <fivebar/io/robot_file.hpp>
 #include <fivebar/model/kinematics.hpp>
 #include <fivebar/model/result.hpp>
@@ -128,6 +130,20 @@ inline void refuse_options_except(const CLI::App& app, std::initializer_list<con
 inline int report(const std::string& tool, const std::string& input, const std::string& message, int code) {
   std::cerr << tool << ": error: " << (input.empty() ? "" : input + ": ") << message << "\n";
   return code;
+}
+
+// Refuses an output that would be written over an input: the same file by device and inode (links
+// and other spellings of one file count), or the same name. `inputs`: {option, path}.
+inline void refuse_output_over_inputs(const std::string& option, const std::string& out,
+                                      std::initializer_list<std::pair<const char*, std::string>> inputs) {
+  if (out.empty() || out == "-") return;
+  for (const auto& [name, in] : inputs) {
+    if (in.empty() || in == "-") continue;
+    const bool same_name = std::filesystem::path(out).lexically_normal() == std::filesystem::path(in).lexically_normal();
+    if (same_name || io::same_file(out, in))
+      throw BadInput{option, "'" + out + "' is the " + name + " file" + (same_name ? "" : " '" + in + "'") +
+                                 "; refusing to write over an input"};
+  }
 }
 
 // The robot file at `path` (empty: the bundled one, whose path is returned in `path`), with the

@@ -135,6 +135,7 @@ int run(int argc, char** argv) {
   }
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
+  cli::refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}});
   pipeline::Job job;
   job.request = rq;
   job.plan_options = po;

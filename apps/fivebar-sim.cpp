@@ -32,7 +32,6 @@ std::string where(const std::string& path, bool csv, long i) {
 }
 
 int run(int argc, char** argv) {
-  std::error_code ec_unused;
   CLI::App app{"Replay a five-bar trajectory in closed loop with computed torque control (paper eq. 13-16)\n"
                "and check that the true plant crosses the Type 2 singularity as planned."};
   app.set_version_flag("--version", "fivebar-sim " FIVEBAR_VERSION);
@@ -88,10 +87,9 @@ int run(int argc, char** argv) {
   if (const Result<void, SimError> v = validate(o); !v.ok()) throw cli::bad_input(v.error);
   if (trials < 1 || trials > 1000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^6"};
   if (app.count("--trial") && trial < 0) throw cli::BadInput{"--trial", std::to_string(trial) + " must be >= 0"};
-  for (const std::string* out : {&log_path, &report_path})
-    if (!out->empty() && (*out == traj_path || std::filesystem::equivalent(*out, traj_path, ec_unused)))
-      throw cli::BadInput{out == &log_path ? "--log" : "--report", "'" + *out + "' is the trajectory file itself"};
-  if (!log_path.empty() && log_path == report_path) throw cli::BadInput{"--report", "'" + report_path + "' is also the --log file"};
+  cli::refuse_output_over_inputs("--log", log_path, {{"trajectory", traj_path}, {"--robot", robot_path}});
+  cli::refuse_output_over_inputs("--report", report_path,
+                                 {{"trajectory", traj_path}, {"--robot", robot_path}, {"--log", log_path}});
   if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
   const Result<PlantSpec, SimError> spec = parse_plant_spec(plant_s);
   if (!spec.ok()) throw cli::bad_input(spec.error);

@@ -45,6 +45,8 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
 
   std::string robot_path = robot_arg;
   Robot robot = load_robot_for(robot_path, mode_s);
+  refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}, {"--curves", args.curves}});
+  refuse_output_over_inputs("--curves", args.curves, {{"--robot", robot_path}});
   opt.max_cond_b = robot.control.max_cond_b;
   const Result<Workspace, WorkspaceFailure> res = analyze_workspace(robot.geometry, robot.working_mode, opt);
   if (!res.ok()) throw bad_input(res.error);
@@ -59,7 +61,8 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
     if (!w.ok()) throw BadInput{"--curves", w.error.message};
   }
   if (out_path == "-") {
-    write_yaml(std::cout);
+    if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, write_yaml); !w.ok())
+      throw BadInput{"-o", w.error.message};
   } else if (!out_path.empty()) {
     if (const Result<void, io::WriteFailure> w = io::write_file_atomic(out_path, write_yaml); !w.ok())
       throw BadInput{"-o", w.error.message};

@@ -1,6 +1,7 @@
 #include <fivebar/io/atomic_file.hpp>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -21,12 +22,62 @@ bool sync_path(const std::string& p) {
   return ok;
 }
 
+const char* kind_of(mode_t m) {
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISSOCK(m)) return "a socket";
+  if (S_ISLNK(m)) return "a symbolic link";
+  return "not a regular file";
+}
+
 }  // namespace
 
-Result<void, WriteFailure> write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer,
+Result<void, WriteFailure> write_stream(std::ostream& os, const std::function<void(std::ostream&)>& writer,
+                                        const std::string& name) {
+  using R = Result<void, WriteFailure>;
+  errno = 0;
+  writer(os);
+  os.flush();
+  if (!os) {
+    const int err = errno;
+    os.clear();
+    return R::failure(WriteFailure::write_failed, "path",
+                      name + ": writing failed: " + (err != 0 ? std::strerror(err) : "the stream reported an error"));
+  }
+  return R::success();
+}
+
+Result<void, WriteFailure> write_file_atomic(const std::string& given, const std::function<void(std::ostream&)>& writer,
                                              bool durable) {
   using R = Result<void, WriteFailure>;
-  if (path.empty()) return R::failure(WriteFailure::cannot_create, "path", "write_file_atomic: empty path");
+  if (given.empty()) return R::failure(WriteFailure::cannot_create, "path", "write_file_atomic: empty path");
+  // What is there already: a regular file is replaced (a link to one, through the link); a FIFO or
+  // a character device is written into (nothing to replace: /dev/null, a pipe); anything else is
+  // left alone.
+  std::string path = given;
+  struct stat st {};
+  if (::lstat(given.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    std::error_code ec;
+    const std::filesystem::path target = std::filesystem::canonical(given, ec);
+    if (ec)
+      return R::failure(WriteFailure::not_a_file, "path",
+                        given + ": is a symbolic link to nothing (" + ec.message() + "); refusing to replace it");
+    path = target.string();
+  }
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)) {
+      std::ofstream dev(path, std::ios::binary);
+      if (!dev) {
+        const int err = errno;
+        return R::failure(WriteFailure::cannot_create, "path", given + ": cannot open for writing: " + std::strerror(err));
+      }
+      return write_stream(dev, writer, given);
+    }
+    return R::failure(WriteFailure::not_a_file, "path",
+                      given + ": is " + kind_of(st.st_mode) + ", not a regular file; refusing to replace it");
+  }
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
   if (!os) {

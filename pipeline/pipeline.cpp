@@ -108,10 +108,9 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
     if (!text) return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "rendering the output failed"});
     out.text = text.str();
     if (job.output == "-") {
-      job.stream->write(out.text.data(), static_cast<std::streamsize>(out.text.size()));
-      job.stream->flush();
-      if (!*job.stream)
-        return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", "writing to the stream failed"});
+      const Result<void, io::WriteFailure> w = io::write_stream(
+          *job.stream, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); });
+      if (!w.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", w.error.message});
     } else {
       const Result<void, io::WriteFailure> w = io::write_file_atomic(
           job.output, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); },

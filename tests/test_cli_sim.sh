@@ -57,7 +57,7 @@ awk -F, 'NR == 2 { $4 = "0.02" } 1' OFS=, t.csv > moving.csv
 check "not at rest" 2 "moving.csv:2: the trajectory does not start at rest" "$sim" moving.csv
 head -151 t.csv > cut.csv
 check "not at rest at the end" 2 "cut.csv:151: the trajectory does not end at rest" "$sim" cut.csv
-check "report over the input" 2 "--report: 't.csv' is the trajectory file itself" "$sim" t.csv --report t.csv
+check "report over the input" 2 "--report: 't.csv' is the trajectory file; refusing to write over an input" "$sim" t.csv --report t.csv
 check "negative trial" 2 "--trial" "$sim" t.csv --trial -5
 check "duplicate scale factor" 2 "is given twice" "$sim" t.csv --plant scaled:m3=1.1,m3=0.9
 check "another robot" 2 "planned for another robot or working mode" "$sim" t.csv --robot "$data/fivebar_small.yaml"

@@ -660,7 +660,7 @@ TEST_F(TrajectoryIo, AtomicWriteToAReadOnlyDirectoryThrows) {
 TEST_F(TrajectoryIo, AtomicWriteOntoADirectoryThrowsAndCleansUp) {
   fs::create_directory(path("target.csv"));
   EXPECT_EQ(fivebar::io::write_file_atomic(path("target.csv"), [](std::ostream& os) { os << "x"; }).error.kind,
-            WriteFailure::rename_failed);
+            WriteFailure::not_a_file);
   EXPECT_TRUE(fs::is_directory(path("target.csv")));
   EXPECT_FALSE(fs::exists(path("target.csv") + ".tmp." + std::to_string(::getpid())));
 }

@@ -18,6 +18,7 @@ enum class WriteFailure {
   write_failed,   // writing or closing the temporary failed (disk full, ...)
   sync_failed,    // flushing the temporary to disk failed
   rename_failed,  // the temporary cannot replace `path`
+  not_a_file,     // `path` is a directory, a socket, a block device or a dangling link: left alone
 };
 inline const char* to_string(WriteFailure f) {
   switch (f) {
@@ -26,22 +27,30 @@ inline const char* to_string(WriteFailure f) {
     case WriteFailure::write_failed: return "write_failed";
     case WriteFailure::sync_failed: return "sync_failed";
     case WriteFailure::rename_failed: return "rename_failed";
+    case WriteFailure::not_a_file: return "not_a_file";
   }
   return "?";
 }
 inline std::optional<WriteFailure> parse_write_failure(std::string_view s) {
   for (WriteFailure f : {WriteFailure::ok, WriteFailure::cannot_create, WriteFailure::write_failed,
-                         WriteFailure::sync_failed, WriteFailure::rename_failed})
+                         WriteFailure::sync_failed, WriteFailure::rename_failed, WriteFailure::not_a_file})
     if (s == to_string(f)) return f;
   return std::nullopt;
 }
 
 // Writes `path` through `writer`. On any failure no temporary is left behind and an existing file
-// at `path` is untouched; the message names the path, the temporary and the reason. An exception
+// at `path` is untouched; the message names the path, the temporary and the reason. A regular file
+// is replaced (through a symbolic link, the link stays); a FIFO or a character device is written
+// into, not replaced; a directory, socket, block device or dangling link is refused (not_a_file). An exception
 // from `writer` is rethrown after removing the temporary. durable = false skips the fsync calls
 // (batch runs: the rename still never exposes a partial file to other processes; after a power
 // loss --resume checks what it keeps).
 Result<void, WriteFailure> write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer,
                                              bool durable = true);
+
+// Writes a stream (standard output) through `writer` and checks that every byte got there: a full
+// disk or a closed pipe is write_failed with the reason, `name` naming the stream.
+Result<void, WriteFailure> write_stream(std::ostream& os, const std::function<void(std::ostream&)>& writer,
+                                        const std::string& name = "standard output");
 
 }  // namespace fivebar::io

@@ -11,10 +11,10 @@ namespace fivebar::cli {
 
 struct BatchArgs {
   long generate = 0;            // --generate N
-  std::uint64_t seed = 1;       // --seed
+  std::string seed = "1";       // --seed (parse_seed)
   std::string batch;            // --batch FILE
   std::string out_dir;          // --out-dir DIR
-  int jobs = 0;                 // --jobs (0: all cores)
+  int jobs = 0;                 // --jobs (jobs_or_cores)
   long trials = 1;              // --trials (with --simulate)
   std::string shard = "1/1";    // --shard K/N
   bool resume = false;          // --resume

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +14,7 @@
 #include <initializer_list>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include <fivebar/io/path.hpp>
@@ -97,6 +100,39 @@ inline std::string number(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", x);
   return buf;
+}
+
+// Parses the command line: 0 to go on, else the exit code (0 after --help or --version; 2 after a
+// parse error, printed as "<tool>: error: ..." like every other error).
+inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* tool, bool& done) {
+  done = false;
+  try {
+    app.parse(argc, argv);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    done = true;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << tool << ": error: " << e.what() << "\nRun with --help for more information.\n";
+    return kBadInput;
+  }
+}
+
+// --seed S: a whole number from 0 to 2^64 - 1 (no sign, no wrap-around).
+inline std::uint64_t parse_seed(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = digits ? std::strtoull(text.c_str(), &end, 10) : 0;
+  if (!digits || errno == ERANGE)
+    throw BadInput{"--seed", "'" + text + "' must be a whole number from 0 to 18446744073709551615"};
+  return v;
+}
+
+// --jobs J: at least 1 when given; all cores when not.
+inline int jobs_or_cores(const CLI::App& app, int jobs) {
+  if (app.count("--jobs") == 0) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (jobs < 1) throw BadInput{"--jobs", std::to_string(jobs) + " must be at least 1 (without --jobs: all cores)"};
+  return jobs;
 }
 
 // Parses "X,Y" (metres). Names the option, the value and the reason on failure.

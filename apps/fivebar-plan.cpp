@@ -96,14 +96,10 @@ int run(int argc, char** argv) {
   cli::add_batch_options(app, batch);
   cli::OptimizeCli optimize_cli;
   cli::add_optimize_options(app, optimize_cli);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? cli::kOk : cli::kBadInput;
-  }
+  bool done = false;
+  if (const int code = cli::parse_command_line(app, argc, argv, "fivebar-plan", done); done) return code;
   if (workspace.enabled) return cli::run_workspace(app, workspace, robot_path, mode_s, out_path, quiet);
-  if (batch.active()) return cli::run_batch_mode(app, batch, robot_path, mode_s, out_path, format, simulate_flag, quiet);
+  if (batch.active() || app.count("--generate")) return cli::run_batch_mode(app, batch, robot_path, mode_s, out_path, format, simulate_flag, quiet);
   for (const char* name : {"--start", "--singular", "--end"})
     if (app.count(name) == 0)
       throw cli::BadInput{"", std::string(name) + " is required (or --workspace, --batch, --generate, --merge)"};
@@ -113,6 +109,9 @@ int run(int argc, char** argv) {
                                    "--solver", "--free-ts", "--torque-limit", "--max-iter", "--ipopt-option"},
                              "planning one crossing");
 
+  if (!cli::optimize_requested(optimize_cli))  // the optimiser's options mean nothing to the closed form
+    for (const char* name : {"--solver", "--max-iter", "--free-ts", "--ipopt-option", "--torque-limit"})
+      if (app.count(name)) throw cli::BadInput{name, "does not apply without --optimize"};
   rq.start = cli::parse_pair("--start", start_s);
   if (singular_s == "auto") {  // the optimiser chooses the crossing point along the locus
     if (!cli::optimize_requested(optimize_cli)) throw cli::BadInput{"--singular", "'auto' needs --optimize"};
@@ -126,8 +125,12 @@ int run(int argc, char** argv) {
   std::optional<io::TrajectoryFormat> fmt;
   if (out_path.empty() && !format.empty()) throw cli::BadInput{"--format", "needs -o FILE"};
   if (!out_path.empty()) {
+    const std::optional<io::TrajectoryFormat> by_name =
+        out_path == "-" ? std::optional<io::TrajectoryFormat>(io::TrajectoryFormat::csv) : io::trajectory_format_of(out_path);
     if (!format.empty()) fmt = io::parse_trajectory_format(format);
-    else fmt = out_path == "-" ? io::TrajectoryFormat::csv : io::trajectory_format_of(out_path);
+    else fmt = by_name;
+    if (fmt && by_name && *fmt != *by_name && out_path != "-")
+      throw cli::BadInput{"--format", "'" + format + "' contradicts the extension of '" + out_path + "'"};
     if (!fmt && format.empty())
       throw cli::BadInput{"-o", "cannot tell the format of '" + out_path + "' (use .csv, .yaml or --format)"};
     if (!fmt) throw cli::BadInput{"--format", "'" + format + "' is not one of csv, yaml"};

@@ -41,7 +41,7 @@ int run(int argc, char** argv) {
   double encoder_resolution = 0.0;
   int substeps = 0, jobs = 0;
   long trials = 1, trial = -1;
-  std::uint64_t seed = 1;
+  std::string seed_text = "1";
   bool quiet = false, delay = false, strict = false;
   app.add_option("trajectory", traj_path, "trajectory file from fivebar-plan (.csv, .yaml) or any CSV with the documented columns")
       ->required();
@@ -50,7 +50,7 @@ int run(int argc, char** argv) {
   app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
   app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
   app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | sampled (default: nominal; sampled with --trials)");
-  app.add_option("--seed", seed, "seed of the sampled plants")->capture_default_str();
+  app.add_option("--seed", seed_text, "seed of the sampled plants (0 to 2^64 - 1)")->capture_default_str();
   app.add_option("--trials", trials, "Monte Carlo over this many sampled plants")->capture_default_str();
   app.add_option("--trial", trial, "replay only trial I of --seed (to inspect one Monte Carlo failure)");
   app.add_option("--jobs", jobs, "worker threads for --trials (default: all cores)");
@@ -65,12 +65,8 @@ int run(int argc, char** argv) {
   app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period)");
   app.add_option("--report", report_path, "write the verdict (YAML)");
   app.add_flag("-q,--quiet", quiet, "no verdict line on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? cli::kOk : cli::kBadInput;
-  }
+  bool done = false;
+  if (const int code = cli::parse_command_line(app, argc, argv, "fivebar-sim", done); done) return code;
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
   SimOptions o = sim_options(robot);
@@ -78,7 +74,7 @@ int run(int argc, char** argv) {
   else throw cli::BadInput{"--controller", "'" + controller_s + "' is not one of multi-model, single-model"};
   if (app.count("--cond-threshold")) o.law.cond_threshold = cond_threshold;
   if (app.count("--torque-limit")) {
-    if (!(torque_limit >= 0)) throw cli::BadInput{"--torque-limit", std::to_string(torque_limit) + " N·m must be >= 0 (0: no limit)"};
+    if (!(torque_limit >= 0)) throw cli::BadInput{"--torque-limit", cli::number(torque_limit) + " N·m must be >= 0 (0: no limit)"};
     o.law.torque_limit = torque_limit == 0 ? INFINITY : torque_limit;
   }
   if (app.count("--plant-friction-smoothing")) o.plant_friction_smoothing = plant_smoothing;
@@ -96,8 +92,8 @@ int run(int argc, char** argv) {
   if (trials > 1 && spec.value.kind != PlantSpec::Kind::sampled)
     throw cli::BadInput{"--trials", std::to_string(trials) + " trials need --plant sampled (plant '" + plant_s + "' is the same in every trial)"};
   if (trial >= 0 && trials > 1) throw cli::BadInput{"--trial", "replays one trial; it cannot be combined with --trials"};
-  if (jobs < 0) throw cli::BadInput{"--jobs", std::to_string(jobs) + " must be >= 1"};
-  if (jobs == 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = cli::jobs_or_cores(app, jobs);
+  const std::uint64_t seed = cli::parse_seed(seed_text);
   if (!log_path.empty() && trials > 1) throw cli::BadInput{"--log", "logs one replay; use --trial I to log trial I of a Monte Carlo"};
 
   // --- trajectory ---

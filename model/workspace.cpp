@@ -85,16 +85,22 @@ int AspectMap::at(const Vec2& p) const {
   return at(static_cast<int>(fi), static_cast<int>(fj));
 }
 
+namespace {
+std::string shortest(double x) {  // the shortest form that reads back to x (no I/O header in model/)
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+}
+}  // namespace
+
 Result<void, WorkspaceFailure> validate(const WorkspaceOptions& opt) {
   using R = Result<void, WorkspaceFailure>;
-  char buf[32];
-  const std::string res(buf, std::to_chars(buf, buf + sizeof buf, opt.resolution).ptr);  // shortest form
   if (!(opt.resolution >= 1e-5) || !(opt.resolution <= 0.1))
-    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::resolution", res + " m must be in [1e-5, 0.1]");
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::resolution",
+                      shortest(opt.resolution) + " m must be in [1e-5, 0.1]");
   if (opt.refine < 1 || opt.refine > 64)
     return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::refine", std::to_string(opt.refine) + " must be in 1..64");
   if (!(opt.max_cond_b >= 1.0))
-    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::max_cond_b", std::to_string(opt.max_cond_b) + " must be at least 1");
+    return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::max_cond_b", shortest(opt.max_cond_b) + " must be at least 1");
   if (opt.min_cells < 1 || opt.merge_radius < 0 || opt.merge_radius > 256)
     return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::min_cells", "min_cells must be at least 1 and merge_radius in 0..256");
   if (opt.locus_samples < 16 || opt.type1_samples < 16)
@@ -121,7 +127,7 @@ Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, Working
   const double cells_x = std::ceil((x_hi - x_lo) / h) + 2, cells_y = std::ceil(2 * y_hi / h) + 2;
   if (cells_x * cells_y > 5e7)
     return R::failure(WorkspaceFailure::bad_input, "WorkspaceOptions::resolution",
-                      std::to_string(h) + " m gives " + std::to_string(cells_x * cells_y) + " cells (limit 5e7)");
+                      shortest(h) + " m gives " + shortest(cells_x * cells_y) + " cells (limit 5e7)");
   AspectMap& map = ws.map;
   map.h = h;
   map.nx = static_cast<int>(cells_x);

@@ -21,6 +21,11 @@ std::string sci(double v) {
   return buf;
 }
 int boundary_per_axis(const CrossingConditions& c) { return c.rest_acceleration ? 6 : 4; }
+std::string compact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 }  // namespace
 
 int condition_count(const CrossingConditions& c) {
@@ -295,7 +300,7 @@ Result<CrossingPolynomial, PlanFailure> solve_crossing(const CrossingConditions&
     if (fail == QpFail::dependent)
       return R::failure(PlanFailure::ill_posed, "PlanRequest::t_cross",
                         "the " + std::to_string(m) + " crossing conditions are dependent at degree " +
-                            std::to_string(degree) + " with t_s/t_f = " + std::to_string(c.ts / c.tf) + " (the " +
+                            std::to_string(degree) + " with t_s/t_f = " + compact(c.ts / c.tf) + " (the " +
                             std::to_string(2 * ap.r) + " boundary conditions of axis " + std::to_string(axis + 1) +
                             " have rank " + std::to_string(rank) + "); raise PlanRequest::degree");
     if (fail == QpFail::not_unique)
@@ -324,7 +329,7 @@ Result<CrossingPolynomial, PlanFailure> solve_crossing(const CrossingConditions&
     if (!(resid <= 1e-9 * terms))
       return R::failure(PlanFailure::ill_posed, "PlanRequest::t_cross",
                         "the crossing conditions cannot be met accurately at t_s/t_f = " +
-                            std::to_string(c.ts / c.tf) + " with degree " + std::to_string(degree) + " and " +
+                            compact(c.ts / c.tf) + " with degree " + std::to_string(degree) + " and " +
                             std::to_string(c.vanish) + " vanishing derivatives (relative residual " +
                             sci(resid / terms) + " in condition " + std::to_string(i + 1) + ")");
   }

@@ -36,7 +36,9 @@ std::string num(double x) {
   return os.str();
 }
 
-enum class Bound { kPositive, kNonNegative, kAboveOne, kAtLeastOne };
+// Precision and uncertainty: >= 0 and, as the sampled plants draw N(value, σ) truncated at 3σ,
+// small enough that every sample keeps the value's sign (README "Robot files").
+constexpr Range kSpread{0.0, 1e300, false};
 
 class Loader : public YamlReader {
  public:
@@ -56,12 +58,9 @@ class Loader : public YamlReader {
   }
 
  private:
-  double bounded(const YAML::Node& n, const std::string& key, Bound b) const {
+  double bounded(const YAML::Node& n, const std::string& key, const Range& r) const {
     const double x = number(n, key);
-    if (b == Bound::kPositive && !(x > 0.0)) fail(n, key, "must be > 0, got " + describe(n));
-    if (b == Bound::kNonNegative && !(x >= 0.0)) fail(n, key, "must be >= 0, got " + describe(n));
-    if (b == Bound::kAboveOne && !(x > 1.0)) fail(n, key, "must be > 1, got " + describe(n));
-    if (b == Bound::kAtLeastOne && !(x >= 1.0)) fail(n, key, "must be >= 1, got " + describe(n));
+    if (const std::string why = outside(r, x); !why.empty()) fail(n, key, why + ", got " + describe(n));
     return x;
   }
 
@@ -79,15 +78,21 @@ class Loader : public YamlReader {
     return *m;
   }
 
-  // An entry {value: v, <extra>: e}: value required with bound `b`, extra optional, >= 0.
+  // An entry {value: v, <extra>: e}: value required in `r`, extra optional, >= 0 and at most a
+  // third of the value (strictly, for a value that must stay positive).
   double entry(const YAML::Node& section, const std::string& prefix, const char* k,
-               const char* extra, Bound b, double& extra_out) const {
+               const char* extra, const Range& r, double& extra_out) const {
     const std::string key = dotted(prefix, k);
     const YAML::Node n = require(section, prefix, k);
     check_map(n, key, {"value", extra});
-    const double v = bounded(require(n, key, "value"), key + ".value", b);
+    const double v = bounded(require(n, key, "value"), key + ".value", r);
     const YAML::Node e = n[extra];
-    extra_out = e.IsDefined() ? bounded(e, key + "." + extra, Bound::kNonNegative) : 0.0;
+    extra_out = e.IsDefined() ? bounded(e, key + "." + extra, kSpread) : 0.0;
+    const bool positive = r.lo > 0 || r.lo_open;
+    if (positive ? !(3 * extra_out < v) : !(3 * extra_out <= v))
+      fail(e, key + "." + extra,
+           num(extra_out) + " is more than a third of the value " + num(v) + ": a sampled plant (N(value, " + extra +
+               ") truncated at 3 sigma) could have " + k + (positive ? " <= 0" : " < 0"));
     return v;
   }
 
@@ -95,11 +100,11 @@ class Loader : public YamlReader {
     check_map(s, "geometry", kLengthKeys);
     Geometry& g = r.geometry;
     Geometry& p = r.precision;
-    g.a = entry(s, "geometry", "a", "precision", Bound::kPositive, p.a);
-    g.l1 = entry(s, "geometry", "l1", "precision", Bound::kPositive, p.l1);
-    g.l2 = entry(s, "geometry", "l2", "precision", Bound::kPositive, p.l2);
-    g.l3 = entry(s, "geometry", "l3", "precision", Bound::kPositive, p.l3);
-    g.l4 = entry(s, "geometry", "l4", "precision", Bound::kPositive, p.l4);
+    g.a = entry(s, "geometry", "a", "precision", ranges::length, p.a);
+    g.l1 = entry(s, "geometry", "l1", "precision", ranges::length, p.l1);
+    g.l2 = entry(s, "geometry", "l2", "precision", ranges::length, p.l2);
+    g.l3 = entry(s, "geometry", "l3", "precision", ranges::length, p.l3);
+    g.l4 = entry(s, "geometry", "l4", "precision", ranges::length, p.l4);
 
     // C must lie in both legs' reach annuli: around A radii [|l1-l2|, l1+l2], around E
     // [|l4-l3|, l4+l3], centres a apart. They meet iff neither is too far nor inside the other's hole.
@@ -127,31 +132,31 @@ class Loader : public YamlReader {
     DynamicParams& d = r.dynamics;
     DynamicParams& u = r.uncertainty;
     const char* k = "uncertainty";
-    d.m3 = entry(s, "dynamics", "m3", k, Bound::kPositive, u.m3);
-    d.zz1 = entry(s, "dynamics", "zz1", k, Bound::kPositive, u.zz1);
-    d.zz2 = entry(s, "dynamics", "zz2", k, Bound::kPositive, u.zz2);
-    d.fs1 = entry(s, "dynamics", "fs1", k, Bound::kNonNegative, u.fs1);
-    d.fs2 = entry(s, "dynamics", "fs2", k, Bound::kNonNegative, u.fs2);
-    d.fv1 = entry(s, "dynamics", "fv1", k, Bound::kNonNegative, u.fv1);
-    d.fv2 = entry(s, "dynamics", "fv2", k, Bound::kNonNegative, u.fv2);
+    d.m3 = entry(s, "dynamics", "m3", k, ranges::mass, u.m3);
+    d.zz1 = entry(s, "dynamics", "zz1", k, ranges::inertia, u.zz1);
+    d.zz2 = entry(s, "dynamics", "zz2", k, ranges::inertia, u.zz2);
+    d.fs1 = entry(s, "dynamics", "fs1", k, ranges::friction, u.fs1);
+    d.fs2 = entry(s, "dynamics", "fs2", k, ranges::friction, u.fs2);
+    d.fv1 = entry(s, "dynamics", "fv1", k, ranges::friction, u.fv1);
+    d.fv2 = entry(s, "dynamics", "fv2", k, ranges::friction, u.fv2);
   }
 
   // Optional key: left at its default when absent.
-  void optional(const YAML::Node& s, const char* k, Bound b, double& out) const {
+  void optional(const YAML::Node& s, const char* k, const Range& r, double& out) const {
     const YAML::Node n = s[k];
-    if (n.IsDefined()) out = bounded(n, dotted("control", k), b);
+    if (n.IsDefined()) out = bounded(n, dotted("control", k), r);
   }
 
   void read_control(const YAML::Node& s, ControlParams& c) const {
     check_map(s, "control", kControlKeys);
-    optional(s, "kp", Bound::kPositive, c.kp);
-    optional(s, "kd", Bound::kPositive, c.kd);
-    optional(s, "control_rate", Bound::kPositive, c.control_rate);
-    optional(s, "sensing_rate", Bound::kPositive, c.sensing_rate);
-    optional(s, "cond_threshold", Bound::kAtLeastOne, c.cond_threshold);  // kMinCondThreshold
-    optional(s, "torque_limit", Bound::kPositive, c.torque_limit);
-    optional(s, "max_cond_b", Bound::kAboveOne, c.max_cond_b);
-    optional(s, "coulomb_smoothing", Bound::kPositive, c.coulomb_smoothing);
+    optional(s, "kp", ranges::kp, c.kp);
+    optional(s, "kd", ranges::kd, c.kd);
+    optional(s, "control_rate", ranges::control_rate, c.control_rate);
+    optional(s, "sensing_rate", ranges::sensing_rate, c.sensing_rate);
+    optional(s, "cond_threshold", ranges::cond_threshold, c.cond_threshold);
+    optional(s, "torque_limit", ranges::torque_limit, c.torque_limit);
+    optional(s, "max_cond_b", ranges::max_cond_b, c.max_cond_b);
+    optional(s, "coulomb_smoothing", ranges::coulomb_smoothing, c.coulomb_smoothing);
 
     const double ratio = c.sensing_rate / c.control_rate;
     if (!rates_compatible(c.sensing_rate, c.control_rate)) {

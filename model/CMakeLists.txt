@@ -1,1 +1,1 @@
-fivebar_library(model SOURCES kinematics.cpp singularity.cpp dynamics.cpp workspace.cpp PUBLIC Eigen3::Eigen)
+fivebar_library(model SOURCES robot.cpp kinematics.cpp singularity.cpp dynamics.cpp workspace.cpp PUBLIC Eigen3::Eigen)

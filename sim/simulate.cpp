@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 namespace fivebar {
 namespace {
@@ -29,32 +30,34 @@ Result<void, SimError> validate(const SimOptions& o) {
     std::snprintf(buf, sizeof buf, "%g", x);
     return std::string(buf);
   };
+  // The robot's values by the robot file's own ranges (model/robot.hpp), the rest by their own.
   const CtcOptions& l = o.law;
-  if (!(l.cond_threshold >= kMinCondThreshold) || !std::isfinite(l.cond_threshold))
-    return bad("CtcOptions::cond_threshold", num(l.cond_threshold) + " must be a finite number >= 1");
+  auto in = [&](const char* field, const Range& r, double x, const char* unit) -> std::optional<R> {
+    const std::string why = outside(r, x);
+    if (why.empty()) return std::nullopt;
+    return bad(field, num(x) + unit + " " + why);
+  };
+  if (auto e = in("CtcOptions::cond_threshold", ranges::cond_threshold, l.cond_threshold, "")) return *e;
   if (!(l.torque_limit > 0)) return bad("CtcOptions::torque_limit", num(l.torque_limit) + " N·m must be > 0 (+inf: no limit)");
-  if (!(l.kp > 0) || !std::isfinite(l.kp)) return bad("CtcOptions::kp", num(l.kp) + " 1/s² must be a finite number > 0");
-  if (!(l.kd > 0) || !std::isfinite(l.kd)) return bad("CtcOptions::kd", num(l.kd) + " 1/s must be a finite number > 0");
-  if (!(l.coulomb_smoothing >= 0) || !std::isfinite(l.coulomb_smoothing))
-    return bad("CtcOptions::coulomb_smoothing", num(l.coulomb_smoothing) + " rad/s must be >= 0");
-  if (!(o.control_rate > 0) || !std::isfinite(o.control_rate))
-    return bad("SimOptions::control_rate", num(o.control_rate) + " Hz must be a finite rate > 0");
-  if (!(o.sensing_rate > 0) || !std::isfinite(o.sensing_rate))
-    return bad("SimOptions::sensing_rate", num(o.sensing_rate) + " Hz must be a finite rate > 0");
+  if (auto e = in("CtcOptions::kp", ranges::kp, l.kp, " 1/s²")) return *e;
+  if (auto e = in("CtcOptions::kd", ranges::kd, l.kd, " 1/s")) return *e;
+  if (!(l.coulomb_smoothing >= 0) || !(l.coulomb_smoothing <= ranges::coulomb_smoothing.hi))
+    return bad("CtcOptions::coulomb_smoothing", num(l.coulomb_smoothing) + " rad/s must be in [0, 10]");
+  if (auto e = in("SimOptions::control_rate", ranges::control_rate, o.control_rate, " Hz")) return *e;
+  if (auto e = in("SimOptions::sensing_rate", ranges::sensing_rate, o.sensing_rate, " Hz")) return *e;
   if (!rates_compatible(o.sensing_rate, o.control_rate))
     return bad("SimOptions::sensing_rate", "sensing_rate / control_rate = " + num(o.sensing_rate / o.control_rate) +
                                                " must be an integer in 1.." + std::to_string(kMaxSensingPerControl));
   if (o.substeps < 0 || o.substeps > 1000)
     return bad("SimOptions::substeps", std::to_string(o.substeps) + " must be in 1..1000 (0: auto)");
-  if (!(o.plant_friction_smoothing >= 0) || !std::isfinite(o.plant_friction_smoothing))
-    return bad("SimOptions::plant_friction_smoothing", num(o.plant_friction_smoothing) + " rad/s must be >= 0");
+  if (!(o.plant_friction_smoothing >= 0) || !(o.plant_friction_smoothing <= ranges::coulomb_smoothing.hi))
+    return bad("SimOptions::plant_friction_smoothing", num(o.plant_friction_smoothing) + " rad/s must be in [0, 10] (0: exact sign)");
   if (!(o.encoder_resolution >= 0) || !(o.encoder_resolution < 0.1))
     return bad("SimOptions::encoder_resolution", num(o.encoder_resolution) + " rad must be in [0, 0.1)");
   if (!(o.hold >= 0) || !(o.hold <= 3600)) return bad("SimOptions::hold", num(o.hold) + " s must be in [0, 3600]");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     return bad("SimOptions::tolerance", num(o.tolerance) + " m must be > 0");
-  if (!(o.max_cond_b > 1) || !std::isfinite(o.max_cond_b))
-    return bad("SimOptions::max_cond_b", num(o.max_cond_b) + " must be a finite number > 1");
+  if (auto e = in("SimOptions::max_cond_b", ranges::max_cond_b, o.max_cond_b, "")) return *e;
   return R::success();
 }
 

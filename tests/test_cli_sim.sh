@@ -70,7 +70,7 @@ no_file "log with trials" l.csv
 check "tolerance" 2 "--tolerance" "$sim" t.csv --tolerance -1
 check "no trajectory" 2 "trajectory" "$sim"
 check "another working mode" 2 "was planned in working mode +-, but IFMA five-bar is in working mode -+" "$sim" t.yaml --working-mode -+
-check "cond threshold below 1" 2 "--cond-threshold: 0.5 must be a finite number >= 1" "$sim" t.csv --cond-threshold 0.5
+check "cond threshold below 1" 2 "--cond-threshold: 0.5 must be > 1" "$sim" t.csv --cond-threshold 0.5
 cp t.csv T.CSV
 check "extension in any case" 0 "VALIDATED" "$sim" T.CSV
 check "help" 0 "" "$sim" --help

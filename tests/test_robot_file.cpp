@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <ostream>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -222,15 +224,15 @@ const ErrorCase kErrorCases[] = {
     // Ranges.
     {"zero_length.yaml", 8, "geometry.l4.value", "must be > 0, got '0'"},
     {"negative_length.yaml", 5, "geometry.l1.value", "must be > 0, got '-0.2130'"},
-    {"zero_mass.yaml", 11, "dynamics.m3.value", "must be > 0, got '0.0'"},
-    {"negative_inertia.yaml", 13, "dynamics.zz2.value", "must be > 0, got '-1.96e-2'"},
+    {"zero_mass.yaml", 11, "dynamics.m3.value", "must be >= 1e-04, got '0.0'"},
+    {"negative_inertia.yaml", 13, "dynamics.zz2.value", "must be >= 1e-07, got '-1.96e-2'"},
     {"negative_coulomb.yaml", 14, "dynamics.fs1.value", "must be >= 0, got '-0.1'"},
     {"negative_viscous.yaml", 17, "dynamics.fv2.value", "must be >= 0, got '-6.75'"},
     {"negative_precision.yaml", 6, "geometry.l2.precision", "must be >= 0, got '-1.0e-5'"},
     {"negative_uncertainty.yaml", 16, "dynamics.fv1.uncertainty", "must be >= 0, got '-0.018'"},
     {"zero_gain.yaml", 20, "control.kd", "must be > 0, got '0'"},
-    {"negative_rate.yaml", 21, "control.control_rate", "must be > 0, got '-250'"},
-    {"zero_cond_threshold.yaml", 23, "control.cond_threshold", "must be >= 1, got '0'"},
+    {"negative_rate.yaml", 21, "control.control_rate", "must be >= 1, got '-250'"},
+    {"zero_cond_threshold.yaml", 23, "control.cond_threshold", "must be > 1, got '0'"},
     {"zero_smoothing.yaml", 26, "control.coulomb_smoothing", "must be > 0, got '0'"},
     {"max_cond_b_one.yaml", 25, "control.max_cond_b", "must be > 1, got '1'"},
     {"sensing_not_multiple.yaml", 22, "control.sensing_rate",
@@ -285,6 +287,39 @@ TEST(RobotFile, MalformedAndOversizedFilesAreAnsweredAtOnce) {
   }
   EXPECT_NE(load_error(dir + "/big.yaml").find("more than the 1.0 MiB a robot file may be"), std::string::npos)
       << load_error(dir + "/big.yaml");
+}
+
+// Values a five-bar cannot have (a unit or typing error) are refused with the range; so are
+// uncertainties that would let a sampled plant (N(value, σ) truncated at 3σ) change sign.
+TEST(RobotFile, ImplausibleValuesAreRefusedWithTheirRange) {
+  std::ifstream in(bundled_file("fivebar_ifma.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  struct Case {
+    const char* from;
+    const char* to;
+    const char* want;
+  } cases[] = {
+      {"m3:  {value: 0.40, ", "m3:  {value: 4000, ", "dynamics.m3.value: must be at most 1000, got '4000'"},
+      {"uncertainty: 0.02}      # kg", "uncertainty: 0.2}      # kg",
+       "dynamics.m3.uncertainty: 0.2 is more than a third of the value 0.4"},
+      {"l1: {value: 0.2130, precision: 1.0e-5}", "l1: {value: 21.30, precision: 1.0e-5}",
+       "geometry.l1.value: must be at most 10, got '21.30'"},
+  };
+  for (const Case& c : cases) {
+    std::string t = text;
+    const size_t at = t.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    t.replace(at, std::strlen(c.from), c.to);
+    const std::string path = ::testing::TempDir() + "/implausible.yaml";
+    std::ofstream(path) << t;
+    const std::string msg = load_error(path);
+    EXPECT_NE(msg.find(c.want), std::string::npos) << msg;
+  }
+  const std::string path = ::testing::TempDir() + "/rate.yaml";
+  std::ofstream(path) << text.substr(0, text.find("control:")) << "control:\n  control_rate: 1e9\n";
+  EXPECT_NE(load_error(path).find("control.control_rate: must be at most 20000"), std::string::npos) << load_error(path);
 }
 
 TEST(RobotFile, DirectoryIsNotARobotFile) {

@@ -515,7 +515,7 @@ TEST(Simulate, OptionsAreValidated) {
     const char* text;
   };
   const Case cases[] = {
-      {[](SimOptions& o) { o.law.cond_threshold = 0.5; }, "CtcOptions::cond_threshold", "0.5 must be a finite number >= 1"},
+      {[](SimOptions& o) { o.law.cond_threshold = 0.5; }, "CtcOptions::cond_threshold", "0.5 must be > 1"},
       {[](SimOptions& o) { o.law.torque_limit = 0; }, "CtcOptions::torque_limit", "must be > 0"},
       {[](SimOptions& o) { o.sensing_rate = 625; }, "SimOptions::sensing_rate", "sensing_rate / control_rate = 2.5 must be an integer"},
       {[](SimOptions& o) { o.sensing_rate = 250 * 65; }, "SimOptions::sensing_rate", "must be an integer in 1..64"},

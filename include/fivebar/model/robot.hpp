@@ -64,10 +64,34 @@ struct ControlParams {
   double coulomb_smoothing = 0.05;  // rad/s: sign(qd) is replaced by tanh(qd / this)
 };
 
-// Rules of ControlParams shared by the robot-file reader and the simulator's options (one place):
-// cond(A) ≥ 1 for every matrix, so a threshold below 1 would mean "always the reduced model"; the
-// sensing rate is an integer multiple, 1..64, of the control rate (the simulator's oversampling).
-inline constexpr double kMinCondThreshold = 1.0;
+// The ranges a robot's values may take (README "Robot files"), shared by the robot-file reader and
+// the simulator's options, each in one place. They are generous for a planar five-bar: a value
+// outside is a unit or typing error (a mass in grams, a rate in kHz), refused, not warned about.
+struct Range {
+  double lo, hi;
+  bool lo_open;  // lo itself excluded
+  bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && x <= hi; }
+};
+namespace ranges {
+inline constexpr Range length{0.0, 10.0, true};            // m: a, l1 .. l4
+inline constexpr Range mass{1e-4, 1e3, false};             // kg: m3
+inline constexpr Range inertia{1e-7, 1e2, false};          // kg·m²: zz1, zz2
+inline constexpr Range friction{0.0, 1e4, false};          // N·m, N·m·s: fs1, fs2, fv1, fv2
+inline constexpr Range kp{0.0, 1e7, true};                 // 1/s²
+inline constexpr Range kd{0.0, 1e4, true};                 // 1/s
+inline constexpr Range control_rate{1.0, 2e4, false};      // Hz: at least 1 Hz, at most 20 kHz
+inline constexpr Range sensing_rate{1.0, 1e6, false};      // Hz
+// cond(A) ≥ 1 for every matrix: a threshold of 1 or less would mean "always the reduced model".
+inline constexpr Range cond_threshold{1.0, 1e6, true};
+inline constexpr Range torque_limit{0.0, 1e5, true};       // N·m
+inline constexpr Range max_cond_b{1.0, 1e6, true};
+inline constexpr Range coulomb_smoothing{0.0, 10.0, true};  // rad/s
+}  // namespace ranges
+// "must be > 0", "must be >= 1e-4" or "must be at most 10": why x is outside r (empty if inside).
+std::string outside(const Range& r, double x);
+
+// The sensing rate is an integer multiple, 1..64, of the control rate (the simulator's oversampling).
+inline constexpr double kMinCondThreshold = ranges::cond_threshold.lo;
 inline constexpr int kMaxSensingPerControl = 64;
 inline bool rates_compatible(double sensing_rate, double control_rate) {
   const double ratio = sensing_rate / control_rate;

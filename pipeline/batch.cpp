@@ -215,6 +215,27 @@ std::string summary_name(int shard, int shards, bool sharded) {
 
 namespace {
 
+// The temporaries ("<name>.tmp.<pid>", io/atomic_file.hpp) that a run killed before it could
+// clean up (SIGKILL, a power cut) left in `dir`: those of a process that is gone, or is no
+// longer fivebar-plan. A live fivebar-plan's (another run writing here) are left alone.
+void remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 >= name.size() ||
+        name.find_first_not_of("0123456789", at + 5) != std::string::npos || !e.is_regular_file(ec))
+      continue;
+    const std::string pid = name.substr(at + 5);
+    if (pid.size() > 9) continue;
+    std::ifstream comm("/proc/" + pid + "/comm");
+    std::string command;
+    const bool alive = comm && std::getline(comm, command) && command == "fivebar-plan" &&
+                       std::to_string(::getpid()) != pid;
+    if (!alive) fs::remove(e.path(), ec);
+  }
+}
+
 // Writes `path` atomically or throws WriteError (inside the batch; run_batch returns it as write_failed).
 void write_or_throw(const std::string& path, const std::function<void(std::ostream&)>& writer, bool durable) {
   const Result<void, io::WriteFailure> w = io::write_file_atomic(path, writer, durable);
@@ -233,6 +254,8 @@ BatchResult run_batch_or_throw(const Robot& robot, const std::string& robot_file
   std::error_code ec;
   fs::create_directories(dir / kRowDir, ec);
   if (ec) throw WriteError(o.out_dir + ": cannot create the output directory: " + ec.message());
+  remove_stale_temporaries(dir);
+  remove_stale_temporaries(dir / kRowDir);
 
   // What identifies the run (every problem's fingerprint, in order, and the shard count): the
   // merge refuses shards of different runs. A summary of an earlier run goes first, so that an
@@ -275,7 +298,14 @@ BatchResult run_batch_or_throw(const Robot& robot, const std::string& robot_file
       try {
         reused = o.resume && reusable(dir, p, fp, out);
         if (!reused) {
-          out = solve(robot, robot_file, p, o);
+          try {
+            out = solve(robot, robot_file, p, o);
+          } catch (const WriteError&) {
+            throw;
+          } catch (const std::exception& e) {  // this problem's alone: it never stops the others
+            out = Row{row_of(p, p.request, "internal_error", std::string("internal error: ") + e.what(), ",", "", "", ""),
+                      false};
+          }
           write_or_throw((dir / kRowDir / (p.id + ".row")).string(),
                          [&](std::ostream& os) { os << row_record(fp, out.content, out.row); }, false);
         }

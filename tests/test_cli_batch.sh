@@ -99,6 +99,16 @@ ok "resume reused something" 'grep "problems (shard" err.txt | grep -vq " 0 reus
 echo garbage > cut/p05.csv
 check "resume redoes a damaged output" "$ref_code" "" "$plan" --batch slow.yaml --out-dir cut --simulate --trials 40 --resume -q
 ok "damaged output rebuilt" 'diff -r ref cut >/dev/null'
+# SIGKILL leaves temporaries (a killed run cleans nothing up); the resumed run removes them.
+"$plan" --batch slow.yaml --out-dir killed --simulate --trials 40 --jobs 1 -q 2>/dev/null &
+pid=$!
+sleep 0.7
+kill -KILL $pid
+wait $pid 2>/dev/null
+printf 'partial' > killed/summary.csv.tmp.999999; printf 'partial' > killed/p07.csv.tmp.999999
+printf 'partial' > killed/.fivebar-batch/p07.row.tmp.999999
+check "resume after SIGKILL" "$ref_code" "" "$plan" --batch slow.yaml --out-dir killed --simulate --trials 40 --jobs 2 --resume -q
+ok "stale temporaries removed, the rest == uninterrupted" 'diff -r ref killed >/dev/null'
 
 # --- bad input: exit 2, named ---
 check "missing file" 2 "--batch: nope.yaml: cannot open file" "$plan" --batch nope.yaml --out-dir x

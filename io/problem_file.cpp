@@ -26,7 +26,7 @@ const ProblemValue* ProblemRecord::option(const std::string& key) const {
 
 std::string ProblemRecord::where(const std::string& key) const {
   const ProblemValue* v = option(key);
-  return (v && v->from_defaults ? std::string("defaults") : "problem '" + id + "'") + "." + key;
+  return (v && v->from_defaults ? std::string("defaults") : "problem '" + id + "'") + "." + key;  // ids are valid here
 }
 
 namespace {
@@ -45,13 +45,24 @@ std::string lower(std::string s) {
 
 // Ids name DIR/<id>.csv: no path characters, no leading dot (hidden files, "..") and nothing that
 // could be taken for a summary file (summary*.csv) on any file system.
+constexpr size_t kMaxIdLength = 200;
 bool valid_id(const std::string& id) {
-  if (id.empty() || id.size() > 200 || id[0] == '.' || lower(id).compare(0, 7, "summary") == 0) return false;
+  if (id.empty() || id.size() > kMaxIdLength || id[0] == '.' || lower(id).compare(0, 7, "summary") == 0) return false;
   for (char c : id)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
   return true;
 }
 const char* kIdRule = "id must be letters, digits, '_', '-' or '.', not start with '.' or 'summary' (it names the output file)";
+
+// How messages name a problem: its id, shortened when long (the length rule comes first, so an id
+// of 100 kB is never echoed in full).
+std::string problem_name(const std::string& id) { return "problem " + show(id); }
+std::string id_reason(const std::string& id) {
+  if (id.size() > kMaxIdLength)
+    return "id of " + std::to_string(id.size()) + " characters: at most " + std::to_string(kMaxIdLength) +
+           " (it names the output file)";
+  return kIdRule;
+}
 
 ProblemValueType type_of(const std::string& key) {
   for (const ProblemKey& k : kProblemKeys)
@@ -126,8 +137,8 @@ class ProblemYaml : public YamlReader {
       const std::string at = "problems[" + std::to_string(i) + "]";
       check_map(n, at, kRecordKeys);
       p.id = string(require(n, at, "id"), at + ".id");
-      const std::string pre = "problem '" + p.id + "'";
-      if (!valid_id(p.id)) fail(n["id"], pre, kIdRule);
+      const std::string pre = problem_name(p.id);
+      if (!valid_id(p.id)) fail(n["id"], pre, id_reason(p.id));
       if (auto [it2, fresh] = seen.emplace(lower(p.id), p.line); !fresh)
         fail(n["id"], pre, "duplicate id, ignoring case (first defined on line " + std::to_string(it2->second) + ")");
       p.start = pair(require(n, pre, "start"), pre + ".start");
@@ -179,6 +190,7 @@ std::vector<ProblemRecord> load_csv(const std::string& path) {
   std::map<std::string, size_t> col;
   while (std::getline(in, text)) {
     ++line;
+    if (line == 1 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte order mark
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (blank(text)) continue;
     const std::vector<std::string_view> f = split(text);
@@ -201,8 +213,8 @@ std::vector<ProblemRecord> load_csv(const std::string& path) {
     ProblemRecord p;
     p.line = line;
     p.id = std::string(trim(f[col["id"]]));
-    const std::string pre = "problem '" + p.id + "'";
-    if (!valid_id(p.id)) fail(line, pre + ": " + kIdRule);
+    const std::string pre = problem_name(p.id);
+    if (!valid_id(p.id)) fail(line, pre + ": " + id_reason(p.id));
     if (auto [it, fresh] = seen.emplace(lower(p.id), line); !fresh)
       fail(line, pre + ": duplicate id, ignoring case (first defined on line " + std::to_string(it->second) + ")");
     auto num = [&](const char* c) {

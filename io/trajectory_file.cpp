@@ -195,11 +195,19 @@ void fill_row(const Layout& l, const std::vector<std::string_view>& f, const Rep
   }
 }
 
+// Rows closer than this are not two samples of one motion (the replay's interpolation divides by
+// the spacing): 1 ns, a thousand times finer than any output rate (≤ 1 MHz).
+constexpr double kMinSampleSpacing = 1e-9;
+
 void check_time(const std::vector<Sample>& samples, const Sample& s, const Reporter& r, int line,
                 const std::string& where) {
-  if (!samples.empty() && !(s.t > samples.back().t))
-    r.fail(line, where + "column 't': time " + g17(s.t) + " is not greater than the previous sample's " +
-                     g17(samples.back().t) + " (time must increase strictly)");
+  if (samples.empty()) return;
+  if (!(s.t > samples.back().t))
+    r.fail_at(line, "t", where + "column 't': time " + g17(s.t) + " is not greater than the previous sample's " +
+                             g17(samples.back().t) + " (time must increase strictly)");
+  if (!(s.t - samples.back().t >= kMinSampleSpacing))
+    r.fail_at(line, "t", where + "column 't': time " + g17(s.t) + " is less than 1 ns after the previous sample's " +
+                             g17(samples.back().t) + " (samples must be at least 1e-9 s apart)");
 }
 
 void check_count(const std::vector<Sample>& samples, const Reporter& r, int line) {

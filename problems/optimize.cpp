@@ -189,6 +189,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
                                                                  opt.validation_rate);
     if (checked.error.kind == PlanFailure::bad_input) return Outcome::failure(rekind(checked.error, OptimizeFailure::bad_input));
     const PathCheck& chk = checked.value;
+    sm.measured = true;
     sm.objective_final = measured(opt.objective, chk, poly);
     sm.peak_tau = chk.peak_tau.maxCoeff();
     sm.torque_violation = std::max(0.0, chk.torque_excess);
@@ -248,7 +249,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
 std::string OptimizeSummary::brief() const {
   return solver + ", " + objective + ": " + status + ", " + std::to_string(iterations) + " iterations, " +
          fmt("%.2f ms, ", time_s * 1e3) + fmt("objective %.6g -> ", objective_initial) +
-         fmt("%.6g ", objective_final) + objective_unit;
+         (measured ? fmt("%.6g ", objective_final) : std::string("(no optimum) ")) + objective_unit;
 }
 
 std::string OptimizeSummary::full_report() const {
@@ -260,17 +261,18 @@ std::string OptimizeSummary::full_report() const {
   line("objective", objective + " [" + objective_unit + "]");
   line("initial", fmt("%.8g", objective_initial) + fmt(" (closed form at degree %.0f)", degree));
   line("closed form", fmt("%.8g", objective_closed_form) + fmt(" (planner default, degree %.0f)", closed_form_degree));
-  line("final", fmt("%.8g", objective_final) + " (validation grid)");
+  const std::string none = "not measured (the solver gave no optimum to check)";
+  line("final", measured ? fmt("%.8g", objective_final) + " (validation grid)" : none);
   line("iterations", std::to_string(iterations) + " in " + std::to_string(solves) + " solve(s), " +
                          std::to_string(evaluations) + " objective evaluations");
   line("time", fmt("%.2f ms", time_s * 1e3));
   line("problem", std::to_string(variables) + " variables (" + std::to_string(free_coefficients) +
                       " free coefficients), " + std::to_string(constraints) + " constraints on " +
                       std::to_string(grid_intervals) + " grid intervals, degree " + std::to_string(degree));
-  line("t_s, t_f", fmt("%.6g s, ", t_cross) + fmt("%.6g s", duration));
-  line("torque limit", fmt("%.6g N·m", torque_limit) + fmt(" (grid limit %.6g N·m)", grid_torque_limit));
-  line("peak |tau|", fmt("%.6g N·m", peak_tau) + fmt(", violation %.3g N·m", torque_violation));
-  line("max cond(B)", fmt("%.4g", max_cond_b) + ", Type 2 crossings " + std::to_string(crossings));
+  line("t_s, t_f", measured ? fmt("%.6g s, ", t_cross) + fmt("%.6g s", duration) : none);
+  line("torque limit", fmt("%.6g N·m", torque_limit) + (measured ? fmt(" (grid limit %.6g N·m)", grid_torque_limit) : ""));
+  line("peak |tau|", measured ? fmt("%.6g N·m", peak_tau) + fmt(", violation %.3g N·m", torque_violation) : none);
+  line("max cond(B)", measured ? fmt("%.4g", max_cond_b) + ", Type 2 crossings " + std::to_string(crossings) : none);
   line("outcome", message);
   return s;
 }

@@ -86,7 +86,8 @@ struct OptimizeSummary {
   int closed_form_degree = 0;
   double torque_limit = 0.0;           // N·m, the user's
   double grid_torque_limit = 0.0;      // N·m imposed on the optimisation grid (after tightening)
-  // Measured on the validation grid for the result.
+  // Measured on the validation grid for the result (when `measured`: the solver gave an optimum).
+  bool measured = false;
   double peak_tau = 0.0;               // max_i |τ_i| (N·m)
   double torque_violation = 0.0;       // max(0, peak - limit) (N·m)
   double max_cond_b = 0.0;

@@ -34,3 +34,6 @@ endif()
 # Layers include in one direction only (README "Layout"); the checker's own planted violations.
 add_test(NAME check_layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 add_test(NAME check_layers_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py --self-test)
+# Hostile input, table-driven (README "Bad input"): exit codes, messages, files left alone.
+add_test(NAME cli_hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:fivebar-plan>
+  $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)

@@ -1,0 +1,207 @@
+#!/usr/bin/env bash
+# Hostile input, table-driven (README "Bad input"): every case must exit with its code (2 for bad
+# input), print "<tool>: error: " with its pattern on stderr, leave the good output files that were
+# there before byte for byte, and leave no new file behind. Usage: test_hostile.sh PLAN SIM DATA
+set -uo pipefail
+plan=$1 sim=$2 data=$3
+source "$(dirname "$0")/cli_lib.sh"
+
+ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
+# --- the good files every case may point at, and the outputs that must survive ---
+cp "$data/fivebar_ifma.yaml" robot.yaml
+"$plan" "${ex[@]}" -o good.csv -q && "$plan" "${ex[@]}" -o good.yaml -q || { echo "FAIL setup"; exit 1; }
+"$plan" --generate 3 --seed 1 -o probs.yaml -q && "$plan" --generate 3 --seed 1 -o probs.csv -q || { echo "FAIL setup"; exit 1; }
+mkdir -p dir.csv dir.yaml emptydir
+echo "GOOD" > keep.csv; echo "GOOD" > keep.yaml; echo "GOOD" > keep.log; echo "GOOD" > keep.rep
+mkfifo fifo 2>/dev/null || true
+ln -sf robot.yaml robot_link.yaml
+snapshot() { find . -path ./out.txt -prune -o -path ./err.txt -prune -o -print | sort; cat keep.* robot.yaml good.csv good.yaml probs.yaml probs.csv | md5sum; }
+# Files of hostile content, made once.
+printf ',' > comma.yaml; printf ', ,\n' > comma2.yaml; : > empty.yaml; printf '\xEF\xBB\xBF' > bom.yaml
+printf 'format: [\n' > open.yaml; printf 'a: 1\n---\nb: 2\n' > twodoc.yaml; printf '{:' > brace.yaml
+head -c 3000 good.csv > trunc.csv; : > empty.csv; printf 't,x,y\n' > headonly.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1e-300,0,0.25,0,0,0,0\n' > tiny.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1,nan,0.25,0,0,0,0\n' > nan.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,9,9,0,0,0,0\n1,9,9,0,0,0,0\n' > far.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n0,0,0.25,0,0,0,0\n' > sametime.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,1,0,0,0\n1,0,0.25,0,0,0,0\n' > moving.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n4000,0,0.25,0,0,0,0\n' > long.csv
+sed 's/^  - \[0, /  - [x, /' good.yaml > badrow.yaml
+head -c 40000 good.yaml > cut.yaml
+sed 's/^format: fivebar-trajectory/format: other/' good.yaml > otherformat.yaml
+sed 's/^  working_mode: +-/  working_mode: sideways/' good.yaml > badmode.yaml
+sed 's/^  start_assembly: 1/  start_assembly: 5/' good.yaml > badsign.yaml
+sed 's/^  tf: 1$/  tf: -1/' good.yaml > badtf.yaml
+python3 -c "import sys; sys.stdout.write('# ' + 'x' * 1100000 + '\n')" > huge.yaml
+cat robot.yaml huge.yaml > bigrobot.yaml
+sed 's/m3:  {value: 0.40,/m3:  {value: .nan,/' robot.yaml > nanrobot.yaml
+sed 's/m3:  {value: 0.40,/m3:  {value: 4000,/' robot.yaml > heavyrobot.yaml
+sed 's/m3:  {value: 0.40,    uncertainty: 0.02}/m3:  {value: 0.40,    uncertainty: 0.2}/' robot.yaml > spreadrobot.yaml
+sed 's/^  l1: {value: 0.2130/  l1: {value: -0.2130/' robot.yaml > neglength.yaml
+sed 's/^  control_rate: 250/  control_rate: 1e9/' robot.yaml > fastrobot.yaml
+sed 's/^  cond_threshold: 30/  cond_threshold: 1/' robot.yaml > condrobot.yaml
+sed 's/^  sensing_rate: 1000/  sensing_rate: 1100/' robot.yaml > ratiorobot.yaml
+sed 's/^  sensing_rate: 1000/  sensing_rate: 100000/' robot.yaml > ratio64robot.yaml
+sed 's/^working_mode: elbows-out/working_mode: sideways/' robot.yaml > moderobot.yaml
+sed 's/^name: .*/name: [a, b]/' robot.yaml > namerobot.yaml
+sed '/^  kp:/d' robot.yaml | sed 's/^  kd:/  kx:/' > keyrobot.yaml
+grep -v "^  m3:" robot.yaml > nom3robot.yaml
+printf 'problems: ,\n' > p_comma.yaml; printf 'problems: []\n' > p_none.yaml
+printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], speed: 3}\n' > p_key.yaml
+printf 'problems:\n  - {id: a, start: [0.1], singular: [0.05, 0.2], end: [0, 0.1]}\n' > p_pair.yaml
+printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, .inf]}\n' > p_inf.yaml
+printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], vanish: 1.5}\n' > p_int.yaml
+printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], snap: yes}\n' > p_bool.yaml
+printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n  - {id: A, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n' > p_dup.yaml
+printf 'problems:\n  - {id: ../x, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n' > p_path.yaml
+printf 'problems:\n  - {id: summary, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n' > p_summary.yaml
+python3 -c "print('problems:\n  - {id: ' + 'a' * 100000 + ', start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}')" > p_longid.yaml
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y,speed\n' > p_col.csv
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na,0.1,0.3,0.05,0.2,zero,0.1\n' > p_num.csv
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na,0.1,0.3\n' > p_short.csv
+printf 'id,start_y,singular_x,singular_y,end_x,end_y\n' > p_missing.csv
+: > p_empty.csv
+printf 'format: fivebar-problems\ndefaults:\n  rate: [1]\nproblems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n' > p_defmap.yaml
+mkdir -p shards && "$plan" --batch probs.yaml --out-dir shards --shard 1/2 -q; "$plan" --batch probs.yaml --out-dir shards --shard 2/2 -q
+
+base=$(snapshot)
+cases=0
+# hostile CODE PATTERN CMD...: exit CODE, stderr has "<tool>: error: " and PATTERN, nothing changed.
+hostile() {
+  local code=$1 text=$2; shift 2
+  cases=$((cases + 1))
+  local name="#$cases ${*:1:8}"
+  timeout 60 "$@" >out.txt 2>err.txt </dev/null; local got=$?  # a reader that loops is a failure, not a hang
+  local tool; tool=$(basename "$1")
+  if [ "$got" != "$code" ] || ! grep -qF -- "$text" err.txt || { [ "$code" = 2 ] && ! grep -q "^$tool: error: " err.txt; }; then
+    echo "FAIL $name: exit $got (want $code, \"$text\"), stderr:"; head -c 600 err.txt; echo; fail=$((fail + 1))
+  elif [ "$(snapshot)" != "$base" ]; then
+    echo "FAIL $name: changed the files:"; diff <(echo "$base") <(snapshot) | head -5; fail=$((fail + 1))
+    rm -rf cluster_out; base=$(snapshot)
+  else pass=$((pass + 1)); fi
+}
+
+P=("$plan" "${ex[@]}" -o keep.csv -q)
+# --- fivebar-plan: every numeric option with values it must refuse ---
+for v in nan inf -inf -1 0 1e308 abc ''; do hostile 2 "--t-cross" "${P[@]}" --t-cross "$v"; done
+for v in nan inf -inf -1 0 3601 abc; do hostile 2 "--duration" "${P[@]}" --duration "$v"; done
+for v in nan inf -1 0 1e7 abc; do hostile 2 "--rate" "${P[@]}" --rate "$v"; done
+for v in nan inf -1 0 abc; do hostile 2 "--locus-tolerance" "${P[@]}" --locus-tolerance "$v"; done
+for v in -1 7 1.5 nan abc 99999999999; do hostile 2 "--vanish" "${P[@]}" --vanish "$v"; done
+for v in -1 3 16 1.5 nan abc; do hostile 2 "--degree" "${P[@]}" --degree "$v"; done
+for v in '0.1;0.3' '0.1,' ',0.3' 'nan,0.3' '0.1,inf' 'a,b' '0.1,0.3,0.5' ''; do hostile 2 "--start" "$plan" --start "$v" --singular 0.0553109645,0.2 --end 0,0.1 -o keep.csv; done
+hostile 2 "--start: (0.1, 0.34) is unreachable" "$plan" --start 0.1,0.34 --singular 0.05475,0.2 --end 0,0.1 -o keep.csv
+hostile 2 "0.1538 mm from the Type 2 locus" "$plan" --start 0.1,0.3 --singular 0.05475,0.2 --end 0,0.1 -o keep.csv
+hostile 2 "same assembly mode" "$plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0.1,0.25 -o keep.csv
+hostile 2 "crosses the Type 2 locus" "${P[@]}" --t-cross 0.05
+hostile 2 "--criterion" "${P[@]}" --criterion wp_zero
+hostile 2 "--working-mode" "${P[@]}" --working-mode sideways
+for o in "--solver nlopt" "--max-iter 5" "--free-ts" "--ipopt-option tol=1" "--torque-limit 5"; do
+  # shellcheck disable=SC2086
+  hostile 2 "does not apply without --optimize" "${P[@]}" $o
+done
+for v in nan inf -1 0 abc; do hostile 2 "--torque-limit" "${P[@]}" --optimize torque --torque-limit "$v"; done
+for v in 0 -1 100001 abc; do hostile 2 "--max-iter" "${P[@]}" --optimize torque --max-iter "$v"; done
+hostile 2 "--optimize" "${P[@]}" --optimize speed
+hostile 2 "--solver" "${P[@]}" --optimize torque --solver cplex
+hostile 2 "--ipopt-option" "${P[@]}" --optimize torque --ipopt-option tol
+hostile 2 "--ipopt-option" "${P[@]}" --optimize torque --solver nlopt --ipopt-option tol=1
+hostile 2 "--ipopt-option" "${P[@]}" --optimize torque --ipopt-option no_such_option=1
+hostile 2 "--singular: 'auto' needs --optimize" "$plan" --start 0.1,0.3 --singular auto --end 0,0.1 -o keep.csv
+hostile 2 "--format: 'yaml' contradicts the extension" "$plan" "${ex[@]}" -o keep.csv --format yaml
+hostile 2 "--format: 'xml'" "$plan" "${ex[@]}" -o keep.csv --format xml
+hostile 2 "--format: '-o -' writes CSV only" "$plan" "${ex[@]}" -o - --format yaml
+hostile 2 "--format: needs -o FILE" "$plan" "${ex[@]}" --format csv
+hostile 2 "cannot tell the format" "$plan" "${ex[@]}" -o keep.txt
+# --- outputs that are not regular files, or are inputs ---
+hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.csv
+hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.yaml
+hostile 2 "cannot create temporary file" "$plan" "${ex[@]}" -o no/such/dir/x.csv
+hostile 2 "No space left on device" "$plan" "${ex[@]}" -o /dev/full --format csv
+hostile 2 "is the --robot file" "$plan" "${ex[@]}" --robot robot.yaml -o robot.yaml --format yaml
+hostile 2 "is the --robot file" "$plan" "${ex[@]}" --robot robot_link.yaml -o robot.yaml --format yaml
+hostile 2 "is the --robot file" "$plan" --workspace --robot robot.yaml -o robot.yaml
+hostile 2 "is the --robot file" "$plan" --generate 2 --robot robot.yaml -o robot.yaml
+cp probs.csv p0.csv  # its first problem's output would be ./p0.csv: the problem file itself
+base=$(snapshot)
+hostile 2 "is the --batch file" "$plan" --batch p0.csv --out-dir . --robot robot.yaml
+hostile 2 "--merge shard" "$plan" --merge shards -o shards/summary-1-of-2.csv
+hostile 2 "--curves: 'w.yaml': expected a .csv file" "$plan" --workspace -o w.yaml --curves w.yaml
+# --- robot files ---
+for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml empty.yaml bom.yaml bigrobot.yaml nanrobot.yaml \
+         heavyrobot.yaml spreadrobot.yaml neglength.yaml fastrobot.yaml condrobot.yaml ratiorobot.yaml \
+         ratio64robot.yaml moderobot.yaml namerobot.yaml keyrobot.yaml nom3robot.yaml dir.yaml missing.yaml; do
+  hostile 2 "--robot: " "${P[@]}" --robot "$f"
+  hostile 2 "--robot" "$sim" good.csv --robot "$f" --report keep.rep
+done
+# --- fivebar-sim: numeric options, files, outputs ---
+S=("$sim" good.csv --report keep.rep -q)
+for v in nan inf -inf -1 0 1 0.5 abc; do hostile 2 "--cond-threshold" "${S[@]}" --cond-threshold "$v"; done
+for v in nan -1 abc; do hostile 2 "--torque-limit" "${S[@]}" --torque-limit "$v"; done
+for v in nan inf -1 0 abc; do hostile 2 "--tolerance" "${S[@]}" --tolerance "$v"; done
+for v in nan inf -1 3601 abc; do hostile 2 "--hold" "${S[@]}" --hold "$v"; done
+for v in -1 1001 1.5 abc; do hostile 2 "--substeps" "${S[@]}" --substeps "$v"; done
+for v in nan inf -1 100 abc; do hostile 2 "--plant-friction-smoothing" "${S[@]}" --plant-friction-smoothing "$v"; done
+for v in nan inf -1 0.5 abc; do hostile 2 "--encoder-resolution" "${S[@]}" --encoder-resolution "$v"; done
+for v in 0 -1 2000000 1.5 abc; do hostile 2 "--trials" "${S[@]}" --trials "$v"; done
+for v in -1 abc; do hostile 2 "--trial" "${S[@]}" --trial "$v"; done
+for v in 0 -1 abc; do hostile 2 "--jobs" "${S[@]}" --trials 3 --jobs "$v"; done
+for v in -1 abc 1e3 99999999999999999999999 ''; do hostile 2 "--seed" "${S[@]}" --trials 3 --seed "$v"; done
+hostile 2 "--plant" "${S[@]}" --plant scaled:m4=1.1
+hostile 2 "--plant" "${S[@]}" --plant scaled:m3=-1
+hostile 2 "--plant" "${S[@]}" --plant scaled:m3=nan
+hostile 2 "--plant" "${S[@]}" --plant gaussian
+hostile 2 "need --plant sampled" "${S[@]}" --trials 3 --plant nominal
+hostile 2 "--trial" "${S[@]}" --trials 3 --trial 1
+hostile 2 "--log" "$sim" good.csv --trials 3 --log keep.log
+hostile 2 "--controller" "${S[@]}" --controller pid
+hostile 2 "is the trajectory file" "$sim" good.csv --report good.csv
+hostile 2 "is the trajectory file" "$sim" good.yaml --log good.yaml
+hostile 2 "is the --robot file" "$sim" good.csv --robot robot.yaml --report robot.yaml
+hostile 2 "is the --log file" "$sim" good.csv --log keep.log --report keep.log
+hostile 2 "is a directory" "$sim" good.csv --report dir.yaml
+hostile 2 "No space left on device" "$sim" good.csv --log /dev/full
+for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml empty.yaml trunc.csv empty.csv headonly.csv tiny.csv \
+         nan.csv far.csv sametime.csv moving.csv long.csv badrow.yaml cut.yaml otherformat.yaml badmode.yaml badsign.yaml \
+         badtf.yaml huge.yaml missing.csv dir.csv keep.txt; do
+  hostile 2 "$f" "$sim" "$f" --report keep.rep
+done
+hostile 2 "was planned in working mode +-" "$sim" good.yaml --working-mode -+ --report keep.rep
+hostile 2 "planned for another robot" "$sim" good.csv --robot "$data/fivebar_small.yaml" --report keep.rep
+# --- problem files and batch options ---
+for f in p_comma.yaml p_none.yaml p_key.yaml p_pair.yaml p_inf.yaml p_int.yaml p_bool.yaml p_dup.yaml p_path.yaml \
+         p_summary.yaml p_col.csv p_num.csv p_short.csv p_missing.csv p_empty.csv p_defmap.yaml comma.yaml \
+         empty.yaml missing.yaml dir.yaml; do
+  hostile 2 "--batch: " "$plan" --batch "$f" --out-dir out_batch
+done
+hostile 2 "id of 100000 characters" "$plan" --batch p_longid.yaml --out-dir out_batch
+ok "long ids are not echoed" '[ "$(wc -c < err.txt)" -lt 400 ]'
+for v in 0 -1 abc 1e9 99999999999; do hostile 2 "--generate" "$plan" --generate "$v" -o keep.yaml; done
+for v in 0 -1 abc; do hostile 2 "--jobs" "$plan" --generate 3 --jobs "$v" -o keep.yaml; done
+for v in -1 abc; do hostile 2 "--seed" "$plan" --generate 3 --seed "$v" -o keep.yaml; done
+hostile 2 "problem files are" "$plan" --generate 3 -o keep.txt
+for v in 0/2 3/2 1/0 x 1-2 /; do hostile 2 "--shard" "$plan" --batch probs.yaml --out-dir out_batch --shard "$v"; done
+for v in 0 -1 abc; do hostile 2 "--trials" "$plan" --batch probs.yaml --out-dir out_batch --simulate --trials "$v"; done
+hostile 2 "--trials: needs --simulate" "$plan" --batch probs.yaml --out-dir out_batch --trials 3
+hostile 2 "--out-dir" "$plan" --batch probs.yaml
+hostile 2 "--format" "$plan" --batch probs.yaml --out-dir out_batch --format xml
+hostile 2 "separate runs" "$plan" --generate 3 --batch probs.yaml --out-dir out_batch
+hostile 2 "--merge" "$plan" --merge emptydir -o merged.csv
+hostile 2 "does not apply to --merge" "$plan" --merge shards --robot robot.yaml
+hostile 2 "does not apply to --generate" "$plan" --generate 3 --t-cross 0.4 -o keep.yaml
+hostile 2 "does not apply to --batch" "$plan" --batch probs.yaml --out-dir out_batch --rate 100
+# --- workspace ---
+for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done
+for v in 0 -1 65 abc; do hostile 2 "--refine" "$plan" --workspace --refine "$v" -o keep.yaml; done
+hostile 2 "written as YAML" "$plan" --workspace -o keep.csv
+hostile 2 "expected a .csv file" "$plan" --workspace --curves keep.yaml -o w.yaml
+hostile 2 "does not apply to --workspace" "$plan" --workspace --start 0.1,0.3
+# --- CLI11's own errors ---
+hostile 2 "--nonsense" "$plan" --nonsense
+hostile 2 "--start" "$plan" --start 0.1,0.3 --start 0.1,0.3 --singular 0.05,0.2 --end 0,0.1
+hostile 2 "--nonsense" "$sim" good.csv --nonsense
+hostile 2 "trajectory" "$sim"
+
+ok "at least 150 cases" "[ $cases -ge 150 ]"
+echo "$cases hostile cases"
+finish

@@ -14,6 +14,10 @@ cp "$data/fivebar_ifma.yaml" robot.yaml
 mkdir -p dir.csv dir.yaml emptydir
 echo "GOOD" > keep.csv; echo "GOOD" > keep.yaml; echo "GOOD" > keep.log; echo "GOOD" > keep.rep
 mkfifo fifo 2>/dev/null || true
+# A full disk: as root, a private copy of /dev/full (a tool that replaced it by mistake would then
+# replace this one, not the machine's); otherwise /dev/full itself, which only root could replace.
+full=/dev/full
+if [ "$(id -u)" = 0 ] && mknod full c 1 7 2>/dev/null; then full=$PWD/full; fi
 ln -sf robot.yaml robot_link.yaml
 snapshot() { find . -path ./out.txt -prune -o -path ./err.txt -prune -o -print | sort; cat keep.* robot.yaml good.csv good.yaml probs.yaml probs.csv | md5sum; }
 # Files of hostile content, made once.
@@ -117,7 +121,7 @@ hostile 2 "cannot tell the format" "$plan" "${ex[@]}" -o keep.txt
 hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.csv
 hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.yaml
 hostile 2 "cannot create temporary file" "$plan" "${ex[@]}" -o no/such/dir/x.csv
-hostile 2 "No space left on device" "$plan" "${ex[@]}" -o /dev/full --format csv
+hostile 2 "No space left on device" "$plan" "${ex[@]}" -o "$full" --format csv
 hostile 2 "is the --robot file" "$plan" "${ex[@]}" --robot robot.yaml -o robot.yaml --format yaml
 hostile 2 "is the --robot file" "$plan" "${ex[@]}" --robot robot_link.yaml -o robot.yaml --format yaml
 hostile 2 "is the --robot file" "$plan" --workspace --robot robot.yaml -o robot.yaml
@@ -160,7 +164,7 @@ hostile 2 "is the trajectory file" "$sim" good.yaml --log good.yaml
 hostile 2 "is the --robot file" "$sim" good.csv --robot robot.yaml --report robot.yaml
 hostile 2 "is the --log file" "$sim" good.csv --log keep.log --report keep.log
 hostile 2 "is a directory" "$sim" good.csv --report dir.yaml
-hostile 2 "No space left on device" "$sim" good.csv --log /dev/full
+hostile 2 "No space left on device" "$sim" good.csv --log "$full"
 for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml empty.yaml trunc.csv empty.csv headonly.csv tiny.csv \
          nan.csv far.csv sametime.csv moving.csv long.csv badrow.yaml cut.yaml otherformat.yaml badmode.yaml badsign.yaml \
          badtf.yaml huge.yaml missing.csv dir.csv keep.txt; do

@@ -13,6 +13,22 @@ option(FIVEBAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(FIVEBAR_BUILD_TESTS "Build the tests" ON)
 option(FIVEBAR_BUILD_BENCH "Build the benchmarks" ON)
 option(FIVEBAR_BUILD_EXAMPLES "Build the examples (examples/, also a consumer of the installed package)" ON)
+# libFuzzer harnesses of the readers (tests/fuzz, scripts/fuzz.sh): ON when the compiler is clang
+# with libFuzzer; with another compiler the harnesses still replay their regression inputs in CTest.
+include(CheckCXXSourceCompiles)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=fuzzer")
+  check_cxx_source_compiles("#include <cstdint>
+#include <cstddef>
+extern \"C\" int LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }" FIVEBAR_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_FLAGS)
+endif()
+option(FIVEBAR_FUZZ "Build the libFuzzer targets (needs clang and libFuzzer)" ${FIVEBAR_HAVE_LIBFUZZER})
+if(FIVEBAR_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+else()
+  message(STATUS "fivebar: libFuzzer targets not built (they need clang with libFuzzer: scripts/fuzz.sh)")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FIVEBAR_WERROR)
@@ -101,6 +117,7 @@ if(FIVEBAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  add_subdirectory(tests/fuzz)
 endif()
 if(FIVEBAR_BUILD_BENCH)
   find_package(benchmark REQUIRED)

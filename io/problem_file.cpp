@@ -172,15 +172,11 @@ class ProblemYaml : public YamlReader {
   }
 };
 
-std::vector<ProblemRecord> load_csv(const std::string& path) {
+// CSV problem records from `in`, line by line (no size limit: nothing but the records is held).
+std::vector<ProblemRecord> parse_csv(std::istream& in, const std::string& path) {
   auto fail = [&](int line, const std::string& why, IoFailure kind = IoFailure::invalid) -> void {
     throw FileError(kind, "", path + ":" + std::to_string(line) + ": " + why);
   };
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw FileError(IoFailure::cannot_open, "", path + ": is a directory, not a problem file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(IoFailure::cannot_open, "", path + ": cannot open file: " + std::strerror(errno));
   std::string text;
   std::vector<std::string> names;
   std::vector<ProblemRecord> out;
@@ -259,22 +255,52 @@ std::string text_of(const ProblemValue& v) {
   return v.text;
 }
 
+[[noreturn]] void too_large(const std::string& path, double bytes) {
+  throw FileError(IoFailure::invalid, "",
+                  path + ": is " + size_text(bytes) + ", more than the " + size_text(kMaxYamlProblemFileBytes) +
+                      " a YAML problem file may be (about 100 000 problems; a CSV problem file has no limit)");
+}
+
+std::vector<ProblemRecord> parse_yaml(const std::string& text, const std::string& path) {
+  ProblemYaml reader(path);
+  if (text.size() > kMaxYamlProblemFileBytes) too_large(path, static_cast<double>(text.size()));
+  const YAML::Node doc = load_one_document(path, text);
+  try {
+    return reader.load(doc);
+  } catch (const YAML::Exception& e) {
+    reader.fail_at(e.mark, "", e.msg);
+  }
+}
+
 }  // namespace
 
 Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::string& path) {
   return catching<std::vector<ProblemRecord>>([&] {
     const std::string ext = extension_of(path);
-    if (ext == ".csv") return load_csv(path);
-    if (ext != ".yaml" && ext != ".yml")
+    if (ext != ".csv" && ext != ".yaml" && ext != ".yml")
       throw FileError(IoFailure::syntax_error, "", path + ": unknown extension '" + ext + "': expected .yaml, .yml or .csv");
-    ProblemYaml reader(path);
-    const YAML::Node doc = reader.load_single_document(
-        "a YAML problem file", kMaxYamlProblemFileBytes, " (about 100 000 problems; a CSV problem file has no limit)");
-    try {
-      return reader.load(doc);
-    } catch (const YAML::Exception& e) {
-      reader.fail_at(e.mark, "", e.msg);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+      throw FileError(IoFailure::cannot_open, "", path + ": is a directory, not a problem file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw FileError(IoFailure::cannot_open, "", path + ": cannot open file: " + std::strerror(errno));
+    if (ext == ".csv") return parse_csv(in, path);
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxYamlProblemFileBytes) too_large(path, static_cast<double>(size));  // before reading it
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return parse_yaml(ss.str(), path);
+  });
+}
+
+Result<std::vector<ProblemRecord>, IoFailure> parse_problem_file(const std::string& text, bool csv,
+                                                                 const std::string& name) {
+  return catching<std::vector<ProblemRecord>>([&] {
+    if (csv) {
+      std::istringstream in(text);
+      return parse_csv(in, name);
     }
+    return parse_yaml(text, name);
   });
 }
 

@@ -186,6 +186,22 @@ Result<Robot, IoFailure> load_robot(const std::string& path) {
   });
 }
 
+Result<Robot, IoFailure> parse_robot(const std::string& text, const std::string& name) {
+  return catching<Robot>([&] {
+    Loader loader(name);
+    if (text.size() > kMaxRobotFileBytes)
+      loader.fail_at(YAML::Mark::null_mark(), "",
+                     "is " + size_text(static_cast<double>(text.size())) + ", more than the " +
+                         size_text(kMaxRobotFileBytes) + " a robot file may be");
+    const YAML::Node doc = load_one_document(name, text);
+    try {
+      return loader.load(doc);
+    } catch (const YAML::Exception& e) {
+      loader.fail_at(e.mark, "", e.msg);
+    }
+  });
+}
+
 Result<std::string, IoFailure> find_data_file(const std::string& name) {
   using R = Result<std::string, IoFailure>;
   if (name.empty()) return R::failure(IoFailure::cannot_open, "", "find_data_file: empty file name");

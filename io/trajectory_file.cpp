@@ -299,7 +299,7 @@ SampleBlock find_sample_block(const std::string& text) {
     if (nl == std::string::npos) nl = text.size();
     ln = std::string_view(text.data() + pos, nl - pos);
     if (!ln.empty() && ln.back() == '\r') ln.remove_suffix(1);
-    pos = nl + 1;
+    pos = std::min(nl + 1, text.size());  // the last line may have no '\n' (found by fuzzing)
     ++lineno;
     return true;
   };
@@ -520,7 +520,10 @@ RecordedTrajectory read_yaml(const std::string& path, const std::string& text, c
   if (block.simple) {
     header.reserve(text.size() - (block.end - block.begin) + 64);
     header.append(text, 0, block.begin);
-    header.insert(header.size() - (header.size() >= 2 && header[header.size() - 2] == '\r' ? 2 : 1), " []");
+    if (!header.empty() && header.back() == '\n')  // "samples:" [\r] \n  ->  "samples: []" [\r] \n
+      header.insert(header.size() - (header.size() >= 2 && header[header.size() - 2] == '\r' ? 2 : 1), " []");
+    else
+      header += " []";
     for (size_t i = block.begin; i < block.end; ++i)
       if (text[i] == '\n') header += '\n';
     header.append(text, block.end, std::string::npos);
@@ -644,6 +647,14 @@ Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path) {
     if (in.bad()) r.fail(0, std::string("cannot read file: ") + std::strerror(errno), IoFailure::cannot_open);
     const std::string text = ss.str();
     return *format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(path, text, r);
+  });
+}
+
+Result<RecordedTrajectory, IoFailure> parse_trajectory(const std::string& text, TrajectoryFormat format,
+                                                       const std::string& name) {
+  return catching<RecordedTrajectory>([&] {
+    const Reporter r(name);
+    return format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(name, text, r);
   });
 }
 

@@ -62,6 +62,9 @@ inline constexpr size_t kMaxYamlProblemFileBytes = 16u << 20;
 // .yaml/.yml or .csv by extension, in any case. Strict: unknown keys or columns, wrong types, duplicate
 // ids are refused; the message reads "<path>:<line>: <where>: <reason>".
 Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::string& path);
+// The same from text (CSV or YAML), `name` standing for the path in messages.
+Result<std::vector<ProblemRecord>, IoFailure> parse_problem_file(const std::string& text, bool csv,
+                                                                 const std::string& name = "<text>");
 
 // A YAML problem file that read_problem_file reads back exactly (17 significant digits): id, start,
 // singular (or auto), end, then the options of each record.

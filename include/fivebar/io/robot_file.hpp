@@ -18,6 +18,8 @@ inline constexpr size_t kMaxRobotFileBytes = 1 << 20;
 // and in range, a known working mode, a geometry that can close. The message reads
 // "<path>:<line>: <dotted.key>: <reason>"; the field is the dotted key.
 Result<Robot, IoFailure> load_robot(const std::string& path);
+// The same from text (a robot file's contents), `name` standing for the path in messages.
+Result<Robot, IoFailure> parse_robot(const std::string& text, const std::string& name = "<text>");
 
 // Path of a bundled data file (e.g. "fivebar_ifma.yaml"). Looks in, in order: $FIVEBAR_DATA_DIR,
 // <dir of the running executable>/../share/fivebar-plan, the install data dir, the source data

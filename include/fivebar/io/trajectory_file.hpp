@@ -68,5 +68,8 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
 // Both: every value a finite number (cond_a may also be +inf), model 1 or 2, time strictly
 // increasing, at least 2 samples. The message names file, line and reason.
 Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path);
+// The same from text, `name` standing for the path in messages.
+Result<RecordedTrajectory, IoFailure> parse_trajectory(const std::string& text, TrajectoryFormat format,
+                                                       const std::string& name = "<text>");
 
 }  // namespace fivebar::io

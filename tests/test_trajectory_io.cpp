@@ -704,3 +704,22 @@ TEST_F(TrajectoryIo, PlainSampleRowsReadAsYamlCppReadsThem) {
   EXPECT_TRUE(Contains(read_error_of("comma.yaml", ","), "comma.yaml:1: YAML syntax error: no YAML document can start with ','"));
   EXPECT_TRUE(Contains(read_error_of("two.yaml", small_yaml() + "---\nformat: x\n"), "two.yaml:8: expected one YAML document, found 2"));
 }
+
+// Found by fuzzing (tests/fuzz/regressions/trajectory): a last sample row without '\n' was an
+// internal error. From text, with and without the final newline, plain rows and yaml-cpp agree.
+TEST_F(TrajectoryIo, LastSampleRowWithoutNewlineLoads) {
+  using fivebar::io::parse_trajectory;
+  using fivebar::io::TrajectoryFormat;
+  std::string y = yaml_text();
+  ASSERT_EQ(y.back(), '\n');
+  ASSERT_NE(y.rfind("  - ["), std::string::npos);
+  ASSERT_EQ(y.find('\n', y.rfind("  - [")), y.size() - 1) << "samples are expected last";
+  const std::string cut = y.substr(0, y.size() - 1);
+  std::string slow = cut;
+  slow.replace(slow.find("\nsamples:\n"), 10, "\nsamples: # through yaml-cpp\n");
+  for (const std::string& text : std::vector<std::string>{y, cut, slow}) {
+    const auto r = parse_trajectory(text, TrajectoryFormat::yaml, "t.yaml");
+    ASSERT_TRUE(r.ok()) << r.error.message;
+    expect_bit_exact(r.value.samples, samples_);
+  }
+}

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string_view>
 
+#include <yaml-cpp/depthguard.h>
+
 namespace fivebar::io {
 
 namespace {
@@ -142,6 +144,10 @@ YAML::Node load_one_document(const std::string& path, const std::string& text) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own guard, whose message is "bad file"
+    fail(e.mark.is_null() ? 0 : e.mark.line + 1,
+         "YAML syntax error: collections nested too deeply (yaml-cpp's parser stops at depth " +
+             std::to_string(e.depth()) + ", column " + std::to_string(e.mark.column + 1) + ")");
   } catch (const YAML::Exception& e) {
     const std::string col = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
     fail(e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg + col);

@@ -30,8 +30,8 @@ cmake --build "$dir" -j"$(nproc)" --target "${harnesses[@]/#/fuzz_}" >/dev/null
 seeds=$dir/seeds
 rm -rf "$seeds" && mkdir -p "$seeds"/{robot,trajectory,problems}
 cp tests/data/*.yaml data/fivebar_*.yaml "$seeds/robot/"
-plan=build/apps/fivebar-plan
-[ -x "$plan" ] || plan=""
+plan=""  # seeds from the tool's own outputs, if a build is there
+for b in build build-test; do [ -x "$b/apps/fivebar-plan" ] && { plan=$b/apps/fivebar-plan; break; }; done
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 if [ -n "$plan" ]; then

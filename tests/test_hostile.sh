@@ -23,6 +23,7 @@ snapshot() { find . -path ./out.txt -prune -o -path ./err.txt -prune -o -print |
 # Files of hostile content, made once.
 printf ',' > comma.yaml; printf ', ,\n' > comma2.yaml; : > empty.yaml; printf '\xEF\xBB\xBF' > bom.yaml
 printf 'format: [\n' > open.yaml; printf 'a: 1\n---\nb: 2\n' > twodoc.yaml; printf '{:' > brace.yaml
+python3 -c "print('a: ' + '[' * 100000 + ']' * 100000)" > deep.yaml  # yaml-cpp's depth guard, not a stack overflow
 head -c 3000 good.csv > trunc.csv; : > empty.csv; printf 't,x,y\n' > headonly.csv
 printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1e-300,0,0.25,0,0,0,0\n' > tiny.csv
 printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1,nan,0.25,0,0,0,0\n' > nan.csv
@@ -132,7 +133,7 @@ hostile 2 "is the --batch file" "$plan" --batch p0.csv --out-dir . --robot robot
 hostile 2 "--merge shard" "$plan" --merge shards -o shards/summary-1-of-2.csv
 hostile 2 "--curves: 'w.yaml': expected a .csv file" "$plan" --workspace -o w.yaml --curves w.yaml
 # --- robot files ---
-for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml empty.yaml bom.yaml bigrobot.yaml nanrobot.yaml \
+for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml deep.yaml empty.yaml bom.yaml bigrobot.yaml nanrobot.yaml \
          heavyrobot.yaml spreadrobot.yaml neglength.yaml fastrobot.yaml condrobot.yaml ratiorobot.yaml \
          ratio64robot.yaml moderobot.yaml namerobot.yaml keyrobot.yaml nom3robot.yaml dir.yaml missing.yaml; do
   hostile 2 "--robot: " "${P[@]}" --robot "$f"
@@ -165,16 +166,17 @@ hostile 2 "is the --robot file" "$sim" good.csv --robot robot.yaml --report robo
 hostile 2 "is the --log file" "$sim" good.csv --log keep.log --report keep.log
 hostile 2 "is a directory" "$sim" good.csv --report dir.yaml
 hostile 2 "No space left on device" "$sim" good.csv --log "$full"
-for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml empty.yaml trunc.csv empty.csv headonly.csv tiny.csv \
+for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml deep.yaml empty.yaml trunc.csv empty.csv headonly.csv tiny.csv \
          nan.csv far.csv sametime.csv moving.csv long.csv badrow.yaml cut.yaml otherformat.yaml badmode.yaml badsign.yaml \
          badtf.yaml huge.yaml missing.csv dir.csv keep.txt; do
   hostile 2 "$f" "$sim" "$f" --report keep.rep
 done
+hostile 2 "deep.yaml:1: YAML syntax error: collections nested too deeply" "$sim" deep.yaml --report keep.rep
 hostile 2 "was planned in working mode +-" "$sim" good.yaml --working-mode -+ --report keep.rep
 hostile 2 "planned for another robot" "$sim" good.csv --robot "$data/fivebar_small.yaml" --report keep.rep
 # --- problem files and batch options ---
 for f in p_comma.yaml p_none.yaml p_key.yaml p_pair.yaml p_inf.yaml p_int.yaml p_bool.yaml p_dup.yaml p_path.yaml \
-         p_summary.yaml p_col.csv p_num.csv p_short.csv p_missing.csv p_empty.csv p_defmap.yaml comma.yaml \
+         p_summary.yaml p_col.csv p_num.csv p_short.csv p_missing.csv p_empty.csv p_defmap.yaml comma.yaml deep.yaml \
          empty.yaml missing.yaml dir.yaml; do
   hostile 2 "--batch: " "$plan" --batch "$f" --out-dir out_batch
 done

@@ -12,10 +12,10 @@ fi
 cmake -S . -B "$dir" -DFIVEBAR_WERROR=ON "${extra[@]}" >/dev/null
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"
-# The readers under libFuzzer (README "Bad input"), FIVEBAR_FUZZ_SECONDS per harness (default 30;
+# The readers under libFuzzer (README "Bad input"), FIVEBAR_FUZZ_SECONDS per harness (default 60;
 # 0 skips). Needs clang with libFuzzer; says SKIPPED without it.
-if [ "${FIVEBAR_SANITIZE:-0}" != 1 ] && [ "${FIVEBAR_FUZZ_SECONDS:-30}" != 0 ]; then
-  bash scripts/fuzz.sh "${FIVEBAR_FUZZ_SECONDS:-30}"
+if [ "${FIVEBAR_SANITIZE:-0}" != 1 ] && [ "${FIVEBAR_FUZZ_SECONDS:-60}" != 0 ]; then
+  bash scripts/fuzz.sh "${FIVEBAR_FUZZ_SECONDS:-60}"
 fi
 # The batch's Slurm path on a one-node cluster started here (root only; ~20 s plus installing
 # slurm-wlm and munge once). FIVEBAR_SLURM_CHECK=0 skips it.

@@ -17,6 +17,7 @@
 #include <thread>
 #include <utility>
 
+#include <fivebar/io/numbers.hpp>
 #include <fivebar/io/path.hpp>
 #include <fivebar/io/robot_file.hpp>
 #include <fivebar/model/kinematics.hpp>
@@ -102,10 +103,43 @@ inline std::string number(double x) {
   return buf;
 }
 
+// Every numeric option reads its value as the files do (io::parse_number, README "Bad input"):
+// decimal only (CLI11 alone takes '' as 0 and "0x10" as 16), whole numbers for integer options.
+// The value reaches CLI11 rewritten canonically; nan and inf pass, for each option's range check.
+inline void read_numbers_strictly(CLI::App& app) {
+  const auto strict = [](bool integer) {
+    return CLI::Validator(
+        [integer](std::string& text) -> std::string {
+          double x = 0;
+          const io::Parse p = io::parse_number(text, x);
+          const std::string shown = "'" + text.substr(0, 40) + (text.size() > 40 ? "...'" : "'");
+          if (p == io::Parse::out_of_range) return shown + " is out of range";
+          if (p != io::Parse::ok) return shown + " is not a " + (integer ? "whole number" : "decimal number");
+          if (!integer) {
+            text = std::isnan(x) ? "nan" : std::isinf(x) ? (x > 0 ? "inf" : "-inf") : io::g17(x);
+            return "";
+          }
+          constexpr double kMax = 2147483647.0;  // the tools' integer options are int
+          if (!std::isfinite(x) || x != std::floor(x) || text.find_first_of(".eE") != std::string::npos)
+            return shown + " is not a whole number";
+          if (std::abs(x) > kMax) return shown + " is out of range (at most 2147483647 in magnitude)";
+          text = std::to_string(static_cast<long long>(x));
+          return "";
+        },
+        "");
+  };
+  for (CLI::Option* o : app.get_options()) {
+    const std::string type = o->get_type_name();
+    if (type == "FLOAT") o->transform(strict(false));
+    else if (type == "INT" || type == "UINT") o->transform(strict(true));
+  }
+}
+
 // Parses the command line: 0 to go on, else the exit code (0 after --help or --version; 2 after a
 // parse error, printed as "<tool>: error: ..." like every other error).
 inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* tool, bool& done) {
   done = false;
+  read_numbers_strictly(app);
   try {
     app.parse(argc, argv);
     return 0;
@@ -142,11 +176,8 @@ inline Vec2 parse_pair(const std::string& option, const std::string& text) {
   if (comma == std::string::npos) bad("is not a pair X,Y (metres)");
   Vec2 v;
   const std::string parts[2] = {text.substr(0, comma), text.substr(comma + 1)};
-  for (int i = 0; i < 2; ++i) {
-    const char* s = parts[i].c_str();
-    char* end = nullptr;
-    v[i] = std::strtod(s, &end);
-    if (parts[i].empty() || end == s || *end != '\0') bad("is not a pair X,Y: '" + parts[i] + "' is not a number");
+  for (int i = 0; i < 2; ++i) {  // read as every number (io::parse_number)
+    if (io::parse_number(parts[i], v[i]) != io::Parse::ok) bad("is not a pair X,Y: '" + parts[i] + "' is not a number");
     if (!std::isfinite(v[i])) bad("is not finite");
   }
   return v;

@@ -118,6 +118,11 @@ hostile 2 "--format: 'xml'" "$plan" "${ex[@]}" -o keep.csv --format xml
 hostile 2 "--format: '-o -' writes CSV only" "$plan" "${ex[@]}" -o - --format yaml
 hostile 2 "--format: needs -o FILE" "$plan" "${ex[@]}" --format csv
 hostile 2 "cannot tell the format" "$plan" "${ex[@]}" -o keep.txt
+for o in --t-cross --duration --locus-tolerance --rate; do hostile 2 "$o: '0x1' is not a decimal number" "${P[@]}" "$o" 0x1; done
+for o in --vanish --degree; do hostile 2 "$o: '2.0' is not a whole number" "${P[@]}" "$o" 2.0; done
+hostile 2 "--start: '0x1,0.3' is not a pair X,Y: '0x1' is not a number" "$plan" --start 0x1,0.3 --singular 0.0553109645,0.2 --end 0,0.1
+hostile 2 "--resolution: '' is not a decimal number" "$plan" --workspace --resolution '' -o keep.yaml
+hostile 2 "--generate: '3.0' is not a whole number" "$plan" --generate 3.0 -o keep.yaml
 # --- outputs that are not regular files, or are inputs ---
 hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.csv
 hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.yaml
@@ -152,6 +157,15 @@ for v in 0 -1 2000000 1.5 abc; do hostile 2 "--trials" "${S[@]}" --trials "$v"; 
 for v in -1 abc; do hostile 2 "--trial" "${S[@]}" --trial "$v"; done
 for v in 0 -1 abc; do hostile 2 "--jobs" "${S[@]}" --trials 3 --jobs "$v"; done
 for v in -1 abc 1e3 99999999999999999999999 ''; do hostile 2 "--seed" "${S[@]}" --trials 3 --seed "$v"; done
+# Numbers are read as in the files: decimal only, whole for integer options ('' is not 0, 0x10 not 16).
+for o in --cond-threshold --torque-limit --tolerance --hold --plant-friction-smoothing --encoder-resolution; do
+  for v in '' 0x10 1_0 1e 0.5m; do hostile 2 "$o: '$v' is not a decimal number" "${S[@]}" "$o" "$v"; done
+done
+for o in --trials --substeps --trial --jobs; do
+  for v in '' 0x2 1e1 2.0 inf; do hostile 2 "$o: '$v' is not a whole number" "${S[@]}" "$o" "$v"; done
+done
+hostile 2 "--trials: '99999999999' is out of range" "${S[@]}" --trials 99999999999
+hostile 2 "--hold: '1e999' is out of range" "${S[@]}" --hold 1e999
 hostile 2 "--plant" "${S[@]}" --plant scaled:m4=1.1
 hostile 2 "--plant" "${S[@]}" --plant scaled:m3=-1
 hostile 2 "--plant" "${S[@]}" --plant scaled:m3=nan

@@ -1,11 +1,17 @@
-// Number and field formatting of the library's text outputs (CSV and YAML), for code that writes
-// files alongside them.
+// Number reading and formatting of the library's text files (CSV and YAML), for code that reads
+// or writes values alongside them (the command-line tools read their numbers the same way).
 #pragma once
 
 #include <string>
 #include <string_view>
 
 namespace fivebar::io {
+
+enum class Parse { ok, bad, out_of_range };
+// A decimal number, optionally signed, spaces and tabs around it ignored; "nan", "inf", "infinity"
+// and YAML's ".inf", ".nan" (any case, signed) parse to the non-finite values, which the caller
+// rejects or accepts. Hexadecimal, digit separators and trailing characters are bad.
+Parse parse_number(std::string_view s, double& out);
 
 // %.17g, independent of the C and C++ locales: doubles round-trip bit-exactly.
 std::string g17(double x);

@@ -2,9 +2,11 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <mutex>
 
 #include "problems/solvers.hpp"
 
@@ -120,22 +122,49 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
   return "unknown";
 }
 
-// Integer, then number, then string (Ipopt rejects a value of the wrong type).
-bool set_option(Ipopt::OptionsList& o, const std::string& key, const std::string& value) {
-  const char* s = value.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const long iv = std::strtol(s, &end, 10);
-  if (!value.empty() && *end == '\0' && errno == 0 && o.SetIntegerValue(key, static_cast<Index>(iv))) return true;
-  end = nullptr;
-  const double dv = std::strtod(s, &end);
-  if (!value.empty() && *end == '\0' && o.SetNumericValue(key, dv)) return true;
-  return o.SetStringValue(key, value);
+// Sets a user option after checking it against Ipopt's registered options (a failed Set* prints
+// to standard output, which may be the trajectory: `-o -`). Numbers are decimal, as everywhere.
+std::string set_option(Ipopt::IpoptApplication& app, const std::string& key, const std::string& value) {
+  const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app.RegOptions()->GetOption(key);
+  if (!IsValid(reg)) return "is not an Ipopt option";
+  Ipopt::OptionsList& o = *app.Options();
+  const char* b = value.data();
+  const char* e = b + value.size();
+  switch (reg->Type()) {
+    case Ipopt::OT_Integer: {
+      long long iv = 0;
+      const auto r = std::from_chars(b, e, iv);
+      if (r.ec != std::errc() || r.ptr != e || iv < std::numeric_limits<Index>::min() ||
+          iv > std::numeric_limits<Index>::max())
+        return "needs a whole number";
+      if (!reg->IsValidIntegerSetting(static_cast<Index>(iv))) return "is outside the option's range";
+      return o.SetIntegerValue(key, static_cast<Index>(iv)) ? "" : "was refused by Ipopt";
+    }
+    case Ipopt::OT_Number: {
+      double dv = 0;
+      const auto r = std::from_chars(b, e, dv, std::chars_format::general);
+      if (r.ec != std::errc() || r.ptr != e || !std::isfinite(dv)) return "needs a finite decimal number";
+      if (!reg->IsValidNumberSetting(dv)) return "is outside the option's range";
+      return o.SetNumericValue(key, dv) ? "" : "was refused by Ipopt";
+    }
+    case Ipopt::OT_String:
+      if (!reg->IsValidStringSetting(value)) return "is not one of the option's values";
+      return o.SetStringValue(key, value) ? "" : "was refused by Ipopt";
+    default: return "has a type this tool does not set";
+  }
+}
+
+// Debian's MUMPS (Ipopt's linear solver) keeps Fortran module state: two solves at once corrupt
+// it (a batch with --jobs 2 crashed). Ipopt solves run one at a time; NLopt ones need no lock.
+std::mutex& ipopt_mutex() {
+  static std::mutex m;
+  return m;
 }
 
 }  // namespace
 
 SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& opt) {
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
   SolveReport rep;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   Ipopt::OptionsList& o = *app->Options();
@@ -160,22 +189,29 @@ SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, con
     o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
   }
   for (const auto& [k, v] : opt.ipopt_options)
-    if (!set_option(o, k, v)) {
+    if (const std::string why = set_option(*app, k, v); !why.empty()) {
       rep.bad_option = true;
       rep.status = "Invalid_Option";
-      rep.message = "Ipopt rejects option '" + k + "' = '" + v + "' (unknown name or wrong value)";
+      rep.message = "'" + k + "=" + v + "': " + k + " " + why;
       return rep;
     }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    rep.bad_option = true;
     rep.status = "Invalid_Option";
-    rep.message = "Ipopt failed to initialise";
+    rep.message = "Ipopt failed to initialise with the options given";
     return rep;
   }
   Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(problem, x0, warm ? opt.warm : nullptr);
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   rep.status = status_name(st);
   rep.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
-  if (st == Ipopt::Invalid_Option) rep.bad_option = true;
+  if (st == Ipopt::Invalid_Option) {  // accepted by name and type, refused when used (a linear solver not installed)
+    rep.bad_option = true;
+    std::string given;
+    for (const auto& [k, v] : opt.ipopt_options) given += (given.empty() ? "" : ", ") + k + "=" + v;
+    rep.message = "Ipopt cannot solve with the options given (" + (given.empty() ? std::string("none") : given) +
+                  "): a value Ipopt knows but cannot use here, such as a linear solver that is not installed";
+  }
   rep.iterations = IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
   rep.evaluations = nlp->evaluations_;
   rep.x = nlp->x_;
@@ -183,7 +219,7 @@ SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, con
   rep.z_upper = nlp->zu_;
   rep.lambda = nlp->lambda_;
   rep.objective = nlp->objective_;
-  rep.message = rep.converged ? "optimal point found" : "Ipopt stopped with " + rep.status;
+  if (!rep.bad_option) rep.message = rep.converged ? "optimal point found" : "Ipopt stopped with " + rep.status;
   return rep;
 }
 

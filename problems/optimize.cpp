@@ -5,6 +5,7 @@
 #include "problems/solvers.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -329,10 +330,23 @@ Result<void, OptimizeFailure> validate(const OptimizeOptions& opt) {
                       fmt("%g Hz", opt.validation_rate) + " must be in [10 kHz, 10 MHz]");
   if (!opt.ipopt_options.empty() && opt.solver != Solver::ipopt)
     return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::ipopt_options", "needs OptimizeOptions::solver ipopt");
-  for (const auto& [k, v] : opt.ipopt_options)
-    if (k.empty() || v.empty())
-      return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::ipopt_options",
-                        "'" + k + "=" + v + "' is not NAME=VALUE");
+  for (size_t i = 0; i < opt.ipopt_options.size(); ++i) {
+    const auto& [k, v] = opt.ipopt_options[i];
+    auto refuse = [&](const std::string& why) {
+      return R::failure(OptimizeFailure::bad_input, "OptimizeOptions::ipopt_options", "'" + k + "=" + v + "' " + why);
+    };
+    if (k.empty() || v.empty()) return refuse("is not NAME=VALUE");
+    for (size_t j = 0; j < i; ++j)
+      if (opt.ipopt_options[j].first == k) return refuse("sets " + k + " a second time");
+    // Ipopt writing files or the console would bypass the tools' outputs (README "Bad input").
+    if (k == "output_file" || k == "option_file_name" || k == "sb" || k.rfind("print_", 0) == 0 || k.rfind("file_", 0) == 0)
+      return refuse("is refused: Ipopt's own output would bypass the tools' files and standard output "
+                    "(the optimisation block of a YAML trajectory records the solve)");
+    if (k == "max_iter") return refuse("is refused: set it with OptimizeOptions::max_iter");
+    double x = 0;  // a number is decimal and finite, as everywhere else
+    const auto r = std::from_chars(v.data(), v.data() + v.size(), x, std::chars_format::general);
+    if (r.ec == std::errc() && r.ptr == v.data() + v.size() && !std::isfinite(x)) return refuse("is not a finite number");
+  }
   return R::success();
 }
 

@@ -79,6 +79,18 @@ ok "auto crossing point chosen" 'grep "^auto,ok," opt/summary.csv | cut -d, -f6 
 ok "infeasible limit" 'grep -q "^infeasible,solver_failed,.*below the Coulomb friction" opt/summary.csv'
 ok "auto needs an objective" 'grep -q "^auto-closed,bad_input,\"singular: auto needs an optimize objective" opt/summary.csv'
 ok "optimization block" 'grep -q "^optimization:" opt/torque.yaml && ! grep -q "^    time:" opt/torque.yaml'
+# Ipopt solves on two threads: Debian's MUMPS is not reentrant (two at once crashed the run), so
+# they take turns; the outputs equal one job's, byte for byte.
+cat > ipopt.yaml <<'Y'
+problems:
+  - {id: o1, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], optimize: torque}
+  - {id: o2, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], optimize: peak}
+  - {id: o3, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], optimize: torque, degree: 11}
+  - {id: o4, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], optimize: time, torque_limit: 15}
+Y
+for i in 1 2 3; do check "ipopt batch, 2 jobs ($i)" 0 "4 ok, 0 failed" "$plan" --batch ipopt.yaml --out-dir ip2_$i --jobs 2; done
+check "ipopt batch, 1 job" 0 "4 ok, 0 failed" "$plan" --batch ipopt.yaml --out-dir ip1 --jobs 1
+ok "ipopt: jobs 2 == jobs 1" 'for i in 1 2 3; do diff -r ip1 ip2_$i >/dev/null || exit 1; done'
 
 # --- interrupt, then resume == uninterrupted ---
 "$plan" --generate 40 --seed 9 -o slow.yaml -q

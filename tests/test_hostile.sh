@@ -112,6 +112,20 @@ hostile 2 "--solver" "${P[@]}" --optimize torque --solver cplex
 hostile 2 "--ipopt-option" "${P[@]}" --optimize torque --ipopt-option tol
 hostile 2 "--ipopt-option" "${P[@]}" --optimize torque --solver nlopt --ipopt-option tol=1
 hostile 2 "--ipopt-option" "${P[@]}" --optimize torque --ipopt-option no_such_option=1
+# Ipopt options are checked against Ipopt's registry before they are set (a failed set prints on
+# standard output); options that write files or the console, and duplicates, are refused.
+for kv in output_file=keep.csv option_file_name=keep.csv file_print_level=5 print_level=5 sb=no; do
+  hostile 2 "'$kv' is refused: Ipopt's own output" "${P[@]}" --optimize torque --ipopt-option "$kv"
+done
+hostile 2 "'max_iter=10' is refused: set it with --max-iter" "${P[@]}" --optimize torque --ipopt-option max_iter=10
+for kv in tol=nan tol=inf; do hostile 2 "'$kv' is not a finite number" "${P[@]}" --optimize torque --ipopt-option "$kv"; done
+for kv in tol=0x1p-3 tol=abc; do hostile 2 "'$kv': tol needs a finite decimal number" "${P[@]}" --optimize torque --ipopt-option "$kv"; done
+hostile 2 "'tol=-1': tol is outside the option's range" "${P[@]}" --optimize torque --ipopt-option tol=-1
+hostile 2 "acceptable_iter needs a whole number" "${P[@]}" --optimize torque --ipopt-option acceptable_iter=2.5
+hostile 2 "mu_strategy is not one of the option's values" "${P[@]}" --optimize torque --ipopt-option mu_strategy=wild
+hostile 2 "sets tol a second time" "${P[@]}" --optimize torque --ipopt-option tol=1e-7 --ipopt-option tol=1e-8
+hostile 2 "a linear solver that is not installed" "${P[@]}" --optimize torque --ipopt-option linear_solver=ma27
+ok "no Ipopt text on stdout" '[ ! -s out.txt ]'
 hostile 2 "--singular: 'auto' needs --optimize" "$plan" --start 0.1,0.3 --singular auto --end 0,0.1 -o keep.csv
 hostile 2 "--format: 'yaml' contradicts the extension" "$plan" "${ex[@]}" -o keep.csv --format yaml
 hostile 2 "--format: 'xml'" "$plan" "${ex[@]}" -o keep.csv --format xml

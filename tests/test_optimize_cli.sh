@@ -39,7 +39,7 @@ no_file "below friction ipopt" f.csv
 check "objective" 2 "--optimize: 'speed' is not one of torque, peak, time" "$bin" "${ex[@]}" --optimize speed
 check "solver" 2 "--solver: 'cplex' is not one of ipopt, nlopt" "$bin" "${ex[@]}" --optimize torque --solver cplex
 check "option form" 2 "--ipopt-option: 'tol' is not NAME=VALUE" "$bin" "${ex[@]}" --optimize torque --ipopt-option tol
-check "unknown option" 2 "Ipopt rejects option 'no_such'" "$bin" "${ex[@]}" --optimize torque --ipopt-option no_such=1 -o g.csv
+check "unknown option" 2 "'no_such=1': no_such is not an Ipopt option" "$bin" "${ex[@]}" --optimize torque --ipopt-option no_such=1 -o g.csv
 no_file "unknown option" g.csv
 check "torque limit" 2 "--torque-limit" "$bin" "${ex[@]}" --optimize torque --torque-limit -5
 check "degree" 2 "--degree: 7 must be in 8..15" "$bin" "${ex[@]}" --optimize torque --degree 7

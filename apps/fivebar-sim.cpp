@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <iostream>
 #include <thread>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "apps/cli_common.hpp"
 #include "apps/sim_summary.hpp"
@@ -74,7 +77,8 @@ int run(int argc, char** argv) {
   else throw cli::BadInput{"--controller", "'" + controller_s + "' is not one of multi-model, single-model"};
   if (app.count("--cond-threshold")) o.law.cond_threshold = cond_threshold;
   if (app.count("--torque-limit")) {
-    if (!(torque_limit >= 0)) throw cli::BadInput{"--torque-limit", cli::number(torque_limit) + " N·m must be >= 0 (0: no limit)"};
+    if (!(torque_limit >= 0) || !std::isfinite(torque_limit))
+      throw cli::BadInput{"--torque-limit", cli::number(torque_limit) + " N·m must be a finite value >= 0 (0: no limit)"};
     o.law.torque_limit = torque_limit == 0 ? INFINITY : torque_limit;
   }
   if (app.count("--plant-friction-smoothing")) o.plant_friction_smoothing = plant_smoothing;
@@ -86,9 +90,29 @@ int run(int argc, char** argv) {
   cli::refuse_output_over_inputs("--log", log_path, {{"trajectory", traj_path}, {"--robot", robot_path}});
   cli::refuse_output_over_inputs("--report", report_path,
                                  {{"trajectory", traj_path}, {"--robot", robot_path}, {"--log", log_path}});
+  // Outputs: files only (the verdict is the standard-error line), each the right format by name.
+  for (const auto& [option, path, format] : {std::tuple<const char*, const std::string&, const char*>{"--log", log_path, "csv"},
+                                             {"--report", report_path, "yaml"}}) {
+    if (path.empty()) continue;
+    if (path == "-") throw cli::BadInput{option, "'-': writes a file, not standard output; give a file name"};
+    const std::string ext = io::extension_of(path);
+    const bool yaml_name = ext == ".yaml" || ext == ".yml";
+    if (std::string(format) == "csv" ? yaml_name : ext == ".csv")
+      throw cli::BadInput{option, "'" + path + "' names a " + ext + " file, but " + option + " writes " +
+                                      (std::string(format) == "csv" ? "CSV" : "YAML")};
+    if (const Result<void, io::WriteFailure> c = io::check_output(path); !c.ok()) throw cli::BadInput{option, c.error.message};
+  }
   if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
   const Result<PlantSpec, SimError> spec = parse_plant_spec(plant_s);
   if (!spec.ok()) throw cli::bad_input(spec.error);
+  // Options that do not apply (README "Bad input"): a seed or a trial index only picks sampled
+  // plants; the cond threshold only switches the multi-model law.
+  if (spec.value.kind != PlantSpec::Kind::sampled) {
+    if (app.count("--seed")) throw cli::BadInput{"--seed", "does not apply to --plant " + plant_s + " (only sampled plants are seeded)"};
+    if (app.count("--trial")) throw cli::BadInput{"--trial", "does not apply to --plant " + plant_s + " (trials are sampled plants)"};
+  }
+  if (app.count("--cond-threshold") && o.law.kind == ControllerKind::single_model)
+    throw cli::BadInput{"--cond-threshold", "does not apply to --controller single-model (it never switches)"};
   if (trials > 1 && spec.value.kind != PlantSpec::Kind::sampled)
     throw cli::BadInput{"--trials", std::to_string(trials) + " trials need --plant sampled (plant '" + plant_s + "' is the same in every trial)"};
   if (trial >= 0 && trials > 1) throw cli::BadInput{"--trial", "replays one trial; it cannot be combined with --trials"};
@@ -105,9 +129,16 @@ int run(int argc, char** argv) {
     throw cli::BadInput{made.error.index >= 0 ? where(traj_path, csv, made.error.index) : traj_path, made.error.message};
   const ReferenceTrajectory& ref = made.value;
 
+  // Both outputs are staged, then committed: a failure in either leaves both old files as they were.
+  std::vector<std::pair<const char*, io::StagedFile>> staged;
   auto write = [&](const char* option, const std::string& path, const std::function<void(std::ostream&)>& writer) {
-    if (const Result<void, io::WriteFailure> w = io::write_file_atomic(path, writer); !w.ok())
-      throw cli::BadInput{option, w.error.message};
+    Result<io::StagedFile, io::WriteFailure> w = io::stage_file(path, writer);
+    if (!w.ok()) throw cli::BadInput{option, w.error.message};
+    staged.emplace_back(option, std::move(w.value));
+  };
+  auto commit = [&] {
+    for (auto& [option, f] : staged)
+      if (const Result<void, io::WriteFailure> c = f.commit(); !c.ok()) throw cli::BadInput{option, c.error.message};
   };
   report::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, spec.value, o, seed, jobs, trial >= 0 ? trial : 0};
   bool validated = false;
@@ -122,6 +153,7 @@ int run(int argc, char** argv) {
     if (!log_path.empty()) write("--log", log_path, [&](std::ostream& os) { report::write_sim_log(os, rows); });
     if (!report_path.empty())
       write("--report", report_path, [&](std::ostream& os) { report::write_sim_report(os, info, &rep, &plant, nullptr); });
+    commit();
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep, o).c_str());
   } else {
     const Result<TrialsSummary, SimError> run = run_trials(robot, spec.value, ref, o, trials, seed, jobs);
@@ -130,6 +162,7 @@ int run(int argc, char** argv) {
     validated = t.successes == t.trials;
     if (!report_path.empty())
       write("--report", report_path, [&](std::ostream& os) { report::write_sim_report(os, info, nullptr, nullptr, &t); });
+    commit();
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::trials_line(t, jobs).c_str());
   }
   return validated ? 0 : 1;

@@ -54,19 +54,25 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
 
   const io::WorkspaceMeta meta{robot_path, robot, FIVEBAR_VERSION, args.curves};
   auto write_yaml = [&](std::ostream& os) { io::write_workspace_yaml(os, meta, ws); };
-  // The curves go first: the likelier failure (a second path) then leaves no YAML behind.
+  // Both files are staged, then committed: a failure in either leaves both old files as they were.
+  io::StagedFile curves, yaml;
   if (!args.curves.empty()) {
-    const Result<void, io::WriteFailure> w =
-        io::write_file_atomic(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
+    Result<io::StagedFile, io::WriteFailure> w =
+        io::stage_file(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
     if (!w.ok()) throw BadInput{"--curves", w.error.message};
+    curves = std::move(w.value);
+  }
+  if (!out_path.empty() && out_path != "-") {
+    Result<io::StagedFile, io::WriteFailure> w = io::stage_file(out_path, write_yaml);
+    if (!w.ok()) throw BadInput{"-o", w.error.message};
+    yaml = std::move(w.value);
   }
   if (out_path == "-") {
     if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, write_yaml); !w.ok())
       throw BadInput{"-o", w.error.message};
-  } else if (!out_path.empty()) {
-    if (const Result<void, io::WriteFailure> w = io::write_file_atomic(out_path, write_yaml); !w.ok())
-      throw BadInput{"-o", w.error.message};
   }
+  if (const Result<void, io::WriteFailure> c = curves.commit(); !c.ok()) throw BadInput{"--curves", c.error.message};
+  if (const Result<void, io::WriteFailure> c = yaml.commit(); !c.ok()) throw BadInput{"-o", c.error.message};
 
   if (!quiet) {
     const double mcb = opt.max_cond_b;

@@ -49,15 +49,45 @@ Result<void, WriteFailure> write_stream(std::ostream& os, const std::function<vo
   return R::success();
 }
 
-Result<void, WriteFailure> write_file_atomic(const std::string& given, const std::function<void(std::ostream&)>& writer,
-                                             bool durable) {
+StagedFile::StagedFile(StagedFile&& o) noexcept { *this = std::move(o); }
+StagedFile& StagedFile::operator=(StagedFile&& o) noexcept {
+  if (this != &o) {
+    discard();
+    path_ = std::move(o.path_), tmp_ = std::move(o.tmp_), durable_ = o.durable_;
+    o.tmp_.clear();
+  }
+  return *this;
+}
+StagedFile::~StagedFile() { discard(); }
+void StagedFile::discard() {
+  if (!tmp_.empty()) std::remove(tmp_.c_str());
+  tmp_.clear();
+}
+
+Result<void, WriteFailure> StagedFile::commit() {
   using R = Result<void, WriteFailure>;
-  if (given.empty()) return R::failure(WriteFailure::cannot_create, "path", "write_file_atomic: empty path");
-  // What is there already: a regular file is replaced (a link to one, through the link); a FIFO or
-  // a character device is written into (nothing to replace: /dev/null, a pipe); anything else is
-  // left alone.
-  std::string path = given;
+  if (tmp_.empty()) return R::success();  // written into a device, or already committed
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    const std::string tmp = tmp_;
+    discard();
+    return R::failure(WriteFailure::rename_failed, "path",
+                      path_ + ": cannot replace with temporary file '" + tmp + "': " + std::strerror(err));
+  }
+  tmp_.clear();
+  // Make the rename itself durable; failing here leaves a complete file, so it is not an error.
+  if (durable_) {
+    const std::string dir = std::filesystem::path(path_).parent_path().string();
+    sync_path(dir.empty() ? std::string(".") : dir);
+  }
+  return R::success();
+}
+
+Result<void, WriteFailure> check_output(const std::string& given) {
+  using R = Result<void, WriteFailure>;
+  if (given.empty()) return R::failure(WriteFailure::cannot_create, "path", "an empty path is not a file name");
   struct stat st {};
+  std::string path = given;
   if (::lstat(given.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
     std::error_code ec;
     const std::filesystem::path target = std::filesystem::canonical(given, ec);
@@ -66,18 +96,33 @@ Result<void, WriteFailure> write_file_atomic(const std::string& given, const std
                         given + ": is a symbolic link to nothing (" + ec.message() + "); refusing to replace it");
     path = target.string();
   }
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)) {
-      std::ofstream dev(path, std::ios::binary);
-      if (!dev) {
-        const int err = errno;
-        return R::failure(WriteFailure::cannot_create, "path", given + ": cannot open for writing: " + std::strerror(err));
-      }
-      return write_stream(dev, writer, given);
-    }
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode) && !S_ISCHR(st.st_mode))
     return R::failure(WriteFailure::not_a_file, "path",
                       given + ": is " + kind_of(st.st_mode) + ", not a regular file; refusing to replace it");
+  return R::success();
+}
+
+Result<StagedFile, WriteFailure> stage_file(const std::string& given, const std::function<void(std::ostream&)>& writer,
+                                            bool durable) {
+  using R = Result<StagedFile, WriteFailure>;
+  if (const Result<void, WriteFailure> c = check_output(given); !c.ok()) return R::failure(c.error);
+  // What is there already: a regular file is replaced (a link to one, through the link); a FIFO or
+  // a character device is written into (nothing to replace: /dev/null, a pipe).
+  std::string path = given;
+  struct stat st {};
+  if (::lstat(given.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) path = std::filesystem::canonical(given).string();
+  if (::stat(path.c_str(), &st) == 0 && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {
+    std::ofstream dev(path, std::ios::binary);
+    if (!dev) {
+      const int err = errno;
+      return R::failure(WriteFailure::cannot_create, "path", given + ": cannot open for writing: " + std::strerror(err));
+    }
+    if (const Result<void, WriteFailure> w = write_stream(dev, writer, given); !w.ok()) return R::failure(w.error);
+    return R::success(StagedFile{});
   }
+  StagedFile f;
+  f.path_ = path;
+  f.durable_ = durable;
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
   if (!os) {
@@ -86,45 +131,31 @@ Result<void, WriteFailure> write_file_atomic(const std::string& given, const std
                       path + ": cannot create temporary file '" + tmp + "': " + std::strerror(err) +
                           " (is the directory there and writable?)");
   }
-  auto discard = [&] {
-    if (os.is_open()) os.close();
-    std::remove(tmp.c_str());
-  };
-  try {
-    writer(os);
-  } catch (...) {
-    discard();
-    throw;
-  }
+  f.tmp_ = tmp;  // from here on, `f` removes the temporary unless committed
+  writer(os);    // an exception leaves through f's destructor
   errno = 0;
   os.flush();
   const bool written = static_cast<bool>(os);
   os.close();
   if (!written || os.fail()) {
     const int err = errno;
-    discard();
     return R::failure(WriteFailure::write_failed, "path",
                       path + ": writing temporary file '" + tmp + "' failed: " +
                           (err != 0 ? std::strerror(err) : "the stream reported an error"));
   }
   if (durable && !sync_path(tmp)) {
     const int err = errno;
-    discard();
     return R::failure(WriteFailure::sync_failed, "path",
                       path + ": flushing temporary file '" + tmp + "' to disk failed: " + std::strerror(err));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    discard();
-    return R::failure(WriteFailure::rename_failed, "path",
-                      path + ": cannot replace with temporary file '" + tmp + "': " + std::strerror(err));
-  }
-  // Make the rename itself durable; failing here leaves a complete file, so it is not an error.
-  if (durable) {
-    const std::string dir = std::filesystem::path(path).parent_path().string();
-    sync_path(dir.empty() ? std::string(".") : dir);
-  }
-  return R::success();
+  return R::success(std::move(f));
+}
+
+Result<void, WriteFailure> write_file_atomic(const std::string& given, const std::function<void(std::ostream&)>& writer,
+                                             bool durable) {
+  Result<StagedFile, WriteFailure> staged = stage_file(given, writer, durable);
+  if (!staged.ok()) return Result<void, WriteFailure>::failure(staged.error);
+  return staged.value.commit();
 }
 
 }  // namespace fivebar::io

@@ -38,6 +38,37 @@ inline std::optional<WriteFailure> parse_write_failure(std::string_view s) {
   return std::nullopt;
 }
 
+// A file written to its temporary (path + ".tmp.<pid>") but not yet in place. commit() renames it
+// over its path; an uncommitted one removes its temporary when destroyed. A run with several
+// outputs stages them all, then commits them all, so that a failure in any of them leaves every
+// existing file as it was (README "Bad input"). Movable, not copyable.
+class StagedFile {
+ public:
+  StagedFile() = default;
+  StagedFile(StagedFile&& o) noexcept;
+  StagedFile& operator=(StagedFile&& o) noexcept;
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+  ~StagedFile();
+  Result<void, WriteFailure> commit();
+
+ private:
+  friend Result<StagedFile, WriteFailure> stage_file(const std::string&, const std::function<void(std::ostream&)>&, bool);
+  void discard();
+  std::string path_, tmp_;
+  bool durable_ = true;
+};
+
+// Whether `path` may be written: empty, a directory, a socket, a block device or a dangling link is
+// not_a_file (or cannot_create); checks nothing is writable (writing tells). For checking every
+// output of a run before writing the first.
+Result<void, WriteFailure> check_output(const std::string& path);
+
+// The first half of write_file_atomic: writes the temporary (a FIFO or a character device is
+// written into at once, and the StagedFile has nothing to commit).
+Result<StagedFile, WriteFailure> stage_file(const std::string& path, const std::function<void(std::ostream&)>& writer,
+                                            bool durable = true);
+
 // Writes `path` through `writer`. On any failure no temporary is left behind and an existing file
 // at `path` is untouched; the message names the path, the temporary and the reason. A regular file
 // is replaced (through a symbolic link, the link stays); a FIFO or a character device is written

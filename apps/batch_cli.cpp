@@ -65,7 +65,12 @@ void add_batch_options(CLI::App& app, BatchArgs& a) {
 int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& robot_arg, const std::string& mode_s,
                    const std::string& out_path, const std::string& format, bool simulate, bool quiet) {
   const int modes = (app.count("--generate") > 0) + !a.batch.empty() + !a.merge.empty();
-  if (modes > 1) throw BadInput{"--generate", "--generate, --batch and --merge are separate runs; give one"};
+  if (modes > 1) {
+    std::string given;
+    for (const char* name : {"--generate", "--batch", "--merge"})
+      if (app.count(name)) given += (given.empty() ? "" : " and ") + std::string(name);
+    throw BadInput{given, "--generate, --batch and --merge are separate runs; give one"};
+  }
   if (app.count("--generate") && a.generate <= 0)
     throw BadInput{"--generate", std::to_string(a.generate) + " must be a positive number of problems"};
   std::string robot_path = robot_arg;
@@ -73,6 +78,8 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   if (!a.merge.empty()) {
     refuse_options_except(app, {"--merge", "--output", "--quiet"}, "--merge");
     const std::string out = out_path.empty() ? a.merge.front() + "/summary.csv" : out_path;
+    if (io::extension_of(out) != ".csv")
+      throw BadInput{"-o", "'" + out + "': the merged summary is CSV; name it .csv"};
     for (const std::string& d : a.merge) {  // never over one of its own shards or run records
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(d, ec))
@@ -110,10 +117,13 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
     } else if (const Result<void, io::WriteFailure> w = io::write_file_atomic(out_path, write); !w.ok()) {
       throw BadInput{"-o", w.error.message};
     }
-    if (static_cast<long>(probs.size()) < a.generate)
-      std::fprintf(stderr, "fivebar-plan: warning: only %zu of %ld problems found\n", probs.size(), a.generate);
     if (!quiet && !out_path.empty() && out_path != "-")
       std::fprintf(stderr, "fivebar-plan: wrote %zu problems to %s\n", probs.size(), out_path.c_str());
+    if (static_cast<long>(probs.size()) < a.generate) {  // the file holds the ones found; exit 1 says it is short
+      std::fprintf(stderr, "fivebar-plan: only %zu of %ld problems found (the robot's workspace admits few crossings)\n",
+                   probs.size(), a.generate);
+      return kNotValidated;
+    }
     return kOk;
   }
 
@@ -132,12 +142,19 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   o.trials = a.trials;
   if (a.trials < 1 || a.trials > 1000000) throw BadInput{"--trials", std::to_string(a.trials) + " must be in 1..10^6"};
   if (app.count("--trials") && !simulate) throw BadInput{"--trials", "needs --simulate"};
+  if (app.count("--seed") && a.trials < 2)
+    throw BadInput{"--seed", "seeds the sampled plants of --simulate --trials N (N > 1); it does not apply without them"};
   o.seed = parse_seed(a.seed);
   {
     int k = 0, n = 0;
-    char rest = 0;
-    if (std::sscanf(a.shard.c_str(), "%d/%d%c", &k, &n, &rest) != 2 || n < 1 || k < 1 || k > n)
-      throw BadInput{"--shard", "'" + a.shard + "' is not K/N with 1 <= K <= N"};
+    const size_t slash = a.shard.find('/');
+    auto whole = [](const std::string& t, int& v) {  // 1..kMaxShards, digits only
+      if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+      v = std::stoi(t);
+      return v >= 1 && v <= pipeline::kMaxShards;
+    };
+    if (slash == std::string::npos || !whole(a.shard.substr(0, slash), k) || !whole(a.shard.substr(slash + 1), n) || k > n)
+      throw BadInput{"--shard", "'" + a.shard + "' is not K/N with 1 <= K <= N <= " + std::to_string(pipeline::kMaxShards)};
     o.shard = k, o.shards = n;
     o.sharded = app.count("--shard") > 0;
   }

@@ -128,11 +128,33 @@ inline void read_numbers_strictly(CLI::App& app) {
         },
         "");
   };
+  // A text value is never empty: '' would silently mean "not given" (-o '', --robot '').
+  const CLI::Validator not_empty([](std::string& text) { return text.empty() ? std::string("'' is empty") : std::string(); }, "");
   for (CLI::Option* o : app.get_options()) {
     const std::string type = o->get_type_name();
     if (type == "FLOAT") o->transform(strict(false));
     else if (type == "INT" || type == "UINT") o->transform(strict(true));
+    else if (type == "TEXT") o->check(not_empty);
   }
+}
+
+// A message as one printable line: control characters (a newline or NUL from a file or an
+// argument, an escape sequence) are shown escaped, \n, \x1b.
+inline std::string one_line(const std::string& m) {
+  std::string out;
+  out.reserve(m.size());
+  for (const char c : m) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else out += c;
+  }
+  return out;
 }
 
 // Parses the command line: 0 to go on, else the exit code (0 after --help or --version; 2 after a
@@ -146,7 +168,7 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* 
   } catch (const CLI::ParseError& e) {
     done = true;
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << tool << ": error: " << e.what() << "\nRun with --help for more information.\n";
+    std::cerr << tool << ": error: " << one_line(e.what()) << " (see --help)\n";
     return kBadInput;
   }
 }
@@ -195,7 +217,7 @@ inline void refuse_options_except(const CLI::App& app, std::initializer_list<con
 }
 
 inline int report(const std::string& tool, const std::string& input, const std::string& message, int code) {
-  std::cerr << tool << ": error: " << (input.empty() ? "" : input + ": ") << message << "\n";
+  std::cerr << tool << ": error: " << one_line((input.empty() ? "" : input + ": ") + message) << "\n";
   return code;
 }
 

@@ -116,10 +116,14 @@ int run(int argc, char** argv) {
   if (singular_s == "auto") {  // the optimiser chooses the crossing point along the locus
     if (!cli::optimize_requested(optimize_cli)) throw cli::BadInput{"--singular", "'auto' needs --optimize"};
     optimize_cli.singular_auto = true;
+    for (const char* name : {"--snap", "--locus-tolerance"})  // the optimiser keeps the point on the locus
+      if (app.count(name)) throw cli::BadInput{name, "does not apply to --singular auto (the point stays on the locus)"};
   } else {
     rq.singular = cli::parse_pair("--singular", singular_s);
   }
   rq.end = cli::parse_pair("--end", end_s);
+  if (app.count("--degree") && rq.degree == 0)  // 0 is the library's "default", not a degree
+    throw cli::BadInput{"--degree", "0 is not a degree; leave --degree out for the default"};
   if (const std::optional<Criterion> c = parse_criterion(criterion_s)) rq.criterion = *c;
   else throw cli::BadInput{"--criterion", "'" + criterion_s + "' is not one of wp-zero, reciprocal"};
   std::optional<io::TrajectoryFormat> fmt;

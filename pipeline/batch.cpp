@@ -401,7 +401,10 @@ void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out
     for (const auto& e : fs::directory_iterator(d, ec)) {
       const std::string name = e.path().filename().string();
       int k = 0, m = 0;
-      if (std::sscanf(name.c_str(), "summary-%d-of-%d.csv", &k, &m) != 2 || name != summary_name(k, m, true)) continue;
+      char tail = 0;  // summary-K-of-N.csv, K and N within 1..kMaxShards (a longer number is not ours)
+      if (name.size() > 40 || std::sscanf(name.c_str(), "summary-%7d-of-%7d.cs%c", &k, &m, &tail) != 3 || m < 1 ||
+          m > kMaxShards || k < 1 || k > m || name != summary_name(k, m, true))
+        continue;
       if (count != 0 && m != count)
         throw MergeError(e.path().string() + ": a shard of " + std::to_string(m) + ", but other shards are of " +
                                  std::to_string(count));
@@ -424,15 +427,18 @@ void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out
     if (ec) throw MergeError(d + ": cannot read the directory: " + ec.message());
   }
   if (count == 0) throw MergeError("no shard summaries (summary-K-of-N.csv) found");
-  std::string missing;
+  std::string missing;  // the first ten, then how many
+  int n_missing = 0;
   for (int k = 1; k <= count; ++k)
-    if (!shards.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
-  if (!missing.empty())
+    if (!shards.count(k) && ++n_missing <= 10) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+  if (n_missing > 10) missing += ", ... (" + std::to_string(n_missing) + " in all)";
+  if (n_missing > 0)
     throw MergeError("shard(s) " + missing + " of " + std::to_string(count) + " missing (summary-K-of-" +
                              std::to_string(count) + ".csv)");
   const Shard& first = shards[1];
   const fs::path out_dir = fs::absolute(fs::path(out_path)).parent_path();
   std::vector<std::vector<std::string>> rows(static_cast<size_t>(count));
+  std::map<std::string, std::string> ids;  // lower-cased id -> where it was first seen
   for (int k = 1; k <= count; ++k) {
     const Shard& sh = shards[k];
     if (sh.run != first.run || sh.problems != first.problems)
@@ -443,7 +449,20 @@ void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out
     if (!std::getline(in, line) || line != kSummaryColumns)
       throw MergeError(sh.summary.string() + ":1: not a batch summary (header differs)");
     const bool same_dir = fs::absolute(sh.dir).lexically_normal() == out_dir.lexically_normal();
+    long lineno = 1;
     while (std::getline(in, line)) {
+      ++lineno;
+      // A row starts "id,status,": an id of this batch (never quoted) and a status it writes.
+      const size_t c1 = line.find(','), c2 = c1 == std::string::npos ? c1 : line.find(',', c1 + 1);
+      const std::string at = sh.summary.string() + ":" + std::to_string(lineno), where = at + ": ";
+      if (c2 == std::string::npos || c1 == 0) throw MergeError(where + "not a summary row (no id and status)");
+      const std::string id = line.substr(0, c1), status = line.substr(c1 + 1, c2 - c1 - 1);
+      if (!parse_failure(status) && status != "not_validated")
+        throw MergeError(where + "status '" + status.substr(0, 40) + "' is not one a batch writes (a damaged shard)");
+      std::string key = id;
+      for (char& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (auto [it, fresh] = ids.emplace(key, at); !fresh)
+        throw MergeError(where + "id '" + id.substr(0, 40) + "' also at " + it->second + " (shards of different runs?)");
       // The file column is relative to the shard's directory; make it relative to the output's.
       const size_t comma = line.rfind(',');
       const std::string file = line.substr(comma + 1);

@@ -63,6 +63,12 @@ Result<void, Failure> validate(const Job& job) {
     std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", job.rate);
     return V::failure(Failure::bad_input, "Job::rate", buf);
   }
+  if (job.rate > 0 && std::isfinite(job.request.duration) && job.rate * job.request.duration + 1 > kMaxSamples) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%g Hz over %g s is %.3g samples, more than %g (lower the rate)", job.rate,
+                  job.request.duration, job.rate * job.request.duration + 1, kMaxSamples);
+    return V::failure(Failure::bad_input, "Job::rate", buf);
+  }
   if (job.simulate)
     if (Result<void, SimError> t = validate_trials(job.trials, job.sim_jobs); !t.ok())
       return V::failure(rekind(t.error, Failure::bad_input));

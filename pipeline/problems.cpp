@@ -84,6 +84,19 @@ Error<Failure> convert(const io::ProblemRecord& rec, BatchProblem& p) {
       oo.solver = *s;
     }
   }
+  // A problem's own options that do not apply are refused, as on the command line (README "Bad
+  // input"); `defaults` may hold options for some of the problems only.
+  auto own = [&](const char* key) {
+    const io::ProblemValue* v = rec.option(key);
+    return v != nullptr && !v->from_defaults;
+  };
+  if (!p.optimize)
+    for (const char* key : {"solver", "torque_limit", "max_iter", "free_ts"})
+      if (own(key)) return refuse(key, "does not apply without optimize");
+  if (p.singular_auto)
+    for (const char* key : {"snap", "locus_tolerance"})
+      if (own(key)) return refuse(key, "does not apply to singular: auto (the point stays on the locus)");
+  if (rec.option("degree") && p.request.degree == 0) return refuse("degree", "0 is not a degree; leave degree out for the default");
   oo.degree = p.request.degree;
   oo.singular_auto = p.singular_auto;
   if (rec.option("rate") && !(p.rate > 0)) {  // 0 would mean "the robot's rate" to the job

@@ -52,8 +52,9 @@ Result<void, SimError> validate(const SimOptions& o) {
     return bad("SimOptions::substeps", std::to_string(o.substeps) + " must be in 1..1000 (0: auto)");
   if (!(o.plant_friction_smoothing >= 0) || !(o.plant_friction_smoothing <= ranges::coulomb_smoothing.hi))
     return bad("SimOptions::plant_friction_smoothing", num(o.plant_friction_smoothing) + " rad/s must be in [0, 10] (0: exact sign)");
-  if (!(o.encoder_resolution >= 0) || !(o.encoder_resolution < 0.1))
-    return bad("SimOptions::encoder_resolution", num(o.encoder_resolution) + " rad must be in [0, 0.1)");
+  // A count finer than 1e-9 rad (2^32 counts per turn is 1.5e-9 rad) only underflows q / count.
+  if (!(o.encoder_resolution == 0 || (o.encoder_resolution >= 1e-9 && o.encoder_resolution < 0.1)))
+    return bad("SimOptions::encoder_resolution", num(o.encoder_resolution) + " rad must be 0 (ideal) or in [1e-9, 0.1)");
   if (!(o.hold >= 0) || !(o.hold <= 3600)) return bad("SimOptions::hold", num(o.hold) + " s must be in [0, 3600]");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     return bad("SimOptions::tolerance", num(o.tolerance) + " m must be > 0");

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <thread>
@@ -34,9 +35,9 @@ Result<PlantSpec, SimError> parse_plant_spec(const std::string& text) {
     if (eq == std::string::npos)
       return R::failure(SimError::bad_option, "PlantSpec", "'" + item + "' in '" + text + "' is not NAME=FACTOR");
     const std::string name = item.substr(0, eq), val = item.substr(eq + 1);
-    char* end = nullptr;
-    const double f = std::strtod(val.c_str(), &end);
-    if (val.empty() || *end != '\0' || !std::isfinite(f) || f <= 0)
+    double f = 0;  // decimal, as every number of the tools (README "Bad input")
+    const auto parsed = std::from_chars(val.data(), val.data() + val.size(), f, std::chars_format::general);
+    if (val.empty() || parsed.ec != std::errc() || parsed.ptr != val.data() + val.size() || !std::isfinite(f) || f <= 0)
       return R::failure(SimError::bad_option, "PlantSpec", "factor '" + val + "' for " + name + " must be a finite number > 0");
     for (const std::string& n : seen)
       if (n == name || (n.size() == 2 && name.compare(0, 2, n) == 0) || (name.size() == 2 && n.compare(0, 2, name) == 0))

@@ -134,12 +134,17 @@ TEST(ProblemFile, RefusedValuesRefuseTheirProblemOnly) {
       {"t_cross: 1.5", "t_cross", "t_cross: 1.5 s must lie strictly between 0 and the duration 1 s"},
       {"degree: 5", "degree", "degree: 5 must be in 8..15 (at least the 8 conditions per axis)"},
       {"criterion: w", "criterion", "criterion: expected wp-zero or reciprocal, got 'w'"},
-      {"torque_limit: -3", "torque_limit", "torque_limit: -3 N·m must be a positive finite torque"},
+      {"optimize: torque, torque_limit: -3", "torque_limit", "torque_limit: -3 N·m must be a positive finite torque"},
       {"rate: 0", "rate", "rate: 0 Hz must be in (0, 1 MHz]"},
       {"rate: 1e9", "rate", "rate: 1e+09 Hz must be in (0, 1 MHz]"},
       {"duration: 4000", "duration", "duration: 4000 s must be a time in (0, 3600] s"},
       {"locus_tolerance: 0", "locus_tolerance", "locus_tolerance: 0 m must be > 0"},
-      {"max_iter: 0", "max_iter", "max_iter: 0 must be in 1..100000"},
+      {"optimize: torque, max_iter: 0", "max_iter", "max_iter: 0 must be in 1..100000"},
+      // Options that do not apply, as on the command line.
+      {"torque_limit: 5", "torque_limit", "torque_limit: does not apply without optimize"},
+      {"solver: nlopt", "solver", "solver: does not apply without optimize"},
+      {"free_ts: true", "free_ts", "free_ts: does not apply without optimize"},
+      {"degree: 0", "degree", "degree: 0 is not a degree; leave degree out for the default"},
   };
   std::string yaml = "problems:\n  - {id: good, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1]}\n";
   for (size_t i = 0; i < std::size(cases); ++i)

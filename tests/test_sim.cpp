@@ -522,7 +522,9 @@ TEST(Simulate, OptionsAreValidated) {
       {[](SimOptions& o) { o.hold = -1; }, "SimOptions::hold", "[0, 3600]"},
       {[](SimOptions& o) { o.tolerance = NAN; }, "SimOptions::tolerance", "must be > 0"},
       {[](SimOptions& o) { o.substeps = 1001; }, "SimOptions::substeps", "1..1000"},
-      {[](SimOptions& o) { o.encoder_resolution = 0.2; }, "SimOptions::encoder_resolution", "[0, 0.1)"},
+      {[](SimOptions& o) { o.encoder_resolution = 0.2; }, "SimOptions::encoder_resolution", "[1e-9, 0.1)"},
+      // A denormal count made q / count overflow: the replay "diverged" instead of refusing.
+      {[](SimOptions& o) { o.encoder_resolution = 1e-320; }, "SimOptions::encoder_resolution", "must be 0 (ideal) or"},
   };
   const Plan p = example_plan(r);
   const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);

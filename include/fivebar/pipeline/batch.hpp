@@ -20,6 +20,10 @@ inline constexpr const char* kSummaryColumns =
     "id,status,message,start_x,start_y,singular_x,singular_y,end_x,end_y,t_cross,duration,peak_tau1,peak_tau2,"
     "objective,solver_status,verdict,success_rate,file";
 
+// The most shards of one run (a Slurm array is at most a few thousand tasks; more only makes
+// shards of zero or one problem).
+inline constexpr int kMaxShards = 100000;
+
 struct BatchOptions {
   std::string out_dir;             // created if missing
   std::string format = "csv";      // per-problem output: csv or yaml
@@ -27,7 +31,7 @@ struct BatchOptions {
   bool simulate = false;           // replay each plan (multi-model law)
   long trials = 1;                 // with simulate: > 1 runs that many sampled plants per problem
   std::uint64_t seed = 1;          // of the sampled plants
-  int shard = 1, shards = 1;       // run problems i with i % shards == shard - 1
+  int shard = 1, shards = 1;       // run problems i with i % shards == shard - 1; 1 ≤ shard ≤ shards ≤ kMaxShards
   bool sharded = false;            // --shard given: summary-K-of-N.csv (even for 1/1), for --merge
   bool resume = false;             // reuse complete, valid outputs of an earlier run
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by a signal handler) to stop cleanly

@@ -36,6 +36,9 @@ const char* to_string(Failure f);
 std::optional<Failure> parse_failure(std::string_view s);
 
 inline constexpr double kMaxRate = 1e6;  // Hz, the highest output sample rate
+// The most output samples of one job (rate × duration): the samples and their text are held in
+// memory, about 0.5 kB each (README "Bad input").
+inline constexpr double kMaxSamples = 1e7;
 
 struct Job {
   PlanRequest request;

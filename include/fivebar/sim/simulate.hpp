@@ -26,7 +26,7 @@ struct SimOptions {
   double sensing_rate = ControlParams{}.sensing_rate;  // Hz, an integer multiple (1..64) of the control rate
   int substeps = 0;                  // RK4 steps per sensing period, 0..1000; 0: auto_substeps() (README, convergence study)
   double plant_friction_smoothing = ControlParams{}.coulomb_smoothing;  // rad/s, plant's Coulomb tanh(qd / this); 0: exact sign
-  double encoder_resolution = 0.0;   // rad per count, [0, 0.1); 0: ideal encoders
+  double encoder_resolution = 0.0;   // rad per count, 0 (ideal encoders) or [1e-9, 0.1)
   bool delay = false;                // apply each command one control period late
   double hold = 0.5;                 // s at the end pose after t_f before judging, [0, 3600]
   double tolerance = 1e-3;           // m, final position error allowed (> 0)

@@ -72,6 +72,7 @@ inline constexpr std::pair<const char*, const char*> kFlags[] = {
     {"SimOptions::max_cond_b", "--robot"},
     {"SimOptions::tolerance", "--tolerance"},
     {"SimOptions::hold", "--hold"},
+    {"SimOptions::log", "--log"},
     {"SimOptions::substeps", "--substeps"},
     {"SimOptions::plant_friction_smoothing", "--plant-friction-smoothing"},
     {"SimOptions::encoder_resolution", "--encoder-resolution"},

@@ -56,6 +56,15 @@ R failed(Outcome out, Error<Failure> e) {
 
 }  // namespace
 
+// At most kMaxSamples samples (a 3600 s trajectory at 1 MHz would be 3.6e9 rows).
+static Result<void, Failure> sample_count_fits(double rate, double duration, bool robot_rate = false) {
+  if (rate * duration + 1 <= kMaxSamples) return Result<void, Failure>::success();
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%g Hz%s over %g s is %.3g samples, more than %g (lower the rate)", rate,
+                robot_rate ? " (the robot's control_rate)" : "", duration, rate * duration + 1, kMaxSamples);
+  return Result<void, Failure>::failure(Failure::bad_input, "Job::rate", buf);
+}
+
 Result<void, Failure> validate(const Job& job) {
   using V = Result<void, Failure>;
   if (!(job.rate == 0.0) && !(job.rate > 0 && job.rate <= kMaxRate)) {
@@ -63,12 +72,8 @@ Result<void, Failure> validate(const Job& job) {
     std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", job.rate);
     return V::failure(Failure::bad_input, "Job::rate", buf);
   }
-  if (job.rate > 0 && std::isfinite(job.request.duration) && job.rate * job.request.duration + 1 > kMaxSamples) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%g Hz over %g s is %.3g samples, more than %g (lower the rate)", job.rate,
-                  job.request.duration, job.rate * job.request.duration + 1, kMaxSamples);
-    return V::failure(Failure::bad_input, "Job::rate", buf);
-  }
+  if (job.rate > 0 && std::isfinite(job.request.duration))
+    if (Result<void, Failure> n = sample_count_fits(job.rate, job.request.duration); !n.ok()) return n;
   if (job.simulate)
     if (Result<void, SimError> t = validate_trials(job.trials, job.sim_jobs); !t.ok())
       return V::failure(rekind(t.error, Failure::bad_input));
@@ -96,7 +101,9 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
     out.plan = std::move(p.value);
   }
   // Sample.
-  out.rate = job.rate > 0 ? job.rate : robot.control.control_rate;
+  out.rate = job.rate > 0 ? job.rate : robot.control.control_rate;  // the robot's rate, or a free t_s, may be many
+  if (Result<void, Failure> n = sample_count_fits(out.rate, out.plan.trajectory.duration(), job.rate == 0); !n.ok())
+    return failed(std::move(out), std::move(n.error));
   if (!sample(robot, out.plan.trajectory, out.rate, out.samples))
     return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "sampling failed"});
   for (const Sample& s : out.samples) {

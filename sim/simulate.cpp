@@ -119,7 +119,20 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, con
   const Plant plant(truth, o.plant_friction_smoothing);
 
   const double t0 = ref.t_begin();
-  const long n = std::lround((ref.t_end() + o.hold - t0) * o.sensing_rate);
+  const double periods = (ref.t_end() + o.hold - t0) * o.sensing_rate;
+  if (periods > kMaxSimPeriods || (log && periods + 1 > kMaxLogRows)) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "%g s (trajectory %g s + hold %g s) at sensing_rate %g Hz is %.3g sensing periods, more than %g%s",
+                  ref.t_end() + o.hold - t0, ref.t_end() - t0, o.hold, o.sensing_rate, periods,
+                  periods > kMaxSimPeriods ? kMaxSimPeriods : kMaxLogRows,
+                  periods > kMaxSimPeriods ? "" : " rows of log");
+    const bool hold = o.hold > ref.t_end() - t0;  // blame the larger part
+    return Result<SimReport, SimError>::failure(SimError::bad_option,
+                                                periods > kMaxSimPeriods ? (hold ? "SimOptions::hold" : "SimOptions::sensing_rate")
+                                                                         : "SimOptions::log",
+                                                buf);
+  }
+  const long n = std::lround(periods);
   PlantState s;
   {
     Vec2 v, a;

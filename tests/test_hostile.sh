@@ -51,6 +51,9 @@ sed 's/^working_mode: elbows-out/working_mode: sideways/' robot.yaml > moderobot
 sed 's/^name: .*/name: [a, b]/' robot.yaml > namerobot.yaml
 sed '/^  kp:/d' robot.yaml | sed 's/^  kd:/  kx:/' > keyrobot.yaml
 grep -v "^  m3:" robot.yaml > nom3robot.yaml
+sed 's/^  torque_limit: 20 /  torque_limit: 0.01 /' robot.yaml > weakrobot.yaml  # no crossing within 0.01 N·m
+sed 's/^  control_rate: 250/  control_rate: 20000/; s/^  sensing_rate: 1000/  sensing_rate: 1000000/' robot.yaml > mhzrobot.yaml
+"$plan" "${ex[@]}" --robot mhzrobot.yaml -o mhz.csv -q || { echo "FAIL setup"; exit 1; }
 printf 'problems: ,\n' > p_comma.yaml; printf 'problems: []\n' > p_none.yaml
 printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], speed: 3}\n' > p_key.yaml
 printf 'problems:\n  - {id: a, start: [0.1], singular: [0.05, 0.2], end: [0, 0.1]}\n' > p_pair.yaml
@@ -68,6 +71,9 @@ printf 'id,start_y,singular_x,singular_y,end_x,end_y\n' > p_missing.csv
 : > p_empty.csv
 printf 'format: fivebar-problems\ndefaults:\n  rate: [1]\nproblems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n' > p_defmap.yaml
 mkdir -p shards && "$plan" --batch probs.yaml --out-dir shards --shard 1/2 -q; "$plan" --batch probs.yaml --out-dir shards --shard 2/2 -q
+# Damaged shards for --merge: a status no batch writes, an id twice (shards of different runs).
+cp -r shards bad_status && sed -i 's/^p0,ok,/p0,weird,/' bad_status/summary-1-of-2.csv
+cp -r shards bad_dup && sed -i 's/^p1,/P0,/' bad_dup/summary-2-of-2.csv
 
 base=$(snapshot)
 cases=0
@@ -137,6 +143,17 @@ for o in --vanish --degree; do hostile 2 "$o: '2.0' is not a whole number" "${P[
 hostile 2 "--start: '0x1,0.3' is not a pair X,Y: '0x1' is not a number" "$plan" --start 0x1,0.3 --singular 0.0553109645,0.2 --end 0,0.1
 hostile 2 "--resolution: '' is not a decimal number" "$plan" --workspace --resolution '' -o keep.yaml
 hostile 2 "--generate: '3.0' is not a whole number" "$plan" --generate 3.0 -o keep.yaml
+hostile 2 "--degree: 0 is not a degree" "${P[@]}" --degree 0
+for o in "--snap" "--locus-tolerance 0.001"; do
+  # shellcheck disable=SC2086
+  hostile 2 "does not apply to --singular auto" "$plan" --start 0.1,0.3 --singular auto --end 0,0.1 --optimize torque -o keep.csv $o
+done
+hostile 2 "samples, more than 1e+07 (lower the rate)" "${P[@]}" --rate 1e6 --duration 100
+hostile 2 "20000 Hz (the robot's control_rate) over 1000 s is 2e+07 samples" "${P[@]}" --robot mhzrobot.yaml --duration 1000 --t-cross 500
+for o in --output --robot; do hostile 2 "$o: '' is empty" "$plan" "${ex[@]}" "$o" ''; done
+# Control characters from an argument are shown escaped: every message is one printable line.
+hostile 2 "'wp\\nzero\\x1b[31m' is not one of" "${P[@]}" --criterion $'wp\nzero\x1b[31m'
+ok "one line" '[ "$(wc -l < err.txt)" = 1 ]'
 # --- outputs that are not regular files, or are inputs ---
 hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.csv
 hostile 2 "is a directory" "$plan" "${ex[@]}" -o dir.yaml
@@ -161,7 +178,7 @@ done
 # --- fivebar-sim: numeric options, files, outputs ---
 S=("$sim" good.csv --report keep.rep -q)
 for v in nan inf -inf -1 0 1 0.5 abc; do hostile 2 "--cond-threshold" "${S[@]}" --cond-threshold "$v"; done
-for v in nan -1 abc; do hostile 2 "--torque-limit" "${S[@]}" --torque-limit "$v"; done
+for v in nan inf -1 abc; do hostile 2 "--torque-limit" "${S[@]}" --torque-limit "$v"; done
 for v in nan inf -1 0 abc; do hostile 2 "--tolerance" "${S[@]}" --tolerance "$v"; done
 for v in nan inf -1 3601 abc; do hostile 2 "--hold" "${S[@]}" --hold "$v"; done
 for v in -1 1001 1.5 abc; do hostile 2 "--substeps" "${S[@]}" --substeps "$v"; done
@@ -194,6 +211,19 @@ hostile 2 "is the --robot file" "$sim" good.csv --robot robot.yaml --report robo
 hostile 2 "is the --log file" "$sim" good.csv --log keep.log --report keep.log
 hostile 2 "is a directory" "$sim" good.csv --report dir.yaml
 hostile 2 "No space left on device" "$sim" good.csv --log "$full"
+# Both outputs are staged, then committed: the report failing leaves the old log as it was.
+hostile 2 "No space left on device" "$sim" good.csv --log keep.log --report "$full"
+for o in --log --report; do hostile 2 "$o: '-': writes a file, not standard output" "$sim" good.csv "$o" -; done
+hostile 2 "--log: 'keep.yaml' names a .yaml file, but --log writes CSV" "$sim" good.csv --log keep.yaml
+hostile 2 "--report: 'keep.csv' names a .csv file, but --report writes YAML" "$sim" good.csv --report keep.csv
+hostile 2 "--seed: does not apply to --plant nominal" "${S[@]}" --seed 3
+hostile 2 "--trial: does not apply to --plant nominal" "${S[@]}" --plant nominal --trial 1
+hostile 2 "--cond-threshold: does not apply to --controller single-model" "${S[@]}" --controller single-model --cond-threshold 50
+hostile 2 "must be 0 (ideal) or in [1e-9, 0.1)" "${S[@]}" --encoder-resolution 1e-320
+hostile 2 "factor '0x1p0' for m3" "${S[@]}" --plant scaled:m3=0x1p0
+# A replay is at most 1e8 sensing periods, a log at most 1e7 rows.
+hostile 2 "--hold: 201 s (trajectory 1 s + hold 200 s) at sensing_rate 1e+06 Hz is 2.01e+08 sensing periods" "$sim" mhz.csv --robot mhzrobot.yaml --hold 200
+hostile 2 "--log: 21 s (trajectory 1 s + hold 20 s) at sensing_rate 1e+06 Hz is 2.1e+07 sensing periods, more than 1e+07 rows of log" "$sim" mhz.csv --robot mhzrobot.yaml --hold 20 --log new.csv
 for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml deep.yaml empty.yaml trunc.csv empty.csv headonly.csv tiny.csv \
          nan.csv far.csv sametime.csv moving.csv long.csv badrow.yaml cut.yaml otherformat.yaml badmode.yaml badsign.yaml \
          badtf.yaml huge.yaml missing.csv dir.csv keep.txt; do
@@ -214,12 +244,18 @@ for v in 0 -1 abc 1e9 99999999999; do hostile 2 "--generate" "$plan" --generate 
 for v in 0 -1 abc; do hostile 2 "--jobs" "$plan" --generate 3 --jobs "$v" -o keep.yaml; done
 for v in -1 abc; do hostile 2 "--seed" "$plan" --generate 3 --seed "$v" -o keep.yaml; done
 hostile 2 "problem files are" "$plan" --generate 3 -o keep.txt
-for v in 0/2 3/2 1/0 x 1-2 /; do hostile 2 "--shard" "$plan" --batch probs.yaml --out-dir out_batch --shard "$v"; done
+hostile 1 "only 0 of 2 problems found (20000 random tries each" "$plan" --generate 2 --robot weakrobot.yaml -o new.yaml
+for v in 0/2 3/2 1/0 x 1-2 / 1/100001 1/99999999999 +1/2 ' 1/2' 1/2/3; do hostile 2 "--shard" "$plan" --batch probs.yaml --out-dir out_batch --shard "$v"; done
 for v in 0 -1 abc; do hostile 2 "--trials" "$plan" --batch probs.yaml --out-dir out_batch --simulate --trials "$v"; done
 hostile 2 "--trials: needs --simulate" "$plan" --batch probs.yaml --out-dir out_batch --trials 3
 hostile 2 "--out-dir" "$plan" --batch probs.yaml
 hostile 2 "--format" "$plan" --batch probs.yaml --out-dir out_batch --format xml
-hostile 2 "separate runs" "$plan" --generate 3 --batch probs.yaml --out-dir out_batch
+hostile 2 "--generate and --batch: " "$plan" --generate 3 --batch probs.yaml --out-dir out_batch
+hostile 2 "--batch and --merge: " "$plan" --batch probs.yaml --merge shards --out-dir out_batch
+hostile 2 "--seed: seeds the sampled plants" "$plan" --batch probs.yaml --out-dir out_batch --seed 3
+hostile 2 "the merged summary is CSV" "$plan" --merge shards -o merged.yaml
+hostile 2 "summary-1-of-2.csv:2: status 'weird' is not one a batch writes" "$plan" --merge bad_status -o merged.csv
+hostile 2 "summary-2-of-2.csv:2: id 'P0' also at" "$plan" --merge bad_dup -o merged.csv
 hostile 2 "--merge" "$plan" --merge emptydir -o merged.csv
 hostile 2 "does not apply to --merge" "$plan" --merge shards --robot robot.yaml
 hostile 2 "does not apply to --generate" "$plan" --generate 3 --t-cross 0.4 -o keep.yaml
@@ -232,6 +268,7 @@ hostile 2 "expected a .csv file" "$plan" --workspace --curves keep.yaml -o w.yam
 hostile 2 "does not apply to --workspace" "$plan" --workspace --start 0.1,0.3
 # --- CLI11's own errors ---
 hostile 2 "--nonsense" "$plan" --nonsense
+ok "parse errors are one line" '[ "$(wc -l < err.txt)" = 1 ] && grep -q "(see --help)$" err.txt'
 hostile 2 "--start" "$plan" --start 0.1,0.3 --start 0.1,0.3 --singular 0.05,0.2 --end 0,0.1
 hostile 2 "--nonsense" "$sim" good.csv --nonsense
 hostile 2 "trajectory" "$sim"

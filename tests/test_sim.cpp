@@ -541,6 +541,25 @@ TEST(Simulate, OptionsAreValidated) {
   EXPECT_EQ(run_trials(r, parse_plant_spec("sampled").value, ref, sim_options(r), 0, 1, 1).error.field, "trials");
 }
 
+// A replay's length is bounded before it starts (a log of 3.6e9 rows would not fit in memory).
+TEST(Simulate, ReplayLengthIsBounded) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  SimOptions o = sim_options(r);
+  std::vector<SimLogRow> log;
+  o.hold = 3600, o.sensing_rate = 1e6, o.control_rate = 1e6 / 64;  // ~3.6e9 periods
+  Result<SimReport, SimError> s = simulate(r, r, ref, o);
+  EXPECT_EQ(s.error.field, "SimOptions::hold");
+  EXPECT_NE(s.error.message.find("more than 1e+08"), std::string::npos) << s.error.message;
+  o.hold = 10;  // 1.1e7 periods: a replay, but more log rows than kMaxLogRows
+  EXPECT_EQ(simulate(r, r, ref, o, &log).error.field, "SimOptions::log");
+  EXPECT_TRUE(log.empty());
+  o.hold = 0.5, o.sensing_rate = 1000, o.control_rate = 250;
+  ASSERT_TRUE(simulate(r, r, ref, o, &log).ok());
+  EXPECT_EQ(log.size(), static_cast<size_t>(std::lround((p.trajectory.duration() + 0.5) * 1000)) + 1);
+}
+
 TEST(Reference, RecordedTrajectoryMustFitTheRobot) {
   const Robot r = ifma();
   const Plan p = example_plan(r);

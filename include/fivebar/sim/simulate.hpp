@@ -94,8 +94,13 @@ struct SimLogRow {
 
 // Replays `ref` on the plant `truth` with a law built on the nominal `model` (options.law). The
 // reference should come from make_reference() (or be known to lie in the workspace). `log`, when
-// given, receives one row per sensing period. Refused (bad_option) only when validate() refuses the
-// options; a failed crossing is a verdict in the report, not an error.
+// given, receives one row per sensing period. Refused (bad_option) when validate() refuses the
+// options, or when the replay is longer than kMaxSimPeriods sensing periods (kMaxLogRows with a
+// log); a failed crossing is a verdict in the report, not an error.
+// Bounds on one replay (README "Bad input"): ~0.8 µs per sensing period on the bundled robot, so
+// 1e8 periods take about 80 s; a log row is some 140 B in memory and 370 B of CSV.
+inline constexpr double kMaxSimPeriods = 1e8;
+inline constexpr double kMaxLogRows = 1e7;
 Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
                                      const SimOptions& options, std::vector<SimLogRow>* log = nullptr);
 

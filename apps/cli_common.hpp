@@ -22,6 +22,7 @@
 #include <fivebar/io/robot_file.hpp>
 #include <fivebar/model/kinematics.hpp>
 #include <fivebar/model/result.hpp>
+#include <fivebar/planner/format.hpp>
 
 namespace fivebar::cli {
 
@@ -98,11 +99,7 @@ BadInput bad_input(const Error<Kind>& e, const std::string& input = "") {
 }
 
 // A number as messages print it: %g ("1", "0.5", "1e+09").
-inline std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
+inline std::string number(double x) { return shortest(x); }  // 3600.0001 is not shown as 3600
 
 // Every numeric option reads its value as the files do (io::parse_number, README "Bad input"):
 // decimal only (CLI11 alone takes '' as 0 and "0x10" as 16), whole numbers for integer options.

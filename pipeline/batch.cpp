@@ -253,7 +253,16 @@ BatchResult run_batch_or_throw(const Robot& robot, const std::string& robot_file
   const fs::path dir(o.out_dir);
   std::error_code ec;
   fs::create_directories(dir / kRowDir, ec);
-  if (ec) throw WriteError(o.out_dir + ": cannot create the output directory: " + ec.message());
+  if (ec) {
+    std::error_code lec;  // a link to nowhere, a file in the way: say which
+    const fs::file_status st = fs::symlink_status(dir, lec);
+    std::string why = ec.message();
+    if (fs::is_symlink(st) && !fs::exists(dir, lec))
+      why = "it is a symbolic link to '" + fs::read_symlink(dir, lec).string() + "', which does not exist";
+    else if (fs::exists(st) && !fs::is_directory(dir, lec))
+      why = "it exists and is not a directory";
+    throw WriteError(o.out_dir + ": cannot create the output directory: " + why);
+  }
   remove_stale_temporaries(dir);
   remove_stale_temporaries(dir / kRowDir);
 

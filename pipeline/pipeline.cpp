@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <fivebar/io/atomic_file.hpp>
+#include <fivebar/planner/format.hpp>
 #include <fivebar/report/plan_file.hpp>
 #include <fivebar/sim/reference.hpp>
 
@@ -68,9 +69,7 @@ static Result<void, Failure> sample_count_fits(double rate, double duration, boo
 Result<void, Failure> validate(const Job& job) {
   using V = Result<void, Failure>;
   if (!(job.rate == 0.0) && !(job.rate > 0 && job.rate <= kMaxRate)) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", job.rate);
-    return V::failure(Failure::bad_input, "Job::rate", buf);
+    return V::failure(Failure::bad_input, "Job::rate", shortest(job.rate) + " Hz must be in (0, 1 MHz]");
   }
   if (job.rate > 0 && std::isfinite(job.request.duration))
     if (Result<void, Failure> n = sample_count_fits(job.rate, job.request.duration); !n.ok()) return n;

@@ -98,11 +98,11 @@ Result<void, PlanFailure> validate(const PlanRequest& rq) {
     if (!finite(p)) return Refusal::failure(PlanFailure::bad_input, field, point(p) + " is not a finite pose");
   if (!std::isfinite(rq.duration) || rq.duration <= 0 || rq.duration > 3600)
     return Refusal::failure(PlanFailure::bad_input, "PlanRequest::duration",
-                            fmt("%g s", rq.duration) + " must be a time in (0, 3600] s");
+                            shortest(rq.duration) + " s" + " must be a time in (0, 3600] s");
   if (!std::isfinite(rq.t_cross) || rq.t_cross <= 0 || rq.t_cross >= rq.duration)
     return Refusal::failure(PlanFailure::bad_input, "PlanRequest::t_cross",
-                            fmt("%g s", rq.t_cross) + " must lie strictly between 0 and the duration " +
-                                fmt("%g s", rq.duration));
+                            shortest(rq.t_cross) + " s" + " must lie strictly between 0 and the duration " +
+                                shortest(rq.duration) + " s");
   if (rq.vanish < 0 || rq.vanish > 6)
     return Refusal::failure(PlanFailure::bad_input, "PlanRequest::vanish", std::to_string(rq.vanish) + " must be 0..6");
   const int dmin = default_degree(conditions_of(rq));

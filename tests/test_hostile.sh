@@ -249,6 +249,11 @@ for v in 0/2 3/2 1/0 x 1-2 / 1/100001 1/99999999999 +1/2 ' 1/2' 1/2/3; do hostil
 for v in 0 -1 abc; do hostile 2 "--trials" "$plan" --batch probs.yaml --out-dir out_batch --simulate --trials "$v"; done
 hostile 2 "--trials: needs --simulate" "$plan" --batch probs.yaml --out-dir out_batch --trials 3
 hostile 2 "--out-dir" "$plan" --batch probs.yaml
+ln -sf nowhere dangling_dir; base=$(snapshot)
+hostile 2 "dangling_dir: cannot create the output directory: it is a symbolic link to 'nowhere', which does not exist" "$plan" --batch probs.yaml --out-dir dangling_dir
+hostile 2 "keep.csv: cannot create the output directory: it exists and is not a directory" "$plan" --batch probs.yaml --out-dir keep.csv
+hostile 2 "--duration: 3600.0001 s must be a time in (0, 3600] s" "${P[@]}" --duration 3600.0001
+hostile 2 "|C - A| = 1e+300 m > l1 + l2 = 0.40180 m, out of reach by 1e+303 mm" "$plan" --start 1e300,0.3 --singular 0.0553109645,0.2 --end 0,0.1 -o keep.csv
 hostile 2 "--format" "$plan" --batch probs.yaml --out-dir out_batch --format xml
 hostile 2 "--generate and --batch: " "$plan" --generate 3 --batch probs.yaml --out-dir out_batch
 hostile 2 "--batch and --merge: " "$plan" --batch probs.yaml --merge shards --out-dir out_batch

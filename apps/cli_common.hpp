@@ -182,10 +182,14 @@ inline std::uint64_t parse_seed(const std::string& text) {
   return v;
 }
 
-// --jobs J: at least 1 when given; all cores when not.
+// --jobs J: 1..kMaxJobs when given; all cores when not.
+inline constexpr int kMaxJobs = 1024;
 inline int jobs_or_cores(const CLI::App& app, int jobs) {
   if (app.count("--jobs") == 0) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (jobs < 1) throw BadInput{"--jobs", std::to_string(jobs) + " must be at least 1 (without --jobs: all cores)"};
+  if (jobs > kMaxJobs)  // a typo, not a machine: each thread reserves a stack
+    throw BadInput{"--jobs", std::to_string(jobs) + " threads is more than " + std::to_string(kMaxJobs) + " (this machine has " +
+                                 std::to_string(std::thread::hardware_concurrency()) + " cores)"};
   return jobs;
 }
 

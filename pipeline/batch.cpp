@@ -542,7 +542,8 @@ std::vector<BatchProblem> generate_batch(const Robot& robot, long n, std::uint64
     }
   };
   std::vector<std::thread> pool;
-  for (int j = 1; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  const long nthreads = std::max(1L, std::min<long>(jobs, n));  // never more threads than problems
+  for (long j = 1; j < nthreads; ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   std::vector<BatchProblem> kept;

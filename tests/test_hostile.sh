@@ -241,7 +241,9 @@ done
 hostile 2 "id of 100000 characters" "$plan" --batch p_longid.yaml --out-dir out_batch
 ok "long ids are not echoed" '[ "$(wc -c < err.txt)" -lt 400 ]'
 for v in 0 -1 abc 1e9 99999999999; do hostile 2 "--generate" "$plan" --generate "$v" -o keep.yaml; done
-for v in 0 -1 abc; do hostile 2 "--jobs" "$plan" --generate 3 --jobs "$v" -o keep.yaml; done
+for v in 0 -1 abc 1025; do hostile 2 "--jobs" "$plan" --generate 3 --jobs "$v" -o keep.yaml; done
+hostile 2 "--jobs: 100000 threads is more than 1024" "$plan" --batch probs.yaml --out-dir out_batch --jobs 100000
+hostile 2 "--jobs: 100000 threads is more than 1024" "${S[@]}" --trials 3 --jobs 100000
 for v in -1 abc; do hostile 2 "--seed" "$plan" --generate 3 --seed "$v" -o keep.yaml; done
 hostile 2 "problem files are" "$plan" --generate 3 -o keep.txt
 hostile 1 "only 0 of 2 problems found (20000 random tries each" "$plan" --generate 2 --robot weakrobot.yaml -o new.yaml

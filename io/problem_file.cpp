@@ -2,11 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -172,22 +168,25 @@ class ProblemYaml : public YamlReader {
   }
 };
 
-// CSV problem records from `in`, line by line (no size limit: nothing but the records is held).
-std::vector<ProblemRecord> parse_csv(std::istream& in, const std::string& path) {
+// CSV problem records from `all`, line by line.
+std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& path) {
   auto fail = [&](int line, const std::string& why, IoFailure kind = IoFailure::invalid) -> void {
     throw FileError(kind, "", path + ":" + std::to_string(line) + ": " + why);
   };
-  std::string text;
   std::vector<std::string> names;
   std::vector<ProblemRecord> out;
   std::map<std::string, int> seen;
   int line = 0;
   const char* required[] = {"id", "start_x", "start_y", "singular_x", "singular_y", "end_x", "end_y"};
   std::map<std::string, size_t> col;
-  while (std::getline(in, text)) {
+  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);  // a UTF-8 byte order mark
+  for (size_t pos = 0; pos < all.size();) {
+    size_t nl = all.find('\n', pos);
+    if (nl == std::string_view::npos) nl = all.size();
+    std::string_view text = all.substr(pos, nl - pos);
+    pos = nl + 1;
     ++line;
-    if (line == 1 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte order mark
-    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
     if (blank(text)) continue;
     const std::vector<std::string_view> f = split(text);
     if (names.empty()) {
@@ -255,10 +254,14 @@ std::string text_of(const ProblemValue& v) {
   return v.text;
 }
 
+const char* const kYamlWhat = "a YAML problem file";
+const std::string kYamlHint = " (about 100 000 problems; a CSV problem file may be " +
+                              size_text(static_cast<double>(kMaxTextFileBytes)) + ")";
+
 [[noreturn]] void too_large(const std::string& path, double bytes) {
   throw FileError(IoFailure::invalid, "",
-                  path + ": is " + size_text(bytes) + ", more than the " + size_text(kMaxYamlProblemFileBytes) +
-                      " a YAML problem file may be (about 100 000 problems; a CSV problem file has no limit)");
+                  path + ": is " + size_text(bytes) + ", more than the " + size_text(kMaxYamlProblemFileBytes) + " " +
+                      kYamlWhat + " may be" + kYamlHint);
 }
 
 std::vector<ProblemRecord> parse_yaml(const std::string& text, const std::string& path) {
@@ -279,17 +282,8 @@ Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::strin
     const std::string ext = extension_of(path);
     if (ext != ".csv" && ext != ".yaml" && ext != ".yml")
       throw FileError(IoFailure::syntax_error, "", path + ": unknown extension '" + ext + "': expected .yaml, .yml or .csv");
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-      throw FileError(IoFailure::cannot_open, "", path + ": is a directory, not a problem file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(IoFailure::cannot_open, "", path + ": cannot open file: " + std::strerror(errno));
-    if (ext == ".csv") return parse_csv(in, path);
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!ec && size > kMaxYamlProblemFileBytes) too_large(path, static_cast<double>(size));  // before reading it
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse_yaml(ss.str(), path);
+    if (ext == ".csv") return parse_csv(read_text_file(path, "a CSV problem file", kMaxTextFileBytes), path);
+    return parse_yaml(read_text_file(path, kYamlWhat, kMaxYamlProblemFileBytes, kYamlHint), path);
   });
 }
 
@@ -297,8 +291,11 @@ Result<std::vector<ProblemRecord>, IoFailure> parse_problem_file(const std::stri
                                                                  const std::string& name) {
   return catching<std::vector<ProblemRecord>>([&] {
     if (csv) {
-      std::istringstream in(text);
-      return parse_csv(in, name);
+      if (text.size() > kMaxTextFileBytes)
+        throw FileError(IoFailure::invalid, "", name + ": is " + size_text(static_cast<double>(text.size())) +
+                                                   ", more than the " + size_text(kMaxTextFileBytes) +
+                                                   " a CSV problem file may be");
+      return parse_csv(text, name);
     }
     return parse_yaml(text, name);
   });

@@ -1,9 +1,17 @@
 #include "io/text.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+
+#include "io/file_error.hpp"
 
 namespace fivebar::io {
 
@@ -60,6 +68,48 @@ std::vector<std::string_view> split(std::string_view line) {
 }
 
 bool blank(std::string_view s) { return trim(s).empty(); }
+
+std::string size_text(double bytes) {
+  const double unit = bytes >= 1 << 30 ? 1 << 30 : bytes >= 1 << 20 ? 1 << 20 : 1 << 10;
+  char buf[48];
+  std::snprintf(buf, sizeof buf, unit == 1 << 10 ? "%.0f %s" : "%.1f %s", bytes / unit,
+                unit == 1 << 30 ? "GiB" : unit == 1 << 20 ? "MiB" : "KiB");
+  return buf;
+}
+
+std::string read_text_file(const std::string& path, const char* what, size_t max_bytes, const std::string& hint) {
+  auto fail = [&](IoFailure kind, const std::string& reason) { throw FileError(kind, "", path + ": " + reason); };
+  const std::string limit = "the " + size_text(static_cast<double>(max_bytes)) + " " + what + " may be" + hint;
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);  // follows links
+  if (std::filesystem::is_directory(st)) fail(IoFailure::cannot_open, std::string("is a directory, not ") + what);
+  const bool regular = std::filesystem::is_regular_file(st);
+  size_t expected = 0;
+  if (regular) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > max_bytes) fail(IoFailure::invalid, "is " + size_text(static_cast<double>(size)) + ", more than " + limit);
+    if (!ec) expected = static_cast<size_t>(size);
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(IoFailure::cannot_open, std::string("cannot open file: ") + std::strerror(errno));
+  // In pieces, at most max_bytes + 1 in all: a FIFO or a device (/dev/zero) may never end.
+  std::string text;
+  text.reserve(expected + 1);
+  constexpr size_t kPiece = size_t{1} << 20;
+  while (text.size() <= max_bytes) {
+    const size_t at = text.size();
+    const size_t want = std::min(kPiece, max_bytes + 1 - at);
+    text.resize(at + want);
+    in.read(text.data() + at, static_cast<std::streamsize>(want));
+    text.resize(at + static_cast<size_t>(in.gcount()));
+    if (!in) break;
+  }
+  if (in.bad()) fail(IoFailure::cannot_open, std::string("cannot read file: ") + std::strerror(errno));
+  if (text.size() > max_bytes)
+    fail(IoFailure::invalid, regular ? "grew past " + limit + " while it was read"
+                                     : "holds more than " + limit + " (not a regular file: read up to the limit)");
+  return text;
+}
 std::string csv_field(std::string_view s) {
   if (s.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(s);
   std::string q = "\"";

@@ -1,6 +1,7 @@
 // io-private: small text helpers shared by the readers and writers (and the batch runner).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,20 @@ std::string show(std::string_view s);
 
 // Fields of a CSV line split at every comma (no quoting).
 std::vector<std::string_view> split(std::string_view line);
+
+// "1.5 MiB", "12 KiB", "1.0 GiB".
+std::string size_text(double bytes);
+
+// What a reader that holds the text and its records, not a node per byte (CSV files, a trajectory
+// YAML's plain sample rows), may read: ten times the 100 MB of README "Bad input".
+inline constexpr size_t kMaxTextFileBytes = size_t{1} << 30;
+
+// The whole file at `path`, read by the reader of `what` ("a robot file"), which takes at most
+// `max_bytes` (README "Bad input"): a directory is refused, a regular file larger than max_bytes
+// before it is read; anything else (a FIFO, a character device) is read, at most max_bytes + 1
+// bytes, and refused if it held more. `hint` follows the size refusal. Throws FileError
+// "<path>: <reason>".
+std::string read_text_file(const std::string& path, const char* what, size_t max_bytes, const std::string& hint = "");
 
 
 }  // namespace fivebar::io

@@ -638,14 +638,8 @@ Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path) {
       r.fail(0, "unknown extension " + (ext.empty() ? std::string("(none)") : show(ext)) + ": expected .csv, .yaml or .yml",
              IoFailure::syntax_error);
     }
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) r.fail(0, "is a directory, not a trajectory file", IoFailure::cannot_open);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) r.fail(0, std::string("cannot open file: ") + std::strerror(errno), IoFailure::cannot_open);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) r.fail(0, std::string("cannot read file: ") + std::strerror(errno), IoFailure::cannot_open);
-    const std::string text = ss.str();
+    // CSV and plain YAML sample rows are read as text; the rest of a YAML has its own cap (read_yaml).
+    const std::string text = read_text_file(path, "a trajectory file", kMaxTextFileBytes);
     return *format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(path, text, r);
   });
 }

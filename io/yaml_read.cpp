@@ -1,15 +1,9 @@
 #include "io/yaml_read.hpp"
 
 #include <charconv>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string_view>
 
 #include <yaml-cpp/depthguard.h>
@@ -158,29 +152,10 @@ YAML::Node load_one_document(const std::string& path, const std::string& text) {
   return root;
 }
 
-std::string size_text(double bytes) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, bytes >= 1 << 20 ? "%.1f MiB" : "%.0f KiB", bytes / (bytes >= 1 << 20 ? 1 << 20 : 1 << 10));
-  return buf;
-}
-
 YAML::Node YamlReader::load_single_document(const char* what, size_t max_bytes, const char* hint) const {
-  const YAML::Mark none = YAML::Mark::null_mark();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path_, ec))
-    fail_at(none, "", std::string("is a directory, not ") + what, IoFailure::cannot_open);
   // yaml-cpp holds the whole document as nodes, some 70 bytes for each byte of a problem file:
-  // refuse what would not fit, before reading it.
-  const auto size = std::filesystem::file_size(path_, ec);
-  if (!ec && size > max_bytes)
-    fail_at(none, "", "is " + size_text(static_cast<double>(size)) + ", more than the " +
-                          size_text(static_cast<double>(max_bytes)) + " " + what + " may be" + hint,
-            IoFailure::invalid);
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) fail_at(none, "", std::string("cannot open file: ") + std::strerror(errno), IoFailure::cannot_open);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_one_document(path_, ss.str());
+  // the cap refuses what would not fit, before reading it.
+  return load_one_document(path_, read_text_file(path_, what, max_bytes, hint));
 }
 
 }  // namespace fivebar::io

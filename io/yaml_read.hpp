@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/file_error.hpp"
+#include "io/text.hpp"
 
 namespace fivebar::io {
 
@@ -18,9 +19,6 @@ namespace fivebar::io {
 // loop; content that yaml-cpp reads as nothing is a syntax error, not an empty file. Throws
 // FileError (syntax_error) naming the path and the line.
 YAML::Node load_one_document(const std::string& path, const std::string& text);
-
-// "1.5 MiB", "12 KiB".
-std::string size_text(double bytes);
 
 // How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
 std::string describe(const YAML::Node& n);
@@ -47,7 +45,7 @@ class YamlReader {
   double number(const YAML::Node& n, const std::string& key) const;
   // A non-empty scalar.
   std::string string(const YAML::Node& n, const std::string& key) const;
-  // The single document of the file (read from disk, at most max_bytes), or a failure naming the
+  // The single document of the file (read_text_file, at most max_bytes), or a failure naming the
   // file (`hint` is added to the size refusal).
   YAML::Node load_single_document(const char* what, size_t max_bytes, const char* hint = "") const;
   const std::string& path() const { return path_; }

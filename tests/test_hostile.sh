@@ -224,6 +224,16 @@ hostile 2 "--merge" "$plan" --merge emptydir -o merged.csv
 hostile 2 "does not apply to --merge" "$plan" --merge shards --robot robot.yaml
 hostile 2 "does not apply to --generate" "$plan" --generate 3 --t-cross 0.4 -o keep.yaml
 hostile 2 "does not apply to --batch" "$plan" --batch probs.yaml --out-dir out_batch --rate 100
+# --- readers: devices, NUL bytes, duplicate keys, strict trajectory YAML ---
+# Files of this block are made here, then the snapshot is taken again.
+ln -sf /dev/zero zero.yaml; ln -sf /dev/urandom urandom.yaml; mkfifo traj_fifo.csv
+base=$(snapshot)
+# Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
+hostile 2 "--robot: /dev/zero: holds more than the 1.0 MiB a robot file may be" "${P[@]}" --robot /dev/zero
+hostile 2 "--robot: /dev/urandom: " "${P[@]}" --robot /dev/urandom
+hostile 2 "--batch: urandom.yaml: " "$plan" --batch urandom.yaml --out-dir out_batch
+ok "a robot file through a pipe" '"$plan" "${ex[@]}" --robot <(cat robot.yaml) -o /dev/null --format csv -q 2>err.txt'
+ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done
 for v in 0 -1 65 abc; do hostile 2 "--refine" "$plan" --workspace --refine "$v" -o keep.yaml; done

@@ -9,6 +9,10 @@
 #include <fivebar/io/problem_file.hpp>
 #include <fivebar/pipeline/problems.hpp>
 
+#include <filesystem>
+
+#include "fifo_fixture.hpp"
+
 using namespace fivebar;
 using namespace fivebar::pipeline;
 
@@ -163,4 +167,29 @@ TEST(ProblemFile, RefusedValuesRefuseTheirProblemOnly) {
   const std::vector<BatchProblem> d = load(kDir + "bad_default.yaml");
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].refusal.message, "defaults.vanish: 9 must be 0..6");
+}
+
+// Problem files may come through a pipe (`--batch <(...)` named .csv or .yaml here); a YAML one is
+// refused past its 16 MiB cap, after 16 MiB + 1 bytes; a directory is not a problem file.
+TEST(ProblemFile, PipesAreReadUpToTheCap) {
+  const std::string yaml = "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n";
+  const std::string csv = "id,start_x,start_y,singular_x,singular_y,end_x,end_y\na,0.1,0.3,0.05,0.2,0,0.1\n";
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"fifo.yaml", yaml}, {"fifo.csv", csv}}) {
+    const std::string p = ::testing::TempDir() + "/" + name;
+    const auto r = test::through_fifo(p, text, [&] { return io::read_problem_file(p); });
+    ASSERT_TRUE(r.ok()) << r.error.message;
+    ASSERT_EQ(r.value.size(), 1u);
+    EXPECT_EQ(r.value[0].id, "a");
+  }
+  std::string big = yaml;
+  big.reserve(io::kMaxYamlProblemFileBytes + 100);
+  while (big.size() <= io::kMaxYamlProblemFileBytes) big += "# padding padding padding padding padding padding\n";
+  const std::string p = ::testing::TempDir() + "/big_fifo.yaml";
+  const auto r = test::through_fifo(p, big, [&] { return io::read_problem_file(p); });
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.message, p + ": holds more than the 16.0 MiB a YAML problem file may be (about 100 000 problems; "
+                                 "a CSV problem file may be 1.0 GiB) (not a regular file: read up to the limit)");
+  const std::string dir = ::testing::TempDir() + "/dir.csv";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(error_of(dir), dir + ": is a directory, not a CSV problem file");
 }

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "fifo_fixture.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -324,7 +326,32 @@ TEST(RobotFile, ImplausibleValuesAreRefusedWithTheirRange) {
 
 TEST(RobotFile, DirectoryIsNotARobotFile) {
   const std::string msg = load_error(FIVEBAR_TEST_DATA_DIR);
-  EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
+  EXPECT_EQ(msg, std::string(FIVEBAR_TEST_DATA_DIR) + ": is a directory, not a robot file");
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A pipe (`--robot <(cat r.yaml)`) is read; one that holds more than the cap is refused after
+// cap + 1 bytes, as a regular file is before it is read (README "Bad input").
+TEST(RobotFile, PipesAreReadUpToTheCap) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const std::string fifo = ::testing::TempDir() + "/robot_fifo";
+  const auto ok = fivebar::test::through_fifo(fifo, text, [&] { return fivebar::io::load_robot(fifo); });
+  ASSERT_TRUE(ok.ok()) << ok.error.message;
+  EXPECT_EQ(ok.value.name, load(bundled_file("fivebar_ifma.yaml")).name);
+
+  std::string big = text;
+  while (big.size() <= fivebar::io::kMaxRobotFileBytes) big += "# padding padding padding padding\n";
+  const auto r = fivebar::test::through_fifo(fifo, big, [&] { return fivebar::io::load_robot(fifo); });
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.kind, IoFailure::invalid);
+  EXPECT_EQ(r.error.message,
+            fifo + ": holds more than the 1.0 MiB a robot file may be (not a regular file: read up to the limit)");
 }
 
 // ---------------------------------------------------------------- data-file lookup

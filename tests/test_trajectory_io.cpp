@@ -21,6 +21,7 @@
 
 #include <fivebar/io/atomic_file.hpp>
 #include <fivebar/report/plan_file.hpp>
+#include "fifo_fixture.hpp"
 #include "robot_fixtures.hpp"
 #include <fivebar/planner/plan.hpp>
 
@@ -303,6 +304,19 @@ TEST_F(TrajectoryIo, UnreadableFileIsReported) {
 
   fs::create_directory(path("dir.csv"));
   EXPECT_TRUE(Contains(read_error(path("dir.csv")), "dir.csv: is a directory"));
+}
+
+// A FIFO (what `<(cat f)` passes, here named for its format) is read like a file.
+TEST_F(TrajectoryIo, FifosAreRead) {
+  for (const char* name : {"fifo.csv", "fifo.yaml"}) {
+    const std::string p = path(name);
+    const std::string text = std::string(name) == "fifo.csv" ? csv_text() : yaml_text();
+    const auto r = fivebar::test::through_fifo(p, text, [&] { return fivebar::io::read_trajectory(p); });
+    ASSERT_TRUE(r.ok()) << r.error.message;
+    expect_bit_exact(r.value.samples, samples_);
+  }
+  fs::create_directory(path("dir.yaml"));
+  EXPECT_EQ(read_error(path("dir.yaml")), path("dir.yaml") + ": is a directory, not a trajectory file");
 }
 
 TEST_F(TrajectoryIo, UnknownExtensionIsReported) {

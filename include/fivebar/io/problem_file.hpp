@@ -56,7 +56,7 @@ struct ProblemRecord {
 };
 
 // yaml-cpp holds a YAML file as nodes, ~70 bytes a byte: a YAML problem file may be 16 MiB (about
-// 100 000 problems, ~1 GB while it loads); CSV problem files are read line by line, with no limit.
+// 100 000 problems, ~1 GB while it loads); CSV problem files are read as text, at most 1 GiB.
 inline constexpr size_t kMaxYamlProblemFileBytes = 16u << 20;
 
 // .yaml/.yml or .csv by extension, in any case. Strict: unknown keys or columns, wrong types, duplicate

@@ -290,6 +290,7 @@ Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::strin
 Result<std::vector<ProblemRecord>, IoFailure> parse_problem_file(const std::string& text, bool csv,
                                                                  const std::string& name) {
   return catching<std::vector<ProblemRecord>>([&] {
+    check_text(name, text);
     if (csv) {
       if (text.size() > kMaxTextFileBytes)
         throw FileError(IoFailure::invalid, "", name + ": is " + size_text(static_cast<double>(text.size())) +

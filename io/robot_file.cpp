@@ -193,6 +193,7 @@ Result<Robot, IoFailure> parse_robot(const std::string& text, const std::string&
       loader.fail_at(YAML::Mark::null_mark(), "",
                      "is " + size_text(static_cast<double>(text.size())) + ", more than the " +
                          size_text(kMaxRobotFileBytes) + " a robot file may be");
+    check_text(name, text);
     const YAML::Node doc = load_one_document(name, text);
     try {
       return loader.load(doc);

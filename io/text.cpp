@@ -69,6 +69,40 @@ std::vector<std::string_view> split(std::string_view line) {
 
 bool blank(std::string_view s) { return trim(s).empty(); }
 
+namespace {
+struct NonText {
+  bool bad[256] = {};
+  constexpr NonText() {
+    for (int c = 0; c < 0x20; ++c) bad[c] = c != '\t' && c != '\n' && c != '\r';
+    bad[0x7f] = true;
+  }
+};
+constexpr NonText kNonText;
+
+[[noreturn]] void refuse_non_text(const std::string& path, std::string_view text, size_t at) {
+  const size_t line_start = at == 0 ? 0 : text.rfind('\n', at - 1) + 1;  // npos + 1 == 0
+  const size_t line = 1 + static_cast<size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(line_start), '\n'));
+  const unsigned char c = static_cast<unsigned char>(text[at]);
+  char what[40];
+  if (c == 0) std::snprintf(what, sizeof what, "NUL byte");
+  else std::snprintf(what, sizeof what, "control character \\x%02x", c);
+  throw FileError(IoFailure::syntax_error, "",
+                  path + ":" + std::to_string(line) + ": " + what + " (column " + std::to_string(at - line_start + 1) +
+                      "); not a text file");
+}
+}  // namespace
+
+size_t find_non_text(std::string_view s) {
+  const unsigned char* p = reinterpret_cast<const unsigned char*>(s.data());
+  for (size_t i = 0; i < s.size(); ++i)
+    if (kNonText.bad[p[i]]) return i;
+  return std::string_view::npos;
+}
+
+void check_text(const std::string& path, std::string_view text) {
+  if (const size_t at = find_non_text(text); at != std::string_view::npos) refuse_non_text(path, text, at);
+}
+
 std::string size_text(double bytes) {
   const double unit = bytes >= 1 << 30 ? 1 << 30 : bytes >= 1 << 20 ? 1 << 20 : 1 << 10;
   char buf[48];
@@ -102,6 +136,8 @@ std::string read_text_file(const std::string& path, const char* what, size_t max
     text.resize(at + want);
     in.read(text.data() + at, static_cast<std::streamsize>(want));
     text.resize(at + static_cast<size_t>(in.gcount()));
+    if (const size_t bad = find_non_text(std::string_view(text).substr(at)); bad != std::string_view::npos)
+      refuse_non_text(path, text, at + bad);
     if (!in) break;
   }
   if (in.bad()) fail(IoFailure::cannot_open, std::string("cannot read file: ") + std::strerror(errno));

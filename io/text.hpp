@@ -19,6 +19,13 @@ std::string show(std::string_view s);
 // Fields of a CSV line split at every comma (no quoting).
 std::vector<std::string_view> split(std::string_view line);
 
+// Where `s` first holds a byte no text file has (NUL, or a control character other than tab, CR and
+// LF; YAML's printable set), or npos.
+size_t find_non_text(std::string_view s);
+// Refuses `text`, read from `path`, if it holds such a byte: FileError (syntax_error)
+// "<path>:<line>: NUL byte (column N); not a text file" (README "Bad input").
+void check_text(const std::string& path, std::string_view text);
+
 // "1.5 MiB", "12 KiB", "1.0 GiB".
 std::string size_text(double bytes);
 
@@ -29,8 +36,8 @@ inline constexpr size_t kMaxTextFileBytes = size_t{1} << 30;
 // The whole file at `path`, read by the reader of `what` ("a robot file"), which takes at most
 // `max_bytes` (README "Bad input"): a directory is refused, a regular file larger than max_bytes
 // before it is read; anything else (a FIFO, a character device) is read, at most max_bytes + 1
-// bytes, and refused if it held more. `hint` follows the size refusal. Throws FileError
-// "<path>: <reason>".
+// bytes, and refused if it held more. `hint` follows the size refusal. check_text applies, as it is
+// read (/dev/zero is refused at its first byte). Throws FileError "<path>[:<line>]: <reason>".
 std::string read_text_file(const std::string& path, const char* what, size_t max_bytes, const std::string& hint = "");
 
 

@@ -648,6 +648,7 @@ Result<RecordedTrajectory, IoFailure> parse_trajectory(const std::string& text, 
                                                        const std::string& name) {
   return catching<RecordedTrajectory>([&] {
     const Reporter r(name);
+    check_text(name, text);
     return format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(name, text, r);
   });
 }

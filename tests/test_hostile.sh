@@ -227,12 +227,20 @@ hostile 2 "does not apply to --batch" "$plan" --batch probs.yaml --out-dir out_b
 # --- readers: devices, NUL bytes, duplicate keys, strict trajectory YAML ---
 # Files of this block are made here, then the snapshot is taken again.
 ln -sf /dev/zero zero.yaml; ln -sf /dev/urandom urandom.yaml; mkfifo traj_fifo.csv
+ln -sf /dev/zero zero.csv; ln -sf /dev/urandom urandom.csv
+{ head -c 20000 good.csv; printf '\0'; tail -c +20001 good.csv; } > nul.csv
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na\033[2J,0.1,0.3,0.05,0.2,0,0.1\n' > p_esc.csv
 base=$(snapshot)
 # Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
-hostile 2 "--robot: /dev/zero: holds more than the 1.0 MiB a robot file may be" "${P[@]}" --robot /dev/zero
-hostile 2 "--robot: /dev/urandom: " "${P[@]}" --robot /dev/urandom
-hostile 2 "--batch: urandom.yaml: " "$plan" --batch urandom.yaml --out-dir out_batch
+hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}" --robot /dev/zero
+hostile 2 "; not a text file" "${P[@]}" --robot /dev/urandom
+hostile 2 "; not a text file" "$plan" --batch urandom.yaml --out-dir out_batch
 ok "a robot file through a pipe" '"$plan" "${ex[@]}" --robot <(cat robot.yaml) -o /dev/null --format csv -q 2>err.txt'
+# Bytes no text has (NUL, control characters but tab, CR, LF): the line and the column.
+hostile 2 "zero.csv:1: NUL byte (column 1); not a text file" "$sim" zero.csv --report keep.rep
+hostile 2 "; not a text file" "$sim" urandom.csv --report keep.rep
+hostile 2 "nul.csv:$(($(head -c 20000 good.csv | wc -l) + 1)): NUL byte (column" "$sim" nul.csv --report keep.rep
+hostile 2 "p_esc.csv:2: control character \x1b (column 2); not a text file" "$plan" --batch p_esc.csv --out-dir out_batch
 ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done

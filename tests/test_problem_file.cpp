@@ -193,3 +193,13 @@ TEST(ProblemFile, PipesAreReadUpToTheCap) {
   std::filesystem::create_directories(dir);
   EXPECT_EQ(error_of(dir), dir + ": is a directory, not a CSV problem file");
 }
+
+TEST(ProblemFile, BytesThatAreNotTextAreRefused) {
+  const std::string csv = write_temp("nul.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y\na,0.1,0" + std::string(1, '\0') +
+                                                 ".3,0.05,0.2,0,0.1\n");
+  EXPECT_EQ(error_of(csv), csv + ":2: NUL byte (column 8); not a text file");
+  const std::string yaml = write_temp("esc.yaml", "problems:\n  - {id: \"a\x1b[31m\", start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n");
+  EXPECT_EQ(error_of(yaml), yaml + ":2: control character \\x1b (column 12); not a text file");
+  EXPECT_EQ(io::parse_problem_file("id\f", true, "t.csv").error.message,
+            "t.csv:1: control character \\x0c (column 3); not a text file");
+}

@@ -414,3 +414,30 @@ TEST_F(FindDataFile, MissingFileListsWhereItLooked) {
 }
 
 }  // namespace
+
+namespace {
+// NUL bytes and control characters (other than tab, CR, LF) are not text: refused with the line and
+// the column, and a device is refused at its first bytes (README "Bad input").
+TEST(RobotFile, BytesThatAreNotTextAreRefused) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const size_t line3 = text.find('\n', text.find('\n') + 1) + 1;
+  std::string nul = text;
+  nul[line3 + 4] = '\0';
+  const std::string p = ::testing::TempDir() + "/nul.yaml";
+  std::ofstream(p, std::ios::binary) << nul;
+  EXPECT_EQ(load_error(p), p + ":3: NUL byte (column 5); not a text file");
+  EXPECT_EQ(fivebar::io::load_robot(p).error.kind, IoFailure::syntax_error);
+  std::string esc = text;
+  esc.insert(line3, "\x1b[2J");
+  EXPECT_EQ(fivebar::io::parse_robot(esc, "esc.yaml").error.message,
+            "esc.yaml:3: control character \\x1b (column 1); not a text file");
+  EXPECT_EQ(load_error("/dev/zero"), "/dev/zero:1: NUL byte (column 1); not a text file");
+  const std::string u = load_error("/dev/urandom");
+  EXPECT_EQ(u.rfind("/dev/urandom:", 0), 0u) << u;
+  EXPECT_NE(u.find("; not a text file"), std::string::npos) << u;
+  // Tabs and CRLF line ends are text.
+  std::string crlf;
+  for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_TRUE(fivebar::io::parse_robot(crlf, "crlf.yaml").ok()) << fivebar::io::parse_robot(crlf, "crlf.yaml").error.message;
+}
+}  // namespace

@@ -319,6 +319,22 @@ TEST_F(TrajectoryIo, FifosAreRead) {
   EXPECT_EQ(read_error(path("dir.yaml")), path("dir.yaml") + ": is a directory, not a trajectory file");
 }
 
+// Bytes no text file has are refused with the line and the column; a device (here /dev/zero named
+// .csv) is refused at its first byte, in bounded time and memory.
+TEST_F(TrajectoryIo, BytesThatAreNotTextAreRefused) {
+  std::string csv = csv_text();
+  const size_t line3 = csv.find('\n', csv.find('\n') + 1) + 1;
+  csv[line3 + 2] = '\0';
+  EXPECT_EQ(read_error_of("nul.csv", csv), path("nul.csv") + ":3: NUL byte (column 3); not a text file");
+  std::string yaml = small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0, 0, 0, \x7f, 0]\n");
+  EXPECT_EQ(read_error_of("del.yaml", yaml), path("del.yaml") + ":6: control character \\x7f (column 21); not a text file");
+  const auto t = fivebar::io::parse_trajectory("t,x\x01", fivebar::io::TrajectoryFormat::csv, "text.csv");
+  EXPECT_EQ(t.error.message, "text.csv:1: control character \\x01 (column 4); not a text file");
+  EXPECT_EQ(t.error.kind, fivebar::io::IoFailure::syntax_error);
+  fs::create_symlink("/dev/zero", path("zero.csv"));
+  EXPECT_EQ(read_error(path("zero.csv")), path("zero.csv") + ":1: NUL byte (column 1); not a text file");
+}
+
 TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
   const std::string e = read_error_of("traj.txt", csv_text());
   EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));

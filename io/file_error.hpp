@@ -9,6 +9,8 @@
 #include <fivebar/io/error.hpp>
 #include <fivebar/model/result.hpp>
 
+#include "io/text.hpp"
+
 namespace fivebar::io {
 
 struct FileError : std::runtime_error {
@@ -18,13 +20,14 @@ struct FileError : std::runtime_error {
   std::string key;  // the key or column at fault, or empty
 };
 
-// Runs a reader, turning a FileError into the failure of the Result.
+// Runs a reader, turning a FileError into the failure of the Result; the message is made one
+// printable line (a path or a value may hold control characters; README "Bad input").
 template <class T, class F>
 Result<T, IoFailure> catching(F&& read) {
   try {
     return Result<T, IoFailure>::success(read());
   } catch (const FileError& e) {
-    return Result<T, IoFailure>::failure(e.kind, e.key, e.what());
+    return Result<T, IoFailure>::failure(e.kind, printable(e.key), printable(e.what()));
   }
 }
 

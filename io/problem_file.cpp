@@ -74,17 +74,17 @@ std::string typed(const std::string& key, const std::string& text, ProblemValue&
   const bool is_number = parse_number(text, x) == Parse::ok && std::isfinite(x);
   switch (v.type) {
     case ProblemValueType::number:
-      if (!is_number) return "expected a number, got '" + text + "'";
+      if (!is_number) return "expected a number, got " + show(text);
       v.number = x;
       return "";
     case ProblemValueType::integer:
-      if (!is_number || x != std::floor(x) || std::abs(x) > 1e9) return "expected an integer, got '" + text + "'";
+      if (!is_number || x != std::floor(x) || std::abs(x) > 1e9) return "expected an integer, got " + show(text);
       v.number = x;
       return "";
     case ProblemValueType::boolean:
       if (text == "true") v.number = 1;
       else if (text == "false") v.number = 0;
-      else return "expected true or false, got '" + text + "'";
+      else return "expected true or false, got " + show(text);
       return "";
     case ProblemValueType::name:
       if (text.empty()) return "expected a value";

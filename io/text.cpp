@@ -21,8 +21,25 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+std::string printable(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else out += c;
+  }
+  return out;
+}
+
 std::string show(std::string_view s) {
-  std::string t(s.substr(0, 40));
+  std::string t = printable(s.substr(0, 40));
   if (s.size() > 40) t += "...";
   return "'" + t + "'";
 }

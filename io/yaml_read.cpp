@@ -29,7 +29,7 @@ std::string describe(const YAML::Node& n) {
     text = e.c_str();
   }
   if (text.size() > 60) text = text.substr(0, 57) + "...";
-  std::string quoted = "'" + text + "'";
+  std::string quoted = "'" + printable(text) + "'";
   if (n.IsSequence()) return "a sequence " + quoted;
   if (n.IsMap()) return "a map " + quoted;
   if (n.Tag() == "!") return "a quoted string " + quoted;
@@ -60,8 +60,8 @@ void YamlReader::check_map(const YAML::Node& n, const std::string& key, const Ke
     const std::string& s = k.Scalar();
     bool known = false;
     for (const char* a : allowed) known = known || s == a;
-    if (!known) fail(k, dotted(key, s), "unknown key '" + s + "' (allowed: " + join(allowed) + ")");
-    if (!seen.insert(s).second) fail(k, dotted(key, s), "duplicate key '" + s + "'");
+    if (!known) fail(k, dotted(key, printable(s)), "unknown key " + show(s) + " (allowed: " + join(allowed) + ")");
+    if (!seen.insert(s).second) fail(k, dotted(key, s), "duplicate key " + show(s));
   }
 }
 

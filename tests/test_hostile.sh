@@ -230,6 +230,7 @@ ln -sf /dev/zero zero.yaml; ln -sf /dev/urandom urandom.yaml; mkfifo traj_fifo.c
 ln -sf /dev/zero zero.csv; ln -sf /dev/urandom urandom.csv
 { head -c 20000 good.csv; printf '\0'; tail -c +20001 good.csv; } > nul.csv
 printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na\033[2J,0.1,0.3,0.05,0.2,0,0.1\n' > p_esc.csv
+sed 's/^working_mode: elbows-out/working_mode: "out\\e[2J\\n"/' robot.yaml > escrobot.yaml
 base=$(snapshot)
 # Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
 hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}" --robot /dev/zero
@@ -241,6 +242,9 @@ hostile 2 "zero.csv:1: NUL byte (column 1); not a text file" "$sim" zero.csv --r
 hostile 2 "; not a text file" "$sim" urandom.csv --report keep.rep
 hostile 2 "nul.csv:$(($(head -c 20000 good.csv | wc -l) + 1)): NUL byte (column" "$sim" nul.csv --report keep.rep
 hostile 2 "p_esc.csv:2: control character \x1b (column 2); not a text file" "$plan" --batch p_esc.csv --out-dir out_batch
+# Control characters a YAML escape puts in a value are shown escaped: one printable line.
+hostile 2 "working_mode: unknown working mode 'out\x1b[2J\n' (accepted:" "${P[@]}" --robot escrobot.yaml
+ok "an escaped value stays one line" '[ "$(wc -l < err.txt)" = 1 ] && ! grep -q "$(printf "\033")" err.txt'
 ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done

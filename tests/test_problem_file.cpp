@@ -203,3 +203,13 @@ TEST(ProblemFile, BytesThatAreNotTextAreRefused) {
   EXPECT_EQ(io::parse_problem_file("id\f", true, "t.csv").error.message,
             "t.csv:1: control character \\x0c (column 3); not a text file");
 }
+
+TEST(ProblemFile, MessagesAreOnePrintableLine) {
+  const std::string p = write_temp("ctl.yaml", "problems:\n  - {id: \"a\\nb\\e\", start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], "
+                                               "criterion: \"w\\t\"}\n");
+  EXPECT_EQ(error_of(p), p + ":2: problem 'a\\nb\\x1b': " "id must be letters, digits, '_', '-' or '.', not start with '.' or "
+                              "'summary' (it names the output file)");
+  const std::string v = write_temp("ctl2.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], "
+                                                "vanish: \"1\\n2\"}\n");
+  EXPECT_EQ(error_of(v), v + ":2: problem 'a'.vanish: expected an integer, got '1\\n2'");
+}

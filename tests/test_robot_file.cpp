@@ -441,3 +441,21 @@ TEST(RobotFile, BytesThatAreNotTextAreRefused) {
   EXPECT_TRUE(fivebar::io::parse_robot(crlf, "crlf.yaml").ok()) << fivebar::io::parse_robot(crlf, "crlf.yaml").error.message;
 }
 }  // namespace
+
+namespace {
+// Values shown in messages have their control characters escaped (a YAML "\x1b" is one): the
+// message stays one printable line.
+TEST(RobotFile, MessagesAreOnePrintableLine) {
+  std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const std::string from = "working_mode: elbows-out";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "working_mode: \"out\\x1b[2J\\n\\tx\"");
+  const std::string m = fivebar::io::parse_robot(text, "r.yaml").error.message;
+  EXPECT_NE(m.find(": working_mode: unknown working mode 'out\\x1b[2J\\n\\tx' (accepted:"), std::string::npos) << m;
+  EXPECT_EQ(m.find_first_of("\x1b\n\t"), std::string::npos) << m;
+  text = read_all(bundled_file("fivebar_ifma.yaml")) + "\"k\\ey\": 1\n";
+  const auto k = fivebar::io::parse_robot(text, "k.yaml");
+  EXPECT_NE(k.error.message.find(": k\\x1by: unknown key 'k\\x1by' (allowed:"), std::string::npos) << k.error.message;
+  EXPECT_EQ(k.error.field, "k\\x1by");
+}
+}  // namespace

@@ -335,6 +335,12 @@ TEST_F(TrajectoryIo, BytesThatAreNotTextAreRefused) {
   EXPECT_EQ(read_error(path("zero.csv")), path("zero.csv") + ":1: NUL byte (column 1); not a text file");
 }
 
+// A value shown in a message has its control characters escaped: one printable line.
+TEST_F(TrajectoryIo, MessagesAreOnePrintableLine) {
+  const std::string e = read_error_of("fmt.yaml", "format: \"fivebar\\ttrajectory\\n\\e[2J\"\n" + small_yaml().substr(small_yaml().find('\n') + 1));
+  EXPECT_EQ(e, path("fmt.yaml") + ":1: format: expected 'fivebar-trajectory', got a quoted string 'fivebar\\ttrajectory\\n\\x1b[2J'");
+}
+
 TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
   const std::string e = read_error_of("traj.txt", csv_text());
   EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));

@@ -110,6 +110,7 @@ class ProblemYaml : public YamlReader {
 
   std::vector<ProblemRecord> load(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
+    unique_keys(root);
     check_map(root, "", {"format", "defaults", "problems"});
     if (const YAML::Node f = root["format"]; f.IsDefined() && string(f, "format") != "fivebar-problems")
       fail(f, "format", "expected 'fivebar-problems', got " + describe(f));

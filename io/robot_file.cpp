@@ -46,6 +46,7 @@ class Loader : public YamlReader {
 
   Robot load(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
+    unique_keys(root);
     check_map(root, "", kTopKeys);
     Robot r;
     r.name = name(root);

@@ -113,6 +113,7 @@ class Reporter {
   [[noreturn]] void fail(const YAML::Node& at, const std::string& reason) const {
     fail(line_of(at), reason);
   }
+  const std::string& path() const { return path_; }
   static int line_of(const YAML::Node& n) {
     const YAML::Mark m = n.Mark();
     return m.is_null() ? 0 : m.line + 1;
@@ -341,11 +342,12 @@ SampleBlock find_sample_block(const std::string& text) {
 
 class TrajectoryYaml {
  public:
-  explicit TrajectoryYaml(const Reporter& r, const SampleBlock* block = nullptr) : r_(r), block_(block) {}
+  explicit TrajectoryYaml(const Reporter& r, const SampleBlock* block = nullptr) : r_(r), y_(r.path()), block_(block) {}
 
   RecordedTrajectory read(const YAML::Node& root) {
     if (!root.IsDefined() || root.IsNull()) r_.fail(0, "file is empty");
     if (!root.IsMap()) r_.fail(root, "expected a map with keys format, version, columns, samples, ...");
+    y_.unique_keys(root);
     const YAML::Node format = require(root, "", "format");
     if (!plain(format) || format.Scalar() != "fivebar-trajectory")
       r_.fail(format, "format: expected 'fivebar-trajectory', got " + describe(format));
@@ -509,6 +511,7 @@ class TrajectoryYaml {
   }
 
   const Reporter& r_;
+  YamlReader y_;  // the strict checks shared with the other YAML readers
   const SampleBlock* block_;
 };
 

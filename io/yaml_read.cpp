@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <string_view>
 
@@ -51,17 +52,39 @@ void YamlReader::fail_at(const YAML::Mark& m, const std::string& key, const std:
   throw FileError(kind, key, msg + reason);
 }
 
-void YamlReader::check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const {
-  if (!n.IsMap()) fail(n, key, "expected a map with keys " + join(allowed) + ", got " + describe(n));
-  std::set<std::string> seen;
+void YamlReader::map_keys(const YAML::Node& n, const std::string& key) const {
+  std::map<std::string, int> first;  // key -> its line
   for (const auto& kv : n) {
     const YAML::Node& k = kv.first;
     if (!k.IsScalar()) fail(k, key, "expected a plain key, got " + describe(k));
-    const std::string& s = k.Scalar();
+    const auto [it, fresh] = first.emplace(k.Scalar(), k.Mark().line + 1);
+    if (!fresh)
+      fail(k, dotted(key, k.Scalar()),
+           "duplicate key " + show(k.Scalar()) + " (first on line " + std::to_string(it->second) + ")");
+  }
+}
+
+void YamlReader::unique_keys(const YAML::Node& n, const std::string& key) const {
+  if (n.IsMap()) {
+    map_keys(n, key);
+    for (const auto& kv : n) unique_keys(kv.second, dotted(key, kv.first.Scalar()));
+  } else if (n.IsSequence()) {
+    size_t i = 0;
+    for (const YAML::Node& v : n) {
+      if (v.IsMap() || v.IsSequence()) unique_keys(v, key + "[" + std::to_string(i) + "]");
+      ++i;
+    }
+  }
+}
+
+void YamlReader::check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const {
+  if (!n.IsMap()) fail(n, key, "expected a map with keys " + join(allowed) + ", got " + describe(n));
+  map_keys(n, key);
+  for (const auto& kv : n) {
+    const std::string& s = kv.first.Scalar();
     bool known = false;
     for (const char* a : allowed) known = known || s == a;
-    if (!known) fail(k, dotted(key, printable(s)), "unknown key " + show(s) + " (allowed: " + join(allowed) + ")");
-    if (!seen.insert(s).second) fail(k, dotted(key, s), "duplicate key " + show(s));
+    if (!known) fail(kv.first, dotted(key, s), "unknown key " + show(s) + " (allowed: " + join(allowed) + ")");
   }
 }
 

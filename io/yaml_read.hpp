@@ -40,6 +40,9 @@ class YamlReader {
   }
   // A map whose keys are all scalars, distinct and among `allowed`.
   void check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const;
+  // Every map in `n` (at any depth) with scalar, distinct keys: yaml-cpp would keep one of two
+  // equal keys silently. The refusal names the second and the line of the first.
+  void unique_keys(const YAML::Node& n, const std::string& key = "") const;
   YAML::Node require(const YAML::Node& map, const std::string& prefix, const char* k) const;
   // A finite number written as a plain scalar.
   double number(const YAML::Node& n, const std::string& key) const;
@@ -51,6 +54,7 @@ class YamlReader {
   const std::string& path() const { return path_; }
 
  private:
+  void map_keys(const YAML::Node& n, const std::string& key) const;
   std::string path_;
 };
 

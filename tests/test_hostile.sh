@@ -231,6 +231,8 @@ ln -sf /dev/zero zero.csv; ln -sf /dev/urandom urandom.csv
 { head -c 20000 good.csv; printf '\0'; tail -c +20001 good.csv; } > nul.csv
 printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na\033[2J,0.1,0.3,0.05,0.2,0,0.1\n' > p_esc.csv
 sed 's/^working_mode: elbows-out/working_mode: "out\\e[2J\\n"/' robot.yaml > escrobot.yaml
+{ cat robot.yaml; echo 'working_mode: elbows-in'; } > duprobot.yaml
+sed 's/^  start_assembly: 1$/  start_assembly: 1\n  time: 0.7/' good.yaml > dupcross.yaml
 base=$(snapshot)
 # Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
 hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}" --robot /dev/zero
@@ -245,6 +247,9 @@ hostile 2 "p_esc.csv:2: control character \x1b (column 2); not a text file" "$pl
 # Control characters a YAML escape puts in a value are shown escaped: one printable line.
 hostile 2 "working_mode: unknown working mode 'out\x1b[2J\n' (accepted:" "${P[@]}" --robot escrobot.yaml
 ok "an escaped value stays one line" '[ "$(wc -l < err.txt)" = 1 ] && ! grep -q "$(printf "\033")" err.txt'
+# Duplicate keys, at any level: the second is named with the line of the first.
+hostile 2 "working_mode: duplicate key 'working_mode' (first on line" "${P[@]}" --robot duprobot.yaml
+hostile 2 "crossing.time: duplicate key 'time' (first on line" "$sim" dupcross.yaml --report keep.rep
 ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done

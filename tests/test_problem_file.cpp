@@ -213,3 +213,13 @@ TEST(ProblemFile, MessagesAreOnePrintableLine) {
                                                 "vanish: \"1\\n2\"}\n");
   EXPECT_EQ(error_of(v), v + ":2: problem 'a'.vanish: expected an integer, got '1\\n2'");
 }
+
+TEST(ProblemFile, DuplicateKeysAreRefusedAtEveryLevel) {
+  const std::string rec = "  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n";
+  const std::string p1 = write_temp("dup1.yaml", "problems:\n" + rec + "problems:\n" + rec);
+  EXPECT_EQ(error_of(p1), p1 + ":3: problems: duplicate key 'problems' (first on line 1)");
+  const std::string p2 = write_temp("dup2.yaml", "defaults:\n  rate: 100\n  degree: 9\n  rate: 200\nproblems:\n" + rec);
+  EXPECT_EQ(error_of(p2), p2 + ":4: defaults.rate: duplicate key 'rate' (first on line 2)");
+  const std::string p3 = write_temp("dup3.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], end: [0, 0.2]}\n");
+  EXPECT_EQ(error_of(p3), p3 + ":2: problems[0].end: duplicate key 'end' (first on line 2)");
+}

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <cstdlib>
@@ -457,5 +458,28 @@ TEST(RobotFile, MessagesAreOnePrintableLine) {
   const auto k = fivebar::io::parse_robot(text, "k.yaml");
   EXPECT_NE(k.error.message.find(": k\\x1by: unknown key 'k\\x1by' (allowed:"), std::string::npos) << k.error.message;
   EXPECT_EQ(k.error.field, "k\\x1by");
+}
+}  // namespace
+
+namespace {
+// yaml-cpp keeps one of two equal keys silently: every map is checked, at every level, and the
+// refusal names the second key and the line of the first.
+TEST(RobotFile, DuplicateKeysAreRefusedAtEveryLevel) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  auto line_of = [&](const std::string& t, const std::string& what) {
+    return std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(what)), '\n'));
+  };
+  const std::string top = text + "name: again\n";
+  const std::string top_line = line_of(top, "name: again");
+  EXPECT_EQ(fivebar::io::parse_robot(top, "top.yaml").error.message,
+            "top.yaml:" + top_line + ": name: duplicate key 'name' (first on line " + line_of(top, "name:") + ")");
+  std::string entry = text;
+  const std::string from = "m3:  {value: 0.40,";
+  ASSERT_NE(entry.find(from), std::string::npos);
+  entry.replace(entry.find(from), from.size(), "m3:  {value: 0.40, value: 4,");
+  const std::string l = line_of(entry, "value: 4,");
+  EXPECT_EQ(fivebar::io::parse_robot(entry, "entry.yaml").error.message,
+            "entry.yaml:" + l + ": dynamics.m3.value: duplicate key 'value' (first on line " + l + ")");
+  EXPECT_EQ(fivebar::io::parse_robot(entry, "entry.yaml").error.field, "dynamics.m3.value");
 }
 }  // namespace

@@ -341,6 +341,25 @@ TEST_F(TrajectoryIo, MessagesAreOnePrintableLine) {
   EXPECT_EQ(e, path("fmt.yaml") + ":1: format: expected 'fivebar-trajectory', got a quoted string 'fivebar\\ttrajectory\\n\\x1b[2J'");
 }
 
+// Duplicate keys at any level of a trajectory YAML (yaml-cpp would keep one silently).
+TEST_F(TrajectoryIo, YamlDuplicateKeysAreRefused) {
+  EXPECT_EQ(read_error_of("version.yaml", small_yaml() + "version: again\n"),
+            path("version.yaml") + ":7: version: duplicate key 'version' (first on line 2)");
+  EXPECT_EQ(read_error_of("samples.yaml", small_yaml() + "samples:\n  - [2, 0, 0, 0, 0, 0, 0]\n"),
+            path("samples.yaml") + ":7: samples: duplicate key 'samples' (first on line 4)");
+  EXPECT_EQ(read_error_of("cross.yaml", small_yaml() + "crossing: {time: 0.5, time: 0.6, start_assembly: 1, end_assembly: -1}\n"),
+            path("cross.yaml") + ":7: crossing.time: duplicate key 'time' (first on line 7)");
+  // Deep in our own file: the robot's geometry.
+  std::string y = yaml_text();
+  const size_t at = y.find("\n    l1: ");
+  ASSERT_NE(at, std::string::npos);
+  y.insert(at, "\n    a: 1");
+  const int first = static_cast<int>(std::count(y.begin(), y.begin() + static_cast<long>(y.find("\n    a: "))+ 1, '\n')) + 1;
+  EXPECT_EQ(read_error_of("robot.yaml", y), path("robot.yaml") + ":" + std::to_string(first + 1) +
+                                                ": robot.geometry.a: duplicate key 'a' (first on line " +
+                                                std::to_string(first) + ")");
+}
+
 TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
   const std::string e = read_error_of("traj.txt", csv_text());
   EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));

@@ -1,5 +1,6 @@
 #include <fivebar/io/robot_file.hpp>
 
+#include "io/robot_node.hpp"
 #include "io/yaml_read.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -40,25 +41,36 @@ std::string num(double x) {
 // small enough that every sample keeps the value's sign (README "Robot files").
 constexpr Range kSpread{0.0, 1e300, false};
 
+const Keys kEmbeddedTopKeys = {"file", "name", "geometry", "working_mode", "dynamics", "control"};
+
+// The robot file reader; with `embedded`, the robot a trajectory YAML records (YamlOut::robot):
+// the same keys, ranges and checks, under `prefix`, with plain numbers for the entries (no
+// precision or uncertainty) and the file it was loaded from.
 class Loader : public YamlReader {
  public:
-  explicit Loader(std::string path) : YamlReader(std::move(path)) {}
+  explicit Loader(std::string path, std::string prefix = "", bool embedded = false)
+      : YamlReader(std::move(path)), pre_(std::move(prefix)), embedded_(embedded) {}
 
   Robot load(const YAML::Node& root) {
-    if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
-    unique_keys(root);
-    check_map(root, "", kTopKeys);
+    if (!embedded_) {
+      if (!root.IsDefined() || root.IsNull()) fail_at(YAML::Mark::null_mark(), "", "file is empty");
+      unique_keys(root);
+    }
+    check_map(root, pre_, embedded_ ? kEmbeddedTopKeys : kTopKeys);
+    if (embedded_ && root["file"].IsDefined()) string(root["file"], k("file"));
     Robot r;
     r.name = name(root);
     r.working_mode = working_mode(root);
-    geometry(require(root, "", "geometry"), r);
-    dynamics(require(root, "", "dynamics"), r);
+    geometry(require(root, pre_, "geometry"), r);
+    dynamics(require(root, pre_, "dynamics"), r);
     const YAML::Node control = root["control"];
     if (control.IsDefined() && !control.IsNull()) read_control(control, r.control);
     return r;
   }
 
  private:
+  std::string k(const std::string& key) const { return dotted(pre_, key); }
+
   double bounded(const YAML::Node& n, const std::string& key, const Range& r) const {
     const double x = number(n, key);
     if (const std::string why = outside(r, x); !why.empty()) fail(n, key, why + ", got " + describe(n));
@@ -66,15 +78,15 @@ class Loader : public YamlReader {
   }
 
   std::string name(const YAML::Node& root) const {
-    return string(require(root, "", "name"), "name");
+    return string(require(root, pre_, "name"), k("name"));
   }
 
   WorkingMode working_mode(const YAML::Node& root) const {
-    const YAML::Node n = require(root, "", "working_mode");
-    const std::string s = string(n, "working_mode");
+    const YAML::Node n = require(root, pre_, "working_mode");
+    const std::string s = string(n, k("working_mode"));
     const auto m = parse_working_mode(s);
     if (!m)
-      fail(n, "working_mode",
+      fail(n, k("working_mode"),
            "unknown working mode '" + s + "' (accepted: elbows-out, elbows-in, +-, -+, ++, --)");
     return *m;
   }
@@ -85,6 +97,10 @@ class Loader : public YamlReader {
                const char* extra, const Range& r, double& extra_out) const {
     const std::string key = dotted(prefix, k);
     const YAML::Node n = require(section, prefix, k);
+    if (embedded_) {  // a plain number: the value alone
+      extra_out = 0.0;
+      return bounded(n, key, r);
+    }
     check_map(n, key, {"value", extra});
     const double v = bounded(require(n, key, "value"), key + ".value", r);
     const YAML::Node e = n[extra];
@@ -98,58 +114,60 @@ class Loader : public YamlReader {
   }
 
   void geometry(const YAML::Node& s, Robot& r) const {
-    check_map(s, "geometry", kLengthKeys);
+    const std::string sec = k("geometry");
+    check_map(s, sec, kLengthKeys);
     Geometry& g = r.geometry;
     Geometry& p = r.precision;
-    g.a = entry(s, "geometry", "a", "precision", ranges::length, p.a);
-    g.l1 = entry(s, "geometry", "l1", "precision", ranges::length, p.l1);
-    g.l2 = entry(s, "geometry", "l2", "precision", ranges::length, p.l2);
-    g.l3 = entry(s, "geometry", "l3", "precision", ranges::length, p.l3);
-    g.l4 = entry(s, "geometry", "l4", "precision", ranges::length, p.l4);
+    g.a = entry(s, sec, "a", "precision", ranges::length, p.a);
+    g.l1 = entry(s, sec, "l1", "precision", ranges::length, p.l1);
+    g.l2 = entry(s, sec, "l2", "precision", ranges::length, p.l2);
+    g.l3 = entry(s, sec, "l3", "precision", ranges::length, p.l3);
+    g.l4 = entry(s, sec, "l4", "precision", ranges::length, p.l4);
 
     // C must lie in both legs' reach annuli: around A radii [|l1-l2|, l1+l2], around E
     // [|l4-l3|, l4+l3], centres a apart. They meet iff neither is too far nor inside the other's hole.
     const double reach1 = g.l1 + g.l2, hole1 = std::abs(g.l1 - g.l2);
     const double reach2 = g.l4 + g.l3, hole2 = std::abs(g.l4 - g.l3);
     if (g.a > reach1 + reach2)
-      fail(s, "geometry",
+      fail(s, sec,
            "cannot close: a = " + num(g.a) + " exceeds (l1 + l2) + (l4 + l3) = " +
                num(reach1 + reach2) + " by " + num(g.a - reach1 - reach2) +
                " (no point C is reachable by both legs)");
     if (g.a + reach1 < hole2)
-      fail(s, "geometry",
+      fail(s, sec,
            "cannot close: a + l1 + l2 = " + num(g.a + reach1) + " is less than |l4 - l3| = " +
                num(hole2) + " by " + num(hole2 - g.a - reach1) +
                " (leg 1's reach lies inside the hole of leg 2's)");
     if (g.a + reach2 < hole1)
-      fail(s, "geometry",
+      fail(s, sec,
            "cannot close: a + l4 + l3 = " + num(g.a + reach2) + " is less than |l1 - l2| = " +
                num(hole1) + " by " + num(hole1 - g.a - reach2) +
                " (leg 2's reach lies inside the hole of leg 1's)");
   }
 
   void dynamics(const YAML::Node& s, Robot& r) const {
-    check_map(s, "dynamics", kDynamicKeys);
+    const std::string sec = k("dynamics");
+    check_map(s, sec, kDynamicKeys);
     DynamicParams& d = r.dynamics;
     DynamicParams& u = r.uncertainty;
-    const char* k = "uncertainty";
-    d.m3 = entry(s, "dynamics", "m3", k, ranges::mass, u.m3);
-    d.zz1 = entry(s, "dynamics", "zz1", k, ranges::inertia, u.zz1);
-    d.zz2 = entry(s, "dynamics", "zz2", k, ranges::inertia, u.zz2);
-    d.fs1 = entry(s, "dynamics", "fs1", k, ranges::friction, u.fs1);
-    d.fs2 = entry(s, "dynamics", "fs2", k, ranges::friction, u.fs2);
-    d.fv1 = entry(s, "dynamics", "fv1", k, ranges::friction, u.fv1);
-    d.fv2 = entry(s, "dynamics", "fv2", k, ranges::friction, u.fv2);
+    const char* x = "uncertainty";
+    d.m3 = entry(s, sec, "m3", x, ranges::mass, u.m3);
+    d.zz1 = entry(s, sec, "zz1", x, ranges::inertia, u.zz1);
+    d.zz2 = entry(s, sec, "zz2", x, ranges::inertia, u.zz2);
+    d.fs1 = entry(s, sec, "fs1", x, ranges::friction, u.fs1);
+    d.fs2 = entry(s, sec, "fs2", x, ranges::friction, u.fs2);
+    d.fv1 = entry(s, sec, "fv1", x, ranges::friction, u.fv1);
+    d.fv2 = entry(s, sec, "fv2", x, ranges::friction, u.fv2);
   }
 
   // Optional key: left at its default when absent.
-  void optional(const YAML::Node& s, const char* k, const Range& r, double& out) const {
-    const YAML::Node n = s[k];
-    if (n.IsDefined()) out = bounded(n, dotted("control", k), r);
+  void optional(const YAML::Node& s, const char* key, const Range& r, double& out) const {
+    const YAML::Node n = s[key];
+    if (n.IsDefined()) out = bounded(n, dotted(k("control"), key), r);
   }
 
   void read_control(const YAML::Node& s, ControlParams& c) const {
-    check_map(s, "control", kControlKeys);
+    check_map(s, k("control"), kControlKeys);
     optional(s, "kp", ranges::kp, c.kp);
     optional(s, "kd", ranges::kd, c.kd);
     optional(s, "control_rate", ranges::control_rate, c.control_rate);
@@ -164,16 +182,22 @@ class Loader : public YamlReader {
       // Blame sensing_rate if given, else control_rate (one of them is, defaults are consistent).
       const bool has_sensing = s["sensing_rate"].IsDefined();
       const YAML::Node at = has_sensing ? s["sensing_rate"] : s["control_rate"];
-      fail(at, has_sensing ? "control.sensing_rate" : "control.control_rate",
+      fail(at, k(has_sensing ? "control.sensing_rate" : "control.control_rate"),
            "sensing_rate = " + num(c.sensing_rate) + " must be an integer multiple, 1 to " +
                std::to_string(kMaxSensingPerControl) + " times, of control_rate = " + num(c.control_rate) +
                " (ratio " + num(ratio) + ")");
     }
   }
 
+  std::string pre_;
+  bool embedded_;
 };
 
 }  // namespace
+
+Robot read_embedded_robot(const std::string& path, const YAML::Node& n, const std::string& prefix) {
+  return Loader(path, prefix, true).load(n);
+}
 
 Result<Robot, IoFailure> load_robot(const std::string& path) {
   return catching<Robot>([&] {

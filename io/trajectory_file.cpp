@@ -3,6 +3,7 @@
 #include <fivebar/io/path.hpp>
 
 #include "io/file_error.hpp"
+#include "io/robot_node.hpp"
 #include "io/text.hpp"
 #include "io/yaml_read.hpp"
 #include "io/yaml_out_access.hpp"
@@ -348,6 +349,8 @@ class TrajectoryYaml {
     if (!root.IsDefined() || root.IsNull()) r_.fail(0, "file is empty");
     if (!root.IsMap()) r_.fail(root, "expected a map with keys format, version, columns, samples, ...");
     y_.unique_keys(root);
+    y_.check_map(root, "", {"format", "version", "robot", "request", "polynomial", "crossing", "check", "optimization",
+                            "peaks", "columns", "samples"});
     const YAML::Node format = require(root, "", "format");
     if (!plain(format) || format.Scalar() != "fivebar-trajectory")
       r_.fail(format, "format: expected 'fivebar-trajectory', got " + describe(format));
@@ -412,30 +415,47 @@ class TrajectoryYaml {
     check_count(out.samples, r_, Reporter::line_of(samples));
     }
 
-    // Optional blocks: the working mode, and the exact trajectory with its crossing.
-    if (const YAML::Node rb = optional_map(root, "robot"); rb.IsDefined() && rb["working_mode"].IsDefined()) {
-      const YAML::Node m = rb["working_mode"];
-      const std::optional<WorkingMode> mode = plain(m) ? parse_working_mode(m.Scalar()) : std::nullopt;
-      if (!mode)
-        r_.fail(m, "robot.working_mode: expected one of elbows-out, elbows-in, +-, -+, ++, --, got " + describe(m));
-      out.working_mode = mode;
-    }
+    // Optional blocks, as write_yaml and the plan's blocks write them (README "Output formats"):
+    // each type-checked, the robot as a robot file is.
+    if (const YAML::Node rb = optional_map(root, "robot"); rb.IsDefined())
+      out.working_mode = read_embedded_robot(r_.path(), rb, "robot").working_mode;
     Crossing crossing;
     bool has_crossing = false;
-    if (const YAML::Node rq = optional_map(root, "request"); rq.IsDefined() && rq["t_cross"].IsDefined())
-      crossing.time = finite(rq["t_cross"], "request.t_cross"), has_crossing = true;
+    if (const YAML::Node rq = optional_map(root, "request"); rq.IsDefined()) {
+      request(rq);
+      if (rq["t_cross"].IsDefined()) crossing.time = finite(rq["t_cross"], "request.t_cross"), has_crossing = true;
+    }
     if (const YAML::Node c = optional_map(root, "crossing"); c.IsDefined()) {
+      y_.check_map(c, "crossing", {"time", "null_direction", "start_assembly", "end_assembly"});
       crossing.time = finite(require(c, "crossing", "time"), "crossing.time"), has_crossing = true;
       crossing.start_assembly = assembly(require(c, "crossing", "start_assembly"), "crossing.start_assembly");
       crossing.end_assembly = assembly(require(c, "crossing", "end_assembly"), "crossing.end_assembly");
-      if (const YAML::Node nd = c["null_direction"]; nd.IsDefined()) {
-        if (!nd.IsSequence() || nd.size() != 2)
-          r_.fail(nd, "crossing.null_direction: expected [x, y], got " + describe(nd));
-        crossing.null_direction = Vec2(finite(nd[0], "crossing.null_direction[0]"), finite(nd[1], "crossing.null_direction[1]"));
-      }
+      if (const YAML::Node nd = c["null_direction"]; nd.IsDefined()) crossing.null_direction = pair(nd, "crossing.null_direction");
     }
     if (has_crossing) out.crossing = crossing;
-    if (const YAML::Node p = optional_map(root, "polynomial"); p.IsDefined()) out.polynomial = polynomial(p);
+    if (const YAML::Node c = optional_map(root, "check"); c.IsDefined()) {
+      y_.check_map(c, "check", {"crossings", "crossing_time", "min_margin", "max_cond_b", "time_reduced"});
+      if (c["crossings"].IsDefined()) whole(c["crossings"], "check.crossings");
+      for (const char* k : {"crossing_time", "min_margin", "max_cond_b", "time_reduced"})
+        if (c[k].IsDefined()) number(c[k], std::string("check.") + k);
+    }
+    if (const YAML::Node pk = optional_map(root, "peaks"); pk.IsDefined()) {
+      y_.check_map(pk, "peaks", {"tau1", "tau2", "q1d", "q2d"});
+      for (const char* k : {"tau1", "tau2", "q1d", "q2d"})
+        if (pk[k].IsDefined() && !(finite(pk[k], std::string("peaks.") + k) >= 0.0))
+          r_.fail_at(Reporter::line_of(pk[k]), std::string("peaks.") + k,
+                     std::string("peaks.") + k + ": must be >= 0 (a peak of |.|), got " + describe(pk[k]));
+    }
+    if (const YAML::Node o = optional_map(root, "optimization"); o.IsDefined()) {
+      // The optimiser's summary (report layer): its sections are maps, its solver a name.
+      y_.check_map(o, "optimization", {"problem", "solver", "options", "summary"});
+      for (const char* k : {"problem", "options", "summary"}) optional_map(o, k, "optimization.");
+      if (o["solver"].IsDefined()) y_.string(o["solver"], "optimization.solver");
+    }
+    if (const YAML::Node p = optional_map(root, "polynomial"); p.IsDefined()) {
+      out.polynomial = polynomial(p);
+      agrees_with_samples(*out.polynomial, out.samples, samples);
+    }
     return out;
   }
 
@@ -456,10 +476,84 @@ class TrajectoryYaml {
   }
 
   // The map under `key`, or an undefined node when the key is absent.
-  YAML::Node optional_map(const YAML::Node& root, const char* key) const {
+  YAML::Node optional_map(const YAML::Node& root, const char* key, const std::string& prefix = "") const {
     const YAML::Node n = root[key];
-    if (n.IsDefined() && !n.IsMap()) r_.fail(n, std::string(key) + ": expected a map, got " + describe(n));
+    if (n.IsDefined() && !n.IsMap()) r_.fail(n, prefix + key + ": expected a map, got " + describe(n));
     return n;
+  }
+
+  // Any number, written plainly (check's figures may be .inf where no crossing was found).
+  double number(const YAML::Node& n, const std::string& key) const {
+    double v = 0.0;
+    if (!plain(n) || parse_number(n.Scalar(), v) != Parse::ok || std::isnan(v))
+      r_.fail_at(Reporter::line_of(n), key, key + ": expected a number, got " + describe(n));
+    return v;
+  }
+
+  long whole(const YAML::Node& n, const std::string& key) const {
+    const double v = finite(n, key);
+    if (v != std::floor(v) || std::abs(v) > 1e9 || n.Scalar().find_first_of(".eE") != std::string::npos)
+      r_.fail_at(Reporter::line_of(n), key, key + ": expected a whole number, got " + describe(n));
+    return static_cast<long>(v);
+  }
+
+  Vec2 pair(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 2) r_.fail(n, key + ": expected [x, y], got " + describe(n));
+    return Vec2(finite(n[0], key + "[0]"), finite(n[1], key + "[1]"));
+  }
+
+  // The plan's request (report::emit_request): poses, times, the criterion and the counts.
+  void request(const YAML::Node& rq) const {
+    y_.check_map(rq, "request", {"start", "singular", "singular_snapped_by", "end", "t_cross", "duration", "criterion",
+                                 "vanish", "degree", "rest_acceleration"});
+    for (const char* k : {"start", "singular", "end"})
+      if (rq[k].IsDefined()) pair(rq[k], std::string("request.") + k);
+    for (const char* k : {"singular_snapped_by", "duration"})
+      if (rq[k].IsDefined()) finite(rq[k], std::string("request.") + k);
+    for (const char* k : {"vanish", "degree"})
+      if (rq[k].IsDefined()) whole(rq[k], std::string("request.") + k);
+    if (rq["criterion"].IsDefined()) y_.string(rq["criterion"], "request.criterion");
+    if (const YAML::Node b = rq["rest_acceleration"]; b.IsDefined() && !(plain(b) && (b.Scalar() == "true" || b.Scalar() == "false")))
+      r_.fail_at(Reporter::line_of(b), "request.rest_acceleration",
+                 "request.rest_acceleration: expected true or false, got " + describe(b));
+  }
+
+  // The samples are the polynomial's (trajectory.cpp sample_at evaluates it at each t), each written
+  // to 17 significant digits: read back, x and y agree to the double's rounding, ~1e-16 relative,
+  // a few 1e-16 m for workspaces of at most 10 m (ranges::length) and Horner sums of a few terms.
+  // 1e-9 m leaves six orders of magnitude to another writer's arithmetic and is still a billionth
+  // of the workspace: a sample further off is not of this polynomial (an edited file).
+  static constexpr double kPolynomialTolerance = 1e-9;  // m
+
+  // Where samples[i] is written: its row of the plain block, or its node.
+  int sample_line(const YAML::Node& samples, size_t i) const {
+    if (block_) return block_->rows[i].line;
+    size_t k = 0;
+    for (const YAML::Node& row : samples)
+      if (k++ == i) return Reporter::line_of(row);
+    return Reporter::line_of(samples);
+  }
+
+  void agrees_with_samples(const CrossingPolynomial& poly, const std::vector<Sample>& samples,
+                           const YAML::Node& samples_node) const {
+    // Every sample: Horner of degree <= 15, a few ms per 100 000 rows.
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Sample& s = samples[i];
+      const std::string where = "samples[" + std::to_string(i) + "]";
+      if (s.t < -kMinSampleSpacing || s.t > poly.tf + kMinSampleSpacing)
+        r_.fail_at(sample_line(samples_node, i), where,
+                   where + ": t = " + g17(s.t) + " s lies outside the polynomial's [0, tf = " + g17(poly.tf) + "] s");
+      Vec2 x, v, a;
+      poly.evaluate(s.t, x, v, a);
+      const double dx = s.x.x() - x.x(), dy = s.x.y() - x.y();
+      if (!(std::abs(dx) <= kPolynomialTolerance && std::abs(dy) <= kPolynomialTolerance)) {
+        const bool bad_x = !(std::abs(dx) <= kPolynomialTolerance);
+        r_.fail_at(sample_line(samples_node, i), where,
+                   where + ": " + (bad_x ? "x" : "y") + " = " + g17(bad_x ? s.x.x() : s.x.y()) + " m at t = " + g17(s.t) +
+                       " s, but the polynomial gives " + g17(bad_x ? x.x() : x.y()) + " m (off by " +
+                       g17(std::abs(bad_x ? dx : dy)) + " m, more than the 1e-09 m of 17-digit rounding)");
+      }
+    }
   }
 
   double finite(const YAML::Node& n, const std::string& key) const {
@@ -494,6 +588,8 @@ class TrajectoryYaml {
   }
 
   CrossingPolynomial polynomial(const YAML::Node& p) const {
+    y_.check_map(p, "polynomial", {"form", "ts", "T", "tf", "x", "y"});
+    if (p["form"].IsDefined()) y_.string(p["form"], "polynomial.form");
     CrossingPolynomial poly;
     poly.ts = finite(require(p, "polynomial", "ts"), "polynomial.ts");
     const YAML::Node tn = require(p, "polynomial", "T");

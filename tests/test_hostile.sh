@@ -233,6 +233,9 @@ printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na\033[2J,0.1,0.3,0
 sed 's/^working_mode: elbows-out/working_mode: "out\\e[2J\\n"/' robot.yaml > escrobot.yaml
 { cat robot.yaml; echo 'working_mode: elbows-in'; } > duprobot.yaml
 sed 's/^  start_assembly: 1$/  start_assembly: 1\n  time: 0.7/' good.yaml > dupcross.yaml
+sed 's/^peaks:/speed: 3\npeaks:/' good.yaml > topkey.yaml
+sed 's/^    l2: .*/    l2: -0.1888/' good.yaml > trajrobot.yaml
+awk '/^samples:/ {s = 1} s && /^  - \[/ && ++n == 3 {sub(/, [^,]*,/, ", 0.5,")} {print}' good.yaml > polyoff.yaml
 base=$(snapshot)
 # Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
 hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}" --robot /dev/zero
@@ -250,6 +253,10 @@ ok "an escaped value stays one line" '[ "$(wc -l < err.txt)" = 1 ] && ! grep -q 
 # Duplicate keys, at any level: the second is named with the line of the first.
 hostile 2 "working_mode: duplicate key 'working_mode' (first on line" "${P[@]}" --robot duprobot.yaml
 hostile 2 "crossing.time: duplicate key 'time' (first on line" "$sim" dupcross.yaml --report keep.rep
+# Trajectory YAML: known keys only, the robot checked as a robot file, the polynomial agrees with the samples.
+hostile 2 "speed: unknown key 'speed' (allowed: format, version, robot," "$sim" topkey.yaml --report keep.rep
+hostile 2 "robot.geometry.l2: must be > 0, got '-0.1888'" "$sim" trajrobot.yaml --report keep.rep
+hostile 2 "samples[2]: x = 0.5 m at t = 0.0080000000000000002 s, but the polynomial gives" "$sim" polyoff.yaml --report keep.rep
 ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done

@@ -360,6 +360,78 @@ TEST_F(TrajectoryIo, YamlDuplicateKeysAreRefused) {
                                                 std::to_string(first) + ")");
 }
 
+// Only the keys the writers write; each section type-checked; the robot checked as a robot file.
+TEST_F(TrajectoryIo, YamlIsStrict) {
+  EXPECT_EQ(read_error_of("key.yaml", small_yaml() + "speed: 3\n"),
+            path("key.yaml") + ":7: speed: unknown key 'speed' (allowed: format, version, robot, request, polynomial, "
+                               "crossing, check, optimization, peaks, columns, samples)");
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string y = yaml_text();
+    const size_t at = y.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) y.replace(at, from.size(), to);
+    return y;
+  };
+  auto line_of = [](const std::string& y, const std::string& what) {
+    return std::to_string(1 + std::count(y.begin(), y.begin() + static_cast<long>(y.find(what)), '\n'));
+  };
+  struct Case {
+    const char* from;
+    const char* to;
+    const char* at;    // text of the line the refusal names
+    const char* want;  // after "<path>:<line>: "
+  } cases[] = {
+      {"\n    l1: 0.21299999999999999\n", "\n    l1: -0.213\n", "l1: -0.213", "robot.geometry.l1: must be > 0, got '-0.213'"},
+      {"\n  working_mode: +-\n", "\n  working_mode: sideways\n", "working_mode: sideways",
+       "robot.working_mode: unknown working mode 'sideways' (accepted: elbows-out, elbows-in, +-, -+, ++, --)"},
+      {"\n    m3: 0.40000000000000002\n", "\n    m3: 0.4\n    m4: 1\n", "m4: 1",
+       "robot.dynamics.m4: unknown key 'm4' (allowed: m3, zz1, zz2, fs1, fs2, fv1, fv2)"},
+      {"\n    m3: 0.40000000000000002\n", "\n    m3: {value: 0.4}\n", "m3: {", "robot.dynamics.m3: expected a number, got a map"},
+      {"\n    sensing_rate: 1000\n", "\n    sensing_rate: 1100\n", "sensing_rate: 1100",
+       "robot.control.sensing_rate: sensing_rate = 1100 must be an integer multiple, 1 to 64 times, of control_rate = 250"},
+      {"\n  vanish: 2\n", "\n  vanish: 2.0\n", "vanish: 2.0", "request.vanish: expected a whole number, got '2.0'"},
+      {"\n  rest_acceleration: false\n", "\n  rest_acceleration: no\n", "rest_acceleration: no",
+       "request.rest_acceleration: expected true or false, got 'no'"},
+      {"\n  start: [", "\n  begin: [", "begin: [", "request.begin: unknown key 'begin'"},
+      {"\n  crossings: 1\n", "\n  crossings: one\n", "crossings: one", "check.crossings: expected a number, got 'one'"},
+      {"\n  tau1: ", "\n  tau1: 1\n  tau3: ", "tau3: ", "peaks.tau3: unknown key 'tau3' (allowed: tau1, tau2, q1d, q2d)"},
+      {"\n  tau1: ", "\n  tau1: -1 #", "tau1: -1", "peaks.tau1: must be >= 0 (a peak of |.|), got '-1'"},
+      {"\n  form: ", "\n  shape: ", "shape: ", "polynomial.shape: unknown key 'shape' (allowed: form, ts, T, tf, x, y)"},
+      {"\n  end_assembly: -1\n", "\n  end_assembly: -1\n  sign: 1\n", "sign: 1", "crossing.sign: unknown key 'sign'"},
+  };
+  for (const Case& c : cases) {
+    const std::string y = replaced(c.from, c.to);
+    EXPECT_TRUE(Contains(read_error_of("strict.yaml", y), path("strict.yaml") + ":" + line_of(y, c.at) + ": " + c.want));
+  }
+  // The line is the key's: for the robot's l1.
+  const std::string y = replaced("\n    l1: 0.21299999999999999\n", "\n    l1: -0.213\n");
+  EXPECT_EQ(read_error_of("l1.yaml", y), path("l1.yaml") + ":" + line_of(y, "    l1: -0.213") +
+                                             ": robot.geometry.l1: must be > 0, got '-0.213'");
+}
+
+// A recorded polynomial must reproduce the samples (x, y within 1e-9 m); the refusal names the
+// sample, its time and by how much it is off.
+TEST_F(TrajectoryIo, YamlPolynomialMustAgreeWithTheSamples) {
+  const std::string poly = "polynomial:\n  ts: 0.5\n  T: 0.5\n  tf: 1\n  x: [0]\n  y: [0]\n";
+  EXPECT_TRUE(fivebar::io::parse_trajectory(small_yaml() + poly, fivebar::io::TrajectoryFormat::yaml).ok());
+  EXPECT_TRUE(fivebar::io::parse_trajectory(small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 1e-10, 0, 0, 0, 0, 0]\n") + poly,
+                                            fivebar::io::TrajectoryFormat::yaml).ok());
+  EXPECT_EQ(read_error_of("off.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0.5, 0, 0, 0, 0]\n") + poly),
+            path("off.yaml") + ":6: samples[1]: y = 0.5 m at t = 1 s, but the polynomial gives 0 m (off by 0.5 m, "
+                               "more than the 1e-09 m of 17-digit rounding)");
+  EXPECT_EQ(read_error_of("late.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [2, 0, 0, 0, 0, 0, 0]\n") + poly),
+            path("late.yaml") + ":6: samples[1]: t = 2 s lies outside the polynomial's [0, tf = 1] s");
+  // Our own file with one sample moved by 1 µm.
+  std::vector<Sample> s = samples_;
+  s[3].x.x() += 1e-6;
+  std::ostringstream os;
+  fivebar::io::write_yaml(os, meta(), plan_.trajectory, s);
+  const std::string e = read_error_of("moved.yaml", os.str());
+  EXPECT_TRUE(Contains(e, ": samples[3]: x = ")) << e;
+  EXPECT_TRUE(Contains(e, " m at t = 0.012 s, but the polynomial gives ")) << e;
+  EXPECT_TRUE(Contains(e, " m (off by 1.00")) << e;
+}
+
 TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
   const std::string e = read_error_of("traj.txt", csv_text());
   EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));

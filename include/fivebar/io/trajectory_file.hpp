@@ -61,9 +61,11 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
 // groups, all or none of each: q1,q2,q1d,q2d,q1dd,q2dd and tau1,tau2,cond_a,model. Fields may be
 // padded with spaces; LF or CRLF endings; trailing blank lines are ignored. Absent columns leave
 // the Sample's defaults.
-// YAML: keys format (= fivebar-trajectory), version, columns and samples are required;
-// polynomial, crossing, request and robot.working_mode are optional but checked when present
-// (they give RecordedTrajectory::exact and working_mode). Other keys are ignored.
+// YAML: keys format (= fivebar-trajectory), version, columns and samples are required; robot,
+// request, polynomial, crossing, check, optimization and peaks are optional but checked when
+// present (the robot as a robot file is, in the form write_yaml records; a polynomial must give
+// every sample's x and y within 1e-9 m); they give RecordedTrajectory::exact and working_mode.
+// Other keys, and a key given twice at any level, are refused.
 //
 // Both: every value a finite number (cond_a may also be +inf), model 1 or 2, time strictly
 // increasing, at least 2 samples. The message names file, line and reason.

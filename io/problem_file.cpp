@@ -78,7 +78,10 @@ std::string typed(const std::string& key, const std::string& text, ProblemValue&
       v.number = x;
       return "";
     case ProblemValueType::integer:
-      if (!is_number || x != std::floor(x) || std::abs(x) > 1e9) return "expected an integer, got " + show(text);
+      // Written whole, as the CLI's integer options (README "Bad input"): 2.0 and 2e0 are not counts.
+      if (!is_number || x != std::floor(x) || text.find_first_of(".eE") != std::string::npos)
+        return "expected a whole number, got " + show(text);
+      if (std::abs(x) > 1e9) return "expected a whole number of magnitude at most 1e9, got " + show(text);
       v.number = x;
       return "";
     case ProblemValueType::boolean:

@@ -236,6 +236,8 @@ sed 's/^  start_assembly: 1$/  start_assembly: 1\n  time: 0.7/' good.yaml > dupc
 sed 's/^peaks:/speed: 3\npeaks:/' good.yaml > topkey.yaml
 sed 's/^    l2: .*/    l2: -0.1888/' good.yaml > trajrobot.yaml
 awk '/^samples:/ {s = 1} s && /^  - \[/ && ++n == 3 {sub(/, [^,]*,/, ", 0.5,")} {print}' good.yaml > polyoff.yaml
+printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], degree: 9.0}\n' > p_whole.yaml
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y,vanish\na,0.1,0.3,0.05,0.2,0,0.1,2e0\n' > p_whole.csv
 base=$(snapshot)
 # Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
 hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}" --robot /dev/zero
@@ -257,6 +259,9 @@ hostile 2 "crossing.time: duplicate key 'time' (first on line" "$sim" dupcross.y
 hostile 2 "speed: unknown key 'speed' (allowed: format, version, robot," "$sim" topkey.yaml --report keep.rep
 hostile 2 "robot.geometry.l2: must be > 0, got '-0.1888'" "$sim" trajrobot.yaml --report keep.rep
 hostile 2 "samples[2]: x = 0.5 m at t = 0.0080000000000000002 s, but the polynomial gives" "$sim" polyoff.yaml --report keep.rep
+# Integer options of problem files are whole numbers as written, as on the command line.
+hostile 2 "p_whole.yaml:2: problem 'a'.degree: expected a whole number, got '9.0'" "$plan" --batch p_whole.yaml --out-dir out_batch
+hostile 2 "p_whole.csv:2: problem 'a': vanish: expected a whole number, got '2e0'" "$plan" --batch p_whole.csv --out-dir out_batch
 ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done

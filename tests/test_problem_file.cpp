@@ -114,7 +114,7 @@ TEST(ProblemFile, ErrorsNameFileLineProblemAndReason) {
       {kDir + "bad_value.yaml", "bad_value.yaml:5: problem 'a'.end[1]: must be finite, got '.nan'"},
       // Types are io's, and a wrong type stops the file at its line.
       {write_temp("int.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], vanish: 1.5}\n"),
-       "int.yaml:2: problem 'a'.vanish: expected an integer, got '1.5'"},
+       "int.yaml:2: problem 'a'.vanish: expected a whole number, got '1.5'"},
       {kDir + "bad_id.yaml", "bad_id.yaml:2: problem '../escape': id must be letters, digits"},
       {kDir + "duplicate_id.csv", "duplicate_id.csv:3: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
       {kDir + "bad_number.csv", "bad_number.csv:2: problem 'a': end_x: expected a finite number, got 'zero'"},
@@ -211,7 +211,7 @@ TEST(ProblemFile, MessagesAreOnePrintableLine) {
                               "'summary' (it names the output file)");
   const std::string v = write_temp("ctl2.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], "
                                                 "vanish: \"1\\n2\"}\n");
-  EXPECT_EQ(error_of(v), v + ":2: problem 'a'.vanish: expected an integer, got '1\\n2'");
+  EXPECT_EQ(error_of(v), v + ":2: problem 'a'.vanish: expected a whole number, got '1\\n2'");
 }
 
 TEST(ProblemFile, DuplicateKeysAreRefusedAtEveryLevel) {
@@ -222,4 +222,29 @@ TEST(ProblemFile, DuplicateKeysAreRefusedAtEveryLevel) {
   EXPECT_EQ(error_of(p2), p2 + ":4: defaults.rate: duplicate key 'rate' (first on line 2)");
   const std::string p3 = write_temp("dup3.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], end: [0, 0.2]}\n");
   EXPECT_EQ(error_of(p3), p3 + ":2: problems[0].end: duplicate key 'end' (first on line 2)");
+}
+
+// Integer options are whole numbers as written, in YAML and CSV alike (as on the command line).
+TEST(ProblemFile, IntegerOptionsAreWrittenWhole) {
+  const std::string rec = "  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], ";
+  struct Case {
+    const char* option;
+    const char* want;
+  } cases[] = {
+      {"degree: 9.0", "problem 'a'.degree: expected a whole number, got '9.0'"},
+      {"vanish: 2e0", "problem 'a'.vanish: expected a whole number, got '2e0'"},
+      {"max_iter: 1E2", "problem 'a'.max_iter: expected a whole number, got '1E2'"},
+      {"vanish: 2.5", "problem 'a'.vanish: expected a whole number, got '2.5'"},
+      {"max_iter: 99999999999", "problem 'a'.max_iter: expected a whole number of magnitude at most 1e9, got '99999999999'"},
+  };
+  for (const Case& c : cases) {
+    const std::string p = write_temp("whole.yaml", "problems:\n" + rec + c.option + "}\n");
+    EXPECT_EQ(error_of(p), p + ":2: " + c.want);
+  }
+  const std::string d = write_temp("whole_default.yaml", "defaults:\n  degree: 9.\nproblems:\n" + rec + "rate: 100}\n");
+  EXPECT_EQ(error_of(d), d + ":2: defaults.degree: expected a whole number, got '9.'");
+  const std::string csv = write_temp("whole.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,degree\n"
+                                                  "a,0.1,0.3,0.05,0.2,0,0.1,9\nb,0.1,0.3,0.05,0.2,0,0.1,9.0\n");
+  EXPECT_EQ(error_of(csv), csv + ":3: problem 'b': degree: expected a whole number, got '9.0'");
+  EXPECT_TRUE(io::parse_problem_file("problems:\n" + rec + "degree: 9, vanish: -0, max_iter: +50}\n", false).ok());
 }

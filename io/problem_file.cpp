@@ -71,7 +71,10 @@ std::string typed(const std::string& key, const std::string& text, ProblemValue&
   v.type = type_of(key);
   if (v.type == ProblemValueType::name) v.text = text;
   double x = 0;
-  const bool is_number = parse_number(text, x) == Parse::ok && std::isfinite(x);
+  const Parse parsed = parse_number(text, x);
+  const bool is_number = parsed == Parse::ok && std::isfinite(x);
+  if (parsed == Parse::out_of_range && (v.type == ProblemValueType::number || v.type == ProblemValueType::integer))
+    return std::string(kOutOfRange) + ", got " + show(text);
   switch (v.type) {
     case ProblemValueType::number:
       if (!is_number) return "expected a number, got " + show(text);
@@ -219,7 +222,9 @@ std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& pa
     auto num = [&](const char* c) {
       double x = 0;
       const std::string_view v = trim(f[col[c]]);
-      if (parse_number(v, x) != Parse::ok || !std::isfinite(x))
+      const Parse parsed = parse_number(v, x);
+      if (parsed == Parse::out_of_range) fail(line, pre + ": " + c + ": " + kOutOfRange + ", got " + show(v));
+      if (parsed != Parse::ok || !std::isfinite(x))
         fail(line, pre + ": " + c + ": expected a finite number, got " + show(v));
       return x;
     };

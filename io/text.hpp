@@ -19,6 +19,10 @@ std::string printable(std::string_view s);
 // The text as written, shortened to 40 bytes, printable and quoted, for messages.
 std::string show(std::string_view s);
 
+// The reason for a number parse_number (or from_chars) finds out of range, overflow (1e400) or
+// underflow (1e-400) alike: "out of range for a double (...)" (README "Bad input").
+inline constexpr const char* kOutOfRange = "out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0)";
+
 // Fields of a CSV line split at every comma (no quoting).
 std::vector<std::string_view> split(std::string_view line);
 

@@ -181,7 +181,7 @@ void fill_row(const Layout& l, const std::vector<std::string_view>& f, const Rep
     const std::string col = where + "column '" + kNames[c] + "': ";
     double v = 0.0;
     const Parse p = parse_number(text, v);
-    if (p == Parse::out_of_range) r.fail_at(line, kNames[c], col + "number out of range, got " + show(text));
+    if (p == Parse::out_of_range) r.fail_at(line, kNames[c], col + kOutOfRange + ", got " + show(text));
     if (p == Parse::bad) r.fail_at(line, kNames[c], col + "expected a number, got " + show(text));
     if (c == kModel) {
       if (v != 1.0 && v != 2.0) r.fail_at(line, kNames[c], col + "must be 1 (full model) or 2 (reduced model), got " + show(text));
@@ -485,6 +485,8 @@ class TrajectoryYaml {
   // Any number, written plainly (check's figures may be .inf where no crossing was found).
   double number(const YAML::Node& n, const std::string& key) const {
     double v = 0.0;
+    if (plain(n) && parse_number(n.Scalar(), v) == Parse::out_of_range)
+      r_.fail_at(Reporter::line_of(n), key, key + ": " + kOutOfRange + ", got " + describe(n));
     if (!plain(n) || parse_number(n.Scalar(), v) != Parse::ok || std::isnan(v))
       r_.fail_at(Reporter::line_of(n), key, key + ": expected a number, got " + describe(n));
     return v;
@@ -560,7 +562,7 @@ class TrajectoryYaml {
     if (!plain(n)) r_.fail_at(Reporter::line_of(n), key, key + ": expected a number, got " + describe(n));
     double v = 0.0;
     const Parse p = parse_number(n.Scalar(), v);
-    if (p == Parse::out_of_range) r_.fail_at(Reporter::line_of(n), key, key + ": number out of range, got " + describe(n));
+    if (p == Parse::out_of_range) r_.fail_at(Reporter::line_of(n), key, key + ": " + kOutOfRange + ", got " + describe(n));
     if (p == Parse::bad) r_.fail_at(Reporter::line_of(n), key, key + ": expected a number, got " + describe(n));
     if (!std::isfinite(v)) r_.fail_at(Reporter::line_of(n), key, key + ": must be finite, got " + describe(n));
     return v;

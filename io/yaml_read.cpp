@@ -103,7 +103,7 @@ double YamlReader::number(const YAML::Node& n, const std::string& key) const {
   double x = 0.0;
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(s.data(), end, x);
-  if (ec == std::errc::result_out_of_range) fail(n, key, "must be finite, got " + describe(n));
+  if (ec == std::errc::result_out_of_range) fail(n, key, std::string(kOutOfRange) + ", got " + describe(n));
   if (ec != std::errc() || ptr != end || s.empty()) fail(n, key, "expected a number, got " + describe(n));
   if (!std::isfinite(x)) fail(n, key, "must be finite, got " + describe(n));
   return x;

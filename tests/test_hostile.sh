@@ -238,6 +238,8 @@ sed 's/^    l2: .*/    l2: -0.1888/' good.yaml > trajrobot.yaml
 awk '/^samples:/ {s = 1} s && /^  - \[/ && ++n == 3 {sub(/, [^,]*,/, ", 0.5,")} {print}' good.yaml > polyoff.yaml
 printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], degree: 9.0}\n' > p_whole.yaml
 printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y,vanish\na,0.1,0.3,0.05,0.2,0,0.1,2e0\n' > p_whole.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1,0,0.25,1e-400,0,0,0\n' > under.csv
+sed 's/m3:  {value: 0.40,/m3:  {value: 1e400,/' robot.yaml > overrobot.yaml
 base=$(snapshot)
 # Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
 hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}" --robot /dev/zero
@@ -262,6 +264,9 @@ hostile 2 "samples[2]: x = 0.5 m at t = 0.0080000000000000002 s, but the polynom
 # Integer options of problem files are whole numbers as written, as on the command line.
 hostile 2 "p_whole.yaml:2: problem 'a'.degree: expected a whole number, got '9.0'" "$plan" --batch p_whole.yaml --out-dir out_batch
 hostile 2 "p_whole.csv:2: problem 'a': vanish: expected a whole number, got '2e0'" "$plan" --batch p_whole.csv --out-dir out_batch
+# Underflow and overflow: out of range for a double, not "not finite".
+hostile 2 "under.csv:3: column 'xd': out of range for a double" "$sim" under.csv --report keep.rep
+hostile 2 "dynamics.m3.value: out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e400'" "${P[@]}" --robot overrobot.yaml
 ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done

@@ -248,3 +248,17 @@ TEST(ProblemFile, IntegerOptionsAreWrittenWhole) {
   EXPECT_EQ(error_of(csv), csv + ":3: problem 'b': degree: expected a whole number, got '9.0'");
   EXPECT_TRUE(io::parse_problem_file("problems:\n" + rec + "degree: 9, vanish: -0, max_iter: +50}\n", false).ok());
 }
+
+TEST(ProblemFile, NumbersOutOfRangeForADoubleAreNamed) {
+  const std::string r = "out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got ";
+  const std::string y = write_temp("range.yaml", "problems:\n  - {id: a, start: [0.1, 1e-400], singular: [0.05, 0.2], end: [0, 0.1]}\n");
+  EXPECT_EQ(error_of(y), y + ":2: problem 'a'.start[1]: " + r + "'1e-400'");
+  const std::string o = write_temp("range2.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], rate: 1e400}\n");
+  EXPECT_EQ(error_of(o), o + ":2: problem 'a'.rate: " + r + "'1e400'");
+  const std::string c = write_temp("range.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,degree\n"
+                                                "a,0.1,0.3,0.05,0.2,1e-400,0.1,\nb,0.1,0.3,0.05,0.2,0,0.1,1e999\n");
+  EXPECT_EQ(error_of(c), c + ":2: problem 'a': end_x: " + r + "'1e-400'");
+  const std::string c2 = write_temp("range2.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,degree\n"
+                                                  "b,0.1,0.3,0.05,0.2,0,0.1,1e999\n");
+  EXPECT_EQ(error_of(c2), c2 + ":2: problem 'b': degree: " + r + "'1e999'");
+}

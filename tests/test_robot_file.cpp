@@ -223,7 +223,7 @@ const ErrorCase kErrorCases[] = {
     {"nan_value.yaml", 12, "dynamics.zz1.value", "must be finite, got '.nan'"},
     {"inf_control.yaml", 24, "control.torque_limit", "must be finite, got '.inf'"},
     {"nan_precision.yaml", 4, "geometry.a.precision", "must be finite, got '.NaN'"},
-    {"huge_value.yaml", 14, "dynamics.fs1.value", "must be finite, got '1e999'"},
+    {"huge_value.yaml", 14, "dynamics.fs1.value", "out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e999'"},
     // Ranges.
     {"zero_length.yaml", 8, "geometry.l4.value", "must be > 0, got '0'"},
     {"negative_length.yaml", 5, "geometry.l1.value", "must be > 0, got '-0.2130'"},
@@ -481,5 +481,26 @@ TEST(RobotFile, DuplicateKeysAreRefusedAtEveryLevel) {
   EXPECT_EQ(fivebar::io::parse_robot(entry, "entry.yaml").error.message,
             "entry.yaml:" + l + ": dynamics.m3.value: duplicate key 'value' (first on line " + l + ")");
   EXPECT_EQ(fivebar::io::parse_robot(entry, "entry.yaml").error.field, "dynamics.m3.value");
+}
+}  // namespace
+
+namespace {
+// Overflow and underflow alike are out of range, not "not finite"; subnormals are numbers.
+TEST(RobotFile, NumbersOutOfRangeForADoubleAreNamed) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const std::string from = "fs1: {value: 2.94,";
+  ASSERT_NE(text.find(from), std::string::npos);
+  const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find(from)), '\n'));
+  for (const char* v : {"1e-400", "-1e400", "2e-324"}) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), std::string("fs1: {value: ") + v + ",");
+    EXPECT_EQ(fivebar::io::parse_robot(t, "r.yaml").error.message,
+              "r.yaml:" + line + ": dynamics.fs1.value: out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '" +
+                  v + "'");
+  }
+  std::string t = text;
+  t.replace(t.find(from), from.size(), "fs1: {value: 1e-310,");
+  const std::string m = fivebar::io::parse_robot(t, "r.yaml").error.message;  // a number, refused for its uncertainty
+  EXPECT_NE(m.find("dynamics.fs1.uncertainty: "), std::string::npos) << m;
 }
 }  // namespace

@@ -432,6 +432,19 @@ TEST_F(TrajectoryIo, YamlPolynomialMustAgreeWithTheSamples) {
   EXPECT_TRUE(Contains(e, " m (off by 1.00")) << e;
 }
 
+// Underflow is out of range as overflow is, in CSV rows, YAML rows and YAML keys.
+TEST_F(TrajectoryIo, NumbersOutOfRangeForADoubleAreNamed) {
+  const std::string r = " out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got ";
+  EXPECT_EQ(read_error_of("under.csv", std::string(kRequired) + "\n0,0,0,0,0,0,0\n1,1e-400,0,0,0,0,0\n"),
+            path("under.csv") + ":3: column 'x':" + r + "'1e-400'");
+  EXPECT_EQ(read_error_of("under.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, -1e-400, 0, 0, 0, 0]\n")),
+            path("under.yaml") + ":6: samples[1]: column 'y':" + r + "'-1e-400'");
+  EXPECT_EQ(read_error_of("over.yaml", small_yaml() + "request:\n  t_cross: 1e400\n"),
+            path("over.yaml") + ":8: request.t_cross:" + r + "'1e400'");
+  EXPECT_EQ(read_error_of("check.yaml", small_yaml() + "check:\n  min_margin: 1e-999\n"),
+            path("check.yaml") + ":8: check.min_margin:" + r + "'1e-999'");
+}
+
 TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
   const std::string e = read_error_of("traj.txt", csv_text());
   EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));
@@ -501,7 +514,7 @@ TEST_F(TrajectoryIo, CsvFieldThatIsNotANumberIsReported) {
   e = read_error_of("quoted.csv", head + "1,0,0,0,\"2\",0,0\n");
   EXPECT_TRUE(Contains(e, "quoted.csv:3: column 'yd': expected a number"));
   e = read_error_of("huge.csv", head + "1,0,0,0,0,1e999,0\n");
-  EXPECT_TRUE(Contains(e, "huge.csv:3: column 'xdd': number out of range, got '1e999'"));
+  EXPECT_TRUE(Contains(e, "huge.csv:3: column 'xdd': out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e999'"));
 }
 
 TEST_F(TrajectoryIo, CsvNonFiniteValueIsReported) {

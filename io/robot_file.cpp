@@ -6,14 +6,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
-#include <set>
 #include <sstream>
 #include <vector>
 
@@ -57,7 +54,8 @@ class Loader : public YamlReader {
       unique_keys(root);
     }
     check_map(root, pre_, embedded_ ? kEmbeddedTopKeys : kTopKeys);
-    if (embedded_ && root["file"].IsDefined()) string(root["file"], k("file"));
+    if (const YAML::Node f = root["file"]; embedded_ && f.IsDefined() && !f.IsScalar())  // may be "" (a robot built in code)
+      fail(f, k("file"), "expected the path of the robot file, got " + describe(f));
     Robot r;
     r.name = name(root);
     r.working_mode = working_mode(root);

@@ -12,23 +12,17 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string_view>
-#include <system_error>
 #include <utility>
 
 namespace fivebar::io {
 namespace {
-
-namespace fs = std::filesystem;
 
 // What yaml-cpp may hold of a trajectory YAML (its samples aside when they are in the plain form).
 constexpr size_t kMaxYamlBytes = 16u << 20;

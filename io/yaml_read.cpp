@@ -2,9 +2,7 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <map>
-#include <set>
 #include <string_view>
 
 #include <yaml-cpp/depthguard.h>

@@ -403,6 +403,13 @@ TEST_F(TrajectoryIo, YamlIsStrict) {
     const std::string y = replaced(c.from, c.to);
     EXPECT_TRUE(Contains(read_error_of("strict.yaml", y), path("strict.yaml") + ":" + line_of(y, c.at) + ": " + c.want));
   }
+  // A robot built in code has no file: "" is kept.
+  {
+    std::ostringstream os;
+    fivebar::io::write_yaml(os, TrajectoryYamlMeta{"", robot_, "0.1.0-test"}, plan_.trajectory, samples_);
+    write_text(path("nofile.yaml"), os.str());
+    expect_bit_exact(read_ok(path("nofile.yaml")).samples, samples_);
+  }
   // The line is the key's: for the robot's l1.
   const std::string y = replaced("\n    l1: 0.21299999999999999\n", "\n    l1: -0.213\n");
   EXPECT_EQ(read_error_of("l1.yaml", y), path("l1.yaml") + ":" + line_of(y, "    l1: -0.213") +

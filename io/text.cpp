@@ -131,6 +131,13 @@ std::string size_text(double bytes) {
 std::string read_text_file(const std::string& path, const char* what, size_t max_bytes, const std::string& hint) {
   auto fail = [&](IoFailure kind, const std::string& reason) { throw FileError(kind, "", path + ": " + reason); };
   const std::string limit = "the " + size_text(static_cast<double>(max_bytes)) + " " + what + " may be" + hint;
+  // Sizes that print alike ("1.0 GiB, more than the 1.0 GiB") are given in bytes too.
+  auto size_of = [&](double bytes) {
+    const std::string s = size_text(bytes);
+    return s != size_text(static_cast<double>(max_bytes)) ? s
+                                                          : s + " (" + std::to_string(static_cast<unsigned long long>(bytes)) +
+                                                                " bytes, the cap " + std::to_string(max_bytes) + ")";
+  };
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);  // follows links
   if (std::filesystem::is_directory(st)) fail(IoFailure::cannot_open, std::string("is a directory, not ") + what);
@@ -138,7 +145,7 @@ std::string read_text_file(const std::string& path, const char* what, size_t max
   size_t expected = 0;
   if (regular) {
     const auto size = std::filesystem::file_size(path, ec);
-    if (!ec && size > max_bytes) fail(IoFailure::invalid, "is " + size_text(static_cast<double>(size)) + ", more than " + limit);
+    if (!ec && size > max_bytes) fail(IoFailure::invalid, "is " + size_of(static_cast<double>(size)) + ", more than " + limit);
     if (!ec) expected = static_cast<size_t>(size);
   }
   std::ifstream in(path, std::ios::binary);

@@ -228,6 +228,7 @@ hostile 2 "does not apply to --batch" "$plan" --batch probs.yaml --out-dir out_b
 # Files of this block are made here, then the snapshot is taken again.
 ln -sf /dev/zero zero.yaml; ln -sf /dev/urandom urandom.yaml; mkfifo traj_fifo.csv
 ln -sf /dev/zero zero.csv; ln -sf /dev/urandom urandom.csv
+truncate -s 1100M sparse.csv; truncate -s 1025M sparse2.csv  # over the 1 GiB cap, on no disk space
 { head -c 20000 good.csv; printf '\0'; tail -c +20001 good.csv; } > nul.csv
 printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na\033[2J,0.1,0.3,0.05,0.2,0,0.1\n' > p_esc.csv
 sed 's/^working_mode: elbows-out/working_mode: "out\\e[2J\\n"/' robot.yaml > escrobot.yaml
@@ -246,6 +247,8 @@ hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}"
 hostile 2 "; not a text file" "${P[@]}" --robot /dev/urandom
 hostile 2 "; not a text file" "$plan" --batch urandom.yaml --out-dir out_batch
 ok "a robot file through a pipe" '"$plan" "${ex[@]}" --robot <(cat robot.yaml) -o /dev/null --format csv -q 2>err.txt'
+hostile 2 "sparse.csv: is 1.1 GiB, more than the 1.0 GiB a trajectory file may be" "$sim" sparse.csv --report keep.rep
+hostile 2 "sparse2.csv: is 1.0 GiB (1074790400 bytes, the cap 1073741824), more than the 1.0 GiB" "$sim" sparse2.csv --report keep.rep
 # Bytes no text has (NUL, control characters but tab, CR, LF): the line and the column.
 hostile 2 "zero.csv:1: NUL byte (column 1); not a text file" "$sim" zero.csv --report keep.rep
 hostile 2 "; not a text file" "$sim" urandom.csv --report keep.rep

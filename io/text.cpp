@@ -151,8 +151,10 @@ std::string read_text_file(const std::string& path, const char* what, size_t max
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(IoFailure::cannot_open, std::string("cannot open file: ") + std::strerror(errno));
   // In pieces, at most max_bytes + 1 in all: a FIFO or a device (/dev/zero) may never end.
+  // Reserved once (a stream for its cap: address space, resident only as it fills), so that the
+  // string never grows by copying, which would double the peak memory.
   std::string text;
-  text.reserve(expected + 1);
+  text.reserve(regular ? expected + 1 : max_bytes + 1);
   constexpr size_t kPiece = size_t{1} << 20;
   while (text.size() <= max_bytes) {
     const size_t at = text.size();
@@ -168,6 +170,7 @@ std::string read_text_file(const std::string& path, const char* what, size_t max
   if (text.size() > max_bytes)
     fail(IoFailure::invalid, regular ? "grew past " + limit + " while it was read"
                                      : "holds more than " + limit + " (not a regular file: read up to the limit)");
+  if (!regular) text.shrink_to_fit();
   return text;
 }
 std::string csv_field(std::string_view s) {

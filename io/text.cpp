@@ -1,9 +1,17 @@
 #include "io/text.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+
+#include "io/file_error.hpp"
 
 namespace fivebar::io {
 
@@ -13,8 +21,25 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+std::string printable(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else out += c;
+  }
+  return out;
+}
+
 std::string show(std::string_view s) {
-  std::string t(s.substr(0, 40));
+  std::string t = printable(s.substr(0, 40));
   if (s.size() > 40) t += "...";
   return "'" + t + "'";
 }
@@ -60,6 +85,94 @@ std::vector<std::string_view> split(std::string_view line) {
 }
 
 bool blank(std::string_view s) { return trim(s).empty(); }
+
+namespace {
+struct NonText {
+  bool bad[256] = {};
+  constexpr NonText() {
+    for (int c = 0; c < 0x20; ++c) bad[c] = c != '\t' && c != '\n' && c != '\r';
+    bad[0x7f] = true;
+  }
+};
+constexpr NonText kNonText;
+
+[[noreturn]] void refuse_non_text(const std::string& path, std::string_view text, size_t at) {
+  const size_t line_start = at == 0 ? 0 : text.rfind('\n', at - 1) + 1;  // npos + 1 == 0
+  const size_t line = 1 + static_cast<size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(line_start), '\n'));
+  const unsigned char c = static_cast<unsigned char>(text[at]);
+  char what[40];
+  if (c == 0) std::snprintf(what, sizeof what, "NUL byte");
+  else std::snprintf(what, sizeof what, "control character \\x%02x", c);
+  throw FileError(IoFailure::syntax_error, "",
+                  path + ":" + std::to_string(line) + ": " + what + " (column " + std::to_string(at - line_start + 1) +
+                      "); not a text file");
+}
+}  // namespace
+
+size_t find_non_text(std::string_view s) {
+  const unsigned char* p = reinterpret_cast<const unsigned char*>(s.data());
+  for (size_t i = 0; i < s.size(); ++i)
+    if (kNonText.bad[p[i]]) return i;
+  return std::string_view::npos;
+}
+
+void check_text(const std::string& path, std::string_view text) {
+  if (const size_t at = find_non_text(text); at != std::string_view::npos) refuse_non_text(path, text, at);
+}
+
+std::string size_text(double bytes) {
+  const double unit = bytes >= 1 << 30 ? 1 << 30 : bytes >= 1 << 20 ? 1 << 20 : 1 << 10;
+  char buf[48];
+  std::snprintf(buf, sizeof buf, unit == 1 << 10 ? "%.0f %s" : "%.1f %s", bytes / unit,
+                unit == 1 << 30 ? "GiB" : unit == 1 << 20 ? "MiB" : "KiB");
+  return buf;
+}
+
+std::string read_text_file(const std::string& path, const char* what, size_t max_bytes, const std::string& hint) {
+  auto fail = [&](IoFailure kind, const std::string& reason) { throw FileError(kind, "", path + ": " + reason); };
+  const std::string limit = "the " + size_text(static_cast<double>(max_bytes)) + " " + what + " may be" + hint;
+  // Sizes that print alike ("1.0 GiB, more than the 1.0 GiB") are given in bytes too.
+  auto size_of = [&](double bytes) {
+    const std::string s = size_text(bytes);
+    return s != size_text(static_cast<double>(max_bytes)) ? s
+                                                          : s + " (" + std::to_string(static_cast<unsigned long long>(bytes)) +
+                                                                " bytes, the cap " + std::to_string(max_bytes) + ")";
+  };
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);  // follows links
+  if (std::filesystem::is_directory(st)) fail(IoFailure::cannot_open, std::string("is a directory, not ") + what);
+  const bool regular = std::filesystem::is_regular_file(st);
+  size_t expected = 0;
+  if (regular) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > max_bytes) fail(IoFailure::invalid, "is " + size_of(static_cast<double>(size)) + ", more than " + limit);
+    if (!ec) expected = static_cast<size_t>(size);
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(IoFailure::cannot_open, std::string("cannot open file: ") + std::strerror(errno));
+  // In pieces, at most max_bytes + 1 in all: a FIFO or a device (/dev/zero) may never end.
+  // Reserved once (a stream for its cap: address space, resident only as it fills), so that the
+  // string never grows by copying, which would double the peak memory.
+  std::string text;
+  text.reserve(regular ? expected + 1 : max_bytes + 1);
+  constexpr size_t kPiece = size_t{1} << 20;
+  while (text.size() <= max_bytes) {
+    const size_t at = text.size();
+    const size_t want = std::min(kPiece, max_bytes + 1 - at);
+    text.resize(at + want);
+    in.read(text.data() + at, static_cast<std::streamsize>(want));
+    text.resize(at + static_cast<size_t>(in.gcount()));
+    if (const size_t bad = find_non_text(std::string_view(text).substr(at)); bad != std::string_view::npos)
+      refuse_non_text(path, text, at + bad);
+    if (!in) break;
+  }
+  if (in.bad()) fail(IoFailure::cannot_open, std::string("cannot read file: ") + std::strerror(errno));
+  if (text.size() > max_bytes)
+    fail(IoFailure::invalid, regular ? "grew past " + limit + " while it was read"
+                                     : "holds more than " + limit + " (not a regular file: read up to the limit)");
+  if (!regular) text.shrink_to_fit();
+  return text;
+}
 std::string csv_field(std::string_view s) {
   if (s.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(s);
   std::string q = "\"";

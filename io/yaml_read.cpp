@@ -1,15 +1,8 @@
 #include "io/yaml_read.hpp"
 
 #include <charconv>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <set>
-#include <sstream>
+#include <map>
 #include <string_view>
 
 #include <yaml-cpp/depthguard.h>
@@ -35,7 +28,7 @@ std::string describe(const YAML::Node& n) {
     text = e.c_str();
   }
   if (text.size() > 60) text = text.substr(0, 57) + "...";
-  std::string quoted = "'" + text + "'";
+  std::string quoted = "'" + printable(text) + "'";
   if (n.IsSequence()) return "a sequence " + quoted;
   if (n.IsMap()) return "a map " + quoted;
   if (n.Tag() == "!") return "a quoted string " + quoted;
@@ -57,17 +50,39 @@ void YamlReader::fail_at(const YAML::Mark& m, const std::string& key, const std:
   throw FileError(kind, key, msg + reason);
 }
 
-void YamlReader::check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const {
-  if (!n.IsMap()) fail(n, key, "expected a map with keys " + join(allowed) + ", got " + describe(n));
-  std::set<std::string> seen;
+void YamlReader::map_keys(const YAML::Node& n, const std::string& key) const {
+  std::map<std::string, int> first;  // key -> its line
   for (const auto& kv : n) {
     const YAML::Node& k = kv.first;
     if (!k.IsScalar()) fail(k, key, "expected a plain key, got " + describe(k));
-    const std::string& s = k.Scalar();
+    const auto [it, fresh] = first.emplace(k.Scalar(), k.Mark().line + 1);
+    if (!fresh)
+      fail(k, dotted(key, k.Scalar()),
+           "duplicate key " + show(k.Scalar()) + " (first on line " + std::to_string(it->second) + ")");
+  }
+}
+
+void YamlReader::unique_keys(const YAML::Node& n, const std::string& key) const {
+  if (n.IsMap()) {
+    map_keys(n, key);
+    for (const auto& kv : n) unique_keys(kv.second, dotted(key, kv.first.Scalar()));
+  } else if (n.IsSequence()) {
+    size_t i = 0;
+    for (const YAML::Node& v : n) {
+      if (v.IsMap() || v.IsSequence()) unique_keys(v, key + "[" + std::to_string(i) + "]");
+      ++i;
+    }
+  }
+}
+
+void YamlReader::check_map(const YAML::Node& n, const std::string& key, const Keys& allowed) const {
+  if (!n.IsMap()) fail(n, key, "expected a map with keys " + join(allowed) + ", got " + describe(n));
+  map_keys(n, key);
+  for (const auto& kv : n) {
+    const std::string& s = kv.first.Scalar();
     bool known = false;
     for (const char* a : allowed) known = known || s == a;
-    if (!known) fail(k, dotted(key, s), "unknown key '" + s + "' (allowed: " + join(allowed) + ")");
-    if (!seen.insert(s).second) fail(k, dotted(key, s), "duplicate key '" + s + "'");
+    if (!known) fail(kv.first, dotted(key, s), "unknown key " + show(s) + " (allowed: " + join(allowed) + ")");
   }
 }
 
@@ -86,7 +101,7 @@ double YamlReader::number(const YAML::Node& n, const std::string& key) const {
   double x = 0.0;
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(s.data(), end, x);
-  if (ec == std::errc::result_out_of_range) fail(n, key, "must be finite, got " + describe(n));
+  if (ec == std::errc::result_out_of_range) fail(n, key, std::string(kOutOfRange) + ", got " + describe(n));
   if (ec != std::errc() || ptr != end || s.empty()) fail(n, key, "expected a number, got " + describe(n));
   if (!std::isfinite(x)) fail(n, key, "must be finite, got " + describe(n));
   return x;
@@ -158,29 +173,10 @@ YAML::Node load_one_document(const std::string& path, const std::string& text) {
   return root;
 }
 
-std::string size_text(double bytes) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, bytes >= 1 << 20 ? "%.1f MiB" : "%.0f KiB", bytes / (bytes >= 1 << 20 ? 1 << 20 : 1 << 10));
-  return buf;
-}
-
 YAML::Node YamlReader::load_single_document(const char* what, size_t max_bytes, const char* hint) const {
-  const YAML::Mark none = YAML::Mark::null_mark();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path_, ec))
-    fail_at(none, "", std::string("is a directory, not ") + what, IoFailure::cannot_open);
   // yaml-cpp holds the whole document as nodes, some 70 bytes for each byte of a problem file:
-  // refuse what would not fit, before reading it.
-  const auto size = std::filesystem::file_size(path_, ec);
-  if (!ec && size > max_bytes)
-    fail_at(none, "", "is " + size_text(static_cast<double>(size)) + ", more than the " +
-                          size_text(static_cast<double>(max_bytes)) + " " + what + " may be" + hint,
-            IoFailure::invalid);
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) fail_at(none, "", std::string("cannot open file: ") + std::strerror(errno), IoFailure::cannot_open);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_one_document(path_, ss.str());
+  // the cap refuses what would not fit, before reading it.
+  return load_one_document(path_, read_text_file(path_, what, max_bytes, hint));
 }
 
 }  // namespace fivebar::io

@@ -267,6 +267,53 @@ hostile 2 "--merge" "$plan" --merge emptydir -o merged.csv
 hostile 2 "does not apply to --merge" "$plan" --merge shards --robot robot.yaml
 hostile 2 "does not apply to --generate" "$plan" --generate 3 --t-cross 0.4 -o keep.yaml
 hostile 2 "does not apply to --batch" "$plan" --batch probs.yaml --out-dir out_batch --rate 100
+# --- readers: devices, NUL bytes, duplicate keys, strict trajectory YAML ---
+# Files of this block are made here, then the snapshot is taken again.
+ln -sf /dev/zero zero.yaml; ln -sf /dev/urandom urandom.yaml; mkfifo traj_fifo.csv
+ln -sf /dev/zero zero.csv; ln -sf /dev/urandom urandom.csv
+truncate -s 1100M sparse.csv; truncate -s 1025M sparse2.csv  # over the 1 GiB cap, on no disk space
+{ head -c 20000 good.csv; printf '\0'; tail -c +20001 good.csv; } > nul.csv
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\na\033[2J,0.1,0.3,0.05,0.2,0,0.1\n' > p_esc.csv
+sed 's/^working_mode: elbows-out/working_mode: "out\\e[2J\\n"/' robot.yaml > escrobot.yaml
+{ cat robot.yaml; echo 'working_mode: elbows-in'; } > duprobot.yaml
+sed 's/^  start_assembly: 1$/  start_assembly: 1\n  time: 0.7/' good.yaml > dupcross.yaml
+sed 's/^peaks:/speed: 3\npeaks:/' good.yaml > topkey.yaml
+sed 's/^    l2: .*/    l2: -0.1888/' good.yaml > trajrobot.yaml
+awk '/^samples:/ {s = 1} s && /^  - \[/ && ++n == 3 {sub(/, [^,]*,/, ", 0.5,")} {print}' good.yaml > polyoff.yaml
+printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], degree: 9.0}\n' > p_whole.yaml
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y,vanish\na,0.1,0.3,0.05,0.2,0,0.1,2e0\n' > p_whole.csv
+printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1,0,0.25,1e-400,0,0,0\n' > under.csv
+sed 's/m3:  {value: 0.40,/m3:  {value: 1e400,/' robot.yaml > overrobot.yaml
+base=$(snapshot)
+# Devices are read at most to the reader's cap + 1 byte; a pipe is read like a file.
+hostile 2 "--robot: /dev/zero:1: NUL byte (column 1); not a text file" "${P[@]}" --robot /dev/zero
+hostile 2 "; not a text file" "${P[@]}" --robot /dev/urandom
+hostile 2 "; not a text file" "$plan" --batch urandom.yaml --out-dir out_batch
+ok "a robot file through a pipe" '"$plan" "${ex[@]}" --robot <(cat robot.yaml) -o /dev/null --format csv -q 2>err.txt'
+hostile 2 "sparse.csv: is 1.1 GiB, more than the 1.0 GiB a trajectory file may be" "$sim" sparse.csv --report keep.rep
+hostile 2 "sparse2.csv: is 1.0 GiB (1074790400 bytes, the cap 1073741824), more than the 1.0 GiB" "$sim" sparse2.csv --report keep.rep
+# Bytes no text has (NUL, control characters but tab, CR, LF): the line and the column.
+hostile 2 "zero.csv:1: NUL byte (column 1); not a text file" "$sim" zero.csv --report keep.rep
+hostile 2 "; not a text file" "$sim" urandom.csv --report keep.rep
+hostile 2 "nul.csv:$(($(head -c 20000 good.csv | wc -l) + 1)): NUL byte (column" "$sim" nul.csv --report keep.rep
+hostile 2 "p_esc.csv:2: control character \x1b (column 2); not a text file" "$plan" --batch p_esc.csv --out-dir out_batch
+# Control characters a YAML escape puts in a value are shown escaped: one printable line.
+hostile 2 "working_mode: unknown working mode 'out\x1b[2J\n' (accepted:" "${P[@]}" --robot escrobot.yaml
+ok "an escaped value stays one line" '[ "$(wc -l < err.txt)" = 1 ] && ! grep -q "$(printf "\033")" err.txt'
+# Duplicate keys, at any level: the second is named with the line of the first.
+hostile 2 "working_mode: duplicate key 'working_mode' (first on line" "${P[@]}" --robot duprobot.yaml
+hostile 2 "crossing.time: duplicate key 'time' (first on line" "$sim" dupcross.yaml --report keep.rep
+# Trajectory YAML: known keys only, the robot checked as a robot file, the polynomial agrees with the samples.
+hostile 2 "speed: unknown key 'speed' (allowed: format, version, robot," "$sim" topkey.yaml --report keep.rep
+hostile 2 "robot.geometry.l2: must be > 0, got '-0.1888'" "$sim" trajrobot.yaml --report keep.rep
+hostile 2 "samples[2]: x = 0.5 m at t = 0.0080000000000000002 s, but the polynomial gives" "$sim" polyoff.yaml --report keep.rep
+# Integer options of problem files are whole numbers as written, as on the command line.
+hostile 2 "p_whole.yaml:2: problem 'a'.degree: expected a whole number, got '9.0'" "$plan" --batch p_whole.yaml --out-dir out_batch
+hostile 2 "p_whole.csv:2: problem 'a': vanish: expected a whole number, got '2e0'" "$plan" --batch p_whole.csv --out-dir out_batch
+# Underflow and overflow: out of range for a double, not "not finite".
+hostile 2 "under.csv:3: column 'xd': out of range for a double" "$sim" under.csv --report keep.rep
+hostile 2 "dynamics.m3.value: out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e400'" "${P[@]}" --robot overrobot.yaml
+ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done
 for v in 0 -1 65 abc; do hostile 2 "--refine" "$plan" --workspace --refine "$v" -o keep.yaml; done

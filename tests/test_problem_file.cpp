@@ -9,6 +9,10 @@
 #include <fivebar/io/problem_file.hpp>
 #include <fivebar/pipeline/problems.hpp>
 
+#include <filesystem>
+
+#include "fifo_fixture.hpp"
+
 using namespace fivebar;
 using namespace fivebar::pipeline;
 
@@ -110,7 +114,7 @@ TEST(ProblemFile, ErrorsNameFileLineProblemAndReason) {
       {kDir + "bad_value.yaml", "bad_value.yaml:5: problem 'a'.end[1]: must be finite, got '.nan'"},
       // Types are io's, and a wrong type stops the file at its line.
       {write_temp("int.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], vanish: 1.5}\n"),
-       "int.yaml:2: problem 'a'.vanish: expected an integer, got '1.5'"},
+       "int.yaml:2: problem 'a'.vanish: expected a whole number, got '1.5'"},
       {kDir + "bad_id.yaml", "bad_id.yaml:2: problem '../escape': id must be letters, digits"},
       {kDir + "duplicate_id.csv", "duplicate_id.csv:3: problem 'a': duplicate id, ignoring case (first defined on line 2)"},
       {kDir + "bad_number.csv", "bad_number.csv:2: problem 'a': end_x: expected a finite number, got 'zero'"},
@@ -163,4 +167,98 @@ TEST(ProblemFile, RefusedValuesRefuseTheirProblemOnly) {
   const std::vector<BatchProblem> d = load(kDir + "bad_default.yaml");
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].refusal.message, "defaults.vanish: 9 must be 0..6");
+}
+
+// Problem files may come through a pipe (`--batch <(...)` named .csv or .yaml here); a YAML one is
+// refused past its 16 MiB cap, after 16 MiB + 1 bytes; a directory is not a problem file.
+TEST(ProblemFile, PipesAreReadUpToTheCap) {
+  const std::string yaml = "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n";
+  const std::string csv = "id,start_x,start_y,singular_x,singular_y,end_x,end_y\na,0.1,0.3,0.05,0.2,0,0.1\n";
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"fifo.yaml", yaml}, {"fifo.csv", csv}}) {
+    const std::string p = ::testing::TempDir() + "/" + name;
+    const auto r = test::through_fifo(p, text, [&] { return io::read_problem_file(p); });
+    ASSERT_TRUE(r.ok()) << r.error.message;
+    ASSERT_EQ(r.value.size(), 1u);
+    EXPECT_EQ(r.value[0].id, "a");
+  }
+  std::string big = yaml;
+  big.reserve(io::kMaxYamlProblemFileBytes + 100);
+  while (big.size() <= io::kMaxYamlProblemFileBytes) big += "# padding padding padding padding padding padding\n";
+  const std::string p = ::testing::TempDir() + "/big_fifo.yaml";
+  const auto r = test::through_fifo(p, big, [&] { return io::read_problem_file(p); });
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.message, p + ": holds more than the 16.0 MiB a YAML problem file may be (about 100 000 problems; "
+                                 "a CSV problem file may be 1.0 GiB) (not a regular file: read up to the limit)");
+  const std::string dir = ::testing::TempDir() + "/dir.csv";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(error_of(dir), dir + ": is a directory, not a CSV problem file");
+}
+
+TEST(ProblemFile, BytesThatAreNotTextAreRefused) {
+  const std::string csv = write_temp("nul.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y\na,0.1,0" + std::string(1, '\0') +
+                                                 ".3,0.05,0.2,0,0.1\n");
+  EXPECT_EQ(error_of(csv), csv + ":2: NUL byte (column 8); not a text file");
+  const std::string yaml = write_temp("esc.yaml", "problems:\n  - {id: \"a\x1b[31m\", start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n");
+  EXPECT_EQ(error_of(yaml), yaml + ":2: control character \\x1b (column 12); not a text file");
+  EXPECT_EQ(io::parse_problem_file("id\f", true, "t.csv").error.message,
+            "t.csv:1: control character \\x0c (column 3); not a text file");
+}
+
+TEST(ProblemFile, MessagesAreOnePrintableLine) {
+  const std::string p = write_temp("ctl.yaml", "problems:\n  - {id: \"a\\nb\\e\", start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], "
+                                               "criterion: \"w\\t\"}\n");
+  EXPECT_EQ(error_of(p), p + ":2: problem 'a\\nb\\x1b': " "id must be letters, digits, '_', '-' or '.', not start with '.' or "
+                              "'summary' (it names the output file)");
+  const std::string v = write_temp("ctl2.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], "
+                                                "vanish: \"1\\n2\"}\n");
+  EXPECT_EQ(error_of(v), v + ":2: problem 'a'.vanish: expected a whole number, got '1\\n2'");
+}
+
+TEST(ProblemFile, DuplicateKeysAreRefusedAtEveryLevel) {
+  const std::string rec = "  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1]}\n";
+  const std::string p1 = write_temp("dup1.yaml", "problems:\n" + rec + "problems:\n" + rec);
+  EXPECT_EQ(error_of(p1), p1 + ":3: problems: duplicate key 'problems' (first on line 1)");
+  const std::string p2 = write_temp("dup2.yaml", "defaults:\n  rate: 100\n  degree: 9\n  rate: 200\nproblems:\n" + rec);
+  EXPECT_EQ(error_of(p2), p2 + ":4: defaults.rate: duplicate key 'rate' (first on line 2)");
+  const std::string p3 = write_temp("dup3.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], end: [0, 0.2]}\n");
+  EXPECT_EQ(error_of(p3), p3 + ":2: problems[0].end: duplicate key 'end' (first on line 2)");
+}
+
+// Integer options are whole numbers as written, in YAML and CSV alike (as on the command line).
+TEST(ProblemFile, IntegerOptionsAreWrittenWhole) {
+  const std::string rec = "  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], ";
+  struct Case {
+    const char* option;
+    const char* want;
+  } cases[] = {
+      {"degree: 9.0", "problem 'a'.degree: expected a whole number, got '9.0'"},
+      {"vanish: 2e0", "problem 'a'.vanish: expected a whole number, got '2e0'"},
+      {"max_iter: 1E2", "problem 'a'.max_iter: expected a whole number, got '1E2'"},
+      {"vanish: 2.5", "problem 'a'.vanish: expected a whole number, got '2.5'"},
+      {"max_iter: 99999999999", "problem 'a'.max_iter: expected a whole number of magnitude at most 1e9, got '99999999999'"},
+  };
+  for (const Case& c : cases) {
+    const std::string p = write_temp("whole.yaml", "problems:\n" + rec + c.option + "}\n");
+    EXPECT_EQ(error_of(p), p + ":2: " + c.want);
+  }
+  const std::string d = write_temp("whole_default.yaml", "defaults:\n  degree: 9.\nproblems:\n" + rec + "rate: 100}\n");
+  EXPECT_EQ(error_of(d), d + ":2: defaults.degree: expected a whole number, got '9.'");
+  const std::string csv = write_temp("whole.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,degree\n"
+                                                  "a,0.1,0.3,0.05,0.2,0,0.1,9\nb,0.1,0.3,0.05,0.2,0,0.1,9.0\n");
+  EXPECT_EQ(error_of(csv), csv + ":3: problem 'b': degree: expected a whole number, got '9.0'");
+  EXPECT_TRUE(io::parse_problem_file("problems:\n" + rec + "degree: 9, vanish: -0, max_iter: +50}\n", false).ok());
+}
+
+TEST(ProblemFile, NumbersOutOfRangeForADoubleAreNamed) {
+  const std::string r = "out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got ";
+  const std::string y = write_temp("range.yaml", "problems:\n  - {id: a, start: [0.1, 1e-400], singular: [0.05, 0.2], end: [0, 0.1]}\n");
+  EXPECT_EQ(error_of(y), y + ":2: problem 'a'.start[1]: " + r + "'1e-400'");
+  const std::string o = write_temp("range2.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], rate: 1e400}\n");
+  EXPECT_EQ(error_of(o), o + ":2: problem 'a'.rate: " + r + "'1e400'");
+  const std::string c = write_temp("range.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,degree\n"
+                                                "a,0.1,0.3,0.05,0.2,1e-400,0.1,\nb,0.1,0.3,0.05,0.2,0,0.1,1e999\n");
+  EXPECT_EQ(error_of(c), c + ":2: problem 'a': end_x: " + r + "'1e-400'");
+  const std::string c2 = write_temp("range2.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,degree\n"
+                                                  "b,0.1,0.3,0.05,0.2,0,0.1,1e999\n");
+  EXPECT_EQ(error_of(c2), c2 + ":2: problem 'b': degree: " + r + "'1e999'");
 }

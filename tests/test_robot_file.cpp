@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <cstdlib>
@@ -13,6 +14,8 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+
+#include "fifo_fixture.hpp"
 
 namespace {
 
@@ -220,7 +223,7 @@ const ErrorCase kErrorCases[] = {
     {"nan_value.yaml", 12, "dynamics.zz1.value", "must be finite, got '.nan'"},
     {"inf_control.yaml", 24, "control.torque_limit", "must be finite, got '.inf'"},
     {"nan_precision.yaml", 4, "geometry.a.precision", "must be finite, got '.NaN'"},
-    {"huge_value.yaml", 14, "dynamics.fs1.value", "must be finite, got '1e999'"},
+    {"huge_value.yaml", 14, "dynamics.fs1.value", "out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e999'"},
     // Ranges.
     {"zero_length.yaml", 8, "geometry.l4.value", "must be > 0, got '0'"},
     {"negative_length.yaml", 5, "geometry.l1.value", "must be > 0, got '-0.2130'"},
@@ -324,7 +327,32 @@ TEST(RobotFile, ImplausibleValuesAreRefusedWithTheirRange) {
 
 TEST(RobotFile, DirectoryIsNotARobotFile) {
   const std::string msg = load_error(FIVEBAR_TEST_DATA_DIR);
-  EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
+  EXPECT_EQ(msg, std::string(FIVEBAR_TEST_DATA_DIR) + ": is a directory, not a robot file");
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A pipe (`--robot <(cat r.yaml)`) is read; one that holds more than the cap is refused after
+// cap + 1 bytes, as a regular file is before it is read (README "Bad input").
+TEST(RobotFile, PipesAreReadUpToTheCap) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const std::string fifo = ::testing::TempDir() + "/robot_fifo";
+  const auto ok = fivebar::test::through_fifo(fifo, text, [&] { return fivebar::io::load_robot(fifo); });
+  ASSERT_TRUE(ok.ok()) << ok.error.message;
+  EXPECT_EQ(ok.value.name, load(bundled_file("fivebar_ifma.yaml")).name);
+
+  std::string big = text;
+  while (big.size() <= fivebar::io::kMaxRobotFileBytes) big += "# padding padding padding padding\n";
+  const auto r = fivebar::test::through_fifo(fifo, big, [&] { return fivebar::io::load_robot(fifo); });
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.kind, IoFailure::invalid);
+  EXPECT_EQ(r.error.message,
+            fifo + ": holds more than the 1.0 MiB a robot file may be (not a regular file: read up to the limit)");
 }
 
 // ---------------------------------------------------------------- data-file lookup
@@ -386,4 +414,93 @@ TEST_F(FindDataFile, MissingFileListsWhereItLooked) {
   }
 }
 
+}  // namespace
+
+namespace {
+// NUL bytes and control characters (other than tab, CR, LF) are not text: refused with the line and
+// the column, and a device is refused at its first bytes (README "Bad input").
+TEST(RobotFile, BytesThatAreNotTextAreRefused) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const size_t line3 = text.find('\n', text.find('\n') + 1) + 1;
+  std::string nul = text;
+  nul[line3 + 4] = '\0';
+  const std::string p = ::testing::TempDir() + "/nul.yaml";
+  std::ofstream(p, std::ios::binary) << nul;
+  EXPECT_EQ(load_error(p), p + ":3: NUL byte (column 5); not a text file");
+  EXPECT_EQ(fivebar::io::load_robot(p).error.kind, IoFailure::syntax_error);
+  std::string esc = text;
+  esc.insert(line3, "\x1b[2J");
+  EXPECT_EQ(fivebar::io::parse_robot(esc, "esc.yaml").error.message,
+            "esc.yaml:3: control character \\x1b (column 1); not a text file");
+  EXPECT_EQ(load_error("/dev/zero"), "/dev/zero:1: NUL byte (column 1); not a text file");
+  const std::string u = load_error("/dev/urandom");
+  EXPECT_EQ(u.rfind("/dev/urandom:", 0), 0u) << u;
+  EXPECT_NE(u.find("; not a text file"), std::string::npos) << u;
+  // Tabs and CRLF line ends are text.
+  std::string crlf;
+  for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_TRUE(fivebar::io::parse_robot(crlf, "crlf.yaml").ok()) << fivebar::io::parse_robot(crlf, "crlf.yaml").error.message;
+}
+}  // namespace
+
+namespace {
+// Values shown in messages have their control characters escaped (a YAML "\x1b" is one): the
+// message stays one printable line.
+TEST(RobotFile, MessagesAreOnePrintableLine) {
+  std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const std::string from = "working_mode: elbows-out";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "working_mode: \"out\\x1b[2J\\n\\tx\"");
+  const std::string m = fivebar::io::parse_robot(text, "r.yaml").error.message;
+  EXPECT_NE(m.find(": working_mode: unknown working mode 'out\\x1b[2J\\n\\tx' (accepted:"), std::string::npos) << m;
+  EXPECT_EQ(m.find_first_of("\x1b\n\t"), std::string::npos) << m;
+  text = read_all(bundled_file("fivebar_ifma.yaml")) + "\"k\\ey\": 1\n";
+  const auto k = fivebar::io::parse_robot(text, "k.yaml");
+  EXPECT_NE(k.error.message.find(": k\\x1by: unknown key 'k\\x1by' (allowed:"), std::string::npos) << k.error.message;
+  EXPECT_EQ(k.error.field, "k\\x1by");
+}
+}  // namespace
+
+namespace {
+// yaml-cpp keeps one of two equal keys silently: every map is checked, at every level, and the
+// refusal names the second key and the line of the first.
+TEST(RobotFile, DuplicateKeysAreRefusedAtEveryLevel) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  auto line_of = [&](const std::string& t, const std::string& what) {
+    return std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(what)), '\n'));
+  };
+  const std::string top = text + "name: again\n";
+  const std::string top_line = line_of(top, "name: again");
+  EXPECT_EQ(fivebar::io::parse_robot(top, "top.yaml").error.message,
+            "top.yaml:" + top_line + ": name: duplicate key 'name' (first on line " + line_of(top, "name:") + ")");
+  std::string entry = text;
+  const std::string from = "m3:  {value: 0.40,";
+  ASSERT_NE(entry.find(from), std::string::npos);
+  entry.replace(entry.find(from), from.size(), "m3:  {value: 0.40, value: 4,");
+  const std::string l = line_of(entry, "value: 4,");
+  EXPECT_EQ(fivebar::io::parse_robot(entry, "entry.yaml").error.message,
+            "entry.yaml:" + l + ": dynamics.m3.value: duplicate key 'value' (first on line " + l + ")");
+  EXPECT_EQ(fivebar::io::parse_robot(entry, "entry.yaml").error.field, "dynamics.m3.value");
+}
+}  // namespace
+
+namespace {
+// Overflow and underflow alike are out of range, not "not finite"; subnormals are numbers.
+TEST(RobotFile, NumbersOutOfRangeForADoubleAreNamed) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const std::string from = "fs1: {value: 2.94,";
+  ASSERT_NE(text.find(from), std::string::npos);
+  const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find(from)), '\n'));
+  for (const char* v : {"1e-400", "-1e400", "2e-324"}) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), std::string("fs1: {value: ") + v + ",");
+    EXPECT_EQ(fivebar::io::parse_robot(t, "r.yaml").error.message,
+              "r.yaml:" + line + ": dynamics.fs1.value: out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '" +
+                  v + "'");
+  }
+  std::string t = text;
+  t.replace(t.find(from), from.size(), "fs1: {value: 1e-310,");
+  const std::string m = fivebar::io::parse_robot(t, "r.yaml").error.message;  // a number, refused for its uncertainty
+  EXPECT_NE(m.find("dynamics.fs1.uncertainty: "), std::string::npos) << m;
+}
 }  // namespace

@@ -21,6 +21,7 @@
 
 #include <fivebar/io/atomic_file.hpp>
 #include <fivebar/report/plan_file.hpp>
+#include "fifo_fixture.hpp"
 #include "robot_fixtures.hpp"
 #include <fivebar/planner/plan.hpp>
 
@@ -305,6 +306,152 @@ TEST_F(TrajectoryIo, UnreadableFileIsReported) {
   EXPECT_TRUE(Contains(read_error(path("dir.csv")), "dir.csv: is a directory"));
 }
 
+// A FIFO (what `<(cat f)` passes, here named for its format) is read like a file.
+TEST_F(TrajectoryIo, FifosAreRead) {
+  for (const char* name : {"fifo.csv", "fifo.yaml"}) {
+    const std::string p = path(name);
+    const std::string text = std::string(name) == "fifo.csv" ? csv_text() : yaml_text();
+    const auto r = fivebar::test::through_fifo(p, text, [&] { return fivebar::io::read_trajectory(p); });
+    ASSERT_TRUE(r.ok()) << r.error.message;
+    expect_bit_exact(r.value.samples, samples_);
+  }
+  fs::create_directory(path("dir.yaml"));
+  EXPECT_EQ(read_error(path("dir.yaml")), path("dir.yaml") + ": is a directory, not a trajectory file");
+}
+
+// Bytes no text file has are refused with the line and the column; a device (here /dev/zero named
+// .csv) is refused at its first byte, in bounded time and memory.
+TEST_F(TrajectoryIo, BytesThatAreNotTextAreRefused) {
+  std::string csv = csv_text();
+  const size_t line3 = csv.find('\n', csv.find('\n') + 1) + 1;
+  csv[line3 + 2] = '\0';
+  EXPECT_EQ(read_error_of("nul.csv", csv), path("nul.csv") + ":3: NUL byte (column 3); not a text file");
+  std::string yaml = small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0, 0, 0, \x7f, 0]\n");
+  EXPECT_EQ(read_error_of("del.yaml", yaml), path("del.yaml") + ":6: control character \\x7f (column 21); not a text file");
+  const auto t = fivebar::io::parse_trajectory("t,x\x01", fivebar::io::TrajectoryFormat::csv, "text.csv");
+  EXPECT_EQ(t.error.message, "text.csv:1: control character \\x01 (column 4); not a text file");
+  EXPECT_EQ(t.error.kind, fivebar::io::IoFailure::syntax_error);
+  fs::create_symlink("/dev/zero", path("zero.csv"));
+  EXPECT_EQ(read_error(path("zero.csv")), path("zero.csv") + ":1: NUL byte (column 1); not a text file");
+}
+
+// A value shown in a message has its control characters escaped: one printable line.
+TEST_F(TrajectoryIo, MessagesAreOnePrintableLine) {
+  const std::string e = read_error_of("fmt.yaml", "format: \"fivebar\\ttrajectory\\n\\e[2J\"\n" + small_yaml().substr(small_yaml().find('\n') + 1));
+  EXPECT_EQ(e, path("fmt.yaml") + ":1: format: expected 'fivebar-trajectory', got a quoted string 'fivebar\\ttrajectory\\n\\x1b[2J'");
+}
+
+// Duplicate keys at any level of a trajectory YAML (yaml-cpp would keep one silently).
+TEST_F(TrajectoryIo, YamlDuplicateKeysAreRefused) {
+  EXPECT_EQ(read_error_of("version.yaml", small_yaml() + "version: again\n"),
+            path("version.yaml") + ":7: version: duplicate key 'version' (first on line 2)");
+  EXPECT_EQ(read_error_of("samples.yaml", small_yaml() + "samples:\n  - [2, 0, 0, 0, 0, 0, 0]\n"),
+            path("samples.yaml") + ":7: samples: duplicate key 'samples' (first on line 4)");
+  EXPECT_EQ(read_error_of("cross.yaml", small_yaml() + "crossing: {time: 0.5, time: 0.6, start_assembly: 1, end_assembly: -1}\n"),
+            path("cross.yaml") + ":7: crossing.time: duplicate key 'time' (first on line 7)");
+  // Deep in our own file: the robot's geometry.
+  std::string y = yaml_text();
+  const size_t at = y.find("\n    l1: ");
+  ASSERT_NE(at, std::string::npos);
+  y.insert(at, "\n    a: 1");
+  const int first = static_cast<int>(std::count(y.begin(), y.begin() + static_cast<long>(y.find("\n    a: "))+ 1, '\n')) + 1;
+  EXPECT_EQ(read_error_of("robot.yaml", y), path("robot.yaml") + ":" + std::to_string(first + 1) +
+                                                ": robot.geometry.a: duplicate key 'a' (first on line " +
+                                                std::to_string(first) + ")");
+}
+
+// Only the keys the writers write; each section type-checked; the robot checked as a robot file.
+TEST_F(TrajectoryIo, YamlIsStrict) {
+  EXPECT_EQ(read_error_of("key.yaml", small_yaml() + "speed: 3\n"),
+            path("key.yaml") + ":7: speed: unknown key 'speed' (allowed: format, version, robot, request, polynomial, "
+                               "crossing, check, optimization, peaks, columns, samples)");
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string y = yaml_text();
+    const size_t at = y.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) y.replace(at, from.size(), to);
+    return y;
+  };
+  auto line_of = [](const std::string& y, const std::string& what) {
+    return std::to_string(1 + std::count(y.begin(), y.begin() + static_cast<long>(y.find(what)), '\n'));
+  };
+  struct Case {
+    const char* from;
+    const char* to;
+    const char* at;    // text of the line the refusal names
+    const char* want;  // after "<path>:<line>: "
+  } cases[] = {
+      {"\n    l1: 0.21299999999999999\n", "\n    l1: -0.213\n", "l1: -0.213", "robot.geometry.l1: must be > 0, got '-0.213'"},
+      {"\n  working_mode: +-\n", "\n  working_mode: sideways\n", "working_mode: sideways",
+       "robot.working_mode: unknown working mode 'sideways' (accepted: elbows-out, elbows-in, +-, -+, ++, --)"},
+      {"\n    m3: 0.40000000000000002\n", "\n    m3: 0.4\n    m4: 1\n", "m4: 1",
+       "robot.dynamics.m4: unknown key 'm4' (allowed: m3, zz1, zz2, fs1, fs2, fv1, fv2)"},
+      {"\n    m3: 0.40000000000000002\n", "\n    m3: {value: 0.4}\n", "m3: {", "robot.dynamics.m3: expected a number, got a map"},
+      {"\n    sensing_rate: 1000\n", "\n    sensing_rate: 1100\n", "sensing_rate: 1100",
+       "robot.control.sensing_rate: sensing_rate = 1100 must be an integer multiple, 1 to 64 times, of control_rate = 250"},
+      {"\n  vanish: 2\n", "\n  vanish: 2.0\n", "vanish: 2.0", "request.vanish: expected a whole number, got '2.0'"},
+      {"\n  rest_acceleration: false\n", "\n  rest_acceleration: no\n", "rest_acceleration: no",
+       "request.rest_acceleration: expected true or false, got 'no'"},
+      {"\n  start: [", "\n  begin: [", "begin: [", "request.begin: unknown key 'begin'"},
+      {"\n  crossings: 1\n", "\n  crossings: one\n", "crossings: one", "check.crossings: expected a number, got 'one'"},
+      {"\n  tau1: ", "\n  tau1: 1\n  tau3: ", "tau3: ", "peaks.tau3: unknown key 'tau3' (allowed: tau1, tau2, q1d, q2d)"},
+      {"\n  tau1: ", "\n  tau1: -1 #", "tau1: -1", "peaks.tau1: must be >= 0 (a peak of |.|), got '-1'"},
+      {"\n  form: ", "\n  shape: ", "shape: ", "polynomial.shape: unknown key 'shape' (allowed: form, ts, T, tf, x, y)"},
+      {"\n  end_assembly: -1\n", "\n  end_assembly: -1\n  sign: 1\n", "sign: 1", "crossing.sign: unknown key 'sign'"},
+  };
+  for (const Case& c : cases) {
+    const std::string y = replaced(c.from, c.to);
+    EXPECT_TRUE(Contains(read_error_of("strict.yaml", y), path("strict.yaml") + ":" + line_of(y, c.at) + ": " + c.want));
+  }
+  // A robot built in code has no file: "" is kept.
+  {
+    std::ostringstream os;
+    fivebar::io::write_yaml(os, TrajectoryYamlMeta{"", robot_, "0.1.0-test"}, plan_.trajectory, samples_);
+    write_text(path("nofile.yaml"), os.str());
+    expect_bit_exact(read_ok(path("nofile.yaml")).samples, samples_);
+  }
+  // The line is the key's: for the robot's l1.
+  const std::string y = replaced("\n    l1: 0.21299999999999999\n", "\n    l1: -0.213\n");
+  EXPECT_EQ(read_error_of("l1.yaml", y), path("l1.yaml") + ":" + line_of(y, "    l1: -0.213") +
+                                             ": robot.geometry.l1: must be > 0, got '-0.213'");
+}
+
+// A recorded polynomial must reproduce the samples (x, y within 1e-9 m); the refusal names the
+// sample, its time and by how much it is off.
+TEST_F(TrajectoryIo, YamlPolynomialMustAgreeWithTheSamples) {
+  const std::string poly = "polynomial:\n  ts: 0.5\n  T: 0.5\n  tf: 1\n  x: [0]\n  y: [0]\n";
+  EXPECT_TRUE(fivebar::io::parse_trajectory(small_yaml() + poly, fivebar::io::TrajectoryFormat::yaml).ok());
+  EXPECT_TRUE(fivebar::io::parse_trajectory(small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 1e-10, 0, 0, 0, 0, 0]\n") + poly,
+                                            fivebar::io::TrajectoryFormat::yaml).ok());
+  EXPECT_EQ(read_error_of("off.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0.5, 0, 0, 0, 0]\n") + poly),
+            path("off.yaml") + ":6: samples[1]: y = 0.5 m at t = 1 s, but the polynomial gives 0 m (off by 0.5 m, "
+                               "more than the 1e-09 m of 17-digit rounding)");
+  EXPECT_EQ(read_error_of("late.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [2, 0, 0, 0, 0, 0, 0]\n") + poly),
+            path("late.yaml") + ":6: samples[1]: t = 2 s lies outside the polynomial's [0, tf = 1] s");
+  // Our own file with one sample moved by 1 µm.
+  std::vector<Sample> s = samples_;
+  s[3].x.x() += 1e-6;
+  std::ostringstream os;
+  fivebar::io::write_yaml(os, meta(), plan_.trajectory, s);
+  const std::string e = read_error_of("moved.yaml", os.str());
+  EXPECT_TRUE(Contains(e, ": samples[3]: x = ")) << e;
+  EXPECT_TRUE(Contains(e, " m at t = 0.012 s, but the polynomial gives ")) << e;
+  EXPECT_TRUE(Contains(e, " m (off by 1.00")) << e;
+}
+
+// Underflow is out of range as overflow is, in CSV rows, YAML rows and YAML keys.
+TEST_F(TrajectoryIo, NumbersOutOfRangeForADoubleAreNamed) {
+  const std::string r = " out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got ";
+  EXPECT_EQ(read_error_of("under.csv", std::string(kRequired) + "\n0,0,0,0,0,0,0\n1,1e-400,0,0,0,0,0\n"),
+            path("under.csv") + ":3: column 'x':" + r + "'1e-400'");
+  EXPECT_EQ(read_error_of("under.yaml", small_yaml("  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, -1e-400, 0, 0, 0, 0]\n")),
+            path("under.yaml") + ":6: samples[1]: column 'y':" + r + "'-1e-400'");
+  EXPECT_EQ(read_error_of("over.yaml", small_yaml() + "request:\n  t_cross: 1e400\n"),
+            path("over.yaml") + ":8: request.t_cross:" + r + "'1e400'");
+  EXPECT_EQ(read_error_of("check.yaml", small_yaml() + "check:\n  min_margin: 1e-999\n"),
+            path("check.yaml") + ":8: check.min_margin:" + r + "'1e-999'");
+}
+
 TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
   const std::string e = read_error_of("traj.txt", csv_text());
   EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));
@@ -374,7 +521,7 @@ TEST_F(TrajectoryIo, CsvFieldThatIsNotANumberIsReported) {
   e = read_error_of("quoted.csv", head + "1,0,0,0,\"2\",0,0\n");
   EXPECT_TRUE(Contains(e, "quoted.csv:3: column 'yd': expected a number"));
   e = read_error_of("huge.csv", head + "1,0,0,0,0,1e999,0\n");
-  EXPECT_TRUE(Contains(e, "huge.csv:3: column 'xdd': number out of range, got '1e999'"));
+  EXPECT_TRUE(Contains(e, "huge.csv:3: column 'xdd': out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e999'"));
 }
 
 TEST_F(TrajectoryIo, CsvNonFiniteValueIsReported) {

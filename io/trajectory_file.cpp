@@ -228,6 +228,9 @@ RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
     if (!ln.empty() && ln.back() == '\r') ln.remove_suffix(1);
     lines.push_back(ln);
     pos = nl + 1;
+    if (lines.size() > kMaxTrajectorySamples + 1 && !blank(ln))  // the header, then the samples
+      r.fail(static_cast<int>(lines.size()), "more than " + std::to_string(kMaxTrajectorySamples) +
+                                                 " samples, the most a trajectory file may hold (README \"Bad input\")");
   }
   while (!lines.empty() && blank(lines.back())) lines.pop_back();  // trailing blank lines
   if (lines.empty())
@@ -367,6 +370,10 @@ class TrajectoryYaml {
     // Samples: read as text when the block is in the plain form, else from yaml-cpp's nodes.
     const YAML::Node samples = require(root, "", "samples");
     if (block_) {
+      if (block_->rows.size() > kMaxTrajectorySamples)
+        r_.fail(block_->rows[kMaxTrajectorySamples].line,
+                "samples: more than " + std::to_string(kMaxTrajectorySamples) +
+                    " samples, the most a trajectory file may hold (README \"Bad input\")");
       out.samples.reserve(block_->rows.size());
       for (size_t i = 0; i < block_->rows.size(); ++i) {
         const SampleBlock::Row& row = block_->rows[i];

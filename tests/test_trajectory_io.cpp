@@ -335,6 +335,22 @@ TEST_F(TrajectoryIo, BytesThatAreNotTextAreRefused) {
   EXPECT_EQ(read_error(path("zero.csv")), path("zero.csv") + ":1: NUL byte (column 1); not a text file");
 }
 
+// At most kMaxTrajectorySamples rows, the planner's own bound: refused at the first row too many,
+// before any is parsed (a 1 GiB file of short rows would otherwise hold ~30 million samples).
+TEST(TrajectoryRows, AtMostTheMostThePlannerWrites) {
+  using fivebar::io::kMaxTrajectorySamples;
+  std::string csv = std::string(fivebar::io::kCsvColumns) + "\n";
+  csv.reserve(csv.size() + 2 * (kMaxTrajectorySamples + 1));
+  for (size_t i = 0; i <= kMaxTrajectorySamples; ++i) csv += "x\n";
+  const auto t = fivebar::io::parse_trajectory(csv, fivebar::io::TrajectoryFormat::csv, "many.csv");
+  EXPECT_EQ(t.error.message, "many.csv:" + std::to_string(kMaxTrajectorySamples + 2) + ": more than " +
+                                 std::to_string(kMaxTrajectorySamples) +
+                                 " samples, the most a trajectory file may hold (README \"Bad input\")");
+  csv.resize(csv.size() - 2);  // exactly the bound: the rows are read (and the first is refused as a row)
+  EXPECT_NE(fivebar::io::parse_trajectory(csv, fivebar::io::TrajectoryFormat::csv, "many.csv").error.message.find(":2: "),
+            std::string::npos);
+}
+
 // A value shown in a message has its control characters escaped: one printable line.
 TEST_F(TrajectoryIo, MessagesAreOnePrintableLine) {
   const std::string e = read_error_of("fmt.yaml", "format: \"fivebar\\ttrajectory\\n\\e[2J\"\n" + small_yaml().substr(small_yaml().find('\n') + 1));

@@ -32,6 +32,10 @@ std::optional<TrajectoryFormat> trajectory_format_of(const std::string& path);
 inline constexpr const char* kCsvColumns =
     "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,cond_a,model";
 
+// The most samples a trajectory file may hold, the most the planner writes (pipeline::kMaxSamples):
+// a reader holds them all, some 200 B each beside the text (README "Bad input").
+inline constexpr size_t kMaxTrajectorySamples = 10'000'000;
+
 // Header line kCsvColumns, then one line per sample, '\n' line endings, no quoting. Doubles are
 // printed as %.17g (locale-independent; they round-trip bit-exactly), model as the integer 1 or 2.
 // cond_a is "inf" where A is exactly singular.

@@ -38,7 +38,7 @@ std::optional<Failure> parse_failure(std::string_view s);
 inline constexpr double kMaxRate = 1e6;  // Hz, the highest output sample rate
 // The most output samples of one job (rate × duration): the samples and their text are held in
 // memory, about 0.5 kB each (README "Bad input").
-inline constexpr double kMaxSamples = 1e7;
+inline constexpr double kMaxSamples = static_cast<double>(io::kMaxTrajectorySamples);  // the readers' bound
 
 struct Job {
   PlanRequest request;

@@ -121,9 +121,10 @@ int run(int argc, char** argv) {
   if (!log_path.empty() && trials > 1) throw cli::BadInput{"--log", "logs one replay; use --trial I to log trial I of a Monte Carlo"};
 
   // --- trajectory ---
-  const Result<RecordedTrajectory, io::IoFailure> rec = io::read_trajectory(traj_path);
+  io::TrajectoryFormat format = io::TrajectoryFormat::csv;
+  const Result<RecordedTrajectory, io::IoFailure> rec = io::read_trajectory(traj_path, &format);
   if (!rec.ok()) throw cli::BadInput{"", rec.error.message};
-  const bool csv = io::trajectory_format_of(traj_path) == io::TrajectoryFormat::csv;
+  const bool csv = format == io::TrajectoryFormat::csv;
   const Result<ReferenceTrajectory, SimError> made = make_reference(robot, rec.value, o.sensing_rate);
   if (!made.ok())
     throw cli::BadInput{made.error.index >= 0 ? where(traj_path, csv, made.error.index) : traj_path, made.error.message};

@@ -731,17 +731,21 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
   os << e.c_str() << '\n';
 }
 
-Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path) {
+Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path, TrajectoryFormat* format_read) {
   return catching<RecordedTrajectory>([&] {
     const Reporter r(path);
-    const std::optional<TrajectoryFormat> format = trajectory_format_of(path);
-    if (!format) {
-      const std::string ext = extension_of(path);
-      r.fail(0, "unknown extension " + (ext.empty() ? std::string("(none)") : show(ext)) + ": expected .csv, .yaml or .yml",
-             IoFailure::syntax_error);
-    }
+    std::optional<TrajectoryFormat> format = trajectory_format_of(path);
+    const std::string ext = extension_of(path);
+    if (!format && !ext.empty())
+      r.fail(0, "unknown extension " + show(ext) + ": expected .csv, .yaml or .yml", IoFailure::syntax_error);
     // CSV and plain YAML sample rows are read as text; the rest of a YAML has its own cap (read_yaml).
     const std::string text = read_text_file(path, "a trajectory file", kMaxTextFileBytes);
+    if (!format) {  // no extension (a pipe, <(cat t.csv)): a CSV's header starts with its t column
+      const std::string_view t = std::string_view(text).substr(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
+      const bool csv = t.compare(0, 2, "t,") == 0 || t == "t" || t.compare(0, 2, "t\n") == 0 || t.compare(0, 2, "t\r") == 0;
+      format = csv ? TrajectoryFormat::csv : TrajectoryFormat::yaml;
+    }
+    if (format_read) *format_read = *format;
     return *format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(path, text, r);
   });
 }

@@ -17,6 +17,10 @@ ok "log assembly goes +1 -> -1" '[ "$(sed -n 2p log.csv | cut -d, -f19)" = 1 ] &
 ok "report" 'grep -q "^format: fivebar-sim-report" rep.yaml && grep -q "validated: true" rep.yaml && grep -q "crossed: true" rep.yaml'
 check "yaml validated" 0 "VALIDATED" "$sim" t.yaml
 check "1 kHz csv validated" 0 "VALIDATED" "$sim" t1k.csv
+# A name without extension (a pipe) is read by content: a CSV header starts with its t column.
+check "csv through a pipe" 0 "VALIDATED" "$sim" <(cat t.csv)
+check "yaml through a pipe" 0 "VALIDATED" "$sim" <(cat t.yaml)
+check "cut csv through a pipe" 2 ":11: row has 9 fields, expected 17" "$sim" <(head -c 3000 t.csv)
 # A user's own CSV: task columns only, 100 Hz (interpolated, joints from the robot model).
 cut -d, -f1-7 t1k.csv | awk 'NR == 1 || (NR - 2) % 10 == 0' > user.csv
 check "task-only 100 Hz csv" 0 "VALIDATED" "$sim" user.csv

@@ -59,7 +59,9 @@ using YamlBlocks = std::function<void(YamlOut&, YamlSlot)>;
 void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajectory& trajectory,
                 const std::vector<Sample>& samples, const YamlBlocks& blocks = {});
 
-// Reads a trajectory file; the format is chosen by extension (trajectory_format_of).
+// Reads a trajectory file; the format is chosen by extension (trajectory_format_of), or, for a name
+// without one (a pipe: <(cat t.csv)), by content: CSV if the first line starts with "t,", else
+// YAML. `format_read`, if given, receives the format read.
 //
 // CSV: the first line names the columns, in any order. Required: t,x,y,xd,yd,xdd,ydd. Optional
 // groups, all or none of each: q1,q2,q1d,q2d,q1dd,q2dd and tau1,tau2,cond_a,model. Fields may be
@@ -73,7 +75,7 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
 //
 // Both: every value a finite number (cond_a may also be +inf), model 1 or 2, time strictly
 // increasing, at least 2 samples. The message names file, line and reason.
-Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path);
+Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path, TrajectoryFormat* format_read = nullptr);
 // The same from text, `name` standing for the path in messages.
 Result<RecordedTrajectory, IoFailure> parse_trajectory(const std::string& text, TrajectoryFormat format,
                                                        const std::string& name = "<text>");

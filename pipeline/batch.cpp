@@ -78,7 +78,10 @@ std::string fingerprint(const Robot& r, const BatchProblem& p, const BatchOption
   return hex(fnv1a(s.str()));
 }
 
+// Regular files only: a run record or a row linked to /dev/zero would be read for ever.
 bool read_file(const fs::path& p, std::string& text) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return false;
   std::ifstream in(p, std::ios::binary);
   if (!in) return false;
   std::ostringstream ss;
@@ -418,6 +421,8 @@ void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out
         throw MergeError(e.path().string() + ": a shard of " + std::to_string(m) + ", but other shards are of " +
                                  std::to_string(count));
       count = m;
+      if (std::error_code fec; !fs::is_regular_file(e.path(), fec))
+        throw MergeError(e.path().string() + ": not a regular file (a shard summary is one)");
       Shard sh{e.path(), fs::path(d), "", 0};
       std::string text;
       if (!read_file(fs::path(d) / kRowDir / (name + ".run"), text))

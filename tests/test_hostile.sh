@@ -74,6 +74,7 @@ mkdir -p shards && "$plan" --batch probs.yaml --out-dir shards --shard 1/2 -q; "
 # Damaged shards for --merge: a status no batch writes, an id twice (shards of different runs).
 cp -r shards bad_status && sed -i 's/^p0,ok,/p0,weird,/' bad_status/summary-1-of-2.csv
 cp -r shards bad_dup && sed -i 's/^p1,/P0,/' bad_dup/summary-2-of-2.csv
+cp -r shards bad_dev && rm bad_dev/summary-2-of-2.csv && ln -s /dev/zero bad_dev/summary-2-of-2.csv
 
 base=$(snapshot)
 cases=0
@@ -263,6 +264,7 @@ hostile 2 "--seed: seeds the sampled plants" "$plan" --batch probs.yaml --out-di
 hostile 2 "the merged summary is CSV" "$plan" --merge shards -o merged.yaml
 hostile 2 "summary-1-of-2.csv:2: status 'weird' is not one a batch writes" "$plan" --merge bad_status -o merged.csv
 hostile 2 "summary-2-of-2.csv:2: id 'P0' also at" "$plan" --merge bad_dup -o merged.csv
+hostile 2 "summary-2-of-2.csv: not a regular file" "$plan" --merge bad_dev -o merged.csv
 hostile 2 "--merge" "$plan" --merge emptydir -o merged.csv
 hostile 2 "does not apply to --merge" "$plan" --merge shards --robot robot.yaml
 hostile 2 "does not apply to --generate" "$plan" --generate 3 --t-cross 0.4 -o keep.yaml

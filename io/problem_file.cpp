@@ -2,9 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include <fivebar/io/path.hpp>
 #include <fivebar/io/yaml_out.hpp>
@@ -182,10 +186,15 @@ std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& pa
   };
   std::vector<std::string> names;
   std::vector<ProblemRecord> out;
-  std::map<std::string, int> seen;
+  out.reserve(static_cast<size_t>(std::count(all.begin(), all.end(), '\n')));
+  std::unordered_map<std::string, int> seen;
+  seen.reserve(out.capacity());
   int line = 0;
   const char* required[] = {"id", "start_x", "start_y", "singular_x", "singular_y", "end_x", "end_y"};
   std::map<std::string, size_t> col;
+  // Looked up once, after the header: the required columns in `required` order, then the options given.
+  size_t c_id = 0, c_sx = 0, c_sy = 0, c_gx = 0, c_gy = 0, c_ex = 0, c_ey = 0;
+  std::vector<std::pair<const char*, size_t>> option_cols;
   if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);  // a UTF-8 byte order mark
   for (size_t pos = 0; pos < all.size();) {
     size_t nl = all.find('\n', pos);
@@ -208,35 +217,37 @@ std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& pa
       }
       for (const char* r : required)
         if (!col.count(r)) fail(line, std::string("missing column '") + r + "'", IoFailure::syntax_error);
+      c_id = col["id"], c_sx = col["start_x"], c_sy = col["start_y"], c_gx = col["singular_x"];
+      c_gy = col["singular_y"], c_ex = col["end_x"], c_ey = col["end_y"];
+      for (const char* o : kOptionKeys)
+        if (const auto it = col.find(o); it != col.end()) option_cols.emplace_back(o, it->second);
       continue;
     }
     if (f.size() != names.size())
       fail(line, "row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(names.size()));
     ProblemRecord p;
     p.line = line;
-    p.id = std::string(trim(f[col["id"]]));
+    p.id = std::string(trim(f[c_id]));
     const std::string pre = problem_name(p.id);
     if (!valid_id(p.id)) fail(line, pre + ": " + id_reason(p.id));
     if (auto [it, fresh] = seen.emplace(lower(p.id), line); !fresh)
       fail(line, pre + ": duplicate id, ignoring case (first defined on line " + std::to_string(it->second) + ")");
-    auto num = [&](const char* c) {
+    auto num = [&](const char* c, size_t index) {
       double x = 0;
-      const std::string_view v = trim(f[col[c]]);
+      const std::string_view v = trim(f[index]);
       const Parse parsed = parse_number(v, x);
       if (parsed == Parse::out_of_range) fail(line, pre + ": " + c + ": " + kOutOfRange + ", got " + show(v));
       if (parsed != Parse::ok || !std::isfinite(x))
         fail(line, pre + ": " + c + ": expected a finite number, got " + show(v));
       return x;
     };
-    p.start = Vec2(num("start_x"), num("start_y"));
-    p.end = Vec2(num("end_x"), num("end_y"));
-    if (trim(f[col["singular_x"]]) == "auto" && trim(f[col["singular_y"]]) == "auto") p.singular_auto = true;
-    else p.singular = Vec2(num("singular_x"), num("singular_y"));
+    p.start = Vec2(num("start_x", c_sx), num("start_y", c_sy));
+    p.end = Vec2(num("end_x", c_ex), num("end_y", c_ey));
+    if (trim(f[c_gx]) == "auto" && trim(f[c_gy]) == "auto") p.singular_auto = true;
+    else p.singular = Vec2(num("singular_x", c_gx), num("singular_y", c_gy));
     std::map<std::string, ProblemValue> own;
-    for (const char* o : kOptionKeys) {
-      const auto it = col.find(o);
-      if (it == col.end()) continue;
-      const std::string v(trim(f[it->second]));
+    for (const auto& [o, index] : option_cols) {
+      const std::string v(trim(f[index]));
       if (v.empty()) continue;  // file default
       ProblemValue pv;
       pv.line = line;

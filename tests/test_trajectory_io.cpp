@@ -472,7 +472,21 @@ TEST_F(TrajectoryIo, UnknownExtensionIsReported) {
   const std::string e = read_error_of("traj.txt", csv_text());
   EXPECT_TRUE(Contains(e, "traj.txt: unknown extension '.txt'"));
   EXPECT_TRUE(Contains(e, ".csv, .yaml or .yml"));
-  EXPECT_TRUE(Contains(read_error_of("noext", csv_text()), "noext: unknown extension (none)"));
+}
+
+// A name without an extension (a pipe) is read by content: CSV when the first line starts "t,".
+TEST_F(TrajectoryIo, NoExtensionIsReadByContent) {
+  write_text(path("csv_noext"), csv_text());
+  write_text(path("yaml_noext"), small_yaml());
+  fivebar::io::TrajectoryFormat f = fivebar::io::TrajectoryFormat::yaml;
+  const auto c = fivebar::io::read_trajectory(path("csv_noext"), &f);
+  ASSERT_TRUE(c.ok()) << c.error.message;
+  EXPECT_EQ(f, fivebar::io::TrajectoryFormat::csv);
+  const auto y = fivebar::io::read_trajectory(path("yaml_noext"), &f);
+  ASSERT_TRUE(y.ok()) << y.error.message;
+  EXPECT_EQ(f, fivebar::io::TrajectoryFormat::yaml);
+  write_text(path("same.csv"), csv_text());
+  EXPECT_EQ(c.value.samples.size(), read_ok(path("same.csv")).samples.size());
 }
 
 TEST_F(TrajectoryIo, EmptyCsvIsReported) {

@@ -25,6 +25,10 @@ namespace {
 std::atomic<bool> g_stop{false};
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int s) {
+  if (g_signal != 0) {  // a second signal: stop now (a problem may be blocked); the next run cleans up
+    io::remove_temporaries_now();
+    _exit(128 + s);
+  }
   g_signal = s;
   g_stop.store(true);
 }
@@ -174,9 +178,17 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   const fs::path dir(o.out_dir);
   refuse_output_over_inputs("--out-dir", (dir / pipeline::summary_name(o.shard, o.shards, o.sharded)).string(),
                             {{"--batch", a.batch}, {"--robot", robot_path}});
-  for (const pipeline::BatchProblem& p : problems.value)
-    refuse_output_over_inputs("--out-dir", (dir / (p.id + (o.format == "yaml" ? ".yaml" : ".csv"))).string(),
-                              {{"--batch", a.batch}, {"--robot", robot_path}});
+  for (const pipeline::BatchProblem& p : problems.value) {
+    const fs::path target = dir / (p.id + (o.format == "yaml" ? ".yaml" : ".csv"));
+    refuse_output_over_inputs("--out-dir", target.string(), {{"--batch", a.batch}, {"--robot", robot_path}});
+    // Before any problem runs: a directory or a FIFO where a trajectory goes would stop (or block)
+    // the batch half-way, after other problems were written.
+    std::error_code ec;
+    if (const fs::file_status st = fs::status(target, ec); fs::exists(st) && !fs::is_regular_file(st))
+      throw BadInput{"--out-dir", target.string() + ": " +
+                                      (fs::is_directory(st) ? "is a directory" : "is not a regular file") +
+                                      " where problem '" + p.id.substr(0, 40) + "' writes its trajectory"};
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   Progress show;
@@ -186,8 +198,8 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   if (run.error.kind == pipeline::Failure::internal_error) throw std::runtime_error(run.error.message);  // exit 4
   if (!run.ok()) throw BadInput{"--out-dir", run.error.message};
   const pipeline::BatchResult& r = run.value;
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGINT, remove_temporaries_and_die);
+  std::signal(SIGTERM, remove_temporaries_and_die);
   if (r.interrupted) {
     std::fprintf(stderr, "fivebar-plan: interrupted: %ld of %ld problems done, no summary written; run again with --resume to finish\n",
                  r.ok + r.failed, r.total);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include <thread>
 #include <utility>
 
+#include <fivebar/io/atomic_file.hpp>
 #include <fivebar/io/numbers.hpp>
 #include <fivebar/io/path.hpp>
 #include <fivebar/io/robot_file.hpp>
@@ -155,6 +157,12 @@ inline std::string one_line(const std::string& m) {
   return out;
 }
 
+inline void remove_temporaries_and_die(int s) {
+  io::remove_temporaries_now();
+  std::signal(s, SIG_DFL);
+  std::raise(s);
+}
+
 // Parses the command line: 0 to go on, else the exit code (0 after --help or --version; 2 after a
 // parse error, printed as "<tool>: error: ..." like every other error).
 inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* tool, bool& done) {
@@ -259,6 +267,12 @@ inline Robot load_robot_for(std::string& path, const std::string& mode) {
 // exit 2; anything else is internal).
 template <class Run>
 int guarded_main(const char* tool, Run run) {
+  // A closed pipe is a write error (exit 2 with the reason), not a silent death by SIGPIPE; an
+  // interrupted run removes its temporaries, then dies of its signal (exit 130/143). The batch
+  // installs its own handlers (it finishes the problems in flight).
+  std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGINT, remove_temporaries_and_die);
+  std::signal(SIGTERM, remove_temporaries_and_die);
   try {
     return run();
   } catch (const BadInput& e) {

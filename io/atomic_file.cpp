@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -49,19 +50,54 @@ Result<void, WriteFailure> write_stream(std::ostream& os, const std::function<vo
   return R::success();
 }
 
+namespace {
+// The temporaries in flight, for remove_temporaries_now(): a slot is claimed (0 -> 1), filled,
+// published (1 -> 2) and freed (-> 0) with lock-free atomics, so a signal handler may read it.
+struct TemporarySlot {
+  std::atomic<int> state{0};
+  char path[4096];
+};
+TemporarySlot g_temporaries[64];
+static_assert(std::atomic<int>::is_always_lock_free);
+
+int claim_slot(const std::string& tmp) {
+  if (tmp.size() >= sizeof g_temporaries[0].path) return -1;
+  for (int i = 0; i < 64; ++i) {
+    int free = 0;
+    if (g_temporaries[i].state.compare_exchange_strong(free, 1)) {
+      std::memcpy(g_temporaries[i].path, tmp.c_str(), tmp.size() + 1);
+      g_temporaries[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;
+}
+}  // namespace
+
+void remove_temporaries_now() noexcept {
+  for (TemporarySlot& t : g_temporaries)
+    if (t.state.load() == 2) ::unlink(t.path);
+}
+
 StagedFile::StagedFile(StagedFile&& o) noexcept { *this = std::move(o); }
 StagedFile& StagedFile::operator=(StagedFile&& o) noexcept {
   if (this != &o) {
     discard();
-    path_ = std::move(o.path_), tmp_ = std::move(o.tmp_), durable_ = o.durable_;
+    path_ = std::move(o.path_), tmp_ = std::move(o.tmp_), durable_ = o.durable_, slot_ = o.slot_;
     o.tmp_.clear();
+    o.slot_ = -1;
   }
   return *this;
 }
 StagedFile::~StagedFile() { discard(); }
+void StagedFile::release() {
+  if (slot_ >= 0) g_temporaries[slot_].state.store(0);
+  slot_ = -1;
+}
 void StagedFile::discard() {
   if (!tmp_.empty()) std::remove(tmp_.c_str());
   tmp_.clear();
+  release();
 }
 
 Result<void, WriteFailure> StagedFile::commit() {
@@ -75,6 +111,7 @@ Result<void, WriteFailure> StagedFile::commit() {
                       path_ + ": cannot replace with temporary file '" + tmp + "': " + std::strerror(err));
   }
   tmp_.clear();
+  release();
   // Make the rename itself durable; failing here leaves a complete file, so it is not an error.
   if (durable_) {
     const std::string dir = std::filesystem::path(path_).parent_path().string();
@@ -132,6 +169,7 @@ Result<StagedFile, WriteFailure> stage_file(const std::string& given, const std:
                           " (is the directory there and writable?)");
   }
   f.tmp_ = tmp;  // from here on, `f` removes the temporary unless committed
+  f.slot_ = claim_slot(tmp);
   writer(os);    // an exception leaves through f's destructor
   errno = 0;
   os.flush();

@@ -204,6 +204,11 @@ std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& pa
     ++line;
     if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
     if (blank(text)) continue;
+    const size_t nf = field_count(text);  // before splitting: a line of 10^8 commas is not split
+    if (names.empty() && nf > kMaxCsvFields)
+      fail(line, "header has " + std::to_string(nf) + " fields, more than " + std::to_string(kMaxCsvFields), IoFailure::syntax_error);
+    if (!names.empty() && nf != names.size())
+      fail(line, "row has " + std::to_string(nf) + " fields, expected " + std::to_string(names.size()));
     const std::vector<std::string_view> f = split(text);
     if (names.empty()) {
       for (size_t i = 0; i < f.size(); ++i) {
@@ -223,8 +228,6 @@ std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& pa
         if (const auto it = col.find(o); it != col.end()) option_cols.emplace_back(o, it->second);
       continue;
     }
-    if (f.size() != names.size())
-      fail(line, "row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(names.size()));
     ProblemRecord p;
     p.line = line;
     p.id = std::string(trim(f[c_id]));

@@ -25,6 +25,15 @@ inline constexpr const char* kOutOfRange = "out of range for a double (magnitude
 
 // Fields of a CSV line split at every comma (no quoting).
 std::vector<std::string_view> split(std::string_view line);
+// How many fields split() would make, without making them: readers check a row's width first, so
+// a line of 10^8 commas is refused, not split into 10^8 views.
+inline size_t field_count(std::string_view line) {
+  size_t n = 1;
+  for (const char c : line) n += c == ',';
+  return n;
+}
+// More fields than any header of ours may have (trajectory: 17, problem file: 7 + its options).
+inline constexpr size_t kMaxCsvFields = 64;
 
 // Where `s` first holds a byte no text file has (NUL, or a control character other than tab, CR and
 // LF; YAML's printable set), or npos.

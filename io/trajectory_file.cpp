@@ -240,6 +240,10 @@ RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
   if (blank(lines[0]))
     r.fail(1, std::string("missing header: the first line is empty, expected column names (") + kCsvColumns + ")",
            IoFailure::syntax_error);
+  if (const size_t n = field_count(lines[0]); n > kMaxCsvFields)
+    r.fail(1, "header has " + std::to_string(n) + " fields, more than " + std::to_string(kMaxCsvFields) +
+                  " (the columns are " + kCsvColumns + ")",
+           IoFailure::syntax_error);
   const std::vector<std::string_view> head = split(lines[0]);
   double probe = 0.0;
   if (parse_number(head[0], probe) == Parse::ok)
@@ -256,10 +260,10 @@ RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
   for (size_t i = 1; i < lines.size(); ++i) {
     const int line = static_cast<int>(i) + 1;
     if (blank(lines[i])) r.fail(line, "empty line among the samples (expected " + std::to_string(l.count) + " fields)");
-    const std::vector<std::string_view> f = split(lines[i]);
-    if (static_cast<int>(f.size()) != l.count)
-      r.fail(line, "row has " + std::to_string(f.size()) + " field" + (f.size() == 1 ? "" : "s") + ", expected " +
+    if (const size_t n = field_count(lines[i]); static_cast<int>(n) != l.count)
+      r.fail(line, "row has " + std::to_string(n) + " field" + (n == 1 ? "" : "s") + ", expected " +
                        std::to_string(l.count) + " (truncated or malformed line)");
+    const std::vector<std::string_view> f = split(lines[i]);
     Sample s;
     fill_row(l, f, r, line, "", s);
     check_time(out.samples, s, r, line, "");
@@ -326,6 +330,7 @@ SampleBlock find_sample_block(const std::string& text) {
     std::string_view seq = trim(t.substr(1));
     if (seq.size() < 2 || seq.front() != '[' || seq.back() != ']') return b;
     seq = seq.substr(1, seq.size() - 2);
+    if (field_count(seq) > kMaxCsvFields) return b;  // not a row of ours: yaml-cpp's, under its cap
     SampleBlock::Row row{lineno, split(seq)};
     for (std::string_view& f : row.fields) {
       f = trim(f);

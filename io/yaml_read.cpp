@@ -1,5 +1,6 @@
 #include "io/yaml_read.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -63,15 +64,21 @@ void YamlReader::map_keys(const YAML::Node& n, const std::string& key) const {
 }
 
 void YamlReader::unique_keys(const YAML::Node& n, const std::string& key) const {
+  std::unordered_set<size_t> walked;
+  unique_keys(n, key, walked);
+}
+
+// Each collection once, known by where it starts: an alias is its anchor's node, so nested aliases
+// ("billion laughs": 9 levels of 10 took 31 s) are walked in linear time.
+void YamlReader::unique_keys(const YAML::Node& n, const std::string& key, std::unordered_set<size_t>& walked) const {
+  if (!n.IsMap() && !n.IsSequence()) return;
+  if (!walked.insert(static_cast<size_t>(n.Mark().pos)).second) return;
   if (n.IsMap()) {
     map_keys(n, key);
-    for (const auto& kv : n) unique_keys(kv.second, dotted(key, kv.first.Scalar()));
-  } else if (n.IsSequence()) {
+    for (const auto& kv : n) unique_keys(kv.second, dotted(key, kv.first.Scalar()), walked);
+  } else {
     size_t i = 0;
-    for (const YAML::Node& v : n) {
-      if (v.IsMap() || v.IsSequence()) unique_keys(v, key + "[" + std::to_string(i) + "]");
-      ++i;
-    }
+    for (const YAML::Node& v : n) unique_keys(v, key + "[" + std::to_string(i++) + "]", walked);
   }
 }
 
@@ -156,6 +163,15 @@ YAML::Node load_one_document(const std::string& path, const std::string& text) {
     }
   }
   if (documents > 1) fail(second_line, "expected one YAML document, found " + std::to_string(documents));
+  // yaml-cpp keeps some 0.5 kB per node: bound the nodes before it sees them, counting what each
+  // costs (a comma, a colon, a bracket or a line). A 16 MiB flow sequence of 8.3 million zeros took
+  // 23 s and 3.9 GB; at most 4.2 million entries (290,000 one-line problems have 4.1 million) is
+  // about 2 GB.
+  size_t entries = static_cast<size_t>(lineno);
+  for (const char c : text) entries += c == ',' || c == ':' || c == '[' || c == '{';
+  if (entries > kMaxYamlEntries)
+    fail(0, "holds " + std::to_string(entries) + " YAML entries (commas, colons, brackets and lines), more than the " +
+                std::to_string(kMaxYamlEntries) + " yaml-cpp is given (it keeps ~0.5 kB each): use CSV for large sets");
   YAML::Node root;
   try {
     root = YAML::Load(text);

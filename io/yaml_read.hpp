@@ -6,6 +6,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "io/file_error.hpp"
@@ -19,6 +20,8 @@ namespace fivebar::io {
 // loop; content that yaml-cpp reads as nothing is a syntax error, not an empty file. Throws
 // FileError (syntax_error) naming the path and the line.
 YAML::Node load_one_document(const std::string& path, const std::string& text);
+// The most entries (commas, colons, brackets and lines) of a text given to yaml-cpp (README "Bad input").
+inline constexpr size_t kMaxYamlEntries = 4'200'000;
 
 // How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
 std::string describe(const YAML::Node& n);
@@ -55,6 +58,7 @@ class YamlReader {
 
  private:
   void map_keys(const YAML::Node& n, const std::string& key) const;
+  void unique_keys(const YAML::Node& n, const std::string& key, std::unordered_set<size_t>& walked) const;
   std::string path_;
 };
 

@@ -52,4 +52,13 @@ check "help example" 0 "crossing planned" "$bin" $example
 check "version" 0 "" "$bin" --version
 grep -q "fivebar-plan 0" out.txt && pass=$((pass+1)) || { echo "FAIL version text"; fail=$((fail+1)); }
 
+# A closed pipe is a write error (exit 2 with the reason), not a death by SIGPIPE (exit 141).
+"$bin" "${ex[@]}" -o - 2>pipe_err.txt | head -c 10 >/dev/null; code=${PIPESTATUS[0]}
+ok "closed pipe: exit 2" '[ "$code" = 2 ] && grep -q "^fivebar-plan: error: -o: standard output: writing failed: Broken pipe" pipe_err.txt'
+# SIGINT while a long trajectory is written: exit 130 and no temporary left behind.
+"$bin" "${ex[@]}" --rate 1e6 -o interrupted.csv -q & pid=$!  # 10^6 samples: the temporary lives ~1 s
+for _ in $(seq 1000); do ls interrupted.csv.tmp.* >/dev/null 2>&1 && break; sleep 0.02; done
+kill -INT $pid; wait $pid; code=$?
+ok "SIGINT: exit 130" '[ "$code" = 130 ]'
+no_file "SIGINT" interrupted.csv
 finish

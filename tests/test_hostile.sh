@@ -316,6 +316,30 @@ hostile 2 "p_whole.csv:2: problem 'a': vanish: expected a whole number, got '2e0
 hostile 2 "under.csv:3: column 'xd': out of range for a double" "$sim" under.csv --report keep.rep
 hostile 2 "dynamics.m3.value: out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e400'" "${P[@]}" --robot overrobot.yaml
 ok "a trajectory through a FIFO" '{ cat good.csv > traj_fifo.csv & } && "$sim" traj_fifo.csv --report /dev/null -q 2>err.txt'
+# --- readers: aliases, wide rows, node counts ---
+# Nested aliases ("billion laughs", 11 levels of 10): the readers walk each node once.
+python3 -c "
+L=['a0: &a0 [x,x,x,x,x,x,x,x,x,x]']
+for i in range(1,12): L.append(f'a{i}: &a{i} ['+','.join([f'*a{i-1}']*10)+']')
+open('laughs.txt','w').write('\\n'.join(L)+'\\n')"
+cp laughs.txt laughs_robot.yaml; cat laughs.txt good.yaml > laughs_traj.yaml
+{ echo 'format: fivebar-problems'; sed 's/^/x/' laughs.txt; echo 'problems: []'; } > laughs_probs.yaml
+python3 -c "open('wide_row.csv','w').write(open('good.csv').readline() + '0' + ',' * 1000000 + '\\n')"
+python3 -c "open('wide_head.csv','w').write('t,x,y' + ',a' * 1000000 + '\\n')"
+python3 -c "open('wide_probs.csv','w').write('id,start_x,start_y,singular_x,singular_y,end_x,end_y\\na' + ',0' * 1000000 + '\\n')"
+python3 -c "open('entries.yaml','w').write('format: fivebar-problems\\nxx: [' + '0,' * 4300000 + '0]\\n')"
+mkdir -p out_fifo out_dir/p1.csv && mkfifo out_fifo/p2.csv 2>/dev/null
+base=$(snapshot)
+hostile 2 "laughs_robot.yaml:1: a0: unknown key 'a0'" "${P[@]}" --robot laughs_robot.yaml
+hostile 2 "laughs_traj.yaml:1: a0: unknown key 'a0'" "$sim" laughs_traj.yaml --report keep.rep
+hostile 2 "laughs_probs.yaml:2: xa0: unknown key 'xa0'" "$plan" --batch laughs_probs.yaml --out-dir out_batch
+hostile 2 "wide_row.csv:2: row has 1000001 fields, expected 17" "$sim" wide_row.csv --report keep.rep
+hostile 2 "wide_head.csv:1: header has 1000003 fields, more than 64" "$sim" wide_head.csv --report keep.rep
+hostile 2 "wide_probs.csv:2: row has 1000001 fields, expected 7" "$plan" --batch wide_probs.csv --out-dir out_batch
+hostile 2 "entries.yaml: holds 4300005 YAML entries" "$plan" --batch entries.yaml --out-dir out_batch
+# A directory or a FIFO where a problem's trajectory goes: refused before any problem runs.
+hostile 2 "out_dir/p1.csv: is a directory where problem 'p1' writes its trajectory" "$plan" --batch probs.yaml --out-dir out_dir
+hostile 2 "out_fifo/p2.csv: is not a regular file where problem 'p2' writes its trajectory" "$plan" --batch probs.yaml --out-dir out_fifo
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done
 for v in 0 -1 65 abc; do hostile 2 "--refine" "$plan" --workspace --refine "$v" -o keep.yaml; done

@@ -55,9 +55,17 @@ class StagedFile {
  private:
   friend Result<StagedFile, WriteFailure> stage_file(const std::string&, const std::function<void(std::ostream&)>&, bool);
   void discard();
+  void release();
   std::string path_, tmp_;
   bool durable_ = true;
+  int slot_ = -1;  // its entry in the table remove_temporaries_now() reads
 };
+
+// Removes every temporary that is being written or staged and not yet committed or discarded.
+// Async-signal-safe (unlink(2) over a fixed table): for a SIGINT/SIGTERM handler, so that an
+// interrupted run leaves no *.tmp.<pid> behind (README "Bad input"). The table holds 64
+// temporaries at once; a batch with more in flight cleans the rest up when it next starts.
+void remove_temporaries_now() noexcept;
 
 // Whether `path` may be written: empty, a directory, a socket, a block device or a dangling link is
 // not_a_file (or cannot_create); checks nothing is writable (writing tells). For checking every

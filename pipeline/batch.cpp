@@ -187,9 +187,9 @@ Row solve(const Robot& robot, const std::string& robot_file, const BatchProblem&
 
 
 // The saved row of a problem: its fingerprint, the content id of its trajectory file ("-" if it
-// has none), the summary row.
+// has none), the content id of the row (an edited row is not reused), the summary row.
 std::string row_record(const std::string& fp, const std::string& content, const std::string& row) {
-  return fp + '\n' + content + '\n' + row + '\n';
+  return fp + '\n' + content + '\n' + content_id_of(row) + '\n' + row + '\n';
 }
 
 // A row saved by an earlier run, if it matches `fp` and its trajectory file is byte for byte the
@@ -198,9 +198,13 @@ bool reusable(const fs::path& dir, const BatchProblem& p, const std::string& fp,
   std::string text;
   if (!read_file(dir / kRowDir / (p.id + ".row"), text) || text.empty() || text.back() != '\n') return false;
   const size_t nl1 = text.find('\n'), nl2 = nl1 == std::string::npos ? nl1 : text.find('\n', nl1 + 1);
-  if (nl2 == std::string::npos || text.substr(0, nl1) != fp) return false;
+  const size_t nl3 = nl2 == std::string::npos ? nl2 : text.find('\n', nl2 + 1);
+  if (nl3 == std::string::npos || text.substr(0, nl1) != fp) return false;
   const std::string content = text.substr(nl1 + 1, nl2 - nl1 - 1);
-  out.row = text.substr(nl2 + 1, text.size() - nl2 - 2);
+  out.row = text.substr(nl3 + 1, text.size() - nl3 - 2);
+  // The row as written, for this problem (an edited or swapped .row file is redone, not trusted).
+  if (text.substr(nl2 + 1, nl3 - nl2 - 1) != content_id_of(out.row) || out.row.compare(0, p.id.size() + 1, p.id + ",") != 0)
+    return false;
   // Column 2 is the status; a planned problem names its file in the last column.
   const size_t c1 = out.row.find(',');
   const std::string status = out.row.substr(c1 + 1, out.row.find(',', c1 + 1) - c1 - 1);

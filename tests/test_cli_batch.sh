@@ -111,6 +111,11 @@ ok "resume reused something" 'grep "problems (shard" err.txt | grep -vq " 0 reus
 echo garbage > cut/p05.csv
 check "resume redoes a damaged output" "$ref_code" "" "$plan" --batch slow.yaml --out-dir cut --simulate --trials 40 --resume -q
 ok "damaged output rebuilt" 'diff -r ref cut >/dev/null'
+# A saved row edited (a forged peak) or swapped to another problem's id is redone, not trusted.
+sed -i '4s/^p03,\([a-z_]*\),,/p02,\1,,/' cut/.fivebar-batch/p03.row
+sed -i '4s/,[0-9.]*,\([0-9.]*\),,,/,0.0000001,\1,,,/' cut/.fivebar-batch/p04.row
+check "resume redoes edited rows" "$ref_code" "" "$plan" --batch slow.yaml --out-dir cut --simulate --trials 40 --resume
+ok "edited rows redone" 'grep "problems (shard" err.txt | grep -q " 38 reused," && diff -r ref cut >/dev/null'
 # SIGKILL leaves temporaries (a killed run cleans nothing up); the resumed run removes them.
 "$plan" --batch slow.yaml --out-dir killed --simulate --trials 40 --jobs 1 -q 2>/dev/null &
 pid=$!

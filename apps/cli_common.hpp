@@ -140,22 +140,7 @@ inline void read_numbers_strictly(CLI::App& app) {
 
 // A message as one printable line: control characters (a newline or NUL from a file or an
 // argument, an escape sequence) are shown escaped, \n, \x1b.
-inline std::string one_line(const std::string& m) {
-  std::string out;
-  out.reserve(m.size());
-  for (const char c : m) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      out += buf;
-    } else out += c;
-  }
-  return out;
-}
+inline std::string one_line(const std::string& m) { return io::printable(m); }
 
 inline void remove_temporaries_and_die(int s) {
   io::remove_temporaries_now();

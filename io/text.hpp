@@ -13,9 +13,6 @@ namespace fivebar::io {
 // Without leading and trailing spaces and tabs.
 std::string_view trim(std::string_view s);
 bool blank(std::string_view s);
-// `s` with control characters escaped (\n, \r, \t, \x1b; a YAML "\x1b" or a CLI argument can
-// hold them), so that a message stays one printable line (README "Bad input").
-std::string printable(std::string_view s);
 // The text as written, shortened to 40 bytes, printable and quoted, for messages.
 std::string show(std::string_view s);
 

@@ -19,5 +19,8 @@ std::string g17(double x);
 std::string yaml_number(double x);
 // A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
 std::string csv_field(std::string_view s);
+// `s` with control characters escaped (\n, \r, \t, \x1b): a message stays one printable line
+// (README "Bad input").
+std::string printable(std::string_view s);
 
 }  // namespace fivebar::io

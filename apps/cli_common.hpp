@@ -100,8 +100,8 @@ BadInput bad_input(const Error<Kind>& e, const std::string& input = "") {
   return BadInput{input.empty() ? flag_of(e.field) : input, with_flags(e.message)};
 }
 
-// A number as messages print it: %g ("1", "0.5", "1e+09").
-inline std::string number(double x) { return shortest(x); }  // 3600.0001 is not shown as 3600
+// A number as messages print it, in its shortest exact form ("1", "0.5", "1e+09", "3600.0001").
+inline std::string number(double x) { return shortest(x); }
 
 // Every numeric option reads its value as the files do (io::parse_number, README "Bad input"):
 // decimal only (CLI11 alone takes '' as 0 and "0x10" as 16), whole numbers for integer options.
@@ -138,10 +138,6 @@ inline void read_numbers_strictly(CLI::App& app) {
   }
 }
 
-// A message as one printable line: control characters (a newline or NUL from a file or an
-// argument, an escape sequence) are shown escaped, \n, \x1b.
-inline std::string one_line(const std::string& m) { return io::printable(m); }
-
 inline void remove_temporaries_and_die(int s) {
   io::remove_temporaries_now();
   std::signal(s, SIG_DFL);
@@ -159,7 +155,7 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* 
   } catch (const CLI::ParseError& e) {
     done = true;
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << tool << ": error: " << one_line(e.what()) << " (see --help)\n";
+    std::cerr << tool << ": error: " << io::printable(e.what()) << " (see --help)\n";
     return kBadInput;
   }
 }
@@ -212,7 +208,8 @@ inline void refuse_options_except(const CLI::App& app, std::initializer_list<con
 }
 
 inline int report(const std::string& tool, const std::string& input, const std::string& message, int code) {
-  std::cerr << tool << ": error: " << one_line((input.empty() ? "" : input + ": ") + message) << "\n";
+  // One printable line: control characters from a file or an argument are shown escaped (\n, \x1b).
+  std::cerr << tool << ": error: " << io::printable((input.empty() ? "" : input + ": ") + message) << "\n";
   return code;
 }
 

@@ -57,12 +57,13 @@ struct TemporarySlot {
   std::atomic<int> state{0};
   char path[4096];
 };
-TemporarySlot g_temporaries[64];
+constexpr int kTemporarySlots = 64;
+TemporarySlot g_temporaries[kTemporarySlots];
 static_assert(std::atomic<int>::is_always_lock_free);
 
 int claim_slot(const std::string& tmp) {
   if (tmp.size() >= sizeof g_temporaries[0].path) return -1;
-  for (int i = 0; i < 64; ++i) {
+  for (int i = 0; i < kTemporarySlots; ++i) {
     int free = 0;
     if (g_temporaries[i].state.compare_exchange_strong(free, 1)) {
       std::memcpy(g_temporaries[i].path, tmp.c_str(), tmp.size() + 1);

@@ -807,6 +807,33 @@ TEST_F(TrajectoryIo, AtomicWriteKeepsTheOldFileWhenTheWriterThrows) {
   EXPECT_FALSE(fs::exists(path("new.csv") + ".tmp." + std::to_string(::getpid())));
 }
 
+// What a SIGINT handler calls: the temporaries of staged and half-written files go, committed
+// files stay; a staged file whose temporary was removed cannot be committed.
+TEST_F(TrajectoryIo, RemoveTemporariesNowRemovesOnlyWhatIsInFlight) {
+  const std::string tmp_suffix = ".tmp." + std::to_string(::getpid());
+  write_ok(path("done.csv"), [](std::ostream& os) { os << "done\n"; });
+  auto a = fivebar::io::stage_file(path("a.csv"), [](std::ostream& os) { os << "a\n"; });
+  auto b = fivebar::io::stage_file(path("b.csv"), [](std::ostream& os) { os << "b\n"; });
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_TRUE(b.value.commit().ok());
+  EXPECT_TRUE(fs::exists(path("a.csv") + tmp_suffix));
+  // Half-written: the writer itself triggers the removal, as a signal during writing would.
+  std::string seen;
+  const auto c = fivebar::io::write_file_atomic(path("c.csv"), [&](std::ostream& os) {
+    os << "c\n";
+    seen = fs::exists(path("c.csv") + tmp_suffix) ? "there" : "missing";
+    fivebar::io::remove_temporaries_now();
+  });
+  EXPECT_EQ(seen, "there");
+  EXPECT_FALSE(c.ok());  // its temporary was removed under it
+  EXPECT_FALSE(fs::exists(path("a.csv") + tmp_suffix));
+  EXPECT_EQ(a.value.commit().error.kind, fivebar::io::WriteFailure::rename_failed);
+  EXPECT_EQ(read_text(path("done.csv")), "done\n");
+  EXPECT_EQ(read_text(path("b.csv")), "b\n");
+  EXPECT_FALSE(fs::exists(path("a.csv")));
+  EXPECT_FALSE(fs::exists(path("c.csv")));
+}
+
 TEST_F(TrajectoryIo, AtomicWriteToAMissingDirectoryThrows) {
   const std::string p = path("no/such/dir/out.csv");
   const fivebar::Result<void, WriteFailure> w = fivebar::io::write_file_atomic(p, [](std::ostream& os) { os << "x"; });

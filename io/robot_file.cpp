@@ -245,7 +245,9 @@ Result<std::string, IoFailure> find_data_file(const std::string& name) {
   std::string tried;
   for (const fs::path& d : dirs) {
     const fs::path p = (d / name).lexically_normal();
-    if (fs::is_regular_file(p, ec)) return R::success(p.string());
+    // The first that exists, even if it is not a regular file: its reader then says what is wrong
+    // (a directory or /dev/zero in FIVEBAR_DATA_DIR was skipped silently for the bundled robot).
+    if (fs::exists(p, ec)) return R::success(p.string());
     tried += (tried.empty() ? "" : ", ") + p.string();
   }
   return R::failure(IoFailure::cannot_open, "",

@@ -340,6 +340,9 @@ hostile 2 "entries.yaml: holds 4300005 YAML entries" "$plan" --batch entries.yam
 # A directory or a FIFO where a problem's trajectory goes: refused before any problem runs.
 hostile 2 "out_dir/p1.csv: is a directory where problem 'p1' writes its trajectory" "$plan" --batch probs.yaml --out-dir out_dir
 hostile 2 "out_fifo/p2.csv: is not a regular file where problem 'p2' writes its trajectory" "$plan" --batch probs.yaml --out-dir out_fifo
+# FIVEBAR_DATA_DIR holding a directory where the bundled robot file goes: said, not skipped.
+mkdir -p datadir/fivebar_ifma.yaml; base=$(snapshot)
+FIVEBAR_DATA_DIR="$PWD/datadir" hostile 2 "datadir/fivebar_ifma.yaml: is a directory, not a robot file" "${P[@]}"
 # --- workspace ---
 for v in nan inf -1 0 1 abc 1e-6; do hostile 2 "--resolution" "$plan" --workspace --resolution "$v" -o keep.yaml; done
 for v in 0 -1 65 abc; do hostile 2 "--refine" "$plan" --workspace --refine "$v" -o keep.yaml; done

@@ -161,7 +161,13 @@ Result<StagedFile, WriteFailure> stage_file(const std::string& given, const std:
   StagedFile f;
   f.path_ = path;
   f.durable_ = durable;
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  // A name near the file system's 255-byte limit has no room for the suffix: a shorter one, by hash.
+  if (const std::filesystem::path p(path); p.filename().string().size() + (tmp.size() - path.size()) > 255) {
+    char h[24];
+    std::snprintf(h, sizeof h, "%016zx", std::hash<std::string>{}(path));
+    tmp = (p.parent_path() / ("." + std::string(h) + ".tmp." + std::to_string(::getpid()))).string();
+  }
   std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
   if (!os) {
     const int err = errno;

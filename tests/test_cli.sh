@@ -52,6 +52,10 @@ check "help example" 0 "crossing planned" "$bin" $example
 check "version" 0 "" "$bin" --version
 grep -q "fivebar-plan 0" out.txt && pass=$((pass+1)) || { echo "FAIL version text"; fail=$((fail+1)); }
 
+# A 255-byte name (the file system's limit) has no room for ".tmp.<pid>": its temporary is named by hash.
+long_name=$(printf 'a%.0s' $(seq 251)).csv
+check "255-byte output name" 0 "" "$bin" "${ex[@]}" -o "$long_name" -q
+ok "255-byte name written, no temporary left" '[ -s "$long_name" ] && ! ls -a | grep -q "\.tmp\."'
 # A closed pipe is a write error (exit 2 with the reason), not a death by SIGPIPE (exit 141).
 "$bin" "${ex[@]}" -o - 2>pipe_err.txt | head -c 10 >/dev/null; code=${PIPESTATUS[0]}
 ok "closed pipe: exit 2" '[ "$code" = 2 ] && grep -q "^fivebar-plan: error: -o: standard output: writing failed: Broken pipe" pipe_err.txt'

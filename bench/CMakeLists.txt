@@ -1,4 +1,4 @@
-add_executable(bench_fivebar bench_model.cpp bench_sim.cpp bench_workspace.cpp)
+add_executable(bench_fivebar bench_model.cpp bench_readers.cpp bench_sim.cpp bench_workspace.cpp)
 target_link_libraries(bench_fivebar PRIVATE fivebar::planner fivebar::sim fivebar::io benchmark::benchmark)
 
 # The study behind the README's simulator table (not a benchmark; run by hand, ~1 min).

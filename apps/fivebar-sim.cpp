@@ -91,15 +91,13 @@ int run(int argc, char** argv) {
   cli::refuse_output_over_inputs("--report", report_path,
                                  {{"trajectory", traj_path}, {"--robot", robot_path}, {"--log", log_path}});
   // Outputs: files only (the verdict is the standard-error line), each the right format by name.
-  for (const auto& [option, path, format] : {std::tuple<const char*, const std::string&, const char*>{"--log", log_path, "csv"},
-                                             {"--report", report_path, "yaml"}}) {
+  for (const auto& [option, path, csv] : {std::tuple<const char*, const std::string&, bool>{"--log", log_path, true},
+                                          {"--report", report_path, false}}) {
     if (path.empty()) continue;
     if (path == "-") throw cli::BadInput{option, "'-': writes a file, not standard output; give a file name"};
     const std::string ext = io::extension_of(path);
-    const bool yaml_name = ext == ".yaml" || ext == ".yml";
-    if (std::string(format) == "csv" ? yaml_name : ext == ".csv")
-      throw cli::BadInput{option, "'" + path + "' names a " + ext + " file, but " + option + " writes " +
-                                      (std::string(format) == "csv" ? "CSV" : "YAML")};
+    if (csv ? (ext == ".yaml" || ext == ".yml") : ext == ".csv")
+      throw cli::BadInput{option, "'" + path + "' names a " + ext + " file, but " + option + " writes " + (csv ? "CSV" : "YAML")};
     if (const Result<void, io::WriteFailure> c = io::check_output(path); !c.ok()) throw cli::BadInput{option, c.error.message};
   }
   if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";

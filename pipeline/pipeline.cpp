@@ -100,7 +100,7 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
     out.plan = std::move(p.value);
   }
   // Sample.
-  out.rate = job.rate > 0 ? job.rate : robot.control.control_rate;  // the robot's rate, or a free t_s, may be many
+  out.rate = job.rate > 0 ? job.rate : robot.control.control_rate;  // the robot's rate, or the duration --optimize time chose, may give many
   if (Result<void, Failure> n = sample_count_fits(out.rate, out.plan.trajectory.duration(), job.rate == 0); !n.ok())
     return failed(std::move(out), std::move(n.error));
   if (!sample(robot, out.plan.trajectory, out.rate, out.samples))

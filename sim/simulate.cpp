@@ -106,6 +106,19 @@ inline double quantise(double q, double res) { return res > 0 ? res * std::round
 
 }  // namespace
 
+Result<void, SimError> validate_length(const ReferenceTrajectory& ref, const SimOptions& o, bool with_log) {
+  const double t0 = ref.t_begin(), periods = (ref.t_end() + o.hold - t0) * o.sensing_rate;
+  if (periods <= kMaxSimPeriods && (!with_log || periods + 1 <= kMaxLogRows)) return Result<void, SimError>::success();
+  char buf[240];
+  std::snprintf(buf, sizeof buf, "%g s (trajectory %g s + hold %g s) at sensing_rate %g Hz is %.3g sensing periods, more than %g%s",
+                ref.t_end() + o.hold - t0, ref.t_end() - t0, o.hold, o.sensing_rate, periods,
+                periods > kMaxSimPeriods ? kMaxSimPeriods : kMaxLogRows, periods > kMaxSimPeriods ? "" : " rows of log");
+  const bool hold = o.hold > ref.t_end() - t0;  // blame the larger part
+  return Result<void, SimError>::failure(
+      SimError::bad_option,
+      periods > kMaxSimPeriods ? (hold ? "SimOptions::hold" : "SimOptions::sensing_rate") : "SimOptions::log", buf);
+}
+
 Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
                                      const SimOptions& o, std::vector<SimLogRow>* log) {
   if (Result<void, SimError> v = validate(o); !v.ok()) return Result<SimReport, SimError>::failure(v.error);
@@ -119,19 +132,9 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, con
   const Plant plant(truth, o.plant_friction_smoothing);
 
   const double t0 = ref.t_begin();
+  if (Result<void, SimError> v = validate_length(ref, o, log != nullptr); !v.ok())
+    return Result<SimReport, SimError>::failure(v.error);
   const double periods = (ref.t_end() + o.hold - t0) * o.sensing_rate;
-  if (periods > kMaxSimPeriods || (log && periods + 1 > kMaxLogRows)) {
-    char buf[240];
-    std::snprintf(buf, sizeof buf, "%g s (trajectory %g s + hold %g s) at sensing_rate %g Hz is %.3g sensing periods, more than %g%s",
-                  ref.t_end() + o.hold - t0, ref.t_end() - t0, o.hold, o.sensing_rate, periods,
-                  periods > kMaxSimPeriods ? kMaxSimPeriods : kMaxLogRows,
-                  periods > kMaxSimPeriods ? "" : " rows of log");
-    const bool hold = o.hold > ref.t_end() - t0;  // blame the larger part
-    return Result<SimReport, SimError>::failure(SimError::bad_option,
-                                                periods > kMaxSimPeriods ? (hold ? "SimOptions::hold" : "SimOptions::sensing_rate")
-                                                                         : "SimOptions::log",
-                                                buf);
-  }
   const long n = std::lround(periods);
   PlantState s;
   {

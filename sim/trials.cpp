@@ -104,6 +104,7 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
   using R = Result<TrialsSummary, SimError>;
   if (Result<void, SimError> v = validate(options); !v.ok()) return R::failure(v.error);
   if (Result<void, SimError> v = validate_trials(trials, jobs); !v.ok()) return R::failure(v.error);
+  if (Result<void, SimError> v = validate_length(ref, options, false); !v.ok()) return R::failure(v.error);
   const auto start = std::chrono::steady_clock::now();
   TrialsSummary s;
   s.trials = trials;

@@ -224,6 +224,7 @@ hostile 2 "must be 0 (ideal) or in [1e-9, 0.1)" "${S[@]}" --encoder-resolution 1
 hostile 2 "factor '0x1p0' for m3" "${S[@]}" --plant scaled:m3=0x1p0
 # A replay is at most 1e8 sensing periods, a log at most 1e7 rows.
 hostile 2 "--hold: 201 s (trajectory 1 s + hold 200 s) at sensing_rate 1e+06 Hz is 2.01e+08 sensing periods" "$sim" mhz.csv --robot mhzrobot.yaml --hold 200
+hostile 2 "--hold: 201 s (trajectory 1 s + hold 200 s)" "$sim" mhz.csv --robot mhzrobot.yaml --hold 200 --trials 3 --report keep.rep
 hostile 2 "--log: 21 s (trajectory 1 s + hold 20 s) at sensing_rate 1e+06 Hz is 2.1e+07 sensing periods, more than 1e+07 rows of log" "$sim" mhz.csv --robot mhzrobot.yaml --hold 20 --log new.csv
 for f in comma.yaml comma2.yaml open.yaml twodoc.yaml brace.yaml deep.yaml empty.yaml trunc.csv empty.csv headonly.csv tiny.csv \
          nan.csv far.csv sametime.csv moving.csv long.csv badrow.yaml cut.yaml otherformat.yaml badmode.yaml badsign.yaml \

@@ -552,6 +552,8 @@ TEST(Simulate, ReplayLengthIsBounded) {
   Result<SimReport, SimError> s = simulate(r, r, ref, o);
   EXPECT_EQ(s.error.field, "SimOptions::hold");
   EXPECT_NE(s.error.message.find("more than 1e+08"), std::string::npos) << s.error.message;
+  // Monte Carlo alike (its trials were default reports, "0/N validated", before it checked).
+  EXPECT_EQ(run_trials(r, parse_plant_spec("sampled").value, ref, o, 3, 1, 1).error.field, "SimOptions::hold");
   o.hold = 10;  // 1.1e7 periods: a replay, but more log rows than kMaxLogRows
   EXPECT_EQ(simulate(r, r, ref, o, &log).error.field, "SimOptions::log");
   EXPECT_TRUE(log.empty());

@@ -101,6 +101,9 @@ struct SimLogRow {
 // 1e8 periods take about 80 s; a log row is some 140 B in memory and 370 B of CSV.
 inline constexpr double kMaxSimPeriods = 1e8;
 inline constexpr double kMaxLogRows = 1e7;
+// The bounds above for one replay of `ref` (with_log: also kMaxLogRows); simulate() and
+// run_trials() refuse before they start.
+Result<void, SimError> validate_length(const ReferenceTrajectory& ref, const SimOptions& options, bool with_log);
 Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
                                      const SimOptions& options, std::vector<SimLogRow>* log = nullptr);
 

@@ -2,6 +2,8 @@
 
 #include <fivebar/model/dynamics.hpp>
 
+#include <cmath>
+
 namespace fivebar {
 
 Plant::Plant(const Robot& truth, double friction_smoothing) : r_(truth), smoothing_(friction_smoothing) {}
@@ -42,6 +44,45 @@ bool Plant::step(PlantState& s, const Vec2& tau, double h, const Pose* pose) con
   s.x += h / 6.0 * (s.v + 2.0 * v2 + 2.0 * v3 + v4);
   s.v += h / 6.0 * (k1.acc + 2.0 * k2.acc + 2.0 * k3.acc + k4.acc);
   return true;
+}
+
+NativeEngine::NativeEngine(const Robot& truth, double friction_smoothing, int substeps)
+    : plant_(truth, friction_smoothing), substeps_(substeps < 1 ? 1 : substeps) {}
+
+bool NativeEngine::reset(const Vec2& x) {
+  const IkmResult ik = inverse_kinematics(plant_.robot().geometry, plant_.robot().working_mode, x);
+  if (!ik.ok()) return false;
+  s_ = PlantState{x, Vec2::Zero()};
+  pose_ = ik.pose;
+  sign_ = assembly_sign(pose_);
+  return true;
+}
+
+AdvanceResult NativeEngine::advance(const Vec2& tau, double dt) {
+  AdvanceResult r;
+  const Robot& t = plant_.robot();
+  const double h = dt / substeps_;
+  Pose elbows = pose_;
+  for (int j = 0; j < substeps_; ++j) {
+    if (j > 0) {
+      const IkmResult e = inverse_kinematics_elbows(t.geometry, t.working_mode, s_.x);
+      if (!e.ok()) return r.ok = false, r.why = "the end-effector left the workspace", r;
+      elbows = e.pose;
+      // The sign after the last substep is read by sample() at the next sensing instant.
+      const int s = assembly_sign(e.pose);
+      if (s != 0 && sign_ != 0 && s != sign_) ++r.sign_changes, r.last_change = j * h;
+      if (s != 0) sign_ = s;
+    }
+    if (!plant_.step(s_, tau, h, &elbows) || !std::isfinite(s_.x.x()) || !std::isfinite(s_.x.y()))
+      return r.ok = false, r.why = "the end-effector left the workspace", r;
+  }
+  const IkmResult ik = inverse_kinematics(t.geometry, t.working_mode, s_.x);
+  if (!ik.ok()) return r.ok = false, r.why = "the end-effector left the workspace", r;
+  pose_ = ik.pose;
+  const int s = assembly_sign(pose_);
+  if (s != 0 && sign_ != 0 && s != sign_) ++r.sign_changes, r.last_change = dt;
+  if (s != 0) sign_ = s;
+  return r;
 }
 
 }  // namespace fivebar

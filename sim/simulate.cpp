@@ -122,24 +122,31 @@ Result<void, SimError> validate_length(const ReferenceTrajectory& ref, const Sim
 Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
                                      const SimOptions& o, std::vector<SimLogRow>* log) {
   if (Result<void, SimError> v = validate(o); !v.ok()) return Result<SimReport, SimError>::failure(v.error);
+  NativeEngine engine(truth, o.plant_friction_smoothing, o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing));
+  return simulate(model, truth, engine, ref, o, log);
+}
+
+Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, PlantEngine& engine,
+                                     const ReferenceTrajectory& ref, const SimOptions& o, std::vector<SimLogRow>* log) {
+  if (Result<void, SimError> v = validate(o); !v.ok()) return Result<SimReport, SimError>::failure(v.error);
   SimReport rep;
   const double hs = 1.0 / o.sensing_rate;
   const int per = std::clamp(static_cast<int>(std::lround(o.sensing_rate / o.control_rate)), 1, kMaxPerControl);
-  const int substeps = o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing);
-  const double h = hs / substeps;
-
   const CtcLaw law(model, o.law);
-  const Plant plant(truth, o.plant_friction_smoothing);
 
   const double t0 = ref.t_begin();
   if (Result<void, SimError> v = validate_length(ref, o, log != nullptr); !v.ok())
     return Result<SimReport, SimError>::failure(v.error);
   const double periods = (ref.t_end() + o.hold - t0) * o.sensing_rate;
   const long n = std::lround(periods);
-  PlantState s;
   {
-    Vec2 v, a;
-    ref.evaluate(t0, s.x, v, a);
+    Vec2 x0, v, a;
+    ref.evaluate(t0, x0, v, a);
+    if (!engine.reset(x0)) {
+      rep.left_workspace = true;
+      rep.stop_time = t0;
+      rep.stop_reason = "the start pose is out of the plant's reach";
+    }
   }
   std::array<Vec2, kMaxPerControl + 1> ring;  // encoder readings of the last `per` periods
   bool ring_filled = false;
@@ -155,20 +162,16 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, con
     rep.stop_reason = why;
   };
 
-  for (long k = 0; k <= n; ++k) {
+  for (long k = 0; k <= n && rep.stop_time < 0; ++k) {
     const double t = t0 + k * hs;
     // --- true plant and encoders ---
-    const IkmResult ik = inverse_kinematics(truth.geometry, truth.working_mode, s.x);
-    if (!ik.ok()) {  // cannot happen after a successful step; kept for the first state
-      rep.left_workspace = true;
-      stop(t, "the end-effector left the workspace");
-      break;
-    }
-    const double cb = cond_b(truth.geometry, ik.pose);
+    const EngineSample es = engine.sample();
+    const Pose& pose = es.pose;
+    const double cb = cond_b(truth.geometry, pose);
     rep.max_cond_b = std::max(rep.max_cond_b, cb);
     if (cb > o.max_cond_b) rep.type1 = true;
-    if (plant_sign.push(assembly_sign(ik.pose))) rep.crossing_time = t;
-    const Vec2 q_meas(quantise(ik.pose.q.x(), o.encoder_resolution), quantise(ik.pose.q.y(), o.encoder_resolution));
+    if (k == 0) plant_sign.push(assembly_sign(pose));
+    const Vec2 q_meas(quantise(pose.q.x(), o.encoder_resolution), quantise(pose.q.y(), o.encoder_resolution));
     if (!ring_filled) {
       ring.fill(q_meas);
       ring_filled = true;
@@ -180,8 +183,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, con
     ref.evaluate(t, xd, vd, ad);
     const IkmResult ikd = inverse_kinematics(model.geometry, model.working_mode, xd);
     planned_sign.push(assembly_sign(ikd.pose));
-    const Vec2 eq = ikd.pose.q - ik.pose.q;
-    const double ex = (xd - s.x).norm();
+    const Vec2 eq = ikd.pose.q - pose.q;
+    const double ex = (xd - pose.c).norm();
     sum_q2 += eq.squaredNorm();
     sum_x2 += ex * ex;
     ++rows;
@@ -215,8 +218,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, con
       rep.peak_applied = rep.peak_applied.cwiseMax(tau.cwiseAbs());
     }
     if (log)
-      log->push_back(SimLogRow{t, xd, s.x, ikd.pose.q, ik.pose.q, cmd.tau_commanded, tau, cmd.cond_a, cmd.model,
-                               assembly_sign(ik.pose), assembly_sign(ikd.pose)});
+      log->push_back(SimLogRow{t, xd, pose.c, ikd.pose.q, pose.q, cmd.tau_commanded, tau, cmd.cond_a, cmd.model,
+                               assembly_sign(pose), assembly_sign(ikd.pose)});
     if (rep.diverged) break;
     if (cb > kStopCondB) {
       stop(t, "the plant reached a Type 1 singularity");
@@ -225,18 +228,17 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, con
     if (k == n) break;
 
     // --- integrate to the next sensing instant ---
-    // The sign after the last substep is taken at the next sensing instant.
-    bool ok = plant.step(s, tau, h, &ik.pose);
-    for (int j = 1; j < substeps && ok; ++j) {
-      const IkmResult e = inverse_kinematics_elbows(truth.geometry, truth.working_mode, s.x);
-      ok = e.ok() && plant.step(s, tau, h, &e.pose);
-      if (ok && plant_sign.push(assembly_sign(e.pose))) rep.crossing_time = t + j * h;
+    const AdvanceResult a = engine.advance(tau, hs);
+    if (a.sign_changes > 0) {
+      plant_sign.changes += a.sign_changes;
+      rep.crossing_time = t + a.last_change;
     }
-    if (!ok || !std::isfinite(s.x.x()) || !std::isfinite(s.x.y())) {
+    if (!a.ok) {
       rep.left_workspace = true;
-      stop(t, "the end-effector left the workspace");
+      stop(t, a.why ? a.why : "the plant engine failed");
       break;
     }
+    if (const int sg = assembly_sign(engine.sample().pose)) plant_sign.last = sg;
   }
 
   rep.duration = (rep.stop_time >= 0 ? rep.stop_time : t0 + n * hs) - t0;

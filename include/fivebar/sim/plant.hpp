@@ -6,6 +6,7 @@
 
 #include <fivebar/model/kinematics.hpp>
 #include <fivebar/model/robot.hpp>
+#include <fivebar/sim/engine.hpp>
 
 namespace fivebar {
 
@@ -38,6 +39,24 @@ class Plant {
  private:
   Robot r_;
   double smoothing_;
+};
+
+// The Plant above as a PlantEngine: `substeps` RK4 steps per advance(), the assembly mode read
+// after each of them.
+class NativeEngine final : public PlantEngine {
+ public:
+  NativeEngine(const Robot& truth, double friction_smoothing, int substeps);
+  const char* name() const override { return "native"; }
+  bool reset(const Vec2& x) override;
+  EngineSample sample() const override { return {pose_, s_.v}; }
+  AdvanceResult advance(const Vec2& tau, double dt) override;
+
+ private:
+  Plant plant_;
+  int substeps_;
+  PlantState s_;
+  Pose pose_;  // full IKM (q, b, d) of s_.x
+  int sign_ = 0;
 };
 
 }  // namespace fivebar

@@ -106,5 +106,10 @@ inline constexpr double kMaxLogRows = 1e7;
 Result<void, SimError> validate_length(const ReferenceTrajectory& ref, const SimOptions& options, bool with_log);
 Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
                                      const SimOptions& options, std::vector<SimLogRow>* log = nullptr);
+// The same on a given engine (reset() to the reference's start here); `truth` is the robot the
+// engine was built from (its geometry judges the Type 1 clearance).
+Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, PlantEngine& engine,
+                                     const ReferenceTrajectory& ref, const SimOptions& options,
+                                     std::vector<SimLogRow>* log = nullptr);
 
 }  // namespace fivebar

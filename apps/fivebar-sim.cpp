@@ -41,7 +41,8 @@ int run(int argc, char** argv) {
   app.footer(kFooter);
   std::string traj_path, robot_path, controller_s = "multi-model", plant_s, mode_s, log_path, report_path;
   double cond_threshold = 0, torque_limit = 0, tolerance = 1e-3, hold = 0.5, plant_smoothing = 0;
-  double encoder_resolution = 0.0;
+  double encoder_resolution = 0.0, velocity_noise = 0.0, ki = 0.0, integral_limit = 0.0;
+  std::string friction_s, profile_s, compensation_s;
   int substeps = 0, jobs = 0;
   long trials = 1, trial = -1;
   std::string seed_text = "1";
@@ -52,7 +53,9 @@ int run(int argc, char** argv) {
   app.add_option("--working-mode", mode_s, "override the robot's working mode");
   app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
   app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
-  app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | sampled (default: nominal; sampled with --trials)");
+  app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | sampled, each may follow 'realistic+' (default: nominal; sampled with --trials)");
+  app.add_option("--plant-profile", profile_s, "ideal | realistic: exact Coulomb friction with stiction, 16384-count encoders, one-period delay, velocity noise (README \"Plant profiles\")");
+  app.add_option("--plant-friction", friction_s, "plant friction: tanh (the model's, default) | coulomb (exact, with stiction) | stribeck");
   app.add_option("--seed", seed_text, "seed of the sampled plants (0 to 2^64 - 1)")->capture_default_str();
   app.add_option("--trials", trials, "Monte Carlo over this many sampled plants")->capture_default_str();
   app.add_option("--trial", trial, "replay only trial I of --seed (to inspect one Monte Carlo failure)");
@@ -63,6 +66,10 @@ int run(int argc, char** argv) {
   app.add_option("--substeps", substeps, "RK4 steps per sensing period (default: ceil(0.05 / plant friction smoothing), i.e. 1 ms steps at 0.05 rad/s)");
   app.add_option("--plant-friction-smoothing", plant_smoothing, "plant's Coulomb sign(qd) = tanh(qd / this) in rad/s, 0 exact (default: robot file's coulomb_smoothing)");
   app.add_option("--encoder-resolution", encoder_resolution, "encoder quantisation (rad per count, 0: ideal)")->capture_default_str();
+  app.add_option("--velocity-noise", velocity_noise, "rad/s, sigma of white noise on each measured joint velocity (default 0; realistic 0.01)");
+  app.add_option("--friction-compensation", compensation_s, "the law's friction term at the measured velocity, the desired one, or none (default: robot file)");
+  app.add_option("--ki", ki, "integral gain of a PID computed torque law, 1/s^3 (default: robot file; 0 = the paper's PD)");
+  app.add_option("--integral-limit", integral_limit, "anti-windup clamp of each joint's integral of error, rad·s (default: robot file)");
   app.add_flag("--delay", delay, "apply each command one control period late (computation delay)");
   app.add_flag("--strict", strict, "also require that the torque never saturated");
   app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period)");
@@ -72,7 +79,19 @@ int run(int argc, char** argv) {
   if (const int code = cli::parse_command_line(app, argc, argv, "fivebar-sim", done); done) return code;
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
-  SimOptions o = sim_options(robot);
+  if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
+  const Result<PlantSpec, SimError> spec = parse_plant_spec(plant_s);
+  if (!spec.ok()) throw cli::bad_input(spec.error);
+  PlantProfile profile = spec.value.profile;
+  if (app.count("--plant-profile")) {
+    const std::optional<PlantProfile> p = parse_plant_profile(profile_s);
+    if (!p) throw cli::BadInput{"--plant-profile", "'" + profile_s + "' is not one of ideal, realistic"};
+    if (spec.value.profile == PlantProfile::realistic && *p != PlantProfile::realistic)
+      throw cli::BadInput{"--plant-profile", "'" + profile_s + "' contradicts --plant " + plant_s};
+    profile = *p;
+  }
+  // The profile first, then every explicit option over it.
+  SimOptions o = with_profile(sim_options(robot), profile);
   if (const std::optional<ControllerKind> k = parse_controller_kind(controller_s)) o.law.kind = *k;
   else throw cli::BadInput{"--controller", "'" + controller_s + "' is not one of multi-model, single-model"};
   if (app.count("--cond-threshold")) o.law.cond_threshold = cond_threshold;
@@ -81,9 +100,28 @@ int run(int argc, char** argv) {
       throw cli::BadInput{"--torque-limit", cli::number(torque_limit) + " N·m must be a finite value >= 0 (0: no limit)"};
     o.law.torque_limit = torque_limit == 0 ? INFINITY : torque_limit;
   }
-  if (app.count("--plant-friction-smoothing")) o.plant_friction_smoothing = plant_smoothing;
-  o.tolerance = tolerance, o.hold = hold, o.substeps = substeps, o.encoder_resolution = encoder_resolution;
-  o.delay = delay, o.strict = strict;
+  if (app.count("--plant-friction")) {
+    const std::optional<FrictionModel> m = parse_friction_model(friction_s);
+    if (!m) throw cli::BadInput{"--plant-friction", "'" + friction_s + "' is not one of tanh, coulomb, stribeck"};
+    o.plant_friction = *m;
+  }
+  if (app.count("--plant-friction-smoothing")) {
+    if (o.plant_friction != FrictionModel::tanh)
+      throw cli::BadInput{"--plant-friction-smoothing", "does not apply to --plant-friction " + std::string(to_string(o.plant_friction)) + " (only tanh is smoothed)"};
+    o.plant_friction_smoothing = plant_smoothing;
+  }
+  if (app.count("--friction-compensation")) {
+    const std::optional<FrictionCompensation> c = parse_friction_compensation(compensation_s);
+    if (!c) throw cli::BadInput{"--friction-compensation", "'" + compensation_s + "' is not one of measured, desired, none"};
+    o.law.friction_compensation = *c;
+  }
+  if (app.count("--ki")) o.law.ki = ki;
+  if (app.count("--integral-limit")) o.law.integral_limit = integral_limit;
+  if (app.count("--velocity-noise")) o.velocity_noise = velocity_noise;
+  if (app.count("--encoder-resolution")) o.encoder_resolution = encoder_resolution;
+  if (delay) o.delay = true;
+  o.tolerance = tolerance, o.hold = hold, o.substeps = substeps;
+  o.strict = strict;
   if (const Result<void, SimError> v = validate(o); !v.ok()) throw cli::bad_input(v.error);
   if (trials < 1 || trials > 1000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^6"};
   if (app.count("--trial") && trial < 0) throw cli::BadInput{"--trial", std::to_string(trial) + " must be >= 0"};
@@ -100,9 +138,6 @@ int run(int argc, char** argv) {
       throw cli::BadInput{option, "'" + path + "' names a " + ext + " file, but " + option + " writes " + (csv ? "CSV" : "YAML")};
     if (const Result<void, io::WriteFailure> c = io::check_output(path); !c.ok()) throw cli::BadInput{option, c.error.message};
   }
-  if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
-  const Result<PlantSpec, SimError> spec = parse_plant_spec(plant_s);
-  if (!spec.ok()) throw cli::bad_input(spec.error);
   // Options that do not apply (README "Bad input"): a seed or a trial index only picks sampled
   // plants; the cond threshold only switches the multi-model law.
   if (spec.value.kind != PlantSpec::Kind::sampled) {

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     const SimReport a = bench::replay(r, r, ref, o);
     const SimReport b = bench::replay(r, make_plant(r, parse_plant_spec(scaled[0]).value, 0, 0), ref, o);
     const TrialsSummary t = bench::trials_of(r, sampled, ref, o, n_trials / 5, 1, 2);
-    std::printf("| %g | %.3g | %.3f%s | %.3f%s | %s |\n", eps, 1e3 / (o.sensing_rate * auto_substeps(eps)), a.final_error * 1e3,
+    std::printf("| %g | %.3g | %.3f%s | %.3f%s | %s |\n", eps, 1e3 / (o.sensing_rate * auto_substeps(FrictionModel::tanh, eps, o.sensing_rate)), a.final_error * 1e3,
                 a.validated ? "" : std::string(" (" + std::string(to_string(a.failure)) + ")").c_str(), b.final_error * 1e3,
                 b.validated ? "" : std::string(" (" + std::string(to_string(b.failure)) + ")").c_str(),
                 rate(t.successes, t.trials).c_str());

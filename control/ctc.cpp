@@ -15,13 +15,32 @@ CtcOptions ctc_options(const Robot& robot, ControllerKind kind) {
   o.cond_threshold = robot.control.cond_threshold;
   o.torque_limit = robot.control.torque_limit;
   o.coulomb_smoothing = robot.control.coulomb_smoothing;
+  o.friction_compensation = robot.control.friction_compensation;
+  o.ki = robot.control.ki;
+  o.integral_limit = robot.control.integral_limit;
   return o;
 }
 
 CtcLaw::CtcLaw(const Robot& model, const CtcOptions& options)
     : g_(model.geometry), p_(model.dynamics), opt_(options) {}
 
-CtcCommand CtcLaw::step(const CtcReference& ref, const CtcMeasurement& m) const {
+CtcCommand CtcLaw::step(const CtcReference& ref, const CtcMeasurement& m) const { return compute(ref, m, Vec2::Zero()); }
+
+CtcCommand CtcLaw::step(const CtcReference& ref, const CtcMeasurement& m, CtcState& st, double dt) const {
+  if (!(opt_.ki > 0)) return compute(ref, m, Vec2::Zero());
+  const Vec2 e = ref.q - m.q;
+  Vec2 next = st.integral + dt * e;
+  CtcCommand c = compute(ref, m, opt_.ki * next);
+  // Anti-windup: a saturated joint keeps its integral unless the error drives it back.
+  for (int i = 0; i < 2; ++i) {
+    if (c.saturated && std::abs(c.tau_commanded[i]) > opt_.torque_limit && e[i] * c.tau_commanded[i] > 0) next[i] = st.integral[i];
+    next[i] = std::clamp(next[i], -opt_.integral_limit, opt_.integral_limit);
+  }
+  st.integral = next;
+  return c;
+}
+
+CtcCommand CtcLaw::compute(const CtcReference& ref, const CtcMeasurement& m, const Vec2& integral) const {
   CtcCommand c;
   // Pose estimate: the DKM solution nearest the desired pose (Sec. III-A). Outside the DKM's
   // domain the distal links cannot close; the nearest closed pose is the aligned (singular) one.
@@ -40,7 +59,14 @@ CtcCommand CtcLaw::step(const CtcReference& ref, const CtcMeasurement& m) const 
   const Vec2 b = matrix_b(g_, p);
   c.cond_a = c.dkm_ok ? cond(a) : std::numeric_limits<double>::infinity();
 
-  const Vec2 qdd = ref.qdd + opt_.kd * (ref.qd - m.qd) + opt_.kp * (ref.q - m.q);  // eq. 11
+  const Vec2 qdd = ref.qdd + opt_.kd * (ref.qd - m.qd) + opt_.kp * (ref.q - m.q) + integral;  // eq. 11 (+ ki ∫e)
+  // The friction term τ_f of eq. 15-16 at the chosen velocity; the rest of the model without it.
+  DynamicParams rigid = p_;
+  rigid.fs1 = rigid.fs2 = rigid.fv1 = rigid.fv2 = 0;
+  const Vec2 tau_f = opt_.friction_compensation == FrictionCompensation::none
+                         ? Vec2::Zero()
+                         : friction(p_, opt_.friction_compensation == FrictionCompensation::desired ? ref.qd : m.qd,
+                                    opt_.coulomb_smoothing);
   const bool full = opt_.kind == ControllerKind::single_model || c.cond_a <= opt_.cond_threshold;
   if (full) {
     // eq. 15 with ẍ = J q̈ + J̇ q̇ (eq. 21), J = A⁻¹B. For the single-model law A may be
@@ -51,10 +77,11 @@ CtcCommand CtcLaw::step(const CtcReference& ref, const CtcMeasurement& m) const 
     const Vec2 v = j * m.qd;
     matrix_j_dot(a, matrix_a_dot(g_, p, v, m.qd), matrix_b_dot(g_, p, v, m.qd), j, inf, j_dot);
     const Vec2 acc = j * qdd + j_dot * m.qd;
-    inverse_dynamics_full(p_, a, b, m.qd, qdd, acc, opt_.coulomb_smoothing, inf, c.tau_commanded);
+    inverse_dynamics_full(rigid, a, b, m.qd, qdd, acc, opt_.coulomb_smoothing, inf, c.tau_commanded);
+    c.tau_commanded += tau_f;
     c.model = 1;
   } else {
-    c.tau_commanded = inverse_dynamics_reduced(p_, m.qd, qdd, opt_.coulomb_smoothing);  // eq. 16
+    c.tau_commanded = inverse_dynamics_reduced(rigid, m.qd, qdd, opt_.coulomb_smoothing) + tau_f;  // eq. 16
     c.model = 2;
   }
   c.finite = std::isfinite(c.tau_commanded.x()) && std::isfinite(c.tau_commanded.y());

@@ -27,6 +27,16 @@ dynamics:
   fv1: {value: 6.76,    uncertainty: 0.018}     # N·m·s, viscous (published ±; probably ±0.18)
   fv2: {value: 6.75,    uncertainty: 0.17}      # N·m·s, viscous
 
+# Friction beyond eq. 19, used only by the simulator's exact friction models (`fivebar-sim
+# --plant-friction coulomb|stribeck`, `--plant-profile realistic`). ASSUMED: the paper identifies
+# only fs and fv. Breakaway 1.15 x fs, within the 1.1-1.5 of geared drives in Armstrong-Helouvry,
+# Dupont and Canudas de Wit, Automatica 30(7), 1994; Stribeck velocity of the order they report
+# for such drives (0.01-0.1 rad/s at the joint, taken low).
+friction:
+  fs_static1: {value: 3.38, uncertainty: 0.15}  # N·m, breakaway torque, joint 1 (ASSUMED)
+  fs_static2: {value: 3.39, uncertainty: 0.15}  # N·m, breakaway torque, joint 2 (ASSUMED)
+  stribeck_velocity: {value: 0.02, uncertainty: 0.005}  # rad/s (ASSUMED)
+
 control:
   kp: 1150              # 1/s², eq. 18 (the values the paper used; eq. 17 does not give them)
   kd: 70                # 1/s, eq. 18

@@ -20,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using Keys = YamlReader::Keys;
 
-const Keys kTopKeys = {"name", "geometry", "working_mode", "dynamics", "control"};
+const Keys kTopKeys = {"name", "geometry", "working_mode", "dynamics", "friction", "control"};
+const Keys kFrictionKeys = {"fs_static1", "fs_static2", "stribeck_velocity"};
 const Keys kLengthKeys = {"a", "l1", "l2", "l3", "l4"};
 const Keys kDynamicKeys = {"m3", "zz1", "zz2", "fs1", "fs2", "fv1", "fv2"};
 const Keys kControlKeys = {"kp",           "kd",         "control_rate",     "sensing_rate",
@@ -61,6 +62,8 @@ class Loader : public YamlReader {
     r.working_mode = working_mode(root);
     geometry(require(root, pre_, "geometry"), r);
     dynamics(require(root, pre_, "dynamics"), r);
+    const YAML::Node fr = root["friction"];
+    if (!embedded_ && fr.IsDefined() && !fr.IsNull()) friction(fr, r);
     const YAML::Node control = root["control"];
     if (control.IsDefined() && !control.IsNull()) read_control(control, r.control);
     return r;
@@ -156,6 +159,31 @@ class Loader : public YamlReader {
     d.fs2 = entry(s, sec, "fs2", x, ranges::friction, u.fs2);
     d.fv1 = entry(s, sec, "fv1", x, ranges::friction, u.fv1);
     d.fv2 = entry(s, sec, "fv2", x, ranges::friction, u.fv2);
+  }
+
+  // Optional section (README "Robot files"): breakaway torques >= fs, Stribeck velocity.
+  void friction(const YAML::Node& s, Robot& r) const {
+    const std::string sec = k("friction");
+    check_map(s, sec, kFrictionKeys);
+    FrictionParams& f = r.friction;
+    FrictionParams& u = r.friction_uncertainty;
+    const double fs[2] = {r.dynamics.fs1, r.dynamics.fs2};
+    double* st[2] = {&f.fs_static1, &f.fs_static2};
+    double* su[2] = {&u.fs_static1, &u.fs_static2};
+    for (int i = 0; i < 2; ++i) {
+      const char* key = i == 0 ? "fs_static1" : "fs_static2";
+      if (!s[key].IsDefined()) {
+        *st[i] = fs[i];
+        continue;
+      }
+      *st[i] = entry(s, sec, key, "uncertainty", ranges::friction, *su[i]);
+      if (*st[i] < fs[i])
+        fail(s[key], dotted(sec, key),
+             "breakaway torque " + num(*st[i]) + " N·m is below the Coulomb level dynamics.fs" + std::to_string(i + 1) +
+                 " = " + num(fs[i]) + " N·m (static friction is at least the kinetic)");
+    }
+    if (s["stribeck_velocity"].IsDefined())
+      f.stribeck_velocity = entry(s, sec, "stribeck_velocity", "uncertainty", ranges::stribeck_velocity, u.stribeck_velocity);
   }
 
   // Optional key: left at its default when absent.

@@ -92,7 +92,7 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
   y.key("simulation").begin_map();
   y.num("control_rate", o.control_rate).num("sensing_rate", o.sensing_rate);
   y.key("integrator").value("rk4");
-  y.num("step", 1.0 / (o.sensing_rate * (o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing))));
+  y.num("step", 1.0 / (o.sensing_rate * auto_substeps(o)));
   y.num("plant_friction_smoothing", o.plant_friction_smoothing).num("encoder_resolution", o.encoder_resolution);
   y.num("hold", o.hold).num("tolerance", o.tolerance).num("max_cond_b", o.max_cond_b);
   y.key("strict").value(o.strict);

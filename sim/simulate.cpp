@@ -1,5 +1,7 @@
 #include <fivebar/sim/simulate.hpp>
 
+#include <fivebar/model/random.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -43,6 +45,10 @@ Result<void, SimError> validate(const SimOptions& o) {
   if (auto e = in("CtcOptions::kd", ranges::kd, l.kd, " 1/s")) return *e;
   if (!(l.coulomb_smoothing >= 0) || !(l.coulomb_smoothing <= ranges::coulomb_smoothing.hi))
     return bad("CtcOptions::coulomb_smoothing", num(l.coulomb_smoothing) + " rad/s must be in [0, 10]");
+  if (!(l.ki >= 0) || !(l.ki <= ranges::ki.hi)) return bad("CtcOptions::ki", num(l.ki) + " 1/s³ must be in [0, 1e9] (0: no integral action)");
+  if (auto e = in("CtcOptions::integral_limit", ranges::integral_limit, l.integral_limit, " rad·s")) return *e;
+  if (!(o.velocity_noise >= 0) || !(o.velocity_noise <= 10))
+    return bad("SimOptions::velocity_noise", num(o.velocity_noise) + " rad/s must be in [0, 10]");
   if (auto e = in("SimOptions::control_rate", ranges::control_rate, o.control_rate, " Hz")) return *e;
   if (auto e = in("SimOptions::sensing_rate", ranges::sensing_rate, o.sensing_rate, " Hz")) return *e;
   if (!rates_compatible(o.sensing_rate, o.control_rate))
@@ -62,9 +68,16 @@ Result<void, SimError> validate(const SimOptions& o) {
   return R::success();
 }
 
-int auto_substeps(double smoothing) {
-  if (!(smoothing > 0)) return 64;
-  return static_cast<int>(std::clamp(std::ceil(0.05 / smoothing - 1e-9), 1.0, 64.0));
+int auto_substeps(FrictionModel model, double smoothing, double sensing_rate) {
+  // The longest RK4 step that the convergence study (README "Friction and the integration step")
+  // found converged: tanh friction is stiff, fs/ε against zz, so its step scales with ε.
+  const double h_max = model == FrictionModel::tanh ? (smoothing > 0 ? 0.02 * smoothing : 1e-5) : 1e-3;
+  const double n = std::ceil(1.0 / (sensing_rate * h_max) - 1e-9);
+  return static_cast<int>(std::clamp(n, 1.0, 64.0));
+}
+
+int auto_substeps(const SimOptions& o) {
+  return o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction, o.plant_friction_smoothing, o.sensing_rate);
 }
 
 const char* to_string(SimFailure f) {
@@ -122,7 +135,7 @@ Result<void, SimError> validate_length(const ReferenceTrajectory& ref, const Sim
 Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
                                      const SimOptions& o, std::vector<SimLogRow>* log) {
   if (Result<void, SimError> v = validate(o); !v.ok()) return Result<SimReport, SimError>::failure(v.error);
-  NativeEngine engine(truth, o.plant_friction_smoothing, o.substeps > 0 ? o.substeps : auto_substeps(o.plant_friction_smoothing));
+  NativeEngine engine(truth, plant_friction(truth, o.plant_friction, o.plant_friction_smoothing), auto_substeps(o));
   return simulate(model, truth, engine, ref, o, log);
 }
 
@@ -151,6 +164,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   std::array<Vec2, kMaxPerControl + 1> ring;  // encoder readings of the last `per` periods
   bool ring_filled = false;
   CtcCommand cmd;
+  CtcState law_state;
+  Rng noise = Rng::stream(o.noise_seed, 0x766e6f697365ull);  // velocity noise, its own stream
   Vec2 tau = Vec2::Zero(), previous_cmd = Vec2::Zero();
   SignCounter plant_sign, planned_sign;
   double sum_q2 = 0, sum_x2 = 0;
@@ -196,9 +211,10 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     // --- control instant: oversampled velocity, CTC, saturation, zero-order hold ---
     if (k % per == 0) {
       const Vec2 q_old = ring[static_cast<size_t>((k + 1) % (per + 1))];  // reading `per` periods ago
-      const Vec2 qd_meas = (q_meas - q_old) / (per * hs);  // mean of the per differences
+      Vec2 qd_meas = (q_meas - q_old) / (per * hs);  // mean of the per differences
+      if (o.velocity_noise > 0) qd_meas += o.velocity_noise * Vec2(noise.normal3(), noise.normal3());
       const JointMotion jm = joint_motion(model.geometry, ikd.pose, vd, ad);
-      cmd = law.step(CtcReference{xd, ikd.pose.q, jm.qd, jm.qdd}, CtcMeasurement{q_meas, qd_meas});
+      cmd = law.step(CtcReference{xd, ikd.pose.q, jm.qd, jm.qdd}, CtcMeasurement{q_meas, qd_meas}, law_state, per * hs);
       ++rep.control_steps;
       if (!cmd.dkm_ok) ++rep.dkm_failures;
       if (cmd.model == 2) rep.time_reduced += per * hs;

@@ -8,13 +8,39 @@
 #include <cmath>
 #include <cstdlib>
 #include <thread>
+#include <algorithm>
 
 namespace fivebar {
 
-Result<PlantSpec, SimError> parse_plant_spec(const std::string& text) {
+std::optional<PlantProfile> parse_plant_profile(std::string_view s) {
+  if (s == "ideal") return PlantProfile::ideal;
+  if (s == "realistic") return PlantProfile::realistic;
+  return std::nullopt;
+}
+
+SimOptions with_profile(SimOptions o, PlantProfile p) {
+  if (p == PlantProfile::realistic) {
+    const RealisticProfile r;
+    o.plant_friction = r.friction;
+    o.encoder_resolution = r.encoder_resolution;
+    o.delay = r.delay;
+    o.velocity_noise = r.velocity_noise;
+  }
+  return o;
+}
+
+Result<PlantSpec, SimError> parse_plant_spec(const std::string& full) {
   using R = Result<PlantSpec, SimError>;
   PlantSpec s;
-  s.text = text;
+  s.text = full;
+  std::string text = full;
+  const std::string realistic = "realistic";
+  if (text.compare(0, realistic.size(), realistic) == 0) {
+    s.profile = PlantProfile::realistic;
+    text = text.size() == realistic.size() ? "nominal" : text[realistic.size()] == '+' ? text.substr(realistic.size() + 1) : text;
+    if (text == "realistic" || text.compare(0, realistic.size(), realistic) == 0)
+      return R::failure(SimError::bad_option, "PlantSpec", "'" + full + "' is not realistic, realistic+sampled or realistic+scaled:NAME=F,...");
+  }
   if (text == "nominal") return R::success(s);
   if (text == "sampled") {
     s.kind = PlantSpec::Kind::sampled;
@@ -22,7 +48,8 @@ Result<PlantSpec, SimError> parse_plant_spec(const std::string& text) {
   }
   const std::string prefix = "scaled:";
   if (text.compare(0, prefix.size(), prefix) != 0)
-    return R::failure(SimError::bad_option, "PlantSpec", "'" + text + "' is not one of nominal, sampled, scaled:NAME=F,...");
+    return R::failure(SimError::bad_option, "PlantSpec",
+                      "'" + full + "' is not one of nominal, sampled, scaled:NAME=F,... (each may follow 'realistic+')");
   s.kind = PlantSpec::Kind::scaled;
   std::string rest = text.substr(prefix.size());
   if (rest.empty()) return R::failure(SimError::bad_option, "PlantSpec", "'" + text + "' lists no factor after 'scaled:'");
@@ -69,6 +96,7 @@ Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed
   const DynamicParams& f = spec.factors;
   if (spec.kind == PlantSpec::Kind::scaled) {
     d.m3 *= f.m3, d.zz1 *= f.zz1, d.zz2 *= f.zz2, d.fs1 *= f.fs1, d.fs2 *= f.fs2, d.fv1 *= f.fv1, d.fv2 *= f.fv2;
+    r.friction.fs_static1 *= f.fs1, r.friction.fs_static2 *= f.fs2;
   } else if (spec.kind == PlantSpec::Kind::sampled) {
     Rng g = Rng::stream(seed, static_cast<std::uint64_t>(trial));
     const DynamicParams& u = nominal.uncertainty;
@@ -79,6 +107,12 @@ Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed
     const Geometry& p = nominal.precision;
     ge.a += p.a * g.normal3(), ge.l1 += p.l1 * g.normal3(), ge.l2 += p.l2 * g.normal3();
     ge.l3 += p.l3 * g.normal3(), ge.l4 += p.l4 * g.normal3();
+    // Drawn after the rest, so that the plants of a seed keep every earlier parameter.
+    FrictionParams& fr = r.friction;
+    const FrictionParams& fu = nominal.friction_uncertainty;
+    fr.fs_static1 = std::max(fr.fs_static1 + fu.fs_static1 * g.normal3(), d.fs1);
+    fr.fs_static2 = std::max(fr.fs_static2 + fu.fs_static2 * g.normal3(), d.fs2);
+    fr.stribeck_velocity = std::max(0.0, fr.stribeck_velocity + fu.stribeck_velocity * g.normal3());
   }
   return r;
 }
@@ -117,7 +151,9 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
       const Robot plant = make_plant(model, spec, seed, i);
       s.plant_dynamics[static_cast<size_t>(i)] = plant.dynamics;
       s.plant_geometry[static_cast<size_t>(i)] = plant.geometry;
-      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, options).value;  // options validated above
+      SimOptions o = options;
+      o.noise_seed = Rng::stream(seed, static_cast<std::uint64_t>(i)).next();  // trial i's sensor noise
+      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, o).value;  // options validated above
     }
   };
   const int nthreads = static_cast<int>(std::max(1L, std::min<long>(jobs, trials)));

@@ -336,7 +336,7 @@ TEST(Simulate, HalvingTheStepChangesTheFinalStateByFarLessThanTheTolerance) {
   const Plan p = example_plan(r);
   const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   SimOptions o = sim_options(r);
-  EXPECT_EQ(auto_substeps(o.plant_friction_smoothing), 1);
+  EXPECT_EQ(auto_substeps(o), 1);
   std::vector<SimLogRow> coarse, fine;
   for (auto* plant : {new Robot(r), new Robot(scaled_plant(r))}) {
     o.substeps = 1;

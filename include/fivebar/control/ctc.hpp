@@ -23,6 +23,21 @@ inline std::optional<ControllerKind> parse_controller_kind(std::string_view s) {
   return std::nullopt;
 }
 
+// Which velocity the law's friction term τ_f(q̇) of eq. 15-16 is evaluated at (viscous and
+// Coulomb alike). The paper's law uses the measured one.
+// (FrictionCompensation is declared with the robot file's ControlParams, model/robot.hpp:)
+//   measured  τ_f(q̇ measured)
+//   desired   τ_f(q̇ desired): free of velocity noise, but blind to a joint that lags
+//   none      no friction term
+inline const char* to_string(FrictionCompensation f) {
+  return f == FrictionCompensation::measured ? "measured" : f == FrictionCompensation::desired ? "desired" : "none";
+}
+inline std::optional<FrictionCompensation> parse_friction_compensation(std::string_view s) {
+  for (FrictionCompensation f : {FrictionCompensation::measured, FrictionCompensation::desired, FrictionCompensation::none})
+    if (s == to_string(f)) return f;
+  return std::nullopt;
+}
+
 // Defaults are the robot file's (ControlParams), except the torque limit: none.
 struct CtcOptions {
   ControllerKind kind = ControllerKind::multi_model;
@@ -31,6 +46,12 @@ struct CtcOptions {
   double cond_threshold = ControlParams{}.cond_threshold;  // cond(A) above which the multi-model law uses eq. 16
   double torque_limit = std::numeric_limits<double>::infinity();  // N·m per actuator; inf: none
   double coulomb_smoothing = ControlParams{}.coulomb_smoothing;  // rad/s, the model's sign(qd) = tanh(qd / this)
+  FrictionCompensation friction_compensation = ControlParams{}.friction_compensation;
+  // Integral action (a PID computed torque law): q̈_c += ki ∫e dt, each ∫e clamped to
+  // ±integral_limit and not integrated while that joint's torque saturates (anti-windup).
+  // ki = 0 (the paper's PD law) needs no state; ki > 0 needs step(ref, meas, state, dt).
+  double ki = ControlParams{}.ki;                          // 1/s³
+  double integral_limit = ControlParams{}.integral_limit;  // rad·s
 };
 // Options from the robot file's control section (gains, threshold, limit, smoothing).
 CtcOptions ctc_options(const Robot& robot, ControllerKind kind = ControllerKind::multi_model);
@@ -55,14 +76,23 @@ struct CtcCommand {
   Vec2 x_estimate = Vec2::Zero();  // DKM solution nearest the desired pose (Sec. III-A)
 };
 
+// The law's memory between control periods (integral action only).
+struct CtcState {
+  Vec2 integral = Vec2::Zero();  // rad·s, ∫ (q_des - q) dt
+};
+
 // tau = law.step(reference, measurement), once per control period.
 class CtcLaw {
  public:
   CtcLaw(const Robot& model, const CtcOptions& options);
+  // The PD law (eq. 11): ignores ki.
   CtcCommand step(const CtcReference& ref, const CtcMeasurement& meas) const;
+  // With integral action: `state` carries ∫e, dt is the control period (s).
+  CtcCommand step(const CtcReference& ref, const CtcMeasurement& meas, CtcState& state, double dt) const;
   const CtcOptions& options() const { return opt_; }
 
  private:
+  CtcCommand compute(const CtcReference& ref, const CtcMeasurement& meas, const Vec2& integral) const;
   Geometry g_;
   DynamicParams p_;
   CtcOptions opt_;

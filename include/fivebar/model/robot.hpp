@@ -50,6 +50,18 @@ struct DynamicParams {
   double fv2 = 0.0;  // viscous friction, joint 2
 };
 
+// Friction beyond eq. 19, for the simulator's exact friction models (README "Friction and the
+// integration step"); the paper identifies only fs and fv. The breakaway (static) torque of a
+// joint is max(fs_static, fs): a robot without these values has plain Coulomb friction.
+struct FrictionParams {
+  double fs_static1 = 0.0;          // N·m, breakaway torque, joint 1
+  double fs_static2 = 0.0;          // N·m, breakaway torque, joint 2
+  double stribeck_velocity = 0.0;   // rad/s, of fs_static - fs decaying as exp(-(qd/vs)²); 0: none
+};
+
+// Which velocity the controller's friction term is evaluated at (control/ctc.hpp).
+enum class FrictionCompensation { measured, desired, none };
+
 // Controller and validation parameters of the robot file's `control` section. The defaults below
 // are the library's only copy of them: CtcOptions, SimOptions and WorkspaceOptions take theirs from
 // here (paper Sec. IV-B, V-B; README "Where the physics and the paper disagree" for the gains).
@@ -62,6 +74,11 @@ struct ControlParams {
   double torque_limit = 20.0;       // N·m per actuator (assumed: the paper gives none)
   double max_cond_b = 10.0;         // Type 1 clearance: cond(B) must stay below this
   double coulomb_smoothing = 0.05;  // rad/s: sign(qd) is replaced by tanh(qd / this)
+  // Controller's friction term at the measured velocity (the paper's), the desired one or none
+  // (control/ctc.hpp); integral gain and clamp (0: the paper's PD law).
+  FrictionCompensation friction_compensation = FrictionCompensation::measured;
+  double ki = 0.0;                  // 1/s³
+  double integral_limit = 0.01;     // rad·s
 };
 
 // The ranges a robot's values may take (README "Robot files"), shared by the robot-file reader and
@@ -86,6 +103,9 @@ inline constexpr Range cond_threshold{1.0, 1e6, true};
 inline constexpr Range torque_limit{0.0, 1e5, true};       // N·m
 inline constexpr Range max_cond_b{1.0, 1e6, true};
 inline constexpr Range coulomb_smoothing{0.0, 10.0, true};  // rad/s
+inline constexpr Range stribeck_velocity{0.0, 10.0, false};  // rad/s (0: no Stribeck effect)
+inline constexpr Range ki{0.0, 1e9, false};                 // 1/s³ (0: no integral action)
+inline constexpr Range integral_limit{0.0, 1e3, true};      // rad·s
 }  // namespace ranges
 // "must be > 0", "must be >= 1e-4" or "must be at most 10": why x is outside r (empty if inside).
 std::string outside(const Range& r, double x);
@@ -106,6 +126,8 @@ struct Robot {
   WorkingMode working_mode;
   DynamicParams dynamics;
   DynamicParams uncertainty;  // the paper's ± values, taken as one standard deviation
+  FrictionParams friction;     // optional `friction` section (assumed values on the bundled robot)
+  FrictionParams friction_uncertainty;
   ControlParams control;
 };
 

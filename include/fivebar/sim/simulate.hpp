@@ -3,6 +3,7 @@
 // rate with zero-order hold, a hold at the end pose, and a verdict judged on the true plant.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,8 +26,11 @@ struct SimOptions {
   double control_rate = ControlParams{}.control_rate;  // Hz (ZOH between control instants)
   double sensing_rate = ControlParams{}.sensing_rate;  // Hz, an integer multiple (1..64) of the control rate
   int substeps = 0;                  // RK4 steps per sensing period, 0..1000; 0: auto_substeps() (README, convergence study)
-  double plant_friction_smoothing = ControlParams{}.coulomb_smoothing;  // rad/s, plant's Coulomb tanh(qd / this); 0: exact sign
+  FrictionModel plant_friction = FrictionModel::tanh;  // the plant's friction model (friction.hpp)
+  double plant_friction_smoothing = ControlParams{}.coulomb_smoothing;  // rad/s, tanh only: plant's Coulomb tanh(qd / this); 0: exact sign
   double encoder_resolution = 0.0;   // rad per count, 0 (ideal encoders) or [1e-9, 0.1)
+  double velocity_noise = 0.0;       // rad/s, σ of white noise on each measured velocity, [0, 10]
+  std::uint64_t noise_seed = 0;      // of that noise (run_trials: one stream per trial)
   bool delay = false;                // apply each command one control period late
   double hold = 0.5;                 // s at the end pose after t_f before judging, [0, 3600]
   double tolerance = 1e-3;           // m, final position error allowed (> 0)
@@ -37,9 +41,10 @@ struct SimOptions {
 SimOptions sim_options(const Robot& robot, ControllerKind law = ControllerKind::multi_model);
 // The range rules of SimOptions (kind bad_option, field "SimOptions::hold", "CtcOptions::cond_threshold", ...).
 Result<void, SimError> validate(const SimOptions& options);
-// RK4 steps per sensing period for a plant friction smoothing (rad/s), from the convergence study
-// in the README: ceil(0.05 / smoothing), 1..64 (64 for the exact sign, which never converges).
-int auto_substeps(double plant_friction_smoothing);
+// RK4 steps per sensing period for a plant friction model, from the convergence study in the
+// README "Friction and the integration step".
+int auto_substeps(FrictionModel model, double plant_friction_smoothing, double sensing_rate);
+int auto_substeps(const SimOptions& options);
 
 enum class SimFailure {
   none,

@@ -5,7 +5,9 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fivebar/model/result.hpp>
@@ -13,9 +15,26 @@
 
 namespace fivebar {
 
+// How close to a real robot the replay is (README "Plant profiles"): `ideal` is the identified model
+// with perfect sensing; `realistic` is exact Coulomb friction with stiction, a typical incremental
+// encoder, a one-period computation delay and velocity noise (realistic_profile below).
+enum class PlantProfile { ideal, realistic };
+inline const char* to_string(PlantProfile p) { return p == PlantProfile::ideal ? "ideal" : "realistic"; }
+std::optional<PlantProfile> parse_plant_profile(std::string_view s);
+// The realistic profile's values, each with its source in README "Plant profiles".
+struct RealisticProfile {
+  FrictionModel friction = FrictionModel::coulomb;         // exact Coulomb + stiction at the robot file's breakaway
+  double encoder_resolution = 6.283185307179586 / 16384;  // rad: 4096-line encoder, x4 quadrature, on the joint
+  bool delay = true;                                      // one control period of computation
+  double velocity_noise = 0.01;                           // rad/s, σ on each measured velocity
+};
+// o with the profile's plant and sensing (ideal: unchanged).
+SimOptions with_profile(SimOptions o, PlantProfile p);
+
 struct PlantSpec {
   enum class Kind { nominal, scaled, sampled };
   Kind kind = Kind::nominal;
+  PlantProfile profile = PlantProfile::ideal;  // "realistic+..." in the text
   DynamicParams factors{1, 1, 1, 1, 1, 1, 1};  // scaled: multiplies each nominal parameter
   std::string text = "nominal";                // as given
 };
@@ -23,13 +42,15 @@ inline const char* to_string(PlantSpec::Kind k) {
   return k == PlantSpec::Kind::nominal ? "nominal" : k == PlantSpec::Kind::scaled ? "scaled" : "sampled";
 }
 // "nominal", "sampled", or "scaled:NAME=F,..." with NAME in m3, zz1, zz2, fs1, fs2, fv1, fv2 and
-// zz, fs, fv for both joints; F a finite factor > 0. Errors (bad_option, field "PlantSpec") name
-// the entry and why.
+// zz, fs, fv for both joints; F a finite factor > 0; each may be prefixed by "realistic+"
+// ("realistic" alone: realistic+nominal). Errors (bad_option, field "PlantSpec") name the entry
+// and why.
 Result<PlantSpec, SimError> parse_plant_spec(const std::string& text);
 
-// The true robot of trial `trial`. sampled: every dynamic parameter ~ N(value, uncertainty) and
-// every length ~ N(value, precision), each truncated at 3σ, from a generator seeded by
-// (seed, trial) only.
+// The true robot of trial `trial`. sampled: every dynamic parameter ~ N(value, uncertainty), every
+// length ~ N(value, precision) and the breakaway torques and Stribeck velocity of the friction
+// section ~ N(value, uncertainty) (breakaway kept ≥ fs), each truncated at 3σ, from a generator
+// seeded by (seed, trial) only. scaled: fs factors scale the breakaway torques too.
 Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed, long trial);
 
 struct Interval {

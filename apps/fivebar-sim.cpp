@@ -67,7 +67,7 @@ int run(int argc, char** argv) {
   app.add_option("--plant-friction-smoothing", plant_smoothing, "plant's Coulomb sign(qd) = tanh(qd / this) in rad/s, 0 exact (default: robot file's coulomb_smoothing)");
   app.add_option("--encoder-resolution", encoder_resolution, "encoder quantisation (rad per count, 0: ideal)")->capture_default_str();
   app.add_option("--velocity-noise", velocity_noise, "rad/s, sigma of white noise on each measured joint velocity (default 0; realistic 0.01)");
-  app.add_option("--friction-compensation", compensation_s, "the law's friction term at the measured velocity, the desired one, or none (default: robot file)");
+  app.add_option("--friction-compensation", compensation_s, "measured | desired | desired+error | none: the velocity of the law's friction term (default: robot file)");
   app.add_option("--ki", ki, "integral gain of a PID computed torque law, 1/s^3 (default: robot file; 0 = the paper's PD)");
   app.add_option("--integral-limit", integral_limit, "anti-windup clamp of each joint's integral of error, rad·s (default: robot file)");
   app.add_flag("--delay", delay, "apply each command one control period late (computation delay)");
@@ -112,7 +112,7 @@ int run(int argc, char** argv) {
   }
   if (app.count("--friction-compensation")) {
     const std::optional<FrictionCompensation> c = parse_friction_compensation(compensation_s);
-    if (!c) throw cli::BadInput{"--friction-compensation", "'" + compensation_s + "' is not one of measured, desired, none"};
+    if (!c) throw cli::BadInput{"--friction-compensation", "'" + compensation_s + "' is not one of measured, desired, desired+error, none"};
     o.law.friction_compensation = *c;
   }
   if (app.count("--ki")) o.law.ki = ki;

@@ -63,10 +63,20 @@ CtcCommand CtcLaw::compute(const CtcReference& ref, const CtcMeasurement& m, con
   // The friction term τ_f of eq. 15-16 at the chosen velocity; the rest of the model without it.
   DynamicParams rigid = p_;
   rigid.fs1 = rigid.fs2 = rigid.fv1 = rigid.fv2 = 0;
-  const Vec2 tau_f = opt_.friction_compensation == FrictionCompensation::none
-                         ? Vec2::Zero()
-                         : friction(p_, opt_.friction_compensation == FrictionCompensation::desired ? ref.qd : m.qd,
-                                    opt_.coulomb_smoothing);
+  Vec2 tau_f = Vec2::Zero();
+  switch (opt_.friction_compensation) {
+    case FrictionCompensation::measured: tau_f = friction(p_, m.qd, opt_.coulomb_smoothing); break;
+    case FrictionCompensation::desired: tau_f = friction(p_, ref.qd, opt_.coulomb_smoothing); break;
+    case FrictionCompensation::none: break;
+    case FrictionCompensation::desired_error: {
+      DynamicParams coulomb = p_, viscous = p_;
+      coulomb.fv1 = coulomb.fv2 = 0;
+      viscous.fs1 = viscous.fs2 = 0;
+      const Vec2 slide = ref.qd + (opt_.kp / opt_.kd) * (ref.q - m.q);
+      tau_f = friction(viscous, ref.qd, opt_.coulomb_smoothing) + friction(coulomb, slide, opt_.coulomb_smoothing);
+      break;
+    }
+  }
   const bool full = opt_.kind == ControllerKind::single_model || c.cond_a <= opt_.cond_threshold;
   if (full) {
     // eq. 15 with ẍ = J q̈ + J̇ q̇ (eq. 21), J = A⁻¹B. For the single-model law A may be

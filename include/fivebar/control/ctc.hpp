@@ -29,11 +29,20 @@ inline std::optional<ControllerKind> parse_controller_kind(std::string_view s) {
 //   measured  τ_f(q̇ measured)
 //   desired   τ_f(q̇ desired): free of velocity noise, but blind to a joint that lags
 //   none      no friction term
+//   desired+error  viscous at q̇_d, Coulomb at sgn(q̇_d + (Kp/Kd) e): near rest the Coulomb term
+//             pushes towards the goal, so a joint held by stiction is not left short of it
 inline const char* to_string(FrictionCompensation f) {
-  return f == FrictionCompensation::measured ? "measured" : f == FrictionCompensation::desired ? "desired" : "none";
+  switch (f) {
+    case FrictionCompensation::measured: return "measured";
+    case FrictionCompensation::desired: return "desired";
+    case FrictionCompensation::none: return "none";
+    case FrictionCompensation::desired_error: return "desired+error";
+  }
+  return "?";
 }
 inline std::optional<FrictionCompensation> parse_friction_compensation(std::string_view s) {
-  for (FrictionCompensation f : {FrictionCompensation::measured, FrictionCompensation::desired, FrictionCompensation::none})
+  for (FrictionCompensation f : {FrictionCompensation::measured, FrictionCompensation::desired, FrictionCompensation::none,
+                                 FrictionCompensation::desired_error})
     if (s == to_string(f)) return f;
   return std::nullopt;
 }

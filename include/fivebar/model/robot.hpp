@@ -60,7 +60,7 @@ struct FrictionParams {
 };
 
 // Which velocity the controller's friction term is evaluated at (control/ctc.hpp).
-enum class FrictionCompensation { measured, desired, none };
+enum class FrictionCompensation { measured, desired, none, desired_error };
 
 // Controller and validation parameters of the robot file's `control` section. The defaults below
 // are the library's only copy of them: CtcOptions, SimOptions and WorkspaceOptions take theirs from

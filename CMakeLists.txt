@@ -47,6 +47,18 @@ find_package(NLopt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)
+# MuJoCo (docs/mujoco.md): an independent plant engine in the sim layer, ON when its CMake package
+# is found (Debian: libmujoco-dev, whose package config also needs libqhull-dev and OpenGL).
+find_package(mujoco CONFIG QUIET)
+option(FIVEBAR_WITH_MUJOCO "Build the MuJoCo plant engine (sim/mujoco_engine.cpp)" ${mujoco_FOUND})
+if(FIVEBAR_WITH_MUJOCO AND NOT mujoco_FOUND)
+  find_package(mujoco CONFIG REQUIRED)  # asked for explicitly: say why it is missing
+endif()
+if(FIVEBAR_WITH_MUJOCO)
+  message(STATUS "fivebar: MuJoCo engine built (mujoco ${mujoco_VERSION})")
+else()
+  message(STATUS "fivebar: MuJoCo engine not built (libmujoco-dev not found or FIVEBAR_WITH_MUJOCO=OFF)")
+endif()
 
 # Where the installed tools look for their bundled robot and examples.
 set(FIVEBAR_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/fivebar-plan")

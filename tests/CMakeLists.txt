@@ -37,3 +37,6 @@ add_test(NAME check_layers_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}
 # Hostile input, table-driven (README "Bad input"): exit codes, messages, files left alone.
 add_test(NAME cli_hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:fivebar-plan>
   $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
+# The MuJoCo engine against the native plant (docs/mujoco.md); its engine tests skip, saying so,
+# in a build without MuJoCo.
+fivebar_test(test_mujoco SOURCES test_mujoco.cpp LIBS fivebar::sim fivebar::planner fivebar::io)

@@ -220,3 +220,112 @@ TEST(Mujoco, FreeMotionThroughTheLocusConservesEnergy) {
   RecordProperty("energy_drift", std::to_string(drift));
 #endif
 }
+
+namespace {
+
+struct Verdicts {
+  SimReport native, mujoco;
+};
+Verdicts both(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref, const SimOptions& o,
+              double native_smoothing, MujocoOptions mo = {}) {
+  Verdicts v;
+  NativeEngine ne(truth, native_smoothing, o.substeps > 0 ? o.substeps : auto_substeps(native_smoothing));
+  Result<SimReport, SimError> a = simulate(model, truth, ne, ref, o);
+  EXPECT_TRUE(a.ok()) << a.error.message;
+  v.native = a.value;
+  std::unique_ptr<PlantEngine> me = mujoco(truth, mo);
+  if (!me) return v;
+  Result<SimReport, SimError> b = simulate(model, truth, *me, ref, o);
+  EXPECT_TRUE(b.ok()) << b.error.message;
+  v.mujoco = b.value;
+  return v;
+}
+
+// The verdict's parts (issue 13 "Verdict"): a five-bar's workspace border is its Type 1 locus (a leg
+// stretched or folded), so leaving the workspace (the native plant's IKM fails there) and Type 1
+// (MuJoCo's linkage cannot leave, cond(B) grows) are one event: "not safe".
+int verdict_class(const SimReport& r) {
+  return r.failure == SimFailure::workspace ? static_cast<int>(SimFailure::type1) : static_cast<int>(r.failure);
+}
+
+Robot scaled(const Robot& r) {  // the issue's model errors: m3 +10 %, inertias +5 %, friction +5 %
+  return make_plant(r, parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value, 0, 0);
+}
+
+}  // namespace
+
+// The multi-model closed loop (sim_options(robot)) on the two engines, plant with the issue's
+// model errors, on the bundled example and 20 generated crossings. Two friction settings, each
+// the same physics on both engines: fs = 0 (then the final errors agree to the open-loop figure),
+// and exact Coulomb (native plant_friction_smoothing = 0, MuJoCo's frictionloss, which adds
+// stiction). The default tanh plant is not compared: it is a different friction model (measured on
+// the bundled example, scaled plant: tanh validates, exact Coulomb on both engines does not cross;
+// docs/mujoco.md). The single-model law is replayed with fs = 0 as a verdict that fails.
+TEST(Mujoco, ClosedLoopVerdictsAgreeOnTheBundledAndGeneratedCrossings) {
+  REQUIRE_MUJOCO();
+  const Robot r = ifma();
+  std::vector<Plan> plans{example_plan(r)};
+  for (const PlanRequest& rq : generate_problems(r, 20, 13)) {
+    const Result<Plan, PlanFailure> p = plan(r, rq);
+    ASSERT_TRUE(p.ok()) << p.error.message;
+    plans.push_back(p.value);
+  }
+  ASSERT_EQ(plans.size(), 21u);
+  int same = 0, compared = 0, near_tolerance = 0, validated[2] = {0, 0}, single_failed = 0;
+  double max_dfinal = 0, max_dfinal_coulomb = 0;  // m, runs to the end on both engines
+  for (size_t i = 0; i < plans.size(); ++i) {
+    const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[i].trajectory);
+    for (int coulomb = 0; coulomb < 2; ++coulomb) {
+      const Robot model = coulomb ? r : without_coulomb(r), truth = scaled(model);
+      SimOptions o = sim_options(model);
+      o.plant_friction_smoothing = 0;  // exact sign (64 RK4 substeps per period, auto_substeps)
+      const Verdicts v = both(model, truth, ref, o, 0.0);
+      // Exact Coulomb: MuJoCo's frictionloss sticks, the native exact sign does not, and the final
+      // errors differ by up to 0.06 mm (measured); a run whose final error is within 0.1 mm of the
+      // tolerance on either engine may fall either side, and is counted but not compared.
+      const double band = coulomb ? 1e-4 : 0.0;
+      auto near = [&](const SimReport& x) {
+        return x.failure == SimFailure::none || x.failure == SimFailure::final_error
+                   ? std::abs(x.final_error - o.tolerance) < band
+                   : false;
+      };
+      if (near(v.native) || near(v.mujoco)) {
+        ++near_tolerance;
+      } else {
+        ++compared;
+        same += v.native.validated == v.mujoco.validated && verdict_class(v.native) == verdict_class(v.mujoco);
+        EXPECT_EQ(v.native.validated, v.mujoco.validated) << "plan " << i;
+        EXPECT_EQ(verdict_class(v.native), verdict_class(v.mujoco))
+            << "plan " << i << (coulomb ? " exact Coulomb" : " fs = 0") << ": native " << v.native.final_error
+            << " m, mujoco " << v.mujoco.final_error << " m";
+      }
+      auto at_goal = [](const SimReport& x) { return x.failure == SimFailure::none || x.failure == SimFailure::final_error; };
+      if (coulomb && at_goal(v.native) && at_goal(v.mujoco))
+        max_dfinal_coulomb = std::max(max_dfinal_coulomb, std::abs(v.native.final_error - v.mujoco.final_error));
+      validated[coulomb] += v.mujoco.validated;
+      if (!coulomb && v.native.validated && v.mujoco.validated)
+        max_dfinal = std::max(max_dfinal, std::abs(v.native.final_error - v.mujoco.final_error));
+      std::printf("plan %2zu %s: native %-11s %8.4f mm, mujoco %-11s %8.4f mm\n", i, coulomb ? "Coulomb" : "fs = 0 ",
+                  to_string(v.native.failure), v.native.final_error * 1e3, to_string(v.mujoco.failure),
+                  v.mujoco.final_error * 1e3);
+    }
+    if (i < 6) {  // the single model turns back (test_sim's RandomCrossingsWithModelErrors) on both
+      const Robot model = without_coulomb(r);
+      SimOptions o = sim_options(model, ControllerKind::single_model);
+      const Verdicts v = both(model, scaled(model), ref, o, 0.0);
+      EXPECT_EQ(verdict_class(v.native), verdict_class(v.mujoco)) << "single model, plan " << i;
+      single_failed += !v.mujoco.validated;
+    }
+  }
+  // fs = 0: the same smooth model on both, so the final errors of the validated runs differ by no
+  // more than the open-loop bound (10 µm).
+  EXPECT_LT(max_dfinal, 10e-6);
+  EXPECT_EQ(same, compared);
+  // Exact Coulomb, runs that reach the goal: the engines' final errors within the band used above.
+  EXPECT_LT(max_dfinal_coulomb, 1e-4);
+  std::printf("closed loop: %d/%d same verdicts (%d within 0.1 mm of the tolerance, not compared); validated "
+              "(mujoco) fs = 0: %d/21, exact Coulomb: %d/21; single model failed %d/6; max |d final error| fs = 0: "
+              "%.3g m, exact Coulomb: %.3g m\n",
+              same, compared, near_tolerance, validated[0], validated[1], single_failed, max_dfinal, max_dfinal_coulomb);
+  RecordProperty("same_verdicts", std::to_string(same) + "/" + std::to_string(compared));
+}

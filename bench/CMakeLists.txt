@@ -1,5 +1,8 @@
 add_executable(bench_fivebar bench_model.cpp bench_readers.cpp bench_sim.cpp bench_workspace.cpp)
 target_link_libraries(bench_fivebar PRIVATE fivebar::planner fivebar::sim fivebar::io benchmark::benchmark)
+if(FIVEBAR_WITH_MUJOCO)
+  target_sources(bench_fivebar PRIVATE bench_mujoco.cpp)  # BM_ReplayMujoco (docs/mujoco.md)
+endif()
 
 # The study behind the README's simulator table (not a benchmark; run by hand, ~1 min).
 add_executable(sim_study sim_study.cpp)

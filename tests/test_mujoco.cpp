@@ -281,7 +281,7 @@ TEST(Mujoco, ClosedLoopVerdictsAgreeOnTheBundledAndGeneratedCrossings) {
       o.plant_friction_smoothing = 0;  // exact sign (64 RK4 substeps per period, auto_substeps)
       const Verdicts v = both(model, truth, ref, o, 0.0);
       // Exact Coulomb: MuJoCo's frictionloss sticks, the native exact sign does not, and the final
-      // errors differ by up to 0.06 mm (measured); a run whose final error is within 0.1 mm of the
+      // errors differ by up to 0.084 mm (measured); a run whose final error is within 0.1 mm of the
       // tolerance on either engine may fall either side, and is counted but not compared.
       const double band = coulomb ? 1e-4 : 0.0;
       auto near = [&](const SimReport& x) {

@@ -99,6 +99,7 @@ TEST(MujocoModel, TheMjcfCarriesTheRobotsParameters) {
   const Robot r = ifma();
   Vec2 x;
   ASSERT_TRUE(closed_pose_for(r, x));
+  std::printf("closed pose (%.6g, %.6g) m\n", x.x(), x.y());
   const std::string xml = mujoco_model_xml(r, x);
   for (const char* s : {"gravity=\"0 0 0\"", "integrator=\"RK4\"", "solver=\"Newton\"", "tolerance=\"9.9999999999999998e-13\"",
                         "solref=\"0.00020000000000000001 1\"", "<connect name=\"C\" body1=\"dist3\" body2=\"platform\"",

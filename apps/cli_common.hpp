@@ -80,6 +80,8 @@ inline constexpr std::pair<const char*, const char*> kFlags[] = {
     {"SimOptions::plant_friction_smoothing", "--plant-friction-smoothing"},
     {"SimOptions::encoder_resolution", "--encoder-resolution"},
     {"SimOptions::velocity_noise", "--velocity-noise"},
+    {"SimOptions::plant_friction", "--plant-friction"},
+    {"SimOptions::max_torque_jump", "--max-torque-jump"},
     {"CtcOptions::ki", "--ki"},
     {"CtcOptions::integral_limit", "--integral-limit"},
     {"PlantSpec", "--plant"},

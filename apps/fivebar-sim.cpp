@@ -42,7 +42,7 @@ int run(int argc, char** argv) {
   std::string traj_path, robot_path, controller_s = "multi-model", plant_s, mode_s, log_path, report_path;
   double cond_threshold = 0, torque_limit = 0, tolerance = 1e-3, hold = 0.5, plant_smoothing = 0;
   double encoder_resolution = 0.0, velocity_noise = 0.0, ki = 0.0, integral_limit = 0.0;
-  std::string friction_s, profile_s, compensation_s;
+  std::string friction_s, profile_s, compensation_s, engine_s = "native";
   int substeps = 0, jobs = 0;
   long trials = 1, trial = -1;
   std::string seed_text = "1";
@@ -55,6 +55,7 @@ int run(int argc, char** argv) {
   app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
   app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | sampled, each may follow 'realistic+' (default: nominal; sampled with --trials)");
   app.add_option("--plant-profile", profile_s, "ideal | realistic: exact Coulomb friction with stiction, 16384-count encoders, one-period delay, velocity noise (README \"Plant profiles\")");
+  app.add_option("--engine", engine_s, "native (the task-space model) | mujoco (an independent engine; Coulomb friction as its frictionloss)")->capture_default_str();
   app.add_option("--plant-friction", friction_s, "plant friction: tanh (the model's, default) | coulomb (exact, with stiction) | stribeck");
   app.add_option("--seed", seed_text, "seed of the sampled plants (0 to 2^64 - 1)")->capture_default_str();
   app.add_option("--trials", trials, "Monte Carlo over this many sampled plants")->capture_default_str();
@@ -100,6 +101,9 @@ int run(int argc, char** argv) {
       throw cli::BadInput{"--torque-limit", cli::number(torque_limit) + " N·m must be a finite value >= 0 (0: no limit)"};
     o.law.torque_limit = torque_limit == 0 ? INFINITY : torque_limit;
   }
+  if (const std::optional<SimEngine> e = parse_sim_engine(engine_s)) o.engine = *e;
+  else throw cli::BadInput{"--engine", "'" + engine_s + "' is not one of native, mujoco"};
+  if (o.engine == SimEngine::mujoco) o.plant_friction = FrictionModel::coulomb;  // MuJoCo's frictionloss
   if (app.count("--plant-friction")) {
     const std::optional<FrictionModel> m = parse_friction_model(friction_s);
     if (!m) throw cli::BadInput{"--plant-friction", "'" + friction_s + "' is not one of tanh, coulomb, stribeck"};
@@ -174,7 +178,9 @@ int run(int argc, char** argv) {
     for (auto& [option, f] : staged)
       if (const Result<void, io::WriteFailure> c = f.commit(); !c.ok()) throw cli::BadInput{option, c.error.message};
   };
-  report::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, spec.value, o, seed, jobs, trial >= 0 ? trial : 0};
+  PlantSpec plant_spec = spec.value;
+  plant_spec.profile = profile;  // --plant-profile or --plant realistic+...
+  report::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, plant_spec, o, seed, jobs, trial >= 0 ? trial : 0};
   bool validated = false;
   if (trials == 1) {
     const long index = trial >= 0 ? trial : 0;

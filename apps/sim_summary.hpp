@@ -1,6 +1,7 @@
 // One-line human verdicts of the simulator, shared by fivebar-sim and fivebar-plan --simulate.
 #pragma once
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -24,7 +25,10 @@ inline std::string verdict_line(const SimReport& r, const SimOptions& o) {
                 word, why.c_str(), r.plant_crossings, r.planned_crossings, r.final_assembly, r.planned_final_assembly,
                 r.final_error * 1e3, o.tolerance * 1e3, r.peak_commanded.x(), r.peak_commanded.y(), r.peak_applied.x(),
                 r.peak_applied.y(), r.saturated_steps, r.control_steps, r.rms_joint_error * 1e3, r.time_reduced);
-  return buf;
+  std::string line = buf;
+  for (int p = 0; p < kVerdictParts; ++p)
+    line += std::string(p ? ", " : "; ") + to_string(static_cast<VerdictPart>(p)) + (r.part[p] ? " yes" : " no");
+  return line;
 }
 
 inline std::string trials_line(const TrialsSummary& t, int jobs) {
@@ -36,6 +40,12 @@ inline std::string trials_line(const TrialsSummary& t, int jobs) {
   std::string f;
   for (size_t i = 1; i < t.failures.size(); ++i)
     if (t.failures[i] > 0) f += std::string(f.empty() ? "" : ", ") + to_string(static_cast<SimFailure>(i)) + " " + std::to_string(t.failures[i]);
+  for (int p = 0; p < kVerdictParts; ++p) {
+    const size_t i = static_cast<size_t>(p);
+    std::snprintf(buf, sizeof buf, "%s %s %ld (%.1f %%, [%.1f, %.1f])", p ? "," : ";", to_string(static_cast<VerdictPart>(p)),
+                  t.passed[i], 100.0 * t.passed[i] / std::max(1L, t.trials), 100 * t.part_ci[i].lo, 100 * t.part_ci[i].hi);
+    s += buf;
+  }
   if (!f.empty()) s += "; failures: " + f;
   return s;
 }

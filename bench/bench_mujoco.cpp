@@ -48,11 +48,12 @@ static void BM_ReplayMujocoFs0(benchmark::State& st) {
 }
 BENCHMARK(BM_ReplayMujocoFs0)->Unit(benchmark::kMillisecond);
 
-// The native plant on the same physics: exact sign at 64 substeps per period (auto_substeps(0)),
-// and fs = 0 at the default 1 substep.
+// The native plant on the same physics: exact Coulomb with stiction at fs (MuJoCo's frictionloss),
+// 1 ms RK4 steps between located stick-slip switches, and fs = 0 at the default 1 substep.
 static void BM_ReplayNativeExactSign(benchmark::State& st) {
-  const Robot r = bundled();
-  NativeEngine e(r, 0.0, auto_substeps(0.0));
+  Robot r = bundled();
+  r.friction = FrictionParams{};  // breakaway = fs
+  NativeEngine e(r, plant_friction(r, FrictionModel::coulomb, 0.0), 1);
   replay_on(st, r, e);
 }
 BENCHMARK(BM_ReplayNativeExactSign)->Unit(benchmark::kMillisecond);

@@ -46,3 +46,9 @@ control:
   torque_limit: 20      # N·m per actuator. ASSUMED: the paper does not state the motors' limit.
   max_cond_b: 10        # Type 1 clearance: cond(B) = 1/min|sin(proximal, distal)| must stay below
   coulomb_smoothing: 0.05  # rad/s: the model's sign(qd) is tanh(qd / 0.05) (see README, friction)
+  # The law's friction term at the measured velocity (the paper's), ki 0 (the paper's PD law).
+  # README "Friction and the integration step" measures desired+error and ki 10000, which do
+  # better on the realistic plant profile but lose the crossing elsewhere.
+  friction_compensation: measured
+  ki: 0                 # 1/s^3, integral action off
+  integral_limit: 0.01  # rad·s, anti-windup clamp when ki > 0

@@ -25,7 +25,8 @@ const Keys kFrictionKeys = {"fs_static1", "fs_static2", "stribeck_velocity"};
 const Keys kLengthKeys = {"a", "l1", "l2", "l3", "l4"};
 const Keys kDynamicKeys = {"m3", "zz1", "zz2", "fs1", "fs2", "fv1", "fv2"};
 const Keys kControlKeys = {"kp",           "kd",         "control_rate",     "sensing_rate",
-                           "cond_threshold", "torque_limit", "max_cond_b", "coulomb_smoothing"};
+                           "cond_threshold", "torque_limit", "max_cond_b", "coulomb_smoothing",
+                           "friction_compensation", "ki", "integral_limit"};
 
 // Short human form of a computed number.
 std::string num(double x) {
@@ -202,6 +203,16 @@ class Loader : public YamlReader {
     optional(s, "torque_limit", ranges::torque_limit, c.torque_limit);
     optional(s, "max_cond_b", ranges::max_cond_b, c.max_cond_b);
     optional(s, "coulomb_smoothing", ranges::coulomb_smoothing, c.coulomb_smoothing);
+    optional(s, "ki", ranges::ki, c.ki);
+    optional(s, "integral_limit", ranges::integral_limit, c.integral_limit);
+    if (const YAML::Node n = s["friction_compensation"]; n.IsDefined()) {
+      const std::string v = string(n, dotted(k("control"), "friction_compensation"));
+      const std::optional<FrictionCompensation> f = parse_friction_compensation(v);
+      if (!f)
+        fail(n, dotted(k("control"), "friction_compensation"),
+             "unknown compensation '" + v + "' (accepted: measured, desired, desired+error, none)");
+      c.friction_compensation = *f;
+    }
 
     const double ratio = c.sensing_rate / c.control_rate;
     if (!rates_compatible(c.sensing_rate, c.control_rate)) {

@@ -21,6 +21,9 @@ void emit_dynamics(YamlOut& y, const char* key, const DynamicParams& d) {
 void emit_verdict(YamlOut& y, const SimReport& r) {
   y.key("validated").value(r.validated);
   y.key("failure").value(to_string(r.failure));
+  y.key("parts").begin_map(YamlOut::Style::flow);
+  for (int p = 0; p < kVerdictParts; ++p) y.key(to_string(static_cast<VerdictPart>(p))).value(r.part[p]);
+  y.end_map();
   y.key("crossing").begin_map();
   y.key("crossed").value(r.crossed);
   y.key("planned_crossings").value(r.planned_crossings);
@@ -87,13 +90,19 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
   y.key("controller").begin_map();
   y.key("law").value(to_string(o.law.kind));
   y.num("cond_threshold", o.law.cond_threshold).num("torque_limit", o.law.torque_limit);
+  y.key("friction_compensation").value(to_string(o.law.friction_compensation));
+  y.num("ki", o.law.ki).num("integral_limit", o.law.integral_limit);
   y.key("delay").value(o.delay);
   y.end_map();
   y.key("simulation").begin_map();
   y.num("control_rate", o.control_rate).num("sensing_rate", o.sensing_rate);
   y.key("integrator").value("rk4");
   y.num("step", 1.0 / (o.sensing_rate * auto_substeps(o)));
+  y.key("engine").value(to_string(o.engine));
+  y.key("profile").value(to_string(info.plant.profile));
+  y.key("plant_friction").value(to_string(o.plant_friction));
   y.num("plant_friction_smoothing", o.plant_friction_smoothing).num("encoder_resolution", o.encoder_resolution);
+  y.num("velocity_noise", o.velocity_noise).num("max_torque_jump", o.max_torque_jump);
   y.num("hold", o.hold).num("tolerance", o.tolerance).num("max_cond_b", o.max_cond_b);
   y.key("strict").value(o.strict);
   y.end_map();
@@ -120,12 +129,22 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
     y.key("validated").value(t.successes);
     y.num("success_rate", t.rate);
     y.key("wilson95").begin_seq(YamlOut::Style::flow).number(t.ci.lo).number(t.ci.hi).end_seq();
+    y.key("parts").begin_map();
+    for (int p = 0; p < kVerdictParts; ++p) {
+      const size_t i = static_cast<size_t>(p);
+      y.key(to_string(static_cast<VerdictPart>(p))).begin_map(YamlOut::Style::flow);
+      y.key("passed").value(t.passed[i]);
+      y.num("rate", static_cast<double>(t.passed[i]) / static_cast<double>(std::max(1L, t.trials)));
+      y.key("wilson95").begin_seq(YamlOut::Style::flow).number(t.part_ci[i].lo).number(t.part_ci[i].hi).end_seq();
+      y.end_map();
+    }
+    y.end_map();
     y.key("failures").begin_map();
     for (int f = 1; f < static_cast<int>(t.failures.size()); ++f)
       y.key(to_string(static_cast<SimFailure>(f))).value(t.failures[static_cast<size_t>(f)]);
     y.end_map();
     y.key("columns").begin_seq(YamlOut::Style::flow);
-    for (const char* c : {"trial", "validated", "failure", "final_error", "peak_cmd1", "peak_cmd2", "peak_tau1",
+    for (const char* c : {"trial", "validated", "failure", "crossed", "accurate", "safe", "effort", "final_error", "peak_cmd1", "peak_cmd2", "peak_tau1",
                           "peak_tau2", "saturated_steps", "rms_joint_error", "time_reduced", "m3", "zz1", "zz2", "fs1",
                           "fs2", "fv1", "fv2", "a", "l1", "l2", "l3", "l4"})
       y.value(c);
@@ -136,6 +155,7 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
       const DynamicParams& d = t.plant_dynamics[static_cast<size_t>(i)];
       const Geometry& g = t.plant_geometry[static_cast<size_t>(i)];
       y.begin_seq(YamlOut::Style::flow).value(i).value(r.validated ? 1 : 0).value(to_string(r.failure));
+      for (int p = 0; p < kVerdictParts; ++p) y.value(r.part[p] ? 1 : 0);
       y.number(r.final_error).number(r.peak_commanded.x()).number(r.peak_commanded.y());
       y.number(r.peak_applied.x()).number(r.peak_applied.y()).value(r.saturated_steps);
       y.number(r.rms_joint_error).number(r.time_reduced).number(d.m3).number(d.zz1).number(d.zz2).number(d.fs1);

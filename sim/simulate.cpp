@@ -1,6 +1,7 @@
 #include <fivebar/sim/simulate.hpp>
 
 #include <fivebar/model/random.hpp>
+#include <fivebar/sim/mujoco.hpp>
 
 #include <algorithm>
 #include <array>
@@ -61,6 +62,10 @@ Result<void, SimError> validate(const SimOptions& o) {
   // A count finer than 1e-9 rad (2^32 counts per turn is 1.5e-9 rad) only underflows q / count.
   if (!(o.encoder_resolution == 0 || (o.encoder_resolution >= 1e-9 && o.encoder_resolution < 0.1)))
     return bad("SimOptions::encoder_resolution", num(o.encoder_resolution) + " rad must be 0 (ideal) or in [1e-9, 0.1)");
+  if (o.engine == SimEngine::mujoco && o.plant_friction != FrictionModel::coulomb)
+    return bad("SimOptions::plant_friction", std::string(to_string(o.plant_friction)) +
+                                                 " is not MuJoCo's: its Coulomb friction is frictionloss, exact with stiction at fs (use coulomb)");
+  if (!(o.max_torque_jump > 0)) return bad("SimOptions::max_torque_jump", num(o.max_torque_jump) + " N·m must be > 0 (+inf: not judged)");
   if (!(o.hold >= 0) || !(o.hold <= 3600)) return bad("SimOptions::hold", num(o.hold) + " s must be in [0, 3600]");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     return bad("SimOptions::tolerance", num(o.tolerance) + " m must be > 0");
@@ -135,6 +140,11 @@ Result<void, SimError> validate_length(const ReferenceTrajectory& ref, const Sim
 Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref,
                                      const SimOptions& o, std::vector<SimLogRow>* log) {
   if (Result<void, SimError> v = validate(o); !v.ok()) return Result<SimReport, SimError>::failure(v.error);
+  if (o.engine == SimEngine::mujoco) {
+    Result<std::unique_ptr<PlantEngine>, SimError> e = make_mujoco_engine(truth);
+    if (!e.ok()) return Result<SimReport, SimError>::failure(e.error);
+    return simulate(model, truth, *e.value, ref, o, log);
+  }
   NativeEngine engine(truth, plant_friction(truth, o.plant_friction, o.plant_friction_smoothing), auto_substeps(o));
   return simulate(model, truth, engine, ref, o, log);
 }
@@ -281,6 +291,10 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   else if (!rep.within_tolerance) rep.failure = SimFailure::final_error;
   else if (o.strict && rep.saturated_steps > 0) rep.failure = SimFailure::saturated;
   rep.validated = rep.failure == SimFailure::none;
+  rep.part[static_cast<int>(VerdictPart::crossed)] = rep.crossed;
+  rep.part[static_cast<int>(VerdictPart::accurate)] = rep.within_tolerance;
+  rep.part[static_cast<int>(VerdictPart::safe)] = !rep.left_workspace && !rep.type1 && !rep.diverged;
+  rep.part[static_cast<int>(VerdictPart::effort)] = ran && rep.saturated_steps == 0 && !(rep.max_torque_jump > o.max_torque_jump);
   return Result<SimReport, SimError>::success(rep);
 }
 

@@ -164,7 +164,9 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
   for (const SimReport& r : s.reports) {
     s.successes += r.validated;
     ++s.failures[static_cast<size_t>(r.failure)];
+    for (int p = 0; p < kVerdictParts; ++p) s.passed[static_cast<size_t>(p)] += r.part[p];
   }
+  for (int p = 0; p < kVerdictParts; ++p) s.part_ci[static_cast<size_t>(p)] = wilson_interval(s.passed[static_cast<size_t>(p)], trials);
   s.rate = trials > 0 ? static_cast<double>(s.successes) / trials : 0.0;
   s.ci = wilson_interval(s.successes, trials);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

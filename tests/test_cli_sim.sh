@@ -28,6 +28,18 @@ check "single model, model errors" 1 "NOT VALIDATED (not_crossed)" "$sim" t.csv 
 check "multi model, model errors" 0 "VALIDATED" "$sim" t.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05
 check "strict: saturation fails" 1 "NOT VALIDATED (saturated)" "$sim" t.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05 --strict
 check "tight tolerance" 1 "NOT VALIDATED (final_error)" "$sim" t.csv --tolerance 1e-5
+check "verdict parts apart" 1 "; crossed yes, accurate no, safe yes, effort yes" "$sim" t.csv --tolerance 1e-5
+check "realistic profile crosses" 1 "crossed yes, accurate no, safe yes" "$sim" t.csv --plant-profile realistic
+check "realistic, desired+error, ki 10000" 0 "VALIDATED" "$sim" t.csv --plant realistic --friction-compensation desired+error --ki 10000
+check "trials give each part" 1 "; crossed 40 (100.0 %, [91.2, 100.0]), accurate" "$sim" t.csv --plant realistic+sampled --trials 40 --seed 2
+ok "report parts" '"$sim" t.csv --plant-profile realistic --report real.yaml 2>/dev/null; grep -q "parts: {crossed: true, accurate: false, safe: true, effort: false}" real.yaml && grep -q "plant_friction: coulomb" real.yaml && grep -q "profile: realistic" real.yaml'
+check "engine mujoco refuses tanh" 2 "--plant-friction: tanh is not MuJoCo's" "$sim" t.csv --engine mujoco --plant-friction tanh
+check "smoothing does not apply to coulomb" 2 "--plant-friction-smoothing: does not apply to --plant-friction coulomb" "$sim" t.csv --plant-friction coulomb --plant-friction-smoothing 0.01
+check "unknown friction model" 2 "--plant-friction: 'viscous' is not one of tanh, coulomb, stribeck" "$sim" t.csv --plant-friction viscous
+check "unknown compensation" 2 "--friction-compensation: 'both' is not one of" "$sim" t.csv --friction-compensation both
+check "negative ki" 2 "--ki: -1 1/s³ must be in [0, 1e9]" "$sim" t.csv --ki -1
+check "velocity noise out of range" 2 "--velocity-noise: 11 rad/s must be in [0, 10]" "$sim" t.csv --velocity-noise 11
+check "profile contradicts plant" 2 "--plant-profile: 'ideal' contradicts --plant realistic" "$sim" t.csv --plant realistic --plant-profile ideal
 check "plan --simulate" 0 "fivebar-sim: VALIDATED" "$plan" "${ex[@]}" --simulate
 check "delay, quantisation" 0 "VALIDATED" "$sim" t.csv --delay --encoder-resolution 1e-4
 # Optimised trajectories (issue 5) replayed with the multi-model law on the nominal plant.

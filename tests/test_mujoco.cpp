@@ -226,14 +226,20 @@ namespace {
 
 struct Verdicts {
   SimReport native, mujoco;
+  bool native_stuck = false;  // both joints of the native plant held by static friction at the end
 };
+// The native plant with exact Coulomb friction and stiction at the Coulomb level (breakaway = fs):
+// MuJoCo's frictionloss model.
 Verdicts both(const Robot& model, const Robot& truth, const ReferenceTrajectory& ref, const SimOptions& o,
-              double native_smoothing, MujocoOptions mo = {}) {
+              MujocoOptions mo = {}) {
   Verdicts v;
-  NativeEngine ne(truth, native_smoothing, o.substeps > 0 ? o.substeps : auto_substeps(native_smoothing));
+  Robot plain = truth;
+  plain.friction = FrictionParams{};  // breakaway = max(0, fs) = fs
+  NativeEngine ne(plain, plant_friction(plain, FrictionModel::coulomb, 0.0), auto_substeps(o));
   Result<SimReport, SimError> a = simulate(model, truth, ne, ref, o);
   EXPECT_TRUE(a.ok()) << a.error.message;
   v.native = a.value;
+  v.native_stuck = ne.state().slip[0] == 0 && ne.state().slip[1] == 0;
   std::unique_ptr<PlantEngine> me = mujoco(truth, mo);
   if (!me) return v;
   Result<SimReport, SimError> b = simulate(model, truth, *me, ref, o);
@@ -256,12 +262,10 @@ Robot scaled(const Robot& r) {  // the issue's model errors: m3 +10 %, inertias 
 }  // namespace
 
 // The multi-model closed loop (sim_options(robot)) on the two engines, plant with the issue's
-// model errors, on the bundled example and 20 generated crossings. Two friction settings, each
-// the same physics on both engines: fs = 0 (then the final errors agree to the open-loop figure),
-// and exact Coulomb (native plant_friction_smoothing = 0, MuJoCo's frictionloss, which adds
-// stiction). The default tanh plant is not compared: it is a different friction model (measured on
-// the bundled example, scaled plant: tanh validates, exact Coulomb on both engines does not cross;
-// docs/mujoco.md). The single-model law is replayed with fs = 0 as a verdict that fails.
+// model errors, on the bundled example and 20 generated crossings, each part of the verdict apart.
+// Two friction settings, the same physics on both engines: fs = 0, and exact Coulomb friction with
+// stiction at the Coulomb level (native `coulomb` with breakaway = fs; MuJoCo's frictionloss).
+// The single-model law is replayed with fs = 0 as a verdict that fails.
 TEST(Mujoco, ClosedLoopVerdictsAgreeOnTheBundledAndGeneratedCrossings) {
   REQUIRE_MUJOCO();
   const Robot r = ifma();
@@ -272,61 +276,65 @@ TEST(Mujoco, ClosedLoopVerdictsAgreeOnTheBundledAndGeneratedCrossings) {
     plans.push_back(p.value);
   }
   ASSERT_EQ(plans.size(), 21u);
-  int same = 0, compared = 0, near_tolerance = 0, validated[2] = {0, 0}, single_failed = 0;
-  double max_dfinal = 0, max_dfinal_coulomb = 0;  // m, runs to the end on both engines
+  int runs = 0, compared = 0, same_crossed = 0, same_accurate = 0, creeps = 0, validated[2] = {0, 0};
+  int single_failed = 0;
+  double max_dfinal = 0, max_dfinal_coulomb = 0;  // m, runs that reach the goal region on both engines
   for (size_t i = 0; i < plans.size(); ++i) {
     const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[i].trajectory);
     for (int coulomb = 0; coulomb < 2; ++coulomb) {
       const Robot model = coulomb ? r : without_coulomb(r), truth = scaled(model);
       SimOptions o = sim_options(model);
-      o.plant_friction_smoothing = 0;  // exact sign (64 RK4 substeps per period, auto_substeps)
-      const Verdicts v = both(model, truth, ref, o, 0.0);
-      // Exact Coulomb: MuJoCo's frictionloss sticks, the native exact sign does not, and the final
-      // errors differ by up to 0.084 mm (measured); a run whose final error is within 0.1 mm of the
-      // tolerance on either engine may fall either side, and is counted but not compared.
-      const double band = coulomb ? 1e-4 : 0.0;
-      auto near = [&](const SimReport& x) {
-        return x.failure == SimFailure::none || x.failure == SimFailure::final_error
-                   ? std::abs(x.final_error - o.tolerance) < band
-                   : false;
-      };
-      if (near(v.native) || near(v.mujoco)) {
-        ++near_tolerance;
+      o.plant_friction = FrictionModel::coulomb;  // 1 ms steps between located stick-slip switches
+      const Verdicts v = both(model, truth, ref, o);
+      ++runs;
+      // Safe on both (a five-bar's workspace border is its Type 1 locus: the native plant's IKM
+      // fails there, MuJoCo's linkage cannot leave and reports Type 1), then crossed on both.
+      const bool safe = v.native.passed(VerdictPart::safe);
+      EXPECT_EQ(safe, v.mujoco.passed(VerdictPart::safe)) << "plan " << i << (coulomb ? " exact Coulomb" : " fs = 0");
+      if (!safe || !v.mujoco.passed(VerdictPart::safe)) continue;
+      ++compared;
+      same_crossed += v.native.passed(VerdictPart::crossed) == v.mujoco.passed(VerdictPart::crossed);
+      EXPECT_EQ(v.native.passed(VerdictPart::crossed), v.mujoco.passed(VerdictPart::crossed)) << "plan " << i;
+      // Accurate: MuJoCo's frictionloss is a soft constraint that creeps under a lasting torque below
+      // the friction level, where exact stiction holds: a native plant stuck short of the goal while
+      // MuJoCo's creeps on is counted apart. Final errors within 0.05 mm of the tolerance may fall
+      // either side (the engines' final errors at the goal differ by < 1 µm, measured).
+      if (std::abs(v.native.final_error - o.tolerance) < 5e-5 || std::abs(v.mujoco.final_error - o.tolerance) < 5e-5) continue;
+      if (v.native.passed(VerdictPart::accurate) == v.mujoco.passed(VerdictPart::accurate)) {
+        ++same_accurate;
       } else {
-        ++compared;
-        same += v.native.validated == v.mujoco.validated && verdict_class(v.native) == verdict_class(v.mujoco);
-        EXPECT_EQ(v.native.validated, v.mujoco.validated) << "plan " << i;
-        EXPECT_EQ(verdict_class(v.native), verdict_class(v.mujoco))
-            << "plan " << i << (coulomb ? " exact Coulomb" : " fs = 0") << ": native " << v.native.final_error
-            << " m, mujoco " << v.mujoco.final_error << " m";
+        const bool creep = coulomb && v.native_stuck && v.mujoco.final_error < v.native.final_error;
+        creeps += creep;
+        EXPECT_TRUE(creep) << "plan " << i << ": native " << v.native.final_error << " m, mujoco " << v.mujoco.final_error << " m";
       }
-      auto at_goal = [](const SimReport& x) { return x.failure == SimFailure::none || x.failure == SimFailure::final_error; };
-      if (coulomb && at_goal(v.native) && at_goal(v.mujoco))
-        max_dfinal_coulomb = std::max(max_dfinal_coulomb, std::abs(v.native.final_error - v.mujoco.final_error));
+      if (v.native.passed(VerdictPart::accurate) && v.mujoco.passed(VerdictPart::accurate))
+        (coulomb ? max_dfinal_coulomb : max_dfinal) =
+            std::max(coulomb ? max_dfinal_coulomb : max_dfinal, std::abs(v.native.final_error - v.mujoco.final_error));
       validated[coulomb] += v.mujoco.validated;
-      if (!coulomb && v.native.validated && v.mujoco.validated)
-        max_dfinal = std::max(max_dfinal, std::abs(v.native.final_error - v.mujoco.final_error));
-      std::printf("plan %2zu %s: native %-11s %8.4f mm, mujoco %-11s %8.4f mm\n", i, coulomb ? "Coulomb" : "fs = 0 ",
-                  to_string(v.native.failure), v.native.final_error * 1e3, to_string(v.mujoco.failure),
-                  v.mujoco.final_error * 1e3);
+      std::printf("plan %2zu %s: native %-11s %8.4f mm%s, mujoco %-11s %8.4f mm\n", i, coulomb ? "Coulomb" : "fs = 0 ",
+                  to_string(v.native.failure), v.native.final_error * 1e3, v.native_stuck ? " (stuck)" : "",
+                  to_string(v.mujoco.failure), v.mujoco.final_error * 1e3);
     }
     if (i < 6) {  // the single model turns back (test_sim's RandomCrossingsWithModelErrors) on both
       const Robot model = without_coulomb(r);
       SimOptions o = sim_options(model, ControllerKind::single_model);
-      const Verdicts v = both(model, scaled(model), ref, o, 0.0);
+      o.plant_friction = FrictionModel::coulomb;
+      const Verdicts v = both(model, scaled(model), ref, o);
       EXPECT_EQ(verdict_class(v.native), verdict_class(v.mujoco)) << "single model, plan " << i;
       single_failed += !v.mujoco.validated;
     }
   }
-  // fs = 0: the same smooth model on both, so the final errors of the validated runs differ by no
-  // more than the open-loop bound (10 µm).
+  // fs = 0: the same smooth model on both, so the final errors differ by no more than the open-loop
+  // bound (10 µm). Exact Coulomb: switches located to 1e-12 s on one side, MuJoCo's 0.1 ms steps on
+  // the other: within a twentieth of the tolerance. Most runs are safe on both.
   EXPECT_LT(max_dfinal, 10e-6);
-  EXPECT_EQ(same, compared);
-  // Exact Coulomb, runs that reach the goal: the engines' final errors within the band used above.
-  EXPECT_LT(max_dfinal_coulomb, 1e-4);
-  std::printf("closed loop: %d/%d same verdicts (%d within 0.1 mm of the tolerance, not compared); validated "
-              "(mujoco) fs = 0: %d/21, exact Coulomb: %d/21; single model failed %d/6; max |d final error| fs = 0: "
-              "%.3g m, exact Coulomb: %.3g m\n",
-              same, compared, near_tolerance, validated[0], validated[1], single_failed, max_dfinal, max_dfinal_coulomb);
-  RecordProperty("same_verdicts", std::to_string(same) + "/" + std::to_string(compared));
+  EXPECT_LT(max_dfinal_coulomb, 5e-5);
+  EXPECT_GE(compared, runs * 3 / 4);
+  std::printf("closed loop: %d/%d runs safe on both engines; crossed the same in %d/%d, accurate the same in %d "
+              "(and %d where the native plant is held short by exact stiction while MuJoCo's soft frictionloss "
+              "creeps on); validated (mujoco) fs = 0: %d/21, exact Coulomb: %d/21; single model failed %d/6; max |d "
+              "final error| fs = 0: %.3g m, exact Coulomb: %.3g m\n",
+              compared, runs, same_crossed, compared, same_accurate, creeps, validated[0], validated[1], single_failed,
+              max_dfinal, max_dfinal_coulomb);
+  RecordProperty("same_crossed", std::to_string(same_crossed) + "/" + std::to_string(compared));
 }

@@ -250,7 +250,7 @@ const ErrorCase kErrorCases[] = {
     {"unknown_top_key.yaml", 10, "mass",
      "unknown key 'mass' (allowed: name, geometry, working_mode, dynamics, friction, control)"},
     {"unknown_entry_key.yaml", 4, "geometry.a.tolerance", "unknown key 'tolerance' (allowed: value, precision)"},
-    {"unknown_control_key.yaml", 21, "control.ki", "unknown key 'ki' (allowed: kp, kd, control_rate,"},
+    {"unknown_control_key.yaml", 21, "control.kq", "unknown key 'kq' (allowed: kp, kd, control_rate,"},
     {"duplicate_key.yaml", 6, "geometry.l1", "duplicate key 'l1'"},
     // Working mode.
     {"bad_working_mode.yaml", 9, "working_mode",

@@ -18,7 +18,7 @@ dynamics:
 control:
   kp: 1150
   kd: 70
-  ki: 5
+  kq: 5
   control_rate: 250
   sensing_rate: 1000
   cond_threshold: 30

@@ -31,21 +31,6 @@ inline std::optional<ControllerKind> parse_controller_kind(std::string_view s) {
 //   none      no friction term
 //   desired+error  viscous at q̇_d, Coulomb at sgn(q̇_d + (Kp/Kd) e): near rest the Coulomb term
 //             pushes towards the goal, so a joint held by stiction is not left short of it
-inline const char* to_string(FrictionCompensation f) {
-  switch (f) {
-    case FrictionCompensation::measured: return "measured";
-    case FrictionCompensation::desired: return "desired";
-    case FrictionCompensation::none: return "none";
-    case FrictionCompensation::desired_error: return "desired+error";
-  }
-  return "?";
-}
-inline std::optional<FrictionCompensation> parse_friction_compensation(std::string_view s) {
-  for (FrictionCompensation f : {FrictionCompensation::measured, FrictionCompensation::desired, FrictionCompensation::none,
-                                 FrictionCompensation::desired_error})
-    if (s == to_string(f)) return f;
-  return std::nullopt;
-}
 
 // Defaults are the robot file's (ControlParams), except the torque limit: none.
 struct CtcOptions {

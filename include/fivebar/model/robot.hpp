@@ -61,6 +61,22 @@ struct FrictionParams {
 
 // Which velocity the controller's friction term is evaluated at (control/ctc.hpp).
 enum class FrictionCompensation { measured, desired, none, desired_error };
+// "measured", "desired", "none", "desired+error".
+inline const char* to_string(FrictionCompensation f) {
+  switch (f) {
+    case FrictionCompensation::measured: return "measured";
+    case FrictionCompensation::desired: return "desired";
+    case FrictionCompensation::none: return "none";
+    case FrictionCompensation::desired_error: return "desired+error";
+  }
+  return "?";
+}
+inline std::optional<FrictionCompensation> parse_friction_compensation(std::string_view s) {
+  for (FrictionCompensation f : {FrictionCompensation::measured, FrictionCompensation::desired, FrictionCompensation::none,
+                                 FrictionCompensation::desired_error})
+    if (s == to_string(f)) return f;
+  return std::nullopt;
+}
 
 // Controller and validation parameters of the robot file's `control` section. The defaults below
 // are the library's only copy of them: CtcOptions, SimOptions and WorkspaceOptions take theirs from

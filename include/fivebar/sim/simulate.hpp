@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +18,16 @@
 
 namespace fivebar {
 
+// The plant's engine: the task-space model of README "Simulation" or MuJoCo (mujoco.hpp, an
+// optional build), whose Coulomb friction is its frictionloss (stiction at the Coulomb level).
+enum class SimEngine { native, mujoco };
+inline const char* to_string(SimEngine e) { return e == SimEngine::native ? "native" : "mujoco"; }
+inline std::optional<SimEngine> parse_sim_engine(std::string_view s) {
+  if (s == "native") return SimEngine::native;
+  if (s == "mujoco") return SimEngine::mujoco;
+  return std::nullopt;
+}
+
 // Ceres-style options; sim_options(robot) fills every default from the robot file (ControlParams,
 // the library's one copy of them).
 struct SimOptions {
@@ -26,7 +37,8 @@ struct SimOptions {
   double control_rate = ControlParams{}.control_rate;  // Hz (ZOH between control instants)
   double sensing_rate = ControlParams{}.sensing_rate;  // Hz, an integer multiple (1..64) of the control rate
   int substeps = 0;                  // RK4 steps per sensing period, 0..1000; 0: auto_substeps() (README, convergence study)
-  FrictionModel plant_friction = FrictionModel::tanh;  // the plant's friction model (friction.hpp)
+  SimEngine engine = SimEngine::native;
+  FrictionModel plant_friction = FrictionModel::tanh;  // the plant's friction model (friction.hpp); mujoco: coulomb only
   double plant_friction_smoothing = ControlParams{}.coulomb_smoothing;  // rad/s, tanh only: plant's Coulomb tanh(qd / this); 0: exact sign
   double encoder_resolution = 0.0;   // rad per count, 0 (ideal encoders) or [1e-9, 0.1)
   double velocity_noise = 0.0;       // rad/s, σ of white noise on each measured velocity, [0, 10]
@@ -36,6 +48,9 @@ struct SimOptions {
   double tolerance = 1e-3;           // m, final position error allowed (> 0)
   double max_cond_b = ControlParams{}.max_cond_b;  // Type 1 clearance the plant must keep (the planner's)
   bool strict = false;               // also require that the torque never saturated
+  // Effort part of the verdict: no saturated control step and no applied torque jump above this
+  // between consecutive control steps (N·m; +inf: jumps are only reported).
+  double max_torque_jump = std::numeric_limits<double>::infinity();
 };
 // Every default from the robot file (gains, rates, threshold, torque limit, smoothing, clearance).
 SimOptions sim_options(const Robot& robot, ControllerKind law = ControllerKind::multi_model);
@@ -58,10 +73,29 @@ enum class SimFailure {
 const char* to_string(SimFailure f);
 std::optional<SimFailure> parse_sim_failure(std::string_view s);
 
+// The verdict's parts (README "Verdict"), each judged on the true plant; validated = crossed ∧
+// accurate ∧ safe (∧ effort with --strict).
+enum class VerdictPart { crossed, accurate, safe, effort };
+inline constexpr int kVerdictParts = 4;
+inline const char* to_string(VerdictPart p) {
+  switch (p) {
+    case VerdictPart::crossed: return "crossed";
+    case VerdictPart::accurate: return "accurate";
+    case VerdictPart::safe: return "safe";
+    case VerdictPart::effort: return "effort";
+  }
+  return "?";
+}
+
 // Verdict and figures (Ceres-style summary); all from the true plant unless named otherwise.
 struct SimReport {
   bool validated = false;
   SimFailure failure = SimFailure::none;  // the first reason in the order of the enum
+  // the parts: crossed (planned assembly mode and number of crossings), accurate (final error
+  // within tolerance), safe (no Type 1, stays in the workspace, finite commands), effort (no
+  // saturation, no torque jump above SimOptions::max_torque_jump)
+  bool part[kVerdictParts] = {false, false, false, false};
+  bool passed(VerdictPart p) const { return part[static_cast<int>(p)]; }
   // crossing
   bool crossed = false;         // changed assembly mode exactly as planned and ended in the planned one
   int planned_crossings = 0, plant_crossings = 0;

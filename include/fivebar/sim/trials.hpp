@@ -64,6 +64,8 @@ struct TrialsSummary {
   double rate = 0;
   Interval ci;
   std::array<long, 7> failures{};  // count per SimFailure (index = enum value)
+  std::array<long, kVerdictParts> passed{};   // trials that passed each VerdictPart
+  std::array<Interval, kVerdictParts> part_ci{};  // their Wilson 95 % intervals
   std::vector<SimReport> reports;  // one per trial, in trial order
   std::vector<DynamicParams> plant_dynamics;  // the plant of each trial
   std::vector<Geometry> plant_geometry;

@@ -605,3 +605,74 @@ TEST(Reference, RecordedTrajectoryMustFitTheRobot) {
   EXPECT_EQ(a.planned_final_assembly, b.planned_final_assembly);
   EXPECT_TRUE(a.validated && b.validated);
 }
+
+// --- exact friction with stiction (README "Friction and the integration step") ---
+namespace {
+PlantState at_rest(const Robot& r, const Vec2& x) {
+  PlantState s;
+  s.x = x;
+  EXPECT_TRUE(inverse_kinematics(r.geometry, r.working_mode, x).ok());
+  return s;
+}
+Vec2 joints(const Robot& r, const PlantState& s) { return inverse_kinematics(r.geometry, r.working_mode, s.x).pose.q; }
+}  // namespace
+
+TEST(Friction, AStuckRobotStaysStuckBelowTheBreakawayTorqueAndSlipsAboveIt) {
+  const Robot r = ifma();  // breakaway 3.38 / 3.39 N·m (robot file), fs 2.94 / 2.95
+  const Plant plant(r, plant_friction(r, FrictionModel::coulomb, 0));
+  const Vec2 x0(0.0, 0.25);
+  // At rest with both joints stuck, the holding torque is the applied torque itself (q̇ = 0, so
+  // q̈ = G(τ - τ_f) = 0 needs τ_f = τ): 0.99 of the breakaway on both joints moves nothing.
+  PlantState s = at_rest(r, x0);
+  const Vec2 below(0.99 * r.friction.fs_static1, -0.99 * r.friction.fs_static2);
+  for (int k = 0; k < 100; ++k) ASSERT_TRUE(plant.advance(s, below, 1e-3));
+  EXPECT_EQ(s.slip[0], 0);
+  EXPECT_EQ(s.slip[1], 0);
+  EXPECT_LT((s.x - x0).norm(), 1e-15);
+  // 1.01 of the breakaway on joint 1 only: it slips the way of the torque; joint 2 needs to hold
+  // only the coupling torque, well below its breakaway, and its angle does not move.
+  s = at_rest(r, x0);
+  const Vec2 q0 = joints(r, s);
+  const Vec2 above(1.01 * r.friction.fs_static1, 0.0);
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(plant.advance(s, above, 1e-3));
+  EXPECT_EQ(s.slip[0], 1);
+  EXPECT_EQ(s.slip[1], 0);
+  const Vec2 q1 = joints(r, s);
+  EXPECT_GT(q1.x() - q0.x(), 1e-5);      // moved forwards
+  EXPECT_LT(std::abs(q1.y() - q0.y()), 1e-9);  // held
+}
+
+TEST(Friction, ASlippingJointStopsAtALocatedInstantAndTheResultConvergesWithTheStep) {
+  // Joint 2 held, joint 1 launched at 1 rad/s with no torque: friction stops it; the stop is an
+  // event located by bisection, so with Coulomb friction the final pose converges like RK4 between
+  // smooth pieces (order 4) as the step halves. The Stribeck curve adds a feature 0.02 rad/s wide
+  // that the stopping joint crosses in ~0.2 ms, inside the last step: its error is first order,
+  // and at the 1 ms default still 10× below the 10 µm the convergence study asks.
+  const Robot r = ifma();
+  const Vec2 x0(0.0, 0.25);
+  const Pose p0 = inverse_kinematics(r.geometry, r.working_mode, x0).pose;
+  const Mat2 k = matrix_k(matrix_a(p0), matrix_b(r.geometry, p0));
+  auto run = [&](FrictionModel m, double h) {
+    const Plant plant(r, plant_friction(r, m, 0));
+    PlantState s = at_rest(r, x0);
+    s.v = k.fullPivLu().solve(Vec2(1.0, 0.0));  // q̇ = K v = (1, 0)
+    s.slip[0] = 1;
+    int switches = 0;
+    for (double t = 0; t < 0.2 - 1e-12; t += h) EXPECT_TRUE(plant.advance(s, Vec2::Zero(), h, nullptr, &switches));
+    EXPECT_GE(switches, 1);
+    EXPECT_EQ(s.slip[0], 0) << "the joint should have stopped and stuck";
+    EXPECT_EQ(s.v.norm(), 0.0);
+    return s.x;
+  };
+  for (FrictionModel m : {FrictionModel::coulomb, FrictionModel::stribeck}) {
+    const Vec2 ref = run(m, 1.25e-4);
+    const double ea = (run(m, 4e-3) - ref).norm(), ec = (run(m, 1e-3) - ref).norm();
+    RecordProperty(std::string("error_1ms_") + to_string(m), std::to_string(ec));
+    if (m == FrictionModel::coulomb) {
+      EXPECT_LT(ec, 1e-9);
+      EXPECT_GT(ea / ec, 50.0) << ea << " " << ec;  // order 4 would be 256; 50 leaves room for the located stop
+    } else {
+      EXPECT_LT(ec, 2e-6) << ea << " " << ec;
+    }
+  }
+}

@@ -19,7 +19,7 @@ using namespace fivebar;
 
 int main(int argc, char** argv) {
   long problems = 200;
-  std::vector<int> tanh_steps = {1, 2, 4};
+  const std::vector<int> tanh_steps = {1, 2, 4};
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--problems")) problems = std::atol(argv[++i]);
   }
@@ -40,9 +40,11 @@ int main(int argc, char** argv) {
   };
   std::vector<Case> cases;
   for (int s : tanh_steps) cases.push_back({"tanh 0.05 (ideal)", PlantProfile::ideal, FrictionModel::tanh, s});
-  cases.push_back({"coulomb (ideal sensing)", PlantProfile::ideal, FrictionModel::coulomb, 1});
-  cases.push_back({"stribeck (ideal sensing)", PlantProfile::ideal, FrictionModel::stribeck, 1});
-  cases.push_back({"realistic", PlantProfile::realistic, FrictionModel::coulomb, 1});
+  for (int s : {1, 2, 4}) {
+    cases.push_back({"coulomb (ideal sensing)", PlantProfile::ideal, FrictionModel::coulomb, s});
+    cases.push_back({"stribeck (ideal sensing)", PlantProfile::ideal, FrictionModel::stribeck, s});
+    cases.push_back({"realistic", PlantProfile::realistic, FrictionModel::coulomb, s});
+  }
   for (const Case& c : cases) {
     SimOptions o = with_profile(sim_options(r), c.profile);
     o.plant_friction = c.friction;

@@ -76,7 +76,7 @@ Result<void, SimError> validate(const SimOptions& o) {
 int auto_substeps(FrictionModel model, double smoothing, double sensing_rate) {
   // The longest RK4 step that the convergence study (README "Friction and the integration step")
   // found converged: tanh friction is stiff, fs/ε against zz, so its step scales with ε.
-  const double h_max = model == FrictionModel::tanh ? (smoothing > 0 ? 0.02 * smoothing : 1e-5) : 1e-3;
+  const double h_max = model == FrictionModel::tanh ? (smoothing > 0 ? 0.01 * smoothing : 1e-5) : 1e-3;
   const double n = std::ceil(1.0 / (sensing_rate * h_max) - 1e-9);
   return static_cast<int>(std::clamp(n, 1.0, 64.0));
 }

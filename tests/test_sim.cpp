@@ -330,18 +330,18 @@ TEST(Simulate, RandomCrossingsWithModelErrors) {
 }
 
 TEST(Simulate, HalvingTheStepChangesTheFinalStateByFarLessThanTheTolerance) {
-  // Convergence of RK4 at the default step (1 ms at 0.05 rad/s friction smoothing): the verdict
+  // Convergence of RK4 at the default step (0.5 ms at 0.05 rad/s friction smoothing): the verdict
   // depends on the final error at 1 mm, so 1e-6 m (1/1000 of it) is the accuracy we need.
   const Robot r = ifma();
   const Plan p = example_plan(r);
   const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
   SimOptions o = sim_options(r);
-  EXPECT_EQ(auto_substeps(o), 1);
+  EXPECT_EQ(auto_substeps(o), 2);  // 0.5 ms (README convergence study: 1 ms is not converged on random crossings)
   std::vector<SimLogRow> coarse, fine;
   for (auto* plant : {new Robot(r), new Robot(scaled_plant(r))}) {
-    o.substeps = 1;
-    replay(r, *plant, ref, o, &coarse);
     o.substeps = 2;
+    replay(r, *plant, ref, o, &coarse);
+    o.substeps = 4;
     replay(r, *plant, ref, o, &fine);
     ASSERT_EQ(coarse.size(), fine.size());
     EXPECT_LT((coarse.back().x - fine.back().x).norm(), 1e-6);

@@ -57,6 +57,20 @@ static void BM_Replay1500ms(benchmark::State& st) {
 }
 BENCHMARK(BM_Replay1500ms)->Unit(benchmark::kMillisecond);
 
+// The same replay on the realistic profile (exact stiction with located switches, quantised
+// encoders, delay, velocity noise): issue 13's target ≤ 3 ms per simulated second.
+static void BM_Replay1500msRealistic(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  const SimOptions o = with_profile(sim_options(r), PlantProfile::realistic);
+  for (auto _ : st) {
+    const SimReport rep = bench::replay(r, r, ref, o);
+    benchmark::DoNotOptimize(rep);
+  }
+}
+BENCHMARK(BM_Replay1500msRealistic)->Unit(benchmark::kMillisecond);
+
 // --trials 1000 over sampled plants on 2 threads: ≤ 1.5 s.
 static void BM_Trials1000Jobs2(benchmark::State& st) {
   const Robot r = bundled();

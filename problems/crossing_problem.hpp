@@ -23,6 +23,8 @@
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/problems/optimize.hpp>
 
+#include "problems/solvers.hpp"
+
 namespace fivebar::problems {
 
 
@@ -43,27 +45,18 @@ struct ProblemSettings {
 // intersection of locus_pose, both differentiated through the two distance constraints).
 bool locus_point(const Geometry& g, WorkingMode mode, LocusBranch br, double q1, Vec2& c, Vec2& dc, Vec2& ddc);
 
-// A constraint row g_l ≤ g(x) ≤ g_u; kind says what it is for the messages.
-enum class ConstraintKind { torque, peak_upper, peak_lower, clearance, crossing };
-struct ConstraintInfo {
-  ConstraintKind kind;
-  int point = 0;  // grid index
-  int joint = 0;  // 0/1 for torque and clearance
-  double lower = 0, upper = 0;
-};
-
-class CrossingProblem {
+class CrossingProblem final : public Nlp {
  public:
   // `start` is a validated closed-form plan (planner/plan.hpp) whose degree has free coefficients.
   CrossingProblem(const Robot& robot, const Plan& start, const ProblemSettings& settings);
 
-  int num_variables() const { return n_; }
+  int num_variables() const override { return n_; }
   // The solvers see the working set only: rows that are violated or near their bound (see
   // screen() and activate()); every row is still evaluated and checked after each solve.
-  int num_constraints() const { return static_cast<int>(active_.size()); }
-  const ConstraintInfo& constraint(int r) const { return cons_[static_cast<size_t>(active_[static_cast<size_t>(r)])]; }
-  int num_rows() const { return static_cast<int>(cons_.size()); }
-  int global_row(int r) const { return active_[static_cast<size_t>(r)]; }  // working-set row -> row()
+  int num_constraints() const override { return static_cast<int>(active_.size()); }
+  const ConstraintInfo& constraint(int r) const override { return cons_[static_cast<size_t>(active_[static_cast<size_t>(r)])]; }
+  int num_rows() const override { return static_cast<int>(cons_.size()); }
+  int global_row(int r) const override { return active_[static_cast<size_t>(r)]; }  // working-set row -> row()
   const ConstraintInfo& row(int r) const { return cons_[static_cast<size_t>(r)]; }
   // Working set at x: rows whose slack is below `fraction` of their scale (torque limit, min sin²,
   // or 0.05 for the crossing sign), plus, for the time objective, the torque rows within `fraction`
@@ -76,18 +69,18 @@ class CrossingProblem {
   // Adds every row violated at x or within `fraction` of its bound; true if the set grew.
   bool activate(const double* x, double fraction = 0.05);
   int num_free() const { return k_; }
-  void bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const;
+  void bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const override;
   Eigen::VectorXd initial_point();  // z = 0 (the closed form), t_f, p = its grid peak
 
   // All quantities at x; the result is cached until x changes. False if an evaluation is not finite.
-  bool objective(const double* x, double& f);
-  bool gradient(const double* x, double* g);
-  bool constraints(const double* x, double* g);
+  bool objective(const double* x, double& f) override;
+  bool gradient(const double* x, double* g) override;
+  bool constraints(const double* x, double* g) override;
   // Dense row-major m × n Jacobian of the working set.
-  bool jacobian(const double* x, double* jac);
+  bool jacobian(const double* x, double* jac) override;
   // Exact Hessian of the Lagrangian obj_factor f + Σ λ_r g_r (r over the working set), dense lower
   // triangle row by row (n(n+1)/2 values), by second-order AutoDiff through the model.
-  bool hessian(const double* x, double obj_factor, const double* lambda, double* lower);
+  bool hessian(const double* x, double obj_factor, const double* lambda, double* lower) override;
 
   // The trajectory of x as a CrossingPolynomial in real time (ts, tscale, tf scaled from the start).
   CrossingPolynomial polynomial(const double* x) const;
@@ -103,9 +96,9 @@ class CrossingProblem {
 
   const ProblemSettings& settings() const { return settings_; }
   // Typical objective size (the objective at initial_point()); the adapters divide by it.
-  double objective_scale() const { return objective_scale_; }
+  double objective_scale() const override { return objective_scale_; }
   // Largest violation of the working-set rows at x (their units).
-  double working_set_violation(const double* x);
+  double working_set_violation(const double* x) override;
   void set_torque_limit(double limit);
   void set_min_sin2(double s);
 

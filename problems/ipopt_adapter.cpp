@@ -1,4 +1,4 @@
-// Ipopt adapter: CrossingProblem as a TNLP with a dense Jacobian and a limited-memory Hessian.
+// Ipopt adapter: the problem (Nlp) as a TNLP with a dense Jacobian and an exact or limited-memory Hessian.
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
@@ -24,7 +24,7 @@ double to_ipopt(double b) {
 
 class Tnlp : public Ipopt::TNLP {
  public:
-  Tnlp(CrossingProblem& p, const Eigen::VectorXd& x0, const SolveReport* warm) : p_(p), x0_(x0), x_(x0), warm_(warm) {}
+  Tnlp(Nlp& p, const Eigen::VectorXd& x0, const SolveReport* warm) : p_(p), x0_(x0), x_(x0), warm_(warm) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.num_variables();
@@ -90,7 +90,7 @@ class Tnlp : public Ipopt::TNLP {
     objective_ = obj;
   }
 
-  CrossingProblem& p_;
+  Nlp& p_;
   Eigen::VectorXd x0_, x_, zl_, zu_, lambda_;
   const SolveReport* warm_ = nullptr;
   double objective_ = 0.0;
@@ -163,7 +163,7 @@ std::mutex& ipopt_mutex() {
 
 }  // namespace
 
-SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& opt) {
+SolveReport solve_ipopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& opt) {
   const std::lock_guard<std::mutex> lock(ipopt_mutex());
   SolveReport rep;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

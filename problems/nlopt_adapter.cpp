@@ -1,4 +1,4 @@
-// NLopt adapter: CrossingProblem with SLSQP; each finite bound of a row g_l ≤ g ≤ g_u becomes one
+// NLopt adapter: Nlp with SLSQP; each finite bound of a row g_l ≤ g ≤ g_u becomes one
 // inequality h(x) ≤ 0.
 #include <cmath>
 #include <limits>
@@ -10,7 +10,7 @@ namespace fivebar::problems {
 namespace {
 
 struct Context {
-  CrossingProblem* p = nullptr;
+  Nlp* p = nullptr;
   std::vector<std::pair<int, int>> rows;  // (constraint row, -1: lower bound l - g ≤ 0; +1: g - u ≤ 0)
   std::vector<double> g, jac;
   int evaluations = 0;
@@ -72,7 +72,7 @@ const char* result_name(nlopt::result r) {
 
 }  // namespace
 
-SolveReport solve_nlopt(CrossingProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& opt) {
+SolveReport solve_nlopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& opt) {
   SolveReport rep;
   const unsigned n = static_cast<unsigned>(problem.num_variables());
   Context c;

@@ -167,6 +167,10 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
     sm.evaluations += rep.evaluations;
     sm.status = rep.status;
     if (rep.bad_option) return bad("OptimizeOptions::ipopt_options", rep.message);
+    if (rep.unavailable) {
+      sm.message = rep.message;
+      return failed(std::move(res));
+    }
     x = rep.x;
     const CrossingPolynomial poly = prob.polynomial(x.data());
     if (!rep.converged) {

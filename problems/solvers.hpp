@@ -1,5 +1,7 @@
-// The two adapters of CrossingProblem: Ipopt (TNLP, exact Lagrangian Hessian by default) and NLopt
-// (SLSQP). Private to the optimiser.
+// The two solver adapters: Ipopt (TNLP, exact Lagrangian Hessian by default) and NLopt (SLSQP), in
+// the solver module that solve() loads on first use (README "Installed files"), so that a tool
+// which never optimises never loads Ipopt, MUMPS, BLAS or NLopt. The module sees the problem only
+// through the virtual interface Nlp and so needs no symbol of the program. Private to the optimiser.
 #pragma once
 
 #include <Eigen/Core>
@@ -7,11 +9,37 @@
 #include <utility>
 #include <vector>
 
-#include "problems/crossing_problem.hpp"
 #include <fivebar/problems/optimize.hpp>
 
 namespace fivebar::problems {
 
+// A constraint row g_l ≤ g(x) ≤ g_u; kind says what it is for the messages.
+enum class ConstraintKind { torque, peak_upper, peak_lower, clearance, crossing };
+struct ConstraintInfo {
+  ConstraintKind kind;
+  int point = 0;  // grid index
+  int joint = 0;  // 0/1 for torque and clearance
+  double lower = 0, upper = 0;
+};
+
+// What the adapters call (CrossingProblem, problems/crossing_problem.hpp, documents each).
+class Nlp {
+ public:
+  virtual ~Nlp() = default;
+  virtual int num_variables() const = 0;
+  virtual int num_constraints() const = 0;  // the working set
+  virtual const ConstraintInfo& constraint(int r) const = 0;
+  virtual int num_rows() const = 0;
+  virtual int global_row(int r) const = 0;
+  virtual void bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const = 0;
+  virtual bool objective(const double* x, double& f) = 0;
+  virtual bool gradient(const double* x, double* g) = 0;
+  virtual bool constraints(const double* x, double* g) = 0;
+  virtual bool jacobian(const double* x, double* jac) = 0;
+  virtual bool hessian(const double* x, double obj_factor, const double* lambda, double* lower) = 0;
+  virtual double objective_scale() const = 0;
+  virtual double working_set_violation(const double* x) = 0;
+};
 
 struct SolveReport;
 
@@ -41,12 +69,29 @@ struct SolveReport {
   // Ipopt's multipliers at x (bounds; rows indexed like CrossingProblem::row(), 0 outside the
   // working set), for a warm re-solve.
   Eigen::VectorXd z_lower, z_upper, lambda;
+  bool unavailable = false;  // the solver module could not be loaded (message names the file)
 };
 
-SolveReport solve_ipopt(CrossingProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
-SolveReport solve_nlopt(CrossingProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
-inline SolveReport solve(CrossingProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options) {
-  return options.solver == Solver::ipopt ? solve_ipopt(problem, x0, options) : solve_nlopt(problem, x0, options);
+// In the module (ipopt_adapter.cpp, nlopt_adapter.cpp).
+SolveReport solve_ipopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
+SolveReport solve_nlopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
+
+// The module's one entry point, fivebar_solver_module(): its build identity (checked against the
+// program's, which must match exactly: the two share these types) and the two adapters.
+struct SolverModule {
+  const char* identity;
+  SolveReport (*ipopt)(Nlp&, const Eigen::VectorXd&, const SolverOptions&);
+  SolveReport (*nlopt)(Nlp&, const Eigen::VectorXd&, const SolverOptions&);
+};
+// The version (FIVEBAR_VERSION) and the sizes of the shared types, compiled on both sides.
+inline std::string solver_module_identity(const char* version) {
+  return std::string("fivebar-plan ") + version + " solver module (" + std::to_string(sizeof(SolveReport)) + ", " +
+         std::to_string(sizeof(SolverOptions)) + ", " + std::to_string(sizeof(ConstraintInfo)) + ", " +
+         std::to_string(sizeof(SolverModule)) + ")";
 }
+
+// Loads the module on first use (solver_module.cpp: beside the program at
+// <exe>/<bin-to-lib>/fivebar-plan/, else the configured install directory), then solves.
+SolveReport solve(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
 
 }  // namespace fivebar::problems

@@ -18,6 +18,11 @@ for f in include/fivebar/planner/plan.hpp include/fivebar/control/ctc.hpp includ
 done
 ok "no private header installed" "! find '$prefix/include' -name text.hpp -o -name file_error.hpp -o -name yaml_read.hpp -o -name crossing_problem.hpp -o -name solvers.hpp | grep -q ."
 ok "fivebar-sim links no solver" "! ldd '$prefix/bin/fivebar-sim' | grep -qiE 'ipopt|nlopt|mumps'"
+# The solvers are a module that fivebar-plan loads only to optimise (README "Installed files").
+module=$(find "$prefix/lib" -name fivebar-solvers.so)
+ok "solver module installed" "[ -n '$module' ] && [ -f '$module' ]"
+ok "fivebar-plan links no solver" "! ldd '$prefix/bin/fivebar-plan' | grep -qiE 'ipopt|nlopt|mumps|blas|gfortran'"
+ok "the solver module links Ipopt and NLopt" "ldd '$module' | grep -qi ipopt && ldd '$module' | grep -qi nlopt"
 ok "fivebar-plot-trajectory command" "[ -x '$prefix/bin/fivebar-plot-trajectory' ] && '$prefix/bin/fivebar-plot-trajectory' --help >/dev/null"
 
 # The examples as a consumer of the installed package.
@@ -69,4 +74,15 @@ ok "unknown component named" "grep -q \"unknown component 'nonsense'\" err.txt o
 check "installed fivebar-plan" 0 "share/fivebar-plan/fivebar_ifma.yaml" \
   "$prefix/bin/fivebar-plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 -o p.yaml
 check "installed fivebar-sim" 0 "VALIDATED" "$prefix/bin/fivebar-sim" p.yaml
+check "installed fivebar-plan optimises" 0 "" "$prefix/bin/fivebar-plan" --start 0.1,0.3 --singular 0.0553109645,0.2 \
+  --end 0,0.1 --optimize torque --solver nlopt -o o.yaml -q
+ok "the optimum is written" "grep -q '^optimization:' o.yaml"
+# A relocated prefix finds its module beside its tools; without it, the error names the file.
+cp -a "$prefix" moved
+check "relocated fivebar-plan optimises" 0 "" moved/bin/fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 \
+  --end 0,0.1 --optimize torque --solver nlopt -o o2.yaml -q
+rm "moved/${module#$prefix/}" "$module"
+check "a missing solver module is named" 3 "fivebar-solvers.so" moved/bin/fivebar-plan --start 0.1,0.3 \
+  --singular 0.0553109645,0.2 --end 0,0.1 --optimize torque -o o3.yaml
+check "a plan needs no solver module" 0 "" moved/bin/fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 -o p3.csv -q
 finish

@@ -53,9 +53,11 @@ Result<void, WriteFailure> write_stream(std::ostream& os, const std::function<vo
 namespace {
 // The temporaries in flight, for remove_temporaries_now(): a slot is claimed (0 -> 1), filled,
 // published (1 -> 2) and freed (-> 0) with lock-free atomics, so a signal handler may read it.
+// Constant-initialised (every member has an initialiser): the 256 KiB stay untouched zero pages
+// until used, instead of being written at start-up.
 struct TemporarySlot {
   std::atomic<int> state{0};
-  char path[4096];
+  char path[4096] = {};
 };
 constexpr int kTemporarySlots = 64;
 TemporarySlot g_temporaries[kTemporarySlots];

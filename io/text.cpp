@@ -158,7 +158,10 @@ std::string read_text_file(const std::string& path, const char* what, size_t max
   constexpr size_t kPiece = size_t{1} << 20;
   while (text.size() <= max_bytes) {
     const size_t at = text.size();
-    const size_t want = std::min(kPiece, max_bytes + 1 - at);
+    // A regular file: its size + 1 (which finds a file that grew), not a whole piece, so that a small
+    // file touches no more memory than it needs (page faults are most of a tool's start-up).
+    const size_t room = regular && at <= expected ? expected + 1 - at : kPiece;
+    const size_t want = std::min({kPiece, room, max_bytes + 1 - at});
     text.resize(at + want);
     in.read(text.data() + at, static_cast<std::streamsize>(want));
     text.resize(at + static_cast<size_t>(in.gcount()));

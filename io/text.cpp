@@ -54,13 +54,18 @@ Parse parse_number(std::string_view s, double& out) {
     body.remove_prefix(1);
   }
   if (body.empty() || body[0] == '+' || body[0] == '-') return Parse::bad;
-  std::string lower(body);
-  for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (lower == ".inf" || lower == "inf" || lower == "infinity") {
+  // The names of infinity and NaN, in any case (checked without a copy: this runs per number).
+  const auto is = [&](std::string_view name) {
+    if (body.size() != name.size()) return false;
+    for (size_t i = 0; i < name.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(body[i])) != name[i]) return false;
+    return true;
+  };
+  if (is(".inf") || is("inf") || is("infinity")) {
     out = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
     return Parse::ok;
   }
-  if (lower == ".nan" || lower == "nan") {
+  if (is(".nan") || is("nan")) {
     out = std::numeric_limits<double>::quiet_NaN();
     return Parse::ok;
   }

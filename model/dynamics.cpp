@@ -21,9 +21,14 @@ Vec2 wrench_legs(const DynamicParams& p, const Vec2& qd, const Vec2& qdd, double
 bool inverse_dynamics_full(const DynamicParams& p, const Mat2& a, const Vec2& b, const Vec2& qd,
                            const Vec2& qdd, const Vec2& acc, double smoothing, double max_cond, Vec2& tau) {
   if (!(cond(a) <= max_cond)) return false;
-  const Vec2 lambda = a.transpose().inverse() * wrench_platform(p, acc);  // eq. 2
-  tau = wrench_legs(p, qd, qdd, smoothing) + b.cwiseProduct(lambda);   // eq. 1, B diagonal
+  tau = inverse_dynamics_full(p, a, b, qd, qdd, acc, smoothing);
   return true;
+}
+
+Vec2 inverse_dynamics_full(const DynamicParams& p, const Mat2& a, const Vec2& b, const Vec2& qd, const Vec2& qdd,
+                           const Vec2& acc, double smoothing) {
+  const Vec2 lambda = a.transpose().inverse() * wrench_platform(p, acc);  // eq. 2
+  return wrench_legs(p, qd, qdd, smoothing) + b.cwiseProduct(lambda);    // eq. 1, B diagonal
 }
 
 void mass_and_bias(const DynamicParams& p, const Mat2& j, const Mat2& j_dot, const Vec2& qd, double smoothing,

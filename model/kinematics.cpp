@@ -209,9 +209,12 @@ Singularity classify(const Geometry& g, const Pose& p, double max_cond_a, double
 }
 
 JointMotion joint_motion(const Geometry& g, const Pose& p, const Vec2& v, const Vec2& acc) {
+  return joint_motion(g, p, matrix_a(p), matrix_b(g, p), v, acc);
+}
+
+JointMotion joint_motion(const Geometry& g, const Pose& p, const Mat2& a, const Vec2& b, const Vec2& v,
+                         const Vec2& acc) {
   JointMotion jm;
-  const Mat2 a = matrix_a(p);
-  const Vec2 b = matrix_b(g, p);
   jm.qd = Vec2(a.row(0).dot(v) / b.x(), a.row(1).dot(v) / b.y());
   const Mat2 ad = matrix_a_dot(g, p, v, jm.qd);
   const Vec2 bd = matrix_b_dot(g, p, v, jm.qd);

@@ -15,13 +15,14 @@ bool sample_at(const Robot& robot, const Trajectory& traj, double t, Sample& s) 
   s.q = r.pose.q;
   const Mat2 a = matrix_a(r.pose);
   const Vec2 b = matrix_b(robot.geometry, r.pose);
-  const JointMotion jm = joint_motion(robot.geometry, r.pose, s.xd, s.xdd);  // through K, never J
+  const JointMotion jm = joint_motion(robot.geometry, r.pose, a, b, s.xd, s.xdd);  // through K, never J
   s.qd = jm.qd;
   s.qdd = jm.qdd;
   s.cond_a = cond(a);
   const ControlParams& cp = robot.control;
   // Same switch as the controller: full model (eq. 15) up to the threshold, reduced (eq. 16) above.
-  if (inverse_dynamics_full(robot.dynamics, a, b, s.qd, s.qdd, s.xdd, cp.coulomb_smoothing, cp.cond_threshold, s.tau)) {
+  if (s.cond_a <= cp.cond_threshold) {
+    s.tau = inverse_dynamics_full(robot.dynamics, a, b, s.qd, s.qdd, s.xdd, cp.coulomb_smoothing);
     s.model = 1;
   } else {
     s.tau = inverse_dynamics_reduced(robot.dynamics, s.qd, s.qdd, cp.coulomb_smoothing);

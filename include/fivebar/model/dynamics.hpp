@@ -20,6 +20,9 @@ Vec2 wrench_legs(const DynamicParams& p, const Vec2& qd, const Vec2& qdd, double
 // Returns false, leaving tau untouched, when cond(A) > max_cond.
 bool inverse_dynamics_full(const DynamicParams& p, const Mat2& a, const Vec2& b, const Vec2& qd,
                            const Vec2& qdd, const Vec2& acc, double smoothing, double max_cond, Vec2& tau);
+// The same without the cond(A) check, for a caller that has made it.
+Vec2 inverse_dynamics_full(const DynamicParams& p, const Mat2& a, const Vec2& b, const Vec2& qd, const Vec2& qdd,
+                           const Vec2& acc, double smoothing);
 // Reduced model τ = w_b (eq. 16): never degenerates.
 inline Vec2 inverse_dynamics_reduced(const DynamicParams& p, const Vec2& qd, const Vec2& qdd,
                                      double smoothing) {

@@ -118,5 +118,8 @@ struct JointMotion {
   Vec2 qdd = Vec2::Zero();
 };
 JointMotion joint_motion(const Geometry& g, const Pose& p, const Vec2& v, const Vec2& acc);
+// The same with A = matrix_a(p) and B = matrix_b(g, p) already at hand.
+JointMotion joint_motion(const Geometry& g, const Pose& p, const Mat2& a, const Vec2& b, const Vec2& v,
+                         const Vec2& acc);
 
 }  // namespace fivebar

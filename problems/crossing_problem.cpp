@@ -1,4 +1,5 @@
 #include "problems/crossing_problem.hpp"
+#include "problems/second_order.hpp"
 
 #include <fivebar/planner/format.hpp>
 
@@ -18,7 +19,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
-using Jet2 = Eigen::AutoDiffScalar<Eigen::Matrix<Jet, 6, 1>>;  // second order: Jet of Jets
+using Hyper = SecondOrder<6>;  // second order in (x, v, ẍ)
 
 
 // The planner's conditions for a plan (the same construction as planner/plan.cpp).
@@ -428,16 +429,12 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
       full = ik.ok() && !cond_exceeds(matrix_a(ik.pose), 100.0 * robot_.control.cond_threshold);
     }
     const double sv[6] = {pos[0], pos[1], vel[0], vel[1], acc[0], acc[1]};
-    Jet2 in[6];
-    for (int d = 0; d < 6; ++d) {
-      Eigen::Matrix<Jet, 6, 1> outer;
-      for (int e = 0; e < 6; ++e) outer[e] = Jet(d == e ? 1.0 : 0.0, Eigen::Matrix<double, 6, 1>::Zero());
-      in[d] = Jet2(Jet(sv[d], 6, d), outer);
-    }
-    const Jet2 jx[2] = {in[0], in[1]}, jv[2] = {in[2], in[3]}, ja[2] = {in[4], in[5]};
-    PointOutputs<Jet2> o;
+    Hyper in[6];
+    for (int d = 0; d < 6; ++d) in[d] = Hyper::input(sv[d], d);
+    const Hyper jx[2] = {in[0], in[1]}, jv[2] = {in[2], in[3]}, ja[2] = {in[4], in[5]};
+    PointOutputs<Hyper> o;
     point_outputs(robot_, jx, jv, ja, full, o);
-    const Jet2* outs[5] = {&o.tau[0], &o.tau[1], &o.sin2[0], &o.sin2[1], &o.det};
+    const Hyper* outs[5] = {&o.tau[0], &o.tau[1], &o.sin2[0], &o.sin2[1], &o.det};
     // φ(s) = Σ μ_r o_r + wt ‖τ‖²: gradient and Hessian in s.
     Eigen::Matrix<double, 6, 1> gphi = Eigen::Matrix<double, 6, 1>::Zero();
     Eigen::Matrix<double, 6, 6> hphi = Eigen::Matrix<double, 6, 6>::Zero();
@@ -445,12 +442,12 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
       Eigen::Matrix<double, 6, 1> g;
       Eigen::Matrix<double, 6, 6> hr;
       for (int d = 0; d < 6; ++d) {
-        g[d] = outs[r]->derivatives()[d].value();
-        hr.row(d) = outs[r]->derivatives()[d].derivatives().transpose();
+        g[d] = outs[r]->g[d];
+        for (int e = 0; e < 6; ++e) hr(d, e) = outs[r]->hessian(d, e);
       }
       double m = mu(i, r);
       if (r < 2 && wt != 0.0) {
-        const double tau = outs[r]->value().value();
+        const double tau = outs[r]->v;
         m += 2.0 * wt * tau;
         hphi += 2.0 * wt * g * g.transpose();
       }

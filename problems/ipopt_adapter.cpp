@@ -170,6 +170,9 @@ SolveReport solve_ipopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOpt
   Ipopt::OptionsList& o = *app->Options();
   o.SetStringValue("sb", "yes");  // no banner
   o.SetIntegerValue("print_level", 0);
+  // No iterative refinement unless the residual asks for it (max_refinement_steps): most of
+  // MUMPS's cost here is per solve call, and the optimum is the same (bench/README.md "Issue 15").
+  o.SetIntegerValue("min_refinement_steps", 0);
   o.SetStringValue("hessian_approximation", opt.exact_hessian ? "exact" : "limited-memory");
   o.SetNumericValue("tol", opt.tol);
   // The feedforward model switch (cond(A) threshold) makes the objective piecewise smooth: the

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -191,10 +192,84 @@ std::string csv_field(std::string_view s) {
   return q + "\"";
 }
 
+namespace {
+// 17 significant digits of |x| = m 2^e exactly: N = round-half-even(m 2^e 10^p) with p = 16 - k,
+// k = floor(log10 |x|) (estimated from e, then corrected), in 128-bit integers. Covers 1e-6 ≤ |x| < 2^52 (10^p ≤ 10^22, m 10^p <
+// 2^127); false elsewhere (zero, tiny, huge, non-finite), where std::to_chars does it.
+bool digits17(double x, unsigned long long& n, int& k) {
+  __extension__ typedef unsigned __int128 u128;  // GCC and Clang
+  static constexpr unsigned long long kPow10[] = {1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+      10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL, 100000000000ULL, 1000000000000ULL,
+      10000000000000ULL, 100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL, 100000000000000000ULL,
+      1000000000000000000ULL, 10000000000000000000ULL};
+  const double a = std::abs(x);
+  if (!(a >= 1e-6 && a < 4503599627370496.0)) return false;
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int e2 = static_cast<int>(bits >> 52) - 1075;              // a = m 2^e2, normal here
+  const u128 m = (bits & ((std::uint64_t{1} << 52) - 1)) | (std::uint64_t{1} << 52);
+  const int shift = -e2;                                            // 1 ≤ shift ≤ 72
+  k = ((e2 + 52) * 78913) >> 18;  // floor(log10 2^(e2 + 52)) (78913 / 2^18 ≈ log10 2): k or k - 1
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const int p = 16 - k;
+    if (p < 0 || p > 22) return false;
+    const u128 pow = p <= 19 ? u128(kPow10[p]) : u128(kPow10[19]) * kPow10[p - 19];
+    const u128 num = m * pow;
+    u128 q = num >> shift;
+    if (q >= u128(kPow10[17])) { ++k; continue; }
+    if (q < u128(kPow10[16])) { --k; continue; }
+    const u128 r = num - (q << shift), half = u128(1) << (shift - 1);
+    if (r > half || (r == half && (q & 1) != 0)) ++q;
+    if (q == u128(kPow10[17])) q = kPow10[16], ++k;  // 99..9.5 rounds up to 10^17
+    n = static_cast<unsigned long long>(q);
+    return true;
+  }
+  return false;
+}
+}  // namespace
+
+char* g17_to(char* first, double x) {
+  unsigned long long n = 0;
+  int k = 0;
+  if (!digits17(x, n, k)) return std::to_chars(first, first + 32, x, std::chars_format::general, 17).ptr;
+  // %g with precision 17 (C11 7.21.6.1): exponent k; fixed notation for -4 ≤ k < 17, else
+  // scientific; trailing zeros and a bare point removed.
+  char d[17];
+  std::uint32_t hi = static_cast<std::uint32_t>(n / 1000000000ULL), lo = static_cast<std::uint32_t>(n % 1000000000ULL);
+  for (int i = 16; i >= 8; --i) d[i] = static_cast<char>('0' + lo % 10), lo /= 10;  // 32-bit divisions
+  for (int i = 7; i >= 0; --i) d[i] = static_cast<char>('0' + hi % 10), hi /= 10;
+  int last = 16;
+  while (last > 0 && d[last] == '0') --last;
+  char* o = first;
+  if (x < 0) *o++ = '-';
+  if (k < -4) {
+    *o++ = d[0];
+    if (last > 0) {
+      *o++ = '.';
+      for (int i = 1; i <= last; ++i) *o++ = d[i];
+    }
+    *o++ = 'e';
+    *o++ = '-';
+    *o++ = static_cast<char>('0' + (-k) / 10);
+    *o++ = static_cast<char>('0' + (-k) % 10);
+  } else if (k < 0) {
+    *o++ = '0';
+    *o++ = '.';
+    for (int i = 0; i < -k - 1; ++i) *o++ = '0';
+    for (int i = 0; i <= last; ++i) *o++ = d[i];
+  } else {
+    for (int i = 0; i <= k; ++i) *o++ = d[i];
+    if (last > k) {
+      *o++ = '.';
+      for (int i = k + 1; i <= last; ++i) *o++ = d[i];
+    }
+  }
+  return o;
+}
+
 std::string g17(double x) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
-  return std::string(buf, r.ptr);
+  return std::string(buf, g17_to(buf, x));
 }
 
 std::string yaml_number(double x) {

@@ -655,18 +655,17 @@ RecordedTrajectory read_yaml(const std::string& path, const std::string& text, c
 
 void write_csv(std::ostream& os, const std::vector<Sample>& samples) {
   os << kCsvColumns << '\n';
-  std::string line;
-  char buf[32];
+  char line[kModel * 32 + 16];  // each value at most 24 characters (g17_to), the model one digit
   for (const Sample& s : samples) {
-    line.clear();
+    char* o = line;
     for (int c = 0; c < kModel; ++c) {
-      const auto r = std::to_chars(buf, buf + sizeof buf, value(s, c), std::chars_format::general, 17);
-      line.append(buf, r.ptr);
-      line += ',';
+      o = g17_to(o, value(s, c));
+      *o++ = ',';
     }
-    line += std::to_string(s.model);
-    line += '\n';
-    os.write(line.data(), static_cast<std::streamsize>(line.size()));
+    const std::string model = std::to_string(s.model);
+    o = std::copy(model.begin(), model.end(), o);
+    *o++ = '\n';
+    os.write(line, o - line);
   }
 }
 

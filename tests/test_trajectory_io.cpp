@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include <fivebar/io/atomic_file.hpp>
+#include <fivebar/io/numbers.hpp>
 #include <fivebar/report/plan_file.hpp>
 #include "fifo_fixture.hpp"
 #include "robot_fixtures.hpp"
@@ -926,4 +928,36 @@ TEST_F(TrajectoryIo, LastSampleRowWithoutNewlineLoads) {
     ASSERT_TRUE(r.ok()) << r.error.message;
     expect_bit_exact(r.value.samples, samples_);
   }
+}
+
+// g17_to (the writers' formatter, io/text.cpp) gives exactly std::to_chars' %.17g characters:
+// random bit patterns over the magnitudes written (its exact 128-bit path) and beyond (fallback),
+// ties, powers of ten and their neighbours, values that round up to the next power of ten.
+TEST(Numbers, G17MatchesToCharsExactly) {
+  auto expect_same = [](double x) {
+    char a[64], b[64];
+    const auto r = std::to_chars(a, a + sizeof a, x, std::chars_format::general, 17);
+    const std::string want(a, r.ptr), got(b, fivebar::io::g17_to(b, x));
+    ASSERT_EQ(got, want) << "bits " << std::hex << [&] { std::uint64_t u; std::memcpy(&u, &x, 8); return u; }();
+  };
+  std::uint64_t state = 12345;
+  auto next = [&] { return state = state * 6364136223846793005ULL + 1442695040888963407ULL; };
+  for (int i = 0; i < 2000000; ++i) {
+    const std::uint64_t u = next();
+    // Exponents around 1e-8 .. 1e17, every mantissa pattern, both signs.
+    const std::uint64_t exp = 1023 - 27 + (u >> 40) % 84;
+    const std::uint64_t bits = (u & 0x800FFFFFFFFFFFFFULL) | (exp << 52);
+    double x;
+    std::memcpy(&x, &bits, 8);
+    expect_same(x);
+  }
+  for (int p = -12; p <= 20; ++p) {
+    const double t = std::pow(10.0, p);
+    for (double x : {t, std::nextafter(t, 0.0), std::nextafter(t, 1e300), 0.5 * t, 9.99999999999999995 * t})
+      expect_same(x), expect_same(-x);
+  }
+  for (double x : {0.0, -0.0, 1e-6, 0.1, 0.2, 0.3, 1.0 / 3, 2.5, 0.125, 4503599627370495.5, 4503599627370496.0,
+                   9007199254740993.0, 1e300, 5e-324, std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+    expect_same(x), expect_same(-x);
 }

@@ -15,6 +15,9 @@ Parse parse_number(std::string_view s, double& out);
 
 // %.17g, independent of the C and C++ locales: doubles round-trip bit-exactly.
 std::string g17(double x);
+// The same characters written at `first` (at least 32 bytes), returning the end; what the
+// trajectory writers call per value (std::to_chars with a precision takes ~190 ns a number).
+char* g17_to(char* first, double x);
 // g17, with the YAML 1.2 spellings .nan, .inf, -.inf for non-finite values.
 std::string yaml_number(double x);
 // A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.

@@ -54,14 +54,20 @@ static void BM_ReadTrajectoryYaml10k(benchmark::State& st) {
 }
 BENCHMARK(BM_ReadTrajectoryYaml10k)->Unit(benchmark::kMillisecond);
 
-static void BM_ReadProblemsCsv10k(benchmark::State& st) {
+namespace {
+std::vector<io::ProblemRecord> problem_records() {  // 10,000 problems, poses only
   std::vector<io::ProblemRecord> records(10000);
   for (size_t i = 0; i < records.size(); ++i) {
     records[i].id = "p" + std::to_string(i);
     records[i].start = Vec2(0.1, 0.3), records[i].singular = Vec2(0.0553109645, 0.2), records[i].end = Vec2(0, 0.1);
   }
+  return records;
+}
+}  // namespace
+
+static void BM_ReadProblemsCsv10k(benchmark::State& st) {
   std::ostringstream os;
-  io::write_problems_csv(os, records);
+  io::write_problems_csv(os, problem_records());
   const std::string text = os.str();
   for (auto _ : st) {
     auto p = io::parse_problem_file(text, true, "bench.csv");
@@ -72,3 +78,18 @@ static void BM_ReadProblemsCsv10k(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * 10000);
 }
 BENCHMARK(BM_ReadProblemsCsv10k)->Unit(benchmark::kMillisecond);
+
+// The same 10,000 problems as a YAML problem file (issue 15: ≤ 0.3 s).
+static void BM_ReadProblemsYaml10k(benchmark::State& st) {
+  std::ostringstream os;
+  io::write_problems_yaml(os, problem_records(), "bench");
+  const std::string text = os.str();
+  for (auto _ : st) {
+    auto p = io::parse_problem_file(text, false, "bench.yaml");
+    if (!p.ok()) st.SkipWithError(p.error.message.c_str());
+    benchmark::DoNotOptimize(p.value.data());
+  }
+  st.SetBytesProcessed(static_cast<int64_t>(st.iterations() * text.size()));
+  st.SetItemsProcessed(st.iterations() * 10000);
+}
+BENCHMARK(BM_ReadProblemsYaml10k)->Unit(benchmark::kMillisecond);

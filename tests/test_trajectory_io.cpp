@@ -956,6 +956,10 @@ TEST(Numbers, G17MatchesToCharsExactly) {
     for (double x : {t, std::nextafter(t, 0.0), std::nextafter(t, 1e300), 0.5 * t, 9.99999999999999995 * t})
       expect_same(x), expect_same(-x);
   }
+  // Exact ties at the 17th digit (18 significant digits ending in 5, exactly representable).
+  for (double x : {1234567890123456.25, 1234567890123456.75, 2345678901234567.5 / 2, 123456789012345.125,
+                   123456789012345.375, 12345678901234.0625})
+    expect_same(x), expect_same(-x);
   for (double x : {0.0, -0.0, 1e-6, 0.1, 0.2, 0.3, 1.0 / 3, 2.5, 0.125, 4503599627370495.5, 4503599627370496.0,
                    9007199254740993.0, 1e300, 5e-324, std::numeric_limits<double>::infinity(),
                    -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})

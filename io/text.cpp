@@ -234,20 +234,27 @@ char* g17_to(char* first, double x) {
   if (!digits17(x, n, k)) return std::to_chars(first, first + 32, x, std::chars_format::general, 17).ptr;
   // %g with precision 17 (C11 7.21.6.1): exponent k; fixed notation for -4 ≤ k < 17, else
   // scientific; trailing zeros and a bare point removed.
+  // The digits two at a time from a table, in 32-bit arithmetic (d[0] alone, then 8 pairs).
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
   char d[17];
-  std::uint32_t hi = static_cast<std::uint32_t>(n / 1000000000ULL), lo = static_cast<std::uint32_t>(n % 1000000000ULL);
-  for (int i = 16; i >= 8; --i) d[i] = static_cast<char>('0' + lo % 10), lo /= 10;  // 32-bit divisions
-  for (int i = 7; i >= 0; --i) d[i] = static_cast<char>('0' + hi % 10), hi /= 10;
+  std::uint32_t hi = static_cast<std::uint32_t>(n / 100000000ULL), lo = static_cast<std::uint32_t>(n % 100000000ULL);
+  for (int i = 15; i >= 9; i -= 2, lo /= 100) std::memcpy(d + i, kPairs + 2 * (lo % 100), 2);
+  for (int i = 7; i >= 1; i -= 2, hi /= 100) std::memcpy(d + i, kPairs + 2 * (hi % 100), 2);
+  d[0] = static_cast<char>('0' + hi);  // n < 10^17: one digit left
   int last = 16;
   while (last > 0 && d[last] == '0') --last;
   char* o = first;
   if (x < 0) *o++ = '-';
+  auto copy = [&o, &d](int from, int to) {  // d[from..to]
+    std::memcpy(o, d + from, static_cast<size_t>(to - from + 1));
+    o += to - from + 1;
+  };
   if (k < -4) {
     *o++ = d[0];
-    if (last > 0) {
-      *o++ = '.';
-      for (int i = 1; i <= last; ++i) *o++ = d[i];
-    }
+    if (last > 0) *o++ = '.', copy(1, last);
     *o++ = 'e';
     *o++ = '-';
     *o++ = static_cast<char>('0' + (-k) / 10);
@@ -256,13 +263,10 @@ char* g17_to(char* first, double x) {
     *o++ = '0';
     *o++ = '.';
     for (int i = 0; i < -k - 1; ++i) *o++ = '0';
-    for (int i = 0; i <= last; ++i) *o++ = d[i];
+    copy(0, last);
   } else {
-    for (int i = 0; i <= k; ++i) *o++ = d[i];
-    if (last > k) {
-      *o++ = '.';
-      for (int i = k + 1; i <= last; ++i) *o++ = d[i];
-    }
+    copy(0, k);
+    if (last > k) *o++ = '.', copy(k + 1, last);
   }
   return o;
 }

@@ -79,7 +79,8 @@ class CrossingProblem final : public Nlp {
   // Dense row-major m × n Jacobian of the working set.
   bool jacobian(const double* x, double* jac) override;
   // Exact Hessian of the Lagrangian obj_factor f + Σ λ_r g_r (r over the working set), dense lower
-  // triangle row by row (n(n+1)/2 values), by second-order AutoDiff through the model.
+  // triangle row by row (n(n+1)/2 values), by forward second-order differentiation through the
+  // model (problems/second_order.hpp).
   bool hessian(const double* x, double obj_factor, const double* lambda, double* lower) override;
 
   // The trajectory of x as a CrossingPolynomial in real time (ts, tscale, tf scaled from the start).

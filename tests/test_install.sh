@@ -22,7 +22,8 @@ ok "fivebar-sim links no solver" "! ldd '$prefix/bin/fivebar-sim' | grep -qiE 'i
 module=$(find "$prefix/lib" -name fivebar-solvers.so)
 ok "solver module installed" "[ -n '$module' ] && [ -f '$module' ]"
 ok "fivebar-plan links no solver" "! ldd '$prefix/bin/fivebar-plan' | grep -qiE 'ipopt|nlopt|mumps|blas|gfortran'"
-ok "the solver module links Ipopt and NLopt" "ldd '$module' | grep -qi ipopt && ldd '$module' | grep -qi nlopt"
+module_deps=$(ldd "$module")  # not piped into grep -q: with pipefail, ldd's SIGPIPE would fail the check
+ok "the solver module links Ipopt and NLopt" "grep -qi ipopt <<<\"\$module_deps\" && grep -qi nlopt <<<\"\$module_deps\""
 ok "fivebar-plot-trajectory command" "[ -x '$prefix/bin/fivebar-plot-trajectory' ] && '$prefix/bin/fivebar-plot-trajectory' --help >/dev/null"
 
 # The examples as a consumer of the installed package.

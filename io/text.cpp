@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -54,13 +55,18 @@ Parse parse_number(std::string_view s, double& out) {
     body.remove_prefix(1);
   }
   if (body.empty() || body[0] == '+' || body[0] == '-') return Parse::bad;
-  std::string lower(body);
-  for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (lower == ".inf" || lower == "inf" || lower == "infinity") {
+  // The names of infinity and NaN, in any case (checked without a copy: this runs per number).
+  const auto is = [&](std::string_view name) {
+    if (body.size() != name.size()) return false;
+    for (size_t i = 0; i < name.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(body[i])) != name[i]) return false;
+    return true;
+  };
+  if (is(".inf") || is("inf") || is("infinity")) {
     out = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
     return Parse::ok;
   }
-  if (lower == ".nan" || lower == "nan") {
+  if (is(".nan") || is("nan")) {
     out = std::numeric_limits<double>::quiet_NaN();
     return Parse::ok;
   }
@@ -158,7 +164,10 @@ std::string read_text_file(const std::string& path, const char* what, size_t max
   constexpr size_t kPiece = size_t{1} << 20;
   while (text.size() <= max_bytes) {
     const size_t at = text.size();
-    const size_t want = std::min(kPiece, max_bytes + 1 - at);
+    // A regular file: its size + 1 (which finds a file that grew), not a whole piece, so that a small
+    // file touches no more memory than it needs (page faults are most of a tool's start-up).
+    const size_t room = regular && at <= expected ? expected + 1 - at : kPiece;
+    const size_t want = std::min({kPiece, room, max_bytes + 1 - at});
     text.resize(at + want);
     in.read(text.data() + at, static_cast<std::streamsize>(want));
     text.resize(at + static_cast<size_t>(in.gcount()));
@@ -183,10 +192,88 @@ std::string csv_field(std::string_view s) {
   return q + "\"";
 }
 
+namespace {
+// 17 significant digits of |x| = m 2^e exactly: N = round-half-even(m 2^e 10^p) with p = 16 - k,
+// k = floor(log10 |x|) (estimated from e, then corrected), in 128-bit integers. Covers 1e-6 ≤ |x| < 2^52 (10^p ≤ 10^22, m 10^p <
+// 2^127); false elsewhere (zero, tiny, huge, non-finite), where std::to_chars does it.
+bool digits17(double x, unsigned long long& n, int& k) {
+  __extension__ typedef unsigned __int128 u128;  // GCC and Clang
+  static constexpr unsigned long long kPow10[] = {1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+      10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL, 100000000000ULL, 1000000000000ULL,
+      10000000000000ULL, 100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL, 100000000000000000ULL,
+      1000000000000000000ULL, 10000000000000000000ULL};
+  const double a = std::abs(x);
+  if (!(a >= 1e-6 && a < 4503599627370496.0)) return false;
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int e2 = static_cast<int>(bits >> 52) - 1075;              // a = m 2^e2, normal here
+  const u128 m = (bits & ((std::uint64_t{1} << 52) - 1)) | (std::uint64_t{1} << 52);
+  const int shift = -e2;                                            // 1 ≤ shift ≤ 72
+  k = ((e2 + 52) * 78913) >> 18;  // floor(log10 2^(e2 + 52)) (78913 / 2^18 ≈ log10 2): k or k - 1
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const int p = 16 - k;
+    if (p < 0 || p > 22) return false;
+    const u128 pow = p <= 19 ? u128(kPow10[p]) : u128(kPow10[19]) * kPow10[p - 19];
+    const u128 num = m * pow;
+    u128 q = num >> shift;
+    if (q >= u128(kPow10[17])) { ++k; continue; }
+    if (q < u128(kPow10[16])) { --k; continue; }
+    const u128 r = num - (q << shift), half = u128(1) << (shift - 1);
+    if (r > half || (r == half && (q & 1) != 0)) ++q;
+    if (q == u128(kPow10[17])) q = kPow10[16], ++k;  // 99..9.5 rounds up to 10^17
+    n = static_cast<unsigned long long>(q);
+    return true;
+  }
+  return false;
+}
+}  // namespace
+
+char* g17_to(char* first, double x) {
+  unsigned long long n = 0;
+  int k = 0;
+  if (!digits17(x, n, k)) return std::to_chars(first, first + 32, x, std::chars_format::general, 17).ptr;
+  // %g with precision 17 (C11 7.21.6.1): exponent k; fixed notation for -4 ≤ k < 17, else
+  // scientific; trailing zeros and a bare point removed.
+  // The digits two at a time from a table, in 32-bit arithmetic (d[0] alone, then 8 pairs).
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  char d[17];
+  std::uint32_t hi = static_cast<std::uint32_t>(n / 100000000ULL), lo = static_cast<std::uint32_t>(n % 100000000ULL);
+  for (int i = 15; i >= 9; i -= 2, lo /= 100) std::memcpy(d + i, kPairs + 2 * (lo % 100), 2);
+  for (int i = 7; i >= 1; i -= 2, hi /= 100) std::memcpy(d + i, kPairs + 2 * (hi % 100), 2);
+  d[0] = static_cast<char>('0' + hi);  // n < 10^17: one digit left
+  int last = 16;
+  while (last > 0 && d[last] == '0') --last;
+  char* o = first;
+  if (x < 0) *o++ = '-';
+  auto copy = [&o, &d](int from, int to) {  // d[from..to]
+    std::memcpy(o, d + from, static_cast<size_t>(to - from + 1));
+    o += to - from + 1;
+  };
+  if (k < -4) {
+    *o++ = d[0];
+    if (last > 0) *o++ = '.', copy(1, last);
+    *o++ = 'e';
+    *o++ = '-';
+    *o++ = static_cast<char>('0' + (-k) / 10);
+    *o++ = static_cast<char>('0' + (-k) % 10);
+  } else if (k < 0) {
+    *o++ = '0';
+    *o++ = '.';
+    for (int i = 0; i < -k - 1; ++i) *o++ = '0';
+    copy(0, last);
+  } else {
+    copy(0, k);
+    if (last > k) *o++ = '.', copy(k + 1, last);
+  }
+  return o;
+}
+
 std::string g17(double x) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
-  return std::string(buf, r.ptr);
+  return std::string(buf, g17_to(buf, x));
 }
 
 std::string yaml_number(double x) {

@@ -113,9 +113,10 @@ install(FILES ${PROJECT_BINARY_DIR}/fivebarConfig.cmake ${PROJECT_BINARY_DIR}/fi
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fivebar-plan)
 # The plot scripts beside their module, and as fivebar-plot-* commands.
 set(FIVEBAR_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/fivebar-plan/scripts)
-install(PROGRAMS scripts/plot-trajectory scripts/plot-workspace scripts/plot-batch DESTINATION ${FIVEBAR_SCRIPTS_DIR})
+install(PROGRAMS scripts/plot-trajectory scripts/plot-workspace scripts/plot-batch scripts/plot-robustness
+                 scripts/sweep-robustness DESTINATION ${FIVEBAR_SCRIPTS_DIR})
 install(FILES scripts/fivebar_plot.py DESTINATION ${FIVEBAR_SCRIPTS_DIR})
-foreach(script plot-trajectory plot-workspace plot-batch)
+foreach(script plot-trajectory plot-workspace plot-batch plot-robustness sweep-robustness)
   install(CODE "file(MAKE_DIRECTORY \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
     execute_process(COMMAND \${CMAKE_COMMAND} -E create_symlink ../${FIVEBAR_SCRIPTS_DIR}/${script}
                     \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/fivebar-${script}\")")

@@ -21,6 +21,7 @@ add_test(NAME cli_fivebar_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_
 add_test(NAME cli_workspace COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_workspace_cli.sh $<TARGET_FILE:fivebar-plan>)
 add_test(NAME plots_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> figures)
 add_test(NAME plots_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> errors)
+add_test(NAME robustness_curves COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_robustness.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)
 fivebar_test(test_problem_file SOURCES test_problem_file.cpp LIBS fivebar::pipeline)
 add_test(NAME cli_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_batch.sh $<TARGET_FILE:fivebar-plan> ${PROJECT_SOURCE_DIR}/data)
 fivebar_test(test_problems SOURCES test_problems.cpp LIBS fivebar::optimize fivebar::io)

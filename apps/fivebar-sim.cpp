@@ -41,7 +41,7 @@ int run(int argc, char** argv) {
   app.footer(kFooter);
   std::string traj_path, robot_path, controller_s = "multi-model", plant_s, mode_s, log_path, report_path;
   double cond_threshold = 0, torque_limit = 0, tolerance = 1e-3, hold = 0.5, plant_smoothing = 0;
-  double encoder_resolution = 0.0, velocity_noise = 0.0, ki = 0.0, integral_limit = 0.0;
+  double encoder_resolution = 0.0, velocity_noise = 0.0, ki = 0.0, integral_limit = 0.0, max_jump = 0.0;
   std::string friction_s, profile_s, compensation_s, engine_s = "native";
   int substeps = 0, jobs = 0;
   long trials = 1, trial = -1;
@@ -64,15 +64,16 @@ int run(int argc, char** argv) {
   app.add_option("--torque-limit", torque_limit, "N·m per actuator, 0 for none (default: robot file)");
   app.add_option("--tolerance", tolerance, "final position error allowed (m)")->capture_default_str();
   app.add_option("--hold", hold, "time at the end pose after t_f before judging (s)")->capture_default_str();
-  app.add_option("--substeps", substeps, "RK4 steps per sensing period (default: ceil(0.05 / plant friction smoothing), i.e. 1 ms steps at 0.05 rad/s)");
+  app.add_option("--substeps", substeps, "native RK4 steps per sensing period (default: steps of 0.01 x the tanh smoothing, 0.5 ms at 0.05 rad/s; 1 ms for the exact models)");
   app.add_option("--plant-friction-smoothing", plant_smoothing, "plant's Coulomb sign(qd) = tanh(qd / this) in rad/s, 0 exact (default: robot file's coulomb_smoothing)");
   app.add_option("--encoder-resolution", encoder_resolution, "encoder quantisation (rad per count, 0: ideal)")->capture_default_str();
   app.add_option("--velocity-noise", velocity_noise, "rad/s, sigma of white noise on each measured joint velocity (default 0; realistic 0.01)");
   app.add_option("--friction-compensation", compensation_s, "measured | desired | desired+error | none: the velocity of the law's friction term (default: robot file)");
   app.add_option("--ki", ki, "integral gain of a PID computed torque law, 1/s^3 (default: robot file; 0 = the paper's PD)");
   app.add_option("--integral-limit", integral_limit, "anti-windup clamp of each joint's integral of error, rad·s (default: robot file)");
-  app.add_flag("--delay", delay, "apply each command one control period late (computation delay)");
-  app.add_flag("--strict", strict, "also require that the torque never saturated");
+  app.add_flag("--delay,!--no-delay", delay, "apply each command one control period late (computation delay; --no-delay: not, also under the realistic profile)");
+  app.add_flag("--strict", strict, "also require the effort part: no saturation, no torque jump above --max-torque-jump");
+  app.add_option("--max-torque-jump", max_jump, "N·m, the largest applied-torque change between control steps the effort part allows (default: not judged)");
   app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period)");
   app.add_option("--report", report_path, "write the verdict (YAML)");
   app.add_flag("-q,--quiet", quiet, "no verdict line on stderr");
@@ -122,8 +123,9 @@ int run(int argc, char** argv) {
   if (app.count("--ki")) o.law.ki = ki;
   if (app.count("--integral-limit")) o.law.integral_limit = integral_limit;
   if (app.count("--velocity-noise")) o.velocity_noise = velocity_noise;
+  if (app.count("--max-torque-jump")) o.max_torque_jump = max_jump;
   if (app.count("--encoder-resolution")) o.encoder_resolution = encoder_resolution;
-  if (delay) o.delay = true;
+  if (app.count("--delay") || app.count("--no-delay")) o.delay = delay;
   o.tolerance = tolerance, o.hold = hold, o.substeps = substeps;
   o.strict = strict;
   if (const Result<void, SimError> v = validate(o); !v.ok()) throw cli::bad_input(v.error);
@@ -186,7 +188,8 @@ int run(int argc, char** argv) {
     const long index = trial >= 0 ? trial : 0;
     const Robot plant = make_plant(robot, spec.value, seed, index);
     std::vector<SimLogRow> rows;
-    const Result<SimReport, SimError> run = simulate(robot, plant, ref, o, log_path.empty() ? nullptr : &rows);
+    const Result<SimReport, SimError> run =
+        simulate(robot, plant, ref, trial_options(o, seed, index), log_path.empty() ? nullptr : &rows);
     if (!run.ok()) throw cli::bad_input(run.error);
     const SimReport& rep = run.value;
     validated = rep.validated;

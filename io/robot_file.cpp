@@ -173,10 +173,7 @@ class Loader : public YamlReader {
     double* su[2] = {&u.fs_static1, &u.fs_static2};
     for (int i = 0; i < 2; ++i) {
       const char* key = i == 0 ? "fs_static1" : "fs_static2";
-      if (!s[key].IsDefined()) {
-        *st[i] = fs[i];
-        continue;
-      }
+      if (!s[key].IsDefined()) continue;  // 0: breakaway = fs (of each sampled plant, too)
       *st[i] = entry(s, sec, key, "uncertainty", ranges::friction, *su[i]);
       if (*st[i] < fs[i])
         fail(s[key], dotted(sec, key),

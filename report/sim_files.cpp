@@ -1,5 +1,7 @@
 #include <fivebar/report/sim_files.hpp>
 
+#include <fivebar/sim/mujoco.hpp>
+
 #include <cmath>
 
 #include <fivebar/io/yaml_out.hpp>
@@ -96,8 +98,9 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
   y.end_map();
   y.key("simulation").begin_map();
   y.num("control_rate", o.control_rate).num("sensing_rate", o.sensing_rate);
-  y.key("integrator").value("rk4");
-  y.num("step", 1.0 / (o.sensing_rate * auto_substeps(o)));
+  // MuJoCo steps at its own MujocoOptions::timestep (RK4, docs/mujoco.md); --substeps is the native plant's.
+  y.key("integrator").value(o.engine == SimEngine::mujoco ? "mujoco-rk4" : "rk4");
+  y.num("step", o.engine == SimEngine::mujoco ? MujocoOptions{}.timestep : 1.0 / (o.sensing_rate * auto_substeps(o)));
   y.key("engine").value(to_string(o.engine));
   y.key("profile").value(to_string(info.plant.profile));
   y.key("plant_friction").value(to_string(o.plant_friction));

@@ -149,6 +149,10 @@ bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, 
     PlantEval et = evaluate(t, tau);
     if (!et.ok) return false;
     if (n >= kMaxSwitchesPerStep || !switched(t, et)) {
+      // Past the guard, a joint that reversed stops here rather than slip on with its friction
+      // pushing along its motion.
+      for (int i = 0; i < 2; ++i)
+        if (t.slip[i] != 0 && et.qd[i] * t.slip[i] < 0) t.slip[i] = 0;
       if (t.slip[0] == 0 || t.slip[1] == 0) project_stuck(t, et.k);
       s = t;
       return true;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -248,6 +249,7 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
                                assembly_sign(pose), assembly_sign(ikd.pose)});
     if (rep.diverged) break;
     if (cb > kStopCondB) {
+      rep.type1 = true;  // whatever max_cond_b: the plant's model ends here
       stop(t, "the plant reached a Type 1 singularity");
       break;
     }
@@ -260,7 +262,11 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       rep.crossing_time = t + a.last_change;
     }
     if (!a.ok) {
-      rep.left_workspace = true;
+      // The native plant fails only by leaving the workspace; another engine may fail otherwise
+      // (MuJoCo: a closure opened, a non-finite state), which is not a verdict on the robot's
+      // workspace but a run that could not go on.
+      if (a.why && std::strstr(a.why, "workspace")) rep.left_workspace = true;
+      else rep.diverged = true;
       stop(t, a.why ? a.why : "the plant engine failed");
       break;
     }
@@ -289,12 +295,12 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   else if (rep.diverged) rep.failure = SimFailure::diverged;
   else if (!rep.crossed) rep.failure = SimFailure::not_crossed;
   else if (!rep.within_tolerance) rep.failure = SimFailure::final_error;
-  else if (o.strict && rep.saturated_steps > 0) rep.failure = SimFailure::saturated;
-  rep.validated = rep.failure == SimFailure::none;
   rep.part[static_cast<int>(VerdictPart::crossed)] = rep.crossed;
   rep.part[static_cast<int>(VerdictPart::accurate)] = rep.within_tolerance;
   rep.part[static_cast<int>(VerdictPart::safe)] = !rep.left_workspace && !rep.type1 && !rep.diverged;
   rep.part[static_cast<int>(VerdictPart::effort)] = ran && rep.saturated_steps == 0 && !(rep.max_torque_jump > o.max_torque_jump);
+  if (rep.failure == SimFailure::none && o.strict && !rep.passed(VerdictPart::effort)) rep.failure = SimFailure::saturated;
+  rep.validated = rep.failure == SimFailure::none;
   return Result<SimReport, SimError>::success(rep);
 }
 

@@ -117,6 +117,12 @@ Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed
   return r;
 }
 
+SimOptions trial_options(const SimOptions& options, std::uint64_t seed, long trial) {
+  SimOptions o = options;
+  o.noise_seed = Rng::stream(seed, static_cast<std::uint64_t>(trial)).next();  // trial i's sensor noise
+  return o;
+}
+
 Interval wilson_interval(long k, long n, double z) {
   if (n <= 0) return {0.0, 1.0};
   const double p = static_cast<double>(k) / n, z2 = z * z;
@@ -151,9 +157,7 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
       const Robot plant = make_plant(model, spec, seed, i);
       s.plant_dynamics[static_cast<size_t>(i)] = plant.dynamics;
       s.plant_geometry[static_cast<size_t>(i)] = plant.geometry;
-      SimOptions o = options;
-      o.noise_seed = Rng::stream(seed, static_cast<std::uint64_t>(i)).next();  // trial i's sensor noise
-      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, o).value;  // options validated above
+      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, trial_options(options, seed, i)).value;  // validated above
     }
   };
   const int nthreads = static_cast<int>(std::max(1L, std::min<long>(jobs, trials)));

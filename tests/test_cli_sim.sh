@@ -28,8 +28,11 @@ check "single model, model errors" 1 "NOT VALIDATED (not_crossed)" "$sim" t.csv 
 check "multi model, model errors" 0 "VALIDATED" "$sim" t.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05
 check "strict: saturation fails" 1 "NOT VALIDATED (saturated)" "$sim" t.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05 --strict
 check "tight tolerance" 1 "NOT VALIDATED (final_error)" "$sim" t.csv --tolerance 1e-5
+check "a torque jump above --max-torque-jump fails effort and --strict" 1 "NOT VALIDATED (saturated)" "$sim" t.csv --max-torque-jump 0.01 --strict
+check "the same run without --strict passes, effort no" 0 "effort no" "$sim" t.csv --max-torque-jump 0.01
 check "verdict parts apart" 1 "; crossed yes, accurate no, safe yes, effort yes" "$sim" t.csv --tolerance 1e-5
 check "realistic profile crosses" 1 "crossed yes, accurate no, safe yes" "$sim" t.csv --plant-profile realistic
+ok "--no-delay overrides the realistic profile's delay" '"$sim" t.csv --plant-profile realistic --no-delay --report nd.yaml 2>/dev/null; grep -q "delay: false" nd.yaml && "$sim" t.csv --plant-profile realistic --report d.yaml 2>/dev/null; grep -q "delay: true" d.yaml' 
 check "realistic, desired+error, ki 10000" 0 "VALIDATED" "$sim" t.csv --plant realistic --friction-compensation desired+error --ki 10000
 check "trials give each part" 1 "; crossed 40 (100.0 %, [91.2, 100.0]), accurate" "$sim" t.csv --plant realistic+sampled --trials 40 --seed 2
 ok "report parts" '"$sim" t.csv --plant-profile realistic --report real.yaml 2>/dev/null; grep -q "parts: {crossed: true, accurate: false, safe: true, effort: false}" real.yaml && grep -q "plant_friction: coulomb" real.yaml && grep -q "profile: realistic" real.yaml'

@@ -676,3 +676,22 @@ TEST(Friction, ASlippingJointStopsAtALocatedInstantAndTheResultConvergesWithTheS
     }
   }
 }
+
+TEST(Trials, OneTrialAloneIsTheSameRunAsInTheMonteCarloWithVelocityNoise) {
+  // fivebar-sim --trial I must replay trial I exactly, sensor noise included (trial_options).
+  const Robot r = ifma();
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(example_plan(r).trajectory);
+  const SimOptions o = with_profile(sim_options(r), PlantProfile::realistic);
+  const PlantSpec spec = parse_plant_spec("sampled").value;
+  const Result<TrialsSummary, SimError> mc = run_trials(r, spec, ref, o, 4, 5, 2);
+  ASSERT_TRUE(mc.ok());
+  for (long i : {0L, 3L}) {
+    const SimReport alone = simulate(r, make_plant(r, spec, 5, i), ref, trial_options(o, 5, i)).value;
+    EXPECT_EQ(alone.final_error, mc.value.reports[static_cast<size_t>(i)].final_error) << "trial " << i;
+    EXPECT_EQ(alone.rms_joint_error, mc.value.reports[static_cast<size_t>(i)].rms_joint_error);
+  }
+  // and the noise is there: another stream gives another run
+  SimOptions other = trial_options(o, 5, 3);
+  other.noise_seed += 1;
+  EXPECT_NE(simulate(r, make_plant(r, spec, 5, 3), ref, other).value.rms_joint_error, mc.value.reports[3].rms_joint_error);
+}

@@ -65,10 +65,10 @@ enum class SimFailure {
   none,
   workspace,       // the true end-effector left the reachable workspace
   type1,           // cond(B) of the true plant exceeded max_cond_b
-  diverged,        // the law produced a non-finite torque (single model at a singular A)
+  diverged,        // the law produced a non-finite torque (single model at a singular A), or the engine could not go on
   not_crossed,     // the plant did not change assembly mode as planned
   final_error,     // crossed, but the final position error is above the tolerance
-  saturated,       // --strict only: the torque limit was reached
+  saturated,       // --strict only: the effort part failed (the torque limit was reached, or a jump above max_torque_jump)
 };
 const char* to_string(SimFailure f);
 std::optional<SimFailure> parse_sim_failure(std::string_view s);

@@ -75,6 +75,10 @@ struct TrialsSummary {
 inline constexpr long kMaxTrials = 1000000;
 Result<void, SimError> validate_trials(long trials, int jobs);
 
+// The options of trial `trial` of a Monte Carlo: its own velocity-noise stream (noise_seed), the
+// same whether it runs in run_trials() or alone (fivebar-sim --trial I).
+SimOptions trial_options(const SimOptions& options, std::uint64_t seed, long trial);
+
 // Runs `trials` (1..10^6) replays on plants make_plant(model, spec, seed, i), i = 0..trials-1, on
 // `jobs` threads (≥ 1). Results are identical for any `jobs`. Refused (bad_option) for options that
 // validate() refuses or counts out of range.

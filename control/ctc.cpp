@@ -22,7 +22,11 @@ CtcOptions ctc_options(const Robot& robot, ControllerKind kind) {
 }
 
 CtcLaw::CtcLaw(const Robot& model, const CtcOptions& options)
-    : g_(model.geometry), p_(model.dynamics), opt_(options) {}
+    : g_(model.geometry), p_(model.dynamics), rigid_(p_), viscous_(p_), coulomb_(p_), opt_(options) {
+  rigid_.fs1 = rigid_.fs2 = rigid_.fv1 = rigid_.fv2 = 0;
+  viscous_.fs1 = viscous_.fs2 = 0;
+  coulomb_.fv1 = coulomb_.fv2 = 0;
+}
 
 CtcCommand CtcLaw::step(const CtcReference& ref, const CtcMeasurement& m) const { return compute(ref, m, Vec2::Zero()); }
 
@@ -61,19 +65,14 @@ CtcCommand CtcLaw::compute(const CtcReference& ref, const CtcMeasurement& m, con
 
   const Vec2 qdd = ref.qdd + opt_.kd * (ref.qd - m.qd) + opt_.kp * (ref.q - m.q) + integral;  // eq. 11 (+ ki ∫e)
   // The friction term τ_f of eq. 15-16 at the chosen velocity; the rest of the model without it.
-  DynamicParams rigid = p_;
-  rigid.fs1 = rigid.fs2 = rigid.fv1 = rigid.fv2 = 0;
   Vec2 tau_f = Vec2::Zero();
   switch (opt_.friction_compensation) {
     case FrictionCompensation::measured: tau_f = friction(p_, m.qd, opt_.coulomb_smoothing); break;
     case FrictionCompensation::desired: tau_f = friction(p_, ref.qd, opt_.coulomb_smoothing); break;
     case FrictionCompensation::none: break;
     case FrictionCompensation::desired_error: {
-      DynamicParams coulomb = p_, viscous = p_;
-      coulomb.fv1 = coulomb.fv2 = 0;
-      viscous.fs1 = viscous.fs2 = 0;
       const Vec2 slide = ref.qd + (opt_.kp / opt_.kd) * (ref.q - m.q);
-      tau_f = friction(viscous, ref.qd, opt_.coulomb_smoothing) + friction(coulomb, slide, opt_.coulomb_smoothing);
+      tau_f = friction(viscous_, ref.qd, opt_.coulomb_smoothing) + friction(coulomb_, slide, opt_.coulomb_smoothing);
       break;
     }
   }
@@ -87,11 +86,11 @@ CtcCommand CtcLaw::compute(const CtcReference& ref, const CtcMeasurement& m, con
     const Vec2 v = j * m.qd;
     matrix_j_dot(a, matrix_a_dot(g_, p, v, m.qd), matrix_b_dot(g_, p, v, m.qd), j, inf, j_dot);
     const Vec2 acc = j * qdd + j_dot * m.qd;
-    inverse_dynamics_full(rigid, a, b, m.qd, qdd, acc, opt_.coulomb_smoothing, inf, c.tau_commanded);
+    inverse_dynamics_full(rigid_, a, b, m.qd, qdd, acc, opt_.coulomb_smoothing, inf, c.tau_commanded);
     c.tau_commanded += tau_f;
     c.model = 1;
   } else {
-    c.tau_commanded = inverse_dynamics_reduced(rigid, m.qd, qdd, opt_.coulomb_smoothing) + tau_f;  // eq. 16
+    c.tau_commanded = inverse_dynamics_reduced(rigid_, m.qd, qdd, opt_.coulomb_smoothing) + tau_f;  // eq. 16
     c.model = 2;
   }
   c.finite = std::isfinite(c.tau_commanded.x()) && std::isfinite(c.tau_commanded.y());

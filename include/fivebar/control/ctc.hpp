@@ -89,6 +89,8 @@ class CtcLaw {
   CtcCommand compute(const CtcReference& ref, const CtcMeasurement& meas, const Vec2& integral) const;
   Geometry g_;
   DynamicParams p_;
+  // p_ split once for the friction term: without friction, viscous only, Coulomb only.
+  DynamicParams rigid_, viscous_, coulomb_;
   CtcOptions opt_;
 };
 

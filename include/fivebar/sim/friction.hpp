@@ -57,7 +57,6 @@ inline PlantFriction plant_friction(const Robot& r, FrictionModel model, double 
   const FrictionParams& e = r.friction;
   f.joint[0] = {d.fv1, d.fs1, std::max(d.fs1, e.fs_static1), model == FrictionModel::stribeck ? e.stribeck_velocity : 0.0};
   f.joint[1] = {d.fv2, d.fs2, std::max(d.fs2, e.fs_static2), model == FrictionModel::stribeck ? e.stribeck_velocity : 0.0};
-  if (model == FrictionModel::stribeck && !(e.stribeck_velocity > 0)) f.joint[0].vs = f.joint[1].vs = 0.0;
   return f;
 }
 

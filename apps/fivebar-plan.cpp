@@ -80,7 +80,9 @@ int run(int argc, char** argv) {
   app.add_option("--criterion", criterion_s, "wp-zero (eq. 14) or reciprocal (eq. 7-8)")->capture_default_str();
   app.add_option("--vanish", rq.vanish, "derivatives of w_p that vanish at t_s beyond w_p itself")->capture_default_str();
   app.add_option("--degree", rq.degree, "polynomial degree (default: one free coefficient per axis)");
-  app.add_flag("--rest-acceleration", rq.rest_acceleration, "also zero acceleration at start and end (degree +2)");
+  app.add_flag("--rest-acceleration,!--paper-ends", rq.rest_acceleration,
+               "ends at rest with zero acceleration (the default, degree 10); --paper-ends: the paper's eq. 25 ends, "
+               "rest in position and velocity only (degree 8; an acceleration and torque step at t = 0 and t_f)");
   app.add_option("--rate", rate, "output sample rate (Hz; default: the robot's control rate)");
   app.add_flag("--snap", po.snap, "move an off-locus singular point to the nearest locus point");
   app.add_option("--locus-tolerance", po.locus_tolerance, "largest accepted distance to the locus (m)")->capture_default_str();

@@ -30,7 +30,8 @@ check "bad pair" 2 "--start: '0.1;0.3' is not a pair X,Y" "$bin" --start '0.1;0.
 check "nan" 2 "--end: 'nan,0.1' is not finite" "$bin" --start 0.1,0.3 --singular 0.05,0.2 --end nan,0.1
 check "t-cross" 2 "--t-cross: 1.5 s must lie strictly between 0 and the duration 1 s" "$bin" "${ex[@]}" --t-cross 1.5 -o e.csv
 no_file "t-cross" e.csv
-check "degree" 2 "--degree: 7 must be in 8..15" "$bin" "${ex[@]}" --degree 7
+check "degree" 2 "--degree: 9 must be in 10..15" "$bin" "${ex[@]}" --degree 9
+check "paper degree" 2 "--degree: 7 must be in 8..15" "$bin" "${ex[@]}" --paper-ends --degree 7
 check "criterion" 2 "--criterion: 'foo' is not one of" "$bin" "${ex[@]}" --criterion foo
 check "format" 2 "cannot tell the format of 'x.txt'" "$bin" "${ex[@]}" -o x.txt
 no_file "format" x.txt

@@ -74,7 +74,7 @@ problems:
   - {id: auto-closed, start: [0.1, 0.3], singular: auto, end: [0, 0.1]}
 Y
 check "optimiser batch" 1 "2 ok, 2 failed" "$plan" --batch opt.yaml --out-dir opt --format yaml
-ok "objective and solver status" 'grep -q "^torque,ok,.*,85\.92[0-9]*,XTOL_REACHED,,,torque.yaml$" opt/summary.csv'
+ok "objective and solver status" 'grep -q "^torque,ok,.*,86\.61[0-9]*,XTOL_REACHED,,,torque.yaml$" opt/summary.csv'
 ok "auto crossing point chosen" 'grep "^auto,ok," opt/summary.csv | cut -d, -f6 | grep -qv auto'
 ok "infeasible limit" 'grep -q "^infeasible,solver_failed,.*below the Coulomb friction" opt/summary.csv'
 ok "auto needs an objective" 'grep -q "^auto-closed,bad_input,\"singular: auto needs an optimize objective" opt/summary.csv'

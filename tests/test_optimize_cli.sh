@@ -32,7 +32,7 @@ check "ipopt option" 0 "" "$bin" "${ex[@]}" --optimize torque --solver ipopt --i
 check "below friction" 3 "most violated constraint: torque limit of joint" "$bin" "${ex[@]}" --optimize torque --solver nlopt --torque-limit 2 -o f.csv
 grep -qF "below the Coulomb friction" err.txt && pass=$((pass+1)) || { echo "FAIL friction hint"; fail=$((fail+1)); }
 no_file "below friction" f.csv
-check "below friction ipopt" 3 "ipopt status Infeasible_Problem_Detected" "$bin" "${ex[@]}" --optimize torque --torque-limit 2 -o f.csv
+check "below friction ipopt" 3 "the torque limit 2 N·m is below the Coulomb friction max(fs1, fs2) = 2.95 N·m" "$bin" "${ex[@]}" --optimize torque --torque-limit 2 -o f.csv
 no_file "below friction ipopt" f.csv
 
 # Bad input: exit 2.
@@ -42,7 +42,7 @@ check "option form" 2 "--ipopt-option: 'tol' is not NAME=VALUE" "$bin" "${ex[@]}
 check "unknown option" 2 "'no_such=1': no_such is not an Ipopt option" "$bin" "${ex[@]}" --optimize torque --ipopt-option no_such=1 -o g.csv
 no_file "unknown option" g.csv
 check "torque limit" 2 "--torque-limit" "$bin" "${ex[@]}" --optimize torque --torque-limit -5
-check "degree" 2 "--degree: 7 must be in 8..15" "$bin" "${ex[@]}" --optimize torque --degree 7
+check "degree" 2 "--degree: 9 must be in 10..15" "$bin" "${ex[@]}" --optimize torque --degree 9
 check "singular auto needs optimize" 2 "--singular: 'auto' needs --optimize" "$bin" --start 0.1,0.3 --singular auto --end 0,0.1
 check "singular auto" 0 "optimum meets every limit" "$bin" --start 0.1,0.3 --singular auto --end 0,0.1 --optimize torque --solver nlopt -o a.yaml
 grep -q "singular_auto: true" a.yaml && pass=$((pass+1)) || { echo "FAIL yaml singular_auto"; fail=$((fail+1)); }

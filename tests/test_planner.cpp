@@ -21,6 +21,7 @@ PlanRequest example() {
   rq.start = Vec2(0.1, 0.3);
   rq.singular = Vec2(0.0553109645, 0.2);
   rq.end = Vec2(0.0, 0.1);
+  rq.rest_acceleration = false;  // the paper's eq. 25 ends, on which these cases were measured
   return rq;
 }
 

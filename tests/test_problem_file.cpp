@@ -136,7 +136,7 @@ TEST(ProblemFile, RefusedValuesRefuseTheirProblemOnly) {
     const char* message;
   } cases[] = {
       {"t_cross: 1.5", "t_cross", "t_cross: 1.5 s must lie strictly between 0 and the duration 1 s"},
-      {"degree: 5", "degree", "degree: 5 must be in 8..15 (at least the 8 conditions per axis)"},
+      {"degree: 5", "degree", "degree: 5 must be in 10..15 (at least the 10 conditions per axis)"},
       {"criterion: w", "criterion", "criterion: expected wp-zero or reciprocal, got 'w'"},
       {"optimize: torque, torque_limit: -3", "torque_limit", "torque_limit: -3 N·m must be a positive finite torque"},
       {"rate: 0", "rate", "rate: 0 Hz must be in (0, 1 MHz]"},

@@ -347,8 +347,9 @@ TEST(Optimize, SingularAutoOnTheLocus) {
 // optimisations of the bundled example: t_s = 0.24 s, degree 11, 15 N·m, time, Ipopt.)
 TEST(Optimize, AnOptimumThatGrazesTheLocusIsRefused) {
   const Robot r = ifma();
-  PlanRequest rq;  // the bundled example, crossing early
+  PlanRequest rq;  // the bundled example, crossing early, with the paper's ends (as found)
   rq.t_cross = 0.24;
+  rq.rest_acceleration = false;
   OptimizeOptions opt;
   opt.objective = Objective::time;
   opt.solver = Solver::ipopt;

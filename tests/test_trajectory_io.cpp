@@ -408,7 +408,7 @@ TEST_F(TrajectoryIo, YamlIsStrict) {
       {"\n    sensing_rate: 1000\n", "\n    sensing_rate: 1100\n", "sensing_rate: 1100",
        "robot.control.sensing_rate: sensing_rate = 1100 must be an integer multiple, 1 to 64 times, of control_rate = 250"},
       {"\n  vanish: 2\n", "\n  vanish: 2.0\n", "vanish: 2.0", "request.vanish: expected a whole number, got '2.0'"},
-      {"\n  rest_acceleration: false\n", "\n  rest_acceleration: no\n", "rest_acceleration: no",
+      {"\n  rest_acceleration: true\n", "\n  rest_acceleration: no\n", "rest_acceleration: no",
        "request.rest_acceleration: expected true or false, got 'no'"},
       {"\n  start: [", "\n  begin: [", "begin: [", "request.begin: unknown key 'begin'"},
       {"\n  crossings: 1\n", "\n  crossings: one\n", "crossings: one", "check.crossings: expected a number, got 'one'"},
@@ -660,7 +660,7 @@ TEST_F(TrajectoryIo, YamlDocumentHasTheDescribedKeys) {
   for (const char* key :
        {"\nrobot:\n", "  file: ", "  name: IFMA five-bar\n", "  geometry:\n", "  dynamics:\n", "  control:\n",
         "coulomb_smoothing: 0.050000000000000003\n", "\nrequest:\n", "  singular_snapped_by: ",
-        "  criterion: wp-zero\n", "  vanish: 2\n", "  degree: 8\n", "  rest_acceleration: false\n",
+        "  criterion: wp-zero\n", "  vanish: 2\n", "  degree: 10\n", "  rest_acceleration: true\n",
         "\npolynomial:\n", "  form: \"x(t) = sum_k c_k ((t - ts)/T)^k\"\n", "  T: 0.5\n", "  tf: 1\n",
         "\ncrossing:\n", "  time: 0.5\n", "  null_direction: [", "\ncheck:\n", "  crossings: 1\n", "  min_margin: ",
         "\npeaks:\n", "  tau1: ", "  q2d: ", "\ncolumns: [t, x, y, xd, yd, xdd, ydd, q1, q2, q1d, q2d, q1dd, q2dd, "

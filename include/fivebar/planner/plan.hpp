@@ -19,7 +19,9 @@ struct PlanRequest {
   Criterion criterion = Criterion::wp_zero;
   int vanish = 2;          // derivatives of w_p vanishing at ts beyond w_p itself, 0..6
   int degree = 0;          // 0: default_degree() (one free coefficient per axis), else up to kMaxDegree
-  bool rest_acceleration = false;  // also zero acceleration at both ends
+  // Zero acceleration at both ends too (README "Trajectory ends"): no torque step when a controller
+  // starts or stops. false gives the paper's eq. 25 ends (rest in x and ẋ only, degree 8).
+  bool rest_acceleration = true;
 };
 
 // The numerical settings, apart from the problem.

@@ -31,15 +31,24 @@ constexpr size_t kMaxYamlBytes = 16u << 20;
 // Columns
 
 enum Col {
-  kT, kX, kY, kXd, kYd, kXdd, kYdd,
+  kK, kT, kX, kY, kXd, kYd, kXdd, kYdd,
   kQ1, kQ2, kQ1d, kQ2d, kQ1dd, kQ2dd,
-  kTau1, kTau2, kCondA, kModel,
+  kTau1, kTau2, kTau1f, kTau2f, kCondA, kModel,
   kNumCols
 };
-constexpr const char* kNames[kNumCols] = {"t",  "x",   "y",    "xd",   "yd",   "xdd",    "ydd",   "q1", "q2",
-                                          "q1d", "q2d", "q1dd", "q2dd", "tau1", "tau2", "cond_a", "model"};
-constexpr int kFirstJoint = kQ1, kEndJoint = kTau1;    // [q1, tau1): all or none
-constexpr int kFirstTorque = kTau1, kEndTorque = kNumCols;  // [tau1, end): all or none
+constexpr const char* kNames[kNumCols] = {"k",    "t",    "x",    "y",    "xd",   "yd",           "xdd",
+                                          "ydd",  "q1",   "q2",   "q1d",  "q2d",  "q1dd",         "q2dd",
+                                          "tau1", "tau2", "tau1_friction", "tau2_friction", "cond_a", "model"};
+constexpr int kFirstRequired = kT, kEndRequired = kQ1;  // [t, q1): required (k is optional)
+// Optional groups, all or none of each.
+struct Group {
+  const char* what;
+  int cols[4], n;
+};
+constexpr Group kGroups[] = {{"joint", {kQ1, kQ2, kQ1d, kQ2d}, 4},  // q1dd, q2dd added below
+                             {"torque", {kTau1, kTau2, kCondA, kModel}, 4},
+                             {"friction torque", {kTau1f, kTau2f}, 2}};
+constexpr int kJointAccels[2] = {kQ1dd, kQ2dd};
 
 // kNames joined with ',' must be kCsvColumns: the enum, the names and the public list agree.
 constexpr bool names_match_csv_columns() {
@@ -53,7 +62,7 @@ constexpr bool names_match_csv_columns() {
 }
 static_assert(names_match_csv_columns(), "kNames out of step with kCsvColumns");
 
-// The double behind column c (nullptr for kModel, an int). S is Sample or const Sample.
+// The double behind column c (nullptr for kK and kModel, integers). S is Sample or const Sample.
 template <class S>
 auto slot(S& s, int c) -> decltype(&s.t) {
   switch (c) {
@@ -72,12 +81,13 @@ auto slot(S& s, int c) -> decltype(&s.t) {
     case kQ2dd: return &s.qdd.y();
     case kTau1: return &s.tau.x();
     case kTau2: return &s.tau.y();
+    case kTau1f: return &s.tau_friction.x();
+    case kTau2f: return &s.tau_friction.y();
     case kCondA: return &s.cond_a;
     default: return nullptr;
   }
 }
 
-double value(const Sample& s, int c) { return *slot(s, c); }
 
 std::string group_list(int first, int end) {
   std::string s;
@@ -124,7 +134,7 @@ class Reporter {
 struct Layout {
   int field[kNumCols];  // field index of each column, -1 when absent
   int count = 0;        // fields per row
-  bool joints = false, torques = false;
+  bool joints = false, torques = false, friction = false;
 };
 
 // `names` in file order; `line` is where they are written.
@@ -145,23 +155,29 @@ Layout make_layout(const std::vector<std::string>& names, const Reporter& r, int
                        std::to_string(i + 1) + ")");
     l.field[c] = i;
   }
-  for (int c = 0; c < kFirstJoint; ++c)
+  for (int c = kFirstRequired; c < kEndRequired; ++c)
     if (l.field[c] < 0)
-      r.fail(line, "missing required column " + show(kNames[c]) + " (required: " + group_list(0, kFirstJoint) + ")");
-  auto group = [&](int first, int end, const char* what) {
-    std::string present, missing;
-    for (int c = first; c < end; ++c) {
+      r.fail(line, "missing required column " + show(kNames[c]) + " (required: " + group_list(kFirstRequired, kEndRequired) +
+                       (l.field[kQ1] >= 0 ? "; a joint-only export, fivebar-plan --columns joints, cannot be read back" : "") +
+                       ")");
+  auto group = [&](const Group& g) {
+    std::vector<int> cols(g.cols, g.cols + g.n);
+    if (g.cols[0] == kQ1) cols.insert(cols.end(), std::begin(kJointAccels), std::end(kJointAccels));
+    std::string present, missing, all;
+    for (int c : cols) {
       std::string& list = l.field[c] >= 0 ? present : missing;
       list += (list.empty() ? "" : ", ") + show(kNames[c]);
+      all += (all.empty() ? "" : ",") + std::string(kNames[c]);
     }
     if (present.empty()) return false;
     if (!missing.empty())
-      r.fail(line, std::string("incomplete ") + what + " columns: " + present + " present but " + missing +
-                       " missing (give all of " + group_list(first, end) + " or none)");
+      r.fail(line, std::string("incomplete ") + g.what + " columns: " + present + " present but " + missing +
+                       " missing (give all of " + all + " or none)");
     return true;
   };
-  l.joints = group(kFirstJoint, kEndJoint, "joint");
-  l.torques = group(kFirstTorque, kEndTorque, "torque");
+  l.joints = group(kGroups[0]);
+  l.torques = group(kGroups[1]);
+  l.friction = group(kGroups[2]);
   return l;
 }
 
@@ -180,6 +196,10 @@ void fill_row(const Layout& l, const std::vector<std::string_view>& f, const Rep
     if (c == kModel) {
       if (v != 1.0 && v != 2.0) r.fail_at(line, kNames[c], col + "must be 1 (full model) or 2 (reduced model), got " + show(text));
       s.model = static_cast<int>(v);
+    } else if (c == kK) {
+      if (!(v >= 0.0 && v <= 1e15 && v == std::floor(v)))
+        r.fail_at(line, kNames[c], col + "must be a whole number >= 0 (the sample index), got " + show(text));
+      s.k = static_cast<long>(v);
     } else if (c == kCondA) {
       // cond(A) is +inf where A is exactly singular.
       if (std::isnan(v) || v < 0.0) r.fail_at(line, kNames[c], col + "must be a number >= 0 or inf, got " + show(text));
@@ -195,8 +215,10 @@ void fill_row(const Layout& l, const std::vector<std::string_view>& f, const Rep
 // the spacing): 1 ns, a thousand times finer than any output rate (≤ 1 MHz).
 constexpr double kMinSampleSpacing = 1e-9;
 
-void check_time(const std::vector<Sample>& samples, const Sample& s, const Reporter& r, int line,
-                const std::string& where) {
+// Time strictly increasing; k, when the file has it, too (else k is the row's index).
+void check_order(const std::vector<Sample>& samples, const Layout& l, Sample& s, const Reporter& r, int line,
+                 const std::string& where) {
+  if (l.field[kK] < 0) s.k = static_cast<long>(samples.size());
   if (samples.empty()) return;
   if (!(s.t > samples.back().t))
     r.fail_at(line, "t", where + "column 't': time " + g17(s.t) + " is not greater than the previous sample's " +
@@ -204,6 +226,9 @@ void check_time(const std::vector<Sample>& samples, const Sample& s, const Repor
   if (!(s.t - samples.back().t >= kMinSampleSpacing))
     r.fail_at(line, "t", where + "column 't': time " + g17(s.t) + " is less than 1 ns after the previous sample's " +
                              g17(samples.back().t) + " (samples must be at least 1e-9 s apart)");
+  if (!(s.k > samples.back().k))
+    r.fail_at(line, "k", where + "column 'k': index " + std::to_string(s.k) + " is not greater than the previous sample's " +
+                             std::to_string(samples.back().k) + " (the sample index must increase strictly)");
 }
 
 void check_count(const std::vector<Sample>& samples, const Reporter& r, int line) {
@@ -256,6 +281,7 @@ RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
   RecordedTrajectory out;
   out.has_joint_columns = l.joints;
   out.has_torque_columns = l.torques;
+  out.has_friction_columns = l.friction;
   out.samples.reserve(lines.size() - 1);
   for (size_t i = 1; i < lines.size(); ++i) {
     const int line = static_cast<int>(i) + 1;
@@ -266,7 +292,7 @@ RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
     const std::vector<std::string_view> f = split(lines[i]);
     Sample s;
     fill_row(l, f, r, line, "", s);
-    check_time(out.samples, s, r, line, "");
+    check_order(out.samples, l, s, r, line, "");
     out.samples.push_back(s);
   }
   check_count(out.samples, r, 0);
@@ -371,6 +397,7 @@ class TrajectoryYaml {
     const Layout l = make_layout(names, r_, Reporter::line_of(columns));
     out.has_joint_columns = l.joints;
     out.has_torque_columns = l.torques;
+    out.has_friction_columns = l.friction;
 
     // Samples: read as text when the block is in the plain form, else from yaml-cpp's nodes.
     const YAML::Node samples = require(root, "", "samples");
@@ -388,7 +415,7 @@ class TrajectoryYaml {
                                 std::to_string(l.count) + " (one per column)");
         Sample s;
         fill_row(l, row.fields, r_, row.line, where, s);
-        check_time(out.samples, s, r_, row.line, where);
+        check_order(out.samples, l, s, r_, row.line, where);
         out.samples.push_back(s);
       }
       check_count(out.samples, r_, block_->rows.front().line);
@@ -415,7 +442,7 @@ class TrajectoryYaml {
       fields.assign(text.begin(), text.end());
       Sample s;
       fill_row(l, fields, r_, Reporter::line_of(row), where, s);
-      check_time(out.samples, s, r_, Reporter::line_of(row), where);
+      check_order(out.samples, l, s, r_, Reporter::line_of(row), where);
       out.samples.push_back(s);
     }
     check_count(out.samples, r_, Reporter::line_of(samples));
@@ -653,17 +680,56 @@ RecordedTrajectory read_yaml(const std::string& path, const std::string& text, c
 
 // ---------------------------------------------------------------------------------------------
 
-void write_csv(std::ostream& os, const std::vector<Sample>& samples) {
-  os << kCsvColumns << '\n';
-  char line[kModel * 32 + 16];  // each value at most 24 characters (g17_to), the model one digit
+CsvColumns CsvColumns::all() {
+  CsvColumns c;
+  for (int i = 0; i < kNumCols; ++i) c.index[static_cast<size_t>(i)] = static_cast<signed char>(i);
+  c.count = kNumCols;
+  return c;
+}
+
+std::string CsvColumns::header() const {
+  std::string h;
+  for (int i = 0; i < count; ++i) h += (i > 0 ? "," : "") + std::string(kNames[index[static_cast<size_t>(i)]]);
+  return h;
+}
+
+Result<CsvColumns, IoFailure> parse_csv_columns(std::string_view text) {
+  using R = Result<CsvColumns, IoFailure>;
+  if (text == "all") return R::success(CsvColumns::all());
+  std::string list(text);
+  if (text == "joints") list = "k,t,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,tau1_friction,tau2_friction";
+  if (text == "task") list = "k,t,x,y,xd,yd,xdd,ydd";
+  CsvColumns c;
+  bool seen[kNumCols] = {};
+  for (std::string_view name : split(list)) {
+    name = trim(name);
+    int i = 0;
+    while (i < kNumCols && name != kNames[i]) ++i;
+    if (i == kNumCols)
+      return R::failure(IoFailure::invalid, "columns",
+                        show(name) + " is not a column (all, joints, task, or names from " + kCsvColumns + ")");
+    if (seen[i]) return R::failure(IoFailure::invalid, "columns", show(name) + " is named twice");
+    seen[i] = true;
+    c.index[static_cast<size_t>(c.count++)] = static_cast<signed char>(i);
+  }
+  return R::success(c);
+}
+
+void write_csv(std::ostream& os, const std::vector<Sample>& samples, const CsvColumns& columns) {
+  os << columns.header() << '\n';
+  char line[kNumCols * 32 + 16];  // each value at most 24 characters (g17_to)
   for (const Sample& s : samples) {
     char* o = line;
-    for (int c = 0; c < kModel; ++c) {
-      o = g17_to(o, value(s, c));
-      *o++ = ',';
+    for (int i = 0; i < columns.count; ++i) {
+      const int c = columns.index[static_cast<size_t>(i)];
+      if (i > 0) *o++ = ',';
+      if (c == kK || c == kModel) {
+        const auto r = std::to_chars(o, line + sizeof line, c == kK ? s.k : static_cast<long>(s.model));
+        o = r.ptr;
+      } else {
+        o = g17_to(o, *slot(s, c));
+      }
     }
-    const std::string model = std::to_string(s.model);
-    o = std::copy(model.begin(), model.end(), o);
     *o++ = '\n';
     os.write(line, o - line);
   }
@@ -723,7 +789,8 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
   y.key("samples").begin_seq();
   for (const Sample& s : samples) {
     y.begin_seq(YamlOut::Style::flow);
-    for (int col = 0; col < kModel; ++col) y.number(value(s, col));
+    y.value(s.k);
+    for (int col = kT; col < kModel; ++col) y.number(*slot(s, col));
     y.value(s.model).end_seq();
   }
   y.end_seq();
@@ -746,7 +813,8 @@ Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path, T
     const std::string text = read_text_file(path, "a trajectory file", kMaxTextFileBytes);
     if (!format) {  // no extension (a pipe, <(cat t.csv)): a CSV's header starts with its t column
       const std::string_view t = std::string_view(text).substr(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
-      const bool csv = t.compare(0, 2, "t,") == 0 || t == "t" || t.compare(0, 2, "t\n") == 0 || t.compare(0, 2, "t\r") == 0;
+      const bool csv = t.compare(0, 2, "t,") == 0 || t == "t" || t.compare(0, 2, "t\n") == 0 ||
+                       t.compare(0, 2, "t\r") == 0 || t.compare(0, 2, "k,") == 0;
       format = csv ? TrajectoryFormat::csv : TrajectoryFormat::yaml;
     }
     if (format_read) *format_read = *format;

@@ -6,12 +6,12 @@ ex=(--start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1)
 source "$(dirname "$0")/cli_lib.sh"
 
 check "plans the example" 0 "crossing planned and validated" "$bin" "${ex[@]}" -o a.csv
-[ "$(head -1 a.csv)" = "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,cond_a,model" ] && pass=$((pass+1)) || { echo "FAIL header"; fail=$((fail+1)); }
+[ "$(head -1 a.csv)" = "k,t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,tau1_friction,tau2_friction,cond_a,model" ] && pass=$((pass+1)) || { echo "FAIL header"; fail=$((fail+1)); }
 [ "$(wc -l < a.csv)" = 252 ] && pass=$((pass+1)) || { echo "FAIL rows: $(wc -l < a.csv)"; fail=$((fail+1)); }
 check "yaml" 0 "wrote" "$bin" "${ex[@]}" -o a.yaml
 grep -q "^polynomial:" a.yaml && pass=$((pass+1)) || { echo "FAIL yaml polynomial"; fail=$((fail+1)); }
 check "stdout csv" 0 "" "$bin" "${ex[@]}" -o - -q
-[ "$(head -1 out.txt | cut -d, -f1)" = t ] && [ ! -s err.txt ] && pass=$((pass+1)) || { echo "FAIL -o - / --quiet"; fail=$((fail+1)); }
+[ "$(head -1 out.txt | cut -d, -f2)" = t ] && [ ! -s err.txt ] && pass=$((pass+1)) || { echo "FAIL -o - / --quiet"; fail=$((fail+1)); }
 check "rate" 0 "1001 samples at 1000 Hz" "$bin" "${ex[@]}" --rate 1000 -o r.csv
 check "extension in any case" 0 "wrote          X.CSV (251 samples at 250 Hz, csv)" "$bin" "${ex[@]}" -o X.CSV
 ok "X.CSV is the CSV" 'cmp -s X.CSV a.csv'

@@ -20,9 +20,9 @@ check "1 kHz csv validated" 0 "VALIDATED" "$sim" t1k.csv
 # A name without extension (a pipe) is read by content: a CSV header starts with its t column.
 check "csv through a pipe" 0 "VALIDATED" "$sim" <(cat t.csv)
 check "yaml through a pipe" 0 "VALIDATED" "$sim" <(cat t.yaml)
-check "cut csv through a pipe" 2 ":11: row has 9 fields, expected 17" "$sim" <(head -c 3000 t.csv)
+check "cut csv through a pipe" 2 ":11: row has 18 fields, expected 20" "$sim" <(head -n 11 t.csv | sed '$ s/,[^,]*,[^,]*$//')
 # A user's own CSV: task columns only, 100 Hz (interpolated, joints from the robot model).
-cut -d, -f1-7 t1k.csv | awk 'NR == 1 || (NR - 2) % 10 == 0' > user.csv
+cut -d, -f2-8 t1k.csv | awk 'NR == 1 || (NR - 2) % 10 == 0' > user.csv
 check "task-only 100 Hz csv" 0 "VALIDATED" "$sim" user.csv
 check "single model, model errors" 1 "NOT VALIDATED (not_crossed)" "$sim" t.csv --controller single-model --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05
 check "multi model, model errors" 0 "VALIDATED" "$sim" t.csv --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05
@@ -66,13 +66,13 @@ check "extension" 2 "unknown extension" "$sim" t.txt
 head -c 3000 t.csv > trunc.csv
 check "truncated" 2 "trunc.csv:" "$sim" trunc.csv --report r.yaml
 no_file "truncated report" r.yaml
-cut -d, -f1-6 t.csv > cols.csv
+cut -d, -f1-7 t.csv > cols.csv
 check "missing column" 2 "ydd" "$sim" cols.csv
-sed '5s/^\([^,]*\),[^,]*,/\1,nan,/' t.csv > nan.csv
+sed '5s/^\([^,]*,[^,]*\),[^,]*,/\1,nan,/' t.csv > nan.csv  # x
 check "nan" 2 "nan.csv:5" "$sim" nan.csv
-awk -F, 'NR == 6 { $1 = "0.001" } 1' OFS=, t.csv > time.csv
+awk -F, 'NR == 6 { $2 = "0.001" } 1' OFS=, t.csv > time.csv
 check "time not increasing" 2 "time.csv:6" "$sim" time.csv
-awk -F, 'NR == 2 { $4 = "0.02" } 1' OFS=, t.csv > moving.csv
+awk -F, 'NR == 2 { $5 = "0.02" } 1' OFS=, t.csv > moving.csv  # xd
 check "not at rest" 2 "moving.csv:2: the trajectory does not start at rest" "$sim" moving.csv
 head -151 t.csv > cut.csv
 check "not at rest at the end" 2 "cut.csv:151: the trajectory does not end at rest" "$sim" cut.csv

@@ -282,7 +282,7 @@ sed 's/^working_mode: elbows-out/working_mode: "out\\e[2J\\n"/' robot.yaml > esc
 sed 's/^  start_assembly: 1$/  start_assembly: 1\n  time: 0.7/' good.yaml > dupcross.yaml
 sed 's/^peaks:/speed: 3\npeaks:/' good.yaml > topkey.yaml
 sed 's/^    l2: .*/    l2: -0.1888/' good.yaml > trajrobot.yaml
-awk '/^samples:/ {s = 1} s && /^  - \[/ && ++n == 3 {sub(/, [^,]*,/, ", 0.5,")} {print}' good.yaml > polyoff.yaml
+awk '/^samples:/ {s = 1} s && /^  - \[/ && ++n == 3 {n_ = split($0, a, ", "); a[3] = "0.5"; $0 = a[1]; for (i = 2; i <= n_; ++i) $0 = $0 ", " a[i]} {print}' good.yaml > polyoff.yaml  # x of samples[2]
 printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], degree: 9.0}\n' > p_whole.yaml
 printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y,vanish\na,0.1,0.3,0.05,0.2,0,0.1,2e0\n' > p_whole.csv
 printf 't,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1,0,0.25,1e-400,0,0,0\n' > under.csv
@@ -334,7 +334,7 @@ base=$(snapshot)
 hostile 2 "laughs_robot.yaml:1: a0: unknown key 'a0'" "${P[@]}" --robot laughs_robot.yaml
 hostile 2 "laughs_traj.yaml:1: a0: unknown key 'a0'" "$sim" laughs_traj.yaml --report keep.rep
 hostile 2 "laughs_probs.yaml:2: xa0: unknown key 'xa0'" "$plan" --batch laughs_probs.yaml --out-dir out_batch
-hostile 2 "wide_row.csv:2: row has 1000001 fields, expected 17" "$sim" wide_row.csv --report keep.rep
+hostile 2 "wide_row.csv:2: row has 1000001 fields, expected 20" "$sim" wide_row.csv --report keep.rep
 hostile 2 "wide_head.csv:1: header has 1000003 fields, more than 64" "$sim" wide_head.csv --report keep.rep
 hostile 2 "wide_probs.csv:2: row has 1000001 fields, expected 7" "$plan" --batch wide_probs.csv --out-dir out_batch
 hostile 2 "entries.yaml: holds 4300005 YAML entries" "$plan" --batch entries.yaml --out-dir out_batch

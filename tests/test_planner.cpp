@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <fivebar/model/singularity.hpp>
 #include <fivebar/planner/generate.hpp>
@@ -399,6 +401,45 @@ TEST(Plan, ExtremeCrossingTimesWhereThePathIsValid) {
     ASSERT_TRUE(r.ok()) << ts << ": " << r.error.message;
     EXPECT_NEAR(r.value.check.crossing_time, ts, 1e-4);
   }
+}
+
+// The default ends are at rest with zero acceleration (README "Trajectory ends"): the first and last
+// samples have ẍ = 0, q̈ = 0 and τ = 0 (no gravity in the plane, friction tanh(0) = 0), so a
+// controller sees no torque step when it starts or stops. The paper's ends (eq. 25) do have one.
+// Over 40 generated crossings of the bundled robot and the example.
+TEST(Plan, DefaultEndsHaveZeroAccelerationAndTorque) {
+  const Robot robot = ifma();
+  std::vector<PlanRequest> problems = generate_problems(robot, 40, 7);
+  ASSERT_EQ(problems.size(), 40u);
+  problems.push_back(PlanRequest{});
+  std::vector<double> paper_start;  // |ẍ(0)| with the paper's ends
+  for (const PlanRequest& rq : problems) {
+    ASSERT_TRUE(rq.rest_acceleration);
+    const Result<Plan, PlanFailure> r = plan(robot, rq);
+    ASSERT_TRUE(r.ok()) << r.error.message;
+    EXPECT_EQ(r.value.request.degree, 10);
+    for (double t : {0.0, rq.duration}) {
+      Sample s;
+      ASSERT_TRUE(sample_at(robot, r.value.trajectory, t, s));
+      // Rounding of a degree-10 polynomial's terms (|c_k| ≤ ~1 m): 1e-12 m/s², and through the
+      // dynamics (inertias ~0.01-0.4 kg·m²) 1e-11 N·m.
+      EXPECT_LE(s.xdd.cwiseAbs().maxCoeff(), 1e-11) << "t = " << t;
+      EXPECT_LE(s.qdd.cwiseAbs().maxCoeff(), 1e-10) << "t = " << t;
+      EXPECT_LE(s.tau.cwiseAbs().maxCoeff(), 1e-10) << "t = " << t;
+      EXPECT_LE(s.tau_friction.cwiseAbs().maxCoeff(), 1e-10) << "t = " << t;
+    }
+    PlanRequest paper = rq;
+    paper.rest_acceleration = false, paper.degree = 0;
+    const Result<Plan, PlanFailure> p = plan(robot, paper);
+    if (!p.ok()) continue;  // the paper's ends may take a path the checker refuses
+    EXPECT_EQ(p.value.request.degree, 8);
+    Sample s;
+    ASSERT_TRUE(sample_at(robot, p.value.trajectory, 0.0, s));
+    paper_start.push_back(s.xdd.norm());
+  }
+  ASSERT_GE(paper_start.size(), 30u);
+  std::sort(paper_start.begin(), paper_start.end());
+  EXPECT_GT(paper_start[paper_start.size() / 2], 0.5);  // m/s²: the paper's ends start with a step in acceleration
 }
 
 TEST(Plan, SecondRobotGeometryPlansToo) {

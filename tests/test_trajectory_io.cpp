@@ -63,8 +63,9 @@ std::uint64_t bits(double x) {
 
 // All 17 fields of a sample, in column order (model as a double).
 std::vector<double> fields(const Sample& s) {
-  return {s.t,     s.x.x(),  s.x.y(),   s.xd.x(),  s.xd.y(),  s.xdd.x(), s.xdd.y(), s.q.x(),  s.q.y(),
-          s.qd.x(), s.qd.y(), s.qdd.x(), s.qdd.y(), s.tau.x(), s.tau.y(), s.cond_a,  static_cast<double>(s.model)};
+  return {static_cast<double>(s.k), s.t, s.x.x(), s.x.y(), s.xd.x(), s.xd.y(), s.xdd.x(), s.xdd.y(), s.q.x(), s.q.y(),
+          s.qd.x(), s.qd.y(), s.qdd.x(), s.qdd.y(), s.tau.x(), s.tau.y(), s.tau_friction.x(), s.tau_friction.y(),
+          s.cond_a, static_cast<double>(s.model)};
 }
 
 // Number of fields, over all samples, whose bits differ (and a message naming the first).
@@ -198,7 +199,8 @@ std::vector<Sample> TrajectoryIo::samples_;
 TEST_F(TrajectoryIo, CsvHeaderIsTheColumnList) {
   const std::string text = csv_text();
   EXPECT_EQ(text.substr(0, text.find('\n')), fivebar::io::kCsvColumns);
-  EXPECT_EQ(std::string(fivebar::io::kCsvColumns), "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,cond_a,model");
+  EXPECT_EQ(std::string(fivebar::io::kCsvColumns),
+            "k,t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,tau1_friction,tau2_friction,cond_a,model");
 }
 
 TEST_F(TrajectoryIo, CsvParsesWithPlainCommaSplit) {
@@ -208,14 +210,15 @@ TEST_F(TrajectoryIo, CsvParsesWithPlainCommaSplit) {
   for (size_t i = 1; i + 1 < lines.size(); ++i) {
     EXPECT_EQ(lines[i].find_first_of("\"' \r"), std::string::npos) << lines[i];
     const std::vector<std::string> f = split(lines[i], ',');
-    ASSERT_EQ(f.size(), 17u) << lines[i];
+    ASSERT_EQ(f.size(), 20u) << lines[i];
+    EXPECT_EQ(f[0], std::to_string(i - 1)) << "k is the row index";
     for (size_t c = 0; c < f.size(); ++c) {
       char* end = nullptr;
       const double v = std::strtod(f[c].c_str(), &end);
       EXPECT_EQ(*end, '\0') << "line " << i + 1 << " field " << c << ": " << f[c];
       EXPECT_EQ(bits(v), bits(fields(samples_[i - 1])[c])) << "line " << i + 1 << " field " << c;
     }
-    EXPECT_TRUE(f[16] == "1" || f[16] == "2") << f[16];
+    EXPECT_TRUE(f[19] == "1" || f[19] == "2") << f[19];
   }
 }
 
@@ -528,13 +531,76 @@ TEST_F(TrajectoryIo, CsvDuplicateOrUnknownColumnIsReported) {
   EXPECT_TRUE(Contains(e, "emptyname.csv:1: column 4 has an empty name"));
 }
 
+// k is the sample index (t = k / 250 here, the last row at tf); tau_friction is the friction part
+// of tau, Fv q̇ + Fs tanh(q̇ / ε) (eq. 24), recomputed here from the robot's parameters; the rest of
+// tau is the friction-free inverse dynamics (the same robot with Fv = Fs = 0).
+TEST_F(TrajectoryIo, CsvIndexAndFrictionColumns) {
+  Robot frictionless = robot_;
+  frictionless.dynamics.fv1 = frictionless.dynamics.fv2 = frictionless.dynamics.fs1 = frictionless.dynamics.fs2 = 0;
+  const RecordedTrajectory back = fivebar::io::parse_trajectory(csv_text(), fivebar::io::TrajectoryFormat::csv).value;
+  ASSERT_TRUE(back.has_friction_columns);
+  ASSERT_EQ(back.samples.size(), samples_.size());
+  const fivebar::DynamicParams& d = robot_.dynamics;
+  const double eps = robot_.control.coulomb_smoothing;
+  double peak_friction = 0;
+  for (size_t i = 0; i < samples_.size(); ++i) {
+    const Sample& s = back.samples[i];
+    EXPECT_EQ(s.k, static_cast<long>(i));
+    EXPECT_EQ(s.t, static_cast<double>(i) / 250.0);
+    const Vec2 f(d.fv1 * s.qd.x() + d.fs1 * std::tanh(s.qd.x() / eps), d.fv2 * s.qd.y() + d.fs2 * std::tanh(s.qd.y() / eps));
+    EXPECT_LE((s.tau_friction - f).cwiseAbs().maxCoeff(), 1e-12) << s.t;
+    Sample bare;
+    ASSERT_TRUE(fivebar::sample_at(frictionless, plan_.trajectory, s.t, bare));
+    if (bare.model == s.model) {
+      EXPECT_LE((s.tau - s.tau_friction - bare.tau).cwiseAbs().maxCoeff(), 1e-9) << s.t;
+    }
+    peak_friction = std::max(peak_friction, s.tau_friction.cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(peak_friction, 2.0);  // N·m: most of the torque on this robot (README "CSV columns")
+}
+
+// --columns: presets and lists, in the order given; unknown or repeated names refused.
+TEST_F(TrajectoryIo, CsvColumnChoice) {
+  using fivebar::io::parse_csv_columns;
+  EXPECT_EQ(parse_csv_columns("all").value.header(), fivebar::io::kCsvColumns);
+  EXPECT_EQ(parse_csv_columns("joints").value.header(), "k,t,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,tau1_friction,tau2_friction");
+  EXPECT_EQ(parse_csv_columns("task").value.header(), "k,t,x,y,xd,yd,xdd,ydd");
+  EXPECT_EQ(parse_csv_columns("tau2, t,q1").value.header(), "tau2,t,q1");
+  EXPECT_EQ(parse_csv_columns("t,speed").error.message, "'speed' is not a column (all, joints, task, or names from " +
+                                                            std::string(fivebar::io::kCsvColumns) + ")");
+  EXPECT_EQ(parse_csv_columns("t,q1,t").error.message, "'t' is named twice");
+  EXPECT_EQ(parse_csv_columns("t,q1,t").error.field, "columns");
+  // A task export reads back with the same task values; a joint-only one is refused with the reason.
+  std::ostringstream task, joints;
+  fivebar::io::write_csv(task, samples_, parse_csv_columns("task").value);
+  const RecordedTrajectory t = fivebar::io::parse_trajectory(task.str(), fivebar::io::TrajectoryFormat::csv).value;
+  ASSERT_EQ(t.samples.size(), samples_.size());
+  EXPECT_FALSE(t.has_joint_columns);
+  for (size_t i = 0; i < samples_.size(); ++i) EXPECT_EQ(t.samples[i].xdd, samples_[i].xdd);
+  fivebar::io::write_csv(joints, samples_, parse_csv_columns("joints").value);
+  EXPECT_TRUE(Contains(read_error_of("joints.csv", joints.str()),
+                       "missing required column 'x' (required: t,x,y,xd,yd,xdd,ydd; a joint-only export"));
+}
+
+// k, when given, is a whole number that increases (rows may start anywhere: a cut file).
+TEST_F(TrajectoryIo, CsvIndexIsChecked) {
+  const std::string head = "k," + std::string(kRequired) + "\n";
+  EXPECT_TRUE(fivebar::io::parse_trajectory(head + "5,0,0,0,0,0,0,0\n7,1,0,0,0,0,0,0\n", fivebar::io::TrajectoryFormat::csv).ok());
+  EXPECT_TRUE(Contains(read_error_of("k.csv", head + "5,0,0,0,0,0,0,0\n5,1,0,0,0,0,0,0\n"),
+                       "k.csv:3: column 'k': index 5 is not greater than the previous sample's 5"));
+  EXPECT_TRUE(Contains(read_error_of("kf.csv", head + "0.5,0,0,0,0,0,0,0\n1,1,0,0,0,0,0,0\n"),
+                       "kf.csv:2: column 'k': must be a whole number >= 0 (the sample index), got '0.5'"));
+  EXPECT_TRUE(Contains(read_error_of("fr.csv", "tau1_friction," + std::string(kRequired) + "\n0,0,0,0,0,0,0,0\n"),
+                       "incomplete friction torque columns: 'tau1_friction' present but 'tau2_friction' missing"));
+}
+
 TEST_F(TrajectoryIo, TruncatedCsvIsReported) {
   std::string text = csv_text();
   text.resize(text.size() - 40);  // cut into the last row
   const std::string e = read_error_of("cut.csv", text);
   const std::string last_line = std::to_string(samples_.size() + 1);
   EXPECT_TRUE(Contains(e, "cut.csv:" + last_line + ": row has "));
-  EXPECT_TRUE(Contains(e, "expected 17 (truncated"));
+  EXPECT_TRUE(Contains(e, "expected 20 (truncated"));
 }
 
 TEST_F(TrajectoryIo, CsvEmptyLineInsideDataIsReported) {
@@ -566,9 +632,9 @@ TEST_F(TrajectoryIo, CsvNonFiniteValueIsReported) {
               "tinf.csv:3: column 't': must be finite"));
   // Only cond_a may be +inf; never NaN or negative.
   const std::string full = std::string(fivebar::io::kCsvColumns) + "\n";
-  EXPECT_TRUE(Contains(read_error_of("cond.csv", full + "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan,1\n"),
+  EXPECT_TRUE(Contains(read_error_of("cond.csv", full + "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan,1\n"),
               "cond.csv:2: column 'cond_a': must be a number >= 0 or inf, got 'nan'"));
-  EXPECT_TRUE(Contains(read_error_of("model.csv", full + "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,3\n"),
+  EXPECT_TRUE(Contains(read_error_of("model.csv", full + "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,3\n"),
               "model.csv:2: column 'model': must be 1 (full model) or 2 (reduced model), got '3'"));
 }
 
@@ -663,9 +729,9 @@ TEST_F(TrajectoryIo, YamlDocumentHasTheDescribedKeys) {
         "  criterion: wp-zero\n", "  vanish: 2\n", "  degree: 10\n", "  rest_acceleration: true\n",
         "\npolynomial:\n", "  form: \"x(t) = sum_k c_k ((t - ts)/T)^k\"\n", "  T: 0.5\n", "  tf: 1\n",
         "\ncrossing:\n", "  time: 0.5\n", "  null_direction: [", "\ncheck:\n", "  crossings: 1\n", "  min_margin: ",
-        "\npeaks:\n", "  tau1: ", "  q2d: ", "\ncolumns: [t, x, y, xd, yd, xdd, ydd, q1, q2, q1d, q2d, q1dd, q2dd, "
-                                              "tau1, tau2, cond_a, model]\n",
-        "\nsamples:\n  - [0, "})
+        "\npeaks:\n", "  tau1: ", "  q2d: ", "\ncolumns: [k, t, x, y, xd, yd, xdd, ydd, q1, q2, q1d, q2d, q1dd, q2dd, "
+                                              "tau1, tau2, tau1_friction, tau2_friction, cond_a, model]\n",
+        "\nsamples:\n  - [0, 0, "})
     EXPECT_TRUE(Contains(y, key));
   EXPECT_TRUE(Contains(y, robot_file_));
   EXPECT_TRUE(Contains(y, "  start: [0.10000000000000001, 0.29999999999999999]\n"));
@@ -741,7 +807,7 @@ TEST_F(TrajectoryIo, YamlRowOfWrongLengthIsReported) {
   y.erase(comma, next - comma);
   const int line = static_cast<int>(std::count(y.begin(), y.begin() + static_cast<long>(row) + 1, '\n')) + 1;
   EXPECT_TRUE(Contains(read_error_of("ours.yaml", y),
-              "ours.yaml:" + std::to_string(line) + ": samples[1]: has 16 values, expected 17"));
+              "ours.yaml:" + std::to_string(line) + ": samples[1]: has 19 values, expected 20"));
 }
 
 TEST_F(TrajectoryIo, YamlNumericChecksApply) {
@@ -902,7 +968,7 @@ TEST_F(TrajectoryIo, PlainSampleRowsReadAsYamlCppReadsThem) {
   // An error in a plain row has the line yaml-cpp would give.
   std::string bad = y;
   const size_t row3 = bad.find("\n  - [", bad.find("\n  - [", bad.find("\nsamples:\n") + 1) + 1);
-  bad.insert(bad.find('[', row3) + 1, "x");
+  bad.insert(bad.find(", ", row3) + 2, "x");  // into t, after k
   int line = 1;
   for (size_t i = 0; i < row3 + 1; ++i) line += bad[i] == '\n';
   EXPECT_TRUE(Contains(read_error_of("bad.yaml", bad), "bad.yaml:" + std::to_string(line) + ": samples[1]: column 't': expected a number"))

@@ -28,6 +28,7 @@ bool sample_at(const Robot& robot, const Trajectory& traj, double t, Sample& s) 
     s.tau = inverse_dynamics_reduced(robot.dynamics, s.qd, s.qdd, cp.coulomb_smoothing);
     s.model = 2;
   }
+  s.tau_friction = friction(robot.dynamics, s.qd, cp.coulomb_smoothing);  // the part of tau both models add
   return true;
 }
 
@@ -40,10 +41,12 @@ bool sample(const Robot& robot, const Trajectory& traj, double rate, std::vector
   bool ok = true;
   for (long k = 0; k <= n; ++k) {
     ok &= sample_at(robot, traj, std::min(tf, k / rate), s);
+    s.k = k;
     out.push_back(s);
   }
   if (n / rate < tf - 1e-12) {
     ok &= sample_at(robot, traj, tf, s);
+    s.k = n + 1;
     out.push_back(s);
   }
   return ok;

@@ -2,6 +2,7 @@
 // (the trajectory's metadata plus the same samples), and strict reading of either.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <ostream>
@@ -28,18 +29,33 @@ inline std::optional<TrajectoryFormat> parse_trajectory_format(std::string_view 
 std::optional<TrajectoryFormat> trajectory_format_of(const std::string& path);
 
 // Exact column order of the CSV and of the YAML samples rows (SI units: s, m, m/s, m/s², rad,
-// rad/s, rad/s², N·m; cond_a dimensionless; model 1 = full eq. 15, 2 = reduced eq. 16).
+// rad/s, rad/s², N·m; k the sample index, t = k / rate; cond_a dimensionless; model 1 = full
+// eq. 15, 2 = reduced eq. 16). tau1, tau2 are the total feedforward torques; tau1_friction,
+// tau2_friction their friction part Fv q̇ + Fs tanh(q̇ / coulomb_smoothing) (README "CSV columns").
 inline constexpr const char* kCsvColumns =
-    "t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,cond_a,model";
+    "k,t,x,y,xd,yd,xdd,ydd,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,tau1_friction,tau2_friction,cond_a,model";
+inline constexpr int kCsvColumnCount = 20;
+
+// A choice of CSV columns, in the order they are written (indices into kCsvColumns).
+struct CsvColumns {
+  std::array<signed char, kCsvColumnCount> index{};
+  int count = 0;
+  static CsvColumns all();
+  std::string header() const;  // the names joined with ','
+};
+// "all" (kCsvColumns), "joints" (k, t and the joint columns: q, q̇, q̈, tau, tau_friction),
+// "task" (k, t and x, ẋ, ẍ) or a comma-separated list of column names, each at most once. Failure
+// field "columns", the message names the unknown or repeated column.
+Result<CsvColumns, IoFailure> parse_csv_columns(std::string_view text);
 
 // The most samples a trajectory file may hold, the most the planner writes (pipeline::kMaxSamples):
 // a reader holds them all, some 200 B each beside the text (README "Bad input").
 inline constexpr size_t kMaxTrajectorySamples = 10'000'000;
 
-// Header line kCsvColumns, then one line per sample, '\n' line endings, no quoting. Doubles are
-// printed as %.17g (locale-independent; they round-trip bit-exactly), model as the integer 1 or 2.
-// cond_a is "inf" where A is exactly singular.
-void write_csv(std::ostream& os, const std::vector<Sample>& samples);
+// Header line, then one line per sample, '\n' line endings, no quoting. Doubles are printed as
+// %.17g (locale-independent; they round-trip bit-exactly), k and model as integers. cond_a is
+// "inf" where A is exactly singular.
+void write_csv(std::ostream& os, const std::vector<Sample>& samples, const CsvColumns& columns = CsvColumns::all());
 
 struct TrajectoryYamlMeta {
   std::string robot_file;  // path the robot was loaded from
@@ -63,8 +79,9 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
 // without one (a pipe: <(cat t.csv)), by content: CSV if the first line starts with "t,", else
 // YAML. `format_read`, if given, receives the format read.
 //
-// CSV: the first line names the columns, in any order. Required: t,x,y,xd,yd,xdd,ydd. Optional
-// groups, all or none of each: q1,q2,q1d,q2d,q1dd,q2dd and tau1,tau2,cond_a,model. Fields may be
+// CSV: the first line names the columns, in any order. Required: t,x,y,xd,yd,xdd,ydd. Optional: k
+// (whole numbers, increasing; else the row index), and groups, all or none of each:
+// q1,q2,q1d,q2d,q1dd,q2dd; tau1,tau2,cond_a,model; tau1_friction,tau2_friction. Fields may be
 // padded with spaces; LF or CRLF endings; trailing blank lines are ignored. Absent columns leave
 // the Sample's defaults.
 // YAML: keys format (= fivebar-trajectory), version, columns and samples are required; robot,

@@ -29,10 +29,12 @@ struct Trajectory {
 
 // One output row (README "CSV columns").
 struct Sample {
+  long k = 0;  // index in the sampled sequence: t = k / rate (the last row, at tf, may be off the grid)
   double t = 0;
   Vec2 x = Vec2::Zero(), xd = Vec2::Zero(), xdd = Vec2::Zero();
   Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();
-  Vec2 tau = Vec2::Zero();
+  Vec2 tau = Vec2::Zero();           // the total feedforward torque, friction included
+  Vec2 tau_friction = Vec2::Zero();  // its friction part Fv qd + Fs tanh(qd / coulomb_smoothing) (eq. 24)
   double cond_a = 0;
   int model = 1;  // 1 full (eq. 15), 2 reduced (eq. 16)
 };
@@ -52,6 +54,7 @@ struct RecordedTrajectory {
   std::vector<Sample> samples;
   bool has_joint_columns = false;   // q1, q2, q1d, q2d, q1dd, q2dd present
   bool has_torque_columns = false;  // tau1, tau2, cond_a, model present
+  bool has_friction_columns = false;  // tau1_friction, tau2_friction present
   std::optional<WorkingMode> working_mode;   // the working mode the file was planned in, if recorded
   std::optional<CrossingPolynomial> polynomial;  // the exact polynomial, if recorded
   std::optional<Crossing> crossing;          // the planned crossing, if recorded (0 signs: unknown)

@@ -28,7 +28,7 @@ const char* kExample =
 
 // The planner's summary on stderr (README "Quick start").
 void print_summary(const Robot& robot, const std::string& robot_path, const pipeline::Outcome& out,
-                   const std::string& out_path, const char* format) {
+                   const std::string& out_path, const char* format, const std::string& sidecar) {
   const Plan& p = out.plan;
   const PlanRequest& r = p.request;
   const Crossing& c = p.trajectory.crossing;
@@ -57,6 +57,7 @@ void print_summary(const Robot& robot, const std::string& robot_path, const pipe
   else if (out_path != "-")
     std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, %s)\n", out_path.c_str(), out.samples.size(), out.rate,
                  format);
+  if (!sidecar.empty()) std::fprintf(stderr, "  metadata       %s\n", sidecar.c_str());
 }
 
 int run(int argc, char** argv) {
@@ -86,8 +87,13 @@ int run(int argc, char** argv) {
   app.add_option("--rate", rate, "output sample rate (Hz; default: the robot's control rate)");
   app.add_flag("--snap", po.snap, "move an off-locus singular point to the nearest locus point");
   app.add_option("--locus-tolerance", po.locus_tolerance, "largest accepted distance to the locus (m)")->capture_default_str();
-  app.add_option("-o,--output", out_path, "output file (.csv or .yaml); '-' writes CSV to stdout");
+  app.add_option("-o,--output", out_path, "output file (.csv or .yaml); '-' writes to stdout (CSV unless --format yaml)");
   app.add_option("--format", format, "csv or yaml (default: from the extension)");
+  std::string columns_s, sidecar_path;
+  bool no_sidecar = false;
+  app.add_option("--columns", columns_s, "CSV columns: all (default), joints, task, or a list such as k,t,q1,q2,tau1,tau2");
+  app.add_option("--sidecar", sidecar_path, "the CSV's metadata file (default: NAME.meta.yaml beside NAME.csv; none for -o -)");
+  app.add_flag("--no-sidecar", no_sidecar, "write the CSV without its .meta.yaml");
   app.add_flag("--simulate", simulate_flag,
                "replay the plan in closed loop (multi-model CTC, nominal plant; fivebar-sim has the options) and "
                "exit 1 if it is not validated");
@@ -107,7 +113,7 @@ int run(int argc, char** argv) {
       throw cli::BadInput{"", std::string(name) + " is required (or --workspace, --batch, --generate, --merge)"};
   cli::refuse_options_except(app, {"--start", "--singular", "--end", "--t-cross", "--duration", "--robot", "--working-mode",
                                    "--criterion", "--vanish", "--degree", "--rest-acceleration", "--rate", "--snap",
-                                   "--locus-tolerance", "--output", "--format", "--simulate", "--quiet", "--optimize",
+                                   "--locus-tolerance", "--output", "--format", "--columns", "--sidecar", "--no-sidecar", "--simulate", "--quiet", "--optimize",
                                    "--solver", "--free-ts", "--torque-limit", "--max-iter", "--ipopt-option"},
                              "planning one crossing");
 
@@ -140,11 +146,35 @@ int run(int argc, char** argv) {
     if (!fmt && format.empty())
       throw cli::BadInput{"-o", "cannot tell the format of '" + out_path + "' (use .csv, .yaml or --format)"};
     if (!fmt) throw cli::BadInput{"--format", "'" + format + "' is not one of csv, yaml"};
-    if (out_path == "-" && *fmt != io::TrajectoryFormat::csv) throw cli::BadInput{"--format", "'-o -' writes CSV only"};
+  }
+  const bool csv_out = !out_path.empty() && fmt == io::TrajectoryFormat::csv;
+  io::CsvColumns columns = io::CsvColumns::all();
+  if (app.count("--columns")) {
+    if (!csv_out) throw cli::BadInput{"--columns", "applies to CSV output only (the YAML records every column)"};
+    const Result<io::CsvColumns, io::IoFailure> c = io::parse_csv_columns(columns_s);
+    if (!c.ok()) throw cli::BadInput{"--columns", c.error.message};
+    columns = c.value;
+  }
+  if (app.count("--sidecar") && no_sidecar) throw cli::BadInput{"--no-sidecar", "contradicts --sidecar " + sidecar_path};
+  if ((app.count("--sidecar") || no_sidecar) && !csv_out)
+    throw cli::BadInput{app.count("--sidecar") ? "--sidecar" : "--no-sidecar", "applies to CSV output only (a YAML records its metadata)"};
+  if (app.count("--sidecar")) {
+    if (sidecar_path == "-") throw cli::BadInput{"--sidecar", "'-': the sidecar is a file; give a file name"};
+    if (const std::string ext = io::extension_of(sidecar_path); ext != ".yaml" && ext != ".yml")
+      throw cli::BadInput{"--sidecar", "'" + sidecar_path + "' must be a .yaml file"};
+    if (sidecar_path == out_path || io::same_file(sidecar_path, out_path))
+      throw cli::BadInput{"--sidecar", "'" + sidecar_path + "' is the output itself"};
+  } else if (csv_out && !no_sidecar && out_path != "-") {
+    sidecar_path = io::sidecar_path(out_path);
+    constexpr size_t kNameMax = 255;  // bytes of a file name on Linux file systems
+    if (const std::string name = std::filesystem::path(sidecar_path).filename().string(); name.size() > kNameMax)
+      throw cli::BadInput{"--sidecar", "the metadata file's default name '" + name + "' has " + std::to_string(name.size()) +
+                                           " bytes, more than the 255 of a file name; pass --sidecar FILE or --no-sidecar"};
   }
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
   cli::refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}});
+  cli::refuse_output_over_inputs("--sidecar", sidecar_path, {{"--robot", robot_path}});
   pipeline::Job job;
   job.request = rq;
   job.plan_options = po;
@@ -153,6 +183,8 @@ int run(int argc, char** argv) {
   if (cli::optimize_requested(optimize_cli)) job.optimize = cli::optimize_options(optimize_cli, rq);
   job.output = out_path;
   job.format = fmt.value_or(io::TrajectoryFormat::csv);
+  job.columns = columns;
+  job.sidecar = sidecar_path;
   job.stream = &std::cout;
   job.robot_file = robot_path;
   job.version = FIVEBAR_VERSION;
@@ -167,13 +199,14 @@ int run(int argc, char** argv) {
     if (code != cli::kOk) return code;
   }
   if (!res.ok()) {
-    if (res.error.kind == Failure::write_failed) return cli::report("fivebar-plan", "-o", res.error.message, cli::kBadInput);
+    if (res.error.kind == Failure::write_failed)
+      return cli::report("fivebar-plan", res.error.field == "Job::sidecar" ? "--sidecar" : "-o", res.error.message, cli::kBadInput);
     if (res.error.kind == Failure::internal_error)
       return cli::report("fivebar-plan", "", "internal error: " + res.error.message, cli::kInternal);
     const cli::BadInput b = cli::bad_input(res.error);
     return cli::report("fivebar-plan", b.input, b.message, cli::kBadInput);
   }
-  if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format));
+  if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format), job.sidecar);
   if (simulate_flag) {
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(*out.replay, sim_options(robot)).c_str());
     if (!out.validated) return cli::kNotValidated;

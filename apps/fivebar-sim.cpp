@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <cstdio>
 #include <iostream>
+#include <iterator>
 #include <thread>
 #include <tuple>
 #include <utility>
@@ -13,6 +14,8 @@
 #include "apps/cli_common.hpp"
 #include "apps/sim_summary.hpp"
 #include <fivebar/io/atomic_file.hpp>
+#include <fivebar/io/path.hpp>
+#include <fivebar/io/sha256.hpp>
 #include <fivebar/io/trajectory_file.hpp>
 #include <fivebar/report/sim_files.hpp>
 #include <fivebar/sim/reference.hpp>
@@ -47,9 +50,9 @@ int run(int argc, char** argv) {
   long trials = 1, trial = -1;
   std::string seed_text = "1";
   bool quiet = false, delay = false, strict = false;
-  app.add_option("trajectory", traj_path, "trajectory file from fivebar-plan (.csv, .yaml) or any CSV with the documented columns")
+  app.add_option("trajectory", traj_path, "trajectory file from fivebar-plan (.csv, .yaml) or any CSV with the documented columns; - reads standard input")
       ->required();
-  app.add_option("--robot", robot_path, "robot file: the controller's nominal model and the plant's nominal values (default: bundled)");
+  app.add_option("--robot", robot_path, "robot file: the controller's nominal model and the plant's nominal values (default: the one the trajectory records, checked by its SHA-256; else bundled)");
   app.add_option("--working-mode", mode_s, "override the robot's working mode");
   app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
   app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
@@ -74,13 +77,49 @@ int run(int argc, char** argv) {
   app.add_flag("--delay,!--no-delay", delay, "apply each command one control period late (computation delay; --no-delay: not, also under the realistic profile)");
   app.add_flag("--strict", strict, "also require the effort part: no saturation, no torque jump above --max-torque-jump");
   app.add_option("--max-torque-jump", max_jump, "N·m, the largest applied-torque change between control steps the effort part allows (default: not judged)");
-  app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period)");
-  app.add_option("--report", report_path, "write the verdict (YAML)");
+  app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period); - for standard output");
+  app.add_option("--report", report_path, "write the verdict (YAML); - for standard output");
   app.add_flag("-q,--quiet", quiet, "no verdict line on stderr");
   bool done = false;
   if (const int code = cli::parse_command_line(app, argc, argv, "fivebar-sim", done); done) return code;
 
+  // --- trajectory, and the robot it records (README "Trajectory metadata") ---
+  io::TrajectoryFormat format = io::TrajectoryFormat::csv;
+  Result<RecordedTrajectory, io::IoFailure> rec = Result<RecordedTrajectory, io::IoFailure>::success({});
+  if (traj_path == "-") {
+    const std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+    format = io::sniff_trajectory_format(text);
+    rec = io::parse_trajectory(text, format, "<stdin>");
+  } else {
+    rec = io::read_trajectory(traj_path, &format);
+    const std::string side = io::sidecar_path(traj_path);
+    std::error_code ec;
+    if (rec.ok() && format == io::TrajectoryFormat::csv && std::filesystem::is_regular_file(side, ec))
+      if (const Result<void, io::IoFailure> s = io::read_csv_sidecar(side, rec.value); !s.ok())
+        throw cli::BadInput{"", s.error.message};
+  }
+  if (!rec.ok()) throw cli::BadInput{"", rec.error.message};
+  const bool csv = format == io::TrajectoryFormat::csv;
+  std::string robot_source;  // how the robot was chosen, when not by --robot
+  if (robot_path.empty() && !rec.value.robot_file.empty() && !rec.value.robot_sha256.empty()) {
+    const std::string recorded_in = csv ? io::sidecar_path(traj_path) : traj_path;
+    const std::string path = io::resolve_recorded_path(rec.value.robot_file, recorded_in);
+    const Result<std::string, io::IoFailure> sha = io::file_sha256(path);
+    const std::string fix = "; pass --robot FILE to choose the robot";
+    if (!sha.ok())
+      throw cli::BadInput{"", recorded_in + " records robot file '" + rec.value.robot_file + "', which cannot be read (" +
+                                         sha.error.message + ")" + fix};
+    if (sha.value != rec.value.robot_sha256)
+      throw cli::BadInput{"", recorded_in + " records robot file '" + path + "' with SHA-256 " +
+                                         rec.value.robot_sha256.substr(0, 12) + "..., but the file now has " +
+                                         sha.value.substr(0, 12) + "... (changed since planning)" + fix};
+    robot_path = path;
+    robot_source = "recorded in " + recorded_in + ", SHA-256 checked";
+  } else if (robot_path.empty()) {
+    robot_source = "bundled; the trajectory records no robot file";
+  }
   Robot robot = cli::load_robot_for(robot_path, mode_s);
+  if (mode_s.empty() && !robot_source.empty() && rec.value.working_mode) robot.working_mode = *rec.value.working_mode;
   if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
   const Result<PlantSpec, SimError> spec = parse_plant_spec(plant_s);
   if (!spec.ok()) throw cli::bad_input(spec.error);
@@ -134,14 +173,15 @@ int run(int argc, char** argv) {
   cli::refuse_output_over_inputs("--log", log_path, {{"trajectory", traj_path}, {"--robot", robot_path}});
   cli::refuse_output_over_inputs("--report", report_path,
                                  {{"trajectory", traj_path}, {"--robot", robot_path}, {"--log", log_path}});
-  // Outputs: files only (the verdict is the standard-error line), each the right format by name.
-  for (const auto& [option, path, csv] : {std::tuple<const char*, const std::string&, bool>{"--log", log_path, true},
-                                          {"--report", report_path, false}}) {
-    if (path.empty()) continue;
-    if (path == "-") throw cli::BadInput{option, "'-': writes a file, not standard output; give a file name"};
+  // Outputs: files or '-' (standard output, for one of them), each the right format by name.
+  if (log_path == "-" && report_path == "-")
+    throw cli::BadInput{"--report", "'-': standard output already takes --log -; give the report a file name"};
+  for (const auto& [option, path, is_csv] : {std::tuple<const char*, const std::string&, bool>{"--log", log_path, true},
+                                             {"--report", report_path, false}}) {
+    if (path.empty() || path == "-") continue;
     const std::string ext = io::extension_of(path);
-    if (csv ? (ext == ".yaml" || ext == ".yml") : ext == ".csv")
-      throw cli::BadInput{option, "'" + path + "' names a " + ext + " file, but " + option + " writes " + (csv ? "CSV" : "YAML")};
+    if (is_csv ? (ext == ".yaml" || ext == ".yml") : ext == ".csv")
+      throw cli::BadInput{option, "'" + path + "' names a " + ext + " file, but " + option + " writes " + (is_csv ? "CSV" : "YAML")};
     if (const Result<void, io::WriteFailure> c = io::check_output(path); !c.ok()) throw cli::BadInput{option, c.error.message};
   }
   // Options that do not apply (README "Bad input"): a seed or a trial index only picks sampled
@@ -159,19 +199,21 @@ int run(int argc, char** argv) {
   const std::uint64_t seed = cli::parse_seed(seed_text);
   if (!log_path.empty() && trials > 1) throw cli::BadInput{"--log", "logs one replay; use --trial I to log trial I of a Monte Carlo"};
 
-  // --- trajectory ---
-  io::TrajectoryFormat format = io::TrajectoryFormat::csv;
-  const Result<RecordedTrajectory, io::IoFailure> rec = io::read_trajectory(traj_path, &format);
-  if (!rec.ok()) throw cli::BadInput{"", rec.error.message};
-  const bool csv = format == io::TrajectoryFormat::csv;
   const Result<ReferenceTrajectory, SimError> made = make_reference(robot, rec.value, o.sensing_rate);
   if (!made.ok())
-    throw cli::BadInput{made.error.index >= 0 ? where(traj_path, csv, made.error.index) : traj_path, made.error.message};
+    throw cli::BadInput{made.error.index >= 0 ? where(traj_path == "-" ? "<stdin>" : traj_path, csv, made.error.index)
+                                              : traj_path,
+                        made.error.message};
   const ReferenceTrajectory& ref = made.value;
 
   // Both outputs are staged, then committed: a failure in either leaves both old files as they were.
   std::vector<std::pair<const char*, io::StagedFile>> staged;
   auto write = [&](const char* option, const std::string& path, const std::function<void(std::ostream&)>& writer) {
+    if (path == "-") {  // standard output, written at once
+      if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, writer); !w.ok())
+        throw cli::BadInput{option, w.error.message};
+      return;
+    }
     Result<io::StagedFile, io::WriteFailure> w = io::stage_file(path, writer);
     if (!w.ok()) throw cli::BadInput{option, w.error.message};
     staged.emplace_back(option, std::move(w.value));
@@ -180,6 +222,8 @@ int run(int argc, char** argv) {
     for (auto& [option, f] : staged)
       if (const Result<void, io::WriteFailure> c = f.commit(); !c.ok()) throw cli::BadInput{option, c.error.message};
   };
+  if (!quiet && !robot_source.empty())
+    std::fprintf(stderr, "fivebar-sim: robot %s from %s (%s)\n", robot.name.c_str(), robot_path.c_str(), robot_source.c_str());
   PlantSpec plant_spec = spec.value;
   plant_spec.profile = profile;  // --plant-profile or --plant realistic+...
   report::SimRunInfo info{FIVEBAR_VERSION, traj_path, robot_path, robot, plant_spec, o, seed, jobs, trial >= 0 ? trial : 0};

@@ -40,7 +40,7 @@ std::string num(double x) {
 // small enough that every sample keeps the value's sign (README "Robot files").
 constexpr Range kSpread{0.0, 1e300, false};
 
-const Keys kEmbeddedTopKeys = {"file", "name", "geometry", "working_mode", "dynamics", "control"};
+const Keys kEmbeddedTopKeys = {"file", "sha256", "name", "geometry", "working_mode", "dynamics", "control"};
 
 // The robot file reader; with `embedded`, the robot a trajectory YAML records (YamlOut::robot):
 // the same keys, ranges and checks, under `prefix`, with plain numbers for the entries (no
@@ -58,6 +58,10 @@ class Loader : public YamlReader {
     check_map(root, pre_, embedded_ ? kEmbeddedTopKeys : kTopKeys);
     if (const YAML::Node f = root["file"]; embedded_ && f.IsDefined() && !f.IsScalar())  // may be "" (a robot built in code)
       fail(f, k("file"), "expected the path of the robot file, got " + describe(f));
+    if (const YAML::Node h = root["sha256"]; embedded_ && h.IsDefined() &&
+                                             !(h.IsScalar() && h.Scalar().size() == 64 &&
+                                               h.Scalar().find_first_not_of("0123456789abcdef") == std::string::npos))
+      fail(h, k("sha256"), "expected 64 lowercase hex digits (the robot file's SHA-256), got " + describe(h));
     Robot r;
     r.name = name(root);
     r.working_mode = working_mode(root);

@@ -377,8 +377,12 @@ class TrajectoryYaml {
     if (!root.IsDefined() || root.IsNull()) r_.fail(0, "file is empty");
     if (!root.IsMap()) r_.fail(root, "expected a map with keys format, version, columns, samples, ...");
     y_.unique_keys(root);
-    y_.check_map(root, "", {"format", "version", "robot", "request", "polynomial", "crossing", "check", "optimization",
-                            "peaks", "columns", "samples"});
+    y_.check_map(root, "", {"format", "version", "robot", "rate", "request", "polynomial", "crossing", "check",
+                            "optimization", "peaks", "columns", "samples"});
+    if (const YAML::Node rate = root["rate"]; rate.IsDefined()) {
+      const double hz = finite(rate, "rate");
+      if (!(hz > 0)) r_.fail_at(Reporter::line_of(rate), "rate", "rate: must be > 0 Hz, got " + describe(rate));
+    }
     const YAML::Node format = require(root, "", "format");
     if (!plain(format) || format.Scalar() != "fivebar-trajectory")
       r_.fail(format, "format: expected 'fivebar-trajectory', got " + describe(format));
@@ -450,8 +454,11 @@ class TrajectoryYaml {
 
     // Optional blocks, as write_yaml and the plan's blocks write them (README "Output formats"):
     // each type-checked, the robot as a robot file is.
-    if (const YAML::Node rb = optional_map(root, "robot"); rb.IsDefined())
+    if (const YAML::Node rb = optional_map(root, "robot"); rb.IsDefined()) {
       out.working_mode = read_embedded_robot(r_.path(), rb, "robot").working_mode;
+      if (rb["file"].IsDefined()) out.robot_file = rb["file"].Scalar();
+      if (rb["sha256"].IsDefined()) out.robot_sha256 = rb["sha256"].Scalar();
+    }
     Crossing crossing;
     bool has_crossing = false;
     if (const YAML::Node rq = optional_map(root, "request"); rq.IsDefined()) {
@@ -750,7 +757,8 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
   y.begin_map();
   y.key("format").value("fivebar-trajectory");
   y.key("version").value(meta.version);
-  y.robot("robot", meta.robot_file, meta.robot);
+  y.robot("robot", meta.robot_file, meta.robot, meta.robot_sha256);
+  if (meta.rate > 0) y.num("rate", meta.rate);
   if (blocks) blocks(y, YamlSlot::after_robot);
 
   y.key("polynomial").begin_map();
@@ -802,6 +810,81 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
   os << e.c_str() << '\n';
 }
 
+TrajectoryFormat sniff_trajectory_format(std::string_view text) {
+  const std::string_view t = text.substr(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
+  const bool csv = t.compare(0, 2, "t,") == 0 || t == "t" || t.compare(0, 2, "t\n") == 0 || t.compare(0, 2, "t\r") == 0 ||
+                   t.compare(0, 2, "k,") == 0;
+  return csv ? TrajectoryFormat::csv : TrajectoryFormat::yaml;
+}
+
+std::string sidecar_path(const std::string& csv_path) {
+  const std::string ext = extension_of(csv_path);
+  return csv_path.substr(0, csv_path.size() - ext.size()) + ".meta.yaml";
+}
+
+void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, const Trajectory& traj) {
+  const Robot& rb = sc.meta.robot;
+  YAML::Emitter e;
+  YamlOut y = YamlOutAccess::wrap(e);
+  y.begin_map();
+  y.key("format").value("fivebar-trajectory-meta");
+  y.key("version").value(sc.meta.version);
+  y.key("trajectory").value(sc.trajectory_name);
+  y.key("columns").begin_seq(YamlOut::Style::flow);
+  for (int i = 0; i < sc.columns.count; ++i) y.value(kNames[sc.columns.index[static_cast<size_t>(i)]]);
+  y.end_seq();
+  y.key("rows").value(sc.rows);
+  y.num("rate", sc.meta.rate).num("duration", traj.duration());
+  y.key("ends").value(sc.rest_acceleration ? "rest-acceleration" : "paper");
+  y.key("robot").begin_map();
+  y.key("name").value(rb.name).key("file").value(sc.meta.robot_file).key("sha256").value(sc.meta.robot_sha256);
+  y.end_map();
+  y.key("working_mode").value(to_string(traj.mode));
+  y.key("crossing").begin_map();
+  y.num("time", traj.crossing.time);
+  y.key("start_assembly").value(traj.crossing.start_assembly).key("end_assembly").value(traj.crossing.end_assembly);
+  y.end_map();
+  y.key("friction").begin_map();
+  y.key("model").value("tau_friction = fv * qd + fs * tanh(qd / coulomb_smoothing)");
+  y.vec("fv", Vec2(rb.dynamics.fv1, rb.dynamics.fv2)).vec("fs", Vec2(rb.dynamics.fs1, rb.dynamics.fs2));
+  y.num("coulomb_smoothing", rb.control.coulomb_smoothing);
+  y.end_map();
+  y.end_map();
+  if (!y.good()) {
+    os.setstate(std::ios::badbit);
+    return;
+  }
+  os << e.c_str() << '\n';
+}
+
+Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into) {
+  const Result<bool, IoFailure> r = catching<bool>([&] {
+    YamlReader y(path);
+    const YAML::Node root = y.load_single_document("a trajectory sidecar", size_t{1} << 20);
+    if (!root.IsMap()) y.fail(root, "", "expected a map with keys format, robot, ...");
+    y.unique_keys(root);
+    y.check_map(root, "", {"format", "version", "trajectory", "columns", "rows", "rate", "duration", "ends", "robot",
+                           "working_mode", "crossing", "friction"});
+    const YAML::Node format = y.require(root, "", "format");
+    if (!format.IsScalar() || format.Scalar() != "fivebar-trajectory-meta")
+      y.fail(format, "format", "expected 'fivebar-trajectory-meta', got " + describe(format));
+    if (const YAML::Node rb = root["robot"]; rb.IsDefined()) {
+      if (!rb.IsMap()) y.fail(rb, "robot", "expected a map with keys name, file, sha256, got " + describe(rb));
+      y.check_map(rb, "robot", {"name", "file", "sha256"});
+      if (rb["file"].IsDefined()) into.robot_file = y.string(rb["file"], "robot.file");
+      if (rb["sha256"].IsDefined()) into.robot_sha256 = y.string(rb["sha256"], "robot.sha256");
+    }
+    if (const YAML::Node m = root["working_mode"]; m.IsDefined() && !into.working_mode) {
+      const std::optional<WorkingMode> wm = parse_working_mode(y.string(m, "working_mode"));
+      if (!wm) y.fail(m, "working_mode", "expected +-, -+, ++ or --, got " + describe(m));
+      into.working_mode = wm;
+    }
+    return true;
+  });
+  if (!r.ok()) return Result<void, IoFailure>::failure(r.error);
+  return Result<void, IoFailure>::success();
+}
+
 Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path, TrajectoryFormat* format_read) {
   return catching<RecordedTrajectory>([&] {
     const Reporter r(path);
@@ -811,12 +894,7 @@ Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path, T
       r.fail(0, "unknown extension " + show(ext) + ": expected .csv, .yaml or .yml", IoFailure::syntax_error);
     // CSV and plain YAML sample rows are read as text; the rest of a YAML has its own cap (read_yaml).
     const std::string text = read_text_file(path, "a trajectory file", kMaxTextFileBytes);
-    if (!format) {  // no extension (a pipe, <(cat t.csv)): a CSV's header starts with its t column
-      const std::string_view t = std::string_view(text).substr(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
-      const bool csv = t.compare(0, 2, "t,") == 0 || t == "t" || t.compare(0, 2, "t\n") == 0 ||
-                       t.compare(0, 2, "t\r") == 0 || t.compare(0, 2, "k,") == 0;
-      format = csv ? TrajectoryFormat::csv : TrajectoryFormat::yaml;
-    }
+    if (!format) format = sniff_trajectory_format(text);  // no extension (a pipe, <(cat t.csv))
     if (format_read) *format_read = *format;
     return *format == TrajectoryFormat::csv ? read_csv(text, r) : read_yaml(path, text, r);
   });

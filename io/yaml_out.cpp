@@ -83,9 +83,10 @@ YamlOut& YamlOut::vec(const char* k, const Vec2& v) {
   return *this;
 }
 
-YamlOut& YamlOut::robot(const char* k, const std::string& file, const Robot& rb) {
+YamlOut& YamlOut::robot(const char* k, const std::string& file, const Robot& rb, const std::string& sha256) {
   key(k).begin_map();
   key("file").value(file);
+  if (!sha256.empty()) key("sha256").value(sha256);
   key("name").value(rb.name);
   key("geometry").begin_map();
   num("a", rb.geometry.a).num("l1", rb.geometry.l1).num("l2", rb.geometry.l2).num("l3", rb.geometry.l3);

@@ -1,4 +1,7 @@
 #include <fivebar/pipeline/pipeline.hpp>
+#include <fivebar/io/path.hpp>
+#include <fivebar/io/sha256.hpp>
+#include <filesystem>
 
 #include <cstdio>
 #include <sstream>
@@ -112,11 +115,16 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
   // Write.
   if (!job.output.empty()) {
     std::ostringstream text;
+    // The robot file as the output records it: relative to the output, with its hash.
+    const Result<std::string, io::IoFailure> sha =
+        job.robot_file.empty() ? Result<std::string, io::IoFailure>::success("") : io::file_sha256(job.robot_file);
+    const io::TrajectoryYamlMeta meta{io::recorded_path(job.robot_file, job.output), robot, job.version,
+                                      sha.ok() ? sha.value : "", out.rate};
     if (job.format == io::TrajectoryFormat::yaml)
-      report::write_plan_yaml(text, io::TrajectoryYamlMeta{job.robot_file, robot, job.version}, out.plan, out.samples,
-                              out.optimization ? &*out.optimization : nullptr, job.optimizer_timing);
+      report::write_plan_yaml(text, meta, out.plan, out.samples, out.optimization ? &*out.optimization : nullptr,
+                              job.optimizer_timing);
     else
-      io::write_csv(text, out.samples);
+      io::write_csv(text, out.samples, job.columns);
     if (!text) return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "rendering the output failed"});
     out.text = text.str();
     if (job.output == "-") {
@@ -124,10 +132,26 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
           *job.stream, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); });
       if (!w.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", w.error.message});
     } else {
-      const Result<void, io::WriteFailure> w = io::write_file_atomic(
+      // Both files are staged, then committed: a failure leaves neither.
+      Result<io::StagedFile, io::WriteFailure> w = io::stage_file(
           job.output, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); },
           job.durable);
       if (!w.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", w.error.message});
+      std::optional<io::StagedFile> side;
+      if (!job.sidecar.empty()) {
+        io::CsvSidecar sc{meta, std::filesystem::path(job.output).filename().string(), job.columns,
+                          static_cast<long>(out.samples.size()), out.plan.request.rest_acceleration};
+        sc.meta.robot_file = io::recorded_path(job.robot_file, job.sidecar);
+        Result<io::StagedFile, io::WriteFailure> s = io::stage_file(
+            job.sidecar, [&](std::ostream& os) { io::write_csv_sidecar(os, sc, out.plan.trajectory); }, job.durable);
+        if (!s.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::sidecar", s.error.message});
+        side = std::move(s.value);
+      }
+      if (const Result<void, io::WriteFailure> c = w.value.commit(); !c.ok())
+        return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", c.error.message});
+      if (side)
+        if (const Result<void, io::WriteFailure> c = side->commit(); !c.ok())
+          return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::sidecar", c.error.message});
     }
   }
   // Simulate.

@@ -55,7 +55,9 @@ grep -q "fivebar-plan 0" out.txt && pass=$((pass+1)) || { echo "FAIL version tex
 
 # A 255-byte name (the file system's limit) has no room for ".tmp.<pid>": its temporary is named by hash.
 long_name=$(printf 'a%.0s' $(seq 251)).csv
-check "255-byte output name" 0 "" "$bin" "${ex[@]}" -o "$long_name" -q
+check "255-byte name: no room for the sidecar" 2 "--sidecar: the metadata file's default name '${long_name%.csv}.meta.yaml' has 261 bytes, more than the 255 of a file name; pass --sidecar FILE or --no-sidecar" "$bin" "${ex[@]}" -o "$long_name" -q
+no_file "255-byte name refused" "$long_name"
+check "255-byte output name" 0 "" "$bin" "${ex[@]}" -o "$long_name" -q --no-sidecar
 ok "255-byte name written, no temporary left" '[ -s "$long_name" ] && ! ls -a | grep -q "\.tmp\."'
 # A closed pipe is a write error (exit 2 with the reason), not a death by SIGPIPE (exit 141).
 "$bin" "${ex[@]}" -o - 2>pipe_err.txt | head -c 10 >/dev/null; code=${PIPESTATUS[0]}
@@ -66,4 +68,37 @@ for _ in $(seq 1000); do ls interrupted.csv.tmp.* >/dev/null 2>&1 && break; slee
 kill -INT $pid; wait $pid; code=$?
 ok "SIGINT: exit 130" '[ "$code" = 130 ]'
 no_file "SIGINT" interrupted.csv
+# --- The trajectory file a controller takes (README "Trajectory ends", "CSV columns", "Trajectory metadata") ---
+# A column by name: col FILE NAME ROW (ROW 1 = first sample; 0 = last).
+col() { awk -F, -v n="$2" -v r="$3" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == n) c = i; next }
+  { last = $c } NR - 1 == r { print $c; found = 1 } END { if (!found && r == 0) print last }' "$1"; }
+small() { awk -v x="$1" -v b="$2" 'BEGIN { exit !(x + 0 <= b && x + 0 >= -b) }'; }
+check "default ends" 0 "zero end accelerations" "$bin" "${ex[@]}" -o ends.csv
+ok "summary names the sidecar" 'grep -q "metadata       ends.meta.yaml" err.txt'
+for c in xdd ydd q1dd q2dd tau1 tau2 tau1_friction tau2_friction; do
+  ok "first $c ~ 0" "small $(col ends.csv $c 1) 1e-9" && ok "last $c ~ 0" "small $(col ends.csv $c 0) 1e-9"
+done
+check "paper ends" 0 "degree 8" "$bin" "${ex[@]}" --paper-ends -o paper.csv
+ok "paper ends: an acceleration step at t = 0" "! small $(col paper.csv xdd 1) 0.1"
+ok "k is the row index" '[ "$(col ends.csv k 1)" = 0 ] && [ "$(col ends.csv k 0)" = 250 ]'
+ok "friction is most of tau1 at mid-path" "awk -v t=$(col ends.csv tau1 100) -v f=$(col ends.csv tau1_friction 100) 'BEGIN { exit !(f * t > 0 && f / t > 0.5) }'"
+ok "sidecar written" '[ -s ends.meta.yaml ] && grep -qx "format: fivebar-trajectory-meta" ends.meta.yaml'
+robot_sha=$(sha256sum "$(dirname "$bin")/../../data/fivebar_ifma.yaml" | cut -d" " -f1)
+ok "sidecar robot hash is the file's" "grep -qx '  sha256: $robot_sha' ends.meta.yaml"
+ok "sidecar rate, rows, crossing" 'grep -qx "rate: 250" ends.meta.yaml && grep -qx "rows: 251" ends.meta.yaml && grep -qx "  time: 0.5" ends.meta.yaml && grep -qx "ends: rest-acceleration" ends.meta.yaml'
+check "joint columns" 0 "" "$bin" "${ex[@]}" -q --columns joints -o j.csv
+ok "joint header" '[ "$(head -1 j.csv)" = "k,t,q1,q2,q1d,q2d,q1dd,q2dd,tau1,tau2,tau1_friction,tau2_friction" ] && grep -q "^columns: \[k, t, q1," j.meta.yaml'
+mkdir -p meta
+check "custom columns" 0 "" "$bin" "${ex[@]}" -q --columns t,tau2,tau1 -o c.csv --sidecar meta/c.yaml
+ok "custom header, sidecar where asked" '[ "$(head -1 c.csv)" = "t,tau2,tau1" ] && [ -s meta/c.yaml ] && [ ! -e c.meta.yaml ]'
+check "no sidecar" 0 "" "$bin" "${ex[@]}" -q -o n.csv --no-sidecar
+no_file "no sidecar" n.meta.yaml
+check "stdout has no sidecar" 0 "" "$bin" "${ex[@]}" -q -o -
+no_file "stdout sidecar" -.meta.yaml
+check "yaml on stdout" 0 "" "$bin" "${ex[@]}" -q -o - --format yaml
+ok "yaml on stdout records rate and hash" 'grep -qx "rate: 250" out.txt && grep -qx "  sha256: $robot_sha" out.txt'
+check "bad columns" 2 "--columns: 'q3' is not a column" "$bin" "${ex[@]}" -o bc.csv --columns t,q3
+no_file "bad columns" bc.csv
+check "sidecar unwritable" 2 "--sidecar: " "$bin" "${ex[@]}" -o sw.csv --sidecar /nonexistent-dir/m.yaml
+no_file "sidecar unwritable: no csv either" sw.csv
 finish

@@ -95,4 +95,27 @@ check "extension in any case" 0 "VALIDATED" "$sim" T.CSV
 check "help" 0 "" "$sim" --help
 ok "help example" 'grep -q "fivebar-sim traj.yaml --plant sampled --trials 200" out.txt'
 
+# --- The robot a trajectory records, '-' for every file (README "Trajectory metadata") ---
+mkdir -p bundle && cp "$data/fivebar_ifma.yaml" bundle/robot.yaml
+(cd bundle && "$plan" "${ex[@]}" --robot robot.yaml -q -o b.csv && "$plan" "${ex[@]}" --robot robot.yaml -q -o b.yaml) || echo "FAIL bundle plan"
+ok "recorded paths are relative to the trajectory" 'grep -qx "  file: robot.yaml" bundle/b.meta.yaml && grep -qx "  file: robot.yaml" bundle/b.yaml'
+mv bundle moved
+check "robot from the sidecar" 0 "robot IFMA five-bar from moved/robot.yaml (recorded in moved/b.meta.yaml, SHA-256 checked)" "$sim" moved/b.csv
+check "robot from the yaml" 0 "robot IFMA five-bar from moved/robot.yaml (recorded in moved/b.yaml, SHA-256 checked)" "$sim" moved/b.yaml
+check "--robot overrides" 0 "VALIDATED" "$sim" moved/b.yaml --robot "$data/fivebar_ifma.yaml"
+ok "no robot line with --robot" '! grep -q "fivebar-sim: robot" err.txt'
+echo "# edited" >> moved/robot.yaml
+check "changed robot file" 2 "moved/b.yaml records robot file 'moved/robot.yaml' with SHA-256" "$sim" moved/b.yaml
+ok "changed: says so and the fix" 'grep -q "(changed since planning); pass --robot FILE" err.txt'
+rm moved/robot.yaml
+check "missing robot file" 2 "moved/b.meta.yaml records robot file 'robot.yaml', which cannot be read" "$sim" moved/b.csv
+check "stdin trajectory" 0 "VALIDATED" "$sim" - < t.csv
+ok "stdin: bundled robot, said" 'grep -q "bundled; the trajectory records no robot file" err.txt'
+"$sim" - -q --log - < t.yaml > piped_log.csv 2>err.txt; code=$?
+ok "--log - writes the log to stdout" '[ "$code" = 0 ] && [ "$(head -1 piped_log.csv | cut -d, -f1-3)" = "t,x_des,y_des" ] && [ "$(wc -l < piped_log.csv)" = 1502 ]'
+"$sim" t.yaml -q --report - --log l2.csv > piped_rep.yaml 2>err.txt; code=$?
+ok "--report - writes the report to stdout" '[ "$code" = 0 ] && head -1 piped_rep.yaml | grep -qx "format: fivebar-sim-report" && [ -s l2.csv ]'
+"$plan" "${ex[@]}" -q -o - | "$sim" - -q --report - > pipe2.yaml; code=$?
+ok "plan | sim" '[ "$code" = 0 ] && grep -q "validated: true" pipe2.yaml'
+check "stdin garbage" 2 "<stdin>" "$sim" - <<< "hello"
 finish

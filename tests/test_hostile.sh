@@ -136,7 +136,12 @@ ok "no Ipopt text on stdout" '[ ! -s out.txt ]'
 hostile 2 "--singular: 'auto' needs --optimize" "$plan" --start 0.1,0.3 --singular auto --end 0,0.1 -o keep.csv
 hostile 2 "--format: 'yaml' contradicts the extension" "$plan" "${ex[@]}" -o keep.csv --format yaml
 hostile 2 "--format: 'xml'" "$plan" "${ex[@]}" -o keep.csv --format xml
-hostile 2 "--format: '-o -' writes CSV only" "$plan" "${ex[@]}" -o - --format yaml
+hostile 0 "crossing planned" "$plan" "${ex[@]}" -o - --format yaml  # a YAML on standard output
+ok "-o - --format yaml writes the YAML" 'head -1 out.txt | grep -qx "format: fivebar-trajectory"'
+hostile 2 "--columns: applies to CSV output only" "$plan" "${ex[@]}" -o - --format yaml --columns joints
+hostile 2 "--columns: 'speed' is not a column" "${P[@]}" --columns t,speed
+hostile 2 "--sidecar: 'keep.csv' must be a .yaml file" "${P[@]}" --sidecar keep.csv
+hostile 2 "--no-sidecar: contradicts --sidecar" "${P[@]}" --sidecar m.yaml --no-sidecar
 hostile 2 "--format: needs -o FILE" "$plan" "${ex[@]}" --format csv
 hostile 2 "cannot tell the format" "$plan" "${ex[@]}" -o keep.txt
 for o in --t-cross --duration --locus-tolerance --rate; do hostile 2 "$o: '0x1' is not a decimal number" "${P[@]}" "$o" 0x1; done
@@ -214,7 +219,8 @@ hostile 2 "is a directory" "$sim" good.csv --report dir.yaml
 hostile 2 "No space left on device" "$sim" good.csv --log "$full"
 # Both outputs are staged, then committed: the report failing leaves the old log as it was.
 hostile 2 "No space left on device" "$sim" good.csv --log keep.log --report "$full"
-for o in --log --report; do hostile 2 "$o: '-': writes a file, not standard output" "$sim" good.csv "$o" -; done
+for o in --log --report; do hostile 0 "VALIDATED" "$sim" good.csv "$o" -; done  # standard output
+hostile 2 "--report: '-': standard output already takes --log -" "$sim" good.csv --log - --report -
 hostile 2 "--log: 'keep.yaml' names a .yaml file, but --log writes CSV" "$sim" good.csv --log keep.yaml
 hostile 2 "--report: 'keep.csv' names a .csv file, but --report writes YAML" "$sim" good.csv --report keep.csv
 hostile 2 "--seed: does not apply to --plant nominal" "${S[@]}" --seed 3

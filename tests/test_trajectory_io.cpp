@@ -138,7 +138,7 @@ class TrajectoryIo : public testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  TrajectoryYamlMeta meta() const { return TrajectoryYamlMeta{robot_file_, robot_, "0.1.0-test"}; }
+  TrajectoryYamlMeta meta() const { return TrajectoryYamlMeta{robot_file_, robot_, "0.1.0-test", "", 0}; }
   // The trajectory YAML as fivebar-plan writes it (io's document with the plan's blocks).
   void write_plan_yaml(std::ostream& os) const { fivebar::report::write_plan_yaml(os, meta(), plan_, samples_); }
 
@@ -384,8 +384,8 @@ TEST_F(TrajectoryIo, YamlDuplicateKeysAreRefused) {
 // Only the keys the writers write; each section type-checked; the robot checked as a robot file.
 TEST_F(TrajectoryIo, YamlIsStrict) {
   EXPECT_EQ(read_error_of("key.yaml", small_yaml() + "speed: 3\n"),
-            path("key.yaml") + ":7: speed: unknown key 'speed' (allowed: format, version, robot, request, polynomial, "
-                               "crossing, check, optimization, peaks, columns, samples)");
+            path("key.yaml") + ":7: speed: unknown key 'speed' (allowed: format, version, robot, rate, request, "
+                               "polynomial, crossing, check, optimization, peaks, columns, samples)");
   auto replaced = [&](const std::string& from, const std::string& to) {
     std::string y = yaml_text();
     const size_t at = y.find(from);
@@ -427,7 +427,7 @@ TEST_F(TrajectoryIo, YamlIsStrict) {
   // A robot built in code has no file: "" is kept.
   {
     std::ostringstream os;
-    fivebar::io::write_yaml(os, TrajectoryYamlMeta{"", robot_, "0.1.0-test"}, plan_.trajectory, samples_);
+    fivebar::io::write_yaml(os, TrajectoryYamlMeta{"", robot_, "0.1.0-test", "", 0}, plan_.trajectory, samples_);
     write_text(path("nofile.yaml"), os.str());
     expect_bit_exact(read_ok(path("nofile.yaml")).samples, samples_);
   }

@@ -58,9 +58,11 @@ inline constexpr size_t kMaxTrajectorySamples = 10'000'000;
 void write_csv(std::ostream& os, const std::vector<Sample>& samples, const CsvColumns& columns = CsvColumns::all());
 
 struct TrajectoryYamlMeta {
-  std::string robot_file;  // path the robot was loaded from
+  std::string robot_file;  // the robot file as recorded (recorded_path: relative to the output)
   Robot robot;
   std::string version;     // version of the tool that wrote the file
+  std::string robot_sha256;  // SHA-256 of the robot file's bytes ("" when it has none)
+  double rate = 0;           // Hz, the sample rate (0: not recorded)
 };
 
 // Where write_yaml calls its `blocks` callback, for the keys that layers above io add (the plan's
@@ -74,6 +76,28 @@ using YamlBlocks = std::function<void(YamlOut&, YamlSlot)>;
 // significant digits and round-trip bit-exactly. An emitter error sets os's badbit.
 void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajectory& trajectory,
                 const std::vector<Sample>& samples, const YamlBlocks& blocks = {});
+
+// The sidecar of a CSV (README "Trajectory metadata"): what its columns do not say, for a controller
+// or a notebook, in <name>.meta.yaml beside <name>.csv: format fivebar-trajectory-meta, version,
+// trajectory (the CSV's file name), columns, rows, rate, duration, ends (rest-acceleration or
+// paper), robot {name, file, sha256}, working_mode, crossing {time, start_assembly, end_assembly},
+// friction {model, fv, fs, coulomb_smoothing} (what tau*_friction hold).
+std::string sidecar_path(const std::string& csv_path);
+struct CsvSidecar {
+  TrajectoryYamlMeta meta;      // robot (file as recorded, sha256), version, rate
+  std::string trajectory_name;  // the CSV's file name
+  CsvColumns columns = CsvColumns::all();
+  long rows = 0;
+  bool rest_acceleration = true;  // the ends (PlanRequest::rest_acceleration)
+};
+void write_csv_sidecar(std::ostream& os, const CsvSidecar& sidecar, const Trajectory& trajectory);
+// Reads a sidecar into `into`: robot_file, robot_sha256, and working_mode when `into` has none.
+// The failure names the file, the line and the key.
+Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into);
+
+// The format of a trajectory text without a file name (a pipe): CSV if its first line starts with
+// "t," or "k," (after a byte order mark), else YAML.
+TrajectoryFormat sniff_trajectory_format(std::string_view text);
 
 // Reads a trajectory file; the format is chosen by extension (trajectory_format_of), or, for a name
 // without one (a pipe: <(cat t.csv)), by content: CSV if the first line starts with "t,", else

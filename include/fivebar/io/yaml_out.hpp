@@ -45,7 +45,7 @@ class YamlOut {
   // {file, name, geometry, working_mode, dynamics, control}.
   YamlOut& num(const char* k, double x) { return key(k).number(x); }
   YamlOut& vec(const char* k, const Vec2& v);
-  YamlOut& robot(const char* k, const std::string& file, const Robot& robot);
+  YamlOut& robot(const char* k, const std::string& file, const Robot& robot, const std::string& sha256 = "");
 
   bool good() const;
   std::string error() const;  // the emitter's last error, when !good()

@@ -49,9 +49,12 @@ struct Job {
   std::string output;
   io::TrajectoryFormat format = io::TrajectoryFormat::csv;
   std::ostream* stream = nullptr;  // for output "-"
+  io::CsvColumns columns = io::CsvColumns::all();  // the CSV's columns (README "CSV columns")
+  // The CSV's sidecar (io::write_csv_sidecar), written and committed with the output; "" for none.
+  std::string sidecar;
   bool durable = true;             // fsync the output (off in batches: resume re-checks outputs)
   bool optimizer_timing = true;    // the optimiser's wall time in the YAML record (off in batches)
-  std::string robot_file;          // recorded in the YAML output
+  std::string robot_file;          // recorded in the YAML output and the sidecar, with its SHA-256
   std::string version;             // recorded in the YAML output
   // Replay after writing: the nominal plant (trials 1), or `trials` plants sampled from the robot
   // file's uncertainty with `seed`; the multi-model law with the robot file's settings.

@@ -56,6 +56,9 @@ struct RecordedTrajectory {
   bool has_torque_columns = false;  // tau1, tau2, cond_a, model present
   bool has_friction_columns = false;  // tau1_friction, tau2_friction present
   std::optional<WorkingMode> working_mode;   // the working mode the file was planned in, if recorded
+  // The robot file it was planned with, as recorded (a YAML's robot block, a CSV's sidecar): the
+  // path as written there (relative to the recording file) and its SHA-256; empty if not recorded.
+  std::string robot_file, robot_sha256;
   std::optional<CrossingPolynomial> polynomial;  // the exact polynomial, if recorded
   std::optional<Crossing> crossing;          // the planned crossing, if recorded (0 signs: unknown)
   // The exact trajectory when the polynomial is recorded: its mode is working_mode (the default

@@ -14,6 +14,7 @@ check() {  # name, expected exit code, expected stderr text, command...
     echo "FAIL $name: exit $got (want $code), stderr:"; cat err.txt; fail=$((fail + 1))
   else pass=$((pass + 1)); fi
 }
+ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi; }
 no_file() {  # name, file
   if [ -e "$2" ] || ls "$2".tmp.* >/dev/null 2>&1; then echo "FAIL $1: $2 left behind"; fail=$((fail + 1)); else pass=$((pass + 1)); fi
 }
@@ -47,5 +48,12 @@ check "singular auto needs optimize" 2 "--singular: 'auto' needs --optimize" "$b
 check "singular auto" 0 "optimum meets every limit" "$bin" --start 0.1,0.3 --singular auto --end 0,0.1 --optimize torque --solver nlopt -o a.yaml
 grep -q "singular_auto: true" a.yaml && pass=$((pass+1)) || { echo "FAIL yaml singular_auto"; fail=$((fail+1)); }
 
+# Diagnostics never reach standard output: -o - pipelines get the CSV and nothing else.
+for kv in mu_strategy=wild tol=-1 acceptable_iter=2.5 linear_solver=ma27; do
+  check "ipopt option $kv with -o -" 2 "--ipopt-option" "$bin" "${ex[@]}" --optimize torque --ipopt-option "$kv" -o -
+  ok "no Ipopt text on stdout ($kv)" '[ ! -s out.txt ]'
+done
+check "optimised CSV on stdout" 0 "" "$bin" "${ex[@]}" --optimize torque --solver nlopt -o -
+ok "stdout is the CSV alone" '[ "$(head -1 out.txt | cut -d, -f1-2)" = "k,t" ] && [ "$(wc -l < out.txt)" = 252 ] && [ -z "$(cut -d, -f1 out.txt | sed 1d | grep -v "^[0-9]*$")" ]'
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

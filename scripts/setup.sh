@@ -3,7 +3,9 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev
       libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
-      python3-yaml clang libclang-rt-14-dev  # clang + libFuzzer: scripts/fuzz.sh
+      python3-yaml  # the plot scripts (scripts/fivebar_plot.py)
+      python3-pandas  # the README's CSV snippets
+      clang libclang-rt-14-dev  # clang + libFuzzer: scripts/fuzz.sh
       libmujoco-dev libqhull-dev)  # the optional MuJoCo engine (docs/mujoco.md); its CMake config needs qhull
 missing=()
 for p in "${pkgs[@]}"; do

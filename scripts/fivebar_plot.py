@@ -45,13 +45,23 @@ def pyplot():
     return plt
 
 
-def style():
+def style(paper=False):
+    """The house look; paper=True is the print look of --paper: text 8 pt at final size (titles
+    and axis labels 8, ticks and legends 7.5), thinner lines, fonts embedded as TrueType in PDF, text as text in SVG."""
     plt = pyplot()
     plt.rcParams.update({
         "figure.dpi": DPI, "savefig.dpi": DPI, "font.size": 9, "axes.titlesize": 10,
         "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False, "axes.spines.right": False,
         "legend.fontsize": 8, "legend.framealpha": 0.85, "lines.linewidth": 1.4,
     })
+    if paper:
+        plt.rcParams.update({
+            "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "xtick.labelsize": 7.5,
+            "ytick.labelsize": 7.5, "legend.fontsize": 7.5, "lines.linewidth": 1.0,
+            "axes.linewidth": 0.6, "grid.linewidth": 0.4, "xtick.major.width": 0.6,
+            "ytick.major.width": 0.6, "legend.handlelength": 1.8, "legend.borderpad": 0.3,
+            "legend.labelspacing": 0.25, "pdf.fonttype": 42, "svg.fonttype": "none",  # SVG text stays editable text
+        })
     return plt
 
 
@@ -67,27 +77,47 @@ def main(tool, body):
         sys.exit(2)
 
 
-def save(fig, path):
+FIGURE_EXTENSIONS = (".png", ".svg", ".pdf")
+
+
+def check_output(path, option="-o"):
+    """An output path the figure can be written to: a known extension, an existing directory."""
     ext = os.path.splitext(path)[1].lower()
-    if ext not in (".png", ".svg", ".pdf"):
-        raise PlotError(f"-o: '{path}': expected a .png, .svg or .pdf file")
+    if ext not in FIGURE_EXTENSIONS:
+        raise PlotError(f"{option}: '{path}': expected a .png, .svg or .pdf file")
     d = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(d):
-        raise PlotError(f"-o: '{path}': directory '{d}' does not exist")
+        raise PlotError(f"{option}: '{path}': directory '{d}' does not exist")
+    return ext
+
+
+def save(fig, path):
+    save_all([(fig, path)])
+
+
+def save_all(figures):
+    """Writes [(fig, path), ...]: every figure to a temporary file beside its path, then renames
+    them all, so a failed run leaves no figure (and no half of a set of figures)."""
     plt = pyplot()
-    # Temporary file + rename: a failed run never leaves a partial figure.
-    fd, tmp = tempfile.mkstemp(suffix=ext, dir=d)
-    os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    done = []  # (tmp, path)
     try:
-        fig.savefig(tmp, format=ext[1:])
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it 0600
-        os.replace(tmp, path)
+        for fig, path in figures:
+            ext = check_output(path)
+            fd, tmp = tempfile.mkstemp(suffix=ext, dir=os.path.dirname(os.path.abspath(path)))
+            os.close(fd)
+            done.append((tmp, path))
+            fig.savefig(tmp, format=ext[1:])
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it 0600
+        for tmp, path in done:
+            os.replace(tmp, path)
     finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    plt.close(fig)
+        for tmp, _ in done:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+    for fig in {id(f): f for f, _ in figures}.values():
+        plt.close(fig)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -238,29 +268,40 @@ class Workspace:
             kind = c["kind"][int(np.argmax(sel))]
             self.curves.append((kind, bool(closed[sel][0]), np.column_stack([xs[sel], ys[sel]]), cross[sel]))
 
-    def draw(self, ax, aspects=True, legend=True, alpha=1.0):
-        """Aspects filled, Type 1 boundaries and the Type 2 locus (crossable solid, blocked grey)."""
+    def draw(self, ax, aspects=True, legend=True, alpha=1.0, view=None, short=False):
+        """Aspects filled, Type 1 boundaries and the Type 2 locus (crossable solid, blocked grey).
+        With view = (x0, x1, y0, y1) the legend names only what shows inside it (no empty classes);
+        short: labels without areas and thresholds (print figures)."""
         import matplotlib.colors
+
+        def seen(xy):
+            if view is None:
+                return True
+            x0, x1, y0, y1 = view
+            return bool(np.any((xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)))
+
         if aspects:
-            n = max(1, len(self.aspects))
             rgba = np.zeros(self.labels.shape + (4,))
             for a in self.aspects:
                 col = matplotlib.colors.to_rgba(ASPECT_COLOURS[a["id"] % len(ASPECT_COLOURS)], alpha)
                 rgba[self.labels == a["id"]] = col
             ax.imshow(rgba, origin="lower", extent=self.extent, interpolation="nearest", zorder=0)
             if legend:
-                for a in self.aspects[:min(n, 6)]:
+                cells = self.cell_centres()
+                shown = [a for a in self.aspects if seen(cells[self.labels.ravel() == a["id"]])]
+                for a in shown[:6]:
+                    area = "" if short else f": {a['area']:.4f} m²"
                     ax.fill([], [], color=ASPECT_COLOURS[a["id"] % len(ASPECT_COLOURS)],
-                            label=f"aspect {a['id']} (assembly {a['assembly']:+d}): {a['area']:.4f} m²")
+                            label=f"aspect {a['id']} (assembly {a['assembly']:+d}){area}")
         first = {"type1": True, "type2": True, "blocked": True}
         for kind, closed, xy, cross in self.curves:
             if closed:
                 xy = np.vstack([xy, xy[:1]])
                 cross = np.append(cross, cross[:1])
             if kind == "type1":
-                ax.plot(xy[:, 0], xy[:, 1], color=TYPE1, lw=1.2, zorder=3,
-                        label="Type 1 boundary" if first["type1"] and legend else None)
-                first["type1"] = False
+                lbl = "Type 1 boundary" if first["type1"] and legend and seen(xy) else None
+                ax.plot(xy[:, 0], xy[:, 1], color=TYPE1, lw=1.2, zorder=3, label=lbl)
+                first["type1"] &= lbl is None
                 continue
             # Split the curve into runs of equal crossability.
             start = 0
@@ -270,9 +311,9 @@ class Workspace:
                     ok = cross[start] == 1
                     key = "type2" if ok else "blocked"
                     lbl = None
-                    if first[key] and legend:
-                        lbl = ("Type 2 locus (crossable)" if ok
-                               else f"Type 2 locus, cond(B) > {self.max_cond_b:g} (not crossable)")
+                    if first[key] and legend and seen(seg):
+                        lbl = ("Type 2 locus" + ("" if short else " (crossable)") if ok
+                               else f"Type 2 locus, cond(B) > {self.max_cond_b:g}" + ("" if short else " (not crossable)"))
                         first[key] = False
                     ax.plot(seg[:, 0], seg[:, 1], color=LOCUS if ok else LOCUS_BLOCKED,
                             lw=1.6 if ok else 1.2, ls="-" if ok else "--", zorder=4, label=lbl)
@@ -282,6 +323,14 @@ class Workspace:
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.set_aspect("equal")
+
+    def cell_centres(self):
+        """(nx·ny, 2) centres of the map cells, in the order of labels.ravel()."""
+        ny, nx = self.labels.shape
+        xs = self.origin[0] + (np.arange(nx) + 0.5) * self.h
+        ys = self.origin[1] + (np.arange(ny) + 0.5) * self.h
+        gx, gy = np.meshgrid(xs, ys)
+        return np.column_stack([gx.ravel(), gy.ravel()])
 
     def gain_text(self):
         c = self.crossing

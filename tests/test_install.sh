@@ -75,6 +75,12 @@ ok "unknown component named" "grep -q \"unknown component 'nonsense'\" err.txt o
 check "installed fivebar-plan" 0 "share/fivebar-plan/fivebar_ifma.yaml" \
   "$prefix/bin/fivebar-plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 -o p.yaml
 check "installed fivebar-sim" 0 "VALIDATED" "$prefix/bin/fivebar-sim" p.yaml
+# The installed plot script finds the installed fivebar-plan (for the workspace) and its module.
+check "installed plan as CSV" 0 "" "$prefix/bin/fivebar-plan" -q --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 -o p.csv
+check "installed sim log" 0 "" "$prefix/bin/fivebar-sim" -q p.csv --log s.csv
+check "installed plot-trajectory --paper" 0 "" env -u FIVEBAR_PLAN PATH=/usr/bin:/bin \
+  "$prefix/bin/fivebar-plot-trajectory" p.csv --paper --sim s.csv --dpi 50 -o paper.pdf -o paper.png
+ok "installed --paper figures" "[ -s paper-3.pdf ] && [ -s paper-4.pdf ] && [ -s paper-3.png ] && [ -s paper-4.png ]"
 check "installed fivebar-plan optimises" 0 "" "$prefix/bin/fivebar-plan" --start 0.1,0.3 --singular 0.0553109645,0.2 \
   --end 0,0.1 --optimize torque --solver nlopt -o o.yaml -q
 ok "the optimum is written" "grep -q '^optimization:' o.yaml"

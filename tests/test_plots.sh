@@ -103,12 +103,12 @@ check "paper bad extension" 2 "-o: 'e15.eps': expected a .png, .svg or .pdf file
 drop_col batch/summary.csv success_rate > no_rate.csv
 check "batch --colour success without rates" 2 "no_rate.csv: missing column(s) success_rate" "$scripts/plot-batch" \
   no_rate.csv --colour success --workspace ws.yaml -o e16.png
-ok "no paper figures from errors" "! ls e9* e1[0-6]* >/dev/null 2>&1"
+ok "no paper figures from errors" "[ -z \"\$(ls -d e9* e1[0-6]* tmp*.png tmp*.svg tmp*.pdf 2>/dev/null)\" ]"
 check "missing file" 2 "nope.csv: no such trajectory file" "$scripts/plot-trajectory" nope.csv -o e5.png
 check "not a workspace" 2 "traj.csv: " "$scripts/plot-workspace" traj.csv -o e6.png
 check "bad extension" 2 "-o: 'e7.jpg': expected a .png, .svg or .pdf file" "$scripts/plot-workspace" ws.yaml -o e7.jpg
 mkdir -p alone && cp "$scripts/plot-batch" "$scripts/fivebar_plot.py" alone/  # no ../build/apps next to it
 check "no fivebar-plan" 2 "fivebar-plan not found" env FIVEBAR_PLAN= PATH=/usr/bin:/bin alone/plot-batch batch/summary.csv -o e8.png
-ok "no figures from errors" "! ls e*.png e*.jpg >/dev/null 2>&1"
+ok "no figures from errors" "[ -z \"\$(ls -d e*.png e*.jpg 2>/dev/null)\" ]"  # ls of several globs fails if one is missing
 
 finish

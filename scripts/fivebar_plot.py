@@ -46,8 +46,8 @@ def pyplot():
 
 
 def style(paper=False):
-    """The house look; paper=True is the print look of --paper: text 8 pt at final size (titles
-    and axis labels 8, ticks and legends 7.5), thinner lines, fonts embedded as TrueType in PDF, text as text in SVG."""
+    """The house look; paper=True is the print look of --paper: every text 8 pt at final size
+    (titles, labels, ticks, legends), thinner lines, PDF fonts embedded (TrueType), SVG text as text."""
     plt = pyplot()
     plt.rcParams.update({
         "figure.dpi": DPI, "savefig.dpi": DPI, "font.size": 9, "axes.titlesize": 10,
@@ -56,8 +56,8 @@ def style(paper=False):
     })
     if paper:
         plt.rcParams.update({
-            "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "xtick.labelsize": 7.5,
-            "ytick.labelsize": 7.5, "legend.fontsize": 7.5, "lines.linewidth": 1.0,
+            "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "xtick.labelsize": 8,
+            "ytick.labelsize": 8, "legend.fontsize": 8, "lines.linewidth": 1.0,
             "axes.linewidth": 0.6, "grid.linewidth": 0.4, "xtick.major.width": 0.6,
             "ytick.major.width": 0.6, "legend.handlelength": 1.8, "legend.borderpad": 0.3,
             "legend.labelspacing": 0.25, "pdf.fonttype": 42, "svg.fonttype": "none",  # SVG text stays editable text

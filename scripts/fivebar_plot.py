@@ -163,8 +163,9 @@ def floats(data, col, path):
 
 
 def read_numeric_csv(path, required, what="CSV", min_rows=2):
+    """The required columns as float arrays; other columns (an index, text) are not read."""
     data = read_csv(path, required, what)
-    out = {c: floats(data, c, path) for c in data}
+    out = {c: floats(data, c, path) for c in required}
     n = len(next(iter(out.values()))) if out else 0
     if n < min_rows:
         raise PlotError(f"{path}: {n} data row(s), at least {min_rows} needed")

@@ -54,13 +54,13 @@ ok "without success_rate: verdict colours" "grep -q '<!-- validated (' norate.sv
 
 # --paper: Fig. 3 at single width (3.5 x 6.2 in at the default 300 dpi); both figures at double
 # width (7.16 x 3.3 and 7.16 x 3.6 in at 100 dpi, PDF and PNG) from a trajectory with extra columns
-# (an index first, friction torques: read by name); Fig. 4 with two logs overlaid, named by
+# (an index first, friction torques, a text column: read by name, unused ones ignored); Fig. 4 with two logs overlaid, named by
 # --label and by the file stem (SVG text is text, so the names are in it).
 check "paper fig 3 single" 0 "" "$scripts/plot-trajectory" traj.csv --paper --figure 3 --workspace ws.yaml -o f3s.png
 is_png f3s.png 1050x1860
 /usr/bin/python3 -c 'import csv
 rows = list(csv.reader(open("traj.csv", newline="")))
-out = [["k"] + rows[0] + ["tau1_friction", "tau2_friction"]] + [[str(i)] + r + ["0", "0"] for i, r in enumerate(rows[1:])]
+out = [["k"] + rows[0] + ["tau1_friction", "tau2_friction", "note"]] + [[str(i)] + r + ["0", "0", "text"] for i, r in enumerate(rows[1:])]
 csv.writer(open("traj_k.csv", "w", newline=""), lineterminator="\n").writerows(out)'
 check "paper figs 3 and 4 double" 0 "" "$scripts/plot-trajectory" traj_k.csv --paper --width double --dpi 100 \
   --sim sim.csv nominal.csv --workspace ws.yaml -o paper.pdf -o paper.png

@@ -187,6 +187,13 @@ inline int jobs_or_cores(const CLI::App& app, int jobs) {
   return jobs;
 }
 
+// "(x, y)" with `digits` significant digits, as messages print a pose.
+inline std::string pair_text(const Vec2& v, int digits = 6) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.*g, %.*g)", digits, v.x(), digits, v.y());
+  return buf;
+}
+
 // Parses "X,Y" (metres). Names the option, the value and the reason on failure.
 inline Vec2 parse_pair(const std::string& option, const std::string& text) {
   const auto comma = text.find(',');

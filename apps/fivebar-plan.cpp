@@ -12,6 +12,7 @@
 #include "apps/workspace_cli.hpp"
 #include <fivebar/io/trajectory_file.hpp>
 #include <fivebar/pipeline/pipeline.hpp>
+#include <fivebar/planner/segment.hpp>
 
 using namespace fivebar;
 
@@ -26,9 +27,35 @@ const char* kExample =
     "written), 2 bad input or infeasible request (message names the input, its value and the\n"
     "reason), 3 optimiser failure or infeasible limits. Columns and formats: see the README.\n";
 
+// Without --singular: where the straight segment start -> end meets the locus (README "Choosing the
+// crossing point"), when it meets it once; else the reason and the fix.
+Vec2 segment_crossing_point(const Robot& robot, const Vec2& start, const Vec2& end, std::string& said) {
+  const SegmentCrossings sc = segment_crossings(robot, start, end);
+  const std::string seg = "not given, and the straight segment " + cli::pair_text(start) + " -> " + cli::pair_text(end);
+  if (!sc.inside)
+    throw cli::BadInput{"--singular", seg + " leaves the workspace of working mode " + to_string(robot.working_mode) +
+                                          " at " + cli::pair_text(sc.leaves_at) + "; give --singular X,Y on the locus"};
+  std::string at;
+  for (const Vec2& p : sc.points) at += (at.empty() ? "" : ", ") + cli::pair_text(p, 9);
+  if (sc.points.empty())
+    throw cli::BadInput{"--singular", seg + " does not meet the Type 2 locus: start and end are in the same assembly "
+                                            "mode (a crossing joins opposite ones)"};
+  if (sc.points.size() % 2 == 0)
+    throw cli::BadInput{"--singular", seg + " meets the Type 2 locus " + std::to_string(sc.points.size()) + " times (at " + at +
+                                          "): start and end are in the same assembly mode (a crossing joins opposite ones)"};
+  if (sc.points.size() > 1)
+    throw cli::BadInput{"--singular", seg + " meets the Type 2 locus " + std::to_string(sc.points.size()) + " times: at " +
+                                          at + "; choose one with --singular X,Y"};
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "(%.9g, %.9g), where the straight segment meets the locus (%.1f %% along it)",
+                sc.points[0].x(), sc.points[0].y(), 100 * sc.s[0]);
+  said = buf;
+  return sc.points[0];
+}
+
 // The planner's summary on stderr (README "Quick start").
 void print_summary(const Robot& robot, const std::string& robot_path, const pipeline::Outcome& out,
-                   const std::string& out_path, const char* format, const std::string& sidecar) {
+                   const std::string& out_path, const char* format, const std::string& sidecar, const std::string& chosen) {
   const Plan& p = out.plan;
   const PlanRequest& r = p.request;
   const Crossing& c = p.trajectory.crossing;
@@ -37,6 +64,7 @@ void print_summary(const Robot& robot, const std::string& robot_path, const pipe
                to_string(p.trajectory.mode).c_str());
   std::fprintf(stderr, "  path           (%.6g, %.6g) -> (%.9g, %.9g) at t_s -> (%.6g, %.6g)\n", r.start.x(),
                r.start.y(), r.singular.x(), r.singular.y(), r.end.x(), r.end.y());
+  if (!chosen.empty()) std::fprintf(stderr, "  crossing point %s\n", chosen.c_str());
   if (p.snapped_by > 0) std::fprintf(stderr, "  snapped        singular point moved %.4f mm onto the locus\n", p.snapped_by * 1e3);
   std::fprintf(stderr, "  polynomial     degree %d, %s, %d vanishing derivative(s)%s\n", r.degree,
                r.criterion == Criterion::wp_zero ? "w_p = 0 (eq. 14)" : "t_s.w_p = 0 (eq. 7-8)", r.vanish,
@@ -72,7 +100,7 @@ int run(int argc, char** argv) {
   bool quiet = false, simulate_flag = false;
   // Required unless --workspace, --batch, --generate or --merge (checked after parsing).
   app.add_option("--start", start_s, "start pose X,Y (m), at rest");
-  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus, or auto with --optimize");
+  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus, or auto with --optimize (default: where the straight segment start -> end meets the locus)");
   app.add_option("--end", end_s, "end pose X,Y (m), at rest");
   app.add_option("--t-cross", rq.t_cross, "crossing time t_s (s)")->capture_default_str();
   app.add_option("--duration", rq.duration, "duration t_f (s)")->capture_default_str();
@@ -108,7 +136,7 @@ int run(int argc, char** argv) {
   if (const int code = cli::parse_command_line(app, argc, argv, "fivebar-plan", done); done) return code;
   if (workspace.enabled) return cli::run_workspace(app, workspace, robot_path, mode_s, out_path, quiet);
   if (batch.active() || app.count("--generate")) return cli::run_batch_mode(app, batch, robot_path, mode_s, out_path, format, simulate_flag, quiet);
-  for (const char* name : {"--start", "--singular", "--end"})
+  for (const char* name : {"--start", "--end"})
     if (app.count(name) == 0)
       throw cli::BadInput{"", std::string(name) + " is required (or --workspace, --batch, --generate, --merge)"};
   cli::refuse_options_except(app, {"--start", "--singular", "--end", "--t-cross", "--duration", "--robot", "--working-mode",
@@ -126,7 +154,7 @@ int run(int argc, char** argv) {
     optimize_cli.singular_auto = true;
     for (const char* name : {"--snap", "--locus-tolerance"})  // the optimiser keeps the point on the locus
       if (app.count(name)) throw cli::BadInput{name, "does not apply to --singular auto (the point stays on the locus)"};
-  } else {
+  } else if (app.count("--singular")) {
     rq.singular = cli::parse_pair("--singular", singular_s);
   }
   rq.end = cli::parse_pair("--end", end_s);
@@ -173,6 +201,8 @@ int run(int argc, char** argv) {
   }
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
+  std::string chosen;  // the crossing point the planner chose, for the summary
+  if (!app.count("--singular")) rq.singular = segment_crossing_point(robot, rq.start, rq.end, chosen);
   cli::refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}});
   cli::refuse_output_over_inputs("--sidecar", sidecar_path, {{"--robot", robot_path}});
   pipeline::Job job;
@@ -206,7 +236,7 @@ int run(int argc, char** argv) {
     const cli::BadInput b = cli::bad_input(res.error);
     return cli::report("fivebar-plan", b.input, b.message, cli::kBadInput);
   }
-  if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format), job.sidecar);
+  if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format), job.sidecar, chosen);
   if (simulate_flag) {
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(*out.replay, sim_options(robot)).c_str());
     if (!out.validated) return cli::kNotValidated;

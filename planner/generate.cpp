@@ -1,4 +1,5 @@
 #include <fivebar/planner/generate.hpp>
+#include <fivebar/planner/segment.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,43 @@ bool det_on_segment(const Robot& r, const Vec2& a, const Vec2& b, double s, doub
 
 }  // namespace
 
+SegmentCrossings segment_crossings(const Robot& robot, const Vec2& p0, const Vec2& p1, int scan) {
+  SegmentCrossings out;
+  double prev = 0;
+  std::vector<double> lo;
+  if (!det_on_segment(robot, p0, p1, 0.0, prev)) {
+    out.inside = false, out.leaves_at = p0;
+    return out;
+  }
+  for (int k = 1; k <= scan; ++k) {
+    double d;
+    const double sk = static_cast<double>(k) / scan;
+    if (!det_on_segment(robot, p0, p1, sk, d)) {
+      out.inside = false, out.leaves_at = p0 + sk * (p1 - p0);
+      return out;
+    }
+    if ((d > 0) != (prev > 0)) lo.push_back(static_cast<double>(k - 1) / scan);
+    prev = d;
+  }
+  for (double s_lo : lo) {
+    double s_hi = s_lo + 1.0 / scan, d_lo;
+    det_on_segment(robot, p0, p1, s_lo, d_lo);
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (s_lo + s_hi);
+      double d;
+      det_on_segment(robot, p0, p1, mid, d);
+      if ((d > 0) == (d_lo > 0)) s_lo = mid, d_lo = d;
+      else s_hi = mid;
+    }
+    const double s = 0.5 * (s_lo + s_hi);
+    const NearestLocusPoint near = nearest_locus_point(robot.geometry, robot.working_mode, p0 + s * (p1 - p0));
+    if (!near.found) continue;
+    out.s.push_back(s);
+    out.points.push_back(near.pose.c);
+  }
+  return out;
+}
+
 std::optional<PlanRequest> generate_problem(const Robot& robot, std::uint64_t seed, long index,
                                            const GenerateOptions& o) {
   const Geometry& g = robot.geometry;
@@ -36,39 +74,14 @@ std::optional<PlanRequest> generate_problem(const Robot& robot, std::uint64_t se
     if (assembly_sign(i0.pose) * assembly_sign(i1.pose) != -1) continue;
     const double thr = robot.control.cond_threshold;
     if (cond_exceeds(matrix_a(i0.pose), thr) || cond_exceeds(matrix_a(i1.pose), thr)) continue;
-    // Exactly one sign change of det A on a fine scan of the segment, then bisection.
-    constexpr int kScan = 256;
-    int changes = 0;
-    double s_lo = 0, s_hi = 0, prev = 0;
-    bool inside = det_on_segment(robot, p0, p1, 0.0, prev);
-    for (int k = 1; k <= kScan && inside; ++k) {
-      double d;
-      inside = det_on_segment(robot, p0, p1, static_cast<double>(k) / kScan, d);
-      if (inside && (d > 0) != (prev > 0)) {
-        ++changes;
-        s_lo = static_cast<double>(k - 1) / kScan;
-        s_hi = static_cast<double>(k) / kScan;
-      }
-      prev = d;
-    }
-    if (!inside || changes != 1) continue;
-    double d_lo;
-    det_on_segment(robot, p0, p1, s_lo, d_lo);
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (s_lo + s_hi);
-      double d;
-      det_on_segment(robot, p0, p1, mid, d);
-      if ((d > 0) == (d_lo > 0)) s_lo = mid, d_lo = d;
-      else s_hi = mid;
-    }
-    const double s = 0.5 * (s_lo + s_hi);
+    // Exactly one sign change of det A on a fine scan of the segment.
+    const SegmentCrossings sc = segment_crossings(robot, p0, p1, 256);
+    if (!sc.inside || sc.s.size() != 1) continue;
+    const double s = sc.s[0];
     PlanRequest rq;
     rq.start = p0;
     rq.end = p1;
-    rq.singular = p0 + s * (p1 - p0);
-    const NearestLocusPoint near = nearest_locus_point(g, robot.working_mode, rq.singular);
-    if (!near.found) continue;
-    rq.singular = near.pose.c;
+    rq.singular = sc.points[0];
     rq.duration = tf;
     rq.t_cross = tf * std::clamp(s, 0.35, 0.65);  // the crossing time follows the distance, kept central
     const Result<Plan, PlanFailure> p = plan(robot, rq);

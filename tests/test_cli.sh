@@ -101,4 +101,12 @@ check "bad columns" 2 "--columns: 'q3' is not a column" "$bin" "${ex[@]}" -o bc.
 no_file "bad columns" bc.csv
 check "sidecar unwritable" 2 "--sidecar: " "$bin" "${ex[@]}" -o sw.csv --sidecar /nonexistent-dir/m.yaml
 no_file "sidecar unwritable: no csv either" sw.csv
+# --- Without --singular: where the straight segment meets the locus (README "Choosing the crossing point") ---
+check "auto crossing point" 0 "crossing point (0.0506387365, 0.201277473), where the straight segment meets the locus (49.4 % along it)" "$bin" --start 0.1,0.3 --end 0,0.1 -o auto.csv
+ok "auto: planned and written" '[ -s auto.csv ]'
+check "segment meets twice" 2 "--singular: not given, and the straight segment (-0.16, 0.15) -> (0.16, 0.15) meets the Type 2 locus 2 times (at (-0.139023767, 0.15), (0.139794205, 0.15)): start and end are in the same assembly mode" "$bin" --start -0.16,0.15 --end 0.16,0.15 -o e.csv
+no_file "segment meets twice" e.csv
+check "segment leaves the workspace" 2 "--singular: not given, and the straight segment (0.1, 0.3) -> (0.3, 0.1) leaves the workspace of working mode +- at (0.216211, 0.183789)" "$bin" --start 0.1,0.3 --end 0.3,0.1 -o e.csv
+check "segment never meets" 2 "does not meet the Type 2 locus: start and end are in the same assembly mode" "$bin" --start 0.1,0.3 --end 0.1,0.25 -o e.csv
+no_file "segment never meets" e.csv
 finish

@@ -8,6 +8,8 @@
 #include <fivebar/model/singularity.hpp>
 #include <fivebar/planner/generate.hpp>
 #include <fivebar/planner/plan.hpp>
+#include <fivebar/planner/segment.hpp>
+#include <fivebar/model/random.hpp>
 
 #include "robot_fixtures.hpp"
 
@@ -440,6 +442,60 @@ TEST(Plan, DefaultEndsHaveZeroAccelerationAndTorque) {
   ASSERT_GE(paper_start.size(), 30u);
   std::sort(paper_start.begin(), paper_start.end());
   EXPECT_GT(paper_start[paper_start.size() / 2], 0.5);  // m/s²: the paper's ends start with a step in acceleration
+}
+
+// Without a crossing point the planner takes the meeting of the straight segment with the locus
+// (README "Choosing the crossing point"). Oracle: the sign of det A at 20 001 points of each of
+// 300 random segments; the fast scan (1024 points, then bisection) finds the same number of
+// meetings wherever the oracle's are more than 1/1024 of the segment apart, and each point it
+// returns is on the locus (cond A > 1e8) within 1e-9 m of the segment.
+TEST(Plan, SegmentCrossingsAgreeWithABruteForceScan) {
+  const Robot robot = ifma();
+  Rng rng = Rng::stream(11, 0);
+  int compared = 0, with_meetings = 0, multiple = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec2 a(rng.uniform(-0.2, 0.25), rng.uniform(0.0, 0.35)), b(rng.uniform(-0.2, 0.25), rng.uniform(0.0, 0.35));
+    const SegmentCrossings sc = segment_crossings(robot, a, b);
+    constexpr int kFine = 20000;
+    std::vector<double> changes;
+    bool inside = true;
+    double prev = 0;
+    for (int k = 0; k <= kFine && inside; ++k) {
+      const double s = static_cast<double>(k) / kFine;
+      const IkmResult ik = inverse_kinematics(robot.geometry, robot.working_mode, a + s * (b - a));
+      if (!ik.ok()) {
+        inside = false;
+        break;
+      }
+      const double d = det_a(ik.pose);
+      if (k > 0 && (d > 0) != (prev > 0)) changes.push_back(s);
+      prev = d;
+    }
+    if (!inside) {
+      EXPECT_FALSE(sc.inside) << i;
+      continue;
+    }
+    ASSERT_TRUE(sc.inside) << i;
+    bool separated = true;
+    for (size_t j = 1; j < changes.size(); ++j) separated &= changes[j] - changes[j - 1] > 2.0 / 1024;
+    if (!separated) continue;
+    ++compared;
+    ASSERT_EQ(sc.points.size(), changes.size()) << i;
+    with_meetings += !changes.empty();
+    multiple += changes.size() > 1;
+    for (size_t j = 0; j < changes.size(); ++j) {
+      EXPECT_NEAR(sc.s[j], changes[j], 1.0 / kFine) << i;
+      const Vec2 p = sc.points[j], u = (b - a).normalized();
+      EXPECT_LE(std::abs((p - a).x() * u.y() - (p - a).y() * u.x()), 1e-9) << i;  // on the segment's line
+      const IkmResult ik = inverse_kinematics(robot.geometry, robot.working_mode, p);
+      ASSERT_TRUE(ik.ok());
+      EXPECT_GT(cond(matrix_a(ik.pose)), 1e8) << i;
+    }
+  }
+  std::printf("compared %d, with meetings %d, several %d\n", compared, with_meetings, multiple);
+  EXPECT_GE(compared, 50);
+  EXPECT_GE(with_meetings, 20);
+  EXPECT_GE(multiple, 3);
 }
 
 TEST(Plan, SecondRobotGeometryPlansToo) {

@@ -83,18 +83,18 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   if (!a.merge.empty()) {
     refuse_options_except(app, {"--merge", "--output", "--quiet"}, "--merge");
     const std::string out = out_path.empty() ? a.merge.front() + "/summary.csv" : out_path;
-    if (io::extension_of(out) != ".csv")
-      throw BadInput{"-o", "'" + out + "': the merged summary is CSV; name it .csv"};
+    if (out != "-" && io::extension_of(out) != ".csv")
+      throw BadInput{"-o", "'" + out + "': the merged summary is CSV; name it .csv (or '-' for standard output)"};
     for (const std::string& d : a.merge) {  // never over one of its own shards or run records
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(d, ec))
         if (e.path().filename().string().rfind("summary-", 0) == 0)
           refuse_output_over_inputs(out_path.empty() ? "--merge" : "-o", out, {{"--merge shard", e.path().string()}});
     }
-    const Result<void, pipeline::Failure> m = pipeline::merge_summaries(a.merge, out);
+    const Result<void, pipeline::Failure> m = pipeline::merge_summaries(a.merge, out, &std::cout);
     if (m.error.kind == pipeline::Failure::internal_error) throw std::runtime_error(m.error.message);  // exit 4
     if (!m.ok()) throw BadInput{m.error.kind == pipeline::Failure::write_failed ? "-o" : "--merge", m.error.message};
-    if (!quiet) std::fprintf(stderr, "fivebar-plan: merged shard summaries into %s\n", out.c_str());
+    if (!quiet) std::fprintf(stderr, "fivebar-plan: merged shard summaries into %s\n", out == "-" ? "standard output" : out.c_str());
     return kOk;
   }
 
@@ -172,7 +172,8 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   o.resume = a.resume;
   o.stop = &g_stop;
   const Robot robot = load_robot_for(robot_path, mode_s);
-  const Result<std::vector<pipeline::BatchProblem>, io::IoFailure> problems = pipeline::load_problems(a.batch);
+  const Result<std::vector<pipeline::BatchProblem>, io::IoFailure> problems =
+      a.batch == "-" ? pipeline::parse_problems(read_stdin("--batch"), "<stdin>") : pipeline::load_problems(a.batch);
   if (!problems.ok()) throw BadInput{"--batch", problems.error.message};
   // No output of the run (a trajectory, the summary) may be the problem file or the robot file.
   const fs::path dir(o.out_dir);

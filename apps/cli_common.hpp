@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <iostream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <utility>
@@ -241,13 +242,30 @@ inline void refuse_output_over_inputs(const std::string& option, const std::stri
 
 // The robot file at `path` (empty: the bundled one, whose path is returned in `path`), with the
 // --working-mode override `mode` when not empty.
+// Standard input as text, for the one option of a run that reads '-' (README "Usage").
+inline std::string read_stdin(const char* option) {
+  static const char* taken = nullptr;
+  if (taken) throw BadInput{option, "'-': standard input is already read by " + std::string(taken)};
+  taken = option;
+  std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+  if (std::cin.bad()) throw BadInput{option, "'-': reading standard input failed"};
+  return text;
+}
+
+// The robot read from standard input (--robot -), kept for its hash (README "Trajectory metadata").
+inline std::string& stdin_robot_text() {
+  static std::string text;
+  return text;
+}
+
 inline Robot load_robot_for(std::string& path, const std::string& mode) {
   if (path.empty()) {
     const Result<std::string, io::IoFailure> found = io::default_robot_path();
     if (!found.ok()) throw BadInput{"--robot", found.error.message};
     path = found.value;
   }
-  Result<Robot, io::IoFailure> robot = io::load_robot(path);
+  if (path == "-") stdin_robot_text() = read_stdin("--robot");
+  Result<Robot, io::IoFailure> robot = path == "-" ? io::parse_robot(stdin_robot_text(), "<stdin>") : io::load_robot(path);
   if (!robot.ok()) throw BadInput{"--robot", robot.error.message};
   if (!mode.empty()) {
     const auto m = parse_working_mode(mode);

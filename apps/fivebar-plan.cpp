@@ -10,6 +10,7 @@
 #include "apps/optimize_cli.hpp"
 #include "apps/sim_summary.hpp"
 #include "apps/workspace_cli.hpp"
+#include <fivebar/io/sha256.hpp>
 #include <fivebar/io/trajectory_file.hpp>
 #include <fivebar/pipeline/pipeline.hpp>
 #include <fivebar/planner/segment.hpp>
@@ -217,6 +218,7 @@ int run(int argc, char** argv) {
   job.sidecar = sidecar_path;
   job.stream = &std::cout;
   job.robot_file = robot_path;
+  if (robot_path == "-") job.robot_sha256 = io::sha256_hex(cli::stdin_robot_text());
   job.version = FIVEBAR_VERSION;
   job.simulate = simulate_flag;
   if (const Result<void, pipeline::Failure> v = pipeline::validate(job); !v.ok()) throw cli::bad_input(v.error);

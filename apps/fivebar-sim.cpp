@@ -87,7 +87,7 @@ int run(int argc, char** argv) {
   io::TrajectoryFormat format = io::TrajectoryFormat::csv;
   Result<RecordedTrajectory, io::IoFailure> rec = Result<RecordedTrajectory, io::IoFailure>::success({});
   if (traj_path == "-") {
-    const std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+    const std::string text = cli::read_stdin("trajectory");
     format = io::sniff_trajectory_format(text);
     rec = io::parse_trajectory(text, format, "<stdin>");
   } else {
@@ -104,8 +104,10 @@ int run(int argc, char** argv) {
   if (robot_path.empty() && !rec.value.robot_file.empty() && !rec.value.robot_sha256.empty()) {
     const std::string recorded_in = csv ? io::sidecar_path(traj_path) : traj_path;
     const std::string path = io::resolve_recorded_path(rec.value.robot_file, recorded_in);
-    const Result<std::string, io::IoFailure> sha = io::file_sha256(path);
     const std::string fix = "; pass --robot FILE to choose the robot";
+    if (rec.value.robot_file == "-")
+      throw cli::BadInput{"", recorded_in + " was planned with a robot read from standard input" + fix};
+    const Result<std::string, io::IoFailure> sha = io::file_sha256(path);
     if (!sha.ok())
       throw cli::BadInput{"", recorded_in + " records robot file '" + rec.value.robot_file + "', which cannot be read (" +
                                          sha.error.message + ")" + fix};

@@ -35,8 +35,10 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
       throw BadInput{"-o", "'" + out_path + "': the workspace analysis is written as YAML (.yaml, .yml or '-')"};
   }
   if (!args.curves.empty()) {
-    if (io::extension_of(args.curves) != ".csv") throw BadInput{"--curves", "'" + args.curves + "': expected a .csv file"};
-    if (args.curves == out_path) throw BadInput{"--curves", "'" + args.curves + "' is also the -o file"};
+    if (args.curves != "-" && io::extension_of(args.curves) != ".csv")
+      throw BadInput{"--curves", "'" + args.curves + "': expected a .csv file (or '-' for standard output)"};
+    if (args.curves == out_path)
+      throw BadInput{"--curves", "'" + args.curves + "' is also the -o " + (out_path == "-" ? "stream; give one of them a file name" : "file")};
   }
   WorkspaceOptions opt;
   opt.resolution = args.resolution;
@@ -56,7 +58,7 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
   auto write_yaml = [&](std::ostream& os) { io::write_workspace_yaml(os, meta, ws); };
   // Both files are staged, then committed: a failure in either leaves both old files as they were.
   io::StagedFile curves, yaml;
-  if (!args.curves.empty()) {
+  if (!args.curves.empty() && args.curves != "-") {
     Result<io::StagedFile, io::WriteFailure> w =
         io::stage_file(args.curves, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
     if (!w.ok()) throw BadInput{"--curves", w.error.message};
@@ -71,6 +73,11 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
     if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, write_yaml); !w.ok())
       throw BadInput{"-o", w.error.message};
   }
+  if (args.curves == "-")
+    if (const Result<void, io::WriteFailure> w =
+            io::write_stream(std::cout, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
+        !w.ok())
+      throw BadInput{"--curves", w.error.message};
   if (const Result<void, io::WriteFailure> c = curves.commit(); !c.ok()) throw BadInput{"--curves", c.error.message};
   if (const Result<void, io::WriteFailure> c = yaml.commit(); !c.ok()) throw BadInput{"-o", c.error.message};
 

@@ -9,7 +9,7 @@ namespace fivebar::io {
 
 std::string recorded_path(const std::string& file, const std::string& recorded_in) {
   namespace fs = std::filesystem;
-  if (file.empty()) return file;
+  if (file.empty() || file == "-") return file;  // none, or standard input
   const fs::path f(file);
   std::error_code ec;
   const fs::path abs = fs::absolute(f, ec).lexically_normal();

@@ -404,7 +404,7 @@ struct MergeError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out_path) {
+void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out_path, std::ostream* stream) {
   struct Shard {
     fs::path summary, dir;
     std::string run;
@@ -454,7 +454,7 @@ void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out
     throw MergeError("shard(s) " + missing + " of " + std::to_string(count) + " missing (summary-K-of-" +
                              std::to_string(count) + ".csv)");
   const Shard& first = shards[1];
-  const fs::path out_dir = fs::absolute(fs::path(out_path)).parent_path();
+  const fs::path out_dir = out_path == "-" ? fs::current_path() : fs::absolute(fs::path(out_path)).parent_path();
   std::vector<std::vector<std::string>> rows(static_cast<size_t>(count));
   std::map<std::string, std::string> ids;  // lower-cased id -> where it was first seen
   for (int k = 1; k <= count; ++k) {
@@ -494,12 +494,18 @@ void merge_or_throw(const std::vector<std::string>& dirs, const std::string& out
                                " rows, expected " + std::to_string(want) + " (an unfinished or damaged shard)");
   }
   // Shard k holds problems k-1, k-1+N, ...: interleave back into problem order.
-  write_or_throw(out_path, [&](std::ostream& os) {
+  const auto writer = [&](std::ostream& os) {
     os << kSummaryColumns << '\n';
     for (size_t j = 0; j < rows[0].size(); ++j)
       for (int k = 0; k < count; ++k)
         if (j < rows[static_cast<size_t>(k)].size()) os << rows[static_cast<size_t>(k)][j] << '\n';
-  }, true);
+  };
+  if (out_path == "-") {
+    if (!stream) throw WriteError("output '-' needs a stream");
+    if (const Result<void, io::WriteFailure> w = io::write_stream(*stream, writer); !w.ok()) throw WriteError(w.error.message);
+  } else {
+    write_or_throw(out_path, writer, true);
+  }
 }
 
 }  // namespace
@@ -518,10 +524,11 @@ Result<BatchResult, Failure> run_batch(const Robot& robot, const std::string& ro
   }
 }
 
-Result<void, Failure> merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path) {
+Result<void, Failure> merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path,
+                                      std::ostream* stream) {
   using R = Result<void, Failure>;
   try {
-    merge_or_throw(dirs, out_path);
+    merge_or_throw(dirs, out_path, stream);
     return R::success();
   } catch (const MergeError& e) {
     return R::failure(Failure::bad_input, "dirs", e.what());

@@ -116,8 +116,9 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
   if (!job.output.empty()) {
     std::ostringstream text;
     // The robot file as the output records it: relative to the output, with its hash.
-    const Result<std::string, io::IoFailure> sha =
-        job.robot_file.empty() ? Result<std::string, io::IoFailure>::success("") : io::file_sha256(job.robot_file);
+    const Result<std::string, io::IoFailure> sha = !job.robot_sha256.empty() || job.robot_file.empty()
+                                                       ? Result<std::string, io::IoFailure>::success(job.robot_sha256)
+                                                       : io::file_sha256(job.robot_file);
     const io::TrajectoryYamlMeta meta{io::recorded_path(job.robot_file, job.output), robot, job.version,
                                       sha.ok() ? sha.value : "", out.rate};
     if (job.format == io::TrajectoryFormat::yaml)

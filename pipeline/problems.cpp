@@ -116,8 +116,21 @@ Error<Failure> convert(const io::ProblemRecord& rec, BatchProblem& p) {
 
 }  // namespace
 
+namespace {
+Result<std::vector<BatchProblem>, io::IoFailure> problems_of(const Result<std::vector<io::ProblemRecord>, io::IoFailure>& recs);
+}  // namespace
+
 Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string& path) {
-  Result<std::vector<io::ProblemRecord>, io::IoFailure> recs = io::read_problem_file(path);
+  return problems_of(io::read_problem_file(path));
+}
+
+Result<std::vector<BatchProblem>, io::IoFailure> parse_problems(const std::string& text, const std::string& name) {
+  const size_t start = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  return problems_of(io::parse_problem_file(text, text.compare(start, 3, "id,") == 0, name));
+}
+
+namespace {
+Result<std::vector<BatchProblem>, io::IoFailure> problems_of(const Result<std::vector<io::ProblemRecord>, io::IoFailure>& recs) {
   if (!recs.ok()) return Loaded::failure(recs.error);
   std::vector<BatchProblem> out;
   out.reserve(recs.value.size());
@@ -134,6 +147,7 @@ Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string
   }
   return Loaded::success(std::move(out));
 }
+}  // namespace
 
 std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems) {
   std::vector<io::ProblemRecord> out;

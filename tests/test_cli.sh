@@ -109,4 +109,13 @@ no_file "segment meets twice" e.csv
 check "segment leaves the workspace" 2 "--singular: not given, and the straight segment (0.1, 0.3) -> (0.3, 0.1) leaves the workspace of working mode +- at (0.216211, 0.183789)" "$bin" --start 0.1,0.3 --end 0.3,0.1 -o e.csv
 check "segment never meets" 2 "does not meet the Type 2 locus: start and end are in the same assembly mode" "$bin" --start 0.1,0.3 --end 0.1,0.25 -o e.csv
 no_file "segment never meets" e.csv
+
+# --- --robot - (the robot file from standard input) ---
+robot_file="$(dirname "$bin")/../../data/fivebar_ifma.yaml"
+"$bin" "${ex[@]}" --robot - -q -o from_stdin.yaml < "$robot_file"; code=$?
+ok "--robot -: planned" '[ "$code" = 0 ] && grep -qx "  file: \"-\"" from_stdin.yaml && grep -qx "  sha256: $robot_sha" from_stdin.yaml'
+"$bin" "${ex[@]}" -q -o from_file.yaml
+ok "--robot -: same trajectory as from the file" '[ "$(grep -A3 "^polynomial:" from_stdin.yaml)" = "$(grep -A3 "^polynomial:" from_file.yaml)" ]'
+check "--robot - bad" 2 "--robot: <stdin>" "$bin" "${ex[@]}" --robot - -o e.csv <<< "robot: 5"
+no_file "--robot - bad" e.csv
 finish

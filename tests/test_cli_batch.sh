@@ -137,4 +137,13 @@ check "generate zero" 2 "--generate" "$plan" --generate 0
 check "duplicate ids" 2 "duplicate id, ignoring case (first defined on line 2)" "$plan" --batch "$data/../tests/data/problems/duplicate_id.yaml" --out-dir x
 check "unwritable out dir" 2 "--out-dir" "$plan" --batch gen.yaml --out-dir /proc/nope
 
+
+# --- '-' for standard input and output ---
+(cd single && "$plan" --merge . -o - -q) > merged_stdout.csv; code=$?
+ok "merge -o -: the summary on stdout, file column relative to the working directory" '[ "$code" = 0 ] && cmp -s merged_stdout.csv single/summary.csv'
+"$plan" --generate 3 --seed 5 -q -o - | "$plan" -q --batch - --out-dir from_stdin; code=$?
+ok "--batch - reads the problems from stdin" '[ "$code" = 0 ] && [ "$(wc -l < from_stdin/summary.csv)" = 4 ]'
+"$plan" --generate 3 --seed 5 -q -o g5.csv && "$plan" -q --batch - --out-dir from_stdin_csv < g5.csv; code=$?
+ok "--batch - takes a CSV problem file too" '[ "$code" = 0 ] && cmp -s from_stdin/summary.csv from_stdin_csv/summary.csv'
+check "--batch - garbage" 2 "--batch: <stdin>" "$plan" --batch - --out-dir bad_stdin <<< "problems: 5"
 finish

@@ -118,4 +118,8 @@ ok "--report - writes the report to stdout" '[ "$code" = 0 ] && head -1 piped_re
 "$plan" "${ex[@]}" -q -o - | "$sim" - -q --report - > pipe2.yaml; code=$?
 ok "plan | sim" '[ "$code" = 0 ] && grep -q "validated: true" pipe2.yaml'
 check "stdin garbage" 2 "<stdin>" "$sim" - <<< "hello"
+check "stdin twice" 2 "--robot: '-': standard input is already read by trajectory" "$sim" - --robot - < t.csv
+"$plan" "${ex[@]}" -q --robot - -o robot_stdin.yaml < "$data/fivebar_ifma.yaml"
+check "robot from stdin is not replayed blindly" 2 "robot_stdin.yaml was planned with a robot read from standard input; pass --robot FILE" "$sim" robot_stdin.yaml
+check "... and with --robot it is" 0 "VALIDATED" "$sim" robot_stdin.yaml --robot "$data/fivebar_ifma.yaml"
 finish

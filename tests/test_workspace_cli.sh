@@ -32,4 +32,9 @@ check "robot" 2 "--robot: " "$bin" --workspace --robot /nonexistent.yaml -o w.ya
 no_file "robot" w.yaml
 check "plan still needs poses" 2 "--start is required (or --workspace" "$bin" --end 0,0.1
 
+
+# --- '-' for standard output ---
+check "curves to stdout" 0 "" "$bin" --workspace -q -o ws_side.yaml --curves -
+ok "curves on stdout" '[ "$(head -1 out.txt)" = "curve,kind,closed,index,x,y,crossable" ] && [ -s ws_side.yaml ]'
+check "both to stdout" 2 "--curves: '-' is also the -o stream; give one of them a file name" "$bin" --workspace -q -o - --curves -
 finish

@@ -63,8 +63,10 @@ Result<BatchResult, Failure> run_batch(const Robot& robot, const std::string& ro
 
 // Merges shard summaries found in `dirs` (summary-K-of-N.csv, all K of one N) into one summary in
 // problem order, byte-identical to an unsharded run's. Fails with bad_input naming what is missing
-// or inconsistent, or write_failed.
-Result<void, Failure> merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path);
+// or inconsistent, or write_failed. `out_path` "-" writes to `stream` (file column relative to the
+// working directory).
+Result<void, Failure> merge_summaries(const std::vector<std::string>& dirs, const std::string& out_path,
+                                      std::ostream* stream = nullptr);
 
 // Problems i = 0..n-1 generated from (seed, i) on `jobs` threads, ids "p" + zero-padded index.
 std::vector<BatchProblem> generate_batch(const Robot& robot, long n, std::uint64_t seed, int jobs);

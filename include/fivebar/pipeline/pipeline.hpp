@@ -55,6 +55,7 @@ struct Job {
   bool durable = true;             // fsync the output (off in batches: resume re-checks outputs)
   bool optimizer_timing = true;    // the optimiser's wall time in the YAML record (off in batches)
   std::string robot_file;          // recorded in the YAML output and the sidecar, with its SHA-256
+  std::string robot_sha256;        // that hash when the CLI has the bytes (--robot -); else read from robot_file
   std::string version;             // recorded in the YAML output
   // Replay after writing: the nominal plant (trials 1), or `trials` plants sampled from the robot
   // file's uncertainty with `seed`; the multi-model law with the robot file's settings.

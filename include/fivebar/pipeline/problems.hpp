@@ -34,6 +34,8 @@ struct BatchProblem {
 // Reads a problem file and checks every problem. Fails only on the file's format (io's syntax,
 // keys, types, ids); a refused value refuses its problem alone (BatchProblem::refusal).
 Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string& path);
+// The same from text (standard input): CSV when the first line starts with "id,", else YAML.
+Result<std::vector<BatchProblem>, io::IoFailure> parse_problems(const std::string& text, const std::string& name);
 
 // The problem-file records of problems (id, poses, t_cross, duration), for --generate.
 std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems);

@@ -857,32 +857,52 @@ void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, const Trajectory&
   os << e.c_str() << '\n';
 }
 
-Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into) {
-  const Result<bool, IoFailure> r = catching<bool>([&] {
-    YamlReader y(path);
-    const YAML::Node root = y.load_single_document("a trajectory sidecar", size_t{1} << 20);
-    if (!root.IsMap()) y.fail(root, "", "expected a map with keys format, robot, ...");
-    y.unique_keys(root);
-    y.check_map(root, "", {"format", "version", "trajectory", "columns", "rows", "rate", "duration", "ends", "robot",
-                           "working_mode", "crossing", "friction"});
-    const YAML::Node format = y.require(root, "", "format");
-    if (!format.IsScalar() || format.Scalar() != "fivebar-trajectory-meta")
-      y.fail(format, "format", "expected 'fivebar-trajectory-meta', got " + describe(format));
-    if (const YAML::Node rb = root["robot"]; rb.IsDefined()) {
-      if (!rb.IsMap()) y.fail(rb, "robot", "expected a map with keys name, file, sha256, got " + describe(rb));
-      y.check_map(rb, "robot", {"name", "file", "sha256"});
-      if (rb["file"].IsDefined()) into.robot_file = y.string(rb["file"], "robot.file");
-      if (rb["sha256"].IsDefined()) into.robot_sha256 = y.string(rb["sha256"], "robot.sha256");
-    }
-    if (const YAML::Node m = root["working_mode"]; m.IsDefined() && !into.working_mode) {
-      const std::optional<WorkingMode> wm = parse_working_mode(y.string(m, "working_mode"));
-      if (!wm) y.fail(m, "working_mode", "expected +-, -+, ++ or --, got " + describe(m));
-      into.working_mode = wm;
-    }
-    return true;
-  });
+namespace {
+constexpr size_t kMaxSidecarBytes = size_t{1} << 20;
+
+void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajectory& into) {
+  if (!root.IsMap()) y.fail(root, "", "expected a map with keys format, robot, ...");
+  y.unique_keys(root);
+  y.check_map(root, "", {"format", "version", "trajectory", "columns", "rows", "rate", "duration", "ends", "robot",
+                         "working_mode", "crossing", "friction"});
+  const YAML::Node format = y.require(root, "", "format");
+  if (!format.IsScalar() || format.Scalar() != "fivebar-trajectory-meta")
+    y.fail(format, "format", "expected 'fivebar-trajectory-meta', got " + describe(format));
+  if (const YAML::Node rb = root["robot"]; rb.IsDefined()) {
+    if (!rb.IsMap()) y.fail(rb, "robot", "expected a map with keys name, file, sha256, got " + describe(rb));
+    y.check_map(rb, "robot", {"name", "file", "sha256"});
+    if (rb["file"].IsDefined()) into.robot_file = y.string(rb["file"], "robot.file");
+    if (rb["sha256"].IsDefined()) into.robot_sha256 = y.string(rb["sha256"], "robot.sha256");
+  }
+  if (const YAML::Node m = root["working_mode"]; m.IsDefined() && !into.working_mode) {
+    const std::optional<WorkingMode> wm = parse_working_mode(y.string(m, "working_mode"));
+    if (!wm) y.fail(m, "working_mode", "expected +-, -+, ++ or --, got " + describe(m));
+    into.working_mode = wm;
+  }
+}
+
+Result<void, IoFailure> void_of(const Result<bool, IoFailure>& r) {
   if (!r.ok()) return Result<void, IoFailure>::failure(r.error);
   return Result<void, IoFailure>::success();
+}
+}  // namespace
+
+Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into) {
+  return void_of(catching<bool>([&] {
+    YamlReader y(path);
+    read_sidecar(y, y.load_single_document("a trajectory sidecar", kMaxSidecarBytes), into);
+    return true;
+  }));
+}
+
+Result<void, IoFailure> parse_csv_sidecar(const std::string& text, const std::string& name, RecordedTrajectory& into) {
+  return void_of(catching<bool>([&] {
+    YamlReader y(name);
+    if (text.size() > kMaxSidecarBytes) y.fail_at(YAML::Mark::null_mark(), "", "is larger than a sidecar may be (1 MiB)");
+    check_text(name, text);
+    read_sidecar(y, load_one_document(name, text), into);
+    return true;
+  }));
 }
 
 Result<RecordedTrajectory, IoFailure> read_trajectory(const std::string& path, TrajectoryFormat* format_read) {

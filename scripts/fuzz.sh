@@ -43,6 +43,7 @@ i=0
 for f in "$tmp"/t.csv; do [ -f "$f" ] && { printf '\0'; cat "$f"; } > "$seeds/trajectory/$((i++))"; done
 for f in "$tmp"/t.yaml; do [ -f "$f" ] && { printf '\1'; cat "$f"; } > "$seeds/trajectory/$((i++))"; done
 printf '\0t,x,y,xd,yd,xdd,ydd\n0,0,0.25,0,0,0,0\n1,0,0.25,0,0,0,0\n' > "$seeds/trajectory/$((i++))"
+for f in "$tmp"/t.meta.yaml; do [ -f "$f" ] && { printf '\4'; cat "$f"; } > "$seeds/trajectory/$((i++))"; done  # the sidecar
 printf '\1format: fivebar-trajectory\nversion: x\ncolumns: [t, x, y, xd, yd, xdd, ydd]\nsamples:\n  - [0, 0, 0, 0, 0, 0, 0]\n  - [1, 0, 0, 0, 0, 0, 0]\n' > "$seeds/trajectory/$((i++))"
 for f in tests/data/problems/*.csv "$tmp"/g.csv; do [ -f "$f" ] && { printf '\0'; cat "$f"; } > "$seeds/problems/$((i++))"; done
 for f in tests/data/problems/*.yaml data/problems_example.yaml "$tmp"/g.yaml; do [ -f "$f" ] && { printf '\1'; cat "$f"; } > "$seeds/problems/$((i++))"; done

@@ -122,4 +122,7 @@ check "stdin twice" 2 "--robot: '-': standard input is already read by trajector
 "$plan" "${ex[@]}" -q --robot - -o robot_stdin.yaml < "$data/fivebar_ifma.yaml"
 check "robot from stdin is not replayed blindly" 2 "robot_stdin.yaml was planned with a robot read from standard input; pass --robot FILE" "$sim" robot_stdin.yaml
 check "... and with --robot it is" 0 "VALIDATED" "$sim" robot_stdin.yaml --robot "$data/fivebar_ifma.yaml"
+cp t.csv side.csv && printf 'format: fivebar-trajectory-meta\nrobot: {file: r.yaml, sha: 1}\n' > side.meta.yaml
+check "bad sidecar named" 2 "side.meta.yaml:2: robot.sha: unknown key 'sha'" "$sim" side.csv
+check "bad sidecar: --robot does not skip reading it" 2 "side.meta.yaml" "$sim" side.csv --robot "$data/fivebar_ifma.yaml"
 finish

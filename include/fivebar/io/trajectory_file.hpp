@@ -94,6 +94,8 @@ void write_csv_sidecar(std::ostream& os, const CsvSidecar& sidecar, const Trajec
 // Reads a sidecar into `into`: robot_file, robot_sha256, and working_mode when `into` has none.
 // The failure names the file, the line and the key.
 Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into);
+// The same from text, `name` standing for the path in messages.
+Result<void, IoFailure> parse_csv_sidecar(const std::string& text, const std::string& name, RecordedTrajectory& into);
 
 // The format of a trajectory text without a file name (a pipe): CSV if its first line starts with
 // "t," or "k," (after a byte order mark), else YAML.

@@ -172,9 +172,10 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   o.resume = a.resume;
   o.stop = &g_stop;
   const Robot robot = load_robot_for(robot_path, mode_s);
-  const Result<std::vector<pipeline::BatchProblem>, io::IoFailure> problems =
+  Result<std::vector<pipeline::BatchProblem>, io::IoFailure> problems =
       a.batch == "-" ? pipeline::parse_problems(read_stdin("--batch"), "<stdin>") : pipeline::load_problems(a.batch);
   if (!problems.ok()) throw BadInput{"--batch", problems.error.message};
+  pipeline::resolve_segment_points(robot, problems.value);
   // No output of the run (a trajectory, the summary) may be the problem file or the robot file.
   const fs::path dir(o.out_dir);
   refuse_output_over_inputs("--out-dir", (dir / pipeline::summary_name(o.shard, o.shards, o.sharded)).string(),

@@ -28,32 +28,6 @@ const char* kExample =
     "written), 2 bad input or infeasible request (message names the input, its value and the\n"
     "reason), 3 optimiser failure or infeasible limits. Columns and formats: see the README.\n";
 
-// Without --singular: where the straight segment start -> end meets the locus (README "Choosing the
-// crossing point"), when it meets it once; else the reason and the fix.
-Vec2 segment_crossing_point(const Robot& robot, const Vec2& start, const Vec2& end, std::string& said) {
-  const SegmentCrossings sc = segment_crossings(robot, start, end);
-  const std::string seg = "not given, and the straight segment " + cli::pair_text(start) + " -> " + cli::pair_text(end);
-  if (!sc.inside)
-    throw cli::BadInput{"--singular", seg + " leaves the workspace of working mode " + to_string(robot.working_mode) +
-                                          " at " + cli::pair_text(sc.leaves_at) + "; give --singular X,Y on the locus"};
-  std::string at;
-  for (const Vec2& p : sc.points) at += (at.empty() ? "" : ", ") + cli::pair_text(p, 9);
-  if (sc.points.empty())
-    throw cli::BadInput{"--singular", seg + " does not meet the Type 2 locus: start and end are in the same assembly "
-                                            "mode (a crossing joins opposite ones)"};
-  if (sc.points.size() % 2 == 0)
-    throw cli::BadInput{"--singular", seg + " meets the Type 2 locus " + std::to_string(sc.points.size()) + " times (at " + at +
-                                          "): start and end are in the same assembly mode (a crossing joins opposite ones)"};
-  if (sc.points.size() > 1)
-    throw cli::BadInput{"--singular", seg + " meets the Type 2 locus " + std::to_string(sc.points.size()) + " times: at " +
-                                          at + "; choose one with --singular X,Y"};
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "(%.9g, %.9g), where the straight segment meets the locus (%.1f %% along it)",
-                sc.points[0].x(), sc.points[0].y(), 100 * sc.s[0]);
-  said = buf;
-  return sc.points[0];
-}
-
 // The planner's summary on stderr (README "Quick start").
 void print_summary(const Robot& robot, const std::string& robot_path, const pipeline::Outcome& out,
                    const std::string& out_path, const char* format, const std::string& sidecar, const std::string& chosen) {
@@ -203,7 +177,16 @@ int run(int argc, char** argv) {
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
   std::string chosen;  // the crossing point the planner chose, for the summary
-  if (!app.count("--singular")) rq.singular = segment_crossing_point(robot, rq.start, rq.end, chosen);
+  if (!app.count("--singular")) {  // where the straight segment meets the locus (README "Choosing the crossing point")
+    double along = 0;
+    const Result<Vec2, PlanFailure> point = segment_crossing_point(robot, rq.start, rq.end, &along);
+    if (!point.ok()) throw cli::bad_input(point.error);
+    rq.singular = point.value;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "(%.9g, %.9g), where the straight segment meets the locus (%.1f %% along it)",
+                  rq.singular.x(), rq.singular.y(), 100 * along);
+    chosen = buf;
+  }
   cli::refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}});
   cli::refuse_output_over_inputs("--sidecar", sidecar_path, {{"--robot", robot_path}});
   pipeline::Job job;

@@ -150,8 +150,9 @@ class ProblemYaml : public YamlReader {
         fail(n["id"], pre, "duplicate id, ignoring case (first defined on line " + std::to_string(it2->second) + ")");
       p.start = pair(require(n, pre, "start"), pre + ".start");
       p.end = pair(require(n, pre, "end"), pre + ".end");
-      const YAML::Node s = require(n, pre, "singular");
-      if (s.IsScalar() && s.Scalar() == "auto") p.singular_auto = true;
+      const YAML::Node s = n["singular"];  // none: where the segment start -> end meets the locus
+      if (!s.IsDefined()) p.singular_segment = true;
+      else if (s.IsScalar() && s.Scalar() == "auto") p.singular_auto = true;
       else p.singular = pair(s, pre + ".singular");
       std::map<std::string, ProblemValue> own;
       for (const auto& kv : n) {
@@ -247,6 +248,7 @@ std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& pa
     p.start = Vec2(num("start_x", c_sx), num("start_y", c_sy));
     p.end = Vec2(num("end_x", c_ex), num("end_y", c_ey));
     if (trim(f[c_gx]) == "auto" && trim(f[c_gy]) == "auto") p.singular_auto = true;
+    else if (trim(f[c_gx]) == "segment" && trim(f[c_gy]) == "segment") p.singular_segment = true;
     else p.singular = Vec2(num("singular_x", c_gx), num("singular_y", c_gy));
     std::map<std::string, ProblemValue> own;
     for (const auto& [o, index] : option_cols) {
@@ -336,7 +338,7 @@ void write_problems_yaml(std::ostream& os, const std::vector<ProblemRecord>& pro
     y.key("id").value(p.id);
     y.vec("start", p.start);
     if (p.singular_auto) y.key("singular").value("auto");
-    else y.vec("singular", p.singular);
+    else if (!p.singular_segment) y.vec("singular", p.singular);
     y.vec("end", p.end);
     for (const auto& [k, v] : p.options) {
       y.key(k);
@@ -366,7 +368,8 @@ void write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& prob
   os << '\n';
   for (const ProblemRecord& p : problems) {
     os << p.id << ',' << g17(p.start.x()) << ',' << g17(p.start.y()) << ','
-       << (p.singular_auto ? "auto" : g17(p.singular.x())) << ',' << (p.singular_auto ? "auto" : g17(p.singular.y()))
+       << (p.singular_auto ? "auto" : p.singular_segment ? "segment" : g17(p.singular.x())) << ','
+       << (p.singular_auto ? "auto" : p.singular_segment ? "segment" : g17(p.singular.y()))
        << ',' << g17(p.end.x()) << ',' << g17(p.end.y());
     for (const std::string& k : keys) {
       os << ',';

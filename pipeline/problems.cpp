@@ -1,4 +1,5 @@
 #include <fivebar/pipeline/problems.hpp>
+#include <fivebar/planner/segment.hpp>
 
 #include <cstdio>
 #include <cstring>
@@ -141,6 +142,7 @@ Result<std::vector<BatchProblem>, io::IoFailure> problems_of(const Result<std::v
     p.request.start = rec.start;
     p.request.end = rec.end;
     p.singular_auto = rec.singular_auto;
+    p.singular_segment = rec.singular_segment;
     if (!rec.singular_auto) p.request.singular = rec.singular;
     p.refusal = convert(rec, p);
     out.push_back(std::move(p));
@@ -148,6 +150,15 @@ Result<std::vector<BatchProblem>, io::IoFailure> problems_of(const Result<std::v
   return Loaded::success(std::move(out));
 }
 }  // namespace
+
+void resolve_segment_points(const Robot& robot, std::vector<BatchProblem>& problems) {
+  for (BatchProblem& p : problems) {
+    if (!p.singular_segment || !p.refusal.ok()) continue;
+    const Result<Vec2, PlanFailure> s = segment_crossing_point(robot, p.request.start, p.request.end);
+    if (s.ok()) p.request.singular = s.value;
+    else p.refusal = Error<Failure>{Failure::bad_input, "singular", "singular: " + s.error.message};
+  }
+}
 
 std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems) {
   std::vector<io::ProblemRecord> out;

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include <fivebar/model/random.hpp>
 #include <fivebar/model/singularity.hpp>
@@ -56,6 +58,37 @@ SegmentCrossings segment_crossings(const Robot& robot, const Vec2& p0, const Vec
     out.points.push_back(near.pose.c);
   }
   return out;
+}
+
+namespace {
+std::string pair_text(const Vec2& v, int digits) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.*g, %.*g)", digits, v.x(), digits, v.y());
+  return buf;
+}
+}  // namespace
+
+Result<Vec2, PlanFailure> segment_crossing_point(const Robot& robot, const Vec2& start, const Vec2& end, double* fraction) {
+  using R = Result<Vec2, PlanFailure>;
+  const SegmentCrossings sc = segment_crossings(robot, start, end);
+  const std::string seg = "not given, and the straight segment " + pair_text(start, 6) + " -> " + pair_text(end, 6);
+  auto refuse = [](const std::string& m) { return R::failure(PlanFailure::bad_input, "PlanRequest::singular", m); };
+  if (!sc.inside)
+    return refuse(seg + " leaves the workspace of working mode " + to_string(robot.working_mode) + " at " +
+                  pair_text(sc.leaves_at, 6) + "; give the crossing point on the locus");
+  std::string at;
+  for (const Vec2& p : sc.points) at += (at.empty() ? "" : ", ") + pair_text(p, 9);
+  if (sc.points.empty())
+    return refuse(seg + " does not meet the Type 2 locus: start and end are in the same assembly mode (a crossing joins "
+                        "opposite ones)");
+  if (sc.points.size() % 2 == 0)
+    return refuse(seg + " meets the Type 2 locus " + std::to_string(sc.points.size()) + " times (at " + at +
+                  "): start and end are in the same assembly mode (a crossing joins opposite ones)");
+  if (sc.points.size() > 1)
+    return refuse(seg + " meets the Type 2 locus " + std::to_string(sc.points.size()) + " times: at " + at +
+                  "; choose one as the crossing point");
+  if (fraction) *fraction = sc.s[0];
+  return R::success(sc.points[0]);
 }
 
 std::optional<PlanRequest> generate_problem(const Robot& robot, std::uint64_t seed, long index,

@@ -146,4 +146,12 @@ ok "--batch - reads the problems from stdin" '[ "$code" = 0 ] && [ "$(wc -l < fr
 "$plan" --generate 3 --seed 5 -q -o g5.csv && "$plan" -q --batch - --out-dir from_stdin_csv < g5.csv; code=$?
 ok "--batch - takes a CSV problem file too" '[ "$code" = 0 ] && cmp -s from_stdin/summary.csv from_stdin_csv/summary.csv'
 check "--batch - garbage" 2 "--batch: <stdin>" "$plan" --batch - --out-dir bad_stdin <<< "problems: 5"
+# --- a problem without singular: where the segment meets the locus (README "Problem files") ---
+printf 'problems:\n  - {id: seg, start: [0.1, 0.3], end: [0, 0.1]}\n  - {id: twice, start: [-0.16, 0.15], end: [0.16, 0.15]}\n' > seg.yaml
+check "segment points" 1 "1 ok, 1 failed" "$plan" --batch seg.yaml --out-dir seg
+ok "segment point chosen and recorded" 'grep -q "^seg,ok,,0.1,0.3,0.0506387365,0.201277473,0,0.1," seg/summary.csv'
+ok "two meetings refused alone" 'grep -q "^twice,bad_input,\"singular: not given, and the straight segment (-0.16, 0.15) -> (0.16, 0.15) meets the Type 2 locus 2 times" seg/summary.csv'
+printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y\nseg,0.1,0.3,segment,segment,0,0.1\n' > seg.csv
+check "segment in a CSV problem file" 0 "1 ok" "$plan" --batch seg.csv --out-dir segc
+ok "same point from the CSV" '[ "$(sed -n 2p segc/summary.csv | cut -d, -f6,7)" = "0.0506387365,0.201277473" ]'
 finish

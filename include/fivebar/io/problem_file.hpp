@@ -47,6 +47,7 @@ struct ProblemRecord {
   int line = 0;    // line of the problem in its file
   Vec2 start = Vec2::Zero(), end = Vec2::Zero();  // m
   bool singular_auto = false;                     // "singular: auto" (chosen by the optimiser)
+  bool singular_segment = false;                  // no singular (YAML) or "segment" (CSV): where start -> end meets the locus
   Vec2 singular = Vec2::Zero();                   // m, when not auto
   // The options in effect, in kProblemKeys order: the file's defaults, overridden by the problem's.
   std::vector<std::pair<std::string, ProblemValue>> options;

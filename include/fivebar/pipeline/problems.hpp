@@ -21,6 +21,7 @@ struct BatchProblem {
   PlanRequest request;
   PlanOptions plan_options;    // snap, locus_tolerance
   bool singular_auto = false;  // "singular: auto" (chosen along the locus by the optimiser)
+  bool singular_segment = false;  // none given: where start -> end meets the locus (resolve_segment_points)
   double rate = 0.0;           // output rate (Hz); 0: the robot's control rate
   bool optimize = false;       // "optimize: <objective>" given
   problems::OptimizeOptions optimize_options;  // objective, solver, torque_limit, free_ts, max_iter
@@ -36,6 +37,10 @@ struct BatchProblem {
 Result<std::vector<BatchProblem>, io::IoFailure> load_problems(const std::string& path);
 // The same from text (standard input): CSV when the first line starts with "id,", else YAML.
 Result<std::vector<BatchProblem>, io::IoFailure> parse_problems(const std::string& text, const std::string& name);
+
+// Fills the crossing point of every problem that gives none (planner's segment_crossing_point), or
+// refuses that problem alone with the reason (README "Problem files").
+void resolve_segment_points(const Robot& robot, std::vector<BatchProblem>& problems);
 
 // The problem-file records of problems (id, poses, t_cross, duration), for --generate.
 std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems);

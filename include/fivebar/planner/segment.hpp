@@ -4,7 +4,9 @@
 
 #include <vector>
 
+#include <fivebar/model/result.hpp>
 #include <fivebar/model/robot.hpp>
+#include <fivebar/planner/failure.hpp>
 
 namespace fivebar {
 
@@ -19,5 +21,12 @@ struct SegmentCrossings {
 // Two meetings closer than 1/scan of the segment can cancel; the planner's path check still sees
 // every crossing of the planned path.
 SegmentCrossings segment_crossings(const Robot& robot, const Vec2& start, const Vec2& end, int scan = 1024);
+
+// The crossing point when none is given: the one meeting of the segment with the locus. Refused
+// (bad_input, field "PlanRequest::singular") when it meets it an even number of times (same assembly
+// mode), more than once, or leaves the workspace, with the meetings or the exit point. `fraction`,
+// if given, receives where along the segment it lies.
+Result<Vec2, PlanFailure> segment_crossing_point(const Robot& robot, const Vec2& start, const Vec2& end,
+                                                 double* fraction = nullptr);
 
 }  // namespace fivebar

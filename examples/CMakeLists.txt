@@ -15,3 +15,8 @@ target_link_libraries(plan_and_simulate PRIVATE fivebar::planner fivebar::sim fi
 # Links no file format and no solver: neither yaml-cpp, Ipopt nor NLopt.
 add_executable(embed_controller embed_controller.cpp)
 target_link_libraries(embed_controller PRIVATE fivebar::planner fivebar::control fivebar::sim)
+
+# A 250 Hz controller fed by a planned CSV or YAML (README "Hand-off to a controller"): row k at
+# tick k, a joint PD around the feedforward with its own friction compensation, on the plant.
+add_executable(handoff_controller handoff_controller.cpp)
+target_link_libraries(handoff_controller PRIVATE fivebar::io fivebar::sim)

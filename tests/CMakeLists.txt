@@ -41,3 +41,9 @@ add_test(NAME cli_hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.
 # The MuJoCo engine against the native plant (docs/mujoco.md); its engine tests skip, saying so,
 # in a build without MuJoCo.
 fivebar_test(test_mujoco SOURCES test_mujoco.cpp LIBS fivebar::sim fivebar::planner fivebar::io)
+# The hand-off recipe (README "Hand-off to a controller"): examples/handoff_controller.cpp on a
+# freshly planned CSV.
+if(FIVEBAR_BUILD_EXAMPLES)
+  add_test(NAME handoff_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_handoff.sh cpp
+    $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:handoff_controller>)
+endif()

@@ -78,6 +78,9 @@ check "installed fivebar-sim" 0 "VALIDATED" "$prefix/bin/fivebar-sim" p.yaml
 # The installed plot script finds the installed fivebar-plan (for the workspace) and its module.
 check "installed plan as CSV" 0 "" "$prefix/bin/fivebar-plan" -q --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 -o p.csv
 check "installed sim log" 0 "" "$prefix/bin/fivebar-sim" -q p.csv --log s.csv
+# The hand-off recipe (README "Hand-off to a controller"): the consumer's 250 Hz loop on that CSV.
+check "handoff_controller on the installed plan" 0 "" consumer/handoff_controller p.csv
+ok "handoff_controller summary" "grep -qE '^handoff_controller: 251 rows at 250 Hz, .* 0 allocations in the loop$' out.txt"
 check "installed plot-trajectory --paper" 0 "" env -u FIVEBAR_PLAN PATH=/usr/bin:/bin \
   "$prefix/bin/fivebar-plot-trajectory" p.csv --paper --sim s.csv --dpi 50 -o paper.pdf -o paper.png
 ok "installed --paper figures" "[ -s paper-3.pdf ] && [ -s paper-4.pdf ] && [ -s paper-3.png ] && [ -s paper-4.png ]"

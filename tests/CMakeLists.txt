@@ -41,9 +41,12 @@ add_test(NAME cli_hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.
 # The MuJoCo engine against the native plant (docs/mujoco.md); its engine tests skip, saying so,
 # in a build without MuJoCo.
 fivebar_test(test_mujoco SOURCES test_mujoco.cpp LIBS fivebar::sim fivebar::planner fivebar::io)
-# The hand-off recipe (README "Hand-off to a controller"): examples/handoff_controller.cpp on a
-# freshly planned CSV.
+# The hand-off recipes (README "Hand-off to a controller"): examples/handoff_controller.cpp and
+# examples/handoff.py on a freshly planned CSV; the Python one skips without python3-pandas.
 if(FIVEBAR_BUILD_EXAMPLES)
   add_test(NAME handoff_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_handoff.sh cpp
     $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:handoff_controller>)
 endif()
+add_test(NAME handoff_python COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_handoff.sh python
+  $<TARGET_FILE:fivebar-plan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(handoff_python PROPERTIES SKIP_RETURN_CODE 77)

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   }
   const RecordedTrajectory& traj = rec.value;
   if (!traj.has_joint_columns || !traj.has_torque_columns || !traj.has_friction_columns)
-    return fail(path + ": needs the joint, torque and friction columns (plan with --columns all or joints)");
+    return fail(path + ": needs the joint, torque and friction columns (plan with --columns all, the default)");
   const Result<std::string, io::IoFailure> robot_path =
       argc == 3 ? Result<std::string, io::IoFailure>::success(argv[2])
       : !traj.robot_file.empty() ? Result<std::string, io::IoFailure>::success(io::resolve_recorded_path(traj.robot_file, recorded_in))

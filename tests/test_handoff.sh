@@ -13,7 +13,7 @@ if [ "$mode" = cpp ]; then
   check "paper ends" 0 "" sh -c "'$plan' -q --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --paper-ends -o pe.csv && '$arg' pe.csv"
   # Off the controller's grid: refused, naming the row.
   check "a 100 Hz CSV is refused" 2 "is not at t = k / 250 Hz" sh -c "'$plan' -q --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --rate 100 -o r100.csv && '$arg' r100.csv"
-  check "a task-only CSV is refused" 2 "--columns all or joints" sh -c "'$plan' -q --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --columns task -o task.csv && '$arg' task.csv"
+  check "a task-only CSV is refused" 2 "--columns all, the default" sh -c "'$plan' -q --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --columns task -o task.csv && '$arg' task.csv"
 else
   /usr/bin/python3 -c "import pandas" 2>/dev/null || { echo "SKIPPED: python3-pandas not installed"; exit 77; }
   check "handoff.py --compare-parsers" 0 "" /usr/bin/python3 "$arg/examples/handoff.py" ex.csv --compare-parsers

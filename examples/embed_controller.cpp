@@ -13,15 +13,7 @@
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/sim/plant.hpp>
 
-// Counts every allocation of the process, so the loop can prove it makes none.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 using namespace fivebar;
 

@@ -1,1 +1,1 @@
-fivebar_library(control SOURCES ctc.cpp PUBLIC fivebar::model)
+fivebar_library(control SOURCES ctc.cpp monitor.cpp PUBLIC fivebar::model)

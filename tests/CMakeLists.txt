@@ -16,6 +16,7 @@ fivebar_test(test_planner SOURCES test_planner.cpp LIBS fivebar::planner fivebar
 fivebar_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS fivebar::io fivebar::report)
 add_test(NAME cli_fivebar_plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:fivebar-plan>)
 fivebar_test(test_sim SOURCES test_sim.cpp LIBS fivebar::sim fivebar::planner fivebar::io)
+fivebar_test(test_monitor SOURCES test_monitor.cpp LIBS fivebar::sim fivebar::planner fivebar::control fivebar::io)
 add_test(NAME cli_fivebar_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_sim.sh
   $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME cli_workspace COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_workspace_cli.sh $<TARGET_FILE:fivebar-plan>)

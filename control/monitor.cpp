@@ -1,0 +1,122 @@
+#include <fivebar/control/monitor.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fivebar {
+
+CrossingMonitor::CrossingMonitor(const Geometry& g, const MonitorOptions& o) : g_(g), opt_(o) {}
+
+void CrossingMonitor::reset(int assembly) {
+  assembly_ = assembly >= 0 ? 1 : -1;
+  in_ = false;
+  cooldown_ = false;
+  t_near_ = -1;
+  seen_ = 0;
+}
+
+void CrossingMonitor::margins(const Vec2& q, double& extended, double& folded, double& gradient) const {
+  const Vec2 db(-std::sin(q.x()), std::cos(q.x())), dd(-std::sin(q.y()), std::cos(q.y()));
+  const Vec2 b = joint_a(g_) + g_.l1 * Vec2(db.y(), -db.x());  // A + l1 (cos q1, sin q1)
+  const Vec2 d = joint_e(g_) + g_.l4 * Vec2(dd.y(), -dd.x());
+  const Vec2 r = d - b;
+  const double n = r.norm();
+  extended = g_.l2 + g_.l3 - n;
+  folded = n - std::abs(g_.l2 - g_.l3);
+  const Vec2 u = n > 0 ? Vec2(r / n) : Vec2(1, 0);
+  // |∂|BD|/∂q1| + |∂|BD|/∂q2|, the same for both margins: one count on each encoder moves m by at
+  // most this times the resolution.
+  gradient = std::abs(g_.l1 * u.dot(db)) + std::abs(g_.l4 * u.dot(dd));
+}
+
+// The bound on the error of a measured margin: half a count on each encoder, plus the floor.
+double CrossingMonitor::noise(double gradient) const { return opt_.min_sigma + 0.5 * gradient * opt_.encoder_resolution; }
+
+// The parabola through (−h, before), (0, min), (+h, after): its vertex value, when it is convex
+// enough for the noise; else the smallest sample.
+Passage CrossingMonitor::decide(double t) {
+  Passage p = cur_;
+  p.t_decided = t;
+  p.margin_min = min_m_;
+  const double s = noise(gradient_at_min_);
+  p.sigma = s;
+  p.t_min = 0.5 * (cur_.t_min + t_min_last_);  // the middle of a run of equal smallest readings
+  double v = min_m_;
+  if (have_before_ && have_after_) {
+    const double curv = after_min_ - 2 * min_m_ + before_min_;  // second difference
+    if (curv > 4 * s) v = min_m_ - (after_min_ - before_min_) * (after_min_ - before_min_) / (8 * curv);
+  }
+  p.margin_vertex = v;
+  const double lo = opt_.reach_sigmas * s, hi = opt_.clear_sigmas * s, mid = 0.5 * (lo + hi);
+  p.outcome = v < lo ? PassageOutcome::crossed : v > hi ? PassageOutcome::turned_back : PassageOutcome::ambiguous;
+  // How far beyond the undecided range [lo, hi] the vertex lies, in units of its width.
+  p.confidence = std::clamp((std::abs(v - mid) - 0.5 * (hi - lo)) / (hi - lo), 0.0, 1.0);
+  p.assembly_before = assembly_;
+  if (p.outcome == PassageOutcome::crossed) assembly_ = -assembly_;
+  p.assembly_after = assembly_;
+  return p;
+}
+
+MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
+  MonitorStatus st;
+  double ext = 0, fold = 0, grad = 0;
+  margins(q, ext, fold, grad);
+  const bool folded = fold < ext;
+  const double m = folded ? fold : ext;
+  const double s = noise(grad);
+  const double rise = 3 * s;  // a rise beyond both readings' error confirms the smallest margin
+  if (cooldown_) {  // after a decision: a new passage once the margin rises out of the band, or drops again
+    if (m > opt_.band) cooldown_ = false;
+    else if (m < min_m_ - rise) cooldown_ = false, in_ = false;
+  }
+  if (!cooldown_ && !in_ && m < opt_.band) {
+    in_ = true;
+    cur_ = Passage{};
+    cur_.t_enter = t;
+    cur_.folded = folded;
+    min_m_ = m, cur_.t_min = t_min_last_ = t, gradient_at_min_ = grad;
+    have_before_ = seen_ > 0, before_min_ = prev_m_;
+    entered_at_start_ = seen_ == 0, m_enter_ = m;
+    have_after_ = false;
+    t_near_ = -1;
+  } else if (in_) {
+    if (m < min_m_) {
+      before_min_ = prev_m_, have_before_ = true;
+      min_m_ = m, cur_.t_min = t_min_last_ = t, gradient_at_min_ = grad;
+      have_after_ = false;
+    } else if (m == min_m_) {
+      t_min_last_ = t;
+    } else if (!have_after_) {
+      after_min_ = m, have_after_ = true;
+    }
+    // Resting on the set: within reach of 0 for longer than rest_time.
+    if (m < opt_.reach_sigmas * s) {
+      if (t_near_ < 0) t_near_ = t;
+    } else {
+      t_near_ = -1;
+    }
+    const bool resting = t_near_ >= 0 && t - t_near_ > opt_.rest_time;
+    if (resting || (have_after_ && m > min_m_ + rise) || m > opt_.band) {
+      in_ = false;
+      cooldown_ = m <= opt_.band;
+      // Not a passage: leaving the set from the start, or never within half the band.
+      if ((entered_at_start_ && min_m_ > m_enter_ - rise) || min_m_ > 0.5 * opt_.band) {
+        prev_m_ = m, ++seen_;
+        st.assembly = assembly_;
+        return st;
+      }
+      Passage p = decide(t);
+      if (resting) {  // which way it leaves, the joints cannot tell
+        if (p.outcome == PassageOutcome::crossed) assembly_ = -assembly_;  // undo
+        p.outcome = PassageOutcome::ambiguous, p.confidence = 0, p.assembly_after = assembly_;
+      }
+      st.decided = p;
+    }
+  }
+  prev_m_ = m, ++seen_;
+  st.assembly = assembly_;
+  st.in_passage = in_;
+  return st;
+}
+
+}  // namespace fivebar

@@ -1,0 +1,83 @@
+// Crossing monitor (README "Crossing monitor"): the assembly mode tracked from the measured joints
+// alone. Both assembly modes have the same joint angles, so positions cannot tell them apart; but
+// the two modes meet only where the distal links align, |BD| = l2 + l3 (or |l2 - l3|, folded), a
+// set that bounds the joints' domain. The alignment margin m(q) = (l2 + l3) - |BD| is ≥ 0 and
+// touches 0 quadratically where the robot passes through the set; a robot that turns back keeps
+// a margin. Each passage (m below `band`) ends as crossed (the parabola through the samples around
+// the smallest margin reaches 0 within the noise), turned back (it stays clear of 0) or ambiguous
+// (in between, or the robot rests on the set, where the model cannot say which way it leaves).
+// Embeddable: no I/O, no allocation in update().
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include <fivebar/model/kinematics.hpp>
+
+namespace fivebar {
+
+enum class PassageOutcome { crossed, turned_back, ambiguous };
+inline const char* to_string(PassageOutcome o) {
+  return o == PassageOutcome::crossed ? "crossed" : o == PassageOutcome::turned_back ? "turned_back" : "ambiguous";
+}
+
+struct MonitorOptions {
+  double band = 0.005;                // m: a passage starts when the margin drops below this, ends above it
+  // Only approaches closer than half the band are passages; one that starts at the first reading
+  // after reset() and never comes closer than that (a start near the set, moving away) is none.
+  double encoder_resolution = 0.0;    // rad per count of the encoders (0: ideal); sets the noise of m
+  double min_sigma = 2e-7;            // m, the floor of that noise (rounding, sampling)
+  // The noise bound of m: min_sigma + half a count on each encoder through |∂m/∂q1| + |∂m/∂q2|.
+  double reach_sigmas = 3.0;          // crossed: vertex below this many noise bounds
+  double clear_sigmas = 6.0;          // turned back: vertex above this many
+  double rest_time = 0.25;            // s within reach of the set without a rise: it rests there (ambiguous)
+};
+
+struct Passage {
+  double t_enter = 0, t_min = 0, t_decided = 0;  // s
+  double margin_min = 0;      // m, smallest sampled margin
+  double margin_vertex = 0;   // m, the parabola's vertex through the samples around it
+  double sigma = 0;           // m, the noise bound of m at the smallest margin
+  bool folded = false;        // on the folded branch (|BD| = |l2 - l3|)
+  PassageOutcome outcome = PassageOutcome::ambiguous;
+  double confidence = 0;      // 0..1: how far the vertex is from the undecided range, in its width
+  int assembly_before = 0, assembly_after = 0;
+};
+
+struct MonitorStatus {
+  int assembly = 0;                 // the tracked assembly mode (+1 / -1)
+  bool in_passage = false;          // near the set, undecided
+  std::optional<Passage> decided;   // the passage decided at this update
+};
+
+class CrossingMonitor {
+ public:
+  CrossingMonitor(const Geometry& geometry, const MonitorOptions& options = {});
+  // Starts tracking at a known assembly mode (the plan's start).
+  void reset(int assembly);
+  // One sensing period: the measured joints at time t.
+  MonitorStatus update(const Vec2& q, double t);
+  int assembly() const { return assembly_; }
+  const MonitorOptions& options() const { return opt_; }
+  // The alignment margins of q: (l2 + l3) - |BD| and |BD| - |l2 - l3| (m), and |∇_q m| (m/rad).
+  void margins(const Vec2& q, double& extended, double& folded, double& gradient) const;
+
+ private:
+  Passage decide(double t);
+  double noise(double gradient) const;
+  Geometry g_;
+  MonitorOptions opt_;
+  int assembly_ = 1;
+  bool in_ = false;
+  Passage cur_;
+  double prev_m_ = 0, min_m_ = 0, before_min_ = 0, after_min_ = 0, gradient_at_min_ = 0;
+  long seen_ = 0;  // updates since reset
+  double t_min_last_ = 0;  // the last reading equal to the smallest
+  bool have_after_ = false, have_before_ = false;
+  double t_near_ = -1;  // when the margin came within reach of 0 (resting check)
+  bool cooldown_ = false;  // decided, still in the band
+  bool entered_at_start_ = false;
+  double m_enter_ = 0;
+};
+
+}  // namespace fivebar

@@ -1,0 +1,178 @@
+// The crossing monitor (control/monitor.hpp, README "Crossing monitor"): decisions from the
+// measured joints alone, against the truth of the planner's path and of the simulated plant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <fivebar/control/monitor.hpp>
+#include <fivebar/model/singularity.hpp>
+#include <fivebar/planner/generate.hpp>
+#include <fivebar/planner/plan.hpp>
+#include <fivebar/sim/reference.hpp>
+#include <fivebar/sim/simulate.hpp>
+#include <fivebar/sim/trials.hpp>
+
+#include "robot_fixtures.hpp"
+
+using namespace fivebar;
+
+namespace {
+
+using test::ifma;
+
+// The monitor over a plan's joints sampled at `rate`, optionally quantised: its decisions.
+std::vector<Passage> watch(const Robot& r, const Trajectory& traj, double rate, double resolution, int& final_assembly) {
+  MonitorOptions mo;
+  mo.encoder_resolution = resolution;
+  CrossingMonitor m(r.geometry, mo);
+  m.reset(traj.crossing.start_assembly);
+  std::vector<Passage> out;
+  const long n = std::lround(traj.duration() * rate);
+  for (long k = 0; k <= n; ++k) {
+    Sample s;
+    const double t = k / rate;
+    EXPECT_TRUE(sample_at(r, traj, t, s));
+    Vec2 q = s.q;
+    if (resolution > 0) q = Vec2(resolution * std::round(q.x() / resolution), resolution * std::round(q.y() / resolution));
+    if (const MonitorStatus st = m.update(q, t); st.decided) out.push_back(*st.decided);
+  }
+  final_assembly = m.assembly();
+  return out;
+}
+
+// |∂m/∂q1| + |∂m/∂q2| and the margins agree with finite differences and with direct_kinematics' |BD|.
+TEST(Monitor, MarginsAndGradientAgreeWithFiniteDifferences) {
+  const Robot r = ifma();
+  const CrossingMonitor m(r.geometry);
+  for (const Vec2& q : {Vec2(1.1, 1.0), Vec2(0.6, 2.0), Vec2(1.9, 1.4)}) {
+    double e = 0, f = 0, g = 0;
+    m.margins(q, e, f, g);
+    const DkmResult d = direct_kinematics(r.geometry, q);
+    EXPECT_NEAR(e, r.geometry.l2 + r.geometry.l3 - (d.d - d.b).norm(), 1e-15);
+    const double h = 1e-6;
+    double e1, e2, e3, e4, dummy;
+    m.margins(q + Vec2(h, 0), e1, dummy, dummy);
+    m.margins(q - Vec2(h, 0), e2, dummy, dummy);
+    m.margins(q + Vec2(0, h), e3, dummy, dummy);
+    m.margins(q - Vec2(0, h), e4, dummy, dummy);
+    EXPECT_NEAR(g, std::abs((e1 - e2) / (2 * h)) + std::abs((e3 - e4) / (2 * h)), 1e-8);
+  }
+}
+
+// The planner's paths (the example and 40 generated crossings, at 1 kHz): one passage each,
+// crossed, ending in the planned assembly mode; with ideal and with 16384-count encoders.
+TEST(Monitor, PlannedCrossingsAreCrossed) {
+  const Robot r = ifma();
+  std::vector<PlanRequest> problems = generate_problems(r, 40, 3);
+  problems.push_back(PlanRequest{});
+  int quantised_ambiguous = 0;
+  for (const PlanRequest& rq : problems) {
+    const Result<Plan, PlanFailure> p = plan(r, rq);
+    ASSERT_TRUE(p.ok()) << p.error.message;
+    const Trajectory& tr = p.value.trajectory;
+    for (double res : {0.0, 2 * M_PI / 16384}) {
+      int fin = 0;
+      const std::vector<Passage> ps = watch(r, tr, 1000, res, fin);
+      ASSERT_GE(ps.size(), 1u);
+      if (res > 0 && ps.back().outcome == PassageOutcome::ambiguous) {
+        ++quantised_ambiguous;
+        continue;
+      }
+      EXPECT_EQ(ps.size(), 1u) << "res " << res;
+      for (const Passage& x : ps)
+        if (ps.size() > 1) std::printf("  %s t_min %.4f decided %.4f min %.3g vertex %.3g sigma %.3g\n", to_string(x.outcome), x.t_min, x.t_decided, x.margin_min, x.margin_vertex, x.sigma);
+      EXPECT_EQ(ps.back().outcome, PassageOutcome::crossed) << "res " << res << ", vertex " << ps.back().margin_vertex
+                                                             << " m, sigma " << ps.back().sigma;
+      EXPECT_EQ(fin, tr.crossing.end_assembly) << "res " << res;
+      // Ideal encoders: the sample nearest the crossing; 16384 counts: the margin stays within a
+      // count of 0 for some 10 ms around it, the middle of that run.
+      EXPECT_NEAR(ps.back().t_min, tr.crossing.time, res > 0 ? 0.02 : 1e-3);
+    }
+  }
+  EXPECT_EQ(quantised_ambiguous, 0);
+}
+
+// A crossing exactly on the locus with the velocity along the null direction of A (the joints
+// stop there: A v = B q̇ = 0): a straight line through the singular pose, crossed.
+TEST(Monitor, CrossingAlongTheNullDirectionIsCrossed) {
+  const Robot r = ifma();
+  const NearestLocusPoint s = nearest_locus_point(r.geometry, r.working_mode, Vec2(0.0553109645, 0.2));
+  ASSERT_TRUE(s.found);
+  const Vec2 t_s = null_direction(matrix_a(s.pose));
+  CrossingMonitor m(r.geometry);
+  const IkmResult start = inverse_kinematics(r.geometry, r.working_mode, s.pose.c - 0.02 * t_s);
+  ASSERT_TRUE(start.ok());
+  m.reset(assembly_sign(start.pose));
+  std::vector<Passage> ps;
+  double q_speed_at_locus = 1;
+  for (int k = 0; k <= 400; ++k) {  // 0.2 m/s along t_s, 1 kHz, through the locus at k = 100
+    const double t = k / 1000.0;
+    const Vec2 x = s.pose.c + (t - 0.1) * 0.2 * t_s;
+    const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, x);
+    ASSERT_TRUE(ik.ok());
+    if (k == 100) q_speed_at_locus = (ik.pose.q - inverse_kinematics(r.geometry, r.working_mode, x - 1e-6 * t_s).pose.q).norm() / 1e-6;
+    if (const MonitorStatus st = m.update(ik.pose.q, t); st.decided) ps.push_back(*st.decided);
+  }
+  EXPECT_LT(q_speed_at_locus, 1e-3);  // rad/m: the joints stand still as it crosses
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].outcome, PassageOutcome::crossed) << ps[0].margin_vertex;
+  EXPECT_EQ(m.assembly(), -assembly_sign(start.pose));
+}
+
+// A robot resting on the locus: ambiguous, never crossed; the tracked mode is unchanged.
+TEST(Monitor, RestingOnTheLocusIsAmbiguous) {
+  const Robot r = ifma();
+  const NearestLocusPoint s = nearest_locus_point(r.geometry, r.working_mode, Vec2(0.0553109645, 0.2));
+  ASSERT_TRUE(s.found);
+  const Vec2 t_s = null_direction(matrix_a(s.pose));
+  CrossingMonitor m(r.geometry);
+  m.reset(+1);
+  std::vector<Passage> ps;
+  for (int k = 0; k <= 500; ++k) {  // approach for 0.1 s, then rest on the locus
+    const double t = k / 1000.0;
+    const double u = std::min(t, 0.1);
+    const Vec2 x = s.pose.c + 0.2 * (u - 0.1) * (1 - (u - 0.1) / 0.2) * t_s;  // slows to rest at the locus
+    const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, x);
+    ASSERT_TRUE(ik.ok());
+    if (const MonitorStatus st = m.update(ik.pose.q, t); st.decided) ps.push_back(*st.decided);
+  }
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].outcome, PassageOutcome::ambiguous);
+  EXPECT_EQ(m.assembly(), +1);
+}
+
+// The issue's case: the bundled example with m3 +10 %, zz, fs, fv +5 % under the single-model
+// law turns back into its start aspect. From the simulated (ideal) encoders, the monitor says
+// turned back within one control period (4 ms) of the plant's closest approach to the set.
+TEST(Monitor, TurnBackIsDetectedWithinOneControlPeriod) {
+  const Robot r = ifma();
+  const Plan p = plan(r, PlanRequest{}).value;
+  const Robot truth = make_plant(r, parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value, 0, 0);
+  SimOptions o = sim_options(r);
+  o.law.kind = ControllerKind::single_model;
+  std::vector<SimLogRow> log;
+  const SimReport rep = simulate(r, truth, ReferenceTrajectory::from_trajectory(p.trajectory), o, &log).value;
+  ASSERT_FALSE(rep.crossed) << "the case of the issue: the single-model law turns back";
+  CrossingMonitor m(r.geometry);
+  m.reset(p.trajectory.crossing.start_assembly);
+  double true_min = 1e9, t_true_min = -1;
+  std::vector<Passage> ps;
+  for (const SimLogRow& row : log) {
+    double e = 0, f = 0, g = 0;
+    m.margins(row.q, e, f, g);
+    if (std::min(e, f) < true_min) true_min = std::min(e, f), t_true_min = row.t;
+    if (const MonitorStatus st = m.update(row.q, row.t); st.decided) ps.push_back(*st.decided);
+  }
+  ASSERT_FALSE(ps.empty());
+  const Passage& first = ps.front();
+  std::printf("turn-back: closest approach %.3g m at %.4f s; decided %s at %.4f s (vertex %.3g m)\n", true_min, t_true_min,
+              to_string(first.outcome), first.t_decided, first.margin_vertex);
+  EXPECT_EQ(first.outcome, PassageOutcome::turned_back);
+  EXPECT_LE(first.t_decided - t_true_min, 1.0 / r.control.control_rate + 1e-9);
+  EXPECT_EQ(m.assembly(), p.trajectory.crossing.start_assembly);
+  for (const SimLogRow& row : log) EXPECT_EQ(row.assembly, p.trajectory.crossing.start_assembly) << "truth: never crossed";
+}
+
+}  // namespace

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "apps/cli_common.hpp"
+#include "apps/progress.hpp"
 #include <fivebar/io/atomic_file.hpp>
 #include <fivebar/io/path.hpp>
 #include <fivebar/pipeline/batch.hpp>
@@ -33,24 +34,6 @@ extern "C" void on_signal(int s) {
   g_stop.store(true);
 }
 
-
-// Progress on stderr: a bar redrawn in place on a terminal, a plain line every 10 s otherwise.
-struct Progress {
-  bool tty = isatty(2) != 0;
-  void operator()(const pipeline::BatchProgress& p) const {
-    const double rate = p.seconds > 0 ? p.done / p.seconds : 0;
-    const double eta = rate > 0 ? (p.total - p.done) / rate : 0;
-    if (tty) {
-      const int width = 30, fill = p.total > 0 ? static_cast<int>(width * p.done / p.total) : width;
-      std::fprintf(stderr, "\r[%s%s] %ld/%ld  %.0f/s  ETA %.0f s  failed %ld ", std::string(static_cast<size_t>(fill), '#').c_str(),
-                   std::string(static_cast<size_t>(width - fill), '.').c_str(), p.done, p.total, rate, eta, p.failed);
-      if (p.done == p.total) std::fputc('\n', stderr);
-    } else {
-      std::fprintf(stderr, "fivebar-plan: %ld/%ld problems, %.0f/s, ETA %.0f s, %ld failed, %ld reused\n", p.done,
-                   p.total, rate, eta, p.failed, p.reused);
-    }
-  }
-};
 
 }  // namespace
 
@@ -191,10 +174,14 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  Progress show;
-  const Result<pipeline::BatchResult, pipeline::Failure> run = pipeline::run_batch(
-      robot, robot_path, problems.value, o, quiet ? std::function<void(const pipeline::BatchProgress&)>() : show,
-      show.tty ? 0.2 : 10.0);
+  ProgressPrinter bar("fivebar-plan", quiet);
+  const ProgressCallback<pipeline::BatchProgress> show = bar.callback<pipeline::BatchProgress>([](const pipeline::BatchProgress& p) {
+    return ProgressText{p.done, p.total, p.seconds, "problems",
+                        {std::to_string(p.failed) + " failed", std::to_string(p.reused) + " reused"}};
+  });
+  const Result<pipeline::BatchResult, pipeline::Failure> run =
+      pipeline::run_batch(robot, robot_path, problems.value, o, show.call, show.period);
+  bar.finish();
   if (run.error.kind == pipeline::Failure::internal_error) throw std::runtime_error(run.error.message);  // exit 4
   if (!run.ok()) throw BadInput{"--out-dir", run.error.message};
   const pipeline::BatchResult& r = run.value;

@@ -41,3 +41,5 @@ add_test(NAME cli_hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.
 # The MuJoCo engine against the native plant (docs/mujoco.md); its engine tests skip, saying so,
 # in a build without MuJoCo.
 fivebar_test(test_mujoco SOURCES test_mujoco.cpp LIBS fivebar::sim fivebar::planner fivebar::io)
+# The tools' progress line (apps/progress.hpp) and the progress of long jobs on the command line.
+fivebar_test(test_progress SOURCES test_progress.cpp LIBS fivebar::model)

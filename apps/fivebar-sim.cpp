@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/cli_common.hpp"
+#include "apps/progress.hpp"
 #include "apps/sim_summary.hpp"
 #include <fivebar/io/atomic_file.hpp>
 #include <fivebar/io/trajectory_file.hpp>
@@ -199,7 +200,12 @@ int run(int argc, char** argv) {
     commit();
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep, o).c_str());
   } else {
-    const Result<TrialsSummary, SimError> run = run_trials(robot, spec.value, ref, o, trials, seed, jobs);
+    cli::ProgressPrinter bar("fivebar-sim", quiet);
+    const Result<TrialsSummary, SimError> run =
+        run_trials(robot, spec.value, ref, o, trials, seed, jobs, bar.callback<TrialsProgress>([](const TrialsProgress& p) {
+          return cli::ProgressText{p.done, p.total, p.seconds, "trials", {std::to_string(p.successes) + " validated"}};
+        }));
+    bar.finish();
     if (!run.ok()) throw cli::bad_input(run.error);
     const TrialsSummary& t = run.value;
     validated = t.successes == t.trials;

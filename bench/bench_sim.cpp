@@ -84,3 +84,20 @@ static void BM_Trials1000Jobs2(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_Trials1000Jobs2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+// The same with a progress callback (fivebar-sim's, minus the printing): costs nothing measurable.
+static void BM_Trials1000Progress(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  const SimOptions o = sim_options(r);
+  const PlantSpec spec = parse_plant_spec("sampled").value;
+  long calls = 0;
+  const ProgressCallback<TrialsProgress> cb{[&](const TrialsProgress&) { ++calls; }, 0.2};
+  for (auto _ : st) {
+    const TrialsSummary t = bench::checked(run_trials(r, spec, ref, o, 1000, 1, static_cast<int>(st.range(0)), cb));
+    benchmark::DoNotOptimize(t.successes);
+  }
+  st.counters["calls"] = static_cast<double>(calls);
+}
+BENCHMARK(BM_Trials1000Progress)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();

@@ -140,7 +140,8 @@ Result<void, SimError> validate_trials(long trials, int jobs) {
 }
 
 Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
-                                           const SimOptions& options, long trials, std::uint64_t seed, int jobs) {
+                                           const SimOptions& options, long trials, std::uint64_t seed, int jobs,
+                                           const ProgressCallback<TrialsProgress>& progress) {
   using R = Result<TrialsSummary, SimError>;
   if (Result<void, SimError> v = validate(options); !v.ok()) return R::failure(v.error);
   if (Result<void, SimError> v = validate_trials(trials, jobs); !v.ok()) return R::failure(v.error);
@@ -151,19 +152,27 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
   s.reports.resize(static_cast<size_t>(trials));
   s.plant_dynamics.resize(static_cast<size_t>(trials));
   s.plant_geometry.resize(static_cast<size_t>(trials));
-  std::atomic<long> next{0};
-  auto worker = [&] {
+  std::atomic<long> next{0}, done{0}, passed{0};  // the last two only with progress
+  ProgressClock clock;
+  auto worker = [&](bool caller) {
     for (long i; (i = next.fetch_add(1)) < trials;) {
       const Robot plant = make_plant(model, spec, seed, i);
       s.plant_dynamics[static_cast<size_t>(i)] = plant.dynamics;
       s.plant_geometry[static_cast<size_t>(i)] = plant.geometry;
-      s.reports[static_cast<size_t>(i)] = simulate(model, plant, ref, trial_options(options, seed, i)).value;  // validated above
+      SimReport& r = s.reports[static_cast<size_t>(i)];
+      r = simulate(model, plant, ref, trial_options(options, seed, i)).value;  // validated above
+      if (progress) {
+        passed.fetch_add(r.validated ? 1 : 0, std::memory_order_relaxed);
+        const long d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+        if (double now = 0; caller && clock.due(progress.period, now))
+          progress.call(TrialsProgress{d, trials, passed.load(std::memory_order_relaxed), now});
+      }
     }
   };
   const int nthreads = static_cast<int>(std::max(1L, std::min<long>(jobs, trials)));
   std::vector<std::thread> pool;
-  for (int j = 1; j < nthreads; ++j) pool.emplace_back(worker);
-  worker();
+  for (int j = 1; j < nthreads; ++j) pool.emplace_back(worker, false);
+  worker(true);
   for (auto& t : pool) t.join();
   for (const SimReport& r : s.reports) {
     s.successes += r.validated;
@@ -174,6 +183,7 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
   s.rate = trials > 0 ? static_cast<double>(s.successes) / trials : 0.0;
   s.ci = wilson_interval(s.successes, trials);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress) progress.call(TrialsProgress{trials, trials, s.successes, s.seconds});
   return R::success(std::move(s));
 }
 

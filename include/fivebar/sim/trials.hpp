@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include <fivebar/model/progress.hpp>
 #include <fivebar/model/result.hpp>
 #include <fivebar/sim/simulate.hpp>
 
@@ -79,10 +80,18 @@ Result<void, SimError> validate_trials(long trials, int jobs);
 // same whether it runs in run_trials() or alone (fivebar-sim --trial I).
 SimOptions trial_options(const SimOptions& options, std::uint64_t seed, long trial);
 
+// Trials finished so far (in any order) and how many of them were validated.
+struct TrialsProgress {
+  long done = 0, total = 0, successes = 0;
+  double seconds = 0;  // wall time so far
+};
+
 // Runs `trials` (1..10^6) replays on plants make_plant(model, spec, seed, i), i = 0..trials-1, on
-// `jobs` threads (≥ 1). Results are identical for any `jobs`. Refused (bad_option) for options that
-// validate() refuses or counts out of range.
+// `jobs` threads (≥ 1). Results are identical for any `jobs` and with or without `progress`
+// (model/progress.hpp; called between the calling thread's own trials). Refused (bad_option) for
+// options that validate() refuses or counts out of range.
 Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
-                                           const SimOptions& options, long trials, std::uint64_t seed, int jobs);
+                                           const SimOptions& options, long trials, std::uint64_t seed, int jobs,
+                                           const ProgressCallback<TrialsProgress>& progress = {});
 
 }  // namespace fivebar

@@ -157,7 +157,10 @@ int run(int argc, char** argv) {
   job.simulate = simulate_flag;
   if (const Result<void, pipeline::Failure> v = pipeline::validate(job); !v.ok()) throw cli::bad_input(v.error);
 
+  cli::ProgressPrinter bar("fivebar-plan", quiet);
+  if (job.optimize) job.optimize->progress = cli::optimize_progress(bar, job.optimize->objective);
   const Result<pipeline::Outcome, pipeline::Failure> res = pipeline::run(robot, job);
+  bar.finish();
   const pipeline::Outcome& out = res.value;
   using pipeline::Failure;
   if (job.optimize && res.error.kind != Failure::bad_input) {

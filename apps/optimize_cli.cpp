@@ -40,6 +40,16 @@ problems::OptimizeOptions optimize_options(const OptimizeCli& o, const PlanReque
   return opt;
 }
 
+ProgressCallback<problems::OptimizeProgress> optimize_progress(ProgressPrinter& bar, problems::Objective objective) {
+  return bar.callback<problems::OptimizeProgress>([unit = std::string(unit_of(objective))](const problems::OptimizeProgress& p) {
+    ProgressText t{p.iterations, 0, p.seconds, "iterations", {}};
+    t.details.push_back(progress_number("objective %.4g ", p.objective) + unit);
+    if (p.outer_total > 0) t.details.push_back("t_s point " + std::to_string(p.outer) + "/" + std::to_string(p.outer_total));
+    t.details.push_back("solve " + std::to_string(p.solves));
+    return t;
+  });
+}
+
 int print_optimization(const problems::OptimizeSummary& s, bool failed, bool quiet) {
   if (failed) {
     std::cerr << "fivebar-plan: error: --optimize " << s.objective << ": " << s.solver << " status " << s.status << ": "

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/progress.hpp"
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/problems/optimize.hpp>
 
@@ -28,6 +29,9 @@ inline bool optimize_requested(const OptimizeCli& o) { return !o.objective.empty
 // The optimiser's options from the command line (the request's --degree, 0 for the optimiser's
 // default), checked by validate(OptimizeOptions); throws BadInput naming the option.
 problems::OptimizeOptions optimize_options(const OptimizeCli& o, const PlanRequest& request);
+
+// The optimiser's progress through `bar`: iterations, solves, objective (in its unit), t_s point.
+ProgressCallback<problems::OptimizeProgress> optimize_progress(ProgressPrinter& bar, problems::Objective objective);
 
 // Prints the optimiser's summary (success, unless quiet) or its failure (status, message and, unless
 // quiet, the full report). Returns kOk, or kSolverFailed when `failed`.

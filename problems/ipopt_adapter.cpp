@@ -24,7 +24,8 @@ double to_ipopt(double b) {
 
 class Tnlp : public Ipopt::TNLP {
  public:
-  Tnlp(Nlp& p, const Eigen::VectorXd& x0, const SolveReport* warm) : p_(p), x0_(x0), x_(x0), warm_(warm) {}
+  Tnlp(Nlp& p, const Eigen::VectorXd& x0, const SolveReport* warm, const SolverOptions& o)
+      : p_(p), x0_(x0), x_(x0), warm_(warm), on_iteration_(o.on_iteration), context_(o.on_iteration_context) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.num_variables();
@@ -79,6 +80,11 @@ class Tnlp : public Ipopt::TNLP {
     }
     return p_.hessian(x, obj_factor, lambda, values);
   }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (on_iteration_ != nullptr) on_iteration_(context_, iter, obj);
+    return true;  // never stops the solve
+  }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* zl, const Number* zu, Index m,
                          const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
@@ -93,6 +99,8 @@ class Tnlp : public Ipopt::TNLP {
   Nlp& p_;
   Eigen::VectorXd x0_, x_, zl_, zu_, lambda_;
   const SolveReport* warm_ = nullptr;
+  void (*on_iteration_)(void*, int, double) = nullptr;
+  void* context_ = nullptr;
   double objective_ = 0.0;
   int evaluations_ = 0;
 };
@@ -204,7 +212,7 @@ SolveReport solve_ipopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOpt
     rep.message = "Ipopt failed to initialise with the options given";
     return rep;
   }
-  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(problem, x0, warm ? opt.warm : nullptr);
+  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(problem, x0, warm ? opt.warm : nullptr, opt);
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   rep.status = status_name(st);
   rep.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;

@@ -15,6 +15,8 @@ struct Context {
   std::vector<double> g, jac;
   int evaluations = 0;
   bool failed = false;
+  void (*on_iteration)(void*, int, double) = nullptr;
+  void* context = nullptr;
 };
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
@@ -25,6 +27,7 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
     c.failed = true;
     throw nlopt::forced_stop();
   }
+  if (c.on_iteration != nullptr) c.on_iteration(c.context, c.evaluations, f);
   const double scale = 1.0 / c.p->objective_scale();  // O(1) objective for SLSQP's tolerances
   if (grad != nullptr)
     for (unsigned j = 0; j < n; ++j) grad[j] *= scale;
@@ -77,6 +80,7 @@ SolveReport solve_nlopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOpt
   const unsigned n = static_cast<unsigned>(problem.num_variables());
   Context c;
   c.p = &problem;
+  c.on_iteration = opt.on_iteration, c.context = opt.on_iteration_context;
   for (int r = 0; r < problem.num_constraints(); ++r) {
     const ConstraintInfo& ci = problem.constraint(r);
     if (std::isfinite(ci.lower)) c.rows.push_back({r, -1});

@@ -119,8 +119,22 @@ bool initial_locus_point(const Robot& robot, const PlanRequest& rq, ProblemSetti
   return true;
 }
 
+// The progress of one optimize() call, fed by the solver's per-iteration hook (SolverOptions::on_iteration).
+struct Tracker {
+  const ProgressCallback<OptimizeProgress>& cb;
+  ProgressClock clock;
+  OptimizeProgress now;
+  int base = 0;  // iterations of the finished solves
+  static void hook(void* self, int iteration, double objective) {
+    Tracker& t = *static_cast<Tracker*>(self);
+    t.now.iterations = t.base + iteration;
+    t.now.objective = objective;
+    if (t.clock.due(t.cb.period, t.now.seconds)) t.cb.call(t.now);
+  }
+};
+
 Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, const OptimizeOptions& opt,
-                    double limit, const ProblemSettings& loc) {
+                    double limit, const ProblemSettings& loc, Tracker* track = nullptr) {
   Optimized res;
   OptimizeSummary& sm = res.summary;
   const Result<Plan, PlanFailure> p0 = plan(robot, rq, po);
@@ -148,6 +162,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
   so.max_iter = opt.max_iter;
   so.tol = opt.tol;
   so.ipopt_options = opt.ipopt_options;
+  if (track != nullptr) so.on_iteration = &Tracker::hook, so.on_iteration_context = track;
   double grid_limit = limit;
   // Working set: with the torque and peak objectives most rows stay far from their bounds; with the
   // time objective every torque row tightens as t_f shrinks and re-solves with a grown set start
@@ -159,7 +174,9 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
     Eigen::VectorXd lo, up;
     prob.bounds(lo, up);
     x = x.cwiseMax(lo).cwiseMin(up);
+    if (track != nullptr) ++track->now.solves;
     const SolveReport rep = solve(prob, x, so);
+    if (track != nullptr) track->base += rep.iterations;
     last = rep;
     so.warm = &last;
     ++sm.solves;
@@ -357,6 +374,8 @@ Result<void, OptimizeFailure> validate(const OptimizeOptions& opt) {
 Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanRequest& request, const OptimizeOptions& opt,
                                             const PlanOptions& plan_options) {
   const auto t0 = std::chrono::steady_clock::now();
+  Tracker tracker{opt.progress, {}, {}, 0};
+  Tracker* const track = opt.progress ? &tracker : nullptr;
   if (Result<void, OptimizeFailure> v = validate(opt); !v.ok()) return Outcome::failure(v.error);
   const double limit = opt.torque_limit.value_or(robot.control.torque_limit);
   if (!std::isfinite(limit) || !(limit > 0))
@@ -391,7 +410,7 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
   }
   Outcome best;
   if (!opt.free_ts) {
-    best = solve_fixed(robot, rq, po, opt, limit, loc);
+    best = solve_fixed(robot, rq, po, opt, limit, loc, track);
   } else {
     // Outer search over σ = t_s / t_f: a scan, then golden section around the best (each point one
     // inner solve; failed inner solves count as +inf).
@@ -400,7 +419,8 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
     auto at = [&](double sigma, Outcome& out) {
       PlanRequest r = rq;
       r.t_cross = sigma * tf;
-      out = solve_fixed(robot, r, po, opt, limit, loc);
+      tracker.now.outer += 1, tracker.now.outer_total = 20;  // 1 + 9 scanned + 2 + 8 golden-section points
+      out = solve_fixed(robot, r, po, opt, limit, loc, track);
       solves += out.value.summary.solves;
       iters += out.value.summary.iterations;
       evals += out.value.summary.evaluations;
@@ -494,6 +514,10 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
     for (const auto& [k, v] : ipopt) sm.options.push_back({"ipopt." + k, v});
   } else {
     sm.options.push_back({"nlopt.algorithm", "LD_SLSQP"});
+  }
+  if (track != nullptr) {
+    tracker.now.seconds = tracker.clock.seconds();
+    opt.progress.call(tracker.now);
   }
   return best;
 }

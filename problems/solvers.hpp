@@ -55,6 +55,11 @@ struct SolverOptions {
   // they override them. Values parsed as integer, then number,
   // then string.
   std::vector<std::pair<std::string, std::string>> ipopt_options;
+  // Progress only: called after each Ipopt iteration or NLopt objective evaluation with the count
+  // so far in this solve and the objective (unscaled), on the solving thread. A plain function and
+  // context, like the rest of the table the module is called through.
+  void (*on_iteration)(void* context, int iteration, double objective) = nullptr;
+  void* on_iteration_context = nullptr;
 };
 
 struct SolveReport {

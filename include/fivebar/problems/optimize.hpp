@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include <fivebar/model/progress.hpp>
 #include <fivebar/model/result.hpp>
 #include <fivebar/planner/plan.hpp>
 
@@ -49,6 +50,16 @@ inline std::optional<OptimizeFailure> parse_optimize_failure(std::string_view s)
   return std::nullopt;
 }
 
+// Where the solver is (no total is known in advance): iterations summed over the solves so far
+// (NLopt: objective evaluations), the solver's last objective on the optimisation grid (in
+// unit_of(objective), before validation) and, with free_ts, the outer search's point.
+struct OptimizeProgress {
+  int iterations = 0, solves = 0;
+  double objective = 0.0;
+  int outer = 0, outer_total = 0;  // free_ts: t_s point `outer` of at most `outer_total`; else 0
+  double seconds = 0.0;            // wall time so far
+};
+
 // Ceres-style options; every field has a documented default.
 struct OptimizeOptions {
   Objective objective = Objective::torque;
@@ -63,6 +74,8 @@ struct OptimizeOptions {
   int max_tighten = 4;         // re-solves with tightened grid limits
   double validation_rate = kMinGridRate;  // Hz, the path checker's grid for the result
   std::vector<std::pair<std::string, std::string>> ipopt_options;  // NAME, VALUE; solver ipopt only
+  // Called from the solving thread (model/progress.hpp); the result does not depend on it.
+  ProgressCallback<OptimizeProgress> progress;
 };
 // The range rules of the options alone (kind bad_input, field "OptimizeOptions::max_iter", ...).
 // optimize() also checks them against the request (degree, criterion) and the robot (torque limit).

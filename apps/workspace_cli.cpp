@@ -6,6 +6,7 @@
 #include <string>
 
 #include "apps/cli_common.hpp"
+#include "apps/progress.hpp"
 #include <fivebar/io/atomic_file.hpp>
 #include <fivebar/io/path.hpp>
 #include <fivebar/io/workspace_file.hpp>
@@ -48,7 +49,12 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
   refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}, {"--curves", args.curves}});
   refuse_output_over_inputs("--curves", args.curves, {{"--robot", robot_path}});
   opt.max_cond_b = robot.control.max_cond_b;
-  const Result<Workspace, WorkspaceFailure> res = analyze_workspace(robot.geometry, robot.working_mode, opt);
+  ProgressPrinter bar("fivebar-plan", quiet);
+  const Result<Workspace, WorkspaceFailure> res =
+      analyze_workspace(robot.geometry, robot.working_mode, opt, bar.callback<WorkspaceProgress>([](const WorkspaceProgress& p) {
+        return ProgressText{p.done, p.total, p.seconds, "grid rows", {}};
+      }));
+  bar.finish();
   if (!res.ok()) throw bad_input(res.error);
   const Workspace& ws = res.value;
 

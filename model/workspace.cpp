@@ -108,7 +108,8 @@ Result<void, WorkspaceFailure> validate(const WorkspaceOptions& opt) {
   return R::success();
 }
 
-Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt) {
+Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt,
+                                                      const ProgressCallback<WorkspaceProgress>& progress) {
   using R = Result<Workspace, WorkspaceFailure>;
   if (Result<void, WorkspaceFailure> v = validate(opt); !v.ok()) return R::failure(v.error);
 
@@ -138,9 +139,15 @@ Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, Working
   auto idx = [nx](int i, int j) { return static_cast<size_t>(j) * static_cast<size_t>(nx) + static_cast<size_t>(i); };
   auto centre = [&](int i, int j) { return Vec2(map.origin + h * Vec2(i + 0.5, j + 0.5)); };
 
+  ProgressClock clock;
+  auto row_done = [&](long rows) {  // one clock read per grid row, only with progress
+    if (double now = 0; progress && clock.due(progress.period, now)) progress.call(WorkspaceProgress{rows, 2L * ny, now});
+  };
   std::vector<std::uint8_t> cls(n);
-  for (int j = 0; j < ny; ++j)
+  for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) cls[idx(i, j)] = classify_point(g, mode, centre(i, j), opt.max_cond_b);
+    row_done(j + 1);
+  }
 
   // Connected components of equal assembly class, 4-neighbour connectivity.
   std::vector<std::int32_t> lab(n, -1);
@@ -298,6 +305,7 @@ Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, Working
         }
       }
     }
+    row_done(ny + j + 1L);
   }
 
   // Aspects by decreasing area; the map carries the new ids.
@@ -414,6 +422,7 @@ Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, Working
     }
   const double clear_length = 0.25 * kPi * h * static_cast<double>(clear_edges);
   ws.area_clear_error_bound = ws.area_error_bound + std::sqrt(2.0) * (h / k) * clear_length;
+  if (progress) progress.call(WorkspaceProgress{2L * ny, 2L * ny, clock.seconds()});
   return R::success(std::move(ws));
 }
 

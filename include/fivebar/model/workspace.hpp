@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include <fivebar/model/progress.hpp>
 #include <fivebar/model/result.hpp>
 #include <fivebar/model/robot.hpp>
 #include <fivebar/model/singularity.hpp>
@@ -111,10 +112,18 @@ struct Workspace {
   AspectMap map;
 };
 
+// Grid rows done of the two passes over the grid (classification, then boundary refinement):
+// total = 2 ny.
+struct WorkspaceProgress {
+  long done = 0, total = 0;
+  double seconds = 0;  // wall time so far
+};
+
 // The range rules of the options (kind bad_input, field "WorkspaceOptions::resolution", ...).
 Result<void, WorkspaceFailure> validate(const WorkspaceOptions& options);
 // The analysis of `mode` on a grid covering the reachable set. Returns bad_input for options that
-// validate() refuses, or a grid above 5e7 cells.
-Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt = {});
+// validate() refuses, or a grid above 5e7 cells. `progress`: model/progress.hpp.
+Result<Workspace, WorkspaceFailure> analyze_workspace(const Geometry& g, WorkingMode mode, const WorkspaceOptions& opt = {},
+                                                      const ProgressCallback<WorkspaceProgress>& progress = {});
 
 }  // namespace fivebar

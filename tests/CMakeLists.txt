@@ -43,3 +43,5 @@ add_test(NAME cli_hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.
 fivebar_test(test_mujoco SOURCES test_mujoco.cpp LIBS fivebar::sim fivebar::planner fivebar::io)
 # The tools' progress line (apps/progress.hpp) and the progress of long jobs on the command line.
 fivebar_test(test_progress SOURCES test_progress.cpp LIBS fivebar::model)
+add_test(NAME cli_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.sh $<TARGET_FILE:fivebar-plan>
+  $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/scripts)

@@ -516,6 +516,7 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
     sm.options.push_back({"nlopt.algorithm", "LD_SLSQP"});
   }
   if (track != nullptr) {
+    tracker.now.iterations = tracker.base;
     tracker.now.seconds = tracker.clock.seconds();
     opt.progress.call(tracker.now);
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <fivebar/problems/optimize.hpp>
 #include "problems/point_model.hpp"
@@ -363,4 +364,28 @@ TEST(Optimize, AnOptimumThatGrazesTheLocusIsRefused) {
   // The same rule as the planner's: its closed form at this t_s is valid (no graze), so the start
   // of the optimisation passed the same checker.
   EXPECT_TRUE(plan(r, rq).ok());
+}
+
+TEST(Optimize, ProgressChangesNothing) {
+  // README "Progress": iterations that only grow, from Ipopt's intermediate callback and NLopt's
+  // objective count; the same optimum with or without it.
+  const Robot r = ifma();
+  for (Solver s : {Solver::ipopt, Solver::nlopt}) {
+    const Outcome plain = run(r, example(), Objective::torque, s);
+    ASSERT_TRUE(plain.ok()) << plain.error.message;
+    OptimizeOptions opt;
+    opt.solver = s;
+    std::vector<OptimizeProgress> seen;
+    opt.progress = {[&](const OptimizeProgress& p) { seen.push_back(p); }, 0.0};
+    const Outcome with = optimize(r, example(), opt, snapping());
+    ASSERT_TRUE(with.ok()) << with.error.message;
+    ASSERT_GE(seen.size(), 2u) << to_string(s);
+    for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i].iterations, seen[i - 1].iterations);
+    EXPECT_EQ(seen.back().iterations, with.value.summary.iterations) << to_string(s);
+    EXPECT_EQ(seen.back().solves, with.value.summary.solves);
+    EXPECT_EQ(seen.back().outer_total, 0);
+    EXPECT_EQ(with.value.summary.objective_final, plain.value.summary.objective_final) << to_string(s);
+    EXPECT_EQ(with.value.plan.trajectory.poly.cx, plain.value.plan.trajectory.poly.cx);
+    EXPECT_EQ(with.value.plan.trajectory.poly.cy, plain.value.plan.trajectory.poly.cy);
+  }
 }

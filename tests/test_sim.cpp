@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include <fivebar/control/ctc.hpp>
 #include <fivebar/model/dynamics.hpp>
@@ -694,4 +696,33 @@ TEST(Trials, OneTrialAloneIsTheSameRunAsInTheMonteCarloWithVelocityNoise) {
   SimOptions other = trial_options(o, 5, 3);
   other.noise_seed += 1;
   EXPECT_NE(simulate(r, make_plant(r, spec, 5, 3), ref, other).value.rms_joint_error, mc.value.reports[3].rms_joint_error);
+}
+
+TEST(Trials, ProgressChangesNothingAndEndsAtTheTotal) {
+  // README "Progress": every report from the calling thread, counts that only grow, the last one
+  // complete; the same summary with or without it, for any jobs.
+  const Robot r = ifma();
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(example_plan(r).trajectory);
+  const PlantSpec spec = parse_plant_spec("sampled").value;
+  const TrialsSummary plain = trials_of(r, spec, ref, sim_options(r), 12, 4, 1);
+  for (int jobs : {1, 3}) {
+    std::vector<TrialsProgress> seen;
+    const std::thread::id caller = std::this_thread::get_id();
+    bool same_thread = true;
+    const ProgressCallback<TrialsProgress> cb{[&](const TrialsProgress& p) {
+                                                seen.push_back(p);
+                                                same_thread = same_thread && std::this_thread::get_id() == caller;
+                                              },
+                                              0.0};
+    const Result<TrialsSummary, SimError> t = run_trials(r, spec, ref, sim_options(r), 12, 4, jobs, cb);
+    ASSERT_TRUE(t.ok());
+    EXPECT_TRUE(same_thread);
+    ASSERT_FALSE(seen.empty());
+    for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i].done, seen[i - 1].done);
+    EXPECT_EQ(seen.back().done, 12);
+    EXPECT_EQ(seen.back().total, 12);
+    EXPECT_EQ(seen.back().successes, plain.successes);
+    for (size_t i = 0; i < plain.reports.size(); ++i)
+      EXPECT_EQ(t.value.reports[i].final_error, plain.reports[i].final_error) << "jobs " << jobs << ", trial " << i;
+  }
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <fivebar/model/workspace.hpp>
 #include "model_fixtures.hpp"
@@ -250,4 +251,21 @@ TEST(Workspace, RejectsBadOptions) {
   o = WorkspaceOptions{};
   o.refine = 0;
   EXPECT_EQ(analyze_workspace(g, WorkingMode{}, o).error.field, "WorkspaceOptions::refine");
+}
+
+TEST(Workspace, ProgressCountsBothPassesAndChangesNothing) {
+  WorkspaceOptions o;
+  o.resolution = 4e-3;
+  const Workspace plain = analyze_workspace(ifma_geometry(), WorkingMode{}, o).value;
+  std::vector<WorkspaceProgress> seen;
+  const Result<Workspace, WorkspaceFailure> w = analyze_workspace(
+      ifma_geometry(), WorkingMode{}, o, {[&](const WorkspaceProgress& p) { seen.push_back(p); }, 0.0});
+  ASSERT_TRUE(w.ok());
+  ASSERT_GE(seen.size(), 2u);
+  EXPECT_EQ(seen.back().total, 2L * w.value.map.ny);
+  EXPECT_EQ(seen.back().done, seen.back().total);
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i].done, seen[i - 1].done);
+  EXPECT_EQ(w.value.map.label, plain.map.label);
+  EXPECT_EQ(w.value.reachable_area, plain.reachable_area);
+  EXPECT_EQ(w.value.gain_percent, plain.gain_percent);
 }

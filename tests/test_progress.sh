@@ -23,7 +23,7 @@ fits() {
   python3 - "$1" "$2" "$took" <<'PY'
 import re, sys
 cols, text, took = int(sys.argv[1]), sys.argv[2], float(sys.argv[3])
-segs = [s for s in re.split(r"[\r\n]", open("tty.txt", errors="replace").read()) if text in s and re.match(r"[[0-9]", s)]
+segs = [s for s in re.split(r"[\r\n]", open("tty.txt", errors="replace").read()) if text in s and re.match(r"[\[0-9]", s)]
 long = [s for s in segs if len(s) > cols - 1]
 assert not long, f"{len(long)} lines over {cols - 1} columns: {long[0]!r}"
 assert segs or took < 2000, f"no progress line in {took} ms"
@@ -33,9 +33,11 @@ PY
 mc=(t.yaml --plant sampled --trials 1000 --seed 3 --jobs 1)
 "$sim" "${mc[@]}" --report quiet.yaml -q 2>err.txt
 ok "trials --quiet: nothing on stderr" '[ ! -s err.txt ]'
+t0=$(date +%s%N)
 "$sim" "${mc[@]}" --report plain.yaml 2>err.txt
+took=$(( ($(date +%s%N) - t0) / 1000000 ))
 ok "trials off a terminal: plain lines" '! grep -q $'"'"'\r'"'"' err.txt && tail -1 err.txt | grep -q "/1000 validated ("'
-ok "trials off a terminal: one line each 10 s at most" '[ "$(grep -c " trials, " err.txt)" -le 2 ]'
+ok "trials off a terminal: one line each 10 s at most" '[ "$(grep -c " trials, " err.txt)" -le $((took / 10000 + 1)) ]'
 ok "trials report the same without progress" 'cmp -s quiet.yaml plain.yaml'
 for cols in 40 200; do
   on_tty "$cols" "$sim" "${mc[@]}" --report "tty$cols.yaml"

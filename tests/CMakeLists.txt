@@ -51,3 +51,7 @@ endif()
 add_test(NAME handoff_python COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_handoff.sh python
   $<TARGET_FILE:fivebar-plan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(handoff_python PROPERTIES SKIP_RETURN_CODE 77)
+# The tools' progress line (apps/progress.hpp) and the progress of long jobs on the command line.
+fivebar_test(test_progress SOURCES test_progress.cpp LIBS fivebar::model)
+add_test(NAME cli_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.sh $<TARGET_FILE:fivebar-plan>
+  $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/scripts)

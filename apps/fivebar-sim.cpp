@@ -78,6 +78,10 @@ int run(int argc, char** argv) {
   app.add_flag("--delay,!--no-delay", delay, "apply each command one control period late (computation delay; --no-delay: not, also under the realistic profile)");
   app.add_flag("--strict", strict, "also require the effort part: no saturation, no torque jump above --max-torque-jump");
   app.add_option("--max-torque-jump", max_jump, "N·m, the largest applied-torque change between control steps the effort part allows (default: not judged)");
+  bool tracked_branch = false;
+  std::string on_alarm_s;
+  app.add_flag("--tracked-branch", tracked_branch, "the law's pose estimate on the crossing monitor's assembly mode instead of the DKM solution nearest the desired pose (README \"Crossing monitor\")");
+  app.add_option("--on-alarm", on_alarm_s, "carry-on (default) | hold: what the host does when the monitor raises its alarm");
   app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period); - for standard output");
   app.add_option("--report", report_path, "write the verdict (YAML); - for standard output");
   app.add_flag("-q,--quiet", quiet, "no verdict line on stderr");
@@ -169,6 +173,12 @@ int run(int argc, char** argv) {
   if (app.count("--encoder-resolution")) o.encoder_resolution = encoder_resolution;
   if (app.count("--delay") || app.count("--no-delay")) o.delay = delay;
   o.tolerance = tolerance, o.hold = hold, o.substeps = substeps;
+  o.tracked_branch = tracked_branch;
+  if (app.count("--on-alarm")) {
+    const std::optional<AlarmReaction> a = parse_alarm_reaction(on_alarm_s);
+    if (!a) throw cli::BadInput{"--on-alarm", "'" + on_alarm_s + "' is not one of carry-on, hold"};
+    o.on_alarm = *a;
+  }
   o.strict = strict;
   if (const Result<void, SimError> v = validate(o); !v.ok()) throw cli::bad_input(v.error);
   if (trials < 1 || trials > 1000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^6"};

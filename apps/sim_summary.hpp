@@ -28,6 +28,13 @@ inline std::string verdict_line(const SimReport& r, const SimOptions& o) {
   std::string line = buf;
   for (int p = 0; p < kVerdictParts; ++p)
     line += std::string(p ? ", " : "; ") + to_string(static_cast<VerdictPart>(p)) + (r.part[p] ? " yes" : " no");
+  // The crossing monitor (README "Crossing monitor"): its decisions, from the encoders alone.
+  std::string mon;
+  for (const SimReport::MonitorRecord& m : r.passages) {
+    std::snprintf(buf, sizeof buf, "%s%s at %.3f s", mon.empty() ? "" : ", ", to_string(m.passage.outcome), m.passage.t_decided);
+    mon += buf;
+  }
+  line += "; monitor: " + (mon.empty() ? std::string("no passage") : mon) + (r.alarm ? ", ALARM" : "");
   return line;
 }
 
@@ -47,6 +54,11 @@ inline std::string trials_line(const TrialsSummary& t, int jobs) {
     s += buf;
   }
   if (!f.empty()) s += "; failures: " + f;
+  const TrialsSummary::MonitorCounts& m = t.monitor;
+  std::snprintf(buf, sizeof buf,
+                "; monitor: %ld passages, %ld wrong, %ld ambiguous; %ld of %ld failed crossings missed, %ld false alarms",
+                m.passages, m.wrong, m.ambiguous, m.missed_failures, m.failed_trials, m.false_alarms);
+  s += buf;
   return s;
 }
 

@@ -1,6 +1,9 @@
 // Hot paths of the simulator (bench/README.md has the figures).
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
+#include <fivebar/control/monitor.hpp>
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/sim/trials.hpp>
 
@@ -29,6 +32,29 @@ static void BM_CtcStep(benchmark::State& st) {
 BENCHMARK(BM_CtcStep);
 
 // One RK4 step of the task-space plant (four evaluations).
+// One sensing step of the crossing monitor (control/monitor.hpp) on the bundled example's joints
+// at 1 kHz, cycling through the whole trajectory (passage included). Target: ≤ 50 ns.
+static void BM_MonitorUpdate(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  std::vector<Vec2> qs;
+  for (int k = 0; k <= 1000; ++k) {
+    Sample s;
+    sample_at(r, p.trajectory, k / 1000.0, s);
+    qs.push_back(s.q);
+  }
+  CrossingMonitor m(r.geometry);
+  m.reset(p.trajectory.crossing.start_assembly);
+  size_t i = 0;
+  double t = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(m.update(qs[i], t));
+    t += 1e-3;
+    if (++i == qs.size()) i = 0, m.reset(p.trajectory.crossing.start_assembly);
+  }
+}
+BENCHMARK(BM_MonitorUpdate);
+
 static void BM_PlantRk4Step(benchmark::State& st) {
   const Robot r = bundled();
   const Plant plant(r, r.control.coulomb_smoothing);

@@ -49,7 +49,13 @@ CtcCommand CtcLaw::compute(const CtcReference& ref, const CtcMeasurement& m, con
   // Pose estimate: the DKM solution nearest the desired pose (Sec. III-A). Outside the DKM's
   // domain the distal links cannot close; the nearest closed pose is the aligned (singular) one.
   Pose p;
-  c.dkm_ok = direct_kinematics_nearest(g_, m.q, ref.x, p);
+  if (m.assembly == 0) {
+    c.dkm_ok = direct_kinematics_nearest(g_, m.q, ref.x, p);
+  } else {  // the tracked assembly mode: c[0] has sign +1, c[1] sign -1 (model/kinematics.hpp)
+    const DkmResult r = direct_kinematics(g_, m.q);
+    c.dkm_ok = r.ok();
+    if (c.dkm_ok) p.c = r.c[m.assembly > 0 ? 0 : 1], p.q = m.q, p.b = r.b, p.d = r.d;
+  }
   if (!c.dkm_ok) {
     const DkmResult r = direct_kinematics(g_, m.q);
     p.q = m.q;

@@ -16,17 +16,17 @@ void CrossingMonitor::reset(int assembly) {
 }
 
 void CrossingMonitor::margins(const Vec2& q, double& extended, double& folded, double& gradient) const {
-  const Vec2 db(-std::sin(q.x()), std::cos(q.x())), dd(-std::sin(q.y()), std::cos(q.y()));
-  const Vec2 b = joint_a(g_) + g_.l1 * Vec2(db.y(), -db.x());  // A + l1 (cos q1, sin q1)
-  const Vec2 d = joint_e(g_) + g_.l4 * Vec2(dd.y(), -dd.x());
-  const Vec2 r = d - b;
-  const double n = r.norm();
+  double s1, c1, s2, c2;
+  ::sincos(q.x(), &s1, &c1);  // glibc: both at once
+  ::sincos(q.y(), &s2, &c2);
+  // B = A + l1 (cos q1, sin q1), D = E + l4 (cos q2, sin q2), A = (-a/2, 0), E = (a/2, 0).
+  const double rx = g_.a + g_.l4 * c2 - g_.l1 * c1, ry = g_.l4 * s2 - g_.l1 * s1;
+  const double n = std::sqrt(rx * rx + ry * ry);
   extended = g_.l2 + g_.l3 - n;
   folded = n - std::abs(g_.l2 - g_.l3);
-  const Vec2 u = n > 0 ? Vec2(r / n) : Vec2(1, 0);
-  // |∂|BD|/∂q1| + |∂|BD|/∂q2|, the same for both margins: one count on each encoder moves m by at
-  // most this times the resolution.
-  gradient = std::abs(g_.l1 * u.dot(db)) + std::abs(g_.l4 * u.dot(dd));
+  // |∂|BD|/∂q1| + |∂|BD|/∂q2| = (|l1 r·(-s1, c1)| + |l4 r·(-s2, c2)|) / |BD|, the same for both
+  // margins: one count on each encoder moves m by at most this times the resolution.
+  gradient = n > 0 ? (std::abs(g_.l1 * (c1 * ry - s1 * rx)) + std::abs(g_.l4 * (c2 * ry - s2 * rx))) / n : g_.l1 + g_.l4;
 }
 
 // The bound on the error of a measured margin: half a count on each encoder, plus the floor.
@@ -47,7 +47,8 @@ Passage CrossingMonitor::decide(double t) {
     if (curv > 4 * s) v = min_m_ - (after_min_ - before_min_) * (after_min_ - before_min_) / (8 * curv);
   }
   p.margin_vertex = v;
-  const double lo = opt_.reach_sigmas * s, hi = opt_.clear_sigmas * s, mid = 0.5 * (lo + hi);
+  const double lo = opt_.model_error + opt_.reach_sigmas * s, hi = opt_.model_error + opt_.clear_sigmas * s;
+  const double mid = 0.5 * (lo + hi);
   p.outcome = v < lo ? PassageOutcome::crossed : v > hi ? PassageOutcome::turned_back : PassageOutcome::ambiguous;
   // How far beyond the undecided range [lo, hi] the vertex lies, in units of its width.
   p.confidence = std::clamp((std::abs(v - mid) - 0.5 * (hi - lo)) / (hi - lo), 0.0, 1.0);
@@ -90,7 +91,7 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
       after_min_ = m, have_after_ = true;
     }
     // Resting on the set: within reach of 0 for longer than rest_time.
-    if (m < opt_.reach_sigmas * s) {
+    if (m < opt_.model_error + opt_.reach_sigmas * s) {
       if (t_near_ < 0) t_near_ = t;
     } else {
       t_near_ = -1;

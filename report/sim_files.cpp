@@ -58,6 +58,26 @@ void emit_verdict(YamlOut& y, const SimReport& r) {
   y.num("time_reduced", r.time_reduced);
   y.key("dkm_failures").value(r.dkm_failures);
   y.num("duration", r.duration);
+  // README "Crossing monitor": each passage as the encoders decided it, beside the plant's truth.
+  y.key("monitor").begin_map();
+  y.key("alarm").value(r.alarm);
+  y.num("alarm_time", r.alarm_time);
+  y.key("final_assembly").value(r.monitor_final_assembly);
+  y.key("passages").begin_seq();
+  for (const SimReport::MonitorRecord& m : r.passages) {
+    const Passage& p = m.passage;
+    y.begin_map(YamlOut::Style::flow);
+    y.key("decision").value(to_string(p.outcome));
+    y.num("confidence", p.confidence);
+    y.key("plant").value(m.plant_before != m.plant_after ? "crossed" : "turned_back");
+    y.key("correct").value(m.correct());
+    y.num("enter", p.t_enter).num("closest", p.t_min).num("decided", p.t_decided).num("plant_closest", m.plant_closest);
+    y.num("margin_min", p.margin_min).num("margin_vertex", p.margin_vertex).num("noise", p.sigma);
+    y.key("branch").value(p.folded ? "folded" : "extended");
+    y.end_map();
+  }
+  y.end_seq();
+  y.end_map();
 }
 
 }  // namespace
@@ -141,6 +161,18 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
       y.key("wilson95").begin_seq(YamlOut::Style::flow).number(t.part_ci[i].lo).number(t.part_ci[i].hi).end_seq();
       y.end_map();
     }
+    y.end_map();
+    const TrialsSummary::MonitorCounts& m = t.monitor;
+    y.key("monitor").begin_map();
+    y.key("passages").value(m.passages).key("correct").value(m.correct).key("wrong").value(m.wrong);
+    y.key("ambiguous").value(m.ambiguous);
+    y.key("wrong_wilson95").begin_seq(YamlOut::Style::flow).number(m.wrong_ci.lo).number(m.wrong_ci.hi).end_seq();
+    y.key("ambiguous_wilson95").begin_seq(YamlOut::Style::flow).number(m.ambiguous_ci.lo).number(m.ambiguous_ci.hi).end_seq();
+    y.key("failed_trials").value(m.failed_trials).key("missed_failures").value(m.missed_failures);
+    y.key("missed_wilson95").begin_seq(YamlOut::Style::flow).number(m.missed_ci.lo).number(m.missed_ci.hi).end_seq();
+    y.key("alarms").value(m.alarms).key("false_alarms").value(m.false_alarms);
+    y.key("false_alarm_wilson95").begin_seq(YamlOut::Style::flow).number(m.false_alarm_ci.lo).number(m.false_alarm_ci.hi).end_seq();
+    y.num("max_latency", m.max_latency);
     y.end_map();
     y.key("failures").begin_map();
     for (int f = 1; f < static_cast<int>(t.failures.size()); ++f)

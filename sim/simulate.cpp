@@ -23,6 +23,10 @@ SimOptions sim_options(const Robot& robot, ControllerKind law) {
   o.sensing_rate = robot.control.sensing_rate;
   o.plant_friction_smoothing = robot.control.coulomb_smoothing;
   o.max_cond_b = robot.control.max_cond_b;
+  // The monitor's margin is off by the calibration error of the lengths: 3 RSS of the precisions
+  // (each taken as one standard deviation, as the sampled plants draw them).
+  const Geometry& p = robot.precision;
+  o.monitor.model_error = 3 * std::sqrt(p.a * p.a + p.l1 * p.l1 + p.l2 * p.l2 + p.l3 * p.l3 + p.l4 * p.l4);
   return o;
 }
 
@@ -67,6 +71,11 @@ Result<void, SimError> validate(const SimOptions& o) {
     return bad("SimOptions::plant_friction", std::string(to_string(o.plant_friction)) +
                                                  " is not MuJoCo's: its Coulomb friction is frictionloss, exact with stiction at fs (use coulomb)");
   if (!(o.max_torque_jump > 0)) return bad("SimOptions::max_torque_jump", num(o.max_torque_jump) + " N·m must be > 0 (+inf: not judged)");
+  const MonitorOptions& m = o.monitor;
+  if (!(m.band > 0 && m.band <= 0.1)) return bad("MonitorOptions::band", num(m.band) + " m must be in (0, 0.1]");
+  if (!(m.model_error >= 0 && m.model_error < m.band)) return bad("MonitorOptions::model_error", num(m.model_error) + " m must be in [0, band)");
+  if (!(m.min_sigma > 0 && m.reach_sigmas > 0 && m.clear_sigmas > m.reach_sigmas && m.rest_time > 0))
+    return bad("MonitorOptions::clear_sigmas", "the monitor needs min_sigma > 0, 0 < reach_sigmas < clear_sigmas and rest_time > 0");
   if (!(o.hold >= 0) || !(o.hold <= 3600)) return bad("SimOptions::hold", num(o.hold) + " s must be in [0, 3600]");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     return bad("SimOptions::tolerance", num(o.tolerance) + " m must be > 0");
@@ -157,6 +166,30 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   const double hs = 1.0 / o.sensing_rate;
   const int per = std::clamp(static_cast<int>(std::lround(o.sensing_rate / o.control_rate)), 1, kMaxPerControl);
   const CtcLaw law(model, o.law);
+  MonitorOptions mo = o.monitor;
+  mo.encoder_resolution = o.encoder_resolution;
+  CrossingMonitor monitor(model.geometry, mo);
+  bool monitor_started = false, holding = false;
+  int plant_at_enter = 0;
+  double plant_min = 0, plant_min_t = 0, mismatch_since = -1;
+  Vec2 hold_q = Vec2::Zero(), hold_x = Vec2::Zero();
+  // When the plan crosses (a host knows its plan): the recorded crossing, else the reference's
+  // own sign changes, found before the run.
+  std::vector<double> planned_times;
+  if (const Crossing* c = ref.crossing()) {
+    if (c->start_assembly != c->end_assembly) planned_times.push_back(c->time);
+  } else {
+    int last = 0;
+    for (double t = ref.t_begin(); t <= ref.t_end(); t += 1.0 / o.sensing_rate) {
+      Vec2 x, v, a;
+      ref.evaluate(t, x, v, a);
+      const int sg = assembly_sign(inverse_kinematics_elbows(model.geometry, model.working_mode, x).pose);
+      if (sg != 0 && last != 0 && sg != last) planned_times.push_back(t);
+      if (sg != 0) last = sg;
+    }
+  }
+  // A passage is expected to cross when the plan crosses within it (give or take this).
+  constexpr double kPassageSlack = 0.05;  // s
 
   const double t0 = ref.t_begin();
   if (Result<void, SimError> v = validate_length(ref, o, log != nullptr); !v.ok())
@@ -209,6 +242,42 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     ref.evaluate(t, xd, vd, ad);
     const IkmResult ikd = inverse_kinematics(model.geometry, model.working_mode, xd);
     planned_sign.push(assembly_sign(ikd.pose));
+
+    // --- crossing monitor: the encoders alone; the truth beside it (README "Crossing monitor") ---
+    if (!monitor_started) monitor.reset(assembly_sign(ikd.pose)), monitor_started = true;
+    {
+      double e = 0, f = 0, g = 0;
+      monitor.margins(pose.q, e, f, g);
+      const MonitorStatus ms = monitor.update(q_meas, t);
+      const int plant_now = assembly_sign(pose) != 0 ? assembly_sign(pose) : plant_sign.last;
+      if (ms.in_passage && plant_at_enter == 0) plant_at_enter = plant_now, plant_min = 1e300;
+      if (ms.in_passage && std::min(e, f) < plant_min) plant_min = std::min(e, f), plant_min_t = t;
+      if (ms.decided) {
+        if (plant_at_enter == 0) plant_at_enter = plant_now, plant_min_t = t;  // decided at its first reading
+        rep.passages.push_back(SimReport::MonitorRecord{*ms.decided, plant_at_enter, plant_now, plant_min_t});
+        plant_at_enter = 0;
+        // A passage that ends ambiguous, or otherwise than the plan there, is the alarm.
+        bool planned_cross = false;
+        for (double tc : planned_times)
+          planned_cross |= tc >= ms.decided->t_enter - kPassageSlack && tc <= ms.decided->t_decided + kPassageSlack;
+        const bool failed = ms.decided->outcome == PassageOutcome::ambiguous ||
+                            (ms.decided->outcome == PassageOutcome::crossed) != planned_cross;
+        if (failed && !rep.alarm) rep.alarm = true, rep.alarm_time = t;
+      }
+      // Outside a passage the tracked mode must be the plan's, give or take kPassageSlack (a robot
+      // that crosses early or late); a passage decided otherwise than the plan has alarmed already.
+      if (!ms.in_passage && ms.assembly != assembly_sign(ikd.pose) && assembly_sign(ikd.pose) != 0) {
+        if (mismatch_since < 0) mismatch_since = t;
+        if (t - mismatch_since > kPassageSlack && !rep.alarm) rep.alarm = true, rep.alarm_time = t;
+      } else {
+        mismatch_since = -1;
+      }
+      if (rep.alarm && o.on_alarm == AlarmReaction::hold && !holding) {
+        holding = true, hold_q = q_meas;
+        const DkmResult r = direct_kinematics(model.geometry, q_meas);
+        hold_x = r.ok() ? r.c[monitor.assembly() > 0 ? 0 : 1] : xd;
+      }
+    }
     const Vec2 eq = ikd.pose.q - pose.q;
     const double ex = (xd - pose.c).norm();
     sum_q2 += eq.squaredNorm();
@@ -225,7 +294,10 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       Vec2 qd_meas = (q_meas - q_old) / (per * hs);  // mean of the per differences
       if (o.velocity_noise > 0) qd_meas += o.velocity_noise * Vec2(noise.normal3(), noise.normal3());
       const JointMotion jm = joint_motion(model.geometry, ikd.pose, vd, ad);
-      cmd = law.step(CtcReference{xd, ikd.pose.q, jm.qd, jm.qdd}, CtcMeasurement{q_meas, qd_meas}, law_state, per * hs);
+      const CtcMeasurement meas{q_meas, qd_meas, o.tracked_branch ? monitor.assembly() : 0};
+      const CtcReference want = holding ? CtcReference{hold_x, hold_q, Vec2::Zero(), Vec2::Zero()}  // the safe reaction
+                                        : CtcReference{xd, ikd.pose.q, jm.qd, jm.qdd};
+      cmd = law.step(want, meas, law_state, per * hs);
       ++rep.control_steps;
       if (!cmd.dkm_ok) ++rep.dkm_failures;
       if (cmd.model == 2) rep.time_reduced += per * hs;
@@ -285,6 +357,7 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     rep.planned_crossings = planned_sign.changes;
     rep.planned_final_assembly = planned_sign.last;
   }
+  rep.monitor_final_assembly = monitor.assembly();
   rep.plant_crossings = plant_sign.changes;
   rep.final_assembly = plant_sign.last;
   const bool ran = rep.stop_time < 0;

@@ -175,4 +175,44 @@ TEST(Monitor, TurnBackIsDetectedWithinOneControlPeriod) {
   for (const SimLogRow& row : log) EXPECT_EQ(row.assembly, p.trajectory.crossing.start_assembly) << "truth: never crossed";
 }
 
+// In the closed loop (sim/simulate.cpp): the nominal crossing has one passage, crossed, as the
+// plant did, and no alarm; the turn-back raises the alarm at the decision, the monitor agrees with
+// the plant, and the tracked branch keeps the law's pose estimate on the plant's side.
+TEST(Monitor, InTheLoopTheDecisionsAreThePlants) {
+  const Robot r = ifma();
+  const Plan p = plan(r, PlanRequest{}).value;
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  SimOptions o = sim_options(r);
+  const SimReport nominal = simulate(r, r, ref, o).value;
+  ASSERT_TRUE(nominal.validated);
+  ASSERT_EQ(nominal.passages.size(), 1u);
+  EXPECT_EQ(nominal.passages[0].passage.outcome, PassageOutcome::crossed);
+  EXPECT_TRUE(nominal.passages[0].correct());
+  EXPECT_FALSE(nominal.alarm);
+  EXPECT_EQ(nominal.monitor_final_assembly, nominal.final_assembly);
+
+  const Robot truth = make_plant(r, parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value, 0, 0);
+  o.law.kind = ControllerKind::single_model;
+  std::vector<SimLogRow> log;
+  const SimReport back = simulate(r, truth, ref, o, &log).value;
+  ASSERT_FALSE(back.crossed);
+  ASSERT_GE(back.passages.size(), 1u);
+  EXPECT_EQ(back.passages[0].passage.outcome, PassageOutcome::turned_back);
+  EXPECT_TRUE(back.passages[0].correct());
+  EXPECT_TRUE(back.alarm);
+  EXPECT_LE(back.alarm_time - back.passages[0].plant_closest, 1.0 / r.control.control_rate + 1e-9);
+  // The paper's estimate follows the desired pose into the other aspect: 0.2 m off.
+  double worst_nearest = 0;
+  for (const SimLogRow& row : log) worst_nearest = std::max(worst_nearest, (row.x - row.x_des).norm());
+  std::printf("turn-back, nearest-desired estimate: end-effector up to %.1f mm from the desired pose\n", worst_nearest * 1e3);
+  // The hold reaction stops it on its own side: safe, and still not crossed.
+  o.tracked_branch = true;
+  o.on_alarm = AlarmReaction::hold;
+  const SimReport held = simulate(r, truth, ref, o).value;
+  EXPECT_TRUE(held.alarm);
+  EXPECT_FALSE(held.crossed);
+  EXPECT_TRUE(held.passed(VerdictPart::safe));
+  EXPECT_EQ(held.final_assembly, p.trajectory.crossing.start_assembly);
+}
+
 }  // namespace

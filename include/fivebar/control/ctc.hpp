@@ -58,6 +58,9 @@ struct CtcReference {
 struct CtcMeasurement {
   Vec2 q = Vec2::Zero();   // encoder positions (rad)
   Vec2 qd = Vec2::Zero();  // filtered velocities (rad/s)
+  // The assembly mode of the pose estimate: 0, the DKM solution nearest the desired pose (the
+  // paper's, Sec. III-A); +1 / -1, that solution (the crossing monitor's tracked mode).
+  int assembly = 0;
 };
 struct CtcCommand {
   Vec2 tau_commanded = Vec2::Zero();  // N·m, what the model asked for (may be huge, or non-finite)
@@ -67,7 +70,7 @@ struct CtcCommand {
   int model = 1;            // 1 full (eq. 15), 2 reduced (eq. 16)
   double cond_a = 0.0;      // cond(A) at the estimated pose (+inf where the DKM has no solution)
   bool dkm_ok = true;       // false: measured q outside the DKM's domain (|BD| > l2 + l3)
-  Vec2 x_estimate = Vec2::Zero();  // DKM solution nearest the desired pose (Sec. III-A)
+  Vec2 x_estimate = Vec2::Zero();  // DKM solution nearest the desired pose (Sec. III-A), or of the given mode
 };
 
 // The law's memory between control periods (integral action only).

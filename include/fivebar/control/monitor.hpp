@@ -28,8 +28,11 @@ struct MonitorOptions {
   double encoder_resolution = 0.0;    // rad per count of the encoders (0: ideal); sets the noise of m
   double min_sigma = 2e-7;            // m, the floor of that noise (rounding, sampling)
   // The noise bound of m: min_sigma + half a count on each encoder through |∂m/∂q1| + |∂m/∂q2|.
-  double reach_sigmas = 3.0;          // crossed: vertex below this many noise bounds
-  double clear_sigmas = 6.0;          // turned back: vertex above this many
+  // The bound on the margin's offset from the model's geometry (calibration: a plant whose lengths
+  // differ aligns at another |BD|): sim_options() takes 3 RSS of the robot file's precisions.
+  double model_error = 0.0;           // m
+  double reach_sigmas = 3.0;          // crossed: vertex below model_error + this many noise bounds
+  double clear_sigmas = 6.0;          // turned back: vertex above model_error + this many
   double rest_time = 0.25;            // s within reach of the set without a rise: it rests there (ambiguous)
 };
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <fivebar/control/ctc.hpp>
+#include <fivebar/control/monitor.hpp>
 #include <fivebar/model/result.hpp>
 #include <fivebar/sim/error.hpp>
 #include <fivebar/sim/plant.hpp>
@@ -25,6 +26,16 @@ inline const char* to_string(SimEngine e) { return e == SimEngine::native ? "nat
 inline std::optional<SimEngine> parse_sim_engine(std::string_view s) {
   if (s == "native") return SimEngine::native;
   if (s == "mujoco") return SimEngine::mujoco;
+  return std::nullopt;
+}
+
+// What the simulated host does when the monitor raises its alarm (a failed or ambiguous passage):
+// carry on with the plan, or hold the current pose on the tracked branch (README "Crossing monitor").
+enum class AlarmReaction { carry_on, hold };
+inline const char* to_string(AlarmReaction r) { return r == AlarmReaction::hold ? "hold" : "carry-on"; }
+inline std::optional<AlarmReaction> parse_alarm_reaction(std::string_view s) {
+  if (s == "carry-on") return AlarmReaction::carry_on;
+  if (s == "hold") return AlarmReaction::hold;
   return std::nullopt;
 }
 
@@ -51,6 +62,12 @@ struct SimOptions {
   // Effort part of the verdict: no saturated control step and no applied torque jump above this
   // between consecutive control steps (N·m; +inf: jumps are only reported).
   double max_torque_jump = std::numeric_limits<double>::infinity();
+  // The crossing monitor (README "Crossing monitor"), fed with the encoder readings at the sensing
+  // rate; its encoder resolution is encoder_resolution. With tracked_branch the law's pose
+  // estimate is the monitor's assembly mode instead of the DKM solution nearest the desired pose.
+  MonitorOptions monitor;
+  bool tracked_branch = false;
+  AlarmReaction on_alarm = AlarmReaction::carry_on;
 };
 // Every default from the robot file (gains, rates, threshold, torque limit, smoothing, clearance).
 SimOptions sim_options(const Robot& robot, ControllerKind law = ControllerKind::multi_model);
@@ -120,6 +137,20 @@ struct SimReport {
   double time_reduced = 0.0;    // s the law used the reduced model
   int dkm_failures = 0;         // control steps where the measured q had no DKM solution
   double duration = 0.0;        // s simulated
+  // the crossing monitor: each passage with the plant's truth, and the alarm
+  struct MonitorRecord {
+    Passage passage;                    // what the monitor decided, from the encoders
+    int plant_before = 0, plant_after = 0;  // the true plant's assembly mode at the passage's start and decision
+    double plant_closest = 0.0;         // s, the true plant's smallest margin in the passage
+    bool correct() const {              // a decision (not ambiguous) that matches the plant
+      return passage.outcome != PassageOutcome::ambiguous &&
+             (passage.outcome == PassageOutcome::crossed) == (plant_before != plant_after);
+    }
+  };
+  std::vector<MonitorRecord> passages;
+  int monitor_final_assembly = 0;
+  bool alarm = false;           // the monitor's mode differed from the plan's outside a passage, or a passage was ambiguous
+  double alarm_time = -1.0;     // s (-1: none)
 };
 
 // One row per sensing period (README "Simulation log").

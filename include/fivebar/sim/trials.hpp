@@ -67,6 +67,16 @@ struct TrialsSummary {
   std::array<long, 7> failures{};  // count per SimFailure (index = enum value)
   std::array<long, kVerdictParts> passed{};   // trials that passed each VerdictPart
   std::array<Interval, kVerdictParts> part_ci{};  // their Wilson 95 % intervals
+  // The crossing monitor against the plant (README "Crossing monitor"): per passage, decisions
+  // that match the plant, that do not (wrong), ambiguous; per trial, failed crossings (the crossed
+  // part failed in a run that went to its end) without an alarm (missed), alarms on trials that
+  // crossed as planned (false).
+  struct MonitorCounts {
+    long passages = 0, correct = 0, wrong = 0, ambiguous = 0;
+    long failed_trials = 0, missed_failures = 0, false_alarms = 0, alarms = 0;
+    Interval wrong_ci, missed_ci, false_alarm_ci, ambiguous_ci;
+    double max_latency = 0;  // s, decision after the plant's closest approach, over the passages
+  } monitor;
   std::vector<SimReport> reports;  // one per trial, in trial order
   std::vector<DynamicParams> plant_dynamics;  // the plant of each trial
   std::vector<Geometry> plant_geometry;

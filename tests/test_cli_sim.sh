@@ -125,4 +125,12 @@ check "... and with --robot it is" 0 "VALIDATED" "$sim" robot_stdin.yaml --robot
 cp t.csv side.csv && printf 'format: fivebar-trajectory-meta\nrobot: {file: r.yaml, sha: 1}\n' > side.meta.yaml
 check "bad sidecar named" 2 "side.meta.yaml:2: robot.sha: unknown key 'sha'" "$sim" side.csv
 check "bad sidecar: --robot does not skip reading it" 2 "side.meta.yaml" "$sim" side.csv --robot "$data/fivebar_ifma.yaml"
+# --- crossing monitor (README "Crossing monitor") ---
+check "monitor in the verdict" 0 "; monitor: crossed at 0.502 s" "$sim" t.yaml --report mon.yaml
+ok "monitor block in the report" 'grep -q "^  monitor:" mon.yaml && grep -q "decision: crossed" mon.yaml && grep -q "plant: crossed" mon.yaml && grep -q "correct: true" mon.yaml && grep -q "alarm: false" mon.yaml'
+check "turn-back alarm" 1 "; monitor: turned_back at 0.509 s, ALARM" "$sim" t.yaml --controller single-model --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05
+check "hold on alarm" 1 "crossed no, accurate no, safe yes" "$sim" t.yaml --controller single-model --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05 --tracked-branch --on-alarm hold
+check "bad --on-alarm" 2 "--on-alarm: 'stop' is not one of carry-on, hold" "$sim" t.yaml --on-alarm stop
+check "monitor counts in a Monte Carlo" 1 "; monitor: 50 passages, 0 wrong, 0 ambiguous; 0 of 0 failed crossings missed, 0 false alarms" "$sim" t.yaml --trials 50 --report monmc.yaml
+ok "Monte Carlo monitor block" 'grep -q "^    missed_failures: 0" monmc.yaml && grep -q "^    wrong_wilson95: \[0, " monmc.yaml'
 finish

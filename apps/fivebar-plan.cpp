@@ -100,7 +100,7 @@ int run(int argc, char** argv) {
   app.add_flag("--simulate", simulate_flag,
                "replay the plan in closed loop (multi-model CTC, nominal plant; fivebar-sim has the options) and "
                "exit 1 if it is not validated");
-  app.add_flag("-q,--quiet", quiet, "no summary on stderr");
+  app.add_flag("-q,--quiet", quiet, "no summary and no progress on stderr");
   cli::WorkspaceArgs workspace;
   cli::add_workspace_options(app, workspace);
   cli::BatchArgs batch;

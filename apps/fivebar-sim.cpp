@@ -84,7 +84,7 @@ int run(int argc, char** argv) {
   app.add_option("--on-alarm", on_alarm_s, "carry-on (default) | hold: what the host does when the monitor raises its alarm");
   app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period); - for standard output");
   app.add_option("--report", report_path, "write the verdict (YAML); - for standard output");
-  app.add_flag("-q,--quiet", quiet, "no verdict line on stderr");
+  app.add_flag("-q,--quiet", quiet, "no verdict line, robot line or progress on stderr");
   bool done = false;
   if (const int code = cli::parse_command_line(app, argc, argv, "fivebar-sim", done); done) return code;
 

@@ -94,50 +94,57 @@ TEST(Monitor, PlannedCrossingsAreCrossed) {
   EXPECT_EQ(quantised_ambiguous, 0);
 }
 
+// The bundled example's locus point, and t_s there.
+Pose locus_point(const Robot& r, Vec2& t_s) {
+  const NearestLocusPoint s = nearest_locus_point(r.geometry, r.working_mode, Vec2(0.0553109645, 0.2));
+  EXPECT_TRUE(s.found);
+  t_s = null_direction(matrix_a(s.pose));
+  return s.pose;
+}
+
+// The monitor over a task-space path x(t) sampled at 1 kHz for `ms` readings (joints by the IKM).
+template <class Path>
+std::vector<Passage> watch_path(const Robot& r, CrossingMonitor& m, int ms, Path x_of) {
+  std::vector<Passage> ps;
+  for (int k = 0; k <= ms; ++k) {
+    const double t = k / 1000.0;
+    const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, x_of(t));
+    EXPECT_TRUE(ik.ok());
+    if (const MonitorStatus st = m.update(ik.pose.q, t); st.decided) ps.push_back(*st.decided);
+  }
+  return ps;
+}
+
 // A crossing exactly on the locus with the velocity along the null direction of A (the joints
 // stop there: A v = B q̇ = 0): a straight line through the singular pose, crossed.
 TEST(Monitor, CrossingAlongTheNullDirectionIsCrossed) {
   const Robot r = ifma();
-  const NearestLocusPoint s = nearest_locus_point(r.geometry, r.working_mode, Vec2(0.0553109645, 0.2));
-  ASSERT_TRUE(s.found);
-  const Vec2 t_s = null_direction(matrix_a(s.pose));
+  Vec2 t_s;
+  const Pose s = locus_point(r, t_s);
+  const auto x_of = [&](double t) { return Vec2(s.c + (t - 0.1) * 0.2 * t_s); };  // 0.2 m/s, on the locus at 0.1 s
+  const int before = assembly_sign(inverse_kinematics(r.geometry, r.working_mode, x_of(0)).pose);
+  const Vec2 q0 = inverse_kinematics(r.geometry, r.working_mode, x_of(0.1 - 5e-6)).pose.q;
+  const Vec2 q1 = inverse_kinematics(r.geometry, r.working_mode, x_of(0.1 + 5e-6)).pose.q;
+  EXPECT_LT((q1 - q0).norm() / 1e-5, 1e-3 * 0.2);  // rad/s: the joints stand still as it crosses
   CrossingMonitor m(r.geometry);
-  const IkmResult start = inverse_kinematics(r.geometry, r.working_mode, s.pose.c - 0.02 * t_s);
-  ASSERT_TRUE(start.ok());
-  m.reset(assembly_sign(start.pose));
-  std::vector<Passage> ps;
-  double q_speed_at_locus = 1;
-  for (int k = 0; k <= 400; ++k) {  // 0.2 m/s along t_s, 1 kHz, through the locus at k = 100
-    const double t = k / 1000.0;
-    const Vec2 x = s.pose.c + (t - 0.1) * 0.2 * t_s;
-    const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, x);
-    ASSERT_TRUE(ik.ok());
-    if (k == 100) q_speed_at_locus = (ik.pose.q - inverse_kinematics(r.geometry, r.working_mode, x - 1e-6 * t_s).pose.q).norm() / 1e-6;
-    if (const MonitorStatus st = m.update(ik.pose.q, t); st.decided) ps.push_back(*st.decided);
-  }
-  EXPECT_LT(q_speed_at_locus, 1e-3);  // rad/m: the joints stand still as it crosses
+  m.reset(before);
+  const std::vector<Passage> ps = watch_path(r, m, 400, x_of);
   ASSERT_EQ(ps.size(), 1u);
   EXPECT_EQ(ps[0].outcome, PassageOutcome::crossed) << ps[0].margin_vertex;
-  EXPECT_EQ(m.assembly(), -assembly_sign(start.pose));
+  EXPECT_EQ(m.assembly(), -before);
 }
 
 // A robot resting on the locus: ambiguous, never crossed; the tracked mode is unchanged.
 TEST(Monitor, RestingOnTheLocusIsAmbiguous) {
   const Robot r = ifma();
-  const NearestLocusPoint s = nearest_locus_point(r.geometry, r.working_mode, Vec2(0.0553109645, 0.2));
-  ASSERT_TRUE(s.found);
-  const Vec2 t_s = null_direction(matrix_a(s.pose));
+  Vec2 t_s;
+  const Pose s = locus_point(r, t_s);
   CrossingMonitor m(r.geometry);
   m.reset(+1);
-  std::vector<Passage> ps;
-  for (int k = 0; k <= 500; ++k) {  // approach for 0.1 s, then rest on the locus
-    const double t = k / 1000.0;
+  const std::vector<Passage> ps = watch_path(r, m, 500, [&](double t) {  // approach for 0.1 s, slowing to rest on it
     const double u = std::min(t, 0.1);
-    const Vec2 x = s.pose.c + 0.2 * (u - 0.1) * (1 - (u - 0.1) / 0.2) * t_s;  // slows to rest at the locus
-    const IkmResult ik = inverse_kinematics(r.geometry, r.working_mode, x);
-    ASSERT_TRUE(ik.ok());
-    if (const MonitorStatus st = m.update(ik.pose.q, t); st.decided) ps.push_back(*st.decided);
-  }
+    return Vec2(s.c + 0.2 * (u - 0.1) * (1 - (u - 0.1) / 0.2) * t_s);
+  });
   ASSERT_EQ(ps.size(), 1u);
   EXPECT_EQ(ps[0].outcome, PassageOutcome::ambiguous);
   EXPECT_EQ(m.assembly(), +1);

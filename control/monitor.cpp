@@ -120,4 +120,27 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
   return st;
 }
 
+void CrossingAlarm::set_plan(const double* times, int count) {
+  count_ = std::clamp(count, 0, kMaxPlanned);
+  std::copy(times, times + count_, planned_);
+  mismatch_since_ = time_ = -1;
+}
+
+bool CrossingAlarm::update(const MonitorStatus& s, double t, int planned) {
+  if (raised()) return true;
+  if (s.decided) {
+    const Passage& p = *s.decided;
+    bool planned_cross = false;
+    for (int i = 0; i < count_; ++i) planned_cross |= planned_[i] >= p.t_enter - slack_ && planned_[i] <= p.t_decided + slack_;
+    if (p.outcome == PassageOutcome::ambiguous || (p.outcome == PassageOutcome::crossed) != planned_cross) time_ = t;
+  }
+  if (!s.in_passage && planned != 0 && s.assembly != planned) {
+    if (mismatch_since_ < 0) mismatch_since_ = t;
+    if (t - mismatch_since_ > slack_ && !raised()) time_ = t;
+  } else {
+    mismatch_since_ = -1;
+  }
+  return raised();
+}
+
 }  // namespace fivebar

@@ -171,7 +171,7 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   CrossingMonitor monitor(model.geometry, mo);
   bool monitor_started = false, holding = false;
   int plant_at_enter = 0;
-  double plant_min = 0, plant_min_t = 0, mismatch_since = -1;
+  double plant_min = 0, plant_min_t = 0;
   Vec2 hold_q = Vec2::Zero(), hold_x = Vec2::Zero();
   // When the plan crosses (a host knows its plan): the recorded crossing, else the reference's
   // own sign changes, found before the run.
@@ -188,8 +188,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       if (sg != 0) last = sg;
     }
   }
-  // A passage is expected to cross when the plan crosses within it (give or take this).
-  constexpr double kPassageSlack = 0.05;  // s
+  CrossingAlarm alarm;
+  alarm.set_plan(planned_times.data(), static_cast<int>(planned_times.size()));
 
   const double t0 = ref.t_begin();
   if (Result<void, SimError> v = validate_length(ref, o, log != nullptr); !v.ok())
@@ -256,22 +256,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
         if (plant_at_enter == 0) plant_at_enter = plant_now, plant_min_t = t;  // decided at its first reading
         rep.passages.push_back(SimReport::MonitorRecord{*ms.decided, plant_at_enter, plant_now, plant_min_t});
         plant_at_enter = 0;
-        // A passage that ends ambiguous, or otherwise than the plan there, is the alarm.
-        bool planned_cross = false;
-        for (double tc : planned_times)
-          planned_cross |= tc >= ms.decided->t_enter - kPassageSlack && tc <= ms.decided->t_decided + kPassageSlack;
-        const bool failed = ms.decided->outcome == PassageOutcome::ambiguous ||
-                            (ms.decided->outcome == PassageOutcome::crossed) != planned_cross;
-        if (failed && !rep.alarm) rep.alarm = true, rep.alarm_time = t;
       }
-      // Outside a passage the tracked mode must be the plan's, give or take kPassageSlack (a robot
-      // that crosses early or late); a passage decided otherwise than the plan has alarmed already.
-      if (!ms.in_passage && ms.assembly != assembly_sign(ikd.pose) && assembly_sign(ikd.pose) != 0) {
-        if (mismatch_since < 0) mismatch_since = t;
-        if (t - mismatch_since > kPassageSlack && !rep.alarm) rep.alarm = true, rep.alarm_time = t;
-      } else {
-        mismatch_since = -1;
-      }
+      if (alarm.update(ms, t, assembly_sign(ikd.pose)) && !rep.alarm) rep.alarm = true, rep.alarm_time = alarm.time();
       if (rep.alarm && o.on_alarm == AlarmReaction::hold && !holding) {
         holding = true, hold_q = q_meas;
         const DkmResult r = direct_kinematics(model.geometry, q_meas);

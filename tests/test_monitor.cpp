@@ -222,4 +222,40 @@ TEST(Monitor, InTheLoopTheDecisionsAreThePlants) {
   EXPECT_EQ(held.final_assembly, p.trajectory.crossing.start_assembly);
 }
 
+// The alarm a host reads (control/monitor.hpp): against a plan crossing at 0.5 s.
+TEST(Monitor, AlarmComparesThePassagesWithThePlan) {
+  const double plan[] = {0.5};
+  auto passage = [](PassageOutcome o, double enter, double decided, int after) {
+    MonitorStatus s;
+    Passage p;
+    p.outcome = o, p.t_enter = enter, p.t_decided = decided, p.assembly_after = after;
+    s.decided = p, s.assembly = after;
+    return s;
+  };
+  auto quiet = [](int assembly) {
+    MonitorStatus s;
+    s.assembly = assembly;
+    return s;
+  };
+  CrossingAlarm a;
+  a.set_plan(plan, 1);
+  EXPECT_FALSE(a.update(quiet(+1), 0.40, +1));
+  EXPECT_FALSE(a.update(passage(PassageOutcome::crossed, 0.45, 0.493, -1), 0.493, +1));  // 7 ms early: fine
+  EXPECT_FALSE(a.update(quiet(-1), 0.499, +1));
+  EXPECT_FALSE(a.update(quiet(-1), 0.6, -1));
+  a.set_plan(plan, 1);
+  EXPECT_TRUE(a.update(passage(PassageOutcome::turned_back, 0.45, 0.509, +1), 0.509, -1));  // the turn-back
+  EXPECT_DOUBLE_EQ(a.time(), 0.509);
+  EXPECT_TRUE(a.update(quiet(-1), 0.6, -1));  // latched
+  a.set_plan(plan, 0);  // no crossing planned: a crossing is the failure
+  EXPECT_TRUE(a.update(passage(PassageOutcome::crossed, 0.45, 0.5, -1), 0.5, +1));
+  a.set_plan(plan, 1);
+  EXPECT_TRUE(a.update(passage(PassageOutcome::ambiguous, 0.45, 0.7, +1), 0.7, -1));
+  a.set_plan(plan, 1);  // the plan crossed, the robot never came near the set
+  EXPECT_FALSE(a.update(quiet(+1), 0.52, -1));
+  EXPECT_FALSE(a.update(quiet(+1), 0.57, -1));
+  EXPECT_TRUE(a.update(quiet(+1), 0.571, -1));
+  EXPECT_DOUBLE_EQ(a.time(), 0.571);
+}
+
 }  // namespace

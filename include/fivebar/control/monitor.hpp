@@ -83,4 +83,26 @@ class CrossingMonitor {
   double m_enter_ = 0;
 };
 
+// The flag a host reads at its next step (README "Crossing monitor"): raised (and latched) when a
+// passage ends ambiguous, or ends crossed where the plan does not cross within it (± slack) or
+// turned back where it does, or when the tracked mode differs from the plan's for longer than
+// `slack` outside a passage (a robot that never reached the set). The plan's crossing times are
+// known to the host; at most kMaxPlanned. No allocation.
+class CrossingAlarm {
+ public:
+  static constexpr int kMaxPlanned = 16;
+  explicit CrossingAlarm(double slack = 0.05) : slack_(slack) {}
+  // The plan's crossing times (s); the first kMaxPlanned are kept.
+  void set_plan(const double* times, int count);
+  // After each monitor update, with the plan's assembly mode at t (0: on the locus). True once raised.
+  bool update(const MonitorStatus& status, double t, int planned_assembly);
+  bool raised() const { return time_ >= 0; }
+  double time() const { return time_; }  // s, when raised (-1: not)
+
+ private:
+  double planned_[kMaxPlanned] = {};
+  int count_ = 0;
+  double slack_, mismatch_since_ = -1, time_ = -1;
+};
+
 }  // namespace fivebar

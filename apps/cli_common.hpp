@@ -65,6 +65,8 @@ inline constexpr std::pair<const char*, const char*> kFlags[] = {
     {"OptimizeOptions::tol", "tol"},
     {"Job::rate", "--rate"},
     {"Job::output", "-o"},
+    {"Job::robot_file", "--robot"},
+    {"Job::sidecar", "--sidecar"},
     {"CtcOptions::kind", "--controller"},
     {"CtcOptions::cond_threshold", "--cond-threshold"},
     {"CtcOptions::torque_limit", "--torque-limit"},

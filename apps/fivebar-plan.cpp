@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <vector>
 
@@ -163,6 +165,8 @@ int run(int argc, char** argv) {
     throw cli::BadInput{app.count("--sidecar") ? "--sidecar" : "--no-sidecar", "applies to CSV output only (a YAML records its metadata)"};
   if (app.count("--sidecar")) {
     if (sidecar_path == "-") throw cli::BadInput{"--sidecar", "'-': the sidecar is a file; give a file name"};
+    if (out_path == "-")
+      throw cli::BadInput{"--sidecar", "does not apply to -o - (a CSV on standard output has no file to sit beside; write -o FILE)"};
     if (const std::string ext = io::extension_of(sidecar_path); ext != ".yaml" && ext != ".yml")
       throw cli::BadInput{"--sidecar", "'" + sidecar_path + "' must be a .yaml file"};
     if (sidecar_path == out_path || io::same_file(sidecar_path, out_path))
@@ -223,6 +227,18 @@ int run(int argc, char** argv) {
       return cli::report("fivebar-plan", "", "internal error: " + res.error.message, cli::kInternal);
     const cli::BadInput b = cli::bad_input(res.error);
     return cli::report("fivebar-plan", b.input, b.message, cli::kBadInput);
+  }
+  // --no-sidecar over a CSV that had one: that sidecar described the CSV just replaced.
+  if (no_sidecar && csv_out && out_path != "-") {
+    const std::string old = io::sidecar_path(out_path);
+    std::ifstream in(old);
+    std::string first;
+    if (in && std::getline(in, first) && first == "format: fivebar-trajectory-meta") {
+      in.close();
+      std::error_code ec;
+      if (std::filesystem::remove(old, ec) && !quiet)
+        std::fprintf(stderr, "fivebar-plan: removed %s, the sidecar of the CSV this run replaced\n", old.c_str());
+    }
   }
   if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format), job.sidecar, chosen);
   if (simulate_flag) {

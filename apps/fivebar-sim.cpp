@@ -100,7 +100,9 @@ int run(int argc, char** argv) {
     const std::string side = io::sidecar_path(traj_path);
     std::error_code ec;
     if (rec.ok() && format == io::TrajectoryFormat::csv && std::filesystem::is_regular_file(side, ec))
-      if (const Result<void, io::IoFailure> s = io::read_csv_sidecar(side, rec.value); !s.ok())
+      if (const Result<void, io::IoFailure> s =
+              io::read_csv_sidecar(side, rec.value, std::filesystem::path(traj_path).filename().string());
+          !s.ok())
         throw cli::BadInput{"", s.error.message};
   }
   if (!rec.ok()) throw cli::BadInput{"", rec.error.message};

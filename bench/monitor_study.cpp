@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
         std::printf("| %s | %s | %s | %s | %s | %s | %s | %.0f ms |\n", to_string(law), to_string(prof),
                     which == 0 ? "m3 +10 %, zz, fs, fv +5 %" : "sampled", pct(t.wrong, t.passages).c_str(),
                     pct(t.ambiguous, t.passages).c_str(), pct(t.missed, t.failed).c_str(),
-                    pct(t.false_alarms, t.runs - t.failed).c_str(), 1e3 * t.max_latency);
+                    pct(t.false_alarms, t.crossed).c_str(), 1e3 * t.max_latency);
         std::printf("|   crossed / accurate | nearest-desired estimate %s / %s | tracked branch %s / %s | | | | |\n",
                     pct(t.crossed, t.runs).c_str(), pct(t.accurate, t.runs).c_str(), pct(tracked.crossed, tracked.runs).c_str(),
                     pct(tracked.accurate, tracked.runs).c_str());

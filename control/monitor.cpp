@@ -66,9 +66,10 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
   const double m = folded ? fold : ext;
   const double s = noise(grad);
   const double rise = 3 * s;  // a rise beyond both readings' error confirms the smallest margin
-  if (cooldown_) {  // after a decision: a new passage once the margin rises out of the band, or drops again
+  if (cooldown_) {  // after a decision: a new passage once the margin leaves the band, or turns back down
+    cool_max_ = std::max(cool_max_, m);
     if (m > opt_.band) cooldown_ = false;
-    else if (m < min_m_ - rise) cooldown_ = false, in_ = false;
+    else if (m < cool_max_ - rise) cooldown_ = false, in_ = false;
   }
   if (!cooldown_ && !in_ && m < opt_.band) {
     in_ = true;
@@ -99,7 +100,7 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
     const bool resting = t_near_ >= 0 && t - t_near_ > opt_.rest_time;
     if (resting || (have_after_ && m > min_m_ + rise) || m > opt_.band) {
       in_ = false;
-      cooldown_ = m <= opt_.band;
+      cooldown_ = m <= opt_.band, cool_max_ = m;
       // Not a passage: leaving the set from the start, or never within half the band.
       if ((entered_at_start_ && min_m_ > m_enter_ - rise) || min_m_ > 0.5 * opt_.band) {
         prev_m_ = m, ++seen_;

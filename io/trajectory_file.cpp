@@ -860,7 +860,7 @@ void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, const Trajectory&
 namespace {
 constexpr size_t kMaxSidecarBytes = size_t{1} << 20;
 
-void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajectory& into) {
+void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajectory& into, const std::string& csv_name) {
   if (!root.IsMap()) y.fail(root, "", "expected a map with keys format, robot, ...");
   y.unique_keys(root);
   y.check_map(root, "", {"format", "version", "trajectory", "columns", "rows", "rate", "duration", "ends", "robot",
@@ -868,6 +868,13 @@ void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajector
   const YAML::Node format = y.require(root, "", "format");
   if (!format.IsScalar() || format.Scalar() != "fivebar-trajectory-meta")
     y.fail(format, "format", "expected 'fivebar-trajectory-meta', got " + describe(format));
+  if (!csv_name.empty()) {  // a sidecar left from another CSV must not name this one's robot
+    if (const YAML::Node tr = root["trajectory"]; tr.IsDefined() && y.string(tr, "trajectory") != csv_name)
+      y.fail(tr, "trajectory", "describes '" + tr.Scalar() + "', not '" + csv_name + "' (a sidecar left from another CSV: remove it)");
+    if (const YAML::Node rows = root["rows"]; rows.IsDefined() && y.number(rows, "rows") != static_cast<double>(into.samples.size()))
+      y.fail(rows, "rows", "says " + rows.Scalar() + " rows, but '" + csv_name + "' has " + std::to_string(into.samples.size()) +
+                               " (a sidecar left from another CSV: remove it)");
+  }
   if (const YAML::Node rb = root["robot"]; rb.IsDefined()) {
     if (!rb.IsMap()) y.fail(rb, "robot", "expected a map with keys name, file, sha256, got " + describe(rb));
     y.check_map(rb, "robot", {"name", "file", "sha256"});
@@ -887,10 +894,10 @@ Result<void, IoFailure> void_of(const Result<bool, IoFailure>& r) {
 }
 }  // namespace
 
-Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into) {
+Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into, const std::string& csv_name) {
   return void_of(catching<bool>([&] {
     YamlReader y(path);
-    read_sidecar(y, y.load_single_document("a trajectory sidecar", kMaxSidecarBytes), into);
+    read_sidecar(y, y.load_single_document("a trajectory sidecar", kMaxSidecarBytes), into, csv_name);
     return true;
   }));
 }
@@ -900,7 +907,7 @@ Result<void, IoFailure> parse_csv_sidecar(const std::string& text, const std::st
     YamlReader y(name);
     if (text.size() > kMaxSidecarBytes) y.fail_at(YAML::Mark::null_mark(), "", "is larger than a sidecar may be (1 MiB)");
     check_text(name, text);
-    read_sidecar(y, load_one_document(name, text), into);
+    read_sidecar(y, load_one_document(name, text), into, "");
     return true;
   }));
 }

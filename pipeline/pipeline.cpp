@@ -119,8 +119,9 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
     const Result<std::string, io::IoFailure> sha = !job.robot_sha256.empty() || job.robot_file.empty()
                                                        ? Result<std::string, io::IoFailure>::success(job.robot_sha256)
                                                        : io::file_sha256(job.robot_file);
-    const io::TrajectoryYamlMeta meta{io::recorded_path(job.robot_file, job.output), robot, job.version,
-                                      sha.ok() ? sha.value : "", out.rate};
+    if (!sha.ok())  // a record without the hash would replay on another robot without a word
+      return failed(std::move(out), Error<Failure>{Failure::bad_input, "Job::robot_file", sha.error.message});
+    const io::TrajectoryYamlMeta meta{io::recorded_path(job.robot_file, job.output), robot, job.version, sha.value, out.rate};
     if (job.format == io::TrajectoryFormat::yaml)
       report::write_plan_yaml(text, meta, out.plan, out.samples, out.optimization ? &*out.optimization : nullptr,
                               job.optimizer_timing);
@@ -133,7 +134,8 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
           *job.stream, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); });
       if (!w.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", w.error.message});
     } else {
-      // Both files are staged, then committed: a failure leaves neither.
+      // Both files are staged, then committed, the sidecar right after the CSV: a failure while
+      // staging leaves neither.
       Result<io::StagedFile, io::WriteFailure> w = io::stage_file(
           job.output, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); },
           job.durable);

@@ -170,7 +170,7 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
     y.key("ambiguous_wilson95").begin_seq(YamlOut::Style::flow).number(m.ambiguous_ci.lo).number(m.ambiguous_ci.hi).end_seq();
     y.key("failed_trials").value(m.failed_trials).key("missed_failures").value(m.missed_failures);
     y.key("missed_wilson95").begin_seq(YamlOut::Style::flow).number(m.missed_ci.lo).number(m.missed_ci.hi).end_seq();
-    y.key("alarms").value(m.alarms).key("false_alarms").value(m.false_alarms);
+    y.key("alarms").value(m.alarms).key("crossed_trials").value(m.crossed_trials).key("false_alarms").value(m.false_alarms);
     y.key("false_alarm_wilson95").begin_seq(YamlOut::Style::flow).number(m.false_alarm_ci.lo).number(m.false_alarm_ci.hi).end_seq();
     y.num("max_latency", m.max_latency);
     y.end_map();

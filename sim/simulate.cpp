@@ -169,7 +169,7 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   MonitorOptions mo = o.monitor;
   mo.encoder_resolution = o.encoder_resolution;
   CrossingMonitor monitor(model.geometry, mo);
-  bool monitor_started = false, holding = false;
+  bool monitor_started = false, holding = false, was_in_passage = false;
   int plant_at_enter = 0;
   double plant_min = 0, plant_min_t = 0;
   Vec2 hold_q = Vec2::Zero(), hold_x = Vec2::Zero();
@@ -249,6 +249,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       double e = 0, f = 0, g = 0;
       monitor.margins(pose.q, e, f, g);
       const MonitorStatus ms = monitor.update(q_meas, t);
+      if (was_in_passage && !ms.in_passage && !ms.decided) plant_at_enter = 0;  // an approach that was no passage
+      was_in_passage = ms.in_passage;
       const int plant_now = assembly_sign(pose) != 0 ? assembly_sign(pose) : plant_sign.last;
       if (ms.in_passage && plant_at_enter == 0) plant_at_enter = plant_now, plant_min = 1e300;
       if (ms.in_passage && std::min(e, f) < plant_min) plant_min = std::min(e, f), plant_min_t = t;

@@ -192,13 +192,14 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
     const bool failed = !r.crossed && r.stop_time < 0;
     m.failed_trials += failed;
     m.missed_failures += failed && !r.alarm;
+    m.crossed_trials += r.crossed;
     m.false_alarms += r.crossed && r.alarm;
   }
   for (int p = 0; p < kVerdictParts; ++p) s.part_ci[static_cast<size_t>(p)] = wilson_interval(s.passed[static_cast<size_t>(p)], trials);
   TrialsSummary::MonitorCounts& m = s.monitor;
   m.wrong_ci = wilson_interval(m.wrong, m.passages), m.ambiguous_ci = wilson_interval(m.ambiguous, m.passages);
   m.missed_ci = wilson_interval(m.missed_failures, m.failed_trials);
-  m.false_alarm_ci = wilson_interval(m.false_alarms, trials - m.failed_trials);
+  m.false_alarm_ci = wilson_interval(m.false_alarms, m.crossed_trials);
   s.rate = trials > 0 ? static_cast<double>(s.successes) / trials : 0.0;
   s.ci = wilson_interval(s.successes, trials);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -118,4 +118,8 @@ ok "--robot -: planned" '[ "$code" = 0 ] && grep -qx "  file: \"-\"" from_stdin.
 ok "--robot -: same trajectory as from the file" '[ "$(grep -A3 "^polynomial:" from_stdin.yaml)" = "$(grep -A3 "^polynomial:" from_file.yaml)" ]'
 check "--robot - bad" 2 "--robot: <stdin>" "$bin" "${ex[@]}" --robot - -o e.csv <<< "robot: 5"
 no_file "--robot - bad" e.csv
+# --- a sidecar left from another run ---
+check "sidecar with -o -" 2 "--sidecar: does not apply to -o -" "$bin" "${ex[@]}" -o - --sidecar s.yaml
+"$bin" "${ex[@]}" -q -o stale.csv && "$bin" "${ex[@]}" -q -o stale.csv --no-sidecar 2>err.txt
+ok "--no-sidecar removes the sidecar of the CSV it replaces" '[ ! -e stale.meta.yaml ] && [ -s stale.csv ]'
 finish

@@ -133,4 +133,9 @@ check "hold on alarm" 1 "crossed no, accurate no, safe yes" "$sim" t.yaml --cont
 check "bad --on-alarm" 2 "--on-alarm: 'stop' is not one of carry-on, hold" "$sim" t.yaml --on-alarm stop
 check "monitor counts in a Monte Carlo" 1 "; monitor: 50 passages, 0 wrong, 0 ambiguous; 0 of 0 failed crossings missed, 0 false alarms" "$sim" t.yaml --trials 50 --report monmc.yaml
 ok "Monte Carlo monitor block" 'grep -q "^    missed_failures: 0" monmc.yaml && grep -q "^    wrong_wilson95: \[0, " monmc.yaml'
+# A sidecar that describes another CSV is refused, not trusted.
+"$plan" "${ex[@]}" -q -o s1.csv && "$plan" "${ex[@]}" -q -o s2.csv --rate 100 && cp s2.meta.yaml s1.meta.yaml
+check "stale sidecar" 2 "s1.meta.yaml:3: trajectory: describes 's2.csv', not 's1.csv' (a sidecar left from another CSV: remove it)" "$sim" s1.csv
+sed 's/^trajectory: s2.csv/trajectory: s1.csv/' s2.meta.yaml > s1.meta.yaml
+check "stale sidecar rows" 2 "says 101 rows, but 's1.csv' has 251" "$sim" s1.csv
 finish

@@ -258,4 +258,24 @@ TEST(Monitor, AlarmComparesThePassagesWithThePlan) {
   EXPECT_DOUBLE_EQ(a.time(), 0.571);
 }
 
+// Back and forth through the set within the band (a robot that crosses, reverses 1 mm past the
+// locus and crosses back): two passages, both crossed, back in the start mode.
+TEST(Monitor, CrossingBackWithinTheBandIsSeen) {
+  const Robot r = ifma();
+  Vec2 t_s;
+  const Pose s = locus_point(r, t_s);
+  const auto x_of = [&](double t) { return Vec2(s.c + 0.004 * std::cos(2 * M_PI * t) * t_s); };  // ±4 mm along t_s, 1 Hz
+  const int before = assembly_sign(inverse_kinematics(r.geometry, r.working_mode, x_of(0)).pose);
+  CrossingMonitor m(r.geometry);
+  m.reset(before);
+  const std::vector<Passage> ps = watch_path(r, m, 1000, x_of);
+  double e = 0, f = 0, g = 0;
+  m.margins(inverse_kinematics(r.geometry, r.working_mode, x_of(0.5)).pose.q, e, f, g);
+  EXPECT_LT(std::min(e, f), 0.5 * m.options().band);  // the far point is inside the band: no exit between
+  ASSERT_EQ(ps.size(), 2u);
+  EXPECT_EQ(ps[0].outcome, PassageOutcome::crossed);
+  EXPECT_EQ(ps[1].outcome, PassageOutcome::crossed);
+  EXPECT_EQ(m.assembly(), before);
+}
+
 }  // namespace

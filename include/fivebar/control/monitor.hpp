@@ -79,6 +79,7 @@ class CrossingMonitor {
   bool have_after_ = false, have_before_ = false;
   double t_near_ = -1;  // when the margin came within reach of 0 (resting check)
   bool cooldown_ = false;  // decided, still in the band
+  double cool_max_ = 0;    // the largest margin since the decision
   bool entered_at_start_ = false;
   double m_enter_ = 0;
 };

@@ -91,10 +91,11 @@ struct CsvSidecar {
   bool rest_acceleration = true;  // the ends (PlanRequest::rest_acceleration)
 };
 void write_csv_sidecar(std::ostream& os, const CsvSidecar& sidecar, const Trajectory& trajectory);
-// Reads a sidecar into `into`: robot_file, robot_sha256, and working_mode when `into` has none.
-// The failure names the file, the line and the key.
-Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into);
-// The same from text, `name` standing for the path in messages.
+// Reads a sidecar into `into`: robot_file, robot_sha256, and working_mode when `into` has none;
+// refused when it describes another CSV (its `trajectory` is not `csv_name`, or its `rows` is not
+// the number of samples `into` holds), with both named. The failure names the file, the line and the key.
+Result<void, IoFailure> read_csv_sidecar(const std::string& path, RecordedTrajectory& into, const std::string& csv_name = "");
+// The same from text, `name` standing for the path in messages (no CSV to compare with).
 Result<void, IoFailure> parse_csv_sidecar(const std::string& text, const std::string& name, RecordedTrajectory& into);
 
 // The format of a trajectory text without a file name (a pipe): CSV if its first line starts with

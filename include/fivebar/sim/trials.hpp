@@ -73,7 +73,7 @@ struct TrialsSummary {
   // crossed as planned (false).
   struct MonitorCounts {
     long passages = 0, correct = 0, wrong = 0, ambiguous = 0;
-    long failed_trials = 0, missed_failures = 0, false_alarms = 0, alarms = 0;
+    long failed_trials = 0, missed_failures = 0, crossed_trials = 0, false_alarms = 0, alarms = 0;
     Interval wrong_ci, missed_ci, false_alarm_ci, ambiguous_ci;
     double max_latency = 0;  // s, decision after the plant's closest approach, over the passages
   } monitor;

@@ -109,9 +109,13 @@ int run(int argc, char** argv) {
   const bool csv = format == io::TrajectoryFormat::csv;
   std::string robot_source;  // how the robot was chosen, when not by --robot
   if (robot_path.empty() && !rec.value.robot_file.empty() && !rec.value.robot_sha256.empty()) {
-    const std::string recorded_in = csv ? io::sidecar_path(traj_path) : traj_path;
-    const std::string path = io::resolve_recorded_path(rec.value.robot_file, recorded_in);
+    const std::string recorded_in = traj_path == "-" ? "<stdin>" : csv ? io::sidecar_path(traj_path) : traj_path;
+    const std::string path = io::resolve_recorded_path(rec.value.robot_file, traj_path == "-" ? "" : recorded_in);
     const std::string fix = "; pass --robot FILE to choose the robot";
+    // A relative path is relative to the file that records it, which standard input is not.
+    if (traj_path == "-" && !std::filesystem::path(rec.value.robot_file).is_absolute() && rec.value.robot_file != "-")
+      throw cli::BadInput{"", recorded_in + " records robot file '" + rec.value.robot_file +
+                                  "' relative to a trajectory file, but was read from standard input" + fix};
     if (rec.value.robot_file == "-")
       throw cli::BadInput{"", recorded_in + " was planned with a robot read from standard input" + fix};
     const Result<std::string, io::IoFailure> sha = io::file_sha256(path);

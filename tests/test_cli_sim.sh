@@ -138,4 +138,7 @@ ok "Monte Carlo monitor block" 'grep -q "^    missed_failures: 0" monmc.yaml && 
 check "stale sidecar" 2 "s1.meta.yaml:3: trajectory: describes 's2.csv', not 's1.csv' (a sidecar left from another CSV: remove it)" "$sim" s1.csv
 sed 's/^trajectory: s2.csv/trajectory: s1.csv/' s2.meta.yaml > s1.meta.yaml
 check "stale sidecar rows" 2 "says 101 rows, but 's1.csv' has 251" "$sim" s1.csv
+# A YAML on stdin that records a relative robot path: relative to what is not known.
+check "relative robot on stdin" 2 "<stdin> records robot file 'robot.yaml' relative to a trajectory file, but was read from standard input; pass --robot FILE" "$sim" - < moved/b.yaml
+check "absolute robot on stdin" 0 "robot IFMA five-bar from" "$sim" - < t.yaml
 finish

@@ -29,7 +29,9 @@ namespace fivebar {
 
 std::optional<PathViolation> parse_path_violation(std::string_view s) {
   for (PathViolation v : {PathViolation::none, PathViolation::workspace, PathViolation::type1, PathViolation::crossing,
-                          PathViolation::no_crossing, PathViolation::graze, PathViolation::torque})
+                          PathViolation::no_crossing, PathViolation::graze, PathViolation::torque,
+                          PathViolation::joint_range, PathViolation::joint_velocity, PathViolation::joint_acceleration,
+                          PathViolation::task_speed})
     if (s == to_string(v)) return v;
   return std::nullopt;
 }

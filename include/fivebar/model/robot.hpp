@@ -2,7 +2,9 @@
 // controller defaults. Per-evaluation data lives elsewhere (kinematics.hpp, dynamics.hpp).
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -97,6 +99,26 @@ struct ControlParams {
   double integral_limit = 0.01;     // rad·s
 };
 
+// Motion limits of the robot file's optional `limits` section (README "Limits"). Infinite (the
+// default) means no limit. A joint range [min, max] holds for the angle modulo 2π (q is measured
+// as in model/kinematics.hpp, in (-π, π]); a width max - min ≥ 2π is no limit.
+struct Limits {
+  static constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::array<double, 2> joint_velocity = {kNone, kNone};      // rad/s, |q̇_i|
+  std::array<double, 2> joint_acceleration = {kNone, kNone};  // rad/s², |q̈_i|
+  std::array<double, 2> joint_min = {-kNone, -kNone}, joint_max = {kNone, kNone};  // rad
+  double task_speed = kNone;                                  // m/s, |ẋ|
+  bool has_range(int joint) const {
+    return std::isfinite(joint_min[joint]) && std::isfinite(joint_max[joint]) &&
+           joint_max[joint] - joint_min[joint] < 2 * 3.14159265358979323846;
+  }
+  bool any() const {
+    return std::isfinite(joint_velocity[0]) || std::isfinite(joint_velocity[1]) ||
+           std::isfinite(joint_acceleration[0]) || std::isfinite(joint_acceleration[1]) || has_range(0) ||
+           has_range(1) || std::isfinite(task_speed);
+  }
+};
+
 // The ranges a robot's values may take (README "Robot files"), shared by the robot-file reader and
 // the simulator's options, each in one place. They are generous for a planar five-bar: a value
 // outside is a unit or typing error (a mass in grams, a rate in kHz), refused, not warned about.
@@ -122,6 +144,10 @@ inline constexpr Range coulomb_smoothing{0.0, 10.0, true};  // rad/s
 inline constexpr Range stribeck_velocity{0.0, 10.0, false};  // rad/s (0: no Stribeck effect)
 inline constexpr Range ki{0.0, 1e9, false};                 // 1/s³ (0: no integral action)
 inline constexpr Range integral_limit{0.0, 1e3, true};      // rad·s
+inline constexpr Range joint_velocity{0.0, 1e4, true};      // rad/s
+inline constexpr Range joint_acceleration{0.0, 1e7, true};  // rad/s²
+inline constexpr Range joint_angle{-7.0, 7.0, false};       // rad: a range's ends, within ±2π and a little
+inline constexpr Range task_speed{0.0, 1e3, true};          // m/s
 }  // namespace ranges
 // "must be > 0", "must be >= 1e-4" or "must be at most 10": why x is outside r (empty if inside).
 std::string outside(const Range& r, double x);
@@ -145,6 +171,7 @@ struct Robot {
   FrictionParams friction;     // optional `friction` section (assumed values on the bundled robot)
   FrictionParams friction_uncertainty;
   ControlParams control;
+  Limits limits;               // optional `limits` section (none: no motion limit)
 };
 
 }  // namespace fivebar

@@ -40,6 +40,11 @@ enum class PathViolation {
   no_crossing,  // det A never changes sign (the path only touches the locus)
   graze,        // cond(A) exceeds cond_threshold away from t_s without a crossing (near-graze)
   torque,       // with torques: the feedforward torque exceeds the limit
+  // The robot's motion limits (Robot::limits, README "Limits"), on every grid point:
+  joint_range,         // a joint angle leaves [min, max]
+  joint_velocity,      // |q̇_i| exceeds its limit
+  joint_acceleration,  // |q̈_i| exceeds its limit
+  task_speed,          // |ẋ| exceeds the task-space speed limit
 };
 inline const char* to_string(PathViolation v) {
   switch (v) {
@@ -50,6 +55,10 @@ inline const char* to_string(PathViolation v) {
     case PathViolation::no_crossing: return "no_crossing";
     case PathViolation::graze: return "graze";
     case PathViolation::torque: return "torque";
+    case PathViolation::joint_range: return "joint_range";
+    case PathViolation::joint_velocity: return "joint_velocity";
+    case PathViolation::joint_acceleration: return "joint_acceleration";
+    case PathViolation::task_speed: return "task_speed";
   }
   return "?";
 }
@@ -69,6 +78,15 @@ struct PathCheck {
   double peak_time = 0.0;        // s, where the larger of the two peaks is
   double torque_excess = 0.0;    // max_i |τ_i| - limit (N·m; ≤ 0 when the limit holds)
   double integral_tau2 = 0.0;    // ∫‖τ‖² dt, trapezoid rule on the grid (N²·m²·s)
+  // When the robot has motion limits (Robot::limits.any()): the grid's exact peaks, found by branch
+  // and bound between nodes (README "Limits"), and for a limit violation the worst one, relative to
+  // its limit: `limit_excess` = value - limit in the limit's unit, at `limit_time`, `limit_joint`.
+  bool limits_checked = false;
+  Vec2 peak_qd = Vec2::Zero(), peak_qdd = Vec2::Zero();  // max |q̇_i| (rad/s), max |q̈_i| (rad/s²)
+  Vec2 min_range_margin = Vec2::Zero();                  // rad inside [min, max] (∞ without a range)
+  double peak_speed = 0.0;                               // max |ẋ| (m/s)
+  double limit_time = 0.0, limit_excess = 0.0, limit_value = 0.0, limit_bound = 0.0;
+  int limit_joint = 0;                                   // 0 or 1 (joint limits only)
 };
 
 // Checks `trajectory` (its mode, its crossing time and start assembly sign) for `robot`. The

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -209,6 +210,49 @@ inline Vec2 parse_pair(const std::string& option, const std::string& text) {
     if (!std::isfinite(v[i])) bad("is not finite");
   }
   return v;
+}
+
+// --joint-velocity-limit, --joint-acceleration-limit, --task-speed-limit (README "Limits"):
+// overrides of the robot file's `limits`, one value for both joints or V1,V2.
+struct LimitArgs {
+  std::string joint_velocity, joint_acceleration;
+  double task_speed = 0.0;
+};
+inline void add_limit_options(CLI::App& app, LimitArgs& a) {
+  app.add_option("--joint-velocity-limit", a.joint_velocity,
+                 "|qd_i| limit (rad/s): V for both joints or V1,V2 (default: the robot file's limits)");
+  app.add_option("--joint-acceleration-limit", a.joint_acceleration,
+                 "|qdd_i| limit (rad/s²): A for both joints or A1,A2 (default: the robot file's limits)");
+  app.add_option("--task-speed-limit", a.task_speed, "end-effector speed limit |v| (m/s; default: the robot file's limits)");
+}
+inline constexpr const char* kLimitOptions[] = {"--joint-velocity-limit", "--joint-acceleration-limit", "--task-speed-limit"};
+// "V" or "V1,V2": positive finite numbers, each within `r` (unit for the messages).
+inline std::array<double, 2> parse_limit(const std::string& option, const std::string& text, const Range& r,
+                                         const char* unit) {
+  const auto comma = text.find(',');
+  const std::string parts[2] = {text.substr(0, comma), comma == std::string::npos ? text.substr(0, comma) : text.substr(comma + 1)};
+  std::array<double, 2> v{};
+  for (int i = 0; i < 2; ++i) {
+    if (io::parse_number(parts[i], v[i]) != io::Parse::ok)
+      throw BadInput{option, "'" + text + "' is not a limit V or V1,V2 (" + unit + "): '" + parts[i] + "' is not a number"};
+    if (const std::string why = outside(r, v[i]); !why.empty() || !std::isfinite(v[i]))
+      throw BadInput{option, "'" + parts[i] + "' " + unit + " " + (why.empty() ? "must be finite" : why) +
+                                 " (a limit is a positive finite number)"};
+  }
+  return v;
+}
+inline void apply_limit_options(const CLI::App& app, const LimitArgs& a, Robot& robot) {
+  if (app.count("--joint-velocity-limit"))
+    robot.limits.joint_velocity = parse_limit("--joint-velocity-limit", a.joint_velocity, ranges::joint_velocity, "rad/s");
+  if (app.count("--joint-acceleration-limit"))
+    robot.limits.joint_acceleration =
+        parse_limit("--joint-acceleration-limit", a.joint_acceleration, ranges::joint_acceleration, "rad/s²");
+  if (app.count("--task-speed-limit")) {
+    if (const std::string why = outside(ranges::task_speed, a.task_speed); !why.empty() || !std::isfinite(a.task_speed))
+      throw BadInput{"--task-speed-limit", number(a.task_speed) + " m/s " + (why.empty() ? "must be finite" : why) +
+                                               " (a limit is a positive finite number)"};
+    robot.limits.task_speed = a.task_speed;
+  }
 }
 
 // Refuses every option given on the command line that is not in `allowed` (long names, e.g.

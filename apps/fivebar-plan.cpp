@@ -54,6 +54,20 @@ void print_summary(const Robot& robot, const std::string& robot_path, const pipe
     std::fprintf(stderr, "  WARNING        the feedforward torque exceeds the robot's torque_limit %.3g N·m\n",
                  robot.control.torque_limit);
   std::fprintf(stderr, "  peak |qd|      %.3f rad/s (joint 1), %.3f rad/s (joint 2)\n", out.peak_qd.x(), out.peak_qd.y());
+  if (p.check.limits_checked) {  // README "Limits": the grid's exact peaks against the robot's limits
+    const Limits& lm = robot.limits;
+    auto lim = [](double v, const char*) { return std::isfinite(v) ? fmt("%.4g", v) : std::string("none"); };
+    std::fprintf(stderr, "  limits         |qd| %.4g, %.4g rad/s (limits %s, %s); |qdd| %.4g, %.4g rad/s² (limits %s, %s)\n",
+                 p.check.peak_qd.x(), p.check.peak_qd.y(), lim(lm.joint_velocity[0], "").c_str(),
+                 lim(lm.joint_velocity[1], "").c_str(), p.check.peak_qdd.x(), p.check.peak_qdd.y(),
+                 lim(lm.joint_acceleration[0], "").c_str(), lim(lm.joint_acceleration[1], "").c_str());
+    if (std::isfinite(lm.task_speed))
+      std::fprintf(stderr, "                 |v| %.4g m/s (limit %g m/s)\n", p.check.peak_speed, lm.task_speed);
+    for (int j = 0; j < 2; ++j)
+      if (lm.has_range(j))
+        std::fprintf(stderr, "                 q%d within [%g, %g] rad by %.4g rad\n", j + 1, lm.joint_min[j], lm.joint_max[j],
+                     p.check.min_range_margin[j]);
+  }
   std::fprintf(stderr, "  reduced model  %.4f s with cond(A) > %g\n", p.check.time_reduced, robot.control.cond_threshold);
   std::fprintf(stderr, "  clearance      max cond(B) %.3g (limit %g), workspace margin %.2f mm\n", p.check.max_cond_b,
                robot.control.max_cond_b, p.check.min_margin * 1e3);
@@ -103,6 +117,8 @@ int run(int argc, char** argv) {
                "replay the plan in closed loop (multi-model CTC, nominal plant; fivebar-sim has the options) and "
                "exit 1 if it is not validated");
   app.add_flag("-q,--quiet", quiet, "no summary and no progress on stderr");
+  cli::LimitArgs limit_args;
+  cli::add_limit_options(app, limit_args);
   cli::WorkspaceArgs workspace;
   cli::add_workspace_options(app, workspace);
   cli::BatchArgs batch;
@@ -119,7 +135,8 @@ int run(int argc, char** argv) {
   cli::refuse_options_except(app, {"--start", "--singular", "--end", "--t-cross", "--duration", "--robot", "--working-mode",
                                    "--criterion", "--vanish", "--degree", "--rest-acceleration", "--rate", "--snap",
                                    "--locus-tolerance", "--output", "--format", "--columns", "--sidecar", "--no-sidecar", "--simulate", "--quiet", "--optimize",
-                                   "--solver", "--free-ts", "--torque-limit", "--max-iter", "--ipopt-option"},
+                                   "--solver", "--free-ts", "--torque-limit", "--max-iter", "--ipopt-option",
+                                   "--joint-velocity-limit", "--joint-acceleration-limit", "--task-speed-limit"},
                              "planning one crossing");
 
   if (!cli::optimize_requested(optimize_cli))  // the optimiser's options mean nothing to the closed form
@@ -180,6 +197,7 @@ int run(int argc, char** argv) {
   }
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
+  cli::apply_limit_options(app, limit_args, robot);
   std::string chosen;  // the crossing point the planner chose, for the summary
   if (!app.count("--singular")) {  // where the straight segment meets the locus (README "Choosing the crossing point")
     double along = 0;

@@ -20,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using Keys = YamlReader::Keys;
 
-const Keys kTopKeys = {"name", "geometry", "working_mode", "dynamics", "friction", "control"};
+const Keys kTopKeys = {"name", "geometry", "working_mode", "dynamics", "friction", "control", "limits"};
+const Keys kLimitKeys = {"joint_velocity", "joint_acceleration", "joint_range", "task_speed"};
 const Keys kFrictionKeys = {"fs_static1", "fs_static2", "stribeck_velocity"};
 const Keys kLengthKeys = {"a", "l1", "l2", "l3", "l4"};
 const Keys kDynamicKeys = {"m3", "zz1", "zz2", "fs1", "fs2", "fv1", "fv2"};
@@ -40,7 +41,7 @@ std::string num(double x) {
 // small enough that every sample keeps the value's sign (README "Robot files").
 constexpr Range kSpread{0.0, 1e300, false};
 
-const Keys kEmbeddedTopKeys = {"file", "sha256", "name", "geometry", "working_mode", "dynamics", "control"};
+const Keys kEmbeddedTopKeys = {"file", "sha256", "name", "geometry", "working_mode", "dynamics", "control", "limits"};
 
 // The robot file reader; with `embedded`, the robot a trajectory YAML records (YamlOut::robot):
 // the same keys, ranges and checks, under `prefix`, with plain numbers for the entries (no
@@ -71,6 +72,8 @@ class Loader : public YamlReader {
     if (!embedded_ && fr.IsDefined() && !fr.IsNull()) friction(fr, r);
     const YAML::Node control = root["control"];
     if (control.IsDefined() && !control.IsNull()) read_control(control, r.control);
+    const YAML::Node limits = root["limits"];
+    if (limits.IsDefined() && !limits.IsNull()) read_limits(limits, r.limits);
     return r;
   }
 
@@ -225,6 +228,56 @@ class Loader : public YamlReader {
                std::to_string(kMaxSensingPerControl) + " times, of control_rate = " + num(c.control_rate) +
                " (ratio " + num(ratio) + ")");
     }
+  }
+
+  // [x1, x2], each in `r`; with `none`, `none` itself (.inf, or -.inf for a range's min) is
+  // accepted too: no limit for that joint.
+  void pair(const YAML::Node& n, const std::string& key, const Range& r, double out[2], const double* none = nullptr) const {
+    if (!n.IsSequence() || n.size() != 2) fail(n, key, "expected a list of two numbers [joint 1, joint 2], got " + describe(n));
+    for (size_t j = 0; j < 2; ++j) {
+      const YAML::Node e = n[j];
+      const double nj = none != nullptr ? none[j] : 0.0;
+      if (none != nullptr && e.IsScalar() && is_yaml_special(e.Scalar()) && e.Scalar().find_first_of("nN") == std::string::npos &&
+          (e.Scalar()[0] == '-') == (nj < 0)) {
+        out[j] = nj;
+        continue;
+      }
+      out[j] = bounded(e, key + "[" + std::to_string(j) + "]", r);
+    }
+  }
+
+  static constexpr double kNoLimit[2] = {Limits::kNone, Limits::kNone}, kNoRange[2] = {-Limits::kNone, Limits::kNone};
+  // README "Limits": optional motion limits, every entry optional.
+  void read_limits(const YAML::Node& s, Limits& lm) const {
+    const std::string sec = k("limits");
+    check_map(s, sec, kLimitKeys);
+    double two[2];
+    if (const YAML::Node n = s["joint_velocity"]; n.IsDefined()) {
+      pair(n, dotted(sec, "joint_velocity"), ranges::joint_velocity, two, kNoLimit);
+      lm.joint_velocity = {two[0], two[1]};
+    }
+    if (const YAML::Node n = s["joint_acceleration"]; n.IsDefined()) {
+      pair(n, dotted(sec, "joint_acceleration"), ranges::joint_acceleration, two, kNoLimit);
+      lm.joint_acceleration = {two[0], two[1]};
+    }
+    if (const YAML::Node n = s["joint_range"]; n.IsDefined()) {
+      const std::string key = dotted(sec, "joint_range");
+      if (!n.IsSequence() || n.size() != 2)
+        fail(n, key, "expected [[min1, max1], [min2, max2]] (rad), got " + describe(n));
+      for (size_t j = 0; j < 2; ++j) {
+        const std::string kj = key + "[" + std::to_string(j) + "]";
+        if (!n[j].IsSequence() || n[j].size() != 2) fail(n[j], kj, "expected [min, max] (rad), got " + describe(n[j]));
+        pair(n[j], kj, ranges::joint_angle, two, kNoRange);
+        if (std::isfinite(two[0]) != std::isfinite(two[1]))
+          fail(n[j], kj, "give both ends (a range) or [-.inf, .inf] (no range for this joint)");
+        if (!(two[0] < two[1]))
+          fail(n[j], kj, "min " + num(two[0]) + " rad must be below max " + num(two[1]) + " rad");
+        lm.joint_min[j] = two[0];
+        lm.joint_max[j] = two[1];
+      }
+    }
+    if (const YAML::Node n = s["task_speed"]; n.IsDefined())
+      lm.task_speed = bounded(n, dotted(sec, "task_speed"), ranges::task_speed);
   }
 
   std::string pre_;

@@ -3,6 +3,8 @@
 //  2. crossings: det A sign changes and cond(A) runs on the points before it (near-grazes).
 //  3. extremes: workspace margin and max cond(B), bounded between nodes; or
 //  4. torques: sample_at at every point (peak, ∫‖τ‖² dt, limit), which also gives the extremes.
+//  5. limits (when the robot has motion limits): the grid's exact peaks of |q̇_i|, |q̈_i|, |ẋ| and
+//     of the joint-range excess, by branch and bound between nodes (README "Limits").
 //
 // Passes 1-3 evaluate the IKM only every kStride points (nodes) and prove what lies between:
 //  - Reachability and Type 1 clearance from |C - P|² alone: with θ the angle between proximal and
@@ -13,6 +15,11 @@
 //    (‖A‖_F² = l2² + l3²) need the IKM. d det A/dt = (v - Ḃ)×(C - D) + (C - B)×(v - Ḋ) with
 //    |Ḃ| = l1|q̇1| ≤ |v| / sin θ1 (A v = B q̇), so L = |v|max (l3 (1 + 1/sin θ1) + l2 (1 + 1/sin θ2))
 //    with the smallest sin θ the cos θ bound allows.
+//  - Joint motion (pass 5): with u(q) the proximal and u(φ) the distal link direction of a leg,
+//    x = P + lp u(q) + ld u(φ); dotting ẋ, ẍ, x⃛ with u(φ) (or u(q)) gives, with s = sin θ,
+//    |q̇| ≤ V = |v|/(lp s), |φ̇| ≤ Φ = |v|/(ld s), |q̈| ≤ Aq = (|ẍ| + lp V² + ld Φ²)/(lp s),
+//    |φ̈| ≤ Aφ = (…)/(ld s), |q⃛| ≤ (|x⃛| + 3 lp V Aq + lp V³ + 3 ld Φ Aφ)/(lp s): the Lipschitz
+//    constants of q (V), q̇ (Aq) and q̈ (the jerk bound) on an interval.
 // An L-Lipschitz f with f_a + f_b > L h at the two nodes of an interval is positive at every point
 // of it. Intervals without that proof are evaluated point by point. The extremes are found the
 // same way: an interval is refined only if its bound (f_a + f_b + L h)/2 could beat the best value.
@@ -59,6 +66,16 @@ struct Bounds {
 struct Leg {
   Vec2 pivot;
   double mid, inv2, inv1, inner, outer;  // lp² + ld², 1/(2 lp ld), 1/(lp ld), |lp - ld|, lp + ld
+  double lp, ld;                         // proximal, distal length
+};
+
+// Pass 5's quantities, each maximised over the grid against a bound: |q̇1|, |q̇2|, |q̈1|, |q̈2|,
+// |ẋ|, and per joint the excess of the angle over its range (-margin, bound 0).
+enum LimitQuantity { kQd1, kQd2, kQdd1, kQdd2, kSpeed, kRange1, kRange2, kQuantities };
+
+struct JointNode {
+  GridNode g;
+  double f[kQuantities] = {};
 };
 
 using Outcome = Result<PathCheck, PlanFailure>;
@@ -79,20 +96,34 @@ class PathChecker {
         min_sin2_allowed_(1.0 / (cp_.max_cond_b * cp_.max_cond_b)),
         c_allowed_(std::sqrt(1.0 - min_sin2_allowed_)),
         legs_{{joint_a(g_), g_.l1 * g_.l1 + g_.l2 * g_.l2, 0.5 / (g_.l1 * g_.l2), 1.0 / (g_.l1 * g_.l2),
-               std::abs(g_.l1 - g_.l2), g_.l1 + g_.l2},
+               std::abs(g_.l1 - g_.l2), g_.l1 + g_.l2, g_.l1, g_.l2},
               {joint_e(g_), g_.l4 * g_.l4 + g_.l3 * g_.l3, 0.5 / (g_.l4 * g_.l3), 1.0 / (g_.l4 * g_.l3),
-               std::abs(g_.l4 - g_.l3), g_.l4 + g_.l3}},
+               std::abs(g_.l4 - g_.l3), g_.l4 + g_.l3, g_.l4, g_.l3}},
         det_bound_((g_.l2 * g_.l2 + g_.l3 * g_.l3) / (cp_.cond_threshold + 1.0 / cp_.cond_threshold)),
         det_eps_(1e-12 * g_.l2 * g_.l3) {
-    // max|ẍ| on [0, tf] from the coefficients (|w| ≤ 1 there).
-    double amax2 = 0;
+    // max|ẍ| and max|x⃛| on [0, tf] from the coefficients (|w| ≤ 1 there).
+    double amax2 = 0, jmax2 = 0;
     for (int axis = 0; axis < 2; ++axis) {
       const Coeffs& cf = axis == 0 ? poly_.cx : poly_.cy;
-      double sum = 0;
+      double sum = 0, sum3 = 0;
       for (int k = 2; k <= poly_.degree(); ++k) sum += k * (k - 1) * std::abs(cf[k]);
+      for (int k = 3; k <= poly_.degree(); ++k) sum3 += k * (k - 1) * (k - 2) * std::abs(cf[k]);
       amax2 += sum * sum;
+      jmax2 += sum3 * sum3;
     }
     amax_ = std::sqrt(amax2) / (poly_.tscale * poly_.tscale);
+    jmax_ = std::sqrt(jmax2) / (poly_.tscale * poly_.tscale * poly_.tscale);
+    const Limits& lm = robot.limits;
+    const double bound[kQuantities] = {lm.joint_velocity[0], lm.joint_velocity[1], lm.joint_acceleration[0],
+                                       lm.joint_acceleration[1], lm.task_speed, 0.0, 0.0};
+    for (int k = 0; k < kQuantities; ++k) {
+      limit_[k] = bound[k];
+      active_[k] = k < kRange1 ? std::isfinite(bound[k]) : lm.has_range(k - kRange1);
+    }
+    for (int j = 0; j < 2; ++j) {
+      range_mid_[j] = 0.5 * (lm.joint_min[j] + lm.joint_max[j]);
+      range_half_[j] = 0.5 * (lm.joint_max[j] - lm.joint_min[j]);
+    }
   }
 
   Outcome run() {
@@ -103,6 +134,7 @@ class PathChecker {
       ck_.violation = PathViolation::no_crossing;
       e = fail(fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", t_cross()));
     }
+    if (e.ok() && robot_.limits.any()) e = limits();
     if (!e.ok()) {
       // With torque accounting the figures are still measured over the grid (up to where the path
       // leaves the workspace), so that a refusal reports real peaks, not zeros.
@@ -369,7 +401,127 @@ class PathChecker {
     return {};
   }
 
+  // Pass 5 (README "Limits"): the grid's exact maxima of the limited quantities. Nodes first (the
+  // best values so far), then each node interval bisected while its Lipschitz bound could beat
+  // the best value of a quantity; a violation is the worst quantity relative to its limit.
+  void joint_node(int i, JointNode& jn) const {
+    make_light(i, jn.g);
+    with_pose(jn.g);
+    Vec2 x, v, acc;
+    poly_.evaluate(jn.g.t, x, v, acc);
+    const JointMotion jm = joint_motion(g_, jn.g.pose, v, acc);
+    jn.f[kQd1] = std::abs(jm.qd.x()), jn.f[kQd2] = std::abs(jm.qd.y());
+    jn.f[kQdd1] = std::abs(jm.qdd.x()), jn.f[kQdd2] = std::abs(jm.qdd.y());
+    jn.f[kSpeed] = v.norm();
+    for (int j = 0; j < 2; ++j) {
+      const double d = std::remainder(jn.g.pose.q[j] - range_mid_[j], 2 * kPi);  // in [-π, π]
+      jn.f[kRange1 + j] = std::abs(d) - range_half_[j];
+    }
+  }
+  void take(const JointNode& jn) {
+    for (int k = 0; k < kQuantities; ++k)
+      if (jn.f[k] > best_[k]) best_[k] = jn.f[k], best_i_[k] = jn.g.i;
+  }
+  // Lipschitz constants of the quantities on [a, b] (∞ where the elbow bound proves nothing).
+  void lipschitz(const JointNode& a, const JointNode& b, double lip[kQuantities]) const {
+    const Bounds bd = bounds(a.g, b.g);
+    for (int l = 0; l < 2; ++l) {
+      const double cmax = std::max(std::abs(a.g.c[l]), std::abs(b.g.c[l])) + bd.lc[l] * bd.h / 2;
+      if (!(cmax < 1)) {
+        lip[kQd1 + l] = lip[kQdd1 + l] = lip[kRange1 + l] = kInfinity;
+        continue;
+      }
+      const double s = std::sqrt(1 - cmax * cmax), lp = legs_[l].lp, ld = legs_[l].ld;
+      const double vq = bd.vmax / (lp * s), vphi = bd.vmax / (ld * s);
+      const double num = amax_ + lp * vq * vq + ld * vphi * vphi;
+      const double aq = num / (lp * s), aphi = num / (ld * s);
+      lip[kRange1 + l] = vq;
+      lip[kQd1 + l] = aq;
+      lip[kQdd1 + l] = (jmax_ + 3 * lp * vq * aq + lp * vq * vq * vq + 3 * ld * vphi * aphi) / (lp * s);
+    }
+    lip[kSpeed] = amax_;
+  }
+  void refine(const JointNode& a, const JointNode& b) {
+    if (b.g.i - a.g.i < 2) return;
+    double lip[kQuantities];
+    lipschitz(a, b, lip);
+    const double h = b.g.t - a.g.t;
+    bool open = false;
+    for (int k = 0; k < kQuantities && !open; ++k)
+      open = active_[k] && !((a.f[k] + b.f[k] + lip[k] * h * (1 + 1e-9)) / 2 < best_[k] - kEps * (1 + std::abs(best_[k])));
+    if (!open) return;
+    JointNode m;
+    joint_node((a.g.i + b.g.i) / 2, m);
+    take(m);
+    refine(a, m);
+    refine(m, b);
+  }
+  Error<PlanFailure> limits() {
+    for (int k = 0; k < kQuantities; ++k) best_[k] = -kInfinity, best_i_[k] = 0;
+    JointNode a, b;
+    for (int j = 0; j < nn_; ++j) {
+      joint_node(node_index(j), a);
+      take(a);
+    }
+    joint_node(0, a);
+    for (int j = 1; j < nn_; ++j) {
+      joint_node(node_index(j), b);
+      refine(a, b);
+      a = b;
+    }
+    ck_.limits_checked = true;
+    ck_.peak_qd = Vec2(best_[kQd1], best_[kQd2]);
+    ck_.peak_qdd = Vec2(best_[kQdd1], best_[kQdd2]);
+    ck_.peak_speed = best_[kSpeed];
+    for (int j = 0; j < 2; ++j) ck_.min_range_margin[j] = active_[kRange1 + j] ? -best_[kRange1 + j] : kInfinity;
+    // The worst violation relative to its limit (a range relative to its half width).
+    int worst = -1;
+    double rel = 0;
+    for (int k = 0; k < kQuantities; ++k) {
+      if (!active_[k] || !(best_[k] > limit_[k])) continue;
+      const double scale = k >= kRange1 ? range_half_[k - kRange1] : limit_[k];
+      const double r = (best_[k] - limit_[k]) / scale;
+      if (worst < 0 || r > rel) worst = k, rel = r;
+    }
+    if (worst < 0) return {};
+    const int joint = worst == kSpeed ? 0 : (worst - (worst >= kRange1 ? kRange1 : worst >= kQdd1 ? kQdd1 : kQd1));
+    const double t = best_i_[worst] * dt_;
+    ck_.limit_time = t;
+    ck_.limit_joint = joint;
+    ck_.limit_value = best_[worst];
+    ck_.limit_bound = limit_[worst];
+    ck_.limit_excess = best_[worst] - limit_[worst];
+    const std::string at = fmt("at t = %.4f s", t), jn = std::to_string(joint + 1);
+    const Limits& lm = robot_.limits;
+    // The same path, slower: q̇, ẋ scale with 1/t_f and q̈ with 1/t_f² at fixed t_s/t_f.
+    const double ratio = best_[worst] / limit_[worst];
+    const double slower = worst == kQdd1 || worst == kQdd2 ? std::sqrt(ratio) : ratio;
+    const double k = slower * (1 + 1e-5);  // a little slower, so that the 6 digits printed meet it
+    const std::string fix = fmt("; the same path over t_f = %.6g s", poly_.tf * k) +
+                            fmt(" (t_s = %.6g s) meets this limit", poly_.ts * k);
+    if (worst == kSpeed) {
+      ck_.violation = PathViolation::task_speed;
+      return fail(at + fmt(" the end-effector speed |v| = %.6g m/s", best_[worst]) +
+                  fmt(" exceeds the task-space speed limit %g m/s (limits.task_speed)", lm.task_speed) + fix);
+    }
+    if (worst >= kRange1) {
+      ck_.violation = PathViolation::joint_range;
+      JointNode at_node;
+      joint_node(best_i_[worst], at_node);
+      return fail(at + " joint " + jn + fmt(" is at q%.0f", joint + 1) + fmt(" = %.6g rad", at_node.g.pose.q[joint]) +
+                  fmt(", outside its range [%g, ", lm.joint_min[joint]) + fmt("%g] rad", lm.joint_max[joint]) +
+                  fmt(" by %.4g rad (limits.joint_range)", ck_.limit_excess));
+    }
+    const bool vel = worst < kQdd1;
+    ck_.violation = vel ? PathViolation::joint_velocity : PathViolation::joint_acceleration;
+    return fail(at + " joint " + jn + (vel ? fmt(" velocity |q%.0fd|", joint + 1) : fmt(" acceleration |q%.0fdd|", joint + 1)) +
+                fmt(" = %.6g", best_[worst]) + (vel ? " rad/s" : " rad/s²") + fmt(" exceeds its limit %g", limit_[worst]) +
+                (vel ? " rad/s (limits.joint_velocity)" : " rad/s² (limits.joint_acceleration)") + fix);
+  }
+
   static constexpr double kEps = 1e-12;  // margin for the rounding of the evaluated values
+  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  static constexpr double kPi = 3.14159265358979323846;
 
   const Geometry& g_;
   const ControlParams& cp_;
@@ -384,7 +536,11 @@ class PathChecker {
   const double min_sin2_allowed_, c_allowed_;
   const Leg legs_[2];
   const double det_bound_, det_eps_;
-  double amax_ = 0;
+  double amax_ = 0, jmax_ = 0;
+  double limit_[kQuantities] = {}, best_[kQuantities] = {};
+  int best_i_[kQuantities] = {};
+  bool active_[kQuantities] = {};
+  double range_mid_[2] = {0, 0}, range_half_[2] = {0, 0};
   PathCheck ck_;
   int first_bad_ = -1;
   double cext_[2][2] = {{-2, -2}, {-2, -2}};  // [leg][0: max cos θ, 1: max -cos θ]

@@ -87,6 +87,21 @@ static void BM_PlanValidate(benchmark::State& st) {
 }
 BENCHMARK(BM_PlanValidate)->Unit(benchmark::kMicrosecond);
 
+// The same with motion limits (README "Limits"), each active on the 10 kHz grid (issue 17): arg 0
+// every limit, 1 joint velocity, 2 joint acceleration, 3 joint range, 4 task speed.
+static void BM_PlanValidateLimits(benchmark::State& st) {
+  Robot r = ifma();
+  const long which = st.range(0);
+  if (which == 0 || which == 1) r.limits.joint_velocity = {3.0, 3.0};
+  if (which == 0 || which == 2) r.limits.joint_acceleration = {50.0, 50.0};
+  if (which == 0 || which == 3) r.limits.joint_min = {0.0, -1.0}, r.limits.joint_max = {3.0, 2.0};
+  if (which == 0 || which == 4) r.limits.task_speed = 1.0;
+  const PlanRequest rq = example();
+  if (!plan(r, rq).ok()) st.SkipWithError("the bench's limits refuse the example");
+  for (auto _ : st) benchmark::DoNotOptimize(plan(r, rq));
+}
+BENCHMARK(BM_PlanValidateLimits)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
+
 // Plan + validate (10 kHz grid) + sample 1 s at 1 kHz with q, qd, qdd and tau (target ≤ 300 µs).
 static void BM_PlanValidateSample(benchmark::State& st) {
   const Robot r = ifma();

@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <fivebar/model/dynamics.hpp>
 #include <fivebar/planner/format.hpp>
@@ -76,6 +77,10 @@ enum LimitQuantity { kQd1, kQd2, kQdd1, kQdd2, kSpeed, kRange1, kRange2, kQuanti
 struct JointNode {
   GridNode g;
   double f[kQuantities] = {};
+  Vec2 x = Vec2::Zero(), v = Vec2::Zero(), acc = Vec2::Zero();
+  double dn[kMaxDegree + 1] = {};  // |d^k x/dt^k|, k = 0 .. degree
+  Vec2 qd = Vec2::Zero(), qdd = Vec2::Zero();
+  Vec2 q = Vec2::Zero(), d = Vec2::Zero();  // where a range is checked: angles, offsets from mid (mod 2π)
 };
 
 using Outcome = Result<PathCheck, PlanFailure>;
@@ -101,18 +106,15 @@ class PathChecker {
                std::abs(g_.l4 - g_.l3), g_.l4 + g_.l3, g_.l4, g_.l3}},
         det_bound_((g_.l2 * g_.l2 + g_.l3 * g_.l3) / (cp_.cond_threshold + 1.0 / cp_.cond_threshold)),
         det_eps_(1e-12 * g_.l2 * g_.l3) {
-    // max|ẍ| and max|x⃛| on [0, tf] from the coefficients (|w| ≤ 1 there).
-    double amax2 = 0, jmax2 = 0;
+    // max|ẍ| on [0, tf] from the coefficients (|w| ≤ 1 there).
+    double amax2 = 0;
     for (int axis = 0; axis < 2; ++axis) {
       const Coeffs& cf = axis == 0 ? poly_.cx : poly_.cy;
-      double sum = 0, sum3 = 0;
+      double sum = 0;
       for (int k = 2; k <= poly_.degree(); ++k) sum += k * (k - 1) * std::abs(cf[k]);
-      for (int k = 3; k <= poly_.degree(); ++k) sum3 += k * (k - 1) * (k - 2) * std::abs(cf[k]);
       amax2 += sum * sum;
-      jmax2 += sum3 * sum3;
     }
     amax_ = std::sqrt(amax2) / (poly_.tscale * poly_.tscale);
-    jmax_ = std::sqrt(jmax2) / (poly_.tscale * poly_.tscale * poly_.tscale);
     const Limits& lm = robot.limits;
     const double bound[kQuantities] = {lm.joint_velocity[0], lm.joint_velocity[1], lm.joint_acceleration[0],
                                        lm.joint_acceleration[1], lm.task_speed, 0.0, 0.0};
@@ -402,53 +404,103 @@ class PathChecker {
   }
 
   // Pass 5 (README "Limits"): the grid's exact maxima of the limited quantities. Nodes first (the
-  // best values so far), then each node interval bisected while its Lipschitz bound could beat
-  // the best value of a quantity; a violation is the worst quantity relative to its limit.
-  void joint_node(int i, JointNode& jn) const {
-    make_light(i, jn.g);
-    with_pose(jn.g);
-    Vec2 x, v, acc;
-    poly_.evaluate(jn.g.t, x, v, acc);
-    const JointMotion jm = joint_motion(g_, jn.g.pose, v, acc);
+  // best values so far), then each node interval bisected while its bound could beat the best
+  // value of a quantity; a violation is the worst quantity relative to its limit.
+  // One grid point's limited quantities; with `bounds`, also what interval_bounds needs.
+  void joint_node(int i, JointNode& jn, bool bounds = true) const {
+    GridNode& nd = jn.g;
+    nd.i = i;
+    nd.t = i * dt_;
+    poly_.evaluate(nd.t, jn.x, jn.v, jn.acc);
+    nd.x = jn.x, nd.v = jn.v;
+    nd.pose = inverse_kinematics_elbows(g_, mode_, jn.x).pose;  // reachable: pass 1 checked it
+    if (bounds) {
+      for (int l = 0; l < 2; ++l) {
+        const Vec2 e = jn.x - legs_[l].pivot;
+        nd.c[l] = cos_at(jn.x, l);
+        nd.cd[l] = e.dot(jn.v) * legs_[l].inv1;
+        nd.dist[l] = e.norm();
+      }
+      derivative_norms(nd.t, jn.dn);
+    }
+    const JointMotion jm = joint_motion(g_, nd.pose, jn.v, jn.acc);
+    jn.qd = jm.qd, jn.qdd = jm.qdd;
     jn.f[kQd1] = std::abs(jm.qd.x()), jn.f[kQd2] = std::abs(jm.qd.y());
     jn.f[kQdd1] = std::abs(jm.qdd.x()), jn.f[kQdd2] = std::abs(jm.qdd.y());
-    jn.f[kSpeed] = v.norm();
+    jn.f[kSpeed] = jn.v.norm();
     for (int j = 0; j < 2; ++j) {
-      const double d = std::remainder(jn.g.pose.q[j] - range_mid_[j], 2 * kPi);  // in [-π, π]
-      jn.f[kRange1 + j] = std::abs(d) - range_half_[j];
+      if (!active_[kRange1 + j]) continue;
+      const Vec2 link = j == 0 ? Vec2(nd.pose.b - joint_a(g_)) : Vec2(nd.pose.d - joint_e(g_));
+      jn.q[j] = std::atan2(link.y(), link.x());  // as inverse_kinematics (the elbows pose has no q)
+      jn.d[j] = std::remainder(jn.q[j] - range_mid_[j], 2 * kPi);  // in [-π, π]
+      jn.f[kRange1 + j] = std::abs(jn.d[j]) - range_half_[j];
     }
   }
   void take(const JointNode& jn) {
     for (int k = 0; k < kQuantities; ++k)
       if (jn.f[k] > best_[k]) best_[k] = jn.f[k], best_i_[k] = jn.g.i;
   }
-  // Lipschitz constants of the quantities on [a, b] (∞ where the elbow bound proves nothing).
-  void lipschitz(const JointNode& a, const JointNode& b, double lip[kQuantities]) const {
-    const Bounds bd = bounds(a.g, b.g);
+  // |d^k x/dt^k| at t for k = 0 .. degree: the Taylor shift of the coefficients to w(t).
+  void derivative_norms(double t, double out[kMaxDegree + 1]) const {
+    const int n = poly_.degree();
+    double bx[kMaxDegree + 1], by[kMaxDegree + 1];
+    for (int k = 0; k <= n; ++k) bx[k] = poly_.cx[k], by[k] = poly_.cy[k];
+    const double w = (t - poly_.ts) / poly_.tscale;
+    for (int i = 0; i < n; ++i)
+      for (int k = n - 1; k >= i; --k) bx[k] += w * bx[k + 1], by[k] += w * by[k + 1];
+    double fact = 1, scale = 1;  // b_k = p⁽ᵏ⁾(w) / k!, d/dt = (1/T) d/dw
+    for (int k = 0; k <= n; ++k) {
+      out[k] = fact * scale * std::sqrt(bx[k] * bx[k] + by[k] * by[k]);
+      fact *= k + 1;
+      scale /= poly_.tscale;
+    }
+  }
+  // Upper bounds of the quantities on [a, b]. Every point is within hh = h/2 of a node, so
+  // |d^k x/dt^k| ≤ its larger node value + hh times the bound of order k + 1, down from the
+  // constant highest derivative; a quantity whose derivative is known at the nodes (|ẋ| by ẍ, q̇
+  // by q̈, q by q̇) takes the nearer node's Taylor line plus ½ M hh².
+  void interval_bounds(const JointNode& a, const JointNode& b, double ub[kQuantities]) const {
+    const double h = b.g.t - a.g.t, hh = h / 2;
+    const int n = poly_.degree();
+    double bk = n >= 0 ? std::max(a.dn[n], b.dn[n]) : 0.0, jl = 0, al = 0;
+    for (int k = n - 1; k >= 2; --k) {
+      bk = std::max(a.dn[k], b.dn[k]) + bk * hh;
+      if (k == 3) jl = bk;
+      if (k == 2) al = bk;
+    }
+    const double vl = std::max(a.v.norm(), b.v.norm()) + al * hh;
+    // max over both sides of |y_s ± y'_s hh| and |y_s|: the Taylor line's largest magnitude.
+    auto line = [&](double ya, double da, double yb, double db) {
+      return std::max({std::abs(ya), std::abs(ya + da * hh), std::abs(yb), std::abs(yb - db * hh)});
+    };
+    ub[kSpeed] = std::max({a.v.norm(), (a.v + a.acc * hh).norm(), b.v.norm(), (b.v - b.acc * hh).norm()}) +
+                 0.5 * jl * hh * hh;
     for (int l = 0; l < 2; ++l) {
-      const double cmax = std::max(std::abs(a.g.c[l]), std::abs(b.g.c[l])) + bd.lc[l] * bd.h / 2;
+      const double dmax = std::max(a.g.dist[l], b.g.dist[l]) + vl * hh;
+      const double cdd = (vl * vl + dmax * al) * legs_[l].inv1;
+      const double cmax = std::max(std::abs(a.g.c[l]) + std::abs(a.g.cd[l]) * hh, std::abs(b.g.c[l]) + std::abs(b.g.cd[l]) * hh) +
+                          0.5 * cdd * hh * hh;
       if (!(cmax < 1)) {
-        lip[kQd1 + l] = lip[kQdd1 + l] = lip[kRange1 + l] = kInfinity;
+        ub[kQd1 + l] = ub[kQdd1 + l] = ub[kRange1 + l] = kInfinity;
         continue;
       }
       const double s = std::sqrt(1 - cmax * cmax), lp = legs_[l].lp, ld = legs_[l].ld;
-      const double vq = bd.vmax / (lp * s), vphi = bd.vmax / (ld * s);
-      const double num = amax_ + lp * vq * vq + ld * vphi * vphi;
+      const double vq = vl / (lp * s), vphi = vl / (ld * s);
+      const double num = al + lp * vq * vq + ld * vphi * vphi;
       const double aq = num / (lp * s), aphi = num / (ld * s);
-      lip[kRange1 + l] = vq;
-      lip[kQd1 + l] = aq;
-      lip[kQdd1 + l] = (jmax_ + 3 * lp * vq * aq + lp * vq * vq * vq + 3 * ld * vphi * aphi) / (lp * s);
+      const double jq = (jl + 3 * lp * vq * aq + lp * vq * vq * vq + 3 * ld * vphi * aphi) / (lp * s);
+      ub[kQd1 + l] = line(a.qd[l], a.qdd[l], b.qd[l], b.qdd[l]) + 0.5 * jq * hh * hh;
+      ub[kQdd1 + l] = (std::abs(a.qdd[l]) + std::abs(b.qdd[l]) + jq * h) / 2;
+      ub[kRange1 + l] = std::min(kPi, line(a.d[l], a.qd[l], b.d[l], b.qd[l]) + 0.5 * aq * hh * hh) - range_half_[l];
     }
-    lip[kSpeed] = amax_;
   }
   void refine(const JointNode& a, const JointNode& b) {
     if (b.g.i - a.g.i < 2) return;
-    double lip[kQuantities];
-    lipschitz(a, b, lip);
-    const double h = b.g.t - a.g.t;
+    double ub[kQuantities];
+    interval_bounds(a, b, ub);
     bool open = false;
     for (int k = 0; k < kQuantities && !open; ++k)
-      open = active_[k] && !((a.f[k] + b.f[k] + lip[k] * h * (1 + 1e-9)) / 2 < best_[k] - kEps * (1 + std::abs(best_[k])));
+      open = active_[k] && !(ub[k] * (1 + 1e-9) < best_[k] - kEps * (1 + std::abs(best_[k])));
     if (!open) return;
     JointNode m;
     joint_node((a.g.i + b.g.i) / 2, m);
@@ -458,17 +510,23 @@ class PathChecker {
   }
   Error<PlanFailure> limits() {
     for (int k = 0; k < kQuantities; ++k) best_[k] = -kInfinity, best_i_[k] = 0;
+    // The nodes are kept for the second sweep up to 8192 of them (a 52 s plan at 10 kHz), else
+    // evaluated again (no storage that grows with the duration).
+    constexpr int kKeep = 8192;
+    std::vector<JointNode> kept;
+    if (nn_ <= kKeep) kept.resize(static_cast<size_t>(nn_));
     JointNode a, b;
     for (int j = 0; j < nn_; ++j) {
-      joint_node(node_index(j), a);
-      take(a);
+      JointNode& nd = kept.empty() ? a : kept[static_cast<size_t>(j)];
+      joint_node(node_index(j), nd, !kept.empty());
+      take(nd);
     }
-    joint_node(0, a);
-    for (int j = 1; j < nn_; ++j) {
-      joint_node(node_index(j), b);
-      refine(a, b);
-      a = b;
-    }
+    auto node = [&](int j, JointNode& out) -> const JointNode& {
+      if (!kept.empty()) return kept[static_cast<size_t>(j)];
+      joint_node(node_index(j), out);
+      return out;
+    };
+    for (int j = 1; j < nn_; ++j) refine(node(j - 1, a), node(j, b));
     ck_.limits_checked = true;
     ck_.peak_qd = Vec2(best_[kQd1], best_[kQd2]);
     ck_.peak_qdd = Vec2(best_[kQdd1], best_[kQdd2]);
@@ -508,7 +566,7 @@ class PathChecker {
       ck_.violation = PathViolation::joint_range;
       JointNode at_node;
       joint_node(best_i_[worst], at_node);
-      return fail(at + " joint " + jn + fmt(" is at q%.0f", joint + 1) + fmt(" = %.6g rad", at_node.g.pose.q[joint]) +
+      return fail(at + " joint " + jn + fmt(" is at q%.0f", joint + 1) + fmt(" = %.6g rad", at_node.q[joint]) +
                   fmt(", outside its range [%g, ", lm.joint_min[joint]) + fmt("%g] rad", lm.joint_max[joint]) +
                   fmt(" by %.4g rad (limits.joint_range)", ck_.limit_excess));
     }
@@ -536,7 +594,7 @@ class PathChecker {
   const double min_sin2_allowed_, c_allowed_;
   const Leg legs_[2];
   const double det_bound_, det_eps_;
-  double amax_ = 0, jmax_ = 0;
+  double amax_ = 0;
   double limit_[kQuantities] = {}, best_[kQuantities] = {};
   int best_i_[kQuantities] = {};
   bool active_[kQuantities] = {};

@@ -50,8 +50,9 @@ void add_batch_options(CLI::App& app, BatchArgs& a) {
       ->expected(1, -1);
 }
 
-int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& robot_arg, const std::string& mode_s,
-                   const std::string& out_path, const std::string& format, bool simulate, bool quiet) {
+int run_batch_mode(const CLI::App& app, const BatchArgs& a, const LimitArgs& limits, const std::string& robot_arg,
+                   const std::string& mode_s, const std::string& out_path, const std::string& format, bool simulate,
+                   bool quiet) {
   const int modes = (app.count("--generate") > 0) + !a.batch.empty() + !a.merge.empty();
   if (modes > 1) {
     std::string given;
@@ -124,7 +125,8 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   // --batch
   refuse_options_except(app,
                         {"--batch", "--out-dir", "--jobs", "--simulate", "--trials", "--seed", "--shard", "--resume",
-                         "--format", "--robot", "--working-mode", "--quiet"},
+                         "--format", "--robot", "--working-mode", "--quiet", "--joint-velocity-limit",
+                         "--joint-acceleration-limit", "--task-speed-limit"},
                         "--batch");
   if (a.out_dir.empty()) throw BadInput{"--out-dir", "--batch needs --out-dir DIR"};
   pipeline::BatchOptions o;
@@ -154,7 +156,8 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const std::string& r
   }
   o.resume = a.resume;
   o.stop = &g_stop;
-  const Robot robot = load_robot_for(robot_path, mode_s);
+  Robot robot = load_robot_for(robot_path, mode_s);
+  apply_limit_options(app, limits, robot);
   Result<std::vector<pipeline::BatchProblem>, io::IoFailure> problems =
       a.batch == "-" ? pipeline::parse_problems(read_stdin("--batch"), "<stdin>") : pipeline::load_problems(a.batch);
   if (!problems.ok()) throw BadInput{"--batch", problems.error.message};

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_common.hpp"
+
 namespace fivebar::cli {
 
 struct BatchArgs {
@@ -26,7 +28,9 @@ void add_batch_options(CLI::App& app, BatchArgs& args);
 
 // Runs the mode after app.parse(). Shared options come from the caller (--robot, --working-mode,
 // -o, --format, --simulate, -q). Returns the exit code; throws BadInput and the io errors.
-int run_batch_mode(const CLI::App& app, const BatchArgs& args, const std::string& robot_path, const std::string& mode,
-                   const std::string& out_path, const std::string& format, bool simulate, bool quiet);
+// `limits`: --joint-velocity-limit etc. (cli_common.hpp), applied to the robot for every problem.
+int run_batch_mode(const CLI::App& app, const BatchArgs& args, const LimitArgs& limits, const std::string& robot_path,
+                   const std::string& mode, const std::string& out_path, const std::string& format, bool simulate,
+                   bool quiet);
 
 }  // namespace fivebar::cli

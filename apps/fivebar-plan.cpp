@@ -128,7 +128,7 @@ int run(int argc, char** argv) {
   bool done = false;
   if (const int code = cli::parse_command_line(app, argc, argv, "fivebar-plan", done); done) return code;
   if (workspace.enabled) return cli::run_workspace(app, workspace, robot_path, mode_s, out_path, quiet);
-  if (batch.active() || app.count("--generate")) return cli::run_batch_mode(app, batch, robot_path, mode_s, out_path, format, simulate_flag, quiet);
+  if (batch.active() || app.count("--generate")) return cli::run_batch_mode(app, batch, limit_args, robot_path, mode_s, out_path, format, simulate_flag, quiet);
   for (const char* name : {"--start", "--end"})
     if (app.count(name) == 0)
       throw cli::BadInput{"", std::string(name) + " is required (or --workspace, --batch, --generate, --merge)"};

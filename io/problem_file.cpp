@@ -33,10 +33,12 @@ namespace {
 
 const YamlReader::Keys kOptionKeys = {"t_cross", "duration", "criterion", "vanish", "degree", "rest_acceleration",
                                       "snap", "locus_tolerance", "rate", "optimize", "solver", "torque_limit",
-                                      "free_ts", "max_iter"};
+                                      "free_ts", "max_iter", "joint_velocity_limit", "joint_acceleration_limit",
+                                      "task_speed_limit"};
 const YamlReader::Keys kRecordKeys = {"id", "start", "singular", "end", "t_cross", "duration", "criterion", "vanish",
                                       "degree", "rest_acceleration", "snap", "locus_tolerance", "rate", "optimize",
-                                      "solver", "torque_limit", "free_ts", "max_iter"};
+                                      "solver", "torque_limit", "free_ts", "max_iter", "joint_velocity_limit",
+                                      "joint_acceleration_limit", "task_speed_limit"};
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -237,8 +237,8 @@ class Loader : public YamlReader {
     for (size_t j = 0; j < 2; ++j) {
       const YAML::Node e = n[j];
       const double nj = none != nullptr ? none[j] : 0.0;
-      if (none != nullptr && e.IsScalar() && is_yaml_special(e.Scalar()) && e.Scalar().find_first_of("nN") == std::string::npos &&
-          (e.Scalar()[0] == '-') == (nj < 0)) {
+      const bool infinite = e.IsScalar() && is_yaml_special(e.Scalar()) && e.Scalar().find_first_of("aA") == std::string::npos;
+      if (none != nullptr && infinite && (e.Scalar()[0] == '-') == (nj < 0)) {  // .inf, not .nan
         out[j] = nj;
         continue;
       }

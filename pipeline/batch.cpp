@@ -74,6 +74,11 @@ std::string fingerprint(const Robot& r, const BatchProblem& p, const BatchOption
     s << ',' << io::g17(x);
   const Geometry& pr = r.precision;  // feeds the sampled plants
   for (double x : {pr.a, pr.l1, pr.l2, pr.l3, pr.l4}) s << ',' << io::g17(x);
+  const Limits lm = p.robot_for(r).limits;  // README "Limits": the robot's, with the problem's over them
+  for (int j = 0; j < 2; ++j)
+    s << ',' << io::g17(lm.joint_velocity[j]) << ',' << io::g17(lm.joint_acceleration[j]) << ',' << io::g17(lm.joint_min[j])
+      << ',' << io::g17(lm.joint_max[j]);
+  s << ',' << io::g17(lm.task_speed);
   s << ',' << r.working_mode.leg1 << r.working_mode.leg2 << '|' << FIVEBAR_VERSION;
   return hex(fnv1a(s.str()));
 }
@@ -156,7 +161,7 @@ Row solve(const Robot& robot, const std::string& robot_file, const BatchProblem&
   job.simulate = o.simulate;
   job.trials = o.trials;
   job.seed = o.seed;
-  const Result<Outcome, Failure> res = run(robot, job);
+  const Result<Outcome, Failure> res = run(p.robot_for(robot), job);
   const std::string solver_status = res.value.optimization ? res.value.optimization->status : "";
   if (!res.ok()) {
     const Error<Failure>& e = res.error;

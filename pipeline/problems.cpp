@@ -47,6 +47,14 @@ std::string with_problem_keys(std::string m) {
   return m;
 }
 
+Robot BatchProblem::robot_for(const Robot& robot) const {
+  Robot r = robot;
+  if (!std::isnan(joint_velocity_limit)) r.limits.joint_velocity = {joint_velocity_limit, joint_velocity_limit};
+  if (!std::isnan(joint_acceleration_limit)) r.limits.joint_acceleration = {joint_acceleration_limit, joint_acceleration_limit};
+  if (!std::isnan(task_speed_limit)) r.limits.task_speed = task_speed_limit;
+  return r;
+}
+
 namespace {
 
 // The problem's values, each checked by the layer that owns its rule; the first refusal, or none.
@@ -70,6 +78,16 @@ Error<Failure> convert(const io::ProblemRecord& rec, BatchProblem& p) {
     else if (key == "torque_limit") oo.torque_limit = x;
     else if (key == "free_ts") oo.free_ts = x != 0;
     else if (key == "max_iter") oo.max_iter = static_cast<int>(x);
+    else if (key == "joint_velocity_limit" || key == "joint_acceleration_limit" || key == "task_speed_limit") {
+      const Range& r = key == "task_speed_limit" ? ranges::task_speed
+                       : key == "joint_velocity_limit" ? ranges::joint_velocity : ranges::joint_acceleration;
+      if (const std::string why = outside(r, x); !why.empty()) {
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "%g ", x);
+        return refuse(key, buf + why + " (a limit is a positive finite number)");
+      }
+      (key == "task_speed_limit" ? p.task_speed_limit : key == "joint_velocity_limit" ? p.joint_velocity_limit : p.joint_acceleration_limit) = x;
+    }
     else if (key == "criterion") {
       const std::optional<Criterion> c = parse_criterion(v.text);
       if (!c) return refuse(key, "expected wp-zero or reciprocal, got '" + v.text + "'");

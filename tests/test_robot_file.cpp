@@ -325,6 +325,49 @@ TEST(RobotFile, ImplausibleValuesAreRefusedWithTheirRange) {
   EXPECT_NE(load_error(path).find("control.control_rate: must be at most 20000"), std::string::npos) << load_error(path);
 }
 
+// README "Limits": the optional section, partial limits (.inf for one joint) and its refusals.
+TEST(RobotFile, LimitsSectionAndItsRefusals) {
+  std::ifstream in(bundled_file("fivebar_ifma.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string base = ss.str();
+  EXPECT_FALSE(load(bundled_file("fivebar_ifma.yaml")).limits.any());  // the paper gives none
+  const std::string path = ::testing::TempDir() + "/limits.yaml";
+  std::ofstream(path) << base << "limits:\n  joint_velocity: [3, .inf]\n  joint_acceleration: [50, 60]\n"
+                      << "  joint_range: [[-0.5, 3.5], [-.inf, .inf]]\n  task_speed: 1.5\n";
+  const Robot r = load(path);
+  EXPECT_EQ(r.limits.joint_velocity[0], 3.0);
+  EXPECT_EQ(r.limits.joint_velocity[1], INFINITY);
+  EXPECT_EQ(r.limits.joint_acceleration[1], 60.0);
+  EXPECT_TRUE(r.limits.has_range(0));
+  EXPECT_FALSE(r.limits.has_range(1));
+  EXPECT_EQ(r.limits.joint_min[0], -0.5);
+  EXPECT_EQ(r.limits.task_speed, 1.5);
+  EXPECT_TRUE(r.limits.any());
+  const struct {
+    const char* section;
+    const char* want;
+  } cases[] = {
+      {"  joint_velocity: [0, 3]\n", "limits.joint_velocity[0]: must be > 0, got '0'"},
+      {"  joint_velocity: [-1, 3]\n", "limits.joint_velocity[0]: must be > 0, got '-1'"},
+      {"  joint_velocity: [.nan, 3]\n", "limits.joint_velocity[0]: must be finite, got '.nan'"},
+      {"  joint_velocity: [3, -.inf]\n", "limits.joint_velocity[1]: must be finite, got '-.inf'"},
+      {"  joint_velocity: 3\n", "limits.joint_velocity: expected a list of two numbers [joint 1, joint 2], got '3'"},
+      {"  joint_acceleration: [1e9, 3]\n", "limits.joint_acceleration[0]: must be at most 1e+07"},
+      {"  joint_range: [[1, 0.5], [0, 1]]\n", "limits.joint_range[0]: min 1 rad must be below max 0.5 rad"},
+      {"  joint_range: [[0, .inf], [0, 1]]\n", "limits.joint_range[0]: give both ends (a range) or [-.inf, .inf]"},
+      {"  joint_range: [[0, 1]]\n", "limits.joint_range: expected [[min1, max1], [min2, max2]] (rad)"},
+      {"  joint_range: [[0, 1], [0, 9]]\n", "limits.joint_range[1][1]: must be at most 7, got '9'"},
+      {"  task_speed: 0\n", "limits.task_speed: must be > 0, got '0'"},
+      {"  joint_speed: [1, 1]\n", "joint_speed"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(path) << base << "limits:\n" << c.section;
+    const std::string msg = load_error(path);
+    EXPECT_NE(msg.find(c.want), std::string::npos) << c.section << " -> " << msg;
+  }
+}
+
 TEST(RobotFile, DirectoryIsNotARobotFile) {
   const std::string msg = load_error(FIVEBAR_TEST_DATA_DIR);
   EXPECT_EQ(msg, std::string(FIVEBAR_TEST_DATA_DIR) + ": is a directory, not a robot file");

@@ -31,7 +31,10 @@ inline constexpr ProblemKey kProblemKeys[] = {
     {"snap", ProblemValueType::boolean},        {"locus_tolerance", ProblemValueType::number},
     {"rate", ProblemValueType::number},         {"optimize", ProblemValueType::name},
     {"solver", ProblemValueType::name},         {"torque_limit", ProblemValueType::number},
-    {"free_ts", ProblemValueType::boolean},     {"max_iter", ProblemValueType::integer}};
+    {"free_ts", ProblemValueType::boolean},     {"max_iter", ProblemValueType::integer},
+    // README "Limits": one value for both joints, over the robot's own limits.
+    {"joint_velocity_limit", ProblemValueType::number}, {"joint_acceleration_limit", ProblemValueType::number},
+    {"task_speed_limit", ProblemValueType::number}};
 
 // One option value as written, type-checked.
 struct ProblemValue {

@@ -3,6 +3,7 @@
 // optimiser's own validate(), a refusal mapped back to the file, line and key.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ struct BatchProblem {
   double rate = 0.0;           // output rate (Hz); 0: the robot's control rate
   bool optimize = false;       // "optimize: <objective>" given
   problems::OptimizeOptions optimize_options;  // objective, solver, torque_limit, free_ts, max_iter
+  // joint_velocity_limit, joint_acceleration_limit (both joints), task_speed_limit: over the
+  // robot's limits for this problem (README "Limits"); NaN when not given.
+  double joint_velocity_limit = NAN, joint_acceleration_limit = NAN, task_speed_limit = NAN;
+  // The robot this problem is planned for: `robot` with the limits above.
+  Robot robot_for(const Robot& robot) const;
   // A value of this problem that the planner's, the optimiser's or the job's validate() refuses
   // (or an unknown name): the batch reports it as the problem's bad_input row and goes on. The
   // field is the problem-file key; the message names it ("t_cross: 1.5 s must lie strictly between

@@ -218,7 +218,7 @@ const ErrorCase kErrorCases[] = {
     {"name_sequence.yaml", 2, "name", "expected a string, got a sequence '[test, five-bar]'"},
     {"empty_name.yaml", 2, "name", "must not be empty"},
     {"working_mode_map.yaml", 9, "working_mode", "expected a string, got a map"},
-    {"not_a_map.yaml", 2, "", "expected a map with keys name, geometry, working_mode, dynamics, friction, control, got 'just a string'"},
+    {"not_a_map.yaml", 2, "", "expected a map with keys name, geometry, working_mode, dynamics, friction, control, limits, got 'just a string'"},
     // Non-finite numbers.
     {"nan_value.yaml", 12, "dynamics.zz1.value", "must be finite, got '.nan'"},
     {"inf_control.yaml", 24, "control.torque_limit", "must be finite, got '.inf'"},
@@ -248,7 +248,7 @@ const ErrorCase kErrorCases[] = {
     {"unknown_key.yaml", 18, "dynamics.fv3",
      "unknown key 'fv3' (allowed: m3, zz1, zz2, fs1, fs2, fv1, fv2)"},
     {"unknown_top_key.yaml", 10, "mass",
-     "unknown key 'mass' (allowed: name, geometry, working_mode, dynamics, friction, control)"},
+     "unknown key 'mass' (allowed: name, geometry, working_mode, dynamics, friction, control, limits)"},
     {"unknown_entry_key.yaml", 4, "geometry.a.tolerance", "unknown key 'tolerance' (allowed: value, precision)"},
     {"unknown_control_key.yaml", 21, "control.kq", "unknown key 'kq' (allowed: kp, kd, control_rate,"},
     {"duplicate_key.yaml", 6, "geometry.l1", "duplicate key 'l1'"},

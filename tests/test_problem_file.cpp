@@ -53,6 +53,26 @@ TEST(ProblemFile, YamlDefaultsAndOverrides) {
   EXPECT_TRUE(p[1].plan_options.snap);
 }
 
+// README "Limits": the limit keys over the robot's limits, from defaults and per problem.
+TEST(ProblemFile, LimitKeysOverTheRobotsLimits) {
+  const std::vector<BatchProblem> p = load(kDir + "limits.yaml");
+  ASSERT_EQ(p.size(), 2u);
+  Robot robot;
+  robot.limits.joint_velocity = {9.0, 8.0};
+  const Limits a = p[0].robot_for(robot).limits, b = p[1].robot_for(robot).limits;
+  EXPECT_EQ(a.joint_velocity[0], 2.5);
+  EXPECT_EQ(a.joint_velocity[1], 2.5);
+  EXPECT_EQ(a.joint_acceleration[1], 100.0);  // from defaults
+  EXPECT_EQ(a.task_speed, Limits::kNone);
+  EXPECT_EQ(b.joint_velocity[1], 8.0);        // the robot's own
+  EXPECT_EQ(b.task_speed, 0.5);
+  const std::vector<BatchProblem> bad =
+      load(write_temp("badlimit.yaml", "problems:\n  - {id: x, start: [0.1, 0.3], end: [0, 0.1], task_speed_limit: 0}\n"));
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_EQ(bad[0].refusal.kind, Failure::bad_input);
+  EXPECT_EQ(bad[0].refusal.message, "task_speed_limit: 0 must be > 0 (a limit is a positive finite number)");
+}
+
 TEST(ProblemFile, RecordsKeepWhereEachValueWasWritten) {
   const Result<std::vector<io::ProblemRecord>, io::IoFailure> r = io::read_problem_file(kDir + "good.yaml");
   ASSERT_TRUE(r.ok()) << r.error.message;

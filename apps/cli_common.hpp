@@ -236,7 +236,7 @@ inline std::array<double, 2> parse_limit(const std::string& option, const std::s
     if (io::parse_number(parts[i], v[i]) != io::Parse::ok)
       throw BadInput{option, "'" + text + "' is not a limit V or V1,V2 (" + unit + "): '" + parts[i] + "' is not a number"};
     if (const std::string why = outside(r, v[i]); !why.empty() || !std::isfinite(v[i]))
-      throw BadInput{option, "'" + parts[i] + "' " + unit + " " + (why.empty() ? "must be finite" : why) +
+      throw BadInput{option, "'" + parts[i] + "' " + unit + " " + (!std::isfinite(v[i]) ? "must be finite" : why) +
                                  " (a limit is a positive finite number)"};
   }
   return v;
@@ -249,7 +249,7 @@ inline void apply_limit_options(const CLI::App& app, const LimitArgs& a, Robot& 
         parse_limit("--joint-acceleration-limit", a.joint_acceleration, ranges::joint_acceleration, "rad/s²");
   if (app.count("--task-speed-limit")) {
     if (const std::string why = outside(ranges::task_speed, a.task_speed); !why.empty() || !std::isfinite(a.task_speed))
-      throw BadInput{"--task-speed-limit", number(a.task_speed) + " m/s " + (why.empty() ? "must be finite" : why) +
+      throw BadInput{"--task-speed-limit", number(a.task_speed) + " m/s " + (!std::isfinite(a.task_speed) ? "must be finite" : why) +
                                                " (a limit is a positive finite number)"};
     robot.limits.task_speed = a.task_speed;
   }

@@ -56,11 +56,11 @@ void print_summary(const Robot& robot, const std::string& robot_path, const pipe
   std::fprintf(stderr, "  peak |qd|      %.3f rad/s (joint 1), %.3f rad/s (joint 2)\n", out.peak_qd.x(), out.peak_qd.y());
   if (p.check.limits_checked) {  // README "Limits": the grid's exact peaks against the robot's limits
     const Limits& lm = robot.limits;
-    auto lim = [](double v, const char*) { return std::isfinite(v) ? fmt("%.4g", v) : std::string("none"); };
+    auto lim = [](double v) { return std::isfinite(v) ? fmt("%.4g", v) : std::string("none"); };
     std::fprintf(stderr, "  limits         |qd| %.4g, %.4g rad/s (limits %s, %s); |qdd| %.4g, %.4g rad/s² (limits %s, %s)\n",
-                 p.check.peak_qd.x(), p.check.peak_qd.y(), lim(lm.joint_velocity[0], "").c_str(),
-                 lim(lm.joint_velocity[1], "").c_str(), p.check.peak_qdd.x(), p.check.peak_qdd.y(),
-                 lim(lm.joint_acceleration[0], "").c_str(), lim(lm.joint_acceleration[1], "").c_str());
+                 p.check.peak_qd.x(), p.check.peak_qd.y(), lim(lm.joint_velocity[0]).c_str(),
+                 lim(lm.joint_velocity[1]).c_str(), p.check.peak_qdd.x(), p.check.peak_qdd.y(),
+                 lim(lm.joint_acceleration[0]).c_str(), lim(lm.joint_acceleration[1]).c_str());
     if (std::isfinite(lm.task_speed))
       std::fprintf(stderr, "                 |v| %.4g m/s (limit %g m/s)\n", p.check.peak_speed, lm.task_speed);
     for (int j = 0; j < 2; ++j)

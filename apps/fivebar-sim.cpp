@@ -54,6 +54,8 @@ int run(int argc, char** argv) {
   app.add_option("trajectory", traj_path, "trajectory file from fivebar-plan (.csv, .yaml) or any CSV with the documented columns; - reads standard input")
       ->required();
   app.add_option("--robot", robot_path, "robot file: the controller's nominal model and the plant's nominal values (default: the one the trajectory records, checked by its SHA-256; else bundled)");
+  cli::LimitArgs limit_args;  // README "Limits": judged on the true plant (default: what the trajectory records, else the robot file)
+  cli::add_limit_options(app, limit_args);
   app.add_option("--working-mode", mode_s, "override the robot's working mode");
   app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
   app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
@@ -133,6 +135,8 @@ int run(int argc, char** argv) {
   }
   Robot robot = cli::load_robot_for(robot_path, mode_s);
   if (mode_s.empty() && !robot_source.empty() && rec.value.working_mode) robot.working_mode = *rec.value.working_mode;
+  if (rec.value.limits) robot.limits = *rec.value.limits;  // README "Limits": what the plan was checked against
+  cli::apply_limit_options(app, limit_args, robot);
   if (plant_s.empty()) plant_s = trials > 1 || trial >= 0 ? "sampled" : "nominal";
   const Result<PlantSpec, SimError> spec = parse_plant_spec(plant_s);
   if (!spec.ok()) throw cli::bad_input(spec.error);

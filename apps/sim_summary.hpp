@@ -28,6 +28,12 @@ inline std::string verdict_line(const SimReport& r, const SimOptions& o) {
   std::string line = buf;
   for (int p = 0; p < kVerdictParts; ++p)
     line += std::string(p ? ", " : "; ") + to_string(static_cast<VerdictPart>(p)) + (r.part[p] ? " yes" : " no");
+  if (r.over_velocity || r.over_speed || r.out_of_range) {  // README "Limits", on the true plant
+    std::snprintf(buf, sizeof buf, " (the plant%s%s%s)", r.over_velocity ? " exceeds a joint velocity limit" : "",
+                  r.over_speed ? (r.over_velocity ? ", the task speed limit" : " exceeds the task speed limit") : "",
+                  r.out_of_range ? (r.over_velocity || r.over_speed ? ", leaves a joint range" : " leaves a joint range") : "");
+    line += buf;
+  }
   // The crossing monitor (README "Crossing monitor"): its decisions, from the encoders alone.
   std::string mon;
   for (const SimReport::MonitorRecord& m : r.passages) {

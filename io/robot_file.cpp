@@ -237,7 +237,8 @@ class Loader : public YamlReader {
     for (size_t j = 0; j < 2; ++j) {
       const YAML::Node e = n[j];
       const double nj = none != nullptr ? none[j] : 0.0;
-      const bool infinite = e.IsScalar() && is_yaml_special(e.Scalar()) && e.Scalar().find_first_of("aA") == std::string::npos;
+      const bool infinite = e.IsScalar() && e.Tag() != "!" && is_yaml_special(e.Scalar()) &&  // unquoted .inf, not .nan
+                            e.Scalar().find_first_of("aA") == std::string::npos;
       if (none != nullptr && infinite && (e.Scalar()[0] == '-') == (nj < 0)) {  // .inf, not .nan
         out[j] = nj;
         continue;
@@ -272,6 +273,9 @@ class Loader : public YamlReader {
           fail(n[j], kj, "give both ends (a range) or [-.inf, .inf] (no range for this joint)");
         if (!(two[0] < two[1]))
           fail(n[j], kj, "min " + num(two[0]) + " rad must be below max " + num(two[1]) + " rad");
+        if (std::isfinite(two[0]) && two[1] - two[0] >= 2 * M_PI)
+          fail(n[j], kj, "[" + num(two[0]) + ", " + num(two[1]) + "] rad is 2π or wider, which limits nothing (the angle is "
+                         "taken modulo 2π); write [-.inf, .inf] for no range");
         lm.joint_min[j] = two[0];
         lm.joint_max[j] = two[1];
       }

@@ -455,7 +455,9 @@ class TrajectoryYaml {
     // Optional blocks, as write_yaml and the plan's blocks write them (README "Output formats"):
     // each type-checked, the robot as a robot file is.
     if (const YAML::Node rb = optional_map(root, "robot"); rb.IsDefined()) {
-      out.working_mode = read_embedded_robot(r_.path(), rb, "robot").working_mode;
+      const Robot embedded = read_embedded_robot(r_.path(), rb, "robot");
+      out.working_mode = embedded.working_mode;
+      if (embedded.limits.any()) out.limits = embedded.limits;
       if (rb["file"].IsDefined()) out.robot_file = rb["file"].Scalar();
       if (rb["sha256"].IsDefined()) out.robot_sha256 = rb["sha256"].Scalar();
     }

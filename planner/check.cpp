@@ -118,9 +118,10 @@ class PathChecker {
     const Limits& lm = robot.limits;
     const double bound[kQuantities] = {lm.joint_velocity[0], lm.joint_velocity[1], lm.joint_acceleration[0],
                                        lm.joint_acceleration[1], lm.task_speed, 0.0, 0.0};
+    // With any limit, every rate quantity is measured exactly (PathCheck reports their peaks).
     for (int k = 0; k < kQuantities; ++k) {
       limit_[k] = bound[k];
-      active_[k] = k < kRange1 ? std::isfinite(bound[k]) : lm.has_range(k - kRange1);
+      active_[k] = k < kRange1 ? lm.any() : lm.has_range(k - kRange1);
     }
     for (int j = 0; j < 2; ++j) {
       range_mid_[j] = 0.5 * (lm.joint_min[j] + lm.joint_max[j]);
@@ -462,12 +463,9 @@ class PathChecker {
   void interval_bounds(const JointNode& a, const JointNode& b, double ub[kQuantities]) const {
     const double h = b.g.t - a.g.t, hh = h / 2;
     const int n = poly_.degree();
-    double bk = n >= 0 ? std::max(a.dn[n], b.dn[n]) : 0.0, jl = 0, al = 0;
-    for (int k = n - 1; k >= 2; --k) {
-      bk = std::max(a.dn[k], b.dn[k]) + bk * hh;
-      if (k == 3) jl = bk;
-      if (k == 2) al = bk;
-    }
+    double bound[kMaxDegree + 2] = {};  // bound[k] ≥ |d^k x/dt^k| on [a, b]; 0 above the degree
+    for (int k = n; k >= 0; --k) bound[k] = std::max(a.dn[k], b.dn[k]) + bound[k + 1] * hh;
+    const double jl = bound[3], al = bound[2];
     const double vl = std::max(a.v.norm(), b.v.norm()) + al * hh;
     // max over both sides of |y_s ± y'_s hh| and |y_s|: the Taylor line's largest magnitude.
     auto line = [&](double ya, double da, double yb, double db) {
@@ -500,7 +498,7 @@ class PathChecker {
     interval_bounds(a, b, ub);
     bool open = false;
     for (int k = 0; k < kQuantities && !open; ++k)
-      open = active_[k] && !(ub[k] * (1 + 1e-9) < best_[k] - kEps * (1 + std::abs(best_[k])));
+      open = active_[k] && !(ub[k] + 1e-9 * std::abs(ub[k]) < best_[k] - kEps * (1 + std::abs(best_[k])));
     if (!open) return;
     JointNode m;
     joint_node((a.g.i + b.g.i) / 2, m);
@@ -551,12 +549,30 @@ class PathChecker {
     ck_.limit_excess = best_[worst] - limit_[worst];
     const std::string at = fmt("at t = %.4f s", t), jn = std::to_string(joint + 1);
     const Limits& lm = robot_.limits;
-    // The same path, slower: q̇, ẋ scale with 1/t_f and q̈ with 1/t_f² at fixed t_s/t_f.
-    const double ratio = best_[worst] / limit_[worst];
-    const double slower = worst == kQdd1 || worst == kQdd2 ? std::sqrt(ratio) : ratio;
+    // The same path, slower: q̇, ẋ scale with 1/t_f and q̈ with 1/t_f² at fixed t_s/t_f; the
+    // slowest of every violated rate limit (a joint range does not move with time).
+    double slower = 1;
+    int violated = 0;
+    bool range = false;
+    for (int q = 0; q < kQuantities; ++q) {
+      if (!active_[q] || !(best_[q] > limit_[q])) continue;
+      ++violated;
+      if (q >= kRange1) {
+        range = true;
+        continue;
+      }
+      const double ratio = best_[q] / limit_[q];
+      slower = std::max(slower, q == kQdd1 || q == kQdd2 ? std::sqrt(ratio) : ratio);
+    }
     const double k = slower * (1 + 1e-5);  // a little slower, so that the 6 digits printed meet it
-    const std::string fix = fmt("; the same path over t_f = %.6g s", poly_.tf * k) +
-                            fmt(" (t_s = %.6g s) meets this limit", poly_.ts * k);
+    std::string fix;
+    if (range)
+      fix = violated > 1 ? "; a joint range is broken too, which no duration changes" : "";
+    else if (poly_.tf * k > kMaxDuration)
+      fix = fmt("; the same path would need t_f = %.6g s, more than the 3600 s a plan may last", poly_.tf * k);
+    else
+      fix = fmt("; the same path over t_f = %.6g s", poly_.tf * k) + fmt(" (t_s = %.6g s) meets ", poly_.ts * k) +
+            (violated > 1 ? "every limit" : "this limit");
     if (worst == kSpeed) {
       ck_.violation = PathViolation::task_speed;
       return fail(at + fmt(" the end-effector speed |v| = %.6g m/s", best_[worst]) +
@@ -580,6 +596,7 @@ class PathChecker {
   static constexpr double kEps = 1e-12;  // margin for the rounding of the evaluated values
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
   static constexpr double kPi = 3.14159265358979323846;
+  static constexpr double kMaxDuration = 3600;  // s, PlanRequest's largest t_f (validate)
 
   const Geometry& g_;
   const ControlParams& cp_;

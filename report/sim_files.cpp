@@ -51,6 +51,13 @@ void emit_verdict(YamlOut& y, const SimReport& r) {
   y.key("control_steps").value(r.control_steps);
   y.num("max_jump", r.max_torque_jump);
   y.end_map();
+  if (r.peak_speed > 0) {  // README "Limits": the plant against the robot's motion limits
+    y.key("limits").begin_map();
+    y.vec("peak_qd", r.peak_qd).num("peak_speed", r.peak_speed).vec("min_range_margin", r.min_range_margin);
+    y.key("over_velocity").value(r.over_velocity).key("over_speed").value(r.over_speed);
+    y.key("out_of_range").value(r.out_of_range);
+    y.end_map();
+  }
   y.key("tracking").begin_map();
   y.num("rms_joint_error", r.rms_joint_error).num("max_joint_error", r.max_joint_error);
   y.num("rms_cartesian_error", r.rms_cart_error).num("max_cartesian_error", r.max_cart_error);

@@ -103,6 +103,7 @@ const char* to_string(SimFailure f) {
     case SimFailure::diverged: return "diverged";
     case SimFailure::not_crossed: return "not_crossed";
     case SimFailure::final_error: return "final_error";
+    case SimFailure::joint_range: return "joint_range";
     case SimFailure::saturated: return "saturated";
   }
   return "?";
@@ -205,6 +206,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       rep.stop_reason = "the start pose is out of the plant's reach";
     }
   }
+  const Limits& lm = model.limits;
+  const bool check_limits = lm.any();
   std::array<Vec2, kMaxPerControl + 1> ring;  // encoder readings of the last `per` periods
   bool ring_filled = false;
   CtcCommand cmd;
@@ -230,6 +233,18 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     rep.max_cond_b = std::max(rep.max_cond_b, cb);
     if (cb > o.max_cond_b) rep.type1 = true;
     if (k == 0) plant_sign.push(assembly_sign(pose));
+    if (check_limits) {  // README "Limits": the true plant against the robot's
+      const Vec2 bq = matrix_b(truth.geometry, pose);
+      const Mat2 aq = matrix_a(pose);
+      const Vec2 qd_plant(aq.row(0).dot(es.v) / bq.x(), aq.row(1).dot(es.v) / bq.y());  // q̇ = K v
+      rep.peak_qd = rep.peak_qd.cwiseMax(qd_plant.cwiseAbs());
+      rep.peak_speed = std::max(rep.peak_speed, es.v.norm());
+      for (int j = 0; j < 2; ++j)
+        if (lm.has_range(j)) {
+          const double mid = 0.5 * (lm.joint_min[j] + lm.joint_max[j]), half = 0.5 * (lm.joint_max[j] - lm.joint_min[j]);
+          rep.min_range_margin[j] = std::min(rep.min_range_margin[j], half - std::abs(std::remainder(pose.q[j] - mid, 2 * M_PI)));
+        }
+    }
     const Vec2 q_meas(quantise(pose.q.x(), o.encoder_resolution), quantise(pose.q.y(), o.encoder_resolution));
     if (!ring_filled) {
       ring.fill(q_meas);
@@ -351,15 +366,23 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   const bool ran = rep.stop_time < 0;
   rep.crossed = ran && rep.plant_crossings == rep.planned_crossings && rep.final_assembly == rep.planned_final_assembly;
   rep.within_tolerance = ran && rep.final_error <= o.tolerance;
+  for (int j = 0; j < 2; ++j) {
+    rep.over_velocity = rep.over_velocity || rep.peak_qd[j] > lm.joint_velocity[j];
+    rep.out_of_range = rep.out_of_range || rep.min_range_margin[j] < 0;
+  }
+  rep.over_speed = rep.peak_speed > lm.task_speed;
   if (rep.left_workspace) rep.failure = SimFailure::workspace;
   else if (rep.type1) rep.failure = SimFailure::type1;
+  else if (rep.out_of_range) rep.failure = SimFailure::joint_range;
   else if (rep.diverged) rep.failure = SimFailure::diverged;
   else if (!rep.crossed) rep.failure = SimFailure::not_crossed;
   else if (!rep.within_tolerance) rep.failure = SimFailure::final_error;
   rep.part[static_cast<int>(VerdictPart::crossed)] = rep.crossed;
   rep.part[static_cast<int>(VerdictPart::accurate)] = rep.within_tolerance;
-  rep.part[static_cast<int>(VerdictPart::safe)] = !rep.left_workspace && !rep.type1 && !rep.diverged;
-  rep.part[static_cast<int>(VerdictPart::effort)] = ran && rep.saturated_steps == 0 && !(rep.max_torque_jump > o.max_torque_jump);
+  rep.part[static_cast<int>(VerdictPart::safe)] = !rep.left_workspace && !rep.type1 && !rep.diverged && !rep.out_of_range;
+  rep.part[static_cast<int>(VerdictPart::effort)] = ran && rep.saturated_steps == 0 &&
+                                                    !(rep.max_torque_jump > o.max_torque_jump) && !rep.over_velocity &&
+                                                    !rep.over_speed;
   if (rep.failure == SimFailure::none && o.strict && !rep.passed(VerdictPart::effort)) rep.failure = SimFailure::saturated;
   rep.validated = rep.failure == SimFailure::none;
   return Result<SimReport, SimError>::success(rep);

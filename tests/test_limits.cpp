@@ -103,6 +103,14 @@ TEST(Limits, PeaksAreExactlyTheGridMaxima) {
     EXPECT_NEAR(c.value.peak_speed, m.speed, 1e-12 * m.speed);
     // Without limits the pass does not run (and costs nothing).
     EXPECT_FALSE(p.value.check.limits_checked);
+    // With one limit alone every rate peak is still exact (the others are reported too).
+    Limits one;
+    one.joint_acceleration = {1e6, 1e6};
+    const Result<PathCheck, PlanFailure> c1 = check_with(robot, traj, one);
+    ASSERT_TRUE(c1.ok()) << c1.error.message;
+    for (int j = 0; j < 2; ++j) EXPECT_NEAR(c1.value.peak_qd[j], m.qd[j], 1e-12 * m.qd[j]);
+    EXPECT_NEAR(c1.value.peak_speed, m.speed, 1e-12 * m.speed);
+    EXPECT_EQ(c1.value.min_range_margin, Vec2::Constant(INFINITY));
     ++checked;
   }
   EXPECT_GE(checked, 25);
@@ -191,4 +199,21 @@ TEST(Limits, SuggestedDurationMeetsTheLimit) {
     std::snprintf(want, sizeof want, "t_f = %.6g s", slower.duration);
     EXPECT_NE(refused.error.message.find(want), std::string::npos) << refused.error.message << " / " << want;
   }
+  // Two limits broken: the worst relative excess is reported (acceleration, 2× its limit), the
+  // duration suggested meets both (the velocity, 1/0.7 = 1.43× its limit, needs 1.43× slower; the
+  // acceleration only √2 = 1.41×).
+  Robot r = robot;
+  r.limits.joint_velocity = {0.7 * m.qd[0], 0.7 * m.qd[1]};
+  r.limits.joint_acceleration = {0.5 * m.qdd[0], 0.5 * m.qdd[1]};
+  const Result<Plan, PlanFailure> refused = plan(r, PlanRequest{});
+  ASSERT_EQ(refused.error.kind, PlanFailure::validation_failed);
+  EXPECT_EQ(refused.value.check.violation, PathViolation::joint_acceleration);
+  EXPECT_NE(refused.error.message.find("meets every limit"), std::string::npos) << refused.error.message;
+  const double t_f = std::stod(refused.error.message.substr(refused.error.message.find("t_f = ") + 6));
+  const double t_s = std::stod(refused.error.message.substr(refused.error.message.find("t_s = ") + 6));
+  EXPECT_NEAR(t_f, 1 / 0.7, 1e-4);
+  PlanRequest both;
+  both.duration = t_f, both.t_cross = t_s;
+  const Result<Plan, PlanFailure> ok = plan(r, both);
+  EXPECT_TRUE(ok.ok()) << ok.error.message;
 }

@@ -359,6 +359,7 @@ TEST(RobotFile, LimitsSectionAndItsRefusals) {
       {"  joint_range: [[0, 1]]\n", "limits.joint_range: expected [[min1, max1], [min2, max2]] (rad)"},
       {"  joint_range: [[0, 1], [0, 9]]\n", "limits.joint_range[1][1]: must be at most 7, got '9'"},
       {"  task_speed: 0\n", "limits.task_speed: must be > 0, got '0'"},
+      {"  joint_range: [[-3.5, 3.5], [0, 1]]\n", "limits.joint_range[0]: [-3.5, 3.5] rad is 2π or wider, which limits nothing"},
       {"  joint_speed: [1, 1]\n", "joint_speed"},
   };
   for (const auto& c : cases) {

@@ -726,3 +726,53 @@ TEST(Trials, ProgressChangesNothingAndEndsAtTheTotal) {
       EXPECT_EQ(t.value.reports[i].final_error, plain.reports[i].final_error) << "jobs " << jobs << ", trial " << i;
   }
 }
+
+// README "Limits": the true plant's motion against the model robot's limits, at every sensing
+// instant: joint velocity and task speed in the effort part, the joint ranges in the safe part.
+TEST(Simulate, TheTruePlantIsJudgedAgainstTheRobotsLimits) {
+  Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  SimOptions o = sim_options(r);
+  const SimReport free = replay(r, r, ref, o);
+  EXPECT_EQ(free.peak_qd, Vec2::Zero());  // no limits: not measured
+  r.limits.joint_velocity = {100.0, 100.0};
+  const SimReport rep = replay(r, r, ref, o);
+  EXPECT_TRUE(rep.validated);
+  EXPECT_TRUE(rep.passed(VerdictPart::effort));
+  // The nominal plant follows the plan: as in BundledCrossingIsValidatedOnTheNominalPlant, the
+  // velocity estimate's lag (T/2) and the torque held for T each cost at most q̈_max T/2 of joint
+  // speed, so the peaks differ by at most q̈_max T (measured: 1.334 against 1.324 rad/s).
+  const double planned = peak_qd(r, p);
+  std::vector<Sample> samples;
+  sample(r, p.trajectory, 1000.0, samples);
+  double qdd_max = 0;
+  for (const Sample& x : samples) qdd_max = std::max(qdd_max, x.qdd.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(rep.peak_qd.maxCoeff(), planned, qdd_max / o.control_rate);
+  EXPECT_GT(rep.peak_speed, 0.0);
+  RecordProperty("plant_peak_qd", std::to_string(rep.peak_qd.maxCoeff()));
+  RecordProperty("planned_peak_qd", std::to_string(planned));
+  // A limit just below the plant's peak breaks the effort part (not the validation).
+  const int j = rep.peak_qd[0] > rep.peak_qd[1] ? 0 : 1;
+  r.limits.joint_velocity[j] = rep.peak_qd[j] * (1 - 1e-9);
+  const SimReport over = replay(r, r, ref, o);
+  EXPECT_TRUE(over.over_velocity);
+  EXPECT_FALSE(over.passed(VerdictPart::effort));
+  EXPECT_TRUE(over.validated);
+  r.limits.joint_velocity[j] = rep.peak_qd[j] * (1 + 1e-9);
+  EXPECT_TRUE(replay(r, r, ref, o).passed(VerdictPart::effort));
+  r.limits.task_speed = 0.5 * rep.peak_speed;
+  EXPECT_TRUE(replay(r, r, ref, o).over_speed);
+  // A joint range the path leaves: unsafe, failure joint_range.
+  r.limits = Limits{};
+  Sample s0;
+  sample_at(r, p.trajectory, 0.0, s0);
+  r.limits.joint_min = {s0.q[0] - 0.01, -3.0};
+  r.limits.joint_max = {s0.q[0] + 0.01, 3.0};
+  const SimReport ranged = replay(r, r, ref, o);
+  EXPECT_TRUE(ranged.out_of_range);
+  EXPECT_LT(ranged.min_range_margin[0], 0.0);
+  EXPECT_FALSE(ranged.passed(VerdictPart::safe));
+  EXPECT_EQ(ranged.failure, SimFailure::joint_range);
+  EXPECT_FALSE(ranged.validated);
+}

@@ -82,6 +82,7 @@ enum class SimFailure {
   none,
   workspace,       // the true end-effector left the reachable workspace
   type1,           // cond(B) of the true plant exceeded max_cond_b
+  joint_range,     // a joint of the true plant left the robot's joint range (README "Limits")
   diverged,        // the law produced a non-finite torque (single model at a singular A), or the engine could not go on
   not_crossed,     // the plant did not change assembly mode as planned
   final_error,     // crossed, but the final position error is above the tolerance
@@ -109,8 +110,9 @@ struct SimReport {
   bool validated = false;
   SimFailure failure = SimFailure::none;  // the first reason in the order of the enum
   // the parts: crossed (planned assembly mode and number of crossings), accurate (final error
-  // within tolerance), safe (no Type 1, stays in the workspace, finite commands), effort (no
-  // saturation, no torque jump above SimOptions::max_torque_jump)
+  // within tolerance), safe (no Type 1, stays in the workspace and in the joint ranges, finite
+  // commands), effort (no saturation, no torque jump above SimOptions::max_torque_jump, no joint
+  // velocity or task speed above the robot's limits)
   bool part[kVerdictParts] = {false, false, false, false};
   bool passed(VerdictPart p) const { return part[static_cast<int>(p)]; }
   // crossing
@@ -131,6 +133,13 @@ struct SimReport {
   Vec2 peak_commanded = Vec2::Zero(), peak_applied = Vec2::Zero();  // N·m, max |.| per joint
   int saturated_steps = 0, control_steps = 0;
   double max_torque_jump = 0.0;  // N·m, largest |Δτ| applied between consecutive control steps
+  // motion limits of the model robot (README "Limits"), judged on the true plant at every sensing
+  // instant: its largest |q̇_i| (K v of the plant's pose, regular at Type 2) and |ẋ|, the smallest
+  // margin inside each joint range (∞ without one), and which limits were broken
+  Vec2 peak_qd = Vec2::Zero();
+  double peak_speed = 0.0;
+  Vec2 min_range_margin = Vec2::Constant(std::numeric_limits<double>::infinity());
+  bool over_velocity = false, over_speed = false, out_of_range = false;
   // tracking (true plant, every sensing period, trajectory and hold)
   double rms_joint_error = 0.0, max_joint_error = 0.0;  // rad, ‖q_des - q‖
   double rms_cart_error = 0.0, max_cart_error = 0.0;    // m, ‖x_des - x‖

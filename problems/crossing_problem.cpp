@@ -37,6 +37,22 @@ CrossingConditions conditions_of(const Plan& p) {
   return cc;
 }
 
+// The outputs of a point in CrossingProblem::Output order.
+template <class S>
+void outputs_of(const PointOutputs<S>& o, const S* out[]) {
+  const S* all[] = {&o.tau[0], &o.tau[1], &o.sin2[0], &o.sin2[1], &o.det,       &o.qd[0],
+                    &o.qd[1],  &o.qdd[0], &o.qdd[1], &o.range_cos[0], &o.range_cos[1], &o.speed2};
+  for (size_t r = 0; r < sizeof(all) / sizeof(all[0]); ++r) out[r] = all[r];
+}
+
+bool is_limit(ConstraintKind k) {
+  return k == ConstraintKind::joint_velocity || k == ConstraintKind::joint_acceleration ||
+         k == ConstraintKind::joint_range || k == ConstraintKind::task_speed;
+}
+
+// Half width of joint j's range (rad); the row is cos(q - m) ≥ cos(half width).
+double half_width(const Limits& l, int j) { return 0.5 * (l.joint_max[j] - l.joint_min[j]); }
+
 }  // namespace
 
 bool locus_point(const Geometry& g, WorkingMode mode, LocusBranch br, double q1, Vec2& c, Vec2& dc, Vec2& ddc) {
@@ -64,6 +80,7 @@ bool locus_point(const Geometry& g, WorkingMode mode, LocusBranch br, double q1,
 CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const ProblemSettings& settings)
     : robot_(robot), settings_(settings), start_(start) {
   robot_.working_mode = start.trajectory.mode;
+  robot_.limits = settings_.limits;  // point_outputs' range middles (docs/limits.md)
   const int degree = start.trajectory.poly.degree();
   nc_ = degree + 1;
   const int nn = 2 * nc_;
@@ -170,6 +187,25 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
     }
     for (int j = 0; j < 2; ++j) cons_.push_back({ConstraintKind::clearance, i, j, settings_.min_sin2, kInf});
     if (sign_[i] != 0) cons_.push_back({ConstraintKind::crossing, i, 0, 0.0, kInf});
+    // Motion limits (docs/limits.md), only the finite ones; bounds set by set_limits().
+    const Limits& ml = settings_.limits;
+    for (int j = 0; j < 2; ++j)
+      if (std::isfinite(ml.joint_velocity[j])) cons_.push_back({ConstraintKind::joint_velocity, i, j, 0.0, 0.0});
+    for (int j = 0; j < 2; ++j)
+      if (std::isfinite(ml.joint_acceleration[j])) cons_.push_back({ConstraintKind::joint_acceleration, i, j, 0.0, 0.0});
+    for (int j = 0; j < 2; ++j)
+      if (ml.has_range(j)) cons_.push_back({ConstraintKind::joint_range, i, j, 0.0, kInf});
+    if (std::isfinite(ml.task_speed)) cons_.push_back({ConstraintKind::task_speed, i, 0, -kInf, 0.0});
+  }
+  set_limits(settings_.limits);
+  used_ = {kTau0, kTau1, kSin0, kSin1, kDet};
+  {
+    std::vector<char> seen(kOutputs, 0);
+    for (const ConstraintInfo& c : cons_)
+      if (is_limit(c.kind)) {
+        const int o = output_of(c);
+        if (!seen[static_cast<size_t>(o)]) seen[static_cast<size_t>(o)] = 1, used_.push_back(o);
+      }
   }
   xcache_.resize(n_);
   df_.resize(n_);
@@ -253,6 +289,37 @@ void CrossingProblem::set_torque_limit(double limit) {
   cached_ = false;
 }
 
+int CrossingProblem::output_of(const ConstraintInfo& c) {
+  switch (c.kind) {
+    case ConstraintKind::torque:
+    case ConstraintKind::peak_upper:
+    case ConstraintKind::peak_lower: return kTau0 + c.joint;
+    case ConstraintKind::clearance: return kSin0 + c.joint;
+    case ConstraintKind::crossing: return kDet;
+    case ConstraintKind::joint_velocity: return kQd0 + c.joint;
+    case ConstraintKind::joint_acceleration: return kQdd0 + c.joint;
+    case ConstraintKind::joint_range: return kRange0 + c.joint;
+    case ConstraintKind::task_speed: return kSpeed2;
+  }
+  return kTau0;
+}
+
+void CrossingProblem::set_limits(const Limits& l) {
+  settings_.limits = l;
+  robot_.limits = l;
+  for (ConstraintInfo& c : cons_) {
+    const int j = c.joint;
+    switch (c.kind) {
+      case ConstraintKind::joint_velocity: c.lower = -l.joint_velocity[j], c.upper = l.joint_velocity[j]; break;
+      case ConstraintKind::joint_acceleration: c.lower = -l.joint_acceleration[j], c.upper = l.joint_acceleration[j]; break;
+      case ConstraintKind::joint_range: c.lower = std::cos(half_width(l, j)); break;
+      case ConstraintKind::task_speed: c.upper = l.task_speed * l.task_speed; break;
+      default: break;
+    }
+  }
+  cached_ = false;
+}
+
 void CrossingProblem::set_min_sin2(double s) {
   settings_.min_sin2 = s;
   for (ConstraintInfo& c : cons_)
@@ -289,9 +356,9 @@ bool CrossingProblem::evaluate(const double* x, bool derivatives) {
   const double it1 = 1.0 / big_t, it2 = it1 * it1;
   const int np = static_cast<int>(w_.size());
   const Geometry& geo = robot_.geometry;
-  // Per-point outputs and their gradients in x: tau0, tau1, sin2_0, sin2_1, det.
-  Eigen::Matrix<double, 5, Eigen::Dynamic> grads = Eigen::Matrix<double, 5, Eigen::Dynamic>::Zero(5, n_);
-  Eigen::Matrix<double, 5, 1> vals;
+  // Per-point outputs (Output order) and their gradients in x (the rows of used_ only).
+  Eigen::Matrix<double, kOutputs, Eigen::Dynamic> grads = Eigen::Matrix<double, kOutputs, Eigen::Dynamic>::Zero(kOutputs, n_);
+  Eigen::Matrix<double, kOutputs, 1> vals;
   f_ = 0.0;
   df_.setZero();
   size_t row = 0;
@@ -310,7 +377,9 @@ bool CrossingProblem::evaluate(const double* x, bool derivatives) {
       const double px[2] = {pos[0], pos[1]}, pv[2] = {vel[0], vel[1]}, pa[2] = {acc[0], acc[1]};
       PointOutputs<double> o;
       point_outputs(robot_, px, pv, pa, full, o);
-      vals << o.tau[0], o.tau[1], o.sin2[0], o.sin2[1], o.det;
+      const double* outs[kOutputs];
+      outputs_of(o, outs);
+      for (int r = 0; r < kOutputs; ++r) vals[r] = *outs[r];
     } else {
       Jet jx[2], jv[2], ja[2];
       for (int d = 0; d < 2; ++d) {
@@ -320,10 +389,11 @@ bool CrossingProblem::evaluate(const double* x, bool derivatives) {
       }
       PointOutputs<Jet> o;
       point_outputs(robot_, jx, jv, ja, full, o);
-      const Jet* outs[5] = {&o.tau[0], &o.tau[1], &o.sin2[0], &o.sin2[1], &o.det};
-      for (int r = 0; r < 5; ++r) {
+      const Jet* outs[kOutputs];
+      outputs_of(o, outs);
+      for (int r = 0; r < kOutputs; ++r) vals[r] = outs[r]->value();
+      for (const int r : used_) {
         const Eigen::Matrix<double, 6, 1>& dd = outs[r]->derivatives();
-        vals[r] = outs[r]->value();
         // Chain rule to z: position rows as they are, velocity rows / T, acceleration rows / T².
         grads.row(r).head(k_) = dd[0] * grad_[i].row(0) + dd[1] * grad_[i].row(1) +
                                 it1 * (dd[2] * grad_[i].row(2) + dd[3] * grad_[i].row(3)) +
@@ -360,6 +430,11 @@ bool CrossingProblem::evaluate(const double* x, bool derivatives) {
     }
     for (int j = 0; j < 2; ++j) put(vals[2 + j], 1.0, 2 + j);
     if (sign_[i] != 0) put(sign_[i] * vals[4], sign_[i], 4);
+    // The motion-limit rows of this point (constructor order): each bounds one output.
+    while (row < cons_.size() && cons_[row].point == i && is_limit(cons_[row].kind)) {
+      const int r = output_of(cons_[row]);
+      put(vals[r], 1.0, r);
+    }
   }
   if (settings_.objective == Objective::peak) {
     f_ = x[ip_];
@@ -403,8 +478,8 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
   const double big_t = tscale0_ * tf / tf0_;
   const double it1 = 1.0 / big_t, it2 = it1 * it1;
   const int np = static_cast<int>(w_.size());
-  // Multiplier of each point output (tau0, tau1, sin2_0, sin2_1, det) in the Lagrangian.
-  Eigen::Matrix<double, Eigen::Dynamic, 5> mu = Eigen::Matrix<double, Eigen::Dynamic, 5>::Zero(np, 5);
+  // Multiplier of each point output (Output order) in the Lagrangian.
+  Eigen::Matrix<double, Eigen::Dynamic, kOutputs> mu = Eigen::Matrix<double, Eigen::Dynamic, kOutputs>::Zero(np, kOutputs);
   for (size_t a = 0; a < active_.size(); ++a) {
     const ConstraintInfo& c = cons_[static_cast<size_t>(active_[a])];
     switch (c.kind) {
@@ -413,6 +488,10 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
       case ConstraintKind::peak_lower: mu(c.point, c.joint) += lambda[a]; break;  // p + τ
       case ConstraintKind::clearance: mu(c.point, 2 + c.joint) += lambda[a]; break;
       case ConstraintKind::crossing: mu(c.point, 4) += sign_[c.point] * lambda[a]; break;
+      case ConstraintKind::joint_velocity:
+      case ConstraintKind::joint_acceleration:
+      case ConstraintKind::joint_range:
+      case ConstraintKind::task_speed: mu(c.point, output_of(c)) += lambda[a]; break;
     }
   }
   const bool torque_obj = settings_.objective == Objective::torque;
@@ -434,11 +513,13 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
     const Hyper jx[2] = {in[0], in[1]}, jv[2] = {in[2], in[3]}, ja[2] = {in[4], in[5]};
     PointOutputs<Hyper> o;
     point_outputs(robot_, jx, jv, ja, full, o);
-    const Hyper* outs[5] = {&o.tau[0], &o.tau[1], &o.sin2[0], &o.sin2[1], &o.det};
+    const Hyper* outs[kOutputs];
+    outputs_of(o, outs);
     // φ(s) = Σ μ_r o_r + wt ‖τ‖²: gradient and Hessian in s.
     Eigen::Matrix<double, 6, 1> gphi = Eigen::Matrix<double, 6, 1>::Zero();
     Eigen::Matrix<double, 6, 6> hphi = Eigen::Matrix<double, 6, 6>::Zero();
-    for (int r = 0; r < 5; ++r) {
+    for (const int r : used_) {
+      if (r >= 2 && mu(i, r) == 0.0) continue;
       Eigen::Matrix<double, 6, 1> g;
       Eigen::Matrix<double, 6, 6> hr;
       for (int d = 0; d < 6; ++d) {
@@ -490,17 +571,29 @@ bool CrossingProblem::hessian(const double* x, double obj_factor, const double* 
   return true;
 }
 
+double CrossingProblem::scale_of(const ConstraintInfo& c) const {
+  switch (c.kind) {
+    case ConstraintKind::torque:
+    case ConstraintKind::peak_upper:
+    case ConstraintKind::peak_lower: return settings_.torque_limit;
+    case ConstraintKind::clearance: return settings_.min_sin2;
+    case ConstraintKind::crossing: return 0.05;
+    case ConstraintKind::joint_velocity:
+    case ConstraintKind::joint_acceleration:
+    case ConstraintKind::task_speed: return c.upper;  // v, a, s²
+    case ConstraintKind::joint_range: {
+      // cos(q - m) - cos(h) ≈ sin(h) (h - |q - m|): a slack of h·sin(h) is the whole half width h.
+      const double h = half_width(settings_.limits, c.joint);
+      return std::max(h * std::sin(h), 1.0 - std::cos(h));
+    }
+  }
+  return 1.0;
+}
+
 double CrossingProblem::slack(int r) const {
   const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
   const double s = std::min(g_[r] - c.lower, c.upper - g_[r]);
-  switch (c.kind) {
-    case ConstraintKind::torque: return s / settings_.torque_limit;
-    case ConstraintKind::peak_upper:
-    case ConstraintKind::peak_lower: return s / settings_.torque_limit;
-    case ConstraintKind::clearance: return s / settings_.min_sin2;
-    case ConstraintKind::crossing: return s / 0.05;
-  }
-  return s;
+  return s / scale_of(c);
 }
 
 void CrossingProblem::screen(const double* x, double fraction) {
@@ -509,14 +602,28 @@ void CrossingProblem::screen(const double* x, double fraction) {
     for (int r = 0; r < num_rows(); ++r) active_.push_back(r);
     return;
   }
-  double peak = 0.0;
-  for (int r = 0; r < num_rows(); ++r)
-    if (cons_[static_cast<size_t>(r)].kind == ConstraintKind::torque) peak = std::max(peak, std::abs(g_[r]));
+  // Value relative to the limit of the rows that scale with t_f (torque, q̇, q̈, ẋ), and each kind's peak.
+  auto ratio = [&](int r) {
+    const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
+    switch (c.kind) {
+      case ConstraintKind::torque:
+      case ConstraintKind::joint_velocity:
+      case ConstraintKind::joint_acceleration: return std::abs(g_[r]) / c.upper;
+      case ConstraintKind::task_speed: return std::sqrt(std::max(g_[r], 0.0) / c.upper);
+      default: return -1.0;
+    }
+  };
+  double peak[16] = {};
+  for (int r = 0; r < num_rows(); ++r) {
+    const size_t k = static_cast<size_t>(cons_[static_cast<size_t>(r)].kind);
+    peak[k] = std::max(peak[k], ratio(r));
+  }
   for (int r = 0; r < num_rows(); ++r) {
     const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
     bool keep = slack(r) < fraction;
-    if (settings_.objective == Objective::time && c.kind == ConstraintKind::torque)
-      keep = keep || std::abs(g_[r]) >= (1.0 - fraction) * peak;
+    const double q = ratio(r);
+    if (settings_.objective == Objective::time && q >= 0)
+      keep = keep || q >= (1.0 - fraction) * peak[static_cast<size_t>(c.kind)];
     if (keep) active_.push_back(r);
   }
   cached_ = false;
@@ -549,6 +656,7 @@ double CrossingProblem::max_violation(const double* x, int& row) {
     double scale = 1.0;
     if (c.kind == ConstraintKind::torque) scale = settings_.torque_limit;
     if (c.kind == ConstraintKind::clearance) scale = settings_.min_sin2;
+    if (is_limit(c.kind)) scale = scale_of(c);
     if (v > 0 && v / scale > worst_rel) worst_rel = v / scale, worst = v, row = r;
   }
   return worst;
@@ -587,6 +695,27 @@ std::string CrossingProblem::describe(const double* x, int row) {
     case ConstraintKind::crossing:
       return "single Type 2 crossing " + at + ": the path is in the wrong assembly mode (det A / (l2 l3) = " +
              fmt("%.3g", -g) + " times the required sign)";
+    case ConstraintKind::joint_velocity:
+      return "joint " + std::to_string(c.joint + 1) + " velocity limit " + at + ": q̇" + std::to_string(c.joint + 1) +
+             " = " + fmt("%.4g rad/s", g) + " outside ±" + fmt("%.4g rad/s", c.upper);
+    case ConstraintKind::joint_acceleration:
+      return "joint " + std::to_string(c.joint + 1) + " acceleration limit " + at + ": q̈" +
+             std::to_string(c.joint + 1) + " = " + fmt("%.4g rad/s²", g) + " outside ±" + fmt("%.4g rad/s²", c.upper);
+    case ConstraintKind::task_speed:
+      return "task speed limit " + at + ": |ẋ| = " + fmt("%.4g m/s", std::sqrt(std::max(g, 0.0))) + " above " +
+             fmt("%.4g m/s", std::sqrt(c.upper));
+    case ConstraintKind::joint_range: {
+      const Limits& l = settings_.limits;
+      std::string q = "q" + std::to_string(c.joint + 1);
+      Eigen::Matrix<double, 6, 1> s, gq, gqq;
+      if (point_s(c.point, x, s, gq, gqq)) {
+        const IkmResult ik = inverse_kinematics(robot_.geometry, robot_.working_mode, Vec2(s[0], s[1]));
+        if (ik.ok()) q += fmt(" = %.4g rad", ik.pose.q[c.joint]);
+      }
+      return "joint " + std::to_string(c.joint + 1) + " range " + at + ": " + q + " outside [" +
+             fmt("%.4g, ", l.joint_min[c.joint]) + fmt("%.4g] rad", l.joint_max[c.joint]) +
+             fmt(" (cos(q - middle) = %.6g", g) + fmt(" < %.6g)", c.lower);
+    }
   }
   return "?";
 }

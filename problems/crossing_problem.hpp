@@ -39,6 +39,9 @@ struct ProblemSettings {
   bool locus_variable = false;
   LocusBranch branch;
   double q1 = 0.0, q1_min = 0.0, q1_max = 0.0;  // rad
+  // Motion limits imposed on the grid (docs/limits.md): a row per finite limit and grid point.
+  // optimize() passes the robot's and tightens them like the torque limit; default none.
+  Limits limits;
 };
 
 // Locus point of `br` at q1 and its first two derivatives in q1 (B on its circle, D by the circle
@@ -59,8 +62,9 @@ class CrossingProblem final : public Nlp {
   int global_row(int r) const override { return active_[static_cast<size_t>(r)]; }  // working-set row -> row()
   const ConstraintInfo& row(int r) const { return cons_[static_cast<size_t>(r)]; }
   // Working set at x: rows whose slack is below `fraction` of their scale (torque limit, min sin²,
-  // or 0.05 for the crossing sign), plus, for the time objective, the torque rows within `fraction`
-  // of the largest torque (they all tighten together as t_f shrinks).
+  // 0.05 for the crossing sign, the motion limit), plus, for the time objective, the torque,
+  // velocity, acceleration and speed rows within `fraction` of the largest of their kind relative
+  // to its limit (they all tighten together as t_f shrinks: τ, q̈ ∝ 1/t_f², q̇, ẋ ∝ 1/t_f).
   void screen(const double* x, double fraction = 0.3);
   // The feedforward model (full eq. 15 / reduced eq. 16) of each grid point is frozen during a
   // solve so that the objective and rows are smooth in x; this sets every point's model from x as
@@ -102,6 +106,9 @@ class CrossingProblem final : public Nlp {
   double working_set_violation(const double* x) override;
   void set_torque_limit(double limit);
   void set_min_sin2(double s);
+  // New grid motion limits: the same limits finite as at construction (rows are not added), and
+  // each range with the middle it had (tightening narrows it symmetrically).
+  void set_limits(const Limits& limits);
 
  private:
   bool evaluate(const double* x, bool derivatives = true);
@@ -130,6 +137,11 @@ class CrossingProblem final : public Nlp {
   std::vector<ConstraintInfo> cons_;
   std::vector<int> active_;
   double slack(int r) const;  // distance to the nearer bound, relative to the row's scale (< 0: violated)
+  double scale_of(const ConstraintInfo& c) const;  // that scale
+  // The outputs of PointOutputs a row may use, in this order (evaluate(), hessian()), and which are.
+  enum Output { kTau0, kTau1, kSin0, kSin1, kDet, kQd0, kQd1, kQdd0, kQdd1, kRange0, kRange1, kSpeed2, kOutputs };
+  std::vector<int> used_;  // outputs some row uses: the first five, and those of finite limits
+  static int output_of(const ConstraintInfo& c);  // the output a row bounds
   // Cache.
   Eigen::VectorXd xcache_;
   bool cached_ = false, cache_ok_ = false, cache_derivs_ = false;

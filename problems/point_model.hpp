@@ -17,6 +17,12 @@ struct PointOutputs {
   S tau[2];   // feedforward torque (N·m), same model switch as sample_at
   S sin2[2];  // sin² of the elbow angles (Type 1 clearance: cond(B) = 1 / min |sin|)
   S det;      // det A / (l2 l3) = sin of the angle between the distal links (Type 2, assembly sign)
+  // Motion limits (Robot::limits, docs/limits.md): q̇ = K v and q̈ = B⁻¹(A ẍ + Ȧ v - Ḃ q̇) as above;
+  S qd[2], qdd[2];  // rad/s, rad/s²
+  // cos(q_i - m_i) with m_i the middle of joint i's range (1 without a range): smooth, and exact
+  // modulo 2π for a width < 2π (|q_i - m_i| ≤ w_i / 2 ⇔ cos(q_i - m_i) ≥ cos(w_i / 2)).
+  S range_cos[2];
+  S speed2;  // |ẋ|² (m²/s²)
 };
 
 // x, v, a: end-effector position (m), velocity (m/s), acceleration (m/s²). `full` selects eq. 15
@@ -77,6 +83,21 @@ void point_outputs(const Robot& robot, const S x[2], const S v[2], const S a[2],
   out.sin2[0] = bb0 * bb0 / (n1 * n1);
   out.sin2[1] = bb1 * bb1 / (n2 * n2);
   out.det = det / (g.l2 * g.l3);
+  out.qd[0] = qd0, out.qd[1] = qd1;
+  out.qdd[0] = qdd0, out.qdd[1] = qdd1;
+  // (B - A) = l1 (cos q1, sin q1), (D - E) = l4 (cos q2, sin q2): cos(q - m) = (B - A)·(cos m, sin m) / l1.
+  const Limits& lim = robot.limits;
+  const S* legs[2][2] = {{&ab0, &ab1}, {&ed0, &ed1}};
+  const double lp[2] = {g.l1, g.l4};
+  for (int j = 0; j < 2; ++j) {
+    if (!lim.has_range(j)) {
+      out.range_cos[j] = S(1.0);
+      continue;
+    }
+    const double m = 0.5 * (lim.joint_min[j] + lim.joint_max[j]);
+    out.range_cos[j] = (*legs[j][0] * (std::cos(m) / lp[j]) + *legs[j][1] * (std::sin(m) / lp[j]));
+  }
+  out.speed2 = v[0] * v[0] + v[1] * v[1];
 }
 
 }  // namespace fivebar::problems

@@ -14,11 +14,15 @@
 namespace fivebar::problems {
 
 // A constraint row g_l ≤ g(x) ≤ g_u; kind says what it is for the messages.
-enum class ConstraintKind { torque, peak_upper, peak_lower, clearance, crossing };
+// joint_velocity .. task_speed: the robot's motion limits (docs/limits.md).
+enum class ConstraintKind {
+  torque, peak_upper, peak_lower, clearance, crossing,
+  joint_velocity, joint_acceleration, joint_range, task_speed,
+};
 struct ConstraintInfo {
   ConstraintKind kind;
   int point = 0;  // grid index
-  int joint = 0;  // 0/1 for torque and clearance
+  int joint = 0;  // 0/1 for torque, clearance and the joint limits
   double lower = 0, upper = 0;
 };
 

@@ -47,6 +47,62 @@ Result<PathCheck, PlanFailure> check_on_grid(const Robot& robot, const Trajector
   o.torque_limit = limit;
   return check_path(robot, traj, o);
 }
+// The robot without its motion limits: the planner's closed form is the optimiser's start even
+// where it breaks one (the solver then starts infeasible), and its comparison figures.
+Robot without_limits(const Robot& robot) {
+  Robot r = robot;
+  r.limits = Limits{};
+  return r;
+}
+
+// Tightens the grid motion limits that the validation grid `chk` saw broken, like the torque
+// limit: by the excess over the user's limit plus 1e-3 of it. The reported (worst) violation by
+// its limit_excess, every other by its measured peak. False, with `why`, when a limit cannot be
+// tightened further (it would reach 0, or a range would close).
+bool tighten_limits(const Limits& user, const PathCheck& chk, Limits& grid, bool& tightened, std::string& why) {
+  tightened = false;
+  auto cut = [&](double& g, double u, double excess, const char* what, int j) {
+    if (!(excess > 0)) return true;
+    g -= excess + 1e-3 * u;
+    tightened = true;
+    if (g > 0) return true;
+    why = std::string("cannot tighten the ") + what + (j >= 0 ? " of joint " + std::to_string(j + 1) : std::string()) +
+          " further";
+    return false;
+  };
+  const PathViolation v = chk.violation;
+  for (int j = 0; j < 2; ++j) {
+    const bool worst = chk.limit_joint == j;
+    double ev = chk.peak_qd[j] - user.joint_velocity[j], ea = chk.peak_qdd[j] - user.joint_acceleration[j];
+    if (worst && v == PathViolation::joint_velocity) ev = std::max(ev, chk.limit_excess);
+    if (worst && v == PathViolation::joint_acceleration) ea = std::max(ea, chk.limit_excess);
+    if (std::isfinite(user.joint_velocity[j]) && !cut(grid.joint_velocity[j], user.joint_velocity[j], ev, "velocity limit", j))
+      return false;
+    if (std::isfinite(user.joint_acceleration[j]) &&
+        !cut(grid.joint_acceleration[j], user.joint_acceleration[j], ea, "acceleration limit", j))
+      return false;
+    if (user.has_range(j)) {
+      double er = -chk.min_range_margin[j];
+      if (worst && v == PathViolation::joint_range) er = std::max(er, chk.limit_excess);
+      double half = 0.5 * (grid.joint_max[j] - grid.joint_min[j]);
+      if (!cut(half, 0.5 * (user.joint_max[j] - user.joint_min[j]), er, "range", j)) return false;
+      const double mid = 0.5 * (grid.joint_max[j] + grid.joint_min[j]);  // narrowed about its middle
+      grid.joint_min[j] = mid - half, grid.joint_max[j] = mid + half;
+    }
+  }
+  if (std::isfinite(user.task_speed)) {
+    double es = chk.peak_speed - user.task_speed;
+    if (v == PathViolation::task_speed) es = std::max(es, chk.limit_excess);
+    if (!cut(grid.task_speed, user.task_speed, es, "task speed limit", -1)) return false;
+  }
+  return true;
+}
+
+bool is_limit(PathViolation v) {
+  return v == PathViolation::joint_velocity || v == PathViolation::joint_acceleration ||
+         v == PathViolation::joint_range || v == PathViolation::task_speed;
+}
+
 // The start's trajectory with another polynomial (whose t_s is the crossing time: `time` scales it).
 Trajectory with_poly(const Trajectory& t, const CrossingPolynomial& p) {
   Trajectory out = t;
@@ -137,7 +193,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
                     double limit, const ProblemSettings& loc, Tracker* track = nullptr) {
   Optimized res;
   OptimizeSummary& sm = res.summary;
-  const Result<Plan, PlanFailure> p0 = plan(robot, rq, po);
+  const Result<Plan, PlanFailure> p0 = plan(without_limits(robot), rq, po);
   if (!p0.ok()) return Outcome::failure(rekind(p0.error, OptimizeFailure::bad_input));
   const Plan& start = p0.value;
   ProblemSettings st;
@@ -148,6 +204,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
   st.locus_variable = loc.locus_variable;
   st.branch = loc.branch;
   st.q1 = loc.q1, st.q1_min = loc.q1_min, st.q1_max = loc.q1_max;
+  st.limits = robot.limits;
   CrossingProblem prob(robot, start, st);
   sm.variables = prob.num_variables();
   sm.constraints = prob.num_rows();
@@ -164,6 +221,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
   so.ipopt_options = opt.ipopt_options;
   if (track != nullptr) so.on_iteration = &Tracker::hook, so.on_iteration_context = track;
   double grid_limit = limit;
+  Limits grid_limits = robot.limits;
   // Working set: with the torque and peak objectives most rows stay far from their bounds; with the
   // time objective every torque row tightens as t_f shrinks and re-solves with a grown set start
   // badly, so all rows are kept.
@@ -220,6 +278,11 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
     sm.t_cross = poly.ts;
     sm.duration = poly.tf;
     sm.grid_torque_limit = grid_limit;
+    sm.grid_limits = grid_limits;
+    sm.limits_checked = chk.limits_checked;
+    sm.peak_qd = chk.peak_qd, sm.peak_qdd = chk.peak_qdd;
+    sm.min_range_margin = chk.min_range_margin;
+    sm.peak_speed = chk.peak_speed;
     if (checked.ok()) {
       res.plan = start;
       res.plan.trajectory.poly = poly;
@@ -241,11 +304,12 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
       return Outcome::success(std::move(res));
     }
     // The coarse grid met the limits but the validation grid does not: tighten and re-solve. Only a
-    // torque or Type 1 violation can be tightened away; a graze or a wrong crossing cannot.
+    // torque, motion-limit or Type 1 violation can be tightened away; a graze or a wrong crossing cannot.
     const std::string& why = checked.error.message;
-    const bool torque_only = chk.violation == PathViolation::torque;
+    const bool motion = is_limit(chk.violation);
+    const bool torque_only = chk.violation == PathViolation::torque || (motion && chk.torque_excess > 0);
     const bool clearance = chk.violation == PathViolation::type1;
-    if (round >= opt.max_tighten || !(torque_only || clearance)) {
+    if (round >= opt.max_tighten || !(torque_only || clearance || motion)) {
       sm.most_violated = "validation grid: " + why;
       sm.message = "the optimum breaks a limit on the " + fmt("%.0f Hz validation grid", opt.validation_rate) +
                    (round >= opt.max_tighten ? " after " + std::to_string(round) + " tightening(s)" : std::string()) +
@@ -262,6 +326,17 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
       prob.set_torque_limit(grid_limit);
     }
     if (clearance) prob.set_min_sin2(prob.settings().min_sin2 * 1.05);
+    if (motion) {
+      bool tightened = false;
+      std::string cannot;
+      if (!tighten_limits(robot.limits, chk, grid_limits, tightened, cannot) || !tightened) {
+        sm.most_violated = "validation grid: " + why;
+        sm.message = (cannot.empty() ? std::string("no motion limit to tighten") : cannot) + ": " + why;
+        return failed(std::move(res));
+      }
+      prob.set_limits(grid_limits);
+      sm.grid_limits = grid_limits;
+    }
     ++round;
   }
 }
@@ -295,6 +370,26 @@ std::string OptimizeSummary::full_report() const {
   line("torque limit", fmt("%.6g N·m", torque_limit) + (measured ? fmt(" (grid limit %.6g N·m)", grid_torque_limit) : ""));
   line("peak |tau|", measured ? fmt("%.6g N·m", peak_tau) + fmt(", violation %.3g N·m", torque_violation) : none);
   line("max cond(B)", measured ? fmt("%.4g", max_cond_b) + ", Type 2 crossings " + std::to_string(crossings) : none);
+  // Motion limits (docs/limits.md): each finite one, its grid value, and the validation grid's peak.
+  const bool peaks = measured && limits_checked;
+  for (int j = 0; j < 2; ++j) {
+    const std::string jn = std::to_string(j + 1);
+    if (std::isfinite(limits.joint_velocity[j]))
+      line("qd" + jn + " limit", fmt("%.6g rad/s", limits.joint_velocity[j]) +
+                                     fmt(" (grid %.6g)", grid_limits.joint_velocity[j]) +
+                                     (peaks ? fmt(", peak %.6g rad/s", peak_qd[j]) : std::string()));
+    if (std::isfinite(limits.joint_acceleration[j]))
+      line("qdd" + jn + " limit", fmt("%.6g rad/s²", limits.joint_acceleration[j]) +
+                                     fmt(" (grid %.6g)", grid_limits.joint_acceleration[j]) +
+                                     (peaks ? fmt(", peak %.6g rad/s²", peak_qdd[j]) : std::string()));
+    if (limits.has_range(j))
+      line("q" + jn + " range", fmt("[%.6g, ", limits.joint_min[j]) + fmt("%.6g] rad", limits.joint_max[j]) +
+                                    fmt(" (grid [%.6g, ", grid_limits.joint_min[j]) + fmt("%.6g])", grid_limits.joint_max[j]) +
+                                    (peaks ? fmt(", margin %.6g rad", min_range_margin[j]) : std::string()));
+  }
+  if (std::isfinite(limits.task_speed))
+    line("speed limit", fmt("%.6g m/s", limits.task_speed) + fmt(" (grid %.6g)", grid_limits.task_speed) +
+                          (peaks ? fmt(", peak %.6g m/s", peak_speed) : std::string()));
   line("outcome", message);
   return s;
 }
@@ -471,6 +566,27 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
                   fmt("max(fs1, fs2) = %g N·m, which any motion at speed must overcome", fs);
     best.error.message = sm.message;
   }
+  if (best.error.kind == OptimizeFailure::solver_failed && opt.objective != Objective::time) {
+    // At a fixed t_f a joint that turns by Δq from rest to rest needs a mean |q̇| of Δq / t_f and,
+    // bang-bang at best, |q̈| ≥ 4 Δq / t_f² (docs/limits.md): name a limit below either.
+    const IkmResult a = inverse_kinematics(robot.geometry, robot.working_mode, request.start);
+    const IkmResult b = inverse_kinematics(robot.geometry, robot.working_mode, request.end);
+    const double tf = request.duration;
+    const Limits& l = robot.limits;
+    for (int j = 0; j < 2 && a.ok() && b.ok(); ++j) {
+      const double dq = std::abs(std::remainder(b.pose.q[j] - a.pose.q[j], 6.283185307179586));
+      const std::string jn = std::to_string(j + 1);
+      if (l.joint_velocity[j] < dq / tf)
+        sm.message += "; joint " + jn + fmt(" turns by %.4g rad", dq) + fmt(" in %g s", tf) +
+                      fmt(", a mean |q̇| of %.4g rad/s", dq / tf) + fmt(" above its limit %g rad/s", l.joint_velocity[j]);
+      if (l.joint_acceleration[j] < 4 * dq / (tf * tf))
+        sm.message += "; joint " + jn + fmt(" turns by %.4g rad", dq) + fmt(" in %g s from rest to rest", tf) +
+                      fmt(", which needs |q̈| ≥ 4 Δq / t_f² = %.4g rad/s²", 4 * dq / (tf * tf)) +
+                      fmt(" above its limit %g rad/s²", l.joint_acceleration[j]);
+    }
+    best.error.message = sm.message;
+  }
+  sm.limits = robot.limits;
   sm.solver = opt.solver == Solver::ipopt ? "ipopt" : "nlopt (SLSQP)";
   sm.objective = to_string(opt.objective);
   sm.objective_unit = unit_of(opt.objective);
@@ -482,7 +598,7 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
   PlanRequest rc = request;
   rc.singular = rq.singular;  // with singular_auto: the starting locus point
   rc.degree = 0;
-  const Result<Plan, PlanFailure> pc = plan(robot, rc, po);
+  const Result<Plan, PlanFailure> pc = plan(without_limits(robot), rc, po);
   if (pc.ok()) {
     const PathCheck cc0 = check_on_grid(robot, pc.value.trajectory, limit, opt.validation_rate).value;
     sm.objective_closed_form = measured(opt.objective, cc0, pc.value.trajectory.poly);
@@ -501,6 +617,17 @@ Result<Optimized, OptimizeFailure> optimize(const Robot& robot, const PlanReques
                 {"grid_intervals", std::to_string(opt.grid_intervals)},
                 {"max_tighten", std::to_string(opt.max_tighten)},
                 {"validation_rate", fmt("%.17g", opt.validation_rate)}};
+  // The motion limits used (docs/limits.md), only the finite ones.
+  const Limits& ml = robot.limits;
+  auto pair = [](const std::array<double, 2>& v) { return fmt("%.17g,", v[0]) + fmt("%.17g", v[1]); };
+  if (std::isfinite(ml.joint_velocity[0]) || std::isfinite(ml.joint_velocity[1]))
+    sm.options.push_back({"joint_velocity_limit", pair(ml.joint_velocity)});
+  if (std::isfinite(ml.joint_acceleration[0]) || std::isfinite(ml.joint_acceleration[1]))
+    sm.options.push_back({"joint_acceleration_limit", pair(ml.joint_acceleration)});
+  for (int j = 0; j < 2; ++j)
+    if (ml.has_range(j))
+      sm.options.push_back({"joint_range_" + std::to_string(j + 1), fmt("%.17g,", ml.joint_min[j]) + fmt("%.17g", ml.joint_max[j])});
+  if (std::isfinite(ml.task_speed)) sm.options.push_back({"task_speed_limit", fmt("%.17g", ml.task_speed)});
   if (opt.solver == Solver::ipopt) {
     // What Ipopt ran with: the exact Hessian (SolverOptions::exact_hessian), unless an
     // --ipopt-option set it, and every option the user passed, each key once.

@@ -22,7 +22,7 @@ namespace fivebar::problems {
 enum class Objective {
   torque,  // ∫‖τ‖² dt at fixed t_f (N²·m²·s)
   peak,    // max_i,t |τ_i(t)| at fixed t_f (epigraph form), N·m
-  time,    // t_f subject to the torque limit, s
+  time,    // t_f subject to the torque limit and the robot's motion limits, s
 };
 // "torque", "peak", "time".
 const char* to_string(Objective o);
@@ -106,6 +106,14 @@ struct OptimizeSummary {
   double max_cond_b = 0.0;
   int crossings = 0;
   double t_cross = 0.0, duration = 0.0;  // s
+  // Motion limits (Robot::limits, docs/limits.md), constraints for every objective: the robot's,
+  // those imposed on the optimisation grid (after tightening), and when `limits_checked` the
+  // validation grid's peaks of the result (PathCheck's).
+  Limits limits, grid_limits;
+  bool limits_checked = false;
+  Vec2 peak_qd = Vec2::Zero(), peak_qdd = Vec2::Zero();  // max |q̇_i| (rad/s), max |q̈_i| (rad/s²)
+  Vec2 min_range_margin = Vec2::Zero();                  // rad inside the range (∞ without one)
+  double peak_speed = 0.0;                               // max |ẋ| (m/s)
   std::string most_violated;           // on failure: the worst constraint at the last iterate
   std::vector<std::pair<std::string, std::string>> options;  // what was used (for the YAML record)
   std::string brief() const;          // one line

@@ -3,6 +3,8 @@
 //  2. crossings: det A sign changes and cond(A) runs on the points before it (near-grazes).
 //  3. extremes: workspace margin and max cond(B), bounded between nodes; or
 //  4. torques: sample_at at every point (peak, ∫‖τ‖² dt, limit), which also gives the extremes.
+//  5. limits (when the robot has motion limits): the grid's exact peaks of |q̇_i|, |q̈_i|, |ẋ| and
+//     of the joint-range excess, by branch and bound between nodes (README "Limits").
 //
 // Passes 1-3 evaluate the IKM only every kStride points (nodes) and prove what lies between:
 //  - Reachability and Type 1 clearance from |C - P|² alone: with θ the angle between proximal and
@@ -13,6 +15,11 @@
 //    (‖A‖_F² = l2² + l3²) need the IKM. d det A/dt = (v - Ḃ)×(C - D) + (C - B)×(v - Ḋ) with
 //    |Ḃ| = l1|q̇1| ≤ |v| / sin θ1 (A v = B q̇), so L = |v|max (l3 (1 + 1/sin θ1) + l2 (1 + 1/sin θ2))
 //    with the smallest sin θ the cos θ bound allows.
+//  - Joint motion (pass 5): with u(q) the proximal and u(φ) the distal link direction of a leg,
+//    x = P + lp u(q) + ld u(φ); dotting ẋ, ẍ, x⃛ with u(φ) (or u(q)) gives, with s = sin θ,
+//    |q̇| ≤ V = |v|/(lp s), |φ̇| ≤ Φ = |v|/(ld s), |q̈| ≤ Aq = (|ẍ| + lp V² + ld Φ²)/(lp s),
+//    |φ̈| ≤ Aφ = (…)/(ld s), |q⃛| ≤ (|x⃛| + 3 lp V Aq + lp V³ + 3 ld Φ Aφ)/(lp s): the Lipschitz
+//    constants of q (V), q̇ (Aq) and q̈ (the jerk bound) on an interval.
 // An L-Lipschitz f with f_a + f_b > L h at the two nodes of an interval is positive at every point
 // of it. Intervals without that proof are evaluated point by point. The extremes are found the
 // same way: an interval is refined only if its bound (f_a + f_b + L h)/2 could beat the best value.
@@ -21,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <fivebar/model/dynamics.hpp>
 #include <fivebar/planner/format.hpp>
@@ -59,6 +67,20 @@ struct Bounds {
 struct Leg {
   Vec2 pivot;
   double mid, inv2, inv1, inner, outer;  // lp² + ld², 1/(2 lp ld), 1/(lp ld), |lp - ld|, lp + ld
+  double lp, ld;                         // proximal, distal length
+};
+
+// Pass 5's quantities, each maximised over the grid against a bound: |q̇1|, |q̇2|, |q̈1|, |q̈2|,
+// |ẋ|, and per joint the excess of the angle over its range (-margin, bound 0).
+enum LimitQuantity { kQd1, kQd2, kQdd1, kQdd2, kSpeed, kRange1, kRange2, kQuantities };
+
+struct JointNode {
+  GridNode g;
+  double f[kQuantities] = {};
+  Vec2 x = Vec2::Zero(), v = Vec2::Zero(), acc = Vec2::Zero();
+  double dn[kMaxDegree + 1] = {};  // |d^k x/dt^k|, k = 0 .. degree
+  Vec2 qd = Vec2::Zero(), qdd = Vec2::Zero();
+  Vec2 q = Vec2::Zero(), d = Vec2::Zero();  // where a range is checked: angles, offsets from mid (mod 2π)
 };
 
 using Outcome = Result<PathCheck, PlanFailure>;
@@ -79,9 +101,9 @@ class PathChecker {
         min_sin2_allowed_(1.0 / (cp_.max_cond_b * cp_.max_cond_b)),
         c_allowed_(std::sqrt(1.0 - min_sin2_allowed_)),
         legs_{{joint_a(g_), g_.l1 * g_.l1 + g_.l2 * g_.l2, 0.5 / (g_.l1 * g_.l2), 1.0 / (g_.l1 * g_.l2),
-               std::abs(g_.l1 - g_.l2), g_.l1 + g_.l2},
+               std::abs(g_.l1 - g_.l2), g_.l1 + g_.l2, g_.l1, g_.l2},
               {joint_e(g_), g_.l4 * g_.l4 + g_.l3 * g_.l3, 0.5 / (g_.l4 * g_.l3), 1.0 / (g_.l4 * g_.l3),
-               std::abs(g_.l4 - g_.l3), g_.l4 + g_.l3}},
+               std::abs(g_.l4 - g_.l3), g_.l4 + g_.l3, g_.l4, g_.l3}},
         det_bound_((g_.l2 * g_.l2 + g_.l3 * g_.l3) / (cp_.cond_threshold + 1.0 / cp_.cond_threshold)),
         det_eps_(1e-12 * g_.l2 * g_.l3) {
     // max|ẍ| on [0, tf] from the coefficients (|w| ≤ 1 there).
@@ -93,6 +115,17 @@ class PathChecker {
       amax2 += sum * sum;
     }
     amax_ = std::sqrt(amax2) / (poly_.tscale * poly_.tscale);
+    const Limits& lm = robot.limits;
+    const double bound[kQuantities] = {lm.joint_velocity[0], lm.joint_velocity[1], lm.joint_acceleration[0],
+                                       lm.joint_acceleration[1], lm.task_speed, 0.0, 0.0};
+    for (int k = 0; k < kQuantities; ++k) {
+      limit_[k] = bound[k];
+      active_[k] = k < kRange1 ? std::isfinite(bound[k]) : lm.has_range(k - kRange1);
+    }
+    for (int j = 0; j < 2; ++j) {
+      range_mid_[j] = 0.5 * (lm.joint_min[j] + lm.joint_max[j]);
+      range_half_[j] = 0.5 * (lm.joint_max[j] - lm.joint_min[j]);
+    }
   }
 
   Outcome run() {
@@ -103,6 +136,7 @@ class PathChecker {
       ck_.violation = PathViolation::no_crossing;
       e = fail(fmt("the path does not cross the Type 2 locus at t_s = %g s (it only touches it)", t_cross()));
     }
+    if (e.ok() && robot_.limits.any()) e = limits();
     if (!e.ok()) {
       // With torque accounting the figures are still measured over the grid (up to where the path
       // leaves the workspace), so that a refusal reports real peaks, not zeros.
@@ -369,7 +403,183 @@ class PathChecker {
     return {};
   }
 
+  // Pass 5 (README "Limits"): the grid's exact maxima of the limited quantities. Nodes first (the
+  // best values so far), then each node interval bisected while its bound could beat the best
+  // value of a quantity; a violation is the worst quantity relative to its limit.
+  // One grid point's limited quantities; with `bounds`, also what interval_bounds needs.
+  void joint_node(int i, JointNode& jn, bool bounds = true) const {
+    GridNode& nd = jn.g;
+    nd.i = i;
+    nd.t = i * dt_;
+    poly_.evaluate(nd.t, jn.x, jn.v, jn.acc);
+    nd.x = jn.x, nd.v = jn.v;
+    nd.pose = inverse_kinematics_elbows(g_, mode_, jn.x).pose;  // reachable: pass 1 checked it
+    if (bounds) {
+      for (int l = 0; l < 2; ++l) {
+        const Vec2 e = jn.x - legs_[l].pivot;
+        nd.c[l] = cos_at(jn.x, l);
+        nd.cd[l] = e.dot(jn.v) * legs_[l].inv1;
+        nd.dist[l] = e.norm();
+      }
+      derivative_norms(nd.t, jn.dn);
+    }
+    const JointMotion jm = joint_motion(g_, nd.pose, jn.v, jn.acc);
+    jn.qd = jm.qd, jn.qdd = jm.qdd;
+    jn.f[kQd1] = std::abs(jm.qd.x()), jn.f[kQd2] = std::abs(jm.qd.y());
+    jn.f[kQdd1] = std::abs(jm.qdd.x()), jn.f[kQdd2] = std::abs(jm.qdd.y());
+    jn.f[kSpeed] = jn.v.norm();
+    for (int j = 0; j < 2; ++j) {
+      if (!active_[kRange1 + j]) continue;
+      const Vec2 link = j == 0 ? Vec2(nd.pose.b - joint_a(g_)) : Vec2(nd.pose.d - joint_e(g_));
+      jn.q[j] = std::atan2(link.y(), link.x());  // as inverse_kinematics (the elbows pose has no q)
+      jn.d[j] = std::remainder(jn.q[j] - range_mid_[j], 2 * kPi);  // in [-π, π]
+      jn.f[kRange1 + j] = std::abs(jn.d[j]) - range_half_[j];
+    }
+  }
+  void take(const JointNode& jn) {
+    for (int k = 0; k < kQuantities; ++k)
+      if (jn.f[k] > best_[k]) best_[k] = jn.f[k], best_i_[k] = jn.g.i;
+  }
+  // |d^k x/dt^k| at t for k = 0 .. degree: the Taylor shift of the coefficients to w(t).
+  void derivative_norms(double t, double out[kMaxDegree + 1]) const {
+    const int n = poly_.degree();
+    double bx[kMaxDegree + 1], by[kMaxDegree + 1];
+    for (int k = 0; k <= n; ++k) bx[k] = poly_.cx[k], by[k] = poly_.cy[k];
+    const double w = (t - poly_.ts) / poly_.tscale;
+    for (int i = 0; i < n; ++i)
+      for (int k = n - 1; k >= i; --k) bx[k] += w * bx[k + 1], by[k] += w * by[k + 1];
+    double fact = 1, scale = 1;  // b_k = p⁽ᵏ⁾(w) / k!, d/dt = (1/T) d/dw
+    for (int k = 0; k <= n; ++k) {
+      out[k] = fact * scale * std::sqrt(bx[k] * bx[k] + by[k] * by[k]);
+      fact *= k + 1;
+      scale /= poly_.tscale;
+    }
+  }
+  // Upper bounds of the quantities on [a, b]. Every point is within hh = h/2 of a node, so
+  // |d^k x/dt^k| ≤ its larger node value + hh times the bound of order k + 1, down from the
+  // constant highest derivative; a quantity whose derivative is known at the nodes (|ẋ| by ẍ, q̇
+  // by q̈, q by q̇) takes the nearer node's Taylor line plus ½ M hh².
+  void interval_bounds(const JointNode& a, const JointNode& b, double ub[kQuantities]) const {
+    const double h = b.g.t - a.g.t, hh = h / 2;
+    const int n = poly_.degree();
+    double bk = n >= 0 ? std::max(a.dn[n], b.dn[n]) : 0.0, jl = 0, al = 0;
+    for (int k = n - 1; k >= 2; --k) {
+      bk = std::max(a.dn[k], b.dn[k]) + bk * hh;
+      if (k == 3) jl = bk;
+      if (k == 2) al = bk;
+    }
+    const double vl = std::max(a.v.norm(), b.v.norm()) + al * hh;
+    // max over both sides of |y_s ± y'_s hh| and |y_s|: the Taylor line's largest magnitude.
+    auto line = [&](double ya, double da, double yb, double db) {
+      return std::max({std::abs(ya), std::abs(ya + da * hh), std::abs(yb), std::abs(yb - db * hh)});
+    };
+    ub[kSpeed] = std::max({a.v.norm(), (a.v + a.acc * hh).norm(), b.v.norm(), (b.v - b.acc * hh).norm()}) +
+                 0.5 * jl * hh * hh;
+    for (int l = 0; l < 2; ++l) {
+      const double dmax = std::max(a.g.dist[l], b.g.dist[l]) + vl * hh;
+      const double cdd = (vl * vl + dmax * al) * legs_[l].inv1;
+      const double cmax = std::max(std::abs(a.g.c[l]) + std::abs(a.g.cd[l]) * hh, std::abs(b.g.c[l]) + std::abs(b.g.cd[l]) * hh) +
+                          0.5 * cdd * hh * hh;
+      if (!(cmax < 1)) {
+        ub[kQd1 + l] = ub[kQdd1 + l] = ub[kRange1 + l] = kInfinity;
+        continue;
+      }
+      const double s = std::sqrt(1 - cmax * cmax), lp = legs_[l].lp, ld = legs_[l].ld;
+      const double vq = vl / (lp * s), vphi = vl / (ld * s);
+      const double num = al + lp * vq * vq + ld * vphi * vphi;
+      const double aq = num / (lp * s), aphi = num / (ld * s);
+      const double jq = (jl + 3 * lp * vq * aq + lp * vq * vq * vq + 3 * ld * vphi * aphi) / (lp * s);
+      ub[kQd1 + l] = line(a.qd[l], a.qdd[l], b.qd[l], b.qdd[l]) + 0.5 * jq * hh * hh;
+      ub[kQdd1 + l] = (std::abs(a.qdd[l]) + std::abs(b.qdd[l]) + jq * h) / 2;
+      ub[kRange1 + l] = std::min(kPi, line(a.d[l], a.qd[l], b.d[l], b.qd[l]) + 0.5 * aq * hh * hh) - range_half_[l];
+    }
+  }
+  void refine(const JointNode& a, const JointNode& b) {
+    if (b.g.i - a.g.i < 2) return;
+    double ub[kQuantities];
+    interval_bounds(a, b, ub);
+    bool open = false;
+    for (int k = 0; k < kQuantities && !open; ++k)
+      open = active_[k] && !(ub[k] * (1 + 1e-9) < best_[k] - kEps * (1 + std::abs(best_[k])));
+    if (!open) return;
+    JointNode m;
+    joint_node((a.g.i + b.g.i) / 2, m);
+    take(m);
+    refine(a, m);
+    refine(m, b);
+  }
+  Error<PlanFailure> limits() {
+    for (int k = 0; k < kQuantities; ++k) best_[k] = -kInfinity, best_i_[k] = 0;
+    // The nodes are kept for the second sweep up to 8192 of them (a 52 s plan at 10 kHz), else
+    // evaluated again (no storage that grows with the duration).
+    constexpr int kKeep = 8192;
+    std::vector<JointNode> kept;
+    if (nn_ <= kKeep) kept.resize(static_cast<size_t>(nn_));
+    JointNode a, b;
+    for (int j = 0; j < nn_; ++j) {
+      JointNode& nd = kept.empty() ? a : kept[static_cast<size_t>(j)];
+      joint_node(node_index(j), nd, !kept.empty());
+      take(nd);
+    }
+    auto node = [&](int j, JointNode& out) -> const JointNode& {
+      if (!kept.empty()) return kept[static_cast<size_t>(j)];
+      joint_node(node_index(j), out);
+      return out;
+    };
+    for (int j = 1; j < nn_; ++j) refine(node(j - 1, a), node(j, b));
+    ck_.limits_checked = true;
+    ck_.peak_qd = Vec2(best_[kQd1], best_[kQd2]);
+    ck_.peak_qdd = Vec2(best_[kQdd1], best_[kQdd2]);
+    ck_.peak_speed = best_[kSpeed];
+    for (int j = 0; j < 2; ++j) ck_.min_range_margin[j] = active_[kRange1 + j] ? -best_[kRange1 + j] : kInfinity;
+    // The worst violation relative to its limit (a range relative to its half width).
+    int worst = -1;
+    double rel = 0;
+    for (int k = 0; k < kQuantities; ++k) {
+      if (!active_[k] || !(best_[k] > limit_[k])) continue;
+      const double scale = k >= kRange1 ? range_half_[k - kRange1] : limit_[k];
+      const double r = (best_[k] - limit_[k]) / scale;
+      if (worst < 0 || r > rel) worst = k, rel = r;
+    }
+    if (worst < 0) return {};
+    const int joint = worst == kSpeed ? 0 : (worst - (worst >= kRange1 ? kRange1 : worst >= kQdd1 ? kQdd1 : kQd1));
+    const double t = best_i_[worst] * dt_;
+    ck_.limit_time = t;
+    ck_.limit_joint = joint;
+    ck_.limit_value = best_[worst];
+    ck_.limit_bound = limit_[worst];
+    ck_.limit_excess = best_[worst] - limit_[worst];
+    const std::string at = fmt("at t = %.4f s", t), jn = std::to_string(joint + 1);
+    const Limits& lm = robot_.limits;
+    // The same path, slower: q̇, ẋ scale with 1/t_f and q̈ with 1/t_f² at fixed t_s/t_f.
+    const double ratio = best_[worst] / limit_[worst];
+    const double slower = worst == kQdd1 || worst == kQdd2 ? std::sqrt(ratio) : ratio;
+    const double k = slower * (1 + 1e-5);  // a little slower, so that the 6 digits printed meet it
+    const std::string fix = fmt("; the same path over t_f = %.6g s", poly_.tf * k) +
+                            fmt(" (t_s = %.6g s) meets this limit", poly_.ts * k);
+    if (worst == kSpeed) {
+      ck_.violation = PathViolation::task_speed;
+      return fail(at + fmt(" the end-effector speed |v| = %.6g m/s", best_[worst]) +
+                  fmt(" exceeds the task-space speed limit %g m/s (limits.task_speed)", lm.task_speed) + fix);
+    }
+    if (worst >= kRange1) {
+      ck_.violation = PathViolation::joint_range;
+      JointNode at_node;
+      joint_node(best_i_[worst], at_node);
+      return fail(at + " joint " + jn + fmt(" is at q%.0f", joint + 1) + fmt(" = %.6g rad", at_node.q[joint]) +
+                  fmt(", outside its range [%g, ", lm.joint_min[joint]) + fmt("%g] rad", lm.joint_max[joint]) +
+                  fmt(" by %.4g rad (limits.joint_range)", ck_.limit_excess));
+    }
+    const bool vel = worst < kQdd1;
+    ck_.violation = vel ? PathViolation::joint_velocity : PathViolation::joint_acceleration;
+    return fail(at + " joint " + jn + (vel ? fmt(" velocity |q%.0fd|", joint + 1) : fmt(" acceleration |q%.0fdd|", joint + 1)) +
+                fmt(" = %.6g", best_[worst]) + (vel ? " rad/s" : " rad/s²") + fmt(" exceeds its limit %g", limit_[worst]) +
+                (vel ? " rad/s (limits.joint_velocity)" : " rad/s² (limits.joint_acceleration)") + fix);
+  }
+
   static constexpr double kEps = 1e-12;  // margin for the rounding of the evaluated values
+  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  static constexpr double kPi = 3.14159265358979323846;
 
   const Geometry& g_;
   const ControlParams& cp_;
@@ -385,6 +595,10 @@ class PathChecker {
   const Leg legs_[2];
   const double det_bound_, det_eps_;
   double amax_ = 0;
+  double limit_[kQuantities] = {}, best_[kQuantities] = {};
+  int best_i_[kQuantities] = {};
+  bool active_[kQuantities] = {};
+  double range_mid_[2] = {0, 0}, range_half_[2] = {0, 0};
   PathCheck ck_;
   int first_bad_ = -1;
   double cext_[2][2] = {{-2, -2}, {-2, -2}};  // [leg][0: max cos θ, 1: max -cos θ]

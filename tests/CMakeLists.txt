@@ -27,6 +27,7 @@ add_test(NAME robustness_curves COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_ro
 fivebar_test(test_problem_file SOURCES test_problem_file.cpp LIBS fivebar::pipeline)
 add_test(NAME cli_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_batch.sh $<TARGET_FILE:fivebar-plan> ${PROJECT_SOURCE_DIR}/data)
 fivebar_test(test_problems SOURCES test_problems.cpp LIBS fivebar::optimize fivebar::io)
+fivebar_test(test_optimize_limits SOURCES test_optimize_limits.cpp LIBS fivebar::optimize fivebar::io)
 add_test(NAME cli_fivebar_plan_optimize COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_cli.sh $<TARGET_FILE:fivebar-plan>)
 # The installed package and an out-of-tree consumer (~30 s). Sanitizer builds are not installed.
 if(NOT FIVEBAR_SANITIZE)

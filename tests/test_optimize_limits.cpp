@@ -1,6 +1,6 @@
 // Motion limits in the optimiser (issue 17, docs/limits.md): the limit rows' exact derivatives, and
-// optima for every objective checked against the limits on the 10 kHz grid and at the worst point
-// between grid nodes, by sampling the trajectory (sample_at), independently of the path checker.
+// optima for every objective checked against the limits (|q̇|, |q̈|, |ẋ|, joint range) on the 10 kHz
+// grid and at the worst point between grid nodes, by sampling the trajectory (sample_at).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,19 +36,31 @@ Outcome run(const Robot& r, Objective o, Solver s = Solver::ipopt) {
 }
 
 constexpr double kRate = 1e4;  // Hz, the validation grid (kMinGridRate)
+constexpr double kPi = 3.14159265358979323846;
 
-// |q̇_i| (what = 0) or |q̈_i| (what = 1) of a trajectory at t.
-double rate_at(const Robot& r, const Trajectory& t, double time, int what, int j) {
+// What a limit bounds in a sample: |q̇_j| (what = 0), |q̈_j| (1), |ẋ| (2, j ignored), or the
+// distance of q_j from the middle of its range modulo 2π (3; 0 without a range).
+double bounded(const Robot& r, const Sample& s, int what, int j) {
+  switch (what) {
+    case 0: return std::abs(s.qd[j]);
+    case 1: return std::abs(s.qdd[j]);
+    case 2: return s.xd.norm();
+    default:
+      if (!r.limits.has_range(j)) return 0.0;
+      return std::abs(std::remainder(s.q[j] - 0.5 * (r.limits.joint_min[j] + r.limits.joint_max[j]), 2 * kPi));
+  }
+}
+double bounded_at(const Robot& r, const Trajectory& t, double time, int what, int j) {
   Sample s;
   EXPECT_TRUE(sample_at(r, t, time, s)) << "t = " << time;
-  return std::abs(what == 0 ? s.qd[j] : s.qdd[j]);
+  return bounded(r, s, what, j);
 }
 
-// Peaks of |q̇_i| and |q̈_i| on the 10 kHz grid (k / rate and t_f) and, around each grid maximum,
-// the largest value in its two neighbouring grid intervals scanned every 1e-7 s.
+// Peaks of those on the 10 kHz grid and, around each grid maximum, the largest value in its two
+// neighbouring grid intervals scanned every 1e-7 s.
 struct Peaks {
-  double grid[2][2] = {};     // [what][joint]
-  double between[2][2] = {};  // [what][joint]
+  double grid[4][2] = {};     // [what][joint]
+  double between[4][2] = {};  // [what][joint]
 };
 Peaks peaks_of(const Robot& r, const Trajectory& t) {
   Peaks p;
@@ -57,16 +69,22 @@ Peaks peaks_of(const Robot& r, const Trajectory& t) {
   const long n = static_cast<long>(std::ceil(tf * kRate));
   std::vector<double> times;
   for (long k = 0; k <= n; ++k) times.push_back(tf * k / n);
-  for (int what = 0; what < 2; ++what)
-    for (int j = 0; j < 2; ++j) {
-      size_t at = 0;
-      for (size_t k = 0; k < times.size(); ++k) {
-        const double v = rate_at(r, t, times[k], what, j);
-        if (v > p.grid[what][j]) p.grid[what][j] = v, at = k;
+  size_t at[4][2] = {};
+  Sample smp;
+  for (size_t k = 0; k < times.size(); ++k) {
+    EXPECT_TRUE(sample_at(r, t, times[k], smp)) << "t = " << times[k];
+    for (int what = 0; what < 4; ++what)
+      for (int j = 0; j < 2; ++j) {
+        const double v = bounded(r, smp, what, j);
+        if (v > p.grid[what][j]) p.grid[what][j] = v, at[what][j] = k;
       }
-      const double lo = times[at > 0 ? at - 1 : 0], hi = times[std::min(at + 1, times.size() - 1)];
+  }
+  for (int what = 0; what < 4; ++what)
+    for (int j = 0; j < 2; ++j) {
+      const size_t a = at[what][j];
+      const double lo = times[a > 0 ? a - 1 : 0], hi = times[std::min(a + 1, times.size() - 1)];
       double best = p.grid[what][j];
-      for (double s = lo; s <= hi; s += 1e-7) best = std::max(best, rate_at(r, t, s, what, j));
+      for (double s = lo; s <= hi; s += 1e-7) best = std::max(best, bounded_at(r, t, s, what, j));
       p.between[what][j] = best;
     }
   return p;
@@ -114,7 +132,14 @@ Peaks expect_within_limits(const Robot& r, const Outcome& res) {
     EXPECT_LE(p.grid[1][j], r.limits.joint_acceleration[j]) << "joint " << j + 1;
     EXPECT_LE(p.between[0][j], r.limits.joint_velocity[j]) << "joint " << j + 1;
     EXPECT_LE(p.between[1][j], r.limits.joint_acceleration[j]) << "joint " << j + 1;
+    const double half = 0.5 * (r.limits.joint_max[j] - r.limits.joint_min[j]);
+    if (r.limits.has_range(j)) {
+      EXPECT_LE(p.grid[3][j], half) << "joint " << j + 1;
+      EXPECT_LE(p.between[3][j], half) << "joint " << j + 1;
+    }
   }
+  EXPECT_LE(p.grid[2][0], r.limits.task_speed);
+  EXPECT_LE(p.between[2][0], r.limits.task_speed);
   return p;
 }
 
@@ -294,4 +319,46 @@ TEST(OptimizeLimits, AnImpossibleVelocityLimitIsNamed) {
   ASSERT_EQ(res.error.kind, OptimizeFailure::solver_failed);
   EXPECT_NE(res.value.summary.most_violated.find("velocity limit"), std::string::npos) << res.value.summary.most_violated;
   EXPECT_NE(res.error.message.find("a mean |q̇| of"), std::string::npos) << res.error.message;
+}
+
+// Time-optimal under a task-space speed limit (75 % of the unconstrained time optimum's peak
+// |ẋ|, 0.8785 -> 0.6589 m/s) and, separately, joint ranges: the closed form's ranges of q1, q2
+// widened by 0.01 rad ([1.1676, 1.6193], [1.0067, 1.5283] rad), which the unconstrained time
+// optimum leaves (q1 up to 1.7177 rad). Both optima are longer than the unconstrained one and
+// touch their limit (measured: |ẋ| at 0.999 of it, t_f 0.4153 s; q1 within 4.4e-7 rad of its
+// bound, t_f 0.4195 s); grid and between-node scans keep them inside (a quadratic maximum of q
+// between nodes 100 µs apart exceeds the grid's by at most |q̈| (50 µs)² / 2 ≈ 1.3e-7 rad at
+// |q̈| ≤ 100 rad/s², which the scan checks rather than assumes).
+TEST(OptimizeLimits, TimeOptimalUnderTaskSpeedOrJointRanges) {
+  const Robot plain = ifma();
+  const Outcome free = run(plain, Objective::time);
+  ASSERT_TRUE(free.ok()) << free.error.message;
+  const double tf_free = free.value.plan.trajectory.poly.tf;
+  const Peaks pf = peaks_of(plain, free.value.plan.trajectory);
+  Robot fast = ifma();
+  fast.limits.task_speed = 0.75 * pf.between[2][0];
+  const Outcome a = run(fast, Objective::time);
+  const Peaks pa = expect_within_limits(fast, a);
+  EXPECT_GT(a.value.plan.trajectory.poly.tf, tf_free);
+  EXPECT_GT(pa.between[2][0], 0.99 * fast.limits.task_speed);
+  EXPECT_NEAR(a.value.summary.peak_speed, pa.grid[2][0], 1e-12);
+  // The ranges of the closed form's q1, q2 on a fine scan.
+  const Trajectory cf = closed_form();
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  Sample s;
+  for (int k = 0; k <= 10000; ++k) {
+    ASSERT_TRUE(sample_at(plain, cf, cf.poly.tf * k / 10000, s));
+    for (int j = 0; j < 2; ++j) lo[j] = std::min(lo[j], s.q[j]), hi[j] = std::max(hi[j], s.q[j]);
+  }
+  Robot ranged = ifma();
+  for (int j = 0; j < 2; ++j) ranged.limits.joint_min[j] = lo[j] - 0.01, ranged.limits.joint_max[j] = hi[j] + 0.01;
+  const Peaks pr = peaks_of(ranged, free.value.plan.trajectory);  // the free optimum leaves the range
+  EXPECT_GT(pr.grid[3][0], 0.5 * (ranged.limits.joint_max[0] - ranged.limits.joint_min[0]));
+  const Outcome b = run(ranged, Objective::time);
+  const Peaks pb = expect_within_limits(ranged, b);
+  EXPECT_GT(b.value.plan.trajectory.poly.tf, tf_free);
+  const Vec2 margin = b.value.summary.min_range_margin;
+  EXPECT_LT(std::min(margin[0], margin[1]), 0.01 * 0.5 * (ranged.limits.joint_max[0] - ranged.limits.joint_min[0]));
+  for (int j = 0; j < 2; ++j)  // the checker's margin is the grid's
+    EXPECT_NEAR(margin[j], 0.5 * (ranged.limits.joint_max[j] - ranged.limits.joint_min[j]) - pb.grid[3][j], 1e-12);
 }

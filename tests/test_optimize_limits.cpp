@@ -251,7 +251,8 @@ TEST(OptimizeLimits, LimitRowDerivativesMatchFiniteDifferences) {
 // (7.79, 9.15 rad/s² -> 5.84, 6.86): the closed-form start breaks the limit; the unconstrained
 // optima break it more (peaks 13.9, 20.3 and 21.7, 16.5 rad/s²), so the limit must be active at
 // the constrained optimum (measured: 0.999 of it, the 1e-3 margin of one grid tightening), and
-// the objective costs more than without it (measured 86.61 -> 90.67 N²·m²·s, 9.875 -> 11.54 N·m).
+// the objective costs more than without it (measured 86.61 -> 90.67 N²·m²·s, 9.875 -> 11.54 N·m,
+// Ipopt and SLSQP alike to 1e-6).
 TEST(OptimizeLimits, TorqueAndPeakUnderAnAccelerationLimit) {
   const Trajectory cf = closed_form();
   const Robot r = limited(cf, 0, 0.75);
@@ -259,11 +260,16 @@ TEST(OptimizeLimits, TorqueAndPeakUnderAnAccelerationLimit) {
     const Outcome free = run(ifma(), o);
     ASSERT_TRUE(free.ok()) << free.error.message;
     EXPECT_GT(worst_ratio(r, peaks_of(r, free.value.plan.trajectory), 1), 1.0) << to_string(o);
-    const Outcome res = run(r, o);
-    const Peaks p = expect_within_limits(r, res);
-    EXPECT_GT(worst_ratio(r, p, 1), 0.99) << to_string(o);
-    EXPECT_GT(res.value.summary.objective_final, free.value.summary.objective_final) << to_string(o);
-    EXPECT_NE(res.value.summary.full_report().find("qdd1 limit"), std::string::npos);
+    double f[2] = {};
+    for (Solver s : {Solver::ipopt, Solver::nlopt}) {
+      const Outcome res = run(r, o, s);
+      const Peaks p = expect_within_limits(r, res);
+      EXPECT_GT(worst_ratio(r, p, 1), 0.99) << to_string(o) << " " << to_string(s);
+      EXPECT_GT(res.value.summary.objective_final, free.value.summary.objective_final) << to_string(o);
+      EXPECT_NE(res.value.summary.full_report().find("qdd1 limit"), std::string::npos);
+      f[s == Solver::nlopt] = res.value.summary.objective_final;
+    }
+    EXPECT_NEAR(f[0], f[1], 0.01 * f[1]) << to_string(o);  // one formulation, two adapters
   }
 }
 
@@ -271,17 +277,23 @@ TEST(OptimizeLimits, TorqueAndPeakUnderAnAccelerationLimit) {
 // velocity limit trades against acceleration at fixed t_f (a rest-to-rest move over Δq needs a
 // peak |q̇| > Δq / t_f, approached only with a flat-topped profile); with the default degree 12
 // (3 free coefficients per axis) Ipopt finds 85 % feasible and 80 % locally infeasible, so this
-// test gives the optimiser degree 14.
+// test gives the optimiser degree 14 (measured: 93.36 -> 92.84 N²·m²·s, 11.58 -> 9.688 N·m).
 TEST(OptimizeLimits, TorqueAndPeakUnderAVelocityLimit) {
   const Trajectory cf = closed_form();
   const Robot r = limited(cf, 0.8, 0);
   for (Objective o : {Objective::torque, Objective::peak}) {
-    OptimizeOptions opt;
-    opt.objective = o;
-    opt.degree = 14;
-    const Outcome res = optimize(r, PlanRequest{}, opt, snapping());
-    const Peaks p = expect_within_limits(r, res);
-    EXPECT_GT(worst_ratio(r, p, 0), 0.99) << to_string(o);
+    double f[2] = {};
+    for (Solver s : {Solver::ipopt, Solver::nlopt}) {
+      OptimizeOptions opt;
+      opt.objective = o;
+      opt.solver = s;
+      opt.degree = 14;
+      const Outcome res = optimize(r, PlanRequest{}, opt, snapping());
+      const Peaks p = expect_within_limits(r, res);
+      EXPECT_GT(worst_ratio(r, p, 0), 0.99) << to_string(o) << " " << to_string(s);
+      f[s == Solver::nlopt] = res.value.summary.objective_final;
+    }
+    EXPECT_NEAR(f[0], f[1], 0.01 * f[1]) << to_string(o);
   }
 }
 

@@ -613,7 +613,8 @@ void CrossingProblem::screen(const double* x, double fraction) {
       default: return -1.0;
     }
   };
-  double peak[16] = {};
+  constexpr size_t kKinds = static_cast<size_t>(ConstraintKind::task_speed) + 1;  // the last kind
+  double peak[kKinds] = {};
   for (int r = 0; r < num_rows(); ++r) {
     const size_t k = static_cast<size_t>(cons_[static_cast<size_t>(r)].kind);
     peak[k] = std::max(peak[k], ratio(r));

@@ -228,7 +228,7 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
   // badly, so all rows are kept. So they are when the start breaks a row (a motion limit below the
   // closed form's peak): the path must then change shape, and rows far from their bounds at the
   // start become active on the way; screened, Ipopt stopped at local infeasibility on the bundled
-  // example with |q̈| ≤ 75 % of the closed form's peak (feasible: all rows, 27 iterations).
+  // example with |q̈| ≤ 75 % of the closed form's peak (docs/limits.md); with all rows it converges.
   int start_row = -1;
   prob.max_violation(x.data(), start_row);
   if (opt.objective != Objective::time && start_row < 0)

@@ -14,7 +14,8 @@
 namespace fivebar::problems {
 
 // A constraint row g_l ≤ g(x) ≤ g_u; kind says what it is for the messages.
-// joint_velocity .. task_speed: the robot's motion limits (docs/limits.md).
+// joint_velocity .. task_speed: the robot's motion limits (docs/limits.md); task_speed stays last
+// (CrossingProblem::screen sizes a table of kinds by it).
 enum class ConstraintKind {
   torque, peak_upper, peak_lower, clearance, crossing,
   joint_velocity, joint_acceleration, joint_range, task_speed,

@@ -663,6 +663,15 @@ double CrossingProblem::max_violation(const double* x, int& row) {
   return worst;
 }
 
+bool CrossingProblem::breaks_motion_limit(const double* x) {
+  if (!evaluate(x, false)) return true;
+  for (int r = 0; r < num_rows(); ++r) {
+    const ConstraintInfo& c = cons_[static_cast<size_t>(r)];
+    if (is_limit(c.kind) && (g_[r] < c.lower || g_[r] > c.upper)) return true;
+  }
+  return false;
+}
+
 double CrossingProblem::working_set_violation(const double* x) {
   if (!evaluate(x, false)) return kInf;
   double worst = 0.0;

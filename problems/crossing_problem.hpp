@@ -95,6 +95,8 @@ class CrossingProblem final : public Nlp {
   // Largest violation of g_l ≤ g ≤ g_u over all rows at x (in the constraint's units) and which
   // row (index into row()), -1 if none.
   double max_violation(const double* x, int& row);
+  // True if x breaks a motion-limit row (docs/limits.md), or cannot be evaluated.
+  bool breaks_motion_limit(const double* x);
   // Grid time of a row (index into row()) at x (s).
   double time_of(const double* x, int row) const;
   std::string describe(const double* x, int row);

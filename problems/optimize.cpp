@@ -225,13 +225,11 @@ Outcome solve_fixed(const Robot& robot, const PlanRequest& rq, const PlanOptions
   sm.grid_limits = grid_limits;
   // Working set: with the torque and peak objectives most rows stay far from their bounds; with the
   // time objective every torque row tightens as t_f shrinks and re-solves with a grown set start
-  // badly, so all rows are kept. So they are when the start breaks a row (a motion limit below the
+  // badly, so all rows are kept. So they are when the start breaks a motion limit (one below the
   // closed form's peak): the path must then change shape, and rows far from their bounds at the
   // start become active on the way; screened, Ipopt stopped at local infeasibility on the bundled
   // example with |q̈| ≤ 75 % of the closed form's peak (docs/limits.md); with all rows it converges.
-  int start_row = -1;
-  prob.max_violation(x.data(), start_row);
-  if (opt.objective != Objective::time && start_row < 0)
+  if (opt.objective != Objective::time && !prob.breaks_motion_limit(x.data()))
     prob.screen(x.data(), opt.objective == Objective::peak ? 0.6 : 0.3);
   int growths = 0, model_updates = 0;
   SolveReport last;

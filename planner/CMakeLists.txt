@@ -1,1 +1,1 @@
-fivebar_library(planner SOURCES crossing_polynomial.cpp check.cpp plan.cpp generate.cpp PUBLIC fivebar::trajectory)
+fivebar_library(planner SOURCES crossing_polynomial.cpp check.cpp plan.cpp generate.cpp chain.cpp PUBLIC fivebar::trajectory)

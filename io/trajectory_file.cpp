@@ -822,7 +822,11 @@ std::string sidecar_path(const std::string& csv_path) {
   return csv_path.substr(0, csv_path.size() - ext.size()) + ".meta.yaml";
 }
 
-void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, const Trajectory& traj) {
+namespace {
+// The sidecar of one crossing (`traj` with `chain` null) or of a chain (issue 17: `crossings`
+// and `vias` instead of `crossing`; docs/chains.md).
+void write_sidecar(std::ostream& os, const CsvSidecar& sc, WorkingMode mode, double duration, const Crossing* crossing,
+                   const CsvChainRecord* chain) {
   const Robot& rb = sc.meta.robot;
   YAML::Emitter e;
   YamlOut y = YamlOutAccess::wrap(e);
@@ -834,16 +838,35 @@ void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, const Trajectory&
   for (int i = 0; i < sc.columns.count; ++i) y.value(kNames[sc.columns.index[static_cast<size_t>(i)]]);
   y.end_seq();
   y.key("rows").value(sc.rows);
-  y.num("rate", sc.meta.rate).num("duration", traj.duration());
+  y.num("rate", sc.meta.rate).num("duration", duration);
   y.key("ends").value(sc.rest_acceleration ? "rest-acceleration" : "paper");
   y.key("robot").begin_map();
   y.key("name").value(rb.name).key("file").value(sc.meta.robot_file).key("sha256").value(sc.meta.robot_sha256);
   y.end_map();
-  y.key("working_mode").value(to_string(traj.mode));
-  y.key("crossing").begin_map();
-  y.num("time", traj.crossing.time);
-  y.key("start_assembly").value(traj.crossing.start_assembly).key("end_assembly").value(traj.crossing.end_assembly);
-  y.end_map();
+  y.key("working_mode").value(to_string(mode));
+  if (crossing) {
+    y.key("crossing").begin_map();
+    y.num("time", crossing->time);
+    y.key("start_assembly").value(crossing->start_assembly).key("end_assembly").value(crossing->end_assembly);
+    y.end_map();
+  }
+  if (chain) {
+    y.key("crossings").begin_seq();
+    for (size_t i = 0; i < chain->crossings.size(); ++i) {
+      const Crossing& c = chain->crossings[i];
+      y.begin_map(YamlOut::Style::flow).num("time", c.time);
+      if (i < chain->points.size()) y.vec("point", chain->points[i]);
+      y.key("start_assembly").value(c.start_assembly).key("end_assembly").value(c.end_assembly).end_map();
+    }
+    y.end_seq();
+    y.key("vias").begin_seq();
+    for (size_t i = 0; i < chain->vias.size(); ++i) {
+      y.begin_map(YamlOut::Style::flow);
+      if (i < chain->via_times.size()) y.num("time", chain->via_times[i]);
+      y.vec("pose", chain->vias[i]).end_map();
+    }
+    y.end_seq();
+  }
   y.key("friction").begin_map();
   y.key("model").value("tau_friction = fv * qd + fs * tanh(qd / coulomb_smoothing)");
   y.vec("fv", Vec2(rb.dynamics.fv1, rb.dynamics.fv2)).vec("fs", Vec2(rb.dynamics.fs1, rb.dynamics.fs2));
@@ -856,6 +879,16 @@ void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, const Trajectory&
   }
   os << e.c_str() << '\n';
 }
+}  // namespace
+
+void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, const Trajectory& traj) {
+  write_sidecar(os, sc, traj.mode, traj.duration(), &traj.crossing, nullptr);
+}
+
+void write_csv_sidecar(std::ostream& os, const CsvSidecar& sc, WorkingMode mode, double duration,
+                       const CsvChainRecord& chain) {
+  write_sidecar(os, sc, mode, duration, nullptr, &chain);
+}
 
 namespace {
 constexpr size_t kMaxSidecarBytes = size_t{1} << 20;
@@ -864,7 +897,10 @@ void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajector
   if (!root.IsMap()) y.fail(root, "", "expected a map with keys format, robot, ...");
   y.unique_keys(root);
   y.check_map(root, "", {"format", "version", "trajectory", "columns", "rows", "rate", "duration", "ends", "robot",
-                         "working_mode", "crossing", "friction"});
+                         "working_mode", "crossing", "crossings", "vias", "friction"});
+  for (const char* k : {"crossings", "vias"})  // a chain's (docs/chains.md); what a replay needs is in the samples
+    if (const YAML::Node n = root[k]; n.IsDefined() && !n.IsSequence())
+      y.fail(n, k, "expected a sequence, got " + describe(n));
   const YAML::Node format = y.require(root, "", "format");
   if (!format.IsScalar() || format.Scalar() != "fivebar-trajectory-meta")
     y.fail(format, "format", "expected 'fivebar-trajectory-meta', got " + describe(format));

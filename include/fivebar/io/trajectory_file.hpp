@@ -91,6 +91,17 @@ struct CsvSidecar {
   bool rest_acceleration = true;  // the ends (PlanRequest::rest_acceleration)
 };
 void write_csv_sidecar(std::ostream& os, const CsvSidecar& sidecar, const Trajectory& trajectory);
+// A chain of crossings (planner/chain.hpp, docs/chains.md): the sidecar lists its crossings
+// (time from the start, point, assembly signs before and after) and its vias (time, pose) in
+// place of `crossing`; the planned assembly sequence is the crossings' signs in order.
+struct CsvChainRecord {
+  std::vector<Crossing> crossings;  // times from the chain's start
+  std::vector<Vec2> points;         // the crossing points
+  std::vector<double> via_times;    // s from the start
+  std::vector<Vec2> vias;
+};
+void write_csv_sidecar(std::ostream& os, const CsvSidecar& sidecar, WorkingMode mode, double duration,
+                       const CsvChainRecord& chain);
 // Reads a sidecar into `into`: robot_file, robot_sha256, and working_mode when `into` has none;
 // refused when it describes another CSV (its `trajectory` is not `csv_name`, or its `rows` is not
 // the number of samples `into` holds), with both named. The failure names the file, the line and the key.

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
 #include <vector>
 
 #include "apps/batch_cli.hpp"
@@ -12,10 +15,15 @@
 #include "apps/optimize_cli.hpp"
 #include "apps/sim_summary.hpp"
 #include "apps/workspace_cli.hpp"
+#include <fivebar/io/atomic_file.hpp>
+#include <fivebar/io/numbers.hpp>
+#include <fivebar/io/path.hpp>
 #include <fivebar/io/sha256.hpp>
 #include <fivebar/io/trajectory_file.hpp>
 #include <fivebar/pipeline/pipeline.hpp>
+#include <fivebar/planner/chain.hpp>
 #include <fivebar/planner/segment.hpp>
+#include <fivebar/sim/reference.hpp>
 
 using namespace fivebar;
 
@@ -79,21 +87,237 @@ void print_summary(const Robot& robot, const std::string& robot_path, const pipe
   if (!sidecar.empty()) std::fprintf(stderr, "  metadata       %s\n", sidecar.c_str());
 }
 
+// --no-sidecar over a CSV that had one: that sidecar described the CSV just replaced.
+void remove_replaced_sidecar(const std::string& out_path, bool quiet) {
+  const std::string old = io::sidecar_path(out_path);
+  std::ifstream in(old);
+  std::string first;
+  if (in && std::getline(in, first) && first == "format: fivebar-trajectory-meta") {
+    in.close();
+    std::error_code ec;
+    if (std::filesystem::remove(old, ec) && !quiet)
+      std::fprintf(stderr, "fivebar-plan: removed %s, the sidecar of the CSV this run replaced\n", old.c_str());
+  }
+}
+
+// A chain of crossings (docs/chains.md): what run() parsed beyond the request.
+struct ChainArgs {
+  const std::vector<std::string>& singular;
+  const std::vector<std::string>& via;
+  const std::vector<double>& t_cross;
+  const std::string& out_path;
+  io::CsvColumns columns;
+  const std::string& sidecar;
+  const std::string& robot_path;
+  bool no_sidecar, csv_out;
+  double rate;  // Hz, 0: the robot's control rate
+  bool rate_given, quiet, simulate;
+};
+
+// A plan_chain refusal as a flag: "--via #2", "--singular #1", "--t-cross #2", ...
+cli::BadInput chain_bad_input(const Error<PlanFailure>& e) {
+  const std::string f = e.field;
+  std::string flag;
+  bool indexed = false;
+  if (f == "ChainRequest::start") flag = "--start";
+  else if (f == "ChainRequest::end") flag = "--end";
+  else if (f == "ChainRequest::singular") flag = "--singular", indexed = true;
+  else if (f == "ChainRequest::via" || f == "ChainRequest::via_time") flag = "--via", indexed = true;
+  else if (f == "ChainRequest::t_cross") flag = "--t-cross", indexed = true;
+  else if (f == "ChainRequest::duration") flag = "--duration";
+  else if (f.rfind("ChainRequest::", 0) == 0) flag = cli::flag_of("PlanRequest::" + f.substr(14));
+  else flag = cli::flag_of(f);
+  if (indexed && e.index >= 0) flag += " #" + std::to_string(e.index + 1);
+  return cli::BadInput{flag, cli::with_flags(e.message)};
+}
+
+// The chain's summary on stderr: one line per segment (docs/chains.md).
+void print_chain_summary(const Robot& robot, const std::string& robot_path, const ChainRequest& cr, const ChainPlan& ch,
+                         const std::vector<Sample>& samples, double rate, const ChainArgs& a) {
+  const Plan& p0 = ch.segments.front();
+  std::fprintf(stderr, "fivebar-plan: chain of %zu crossings planned and validated on a %.0f kHz grid\n", ch.segments.size(),
+               p0.options.grid_rate / 1e3);
+  std::fprintf(stderr, "  robot          %s (%s), working mode %s\n", robot.name.c_str(), robot_path.c_str(),
+               to_string(p0.trajectory.mode).c_str());
+  std::string path = cli::pair_text(cr.start);
+  for (size_t k = 0; k < ch.segments.size(); ++k) {
+    const PlanRequest& r = ch.segments[k].request;
+    path += fmt(" -> P%.0f ", static_cast<double>(k + 1)) + cli::pair_text(r.singular, 9) +
+            (k + 1 < ch.segments.size() ? fmt(" -> via %.0f ", static_cast<double>(k + 1)) : std::string(" -> end ")) +
+            cli::pair_text(r.end);
+  }
+  std::fprintf(stderr, "  path           %s\n", path.c_str());
+  std::fprintf(stderr, "  polynomials    degree %d per segment, %s, %d vanishing derivative(s)%s; each via is a stop\n",
+               p0.request.degree, cr.criterion == Criterion::wp_zero ? "w_p = 0 (eq. 14)" : "t_s.w_p = 0 (eq. 7-8)", cr.vanish,
+               cr.rest_acceleration ? ", zero accelerations at every stop (C2 joins)" : ", paper ends (C1 joins)");
+  std::string seq;
+  for (int s : ch.assembly) seq += (seq.empty() ? "" : " -> ") + fmt("%+.0f", s);
+  std::fprintf(stderr, "  assembly       %s\n", seq.c_str());
+  Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero(), peak_qdd = Vec2::Zero();
+  double reduced = 0, max_cb = 0, margin = std::numeric_limits<double>::infinity();
+  bool limits = false;
+  for (size_t k = 0; k < ch.segments.size(); ++k) {
+    const Plan& p = ch.segments[k];
+    const double t0 = ch.t0[k], t1 = t0 + p.trajectory.duration();
+    Vec2 tau = Vec2::Zero();
+    for (const Sample& s : samples)
+      if (s.t >= t0 && s.t <= t1) tau = tau.cwiseMax(s.tau.cwiseAbs());
+    peak_tau = peak_tau.cwiseMax(tau);
+    for (const Sample& s : samples)
+      if (s.t >= t0 && s.t <= t1) peak_qd = peak_qd.cwiseMax(s.qd.cwiseAbs());
+    std::fprintf(stderr, "  segment %zu      t = %.4g .. %.4g s: crossing at t = %.4f s (planned %.4f s), assembly %+d -> %+d, peak |tau| %.3f, %.3f N·m\n",
+                 k + 1, t0, t1, t0 + p.check.crossing_time, t0 + p.request.t_cross, p.trajectory.crossing.start_assembly,
+                 p.trajectory.crossing.end_assembly, tau.x(), tau.y());
+    reduced += p.check.time_reduced;
+    max_cb = std::max(max_cb, p.check.max_cond_b);
+    margin = std::min(margin, p.check.min_margin);
+    limits |= p.check.limits_checked;
+    peak_qdd = peak_qdd.cwiseMax(p.check.peak_qdd);
+    if (p.check.limits_checked) peak_qd = peak_qd.cwiseMax(p.check.peak_qd);
+  }
+  std::fprintf(stderr, "  peak |tau|     %.3f N·m (joint 1), %.3f N·m (joint 2); limit %.3g N·m\n", peak_tau.x(), peak_tau.y(),
+               robot.control.torque_limit);
+  if (peak_tau.maxCoeff() > robot.control.torque_limit)
+    std::fprintf(stderr, "  WARNING        the feedforward torque exceeds the robot's torque_limit %.3g N·m\n", robot.control.torque_limit);
+  if (limits) {
+    const Limits& lm = robot.limits;
+    auto lim = [](double v) { return std::isfinite(v) ? fmt("%.4g", v) : std::string("none"); };
+    std::fprintf(stderr, "  limits         |qd| %.4g, %.4g rad/s (limits %s, %s); |qdd| %.4g, %.4g rad/s² (limits %s, %s), on every segment's grid\n",
+                 peak_qd.x(), peak_qd.y(), lim(lm.joint_velocity[0]).c_str(), lim(lm.joint_velocity[1]).c_str(), peak_qdd.x(),
+                 peak_qdd.y(), lim(lm.joint_acceleration[0]).c_str(), lim(lm.joint_acceleration[1]).c_str());
+  } else {
+    std::fprintf(stderr, "  peak |qd|      %.3f rad/s (joint 1), %.3f rad/s (joint 2)\n", peak_qd.x(), peak_qd.y());
+  }
+  std::fprintf(stderr, "  reduced model  %.4f s with cond(A) > %g\n", reduced, robot.control.cond_threshold);
+  std::fprintf(stderr, "  clearance      max cond(B) %.3g (limit %g), workspace margin %.2f mm\n", max_cb, robot.control.max_cond_b,
+               margin * 1e3);
+  if (a.out_path.empty())
+    std::fprintf(stderr, "  (no -o given: trajectory not written)\n");
+  else if (a.out_path != "-")
+    std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, csv)\n", a.out_path.c_str(), samples.size(), rate);
+  if (!a.sidecar.empty()) std::fprintf(stderr, "  metadata       %s\n", a.sidecar.c_str());
+}
+
+// Plans, samples, writes (CSV and sidecar, staged and committed together) and replays a chain.
+int run_chain(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, const ChainArgs& a) {
+  ChainRequest cr;
+  cr.start = rq.start;
+  cr.end = rq.end;
+  for (const std::string& p : a.singular) cr.singular.push_back(cli::parse_pair("--singular", p));
+  size_t timed = 0;
+  for (const std::string& v : a.via) {  // X,Y[@T]
+    const size_t at = v.find('@');
+    cr.via.push_back(cli::parse_pair("--via", v.substr(0, at)));
+    if (at == std::string::npos) continue;
+    double t = 0;
+    if (io::parse_number(v.substr(at + 1), t) != io::Parse::ok || !std::isfinite(t))
+      throw cli::BadInput{"--via", "'" + v + "': '" + v.substr(at + 1) + "' after @ is not a time (s)"};
+    cr.via_time.push_back(t);
+    ++timed;
+  }
+  if (timed != 0 && timed != a.via.size())
+    throw cli::BadInput{"--via", std::to_string(timed) + " of " + std::to_string(a.via.size()) +
+                                     " --via give a time @T: give it on every --via or on none (equal segments)"};
+  cr.t_cross = a.t_cross;
+  cr.duration = rq.duration;
+  cr.criterion = rq.criterion;
+  cr.vanish = rq.vanish;
+  cr.degree = rq.degree;
+  cr.rest_acceleration = rq.rest_acceleration;
+  const double rate = a.rate_given ? a.rate : robot.control.control_rate;
+  if (a.rate_given && !(rate > 0 && rate <= pipeline::kMaxRate))
+    throw cli::BadInput{"--rate", cli::number(rate) + " Hz must be in (0, 1 MHz]"};
+  if (std::isfinite(cr.duration) && rate * cr.duration + 1 > pipeline::kMaxSamples)
+    throw cli::BadInput{"--rate", fmt("%g Hz", rate) + fmt(" over %g s", cr.duration) + " is more samples than " +
+                                      fmt("%g (lower the rate)", pipeline::kMaxSamples)};
+  const Result<ChainPlan, PlanFailure> res = plan_chain(robot, cr, po);
+  if (!res.ok()) throw chain_bad_input(res.error);
+  const ChainPlan& ch = res.value;
+  std::vector<Sample> samples;
+  if (!sample_chain(robot, ch, rate, samples)) return cli::report("fivebar-plan", "", "internal error: sampling failed", cli::kInternal);
+
+  if (!a.out_path.empty()) {
+    std::ostringstream text;
+    io::write_csv(text, samples, a.columns);
+    if (!text) return cli::report("fivebar-plan", "", "internal error: rendering the output failed", cli::kInternal);
+    const std::string body = text.str();
+    auto put = [&](std::ostream& os) { os.write(body.data(), static_cast<std::streamsize>(body.size())); };
+    if (a.out_path == "-") {
+      if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, put); !w.ok())
+        return cli::report("fivebar-plan", "-o", w.error.message, cli::kBadInput);
+    } else {
+      // As pipeline::run: both files staged, then committed, the sidecar right after the CSV.
+      Result<io::StagedFile, io::WriteFailure> w = io::stage_file(a.out_path, put, true);
+      if (!w.ok()) return cli::report("fivebar-plan", "-o", w.error.message, cli::kBadInput);
+      std::optional<io::StagedFile> side;
+      if (!a.sidecar.empty()) {
+        const Result<std::string, io::IoFailure> sha = a.robot_path == "-"
+                                                           ? Result<std::string, io::IoFailure>::success(io::sha256_hex(cli::stdin_robot_text()))
+                                                           : io::file_sha256(a.robot_path);
+        if (!sha.ok()) return cli::report("fivebar-plan", "--robot", sha.error.message, cli::kBadInput);
+        io::CsvSidecar sc{io::TrajectoryYamlMeta{io::recorded_path(a.robot_path, a.sidecar), robot, FIVEBAR_VERSION, sha.value, rate},
+                          std::filesystem::path(a.out_path).filename().string(), a.columns, static_cast<long>(samples.size()),
+                          cr.rest_acceleration};
+        io::CsvChainRecord rec;
+        for (size_t k = 0; k < ch.segments.size(); ++k) {
+          Crossing c = ch.segments[k].trajectory.crossing;
+          c.time += ch.t0[k];
+          rec.crossings.push_back(c);
+          rec.points.push_back(ch.segments[k].request.singular);
+          if (k > 0) rec.via_times.push_back(ch.t0[k]), rec.vias.push_back(ch.segments[k].request.start);
+        }
+        Result<io::StagedFile, io::WriteFailure> s = io::stage_file(
+            a.sidecar, [&](std::ostream& os) { io::write_csv_sidecar(os, sc, robot.working_mode, ch.duration(), rec); }, true);
+        if (!s.ok()) return cli::report("fivebar-plan", "--sidecar", s.error.message, cli::kBadInput);
+        side = std::move(s.value);
+      }
+      if (const Result<void, io::WriteFailure> c = w.value.commit(); !c.ok())
+        return cli::report("fivebar-plan", "-o", c.error.message, cli::kBadInput);
+      if (side)
+        if (const Result<void, io::WriteFailure> c = side->commit(); !c.ok())
+          return cli::report("fivebar-plan", "--sidecar", c.error.message, cli::kBadInput);
+    }
+  }
+  if (a.no_sidecar && a.csv_out && a.out_path != "-") remove_replaced_sidecar(a.out_path, a.quiet);
+  if (!a.quiet) print_chain_summary(robot, a.robot_path, cr, ch, samples, rate, a);
+  if (a.simulate) {  // the samples replayed as fivebar-sim replays the CSV (quintic Hermite between rows)
+    RecordedTrajectory rec;
+    rec.samples = samples;
+    rec.has_joint_columns = rec.has_torque_columns = rec.has_friction_columns = true;
+    rec.working_mode = robot.working_mode;
+    const SimOptions so = sim_options(robot);
+    const Result<ReferenceTrajectory, SimError> ref = make_reference(robot, rec, so.sensing_rate);
+    if (!ref.ok()) return cli::report("fivebar-plan", "", "internal error: " + ref.error.message, cli::kInternal);
+    const Result<SimReport, SimError> rep = simulate(robot, robot, ref.value, so);
+    if (!rep.ok()) return cli::report("fivebar-plan", "--simulate", rep.error.message, cli::kBadInput);
+    if (!a.quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep.value, so).c_str());
+    if (!rep.value.validated) return cli::kNotValidated;
+  }
+  return cli::kOk;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Plan a five-bar trajectory that crosses a Type 2 (parallel) singularity.\n"
                "Polynomials of paper eq. 25 with w_p = 0 and its derivatives at the crossing (eq. 14)."};
   app.set_version_flag("--version", "fivebar-plan " FIVEBAR_VERSION);
   app.footer(kExample);
   std::string start_s, singular_s, end_s, robot_path, mode_s, criterion_s = "wp-zero", out_path, format;
+  std::vector<std::string> singular_v, via_v;  // --singular and --via repeated: a chain (docs/chains.md)
+  std::vector<double> t_cross_v;
   PlanRequest rq;
   PlanOptions po;
   double rate = 0;  // when --rate is given
   bool quiet = false, simulate_flag = false;
   // Required unless --workspace, --batch, --generate or --merge (checked after parsing).
   app.add_option("--start", start_s, "start pose X,Y (m), at rest");
-  app.add_option("--singular", singular_s, "crossing point X,Y (m) on the Type 2 locus, or auto with --optimize (default: where the straight segment start -> end meets the locus)");
+  app.add_option("--singular", singular_v, "crossing point X,Y (m) on the Type 2 locus, or auto with --optimize (default: where the straight segment start -> end meets the locus); repeated, in path order, with --via between: a chain of crossings")
+      ->allow_extra_args(false);
   app.add_option("--end", end_s, "end pose X,Y (m), at rest");
-  app.add_option("--t-cross", rq.t_cross, "crossing time t_s (s)")->capture_default_str();
+  app.add_option("--t-cross", t_cross_v, "crossing time t_s (s); for a chain one per --singular, from the start (default: each segment's middle)")
+      ->allow_extra_args(false)
+      ->default_str("0.5");
+  app.add_option("--via", via_v, "a chain's stop X,Y[@T] between two --singular (m; T: s from the start, default: equal segments); repeated")
+      ->allow_extra_args(false);
   app.add_option("--duration", rq.duration, "duration t_f (s)")->capture_default_str();
   app.add_option("--robot", robot_path, "robot file (default: the bundled IFMA five-bar)");
   app.add_option("--working-mode", mode_s, "override the robot's working mode: elbows-out (+-), elbows-in (-+), ++, --");
@@ -132,11 +356,28 @@ int run(int argc, char** argv) {
   for (const char* name : {"--start", "--end"})
     if (app.count(name) == 0)
       throw cli::BadInput{"", std::string(name) + " is required (or --workspace, --batch, --generate, --merge)"};
+  // More than one --singular, or a --via: a chain of crossings (docs/chains.md).
+  const bool chain = singular_v.size() > 1 || !via_v.empty();
+  if (chain) {
+    if (cli::optimize_requested(optimize_cli))
+      throw cli::BadInput{"--optimize", "does not apply to a chain of crossings (" + std::to_string(singular_v.size()) +
+                                            " --singular, " + std::to_string(via_v.size()) +
+                                            " --via): optimising a chain is not in scope (docs/chains.md); optimise each "
+                                            "crossing on its own"};
+    for (const std::string& p : singular_v)
+      if (p == "auto") throw cli::BadInput{"--singular", "'auto' needs --optimize, which a chain does not take; give each crossing point X,Y"};
+  } else if (!singular_v.empty()) {
+    singular_s = singular_v[0];
+  }
+  if (!chain && t_cross_v.size() > 1)
+    throw cli::BadInput{"--t-cross", "is given " + std::to_string(t_cross_v.size()) +
+                                         " times for one crossing (a chain takes one per --singular, with --via between)"};
+  if (!t_cross_v.empty()) rq.t_cross = t_cross_v[0];
   cli::refuse_options_except(app, {"--start", "--singular", "--end", "--t-cross", "--duration", "--robot", "--working-mode",
                                    "--criterion", "--vanish", "--degree", "--rest-acceleration", "--rate", "--snap",
                                    "--locus-tolerance", "--output", "--format", "--columns", "--sidecar", "--no-sidecar", "--simulate", "--quiet", "--optimize",
                                    "--solver", "--free-ts", "--torque-limit", "--max-iter", "--ipopt-option",
-                                   "--joint-velocity-limit", "--joint-acceleration-limit", "--task-speed-limit"},
+                                   "--joint-velocity-limit", "--joint-acceleration-limit", "--task-speed-limit", "--via"},
                              "planning one crossing");
 
   if (!cli::optimize_requested(optimize_cli))  // the optimiser's options mean nothing to the closed form
@@ -148,7 +389,7 @@ int run(int argc, char** argv) {
     optimize_cli.singular_auto = true;
     for (const char* name : {"--snap", "--locus-tolerance"})  // the optimiser keeps the point on the locus
       if (app.count(name)) throw cli::BadInput{name, "does not apply to --singular auto (the point stays on the locus)"};
-  } else if (app.count("--singular")) {
+  } else if (app.count("--singular") && !chain) {
     rq.singular = cli::parse_pair("--singular", singular_s);
   }
   rq.end = cli::parse_pair("--end", end_s);
@@ -198,6 +439,17 @@ int run(int argc, char** argv) {
 
   Robot robot = cli::load_robot_for(robot_path, mode_s);
   cli::apply_limit_options(app, limit_args, robot);
+  if (chain) {
+    if (fmt == io::TrajectoryFormat::yaml)
+      throw cli::BadInput{app.count("--format") ? "--format" : "-o",
+                          "a chain of crossings is written as CSV only (with its sidecar): the YAML format records one "
+                          "crossing polynomial (docs/chains.md)"};
+    cli::refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}});
+    cli::refuse_output_over_inputs("--sidecar", sidecar_path, {{"--robot", robot_path}});
+    ChainArgs ca{singular_v, via_v, t_cross_v, out_path, columns, sidecar_path, robot_path, no_sidecar, csv_out,
+                 app.count("--rate") ? rate : 0.0, app.count("--rate") > 0, quiet, simulate_flag};
+    return run_chain(robot, rq, po, ca);
+  }
   std::string chosen;  // the crossing point the planner chose, for the summary
   if (!app.count("--singular")) {  // where the straight segment meets the locus (README "Choosing the crossing point")
     double along = 0;
@@ -246,18 +498,7 @@ int run(int argc, char** argv) {
     const cli::BadInput b = cli::bad_input(res.error);
     return cli::report("fivebar-plan", b.input, b.message, cli::kBadInput);
   }
-  // --no-sidecar over a CSV that had one: that sidecar described the CSV just replaced.
-  if (no_sidecar && csv_out && out_path != "-") {
-    const std::string old = io::sidecar_path(out_path);
-    std::ifstream in(old);
-    std::string first;
-    if (in && std::getline(in, first) && first == "format: fivebar-trajectory-meta") {
-      in.close();
-      std::error_code ec;
-      if (std::filesystem::remove(old, ec) && !quiet)
-        std::fprintf(stderr, "fivebar-plan: removed %s, the sidecar of the CSV this run replaced\n", old.c_str());
-    }
-  }
+  if (no_sidecar && csv_out && out_path != "-") remove_replaced_sidecar(out_path, quiet);
   if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format), job.sidecar, chosen);
   if (simulate_flag) {
     if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(*out.replay, sim_options(robot)).c_str());

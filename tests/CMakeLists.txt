@@ -18,6 +18,10 @@ fivebar_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS fivebar::io 
 add_test(NAME cli_fivebar_plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:fivebar-plan>)
 fivebar_test(test_sim SOURCES test_sim.cpp LIBS fivebar::sim fivebar::planner fivebar::io)
 fivebar_test(test_monitor SOURCES test_monitor.cpp LIBS fivebar::sim fivebar::planner fivebar::control fivebar::io)
+# Chains of crossings (docs/chains.md) and their command line, with the fivebar-sim replay.
+fivebar_test(test_chain SOURCES test_chain.cpp LIBS fivebar::sim fivebar::planner fivebar::io)
+add_test(NAME cli_fivebar_plan_chain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_chain.sh
+  $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME cli_fivebar_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_sim.sh
   $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME cli_workspace COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_workspace_cli.sh $<TARGET_FILE:fivebar-plan>)

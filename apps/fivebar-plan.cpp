@@ -111,7 +111,7 @@ struct ChainArgs {
   const std::string& robot_path;
   bool no_sidecar, csv_out;
   double rate;  // Hz, 0: the robot's control rate
-  bool rate_given, quiet, simulate;
+  bool rate_given, quiet, simulate, duration_given;
 };
 
 // A plan_chain refusal as a flag: "--via #2", "--singular #1", "--t-cross #2", ...
@@ -142,8 +142,8 @@ void print_chain_summary(const Robot& robot, const std::string& robot_path, cons
   std::string path = cli::pair_text(cr.start);
   for (size_t k = 0; k < ch.segments.size(); ++k) {
     const PlanRequest& r = ch.segments[k].request;
-    path += fmt(" -> P%.0f ", static_cast<double>(k + 1)) + cli::pair_text(r.singular, 9) +
-            (k + 1 < ch.segments.size() ? fmt(" -> via %.0f ", static_cast<double>(k + 1)) : std::string(" -> end ")) +
+    path += " -> P" + std::to_string(k + 1) + " " + cli::pair_text(r.singular, 9) +
+            (k + 1 < ch.segments.size() ? " -> via " + std::to_string(k + 1) + " " : std::string(" -> end ")) +
             cli::pair_text(r.end);
   }
   std::fprintf(stderr, "  path           %s\n", path.c_str());
@@ -151,7 +151,7 @@ void print_chain_summary(const Robot& robot, const std::string& robot_path, cons
                p0.request.degree, cr.criterion == Criterion::wp_zero ? "w_p = 0 (eq. 14)" : "t_s.w_p = 0 (eq. 7-8)", cr.vanish,
                cr.rest_acceleration ? ", zero accelerations at every stop (C2 joins)" : ", paper ends (C1 joins)");
   std::string seq;
-  for (int s : ch.assembly) seq += (seq.empty() ? "" : " -> ") + fmt("%+.0f", s);
+  for (int s : ch.assembly) seq += (seq.empty() ? "" : " -> ") + std::string(s > 0 ? "+1" : "-1");
   std::fprintf(stderr, "  assembly       %s\n", seq.c_str());
   Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero(), peak_qdd = Vec2::Zero();
   double reduced = 0, max_cb = 0, margin = std::numeric_limits<double>::infinity();
@@ -168,6 +168,8 @@ void print_chain_summary(const Robot& robot, const std::string& robot_path, cons
     std::fprintf(stderr, "  segment %zu      t = %.4g .. %.4g s: crossing at t = %.4f s (planned %.4f s), assembly %+d -> %+d, peak |tau| %.3f, %.3f N·m\n",
                  k + 1, t0, t1, t0 + p.check.crossing_time, t0 + p.request.t_cross, p.trajectory.crossing.start_assembly,
                  p.trajectory.crossing.end_assembly, tau.x(), tau.y());
+    if (p.snapped_by > 0)
+      std::fprintf(stderr, "                 crossing point %zu snapped %.4f mm onto the locus\n", k + 1, p.snapped_by * 1e3);
     reduced += p.check.time_reduced;
     max_cb = std::max(max_cb, p.check.max_cond_b);
     margin = std::min(margin, p.check.min_margin);
@@ -219,7 +221,8 @@ int run_chain(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, 
     throw cli::BadInput{"--via", std::to_string(timed) + " of " + std::to_string(a.via.size()) +
                                      " --via give a time @T: give it on every --via or on none (equal segments)"};
   cr.t_cross = a.t_cross;
-  cr.duration = rq.duration;
+  // Without --duration, 1 s per crossing: each segment as long as the single crossing's default.
+  cr.duration = a.duration_given ? rq.duration : static_cast<double>(cr.singular.size());
   cr.criterion = rq.criterion;
   cr.vanish = rq.vanish;
   cr.degree = rq.degree;
@@ -318,7 +321,7 @@ int run(int argc, char** argv) {
       ->default_str("0.5");
   app.add_option("--via", via_v, "a chain's stop X,Y[@T] between two --singular (m; T: s from the start, default: equal segments); repeated")
       ->allow_extra_args(false);
-  app.add_option("--duration", rq.duration, "duration t_f (s)")->capture_default_str();
+  app.add_option("--duration", rq.duration, "duration t_f (s); a chain: the whole chain (default 1 s per crossing)")->capture_default_str();
   app.add_option("--robot", robot_path, "robot file (default: the bundled IFMA five-bar)");
   app.add_option("--working-mode", mode_s, "override the robot's working mode: elbows-out (+-), elbows-in (-+), ++, --");
   app.add_option("--criterion", criterion_s, "wp-zero (eq. 14) or reciprocal (eq. 7-8)")->capture_default_str();
@@ -447,7 +450,7 @@ int run(int argc, char** argv) {
     cli::refuse_output_over_inputs("-o", out_path, {{"--robot", robot_path}});
     cli::refuse_output_over_inputs("--sidecar", sidecar_path, {{"--robot", robot_path}});
     ChainArgs ca{singular_v, via_v, t_cross_v, out_path, columns, sidecar_path, robot_path, no_sidecar, csv_out,
-                 app.count("--rate") ? rate : 0.0, app.count("--rate") > 0, quiet, simulate_flag};
+                 app.count("--rate") ? rate : 0.0, app.count("--rate") > 0, quiet, simulate_flag, app.count("--duration") > 0};
     return run_chain(robot, rq, po, ca);
   }
   std::string chosen;  // the crossing point the planner chose, for the summary

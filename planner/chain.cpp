@@ -201,7 +201,7 @@ Result<ChainPlan, PlanFailure> plan_chain(const Robot& robot, const ChainRequest
       const Input in = waypoint_input(rq, k + 1);
       return R::failure(PlanFailure::same_assembly_mode, in.field,
                         segment_name(rq, T, k) + ": " + waypoint_input(rq, k).name + " and " + in.name +
-                            " are in the same assembly mode (sign " + std::to_string(out.assembly[k]) +
+                            " are in the same assembly mode (" + std::string(out.assembly[k] > 0 ? "+1" : "-1") +
                             "), so crossing point " + std::to_string(k + 1) +
                             " cannot be crossed once between them; the waypoints must alternate sides of the Type 2 "
                             "locus (" + sequence + ")",

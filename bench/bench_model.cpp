@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include <fivebar/model/dynamics.hpp>
+#include <fivebar/planner/chain.hpp>
 #include <fivebar/planner/plan.hpp>
 
 using namespace fivebar;
@@ -101,6 +102,25 @@ static void BM_PlanValidateLimits(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(plan(r, rq));
 }
 BENCHMARK(BM_PlanValidateLimits)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
+
+// A chain of two crossings (docs/chains.md's cycle, 2 s) with joint velocity and acceleration
+// limits checked on each segment's 10 kHz grid (issue 17 target ≤ 1 ms).
+static void BM_PlanChain(benchmark::State& st) {
+  Robot r = ifma();
+  r.limits.joint_velocity = {3.0, 3.0};
+  r.limits.joint_acceleration = {50.0, 50.0};
+  ChainRequest c;
+  c.start = Vec2(0.1, 0.3);
+  c.singular = {Vec2(0.0553109645, 0.2), Vec2(0.0, -0.028738366462)};
+  c.via = {Vec2(0.0, 0.1)};
+  c.end = Vec2(0.0, -0.1);
+  c.duration = 2.0;
+  const Result<ChainPlan, PlanFailure> p = plan_chain(r, c);
+  if (!p.ok() || !p.value.segments[0].check.limits_checked || !p.value.segments[1].check.limits_checked)
+    st.SkipWithError("the chain is refused or its limits are not checked");
+  for (auto _ : st) benchmark::DoNotOptimize(plan_chain(r, c));
+}
+BENCHMARK(BM_PlanChain)->Unit(benchmark::kMicrosecond);
 
 // Plan + validate (10 kHz grid) + sample 1 s at 1 kHz with q, qd, qdd and tau (target ≤ 300 µs).
 static void BM_PlanValidateSample(benchmark::State& st) {

@@ -32,6 +32,8 @@ namespace {
 const char* kExample =
     "Example (the bundled crossing; the singular point is snapped onto the locus):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.csv\n"
+    "A chain: out of the large aspect, into the inner oval and back out (docs/chains.md):\n"
+    "  fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --via 0,0.1 --singular 0,-0.028738366462 --end 0,-0.1 -o cycle.csv\n"
     "Optimised (README \"Optimised crossings\"):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --optimize torque\n"
     "Exit codes: 0 planned and validated, 1 --simulate did not validate it (the file is still\n"

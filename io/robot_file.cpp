@@ -77,6 +77,9 @@ class Loader : public YamlReader {
     return r;
   }
 
+ // read_limits at a node of another file (the CSV sidecar), keys named `key`.
+  void read_limits_at(const YAML::Node& n, Limits& lm, const std::string& key) const { read_limits(n, lm, key.c_str()); }
+
  private:
   std::string k(const std::string& key) const { return dotted(pre_, key); }
 
@@ -249,8 +252,8 @@ class Loader : public YamlReader {
 
   static constexpr double kNoLimit[2] = {Limits::kNone, Limits::kNone}, kNoRange[2] = {-Limits::kNone, Limits::kNone};
   // README "Limits": optional motion limits, every entry optional.
-  void read_limits(const YAML::Node& s, Limits& lm) const {
-    const std::string sec = k("limits");
+  void read_limits(const YAML::Node& s, Limits& lm, const char* key = "limits") const {
+    const std::string sec = k(key);
     check_map(s, sec, kLimitKeys);
     double two[2];
     if (const YAML::Node n = s["joint_velocity"]; n.IsDefined()) {
@@ -292,6 +295,12 @@ class Loader : public YamlReader {
 
 Robot read_embedded_robot(const std::string& path, const YAML::Node& n, const std::string& prefix) {
   return Loader(path, prefix, true).load(n);
+}
+
+Limits read_limits(const std::string& path, const YAML::Node& n, const std::string& prefix) {
+  Limits lm;
+  Loader(path, "", true).read_limits_at(n, lm, prefix);
+  return lm;
 }
 
 Result<Robot, IoFailure> load_robot(const std::string& path) {

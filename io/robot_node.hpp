@@ -14,5 +14,7 @@ namespace fivebar::io {
 // precision or uncertainty) and a `file` key. Keys are named under `prefix` ("robot.geometry.a").
 // Throws FileError "<path>:<line>: <key>: <reason>".
 Robot read_embedded_robot(const std::string& path, const YAML::Node& n, const std::string& prefix);
+// A `limits` map (README "Limits") at `n`, as the robot file reads it; keys under `prefix`.
+Limits read_limits(const std::string& path, const YAML::Node& n, const std::string& prefix);
 
 }  // namespace fivebar::io

@@ -846,6 +846,7 @@ void write_sidecar(std::ostream& os, const CsvSidecar& sc, WorkingMode mode, dou
   y.key("name").value(rb.name).key("file").value(sc.meta.robot_file).key("sha256").value(sc.meta.robot_sha256);
   y.end_map();
   y.key("working_mode").value(to_string(mode));
+  y.limits("limits", rb.limits);  // the limits the plan was checked against (README "Limits")
   if (crossing) {
     y.key("crossing").begin_map();
     y.num("time", crossing->time);
@@ -899,7 +900,7 @@ void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajector
   if (!root.IsMap()) y.fail(root, "", "expected a map with keys format, robot, ...");
   y.unique_keys(root);
   y.check_map(root, "", {"format", "version", "trajectory", "columns", "rows", "rate", "duration", "ends", "robot",
-                         "working_mode", "crossing", "crossings", "vias", "friction"});
+                         "working_mode", "limits", "crossing", "crossings", "vias", "friction"});
   for (const char* k : {"crossings", "vias"})  // a chain's (docs/chains.md); what a replay needs is in the samples
     if (const YAML::Node n = root[k]; n.IsDefined() && !n.IsSequence())
       y.fail(n, k, "expected a sequence, got " + describe(n));
@@ -919,6 +920,7 @@ void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajector
     if (rb["file"].IsDefined()) into.robot_file = y.string(rb["file"], "robot.file");
     if (rb["sha256"].IsDefined()) into.robot_sha256 = y.string(rb["sha256"], "robot.sha256");
   }
+  if (const YAML::Node lm = root["limits"]; lm.IsDefined()) into.limits = read_limits(y.path(), lm, "limits");
   if (const YAML::Node m = root["working_mode"]; m.IsDefined() && !into.working_mode) {
     const std::optional<WorkingMode> wm = parse_working_mode(y.string(m, "working_mode"));
     if (!wm) y.fail(m, "working_mode", "expected +-, -+, ++ or --, got " + describe(m));

@@ -104,26 +104,29 @@ YamlOut& YamlOut::robot(const char* k, const std::string& file, const Robot& rb,
   num("cond_threshold", c.cond_threshold).num("torque_limit", c.torque_limit).num("max_cond_b", c.max_cond_b);
   num("coulomb_smoothing", c.coulomb_smoothing);
   end_map();
-  // The motion limits the plan was checked against (README "Limits"), finite ones only.
-  const Limits& lm = rb.limits;
-  if (lm.any()) {
-    key("limits").begin_map();
-    auto both = [&](const char* name, const std::array<double, 2>& v) {
-      if (std::isfinite(v[0]) || std::isfinite(v[1]))
-        key(name).begin_seq(Style::flow).number(v[0]).number(v[1]).end_seq();
-    };
-    both("joint_velocity", lm.joint_velocity);
-    both("joint_acceleration", lm.joint_acceleration);
-    if (lm.has_range(0) || lm.has_range(1)) {
-      key("joint_range").begin_seq(Style::flow);
-      for (int j = 0; j < 2; ++j) begin_seq(Style::flow).number(lm.joint_min[j]).number(lm.joint_max[j]).end_seq();
-      end_seq();
-    }
-    if (std::isfinite(lm.task_speed)) num("task_speed", lm.task_speed);
-    end_map();
-  }
+  limits("limits", rb.limits);  // what the plan was checked against (README "Limits")
   end_map();
   return *this;
+}
+
+YamlOut& YamlOut::limits(const char* k, const Limits& lm) {
+  if (!lm.any()) return *this;
+  key(k).begin_map();
+  auto both = [&](const char* name, const std::array<double, 2>& v) {
+    if (std::isfinite(v[0]) || std::isfinite(v[1])) key(name).begin_seq(Style::flow).number(v[0]).number(v[1]).end_seq();
+  };
+  both("joint_velocity", lm.joint_velocity);
+  both("joint_acceleration", lm.joint_acceleration);
+  if (lm.has_range(0) || lm.has_range(1)) {
+    key("joint_range").begin_seq(Style::flow);
+    for (int j = 0; j < 2; ++j) {
+      const bool r = lm.has_range(j);  // a joint without a range is written [-.inf, .inf]
+      begin_seq(Style::flow).number(r ? lm.joint_min[j] : -Limits::kNone).number(r ? lm.joint_max[j] : Limits::kNone).end_seq();
+    }
+    end_seq();
+  }
+  if (std::isfinite(lm.task_speed)) num("task_speed", lm.task_speed);
+  return end_map();
 }
 
 bool YamlOut::good() const { return e_->good(); }

@@ -33,6 +33,12 @@ check "robot file limit" 2 "exceeds its limit 1.2 rad/s (limits.joint_velocity)"
 check "the command line overrides the file" 0 "" "$plan" "${ex[@]}" --robot limited.yaml --joint-velocity-limit 2 -o y.yaml -q
 ok "the YAML records the limits it was checked with" 'grep -qF "joint_velocity: [2, 2]" y.yaml && grep -qF "joint_range: [[0, 3], [-3, 3]]" y.yaml'
 check "fivebar-sim replays it" 0 "crossed yes" "$sim" y.yaml
+# The plant against the limits (README "Limits"): the recorded limits, or --joint-velocity-limit.
+check "plan at a limit the plant will pass" 0 "" "$plan" "${ex[@]}" --joint-velocity-limit 1.26 -o at.csv -q
+ok "the sidecar records the limits" 'grep -qF "joint_velocity: [1.26, 1.26]" at.meta.yaml'
+check "the plant exceeds it in closed loop" 0 "effort no (the plant exceeds a joint velocity limit)" "$sim" at.csv
+check "fivebar-sim's own limit" 0 "effort yes" "$sim" at.csv --joint-velocity-limit 2
+check "a bad limit in fivebar-sim" 2 "--joint-velocity-limit: '-2' rad/s must be > 0" "$sim" at.csv --joint-velocity-limit -2
 { cat "$data/fivebar_ifma.yaml"; printf 'limits:\n  joint_range: [[1.5, 3], [-3, 3]]\n'; } > ranged.yaml
 check "joint range" 2 "joint 1 is at q1 = " "$plan" "${ex[@]}" --robot ranged.yaml
 ok "by how much" 'grep -qF "outside its range [1.5, 3] rad by" err.txt'

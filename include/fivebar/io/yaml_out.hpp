@@ -46,6 +46,8 @@ class YamlOut {
   YamlOut& num(const char* k, double x) { return key(k).number(x); }
   YamlOut& vec(const char* k, const Vec2& v);
   YamlOut& robot(const char* k, const std::string& file, const Robot& robot, const std::string& sha256 = "");
+  // `k: {joint_velocity: [..], ...}`, the finite limits only (README "Limits"); nothing when none.
+  YamlOut& limits(const char* k, const Limits& limits);
 
   bool good() const;
   std::string error() const;  // the emitter's last error, when !good()

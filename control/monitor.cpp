@@ -32,22 +32,66 @@ void CrossingMonitor::margins(const Vec2& q, double& extended, double& folded, d
 // The bound on the error of a measured margin: half a count on each encoder, plus the floor.
 double CrossingMonitor::noise(double gradient) const { return opt_.min_sigma + 0.5 * gradient * opt_.encoder_resolution; }
 
-// The parabola through (−h, before), (0, min), (+h, after): its vertex value, when it is convex
-// enough for the noise; else the smallest sample.
+// The least-squares parabola m = c0 + c1 u + c2 u², u = (t - t_min) / w, through the kept readings
+// around the smallest that lie within `level` of it; its vertex and the vertex's noise bound
+// noise_bound · √(xᵀ (XᵀX)⁻¹ x), x = (1, u_v, u_v²) (each reading off by at most noise_bound).
+bool CrossingMonitor::fit_vertex(double level, double noise_bound, double& vertex, double& sigma, int& count) const {
+  const double top = min_m_ + level;
+  long first = min_index_, last = min_index_;
+  while (first > 0 && seen_ - (first - 1) < kHistory && hist_m_[(first - 1) % kHistory] <= top) --first;
+  while (last < seen_ && hist_m_[(last + 1) % kHistory] <= top) ++last;
+  count = static_cast<int>(last - first + 1);
+  if (count < 5) return false;
+  const double t0 = hist_t_[min_index_ % kHistory];
+  const double w = std::max(t0 - hist_t_[first % kHistory], hist_t_[last % kHistory] - t0);
+  if (!(w > 0)) return false;
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, y0 = 0, y1 = 0, y2 = 0;
+  for (long j = first; j <= last; ++j) {
+    const double u = (hist_t_[j % kHistory] - t0) / w, u2 = u * u, m = hist_m_[j % kHistory] - min_m_;
+    s0 += 1, s1 += u, s2 += u2, s3 += u2 * u, s4 += u2 * u2;
+    y0 += m, y1 += u * m, y2 += u2 * m;
+  }
+  // (XᵀX)⁻¹ by cofactors of the symmetric [[s0 s1 s2] [s1 s2 s3] [s2 s3 s4]].
+  const double a00 = s2 * s4 - s3 * s3, a01 = s2 * s3 - s1 * s4, a02 = s1 * s3 - s2 * s2;
+  const double a11 = s0 * s4 - s2 * s2, a12 = s1 * s2 - s0 * s3, a22 = s0 * s2 - s1 * s1;
+  const double det = s0 * a00 + s1 * a01 + s2 * a02;
+  if (!(det > 0)) return false;
+  const double c0 = (a00 * y0 + a01 * y1 + a02 * y2) / det, c1 = (a01 * y0 + a11 * y1 + a12 * y2) / det,
+               c2 = (a02 * y0 + a12 * y1 + a22 * y2) / det;
+  if (!(c2 > 0)) return false;  // not convex: no vertex
+  const double uv = -c1 / (2 * c2);
+  if (uv < (hist_t_[first % kHistory] - t0) / w || uv > (hist_t_[last % kHistory] - t0) / w) return false;
+  vertex = min_m_ + c0 + uv * (c1 + c2 * uv);
+  const double x2 = uv * uv;
+  const double q = (a00 + 2 * a01 * uv + (2 * a02 + a11) * x2 + 2 * a12 * x2 * uv + a22 * x2 * x2) / det;
+  sigma = noise_bound * std::sqrt(std::max(q, 0.0));
+  return true;
+}
+
+// The vertex: the least-squares parabola through the readings near the smallest when there are
+// enough of them (quantised encoders), else the parabola through (−h, before), (0, min),
+// (+h, after) when it is convex enough for the noise, else the smallest reading.
 Passage CrossingMonitor::decide(double t) {
   Passage p = cur_;
   p.t_decided = t;
   p.margin_min = min_m_;
   const double s = noise(gradient_at_min_);
-  p.sigma = s;
   p.t_min = 0.5 * (cur_.t_min + t_min_last_);  // the middle of a run of equal smallest readings
-  double v = min_m_;
-  if (have_before_ && have_after_) {
-    const double curv = after_min_ - 2 * min_m_ + before_min_;  // second difference
-    if (curv > 4 * s) v = min_m_ - (after_min_ - before_min_) * (after_min_ - before_min_) / (8 * curv);
+  double v = min_m_, sv = s;
+  int n = 1;
+  if (fit_vertex(opt_.fit_sigmas * s, s, v, sv, n)) {
+    sv = std::max(sv, opt_.min_sigma);
+  } else {
+    v = min_m_, sv = s, n = 1;
+    if (have_before_ && have_after_) {
+      const double curv = after_min_ - 2 * min_m_ + before_min_;  // second difference
+      if (curv > 4 * s) v = min_m_ - (after_min_ - before_min_) * (after_min_ - before_min_) / (8 * curv), n = 3;
+    }
   }
   p.margin_vertex = v;
-  const double lo = opt_.model_error + opt_.reach_sigmas * s, hi = opt_.model_error + opt_.clear_sigmas * s;
+  p.sigma = sv;
+  p.fit_samples = n;
+  const double lo = opt_.model_error + opt_.reach_sigmas * sv, hi = opt_.model_error + opt_.clear_sigmas * sv;
   const double mid = 0.5 * (lo + hi);
   p.outcome = v < lo ? PassageOutcome::crossed : v > hi ? PassageOutcome::turned_back : PassageOutcome::ambiguous;
   // How far beyond the undecided range [lo, hi] the vertex lies, in units of its width.
@@ -64,6 +108,7 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
   margins(q, ext, fold, grad);
   const bool folded = fold < ext;
   const double m = folded ? fold : ext;
+  hist_m_[seen_ % kHistory] = m, hist_t_[seen_ % kHistory] = t;
   const double s = noise(grad);
   const double rise = 3 * s;  // a rise beyond both readings' error confirms the smallest margin
   if (cooldown_) {  // after a decision: a new passage once the margin leaves the band, or turns back down
@@ -76,7 +121,7 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
     cur_ = Passage{};
     cur_.t_enter = t;
     cur_.folded = folded;
-    min_m_ = m, cur_.t_min = t_min_last_ = t, gradient_at_min_ = grad;
+    min_m_ = m, cur_.t_min = t_min_last_ = t, gradient_at_min_ = grad, min_index_ = seen_;
     have_before_ = seen_ > 0, before_min_ = prev_m_;
     entered_at_start_ = seen_ == 0, m_enter_ = m;
     have_after_ = false;
@@ -84,7 +129,7 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
   } else if (in_) {
     if (m < min_m_) {
       before_min_ = prev_m_, have_before_ = true;
-      min_m_ = m, cur_.t_min = t_min_last_ = t, gradient_at_min_ = grad;
+      min_m_ = m, cur_.t_min = t_min_last_ = t, gradient_at_min_ = grad, min_index_ = seen_;
       have_after_ = false;
     } else if (m == min_m_) {
       t_min_last_ = t;

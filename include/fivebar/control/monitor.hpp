@@ -3,10 +3,11 @@
 // the two modes meet only where the distal links align, |BD| = l2 + l3 (or |l2 - l3|, folded), a
 // set that bounds the joints' domain. The alignment margin m(q) = (l2 + l3) - |BD| is ≥ 0 and
 // touches 0 quadratically where the robot passes through the set; a robot that turns back keeps
-// a margin. Each passage (m below `band`) ends as crossed (the parabola through the samples around
-// the smallest margin reaches 0 within the noise), turned back (it stays clear of 0) or ambiguous
-// (in between, or the robot rests on the set, where the model cannot say which way it leaves).
-// Embeddable: no I/O, no allocation in update().
+// a margin. Each passage (m below `band`) ends as crossed (the parabola fitted to the readings
+// around the smallest margin reaches 0 within the noise), turned back (it stays clear of 0) or
+// ambiguous (in between, or the robot rests on the set, where the model cannot say which way it
+// leaves). Embeddable: no I/O, no allocation in update() (the last kHistory readings are a member
+// array).
 #pragma once
 
 #include <optional>
@@ -33,14 +34,20 @@ struct MonitorOptions {
   double model_error = 0.0;           // m
   double reach_sigmas = 3.0;          // crossed: vertex below model_error + this many noise bounds
   double clear_sigmas = 6.0;          // turned back: vertex above model_error + this many
+  // The vertex is the least-squares parabola through the readings within fit_sigmas noise bounds
+  // of the smallest (at least 5 of them, else the parabola through the smallest and its two
+  // neighbours): quantised readings scatter by up to a noise bound each, and their smallest lies
+  // low by about that much, a least-squares vertex by that over the square root of the count.
+  double fit_sigmas = 3.0;
   double rest_time = 0.25;            // s within reach of the set without a rise: it rests there (ambiguous)
 };
 
 struct Passage {
   double t_enter = 0, t_min = 0, t_decided = 0;  // s
   double margin_min = 0;      // m, smallest sampled margin
-  double margin_vertex = 0;   // m, the parabola's vertex through the samples around it
-  double sigma = 0;           // m, the noise bound of m at the smallest margin
+  double margin_vertex = 0;   // m, the vertex of the parabola fitted to the readings around it
+  double sigma = 0;           // m, the noise bound of that vertex
+  int fit_samples = 0;        // readings in the fit (3: the parabola through the smallest and its neighbours)
   bool folded = false;        // on the folded branch (|BD| = |l2 - l3|)
   PassageOutcome outcome = PassageOutcome::ambiguous;
   double confidence = 0;      // 0..1: how far the vertex is from the undecided range, in its width
@@ -55,6 +62,7 @@ struct MonitorStatus {
 
 class CrossingMonitor {
  public:
+  static constexpr int kHistory = 256;  // readings kept for the fit (0.256 s at 1 kHz)
   CrossingMonitor(const Geometry& geometry, const MonitorOptions& options = {});
   // Starts tracking at a known assembly mode (the plan's start).
   void reset(int assembly);
@@ -68,6 +76,8 @@ class CrossingMonitor {
  private:
   Passage decide(double t);
   double noise(double gradient) const;
+  // The least-squares vertex over the kept readings within `level` of the smallest; false if fewer than 5.
+  bool fit_vertex(double level, double noise_bound, double& vertex, double& sigma, int& count) const;
   Geometry g_;
   MonitorOptions opt_;
   int assembly_ = 1;
@@ -82,6 +92,8 @@ class CrossingMonitor {
   double cool_max_ = 0;    // the largest margin since the decision
   bool entered_at_start_ = false;
   double m_enter_ = 0;
+  double hist_m_[kHistory] = {}, hist_t_[kHistory] = {};  // ring of the last readings
+  long min_index_ = 0;                                     // seen_ at the smallest reading
 };
 
 // The flag a host reads at its next step (README "Crossing monitor"): raised (and latched) when a

@@ -34,7 +34,9 @@ double CrossingMonitor::noise(double gradient) const { return opt_.min_sigma + 0
 
 // The least-squares parabola m = c0 + c1 u + c2 u², u = (t - t_min) / w, through the kept readings
 // around the smallest that lie within `level` of it; its vertex and the vertex's noise bound
-// noise_bound · √(xᵀ (XᵀX)⁻¹ x), x = (1, u_v, u_v²) (each reading off by at most noise_bound).
+// noise_bound · √(xᵀ (XᵀX)⁻¹ x · N / N_d), x = (1, u_v, u_v²): each reading is off by at most
+// noise_bound, but a quantised reading repeats while the joints stay within a count, and so does
+// much of its error: only the N_d readings that differ from the one before count as new.
 bool CrossingMonitor::fit_vertex(double level, double noise_bound, double& vertex, double& sigma, int& count) const {
   const double top = min_m_ + level;
   long first = min_index_, last = min_index_;
@@ -46,10 +48,12 @@ bool CrossingMonitor::fit_vertex(double level, double noise_bound, double& verte
   const double w = std::max(t0 - hist_t_[first % kHistory], hist_t_[last % kHistory] - t0);
   if (!(w > 0)) return false;
   double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, y0 = 0, y1 = 0, y2 = 0;
+  int distinct = 1;
   for (long j = first; j <= last; ++j) {
     const double u = (hist_t_[j % kHistory] - t0) / w, u2 = u * u, m = hist_m_[j % kHistory] - min_m_;
     s0 += 1, s1 += u, s2 += u2, s3 += u2 * u, s4 += u2 * u2;
     y0 += m, y1 += u * m, y2 += u2 * m;
+    distinct += j > first && hist_m_[j % kHistory] != hist_m_[(j - 1) % kHistory];
   }
   // (XᵀX)⁻¹ by cofactors of the symmetric [[s0 s1 s2] [s1 s2 s3] [s2 s3 s4]].
   const double a00 = s2 * s4 - s3 * s3, a01 = s2 * s3 - s1 * s4, a02 = s1 * s3 - s2 * s2;
@@ -64,7 +68,7 @@ bool CrossingMonitor::fit_vertex(double level, double noise_bound, double& verte
   vertex = min_m_ + c0 + uv * (c1 + c2 * uv);
   const double x2 = uv * uv;
   const double q = (a00 + 2 * a01 * uv + (2 * a02 + a11) * x2 + 2 * a12 * x2 * uv + a22 * x2 * x2) / det;
-  sigma = noise_bound * std::sqrt(std::max(q, 0.0));
+  sigma = noise_bound * std::sqrt(std::max(q, 0.0) * count / distinct);
   return true;
 }
 

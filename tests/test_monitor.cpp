@@ -134,6 +134,67 @@ TEST(Monitor, CrossingAlongTheNullDirectionIsCrossed) {
   EXPECT_EQ(m.assembly(), -before);
 }
 
+// A turn-back 0.45 mm from the set (7 model_error) seen through 16384-count encoders, as the
+// realistic sensing profile's are: each reading is off by up to a noise bound s (≈ 7.8e-5 m here,
+// half a count through |∂m/∂q|), and the smallest lies up to s low, below model_error + 6 s: by the
+// smallest reading it would not be turned back. The least-squares vertex over the readings within
+// 3 s of the smallest, with its bound s·√(xᵀ(XᵀX)⁻¹x·N/N_d) (N_d readings that changed), is turned
+// back for each of 20 encoder zero offsets (sub-count shifts of the quantisation grid), within 3
+// of its bounds of the true closest approach plus 2 %: the path's offset along t_s is
+// u0 + ½ α τ², so m ∝ u² has a quartic part (≈ 15 % of the rise at the fit's edge here) that
+// pulls the fitted vertex low by 3/35 of it, about 1 % of the clearance.
+TEST(Monitor, QuantisedTurnBackIsTurnedBack) {
+  const Robot r = ifma();
+  Vec2 t_s;
+  const Pose s = locus_point(r, t_s);
+  const double res = 2 * M_PI / 16384, alpha = 2.0;  // m/s² along t_s
+  MonitorOptions mo;
+  mo.encoder_resolution = res;
+  mo.model_error = sim_options(r).monitor.model_error;
+  CrossingMonitor m(r.geometry, mo);
+  auto margin = [&](const Vec2& x) {
+    double e = 0, f = 0, g = 0;
+    m.margins(inverse_kinematics(r.geometry, r.working_mode, x).pose.q, e, f, g);
+    return std::min(e, f);
+  };
+  double lo = 0, hi = 0.05;  // the offset u0 along t_s at which the margin is 4.5e-4 m
+  for (int i = 0; i < 60; ++i) (margin(s.c + 0.5 * (lo + hi) * t_s) < 4.5e-4 ? lo : hi) = 0.5 * (lo + hi);
+  const double u0 = lo, true_min = margin(s.c + u0 * t_s);
+  double e0 = 0, f0 = 0, grad = 0;
+  m.margins(inverse_kinematics(r.geometry, r.working_mode, s.c + u0 * t_s).pose.q, e0, f0, grad);
+  const double reading_bound = mo.min_sigma + 0.5 * grad * res;  // s
+  int below = 0;  // offsets whose smallest reading lies below the closest approach
+  const int side = assembly_sign(inverse_kinematics(r.geometry, r.working_mode, s.c + u0 * t_s).pose);
+  for (int phase = 0; phase < 20; ++phase) {
+    m.reset(side);
+    std::vector<Passage> ps;
+    double smallest_reading = 1e9;
+    for (int k = 0; k <= 400; ++k) {
+      const double t = k / 1000.0, tau = t - 0.2;
+      const Vec2 q = inverse_kinematics(r.geometry, r.working_mode, s.c + (u0 + 0.5 * alpha * tau * tau) * t_s).pose.q;
+      const Vec2 zero(res * phase / 20, res * ((7 * phase) % 20) / 20);  // the encoders' zero offsets
+      const Vec2 qm(res * std::round((q.x() + zero.x()) / res) - zero.x(), res * std::round((q.y() + zero.y()) / res) - zero.y());
+      double e = 0, f = 0, g = 0;
+      m.margins(qm, e, f, g);
+      smallest_reading = std::min(smallest_reading, std::min(e, f));
+      if (const MonitorStatus st = m.update(qm, t); st.decided) ps.push_back(*st.decided);
+    }
+    ASSERT_EQ(ps.size(), 1u) << "phase " << phase;
+    const Passage& p = ps[0];
+    EXPECT_EQ(p.outcome, PassageOutcome::turned_back) << "phase " << phase << ": vertex " << p.margin_vertex << " sigma " << p.sigma;
+    EXPECT_GE(p.fit_samples, 5);
+    EXPECT_LT(p.sigma, reading_bound);
+    EXPECT_LT(smallest_reading, mo.model_error + mo.clear_sigmas * reading_bound);
+    below += smallest_reading < true_min;
+    EXPECT_NEAR(p.margin_vertex, true_min, 3 * p.sigma + 0.02 * true_min) << "phase " << phase;
+    EXPECT_EQ(m.assembly(), side);
+    if (phase < 3)
+      std::printf("turn-back at %.3g m (s %.2g m), quantised: smallest reading %.3g m, vertex %.3g m ± %.2g (%d readings)\n",
+                  true_min, reading_bound, smallest_reading, p.margin_vertex, p.sigma, p.fit_samples);
+  }
+  EXPECT_GT(below, 0);
+}
+
 // A robot resting on the locus: ambiguous, never crossed; the tracked mode is unchanged.
 TEST(Monitor, RestingOnTheLocusIsAmbiguous) {
   const Robot r = ifma();

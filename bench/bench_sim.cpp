@@ -55,6 +55,31 @@ static void BM_MonitorUpdate(benchmark::State& st) {
 }
 BENCHMARK(BM_MonitorUpdate);
 
+// The same with the dynamic check (MonitorOptions::verify, as fivebar-sim runs it): the plan's
+// feedforward torques as the applied torque; identification and checks every Arg-th reading.
+static void BM_MonitorUpdateChecked(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  std::vector<Vec2> qs, taus;
+  for (int k = 0; k <= 1000; ++k) {
+    Sample s;
+    sample_at(r, p.trajectory, k / 1000.0, s);
+    qs.push_back(s.q), taus.push_back(s.tau);
+  }
+  MonitorOptions mo = sim_options(r).monitor;
+  mo.verify_every = static_cast<int>(st.range(0));
+  CrossingMonitor m(r.geometry, mo);
+  m.reset(p.trajectory.crossing.start_assembly);
+  size_t i = 0;
+  double t = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(m.update(qs[i], t, taus[i]));
+    t += 1e-3;
+    if (++i == qs.size()) i = 0, m.reset(p.trajectory.crossing.start_assembly);
+  }
+}
+BENCHMARK(BM_MonitorUpdateChecked)->Arg(8)->Arg(16);
+
 static void BM_PlantRk4Step(benchmark::State& st) {
   const Robot r = bundled();
   const Plant plant(r, r.control.coulomb_smoothing);

@@ -2,7 +2,8 @@
 // generated crossings, single- and multi-model laws, ideal and realistic sensing, the plant with
 // the errors (m3 +10 %, zz, fs, fv +5 %) and sampled plants, the monitor's decisions
 // against the plant's truth, and what the tracked branch does to the verdict. Not a benchmark;
-// run by hand: monitor_study [N=50] [PLANTS=20] [MODEL_ERROR m, default: from the robot file].
+// run by hand: monitor_study [N=50] [PLANTS=20] [MODEL_ERROR m, default: from the robot file]
+// [VERIFY 0|1, default 1: the dynamic check of each decision].
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -21,7 +22,8 @@ namespace {
 struct Tally {
   long runs = 0, passages = 0, correct = 0, wrong = 0, ambiguous = 0, failed = 0, missed = 0, false_alarms = 0;
   long crossed = 0, accurate = 0;
-  double max_latency = 0;
+  long first_wrong = 0, revised = 0, revised_right = 0;  // the decisions before the dynamic check, its revisions
+  double max_latency = 0, max_first_latency = 0;
   void add(const SimReport& r) {
     ++runs;
     crossed += r.crossed, accurate += r.within_tolerance;
@@ -30,7 +32,12 @@ struct Tally {
       if (m.passage.outcome == PassageOutcome::ambiguous) ++ambiguous;
       else if (m.correct()) ++correct;
       else ++wrong;
+      const bool plant_crossed = m.plant_before != m.plant_after;
+      first_wrong += m.passage.first_outcome != PassageOutcome::ambiguous &&
+                     (m.passage.first_outcome == PassageOutcome::crossed) != plant_crossed;
+      revised += m.passage.revised, revised_right += m.passage.revised && m.correct();
       max_latency = std::max(max_latency, m.passage.t_decided - m.plant_closest);
+      max_first_latency = std::max(max_first_latency, m.passage.t_first_decision - m.plant_closest);
     }
     const bool f = !r.crossed && r.stop_time < 0;
     failed += f, missed += f && !r.alarm, false_alarms += r.crossed && r.alarm;
@@ -49,6 +56,7 @@ std::string pct(long k, long n) {
 int main(int argc, char** argv) {
   const long n = argc > 1 ? std::atol(argv[1]) : 50, plants = argc > 2 ? std::atol(argv[2]) : 20;
   const double model_error = argc > 3 ? std::atof(argv[3]) : -1;
+  const bool verify = argc > 4 ? std::atoi(argv[4]) != 0 : true;
   const Robot robot = io::load_robot(io::default_robot_path().value).value;
   std::vector<PlanRequest> problems = generate_problems(robot, n, 2026);
   problems.insert(problems.begin(), PlanRequest{});
@@ -70,6 +78,7 @@ int main(int argc, char** argv) {
           const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[i]);
           SimOptions o = with_profile(sim_options(robot, law), prof);
           if (model_error >= 0) o.monitor.model_error = model_error;
+          o.monitor.verify = verify;
           for (long k = 0; k < (which == 0 ? 1 : plants); ++k) {
             const Robot plant = make_plant(robot, which == 0 ? scaled : sampled, 7 + i, k);
             const SimOptions ok = trial_options(o, 7 + i, k);
@@ -83,6 +92,8 @@ int main(int argc, char** argv) {
                     which == 0 ? "m3 +10 %, zz, fs, fv +5 %" : "sampled", pct(t.wrong, t.passages).c_str(),
                     pct(t.ambiguous, t.passages).c_str(), pct(t.missed, t.failed).c_str(),
                     pct(t.false_alarms, t.crossed).c_str(), 1e3 * t.max_latency);
+        std::printf("|   before the dynamic check | wrong %s | revised %ld, %ld of them right | | | | %.0f ms |\n",
+                    pct(t.first_wrong, t.passages).c_str(), t.revised, t.revised_right, 1e3 * t.max_first_latency);
         std::printf("|   crossed / accurate | nearest-desired estimate %s / %s | tracked branch %s / %s | | | | |\n",
                     pct(t.crossed, t.runs).c_str(), pct(t.accurate, t.runs).c_str(), pct(tracked.crossed, tracked.runs).c_str(),
                     pct(tracked.accurate, tracked.runs).c_str());

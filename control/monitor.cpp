@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
 namespace fivebar {
 
 CrossingMonitor::CrossingMonitor(const Geometry& g, const MonitorOptions& o) : g_(g), opt_(o) {}
@@ -13,6 +15,10 @@ void CrossingMonitor::reset(int assembly) {
   cooldown_ = false;
   t_near_ = -1;
   seen_ = 0;
+  dyn_seen_ = 0;
+  ata_.setZero(), atb_.setZero();
+  id_count_ = 0;
+  checking_ = false;
 }
 
 void CrossingMonitor::margins(const Vec2& q, double& extended, double& folded, double& gradient) const {
@@ -103,10 +109,77 @@ Passage CrossingMonitor::decide(double t) {
   p.assembly_before = assembly_;
   if (p.outcome == PassageOutcome::crossed) assembly_ = -assembly_;
   p.assembly_after = assembly_;
+  p.first_outcome = p.outcome, p.t_first_decision = t;
   return p;
 }
 
-MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
+MonitorStatus CrossingMonitor::update(const Vec2& q, double t) { return step(q, t, nullptr); }
+MonitorStatus CrossingMonitor::update(const Vec2& q, double t, const Vec2& tau) { return step(q, t, &tau); }
+
+// τ = Z q̈ + Fv q̇ + Fs tanh(q̇/ε) + m3 Jᵀ (J q̈ + J̇ q̇) (eq. 22-24), linear in p = (m3, zz1, zz2,
+// fv1, fv2, fs1, fs2); J = A⁻¹B on branch s of the DKM, only where cond(A) ≤ 50.
+bool CrossingMonitor::regressor(const Vec2& q, const Vec2& qd, const Vec2& qdd, int s, Eigen::Matrix<double, 2, 7>& y) const {
+  const DkmResult d = direct_kinematics(g_, q);
+  if (!d.ok()) return false;
+  Pose p;
+  p.q = q, p.b = d.b, p.d = d.d, p.c = d.c[0];
+  if (assembly_sign(p) != s) p.c = d.c[1];
+  if (assembly_sign(p) != s) return false;
+  const Mat2 a = matrix_a(p);
+  const Vec2 b = matrix_b(g_, p);
+  Mat2 j, jd;
+  if (!matrix_j(a, b, 50.0, j)) return false;
+  const Vec2 v = j * qd;
+  if (!matrix_j_dot(a, matrix_a_dot(g_, p, v, qd), matrix_b_dot(g_, p, v, qd), j, 50.0, jd)) return false;
+  y.setZero();
+  y.col(0) = j.transpose() * (j * qdd + jd * qd);
+  y(0, 1) = qdd.x(), y(1, 2) = qdd.y();
+  y(0, 3) = qd.x(), y(1, 4) = qd.y();
+  const double e = std::max(opt_.coulomb_smoothing, 1e-9);
+  y(0, 5) = std::tanh(qd.x() / e), y(1, 6) = std::tanh(qd.y() / e);
+  return true;
+}
+
+// One reading of the dynamic check (MonitorOptions::verify): the centre of the last three readings,
+// q̇ and q̈ by central differences, τ the mean of the two torques around it.
+void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, MonitorStatus& st) {
+  const long k = dyn_seen_++;
+  const Vec2 q1 = q_prev_[0], q0 = q_prev_[1], tau_c = 0.5 * (tau_prev_ + tau);
+  const double h = t - t_prev_, tc = t_prev_;
+  q_prev_[1] = q_prev_[0], q_prev_[0] = q, tau_prev_ = tau, t_prev_ = t;
+  if (checking_ && (in_ || tc > checked_.t_decided + opt_.verify_end)) {  // the window is over, or a new passage ends it
+    checking_ = false;
+    const double r = residual_[0] / std::max(residual_[1], 1e-300);
+    if (check_count_ >= 8) {
+      checked_.residual_ratio = r;
+      if (r > opt_.verify_ratio) {  // the other branch fits better: the decision was wrong
+        checked_.revised = true;
+        checked_.first_outcome = checked_.outcome, checked_.t_first_decision = checked_.t_decided;
+        checked_.outcome = checked_.outcome == PassageOutcome::crossed ? PassageOutcome::turned_back : PassageOutcome::crossed;
+        checked_.t_decided = t;
+        checked_.confidence = std::clamp(std::log10(r / opt_.verify_ratio), 0.0, 1.0);
+        assembly_ = -assembly_;
+        checked_.assembly_after = assembly_;
+        st.decided = checked_;
+      }
+    }
+  }
+  if (k < 2 || !(h > 0) || k % opt_.verify_every != 0) return;
+  const Vec2 qd = (q - q0) / (2 * h), qdd = (q - 2 * q1 + q0) / (h * h);
+  const double m = hist_m_[(seen_ - 2) % kHistory];  // the centre reading's margin (k ≥ 2: seen_ ≥ 2)
+  Eigen::Matrix<double, 2, 7> y, yo;
+  if (checking_) {
+    if (tc < checked_.t_decided + opt_.verify_start) return;
+    if (!regressor(q1, qd, qdd, assembly_, y) || !regressor(q1, qd, qdd, -assembly_, yo)) return;
+    residual_[0] += (y * p_hat_ - tau_c).squaredNorm(), residual_[1] += (yo * p_hat_ - tau_c).squaredNorm();
+    ++check_count_;
+  } else if (!in_ && !cooldown_ && m > opt_.band && m < opt_.id_top && regressor(q1, qd, qdd, assembly_, y)) {
+    ata_ += y.transpose() * y, atb_ += y.transpose() * tau_c;
+    ++id_count_;
+  }
+}
+
+MonitorStatus CrossingMonitor::step(const Vec2& q, double t, const Vec2* tau) {
   MonitorStatus st;
   double ext = 0, fold = 0, grad = 0;
   margins(q, ext, fold, grad);
@@ -159,15 +232,33 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) {
       Passage p = decide(t);
       if (resting) {  // which way it leaves, the joints cannot tell
         if (p.outcome == PassageOutcome::crossed) assembly_ = -assembly_;  // undo
-        p.outcome = PassageOutcome::ambiguous, p.confidence = 0, p.assembly_after = assembly_;
+        p.outcome = p.first_outcome = PassageOutcome::ambiguous, p.confidence = 0, p.assembly_after = assembly_;
       }
       st.decided = p;
+      if (tau && opt_.verify && p.outcome != PassageOutcome::ambiguous && id_count_ >= 14) start_check(p);
     }
   }
   prev_m_ = m, ++seen_;
+  if (tau && opt_.verify) dynamics_step(q, t, *tau, st);
   st.assembly = assembly_;
   st.in_passage = in_;
   return st;
+}
+
+// The parameters from the identification's normal equations, ridge 1e-3 of each diagonal term
+// toward the model's value (a parameter the motion did not excite stays the model's).
+void CrossingMonitor::start_check(const Passage& p) {
+  const DynamicParams& d = opt_.dynamics;
+  Eigen::Matrix<double, 7, 1> p0;
+  p0 << d.m3, d.zz1, d.zz2, d.fv1, d.fv2, d.fs1, d.fs2;
+  Eigen::Matrix<double, 7, 7> a = ata_;
+  Eigen::Matrix<double, 7, 1> b = atb_;
+  for (int c = 0; c < 7; ++c) {
+    const double w = 1e-3 * ata_(c, c) + 1e-12;
+    a(c, c) += w, b(c) += w * p0(c);
+  }
+  p_hat_ = a.ldlt().solve(b);
+  checking_ = true, checked_ = p, residual_[0] = residual_[1] = 0, check_count_ = 0;
 }
 
 void CrossingAlarm::set_plan(const double* times, int count) {

@@ -27,6 +27,10 @@ SimOptions sim_options(const Robot& robot, ControllerKind law) {
   // (each taken as one standard deviation, as the sampled plants draw them).
   const Geometry& p = robot.precision;
   o.monitor.model_error = 3 * std::sqrt(p.a * p.a + p.l1 * p.l1 + p.l2 * p.l2 + p.l3 * p.l3 + p.l4 * p.l4);
+  // The monitor's dynamic check of each decision uses the model's parameters (control/monitor.hpp).
+  o.monitor.verify = true;
+  o.monitor.dynamics = robot.dynamics;
+  o.monitor.coulomb_smoothing = robot.control.coulomb_smoothing;
   return o;
 }
 
@@ -248,13 +252,15 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     {
       double e = 0, f = 0, g = 0;
       monitor.margins(pose.q, e, f, g);
-      const MonitorStatus ms = monitor.update(q_meas, t);
+      const MonitorStatus ms = monitor.update(q_meas, t, tau);  // tau: applied since the last reading
       if (was_in_passage && !ms.in_passage && !ms.decided) plant_at_enter = 0;  // an approach that was no passage
       was_in_passage = ms.in_passage;
       const int plant_now = assembly_sign(pose) != 0 ? assembly_sign(pose) : plant_sign.last;
       if (ms.in_passage && plant_at_enter == 0) plant_at_enter = plant_now, plant_min = 1e300;
       if (ms.in_passage && std::min(e, f) < plant_min) plant_min = std::min(e, f), plant_min_t = t;
-      if (ms.decided) {
+      if (ms.decided && ms.decided->revised && !rep.passages.empty()) {  // the dynamic check revised the last decision
+        rep.passages.back().passage = *ms.decided, rep.passages.back().plant_after = plant_now;
+      } else if (ms.decided) {
         if (plant_at_enter == 0) plant_at_enter = plant_now, plant_min_t = t;  // decided at its first reading
         rep.passages.push_back(SimReport::MonitorRecord{*ms.decided, plant_at_enter, plant_now, plant_min_t});
         plant_at_enter = 0;

@@ -283,6 +283,76 @@ TEST(Monitor, InTheLoopTheDecisionsAreThePlants) {
   EXPECT_EQ(held.final_assembly, p.trajectory.crossing.start_assembly);
 }
 
+// The plans of bench/monitor_study.cpp: the bundled example, then the generated crossings (seed 2026)
+// that plan.
+std::vector<Trajectory> study_plans(const Robot& r, int generated) {
+  std::vector<PlanRequest> problems = generate_problems(r, generated, 2026);
+  problems.insert(problems.begin(), PlanRequest{});
+  std::vector<Trajectory> out;
+  for (const PlanRequest& rq : problems)
+    if (const Result<Plan, PlanFailure> p = plan(r, rq); p.ok()) out.push_back(p.value.trajectory);
+  return out;
+}
+
+// A graze the kinematics cannot resolve (README "Crossing monitor"): study plan 10 under the
+// single-model law on sampled plant 3 (ideal sensing) turns back, and its closest approach lies
+// within model_error of the set, so the margin says crossed and, without the dynamic check, no
+// alarm is raised: a missed failure. With the check the model's parameters, identified on the
+// approach, fit the torques after the passage far better on the start branch (residual ratio
+// above verify_ratio = 10): the decision is revised to turned back at the end of the window
+// (verify_end = 0.4 s after it), the tracked mode is the plant's, and the alarm is raised.
+TEST(Monitor, DynamicCheckRevisesAGrazeTheMarginCallsCrossed) {
+  const Robot r = ifma();
+  const std::vector<Trajectory> plans = study_plans(r, 50);
+  ASSERT_GT(plans.size(), 10u);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[10]);
+  const Robot truth = make_plant(r, parse_plant_spec("sampled").value, 7 + 10, 3);
+  SimOptions o = sim_options(r, ControllerKind::single_model);
+  ASSERT_TRUE(o.monitor.verify);
+  o.monitor.verify = false;
+  const SimReport plain = simulate(r, truth, ref, trial_options(o, 7 + 10, 3)).value;
+  ASSERT_FALSE(plain.crossed);
+  ASSERT_LT(plain.stop_time, 0);  // ran to its end: a failed crossing the monitor should see
+  ASSERT_EQ(plain.passages.size(), 1u);
+  EXPECT_EQ(plain.passages[0].passage.outcome, PassageOutcome::crossed);
+  EXPECT_LT(plain.passages[0].passage.margin_vertex, o.monitor.model_error);
+  EXPECT_FALSE(plain.alarm) << "the miss the check is for";
+
+  o.monitor.verify = true;
+  const SimReport checked = simulate(r, truth, ref, trial_options(o, 7 + 10, 3)).value;
+  ASSERT_EQ(checked.passages.size(), 1u);
+  const Passage& p = checked.passages[0].passage;
+  EXPECT_EQ(p.first_outcome, PassageOutcome::crossed);
+  EXPECT_TRUE(p.revised);
+  EXPECT_EQ(p.outcome, PassageOutcome::turned_back);
+  EXPECT_GT(p.residual_ratio, o.monitor.verify_ratio);
+  EXPECT_TRUE(checked.passages[0].correct());
+  // The window closes at the first centre reading past verify_end; the centre lags a reading.
+  EXPECT_GE(p.t_decided - p.t_first_decision, o.monitor.verify_end);
+  EXPECT_LE(p.t_decided - p.t_first_decision, o.monitor.verify_end + 2.5 / r.control.sensing_rate);
+  EXPECT_TRUE(checked.alarm);
+  EXPECT_GE(checked.alarm_time, p.t_first_decision);
+  EXPECT_EQ(checked.monitor_final_assembly, checked.final_assembly);
+  std::printf("graze: vertex %.3g m (model_error %.3g m), residual ratio %.3g, revised %.3f s after the first decision\n",
+              p.margin_vertex, o.monitor.model_error, p.residual_ratio, p.t_decided - p.t_first_decision);
+}
+
+// The check leaves right decisions alone: the bundled example under the multi-model law on 20
+// sampled plants crosses each time, and no decision is revised.
+TEST(Monitor, DynamicCheckKeepsRightDecisions) {
+  const Robot r = ifma();
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plan(r, PlanRequest{}).value.trajectory);
+  const SimOptions o = sim_options(r);
+  for (long k = 0; k < 20; ++k) {
+    const SimReport rep = simulate(r, make_plant(r, parse_plant_spec("sampled").value, 7, k), ref, trial_options(o, 7, k)).value;
+    ASSERT_TRUE(rep.crossed) << "plant " << k;
+    ASSERT_EQ(rep.passages.size(), 1u) << "plant " << k;
+    EXPECT_FALSE(rep.passages[0].passage.revised) << "plant " << k;
+    EXPECT_TRUE(rep.passages[0].correct()) << "plant " << k;
+    EXPECT_FALSE(rep.alarm) << "plant " << k;
+  }
+}
+
 // The alarm a host reads (control/monitor.hpp): against a plan crossing at 0.5 s.
 TEST(Monitor, AlarmComparesThePassagesWithThePlan) {
   const double plan[] = {0.5};

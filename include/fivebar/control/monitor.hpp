@@ -13,6 +13,8 @@
 #include <optional>
 #include <string_view>
 
+#include <Eigen/Core>
+
 #include <fivebar/model/kinematics.hpp>
 
 namespace fivebar {
@@ -37,9 +39,22 @@ struct MonitorOptions {
   // The vertex is the least-squares parabola through the readings within fit_sigmas noise bounds
   // of the smallest (at least 5 of them, else the parabola through the smallest and its two
   // neighbours): quantised readings scatter by up to a noise bound each, and their smallest lies
-  // low by about that much, a least-squares vertex by that over the square root of the count.
+  // low by about that much; a least-squares vertex much less (its bound: control/monitor.cpp).
   double fit_sigmas = 3.0;
   double rest_time = 0.25;            // s within reach of the set without a rise: it rests there (ambiguous)
+  // The dynamic check of a decided passage (README "Crossing monitor"), with update(q, t, tau):
+  // the model's parameters are identified by least squares (τ = Y(q, q̇, q̈) p, linear in m3, zz,
+  // fv, fs; ridge 1e-3 toward the model's) from readings on the tracked branch with band < m <
+  // id_top; from verify_start to verify_end after a decision the torque residual |Y p - τ|² is
+  // summed on both branches, and a decision whose other branch fits verify_ratio times better is
+  // revised (MonitorStatus::decided, with Passage::revised). Every verify_every-th reading is used.
+  bool verify = false;
+  DynamicParams dynamics;             // the model's
+  double coulomb_smoothing = 0.05;    // rad/s, the model's sign(q̇) = tanh(q̇ / this)
+  double id_top = 0.04;               // m
+  int verify_every = 16;
+  double verify_start = 0.03, verify_end = 0.4;  // s after the decision
+  double verify_ratio = 10.0;
 };
 
 struct Passage {
@@ -52,6 +67,11 @@ struct Passage {
   PassageOutcome outcome = PassageOutcome::ambiguous;
   double confidence = 0;      // 0..1: how far the vertex is from the undecided range, in its width
   int assembly_before = 0, assembly_after = 0;
+  // The dynamic check (MonitorOptions::verify): set on the passage re-issued when it is revised.
+  bool revised = false;
+  PassageOutcome first_outcome = PassageOutcome::ambiguous;  // the decision before the check
+  double t_first_decision = 0;                               // s
+  double residual_ratio = 0;  // torque residual on the other branch over the tracked one (0: not checked)
 };
 
 struct MonitorStatus {
@@ -68,6 +88,8 @@ class CrossingMonitor {
   void reset(int assembly);
   // One sensing period: the measured joints at time t.
   MonitorStatus update(const Vec2& q, double t);
+  // The same with the torque applied since the previous reading, for the dynamic check.
+  MonitorStatus update(const Vec2& q, double t, const Vec2& tau);
   int assembly() const { return assembly_; }
   const MonitorOptions& options() const { return opt_; }
   // The alignment margins of q: (l2 + l3) - |BD| and |BD| - |l2 - l3| (m), and |∇_q m| (m/rad).
@@ -75,6 +97,11 @@ class CrossingMonitor {
 
  private:
   Passage decide(double t);
+  MonitorStatus step(const Vec2& q, double t, const Vec2* tau);
+  void dynamics_step(const Vec2& q, double t, const Vec2& tau, MonitorStatus& st);
+  void start_check(const Passage& p);
+  // The regressor Y (2×7) at the centre reading on assembly branch s; false where J is not defined.
+  bool regressor(const Vec2& q, const Vec2& qd, const Vec2& qdd, int s, Eigen::Matrix<double, 2, 7>& y) const;
   double noise(double gradient) const;
   // The least-squares vertex over the kept readings within `level` of the smallest; false if fewer than 5.
   bool fit_vertex(double level, double noise_bound, double& vertex, double& sigma, int& count) const;
@@ -94,6 +121,18 @@ class CrossingMonitor {
   double m_enter_ = 0;
   double hist_m_[kHistory] = {}, hist_t_[kHistory] = {};  // ring of the last readings
   long min_index_ = 0;                                     // seen_ at the smallest reading
+  // Dynamic check: the last two readings and torques, the identification's normal equations,
+  // and the residuals of a check under way.
+  Vec2 q_prev_[2] = {Vec2::Zero(), Vec2::Zero()}, tau_prev_ = Vec2::Zero();
+  double t_prev_ = 0;
+  long dyn_seen_ = 0;
+  Eigen::Matrix<double, 7, 7> ata_ = Eigen::Matrix<double, 7, 7>::Zero();
+  Eigen::Matrix<double, 7, 1> atb_ = Eigen::Matrix<double, 7, 1>::Zero(), p_hat_ = Eigen::Matrix<double, 7, 1>::Zero();
+  int id_count_ = 0;
+  bool checking_ = false;
+  Passage checked_;
+  double residual_[2] = {0, 0};  // tracked branch, other branch
+  int check_count_ = 0;
 };
 
 // The flag a host reads at its next step (README "Crossing monitor"): raised (and latched) when a

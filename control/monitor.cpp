@@ -152,7 +152,9 @@ void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, Mo
     const double r = residual_[0] / std::max(residual_[1], 1e-300);
     if (check_count_ >= 8) {
       checked_.residual_ratio = r;
-      if (r > opt_.verify_ratio) {  // the other branch fits better: the decision was wrong
+      // The other branch fits better: the decision was wrong (not re-issued at a reading that
+      // decides another passage; there it is dropped).
+      if (r > opt_.verify_ratio && !st.decided) {
         checked_.revised = true;
         checked_.first_outcome = checked_.outcome, checked_.t_first_decision = checked_.t_decided;
         checked_.outcome = checked_.outcome == PassageOutcome::crossed ? PassageOutcome::turned_back : PassageOutcome::crossed;
@@ -164,7 +166,7 @@ void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, Mo
       }
     }
   }
-  if (k < 2 || !(h > 0) || k % opt_.verify_every != 0) return;
+  if (k < 2 || !(h > 0) || k % std::max(opt_.verify_every, 1) != 0) return;
   const Vec2 qd = (q - q0) / (2 * h), qdd = (q - 2 * q1 + q0) / (h * h);
   const double m = hist_m_[(seen_ - 2) % kHistory];  // the centre reading's margin (k ≥ 2: seen_ ≥ 2)
   Eigen::Matrix<double, 2, 7> y, yo;
@@ -235,6 +237,7 @@ MonitorStatus CrossingMonitor::step(const Vec2& q, double t, const Vec2* tau) {
         p.outcome = p.first_outcome = PassageOutcome::ambiguous, p.confidence = 0, p.assembly_after = assembly_;
       }
       st.decided = p;
+      // 14 readings (28 equations) at least for the 7 parameters.
       if (tau && opt_.verify && p.outcome != PassageOutcome::ambiguous && id_count_ >= 14) start_check(p);
     }
   }

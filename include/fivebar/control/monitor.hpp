@@ -1,13 +1,13 @@
-// Crossing monitor (README "Crossing monitor"): the assembly mode tracked from the measured joints
-// alone. Both assembly modes have the same joint angles, so positions cannot tell them apart; but
+// Crossing monitor (README "Crossing monitor"): the assembly mode tracked from the measured joints,
+// each decision checked against the model's dynamics when the applied torque is given. Both assembly modes have the same joint angles, so positions cannot tell them apart; but
 // the two modes meet only where the distal links align, |BD| = l2 + l3 (or |l2 - l3|, folded), a
 // set that bounds the joints' domain. The alignment margin m(q) = (l2 + l3) - |BD| is ≥ 0 and
 // touches 0 quadratically where the robot passes through the set; a robot that turns back keeps
 // a margin. Each passage (m below `band`) ends as crossed (the parabola fitted to the readings
 // around the smallest margin reaches 0 within the noise), turned back (it stays clear of 0) or
 // ambiguous (in between, or the robot rests on the set, where the model cannot say which way it
-// leaves). Embeddable: no I/O, no allocation in update() (the last kHistory readings are a member
-// array).
+// leaves). Embeddable: no I/O, no allocation in update() (the last kHistory readings and the
+// identification's normal equations are members).
 #pragma once
 
 #include <optional>

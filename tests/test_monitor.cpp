@@ -134,6 +134,67 @@ TEST(Monitor, CrossingAlongTheNullDirectionIsCrossed) {
   EXPECT_EQ(m.assembly(), -before);
 }
 
+// A turn-back 0.45 mm from the set (7 model_error) seen through 16384-count encoders, as the
+// realistic sensing profile's are: each reading is off by up to a noise bound s (≈ 7.8e-5 m here,
+// half a count through |∂m/∂q|), and the smallest lies up to s low, below model_error + 6 s: by the
+// smallest reading it would not be turned back. The least-squares vertex over the readings within
+// 3 s of the smallest, with its bound s·√(xᵀ(XᵀX)⁻¹x·N/N_d) (N_d readings that changed), is turned
+// back for each of 20 encoder zero offsets (sub-count shifts of the quantisation grid), within 3
+// of its bounds of the true closest approach plus 2 %: the path's offset along t_s is
+// u0 + ½ α τ², so m ∝ u² has a quartic part (≈ 15 % of the rise at the fit's edge here) that
+// pulls the fitted vertex low by 3/35 of it, about 1 % of the clearance.
+TEST(Monitor, QuantisedTurnBackIsTurnedBack) {
+  const Robot r = ifma();
+  Vec2 t_s;
+  const Pose s = locus_point(r, t_s);
+  const double res = 2 * M_PI / 16384, alpha = 2.0;  // m/s² along t_s
+  MonitorOptions mo;
+  mo.encoder_resolution = res;
+  mo.model_error = sim_options(r).monitor.model_error;
+  CrossingMonitor m(r.geometry, mo);
+  auto margin = [&](const Vec2& x) {
+    double e = 0, f = 0, g = 0;
+    m.margins(inverse_kinematics(r.geometry, r.working_mode, x).pose.q, e, f, g);
+    return std::min(e, f);
+  };
+  double lo = 0, hi = 0.05;  // the offset u0 along t_s at which the margin is 4.5e-4 m
+  for (int i = 0; i < 60; ++i) (margin(s.c + 0.5 * (lo + hi) * t_s) < 4.5e-4 ? lo : hi) = 0.5 * (lo + hi);
+  const double u0 = lo, true_min = margin(s.c + u0 * t_s);
+  double e0 = 0, f0 = 0, grad = 0;
+  m.margins(inverse_kinematics(r.geometry, r.working_mode, s.c + u0 * t_s).pose.q, e0, f0, grad);
+  const double reading_bound = mo.min_sigma + 0.5 * grad * res;  // s
+  int below = 0;  // offsets whose smallest reading lies below the closest approach
+  const int side = assembly_sign(inverse_kinematics(r.geometry, r.working_mode, s.c + u0 * t_s).pose);
+  for (int phase = 0; phase < 20; ++phase) {
+    m.reset(side);
+    std::vector<Passage> ps;
+    double smallest_reading = 1e9;
+    for (int k = 0; k <= 400; ++k) {
+      const double t = k / 1000.0, tau = t - 0.2;
+      const Vec2 q = inverse_kinematics(r.geometry, r.working_mode, s.c + (u0 + 0.5 * alpha * tau * tau) * t_s).pose.q;
+      const Vec2 zero(res * phase / 20, res * ((7 * phase) % 20) / 20);  // the encoders' zero offsets
+      const Vec2 qm(res * std::round((q.x() + zero.x()) / res) - zero.x(), res * std::round((q.y() + zero.y()) / res) - zero.y());
+      double e = 0, f = 0, g = 0;
+      m.margins(qm, e, f, g);
+      smallest_reading = std::min(smallest_reading, std::min(e, f));
+      if (const MonitorStatus st = m.update(qm, t); st.decided) ps.push_back(*st.decided);
+    }
+    ASSERT_EQ(ps.size(), 1u) << "phase " << phase;
+    const Passage& p = ps[0];
+    EXPECT_EQ(p.outcome, PassageOutcome::turned_back) << "phase " << phase << ": vertex " << p.margin_vertex << " sigma " << p.sigma;
+    EXPECT_GE(p.fit_samples, 5);
+    EXPECT_LT(p.sigma, reading_bound);
+    EXPECT_LT(smallest_reading, mo.model_error + mo.clear_sigmas * reading_bound);
+    below += smallest_reading < true_min;
+    EXPECT_NEAR(p.margin_vertex, true_min, 3 * p.sigma + 0.02 * true_min) << "phase " << phase;
+    EXPECT_EQ(m.assembly(), side);
+    if (phase < 3)
+      std::printf("turn-back at %.3g m (s %.2g m), quantised: smallest reading %.3g m, vertex %.3g m ± %.2g (%d readings)\n",
+                  true_min, reading_bound, smallest_reading, p.margin_vertex, p.sigma, p.fit_samples);
+  }
+  EXPECT_GT(below, 0);
+}
+
 // A robot resting on the locus: ambiguous, never crossed; the tracked mode is unchanged.
 TEST(Monitor, RestingOnTheLocusIsAmbiguous) {
   const Robot r = ifma();
@@ -220,6 +281,76 @@ TEST(Monitor, InTheLoopTheDecisionsAreThePlants) {
   EXPECT_FALSE(held.crossed);
   EXPECT_TRUE(held.passed(VerdictPart::safe));
   EXPECT_EQ(held.final_assembly, p.trajectory.crossing.start_assembly);
+}
+
+// The plans of bench/monitor_study.cpp: the bundled example, then the generated crossings (seed 2026)
+// that plan.
+std::vector<Trajectory> study_plans(const Robot& r, int generated) {
+  std::vector<PlanRequest> problems = generate_problems(r, generated, 2026);
+  problems.insert(problems.begin(), PlanRequest{});
+  std::vector<Trajectory> out;
+  for (const PlanRequest& rq : problems)
+    if (const Result<Plan, PlanFailure> p = plan(r, rq); p.ok()) out.push_back(p.value.trajectory);
+  return out;
+}
+
+// A graze the kinematics cannot resolve (README "Crossing monitor"): study plan 10 under the
+// single-model law on sampled plant 3 (ideal sensing) turns back, and its closest approach lies
+// within model_error of the set, so the margin says crossed and, without the dynamic check, no
+// alarm is raised: a missed failure. With the check the model's parameters, identified on the
+// approach, fit the torques after the passage far better on the start branch (residual ratio
+// above verify_ratio = 10): the decision is revised to turned back at the end of the window
+// (verify_end = 0.4 s after it), the tracked mode is the plant's, and the alarm is raised.
+TEST(Monitor, DynamicCheckRevisesAGrazeTheMarginCallsCrossed) {
+  const Robot r = ifma();
+  const std::vector<Trajectory> plans = study_plans(r, 50);
+  ASSERT_GT(plans.size(), 10u);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[10]);
+  const Robot truth = make_plant(r, parse_plant_spec("sampled").value, 7 + 10, 3);
+  SimOptions o = sim_options(r, ControllerKind::single_model);
+  ASSERT_TRUE(o.monitor.verify);
+  o.monitor.verify = false;
+  const SimReport plain = simulate(r, truth, ref, trial_options(o, 7 + 10, 3)).value;
+  ASSERT_FALSE(plain.crossed);
+  ASSERT_LT(plain.stop_time, 0);  // ran to its end: a failed crossing the monitor should see
+  ASSERT_EQ(plain.passages.size(), 1u);
+  EXPECT_EQ(plain.passages[0].passage.outcome, PassageOutcome::crossed);
+  EXPECT_LT(plain.passages[0].passage.margin_vertex, o.monitor.model_error);
+  EXPECT_FALSE(plain.alarm) << "the miss the check is for";
+
+  o.monitor.verify = true;
+  const SimReport checked = simulate(r, truth, ref, trial_options(o, 7 + 10, 3)).value;
+  ASSERT_EQ(checked.passages.size(), 1u);
+  const Passage& p = checked.passages[0].passage;
+  EXPECT_EQ(p.first_outcome, PassageOutcome::crossed);
+  EXPECT_TRUE(p.revised);
+  EXPECT_EQ(p.outcome, PassageOutcome::turned_back);
+  EXPECT_GT(p.residual_ratio, o.monitor.verify_ratio);
+  EXPECT_TRUE(checked.passages[0].correct());
+  // The window closes at the first centre reading past verify_end; the centre lags a reading.
+  EXPECT_GE(p.t_decided - p.t_first_decision, o.monitor.verify_end);
+  EXPECT_LE(p.t_decided - p.t_first_decision, o.monitor.verify_end + 2.5 / r.control.sensing_rate);
+  EXPECT_TRUE(checked.alarm);
+  EXPECT_GE(checked.alarm_time, p.t_first_decision);
+  EXPECT_EQ(checked.monitor_final_assembly, checked.final_assembly);
+  std::printf("graze: vertex %.3g m (model_error %.3g m), residual ratio %.3g, revised %.3f s after the first decision\n",
+              p.margin_vertex, o.monitor.model_error, p.residual_ratio, p.t_decided - p.t_first_decision);
+}
+
+// The check leaves right decisions alone: the bundled example under the multi-model law on 20
+// sampled plants crosses each time, and no decision is revised.
+TEST(Monitor, DynamicCheckKeepsRightDecisions) {
+  const Robot r = ifma();
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plan(r, PlanRequest{}).value.trajectory);
+  const SimOptions o = sim_options(r);
+  for (long k = 0; k < 20; ++k) {
+    const SimReport rep = simulate(r, make_plant(r, parse_plant_spec("sampled").value, 7, k), ref, trial_options(o, 7, k)).value;
+    ASSERT_TRUE(rep.crossed) << "plant " << k;
+    ASSERT_EQ(rep.passages.size(), 1u) << "plant " << k;
+    EXPECT_FALSE(rep.passages[0].passage.revised) << "plant " << k;
+    EXPECT_TRUE(rep.passages[0].correct()) << "plant " << k;
+    EXPECT_FALSE(rep.alarm) << "plant " << k;
+  }
 }
 
 // The alarm a host reads (control/monitor.hpp): against a plan crossing at 0.5 s.

@@ -80,6 +80,9 @@ void emit_verdict(YamlOut& y, const SimReport& r) {
     y.key("correct").value(m.correct());
     y.num("enter", p.t_enter).num("closest", p.t_min).num("decided", p.t_decided).num("plant_closest", m.plant_closest);
     y.num("margin_min", p.margin_min).num("margin_vertex", p.margin_vertex).num("noise", p.sigma);
+    y.key("fit_samples").value(p.fit_samples);
+    if (p.revised)  // README "Crossing monitor": the dynamic check changed the first decision
+      y.key("revised_from").value(to_string(p.first_outcome)).num("first_decided", p.t_first_decision).num("residual_ratio", p.residual_ratio);
     y.key("branch").value(p.folded ? "folded" : "extended");
     y.end_map();
   }

@@ -276,7 +276,7 @@ class Loader : public YamlReader {
           fail(n[j], kj, "give both ends (a range) or [-.inf, .inf] (no range for this joint)");
         if (!(two[0] < two[1]))
           fail(n[j], kj, "min " + num(two[0]) + " rad must be below max " + num(two[1]) + " rad");
-        if (std::isfinite(two[0]) && two[1] - two[0] >= 2 * M_PI)
+        if (std::isfinite(two[0]) && two[1] - two[0] >= Limits::kTwoPi)
           fail(n[j], kj, "[" + num(two[0]) + ", " + num(two[1]) + "] rad is 2π or wider, which limits nothing (the angle is "
                          "taken modulo 2π); write [-.inf, .inf] for no range");
         lm.joint_min[j] = two[0];

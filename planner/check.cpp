@@ -123,10 +123,7 @@ class PathChecker {
       limit_[k] = bound[k];
       active_[k] = k < kRange1 ? lm.any() : lm.has_range(k - kRange1);
     }
-    for (int j = 0; j < 2; ++j) {
-      range_mid_[j] = 0.5 * (lm.joint_min[j] + lm.joint_max[j]);
-      range_half_[j] = 0.5 * (lm.joint_max[j] - lm.joint_min[j]);
-    }
+    for (int j = 0; j < 2; ++j) range_half_[j] = lm.range_half(j);
   }
 
   Outcome run() {
@@ -433,7 +430,7 @@ class PathChecker {
       if (!active_[kRange1 + j]) continue;
       const Vec2 link = j == 0 ? Vec2(nd.pose.b - joint_a(g_)) : Vec2(nd.pose.d - joint_e(g_));
       jn.q[j] = std::atan2(link.y(), link.x());  // as inverse_kinematics (the elbows pose has no q)
-      jn.d[j] = std::remainder(jn.q[j] - range_mid_[j], 2 * kPi);  // in [-π, π]
+      jn.d[j] = robot_.limits.range_offset(j, jn.q[j]);  // in [-π, π]
       jn.f[kRange1 + j] = std::abs(jn.d[j]) - range_half_[j];
     }
   }
@@ -615,7 +612,7 @@ class PathChecker {
   double limit_[kQuantities] = {}, best_[kQuantities] = {};
   int best_i_[kQuantities] = {};
   bool active_[kQuantities] = {};
-  double range_mid_[2] = {0, 0}, range_half_[2] = {0, 0};
+  double range_half_[2] = {0, 0};
   PathCheck ck_;
   int first_bad_ = -1;
   double cext_[2][2] = {{-2, -2}, {-2, -2}};  // [leg][0: max cos θ, 1: max -cos θ]

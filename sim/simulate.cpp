@@ -243,11 +243,7 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       const Vec2 qd_plant(aq.row(0).dot(es.v) / bq.x(), aq.row(1).dot(es.v) / bq.y());  // q̇ = K v
       rep.peak_qd = rep.peak_qd.cwiseMax(qd_plant.cwiseAbs());
       rep.peak_speed = std::max(rep.peak_speed, es.v.norm());
-      for (int j = 0; j < 2; ++j)
-        if (lm.has_range(j)) {
-          const double mid = 0.5 * (lm.joint_min[j] + lm.joint_max[j]), half = 0.5 * (lm.joint_max[j] - lm.joint_min[j]);
-          rep.min_range_margin[j] = std::min(rep.min_range_margin[j], half - std::abs(std::remainder(pose.q[j] - mid, 2 * M_PI)));
-        }
+      for (int j = 0; j < 2; ++j) rep.min_range_margin[j] = std::min(rep.min_range_margin[j], lm.range_margin(j, pose.q[j]));
     }
     const Vec2 q_meas(quantise(pose.q.x(), o.encoder_resolution), quantise(pose.q.y(), o.encoder_resolution));
     if (!ring_filled) {

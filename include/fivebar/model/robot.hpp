@@ -108,9 +108,17 @@ struct Limits {
   std::array<double, 2> joint_acceleration = {kNone, kNone};  // rad/s², |q̈_i|
   std::array<double, 2> joint_min = {-kNone, -kNone}, joint_max = {kNone, kNone};  // rad
   double task_speed = kNone;                                  // m/s, |ẋ|
+  static constexpr double kTwoPi = 6.283185307179586476925;
   bool has_range(int joint) const {
     return std::isfinite(joint_min[joint]) && std::isfinite(joint_max[joint]) &&
-           joint_max[joint] - joint_min[joint] < 2 * 3.14159265358979323846;
+           joint_max[joint] - joint_min[joint] < kTwoPi;
+  }
+  // q's offset from the middle of joint j's range modulo 2π, in [-π, π]; the half width; and the
+  // margin inside the range (< 0 outside, ∞ without a range).
+  double range_offset(int j, double q) const { return std::remainder(q - 0.5 * (joint_min[j] + joint_max[j]), kTwoPi); }
+  double range_half(int j) const { return 0.5 * (joint_max[j] - joint_min[j]); }
+  double range_margin(int j, double q) const {
+    return has_range(j) ? range_half(j) - std::abs(range_offset(j, q)) : kNone;
   }
   bool any() const {
     return std::isfinite(joint_velocity[0]) || std::isfinite(joint_velocity[1]) ||

@@ -134,8 +134,9 @@ cli::BadInput chain_bad_input(const Error<PlanFailure>& e) {
 }
 
 // The chain's summary on stderr: one line per segment (docs/chains.md).
-void print_chain_summary(const Robot& robot, const std::string& robot_path, const ChainRequest& cr, const ChainPlan& ch,
-                         const std::vector<Sample>& samples, double rate, const ChainArgs& a) {
+void print_chain_summary(const Robot& robot, const std::string& robot_path, const ChainRequest& cr,
+                         const pipeline::ChainOutcome& out, const ChainArgs& a) {
+  const ChainPlan& ch = out.chain;
   const Plan& p0 = ch.segments.front();
   std::fprintf(stderr, "fivebar-plan: chain of %zu crossings planned and validated on a %.0f kHz grid\n", ch.segments.size(),
                p0.options.grid_rate / 1e3);
@@ -155,21 +156,16 @@ void print_chain_summary(const Robot& robot, const std::string& robot_path, cons
   std::string seq;
   for (int s : ch.assembly) seq += (seq.empty() ? "" : " -> ") + std::string(s > 0 ? "+1" : "-1");
   std::fprintf(stderr, "  assembly       %s\n", seq.c_str());
-  Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero(), peak_qdd = Vec2::Zero();
+  Vec2 peak_qd = Vec2::Zero(), peak_qdd = Vec2::Zero();
   double reduced = 0, max_cb = 0, margin = std::numeric_limits<double>::infinity();
   bool limits = false;
   for (size_t k = 0; k < ch.segments.size(); ++k) {
     const Plan& p = ch.segments[k];
-    const double t0 = ch.t0[k], t1 = t0 + p.trajectory.duration();
-    Vec2 tau = Vec2::Zero();
-    for (const Sample& s : samples)
-      if (s.t >= t0 && s.t <= t1) tau = tau.cwiseMax(s.tau.cwiseAbs());
-    peak_tau = peak_tau.cwiseMax(tau);
-    for (const Sample& s : samples)
-      if (s.t >= t0 && s.t <= t1) peak_qd = peak_qd.cwiseMax(s.qd.cwiseAbs());
+    const pipeline::SegmentFigures& f = out.segments[k];  // the samples of t0 <= t <= t1
+    peak_qd = peak_qd.cwiseMax(f.peak_qd);
     std::fprintf(stderr, "  segment %zu      t = %.4g .. %.4g s: crossing at t = %.4f s (planned %.4f s), assembly %+d -> %+d, peak |tau| %.3f, %.3f N·m\n",
-                 k + 1, t0, t1, t0 + p.check.crossing_time, t0 + p.request.t_cross, p.trajectory.crossing.start_assembly,
-                 p.trajectory.crossing.end_assembly, tau.x(), tau.y());
+                 k + 1, f.t0, f.t1, f.t0 + p.check.crossing_time, f.t0 + p.request.t_cross, p.trajectory.crossing.start_assembly,
+                 p.trajectory.crossing.end_assembly, f.peak_tau.x(), f.peak_tau.y());
     if (p.snapped_by > 0)
       std::fprintf(stderr, "                 crossing point %zu snapped %.4f mm onto the locus\n", k + 1, p.snapped_by * 1e3);
     reduced += p.check.time_reduced;
@@ -179,6 +175,7 @@ void print_chain_summary(const Robot& robot, const std::string& robot_path, cons
     peak_qdd = peak_qdd.cwiseMax(p.check.peak_qdd);
     if (p.check.limits_checked) peak_qd = peak_qd.cwiseMax(p.check.peak_qd);
   }
+  const Vec2 peak_tau = out.peak_tau;
   std::fprintf(stderr, "  peak |tau|     %.3f N·m (joint 1), %.3f N·m (joint 2); limit %.3g N·m\n", peak_tau.x(), peak_tau.y(),
                robot.control.torque_limit);
   if (peak_tau.maxCoeff() > robot.control.torque_limit)
@@ -198,11 +195,12 @@ void print_chain_summary(const Robot& robot, const std::string& robot_path, cons
   if (a.out_path.empty())
     std::fprintf(stderr, "  (no -o given: trajectory not written)\n");
   else if (a.out_path != "-")
-    std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, csv)\n", a.out_path.c_str(), samples.size(), rate);
+    std::fprintf(stderr, "  wrote          %s (%zu samples at %g Hz, csv)\n", a.out_path.c_str(), out.samples.size(), out.rate);
   if (!a.sidecar.empty()) std::fprintf(stderr, "  metadata       %s\n", a.sidecar.c_str());
 }
 
-// Plans, samples, writes (CSV and sidecar, staged and committed together) and replays a chain.
+// Parses the chain's flags and runs it through the pipeline's chain job (pipeline::run_chain: plan,
+// sample, write CSV + sidecar staged and committed together, replay), as the batch does.
 int run_chain(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, const ChainArgs& a) {
   ChainRequest cr;
   cr.start = rq.start;
@@ -235,68 +233,35 @@ int run_chain(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, 
   if (std::isfinite(cr.duration) && rate * cr.duration + 1 > pipeline::kMaxSamples)
     throw cli::BadInput{"--rate", fmt("%g Hz", rate) + fmt(" over %g s", cr.duration) + " is more samples than " +
                                       fmt("%g (lower the rate)", pipeline::kMaxSamples)};
-  const Result<ChainPlan, PlanFailure> res = plan_chain(robot, cr, po);
-  if (!res.ok()) throw chain_bad_input(res.error);
-  const ChainPlan& ch = res.value;
-  std::vector<Sample> samples;
-  if (!sample_chain(robot, ch, rate, samples)) return cli::report("fivebar-plan", "", "internal error: sampling failed", cli::kInternal);
-
-  if (!a.out_path.empty()) {
-    std::ostringstream text;
-    io::write_csv(text, samples, a.columns);
-    if (!text) return cli::report("fivebar-plan", "", "internal error: rendering the output failed", cli::kInternal);
-    const std::string body = text.str();
-    auto put = [&](std::ostream& os) { os.write(body.data(), static_cast<std::streamsize>(body.size())); };
-    if (a.out_path == "-") {
-      if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, put); !w.ok())
-        return cli::report("fivebar-plan", "-o", w.error.message, cli::kBadInput);
-    } else {
-      // As pipeline::run: both files staged, then committed, the sidecar right after the CSV.
-      Result<io::StagedFile, io::WriteFailure> w = io::stage_file(a.out_path, put, true);
-      if (!w.ok()) return cli::report("fivebar-plan", "-o", w.error.message, cli::kBadInput);
-      std::optional<io::StagedFile> side;
-      if (!a.sidecar.empty()) {
-        const Result<std::string, io::IoFailure> sha = a.robot_path == "-"
-                                                           ? Result<std::string, io::IoFailure>::success(io::sha256_hex(cli::stdin_robot_text()))
-                                                           : io::file_sha256(a.robot_path);
-        if (!sha.ok()) return cli::report("fivebar-plan", "--robot", sha.error.message, cli::kBadInput);
-        io::CsvSidecar sc{io::TrajectoryYamlMeta{io::recorded_path(a.robot_path, a.sidecar), robot, FIVEBAR_VERSION, sha.value, rate},
-                          std::filesystem::path(a.out_path).filename().string(), a.columns, static_cast<long>(samples.size()),
-                          cr.rest_acceleration};
-        io::CsvChainRecord rec;
-        for (size_t k = 0; k < ch.segments.size(); ++k) {
-          Crossing c = ch.segments[k].trajectory.crossing;
-          c.time += ch.t0[k];
-          rec.crossings.push_back(c);
-          rec.points.push_back(ch.segments[k].request.singular);
-          if (k > 0) rec.via_times.push_back(ch.t0[k]), rec.vias.push_back(ch.segments[k].request.start);
-        }
-        Result<io::StagedFile, io::WriteFailure> s = io::stage_file(
-            a.sidecar, [&](std::ostream& os) { io::write_csv_sidecar(os, sc, robot.working_mode, ch.duration(), rec); }, true);
-        if (!s.ok()) return cli::report("fivebar-plan", "--sidecar", s.error.message, cli::kBadInput);
-        side = std::move(s.value);
-      }
-      if (const Result<void, io::WriteFailure> c = w.value.commit(); !c.ok())
-        return cli::report("fivebar-plan", "-o", c.error.message, cli::kBadInput);
-      if (side)
-        if (const Result<void, io::WriteFailure> c = side->commit(); !c.ok())
-          return cli::report("fivebar-plan", "--sidecar", c.error.message, cli::kBadInput);
-    }
+  pipeline::ChainJob job;
+  job.request = cr;
+  job.plan_options = po;
+  job.rate = a.rate_given ? a.rate : 0.0;
+  job.output = a.out_path;
+  job.stream = &std::cout;
+  job.columns = a.columns;
+  job.sidecar = a.sidecar;
+  job.robot_file = a.robot_path;
+  if (a.robot_path == "-") job.robot_sha256 = io::sha256_hex(cli::stdin_robot_text());
+  job.version = FIVEBAR_VERSION;
+  job.simulate = a.simulate;
+  const Result<pipeline::ChainOutcome, pipeline::Failure> res = pipeline::run_chain(robot, job);
+  using pipeline::Failure;
+  const std::string& field = res.error.field;
+  if (!res.ok() && field != "ChainJob::simulate") {
+    if (res.error.kind == Failure::write_failed)
+      return cli::report("fivebar-plan", field == "ChainJob::sidecar" ? "--sidecar" : "-o", res.error.message, cli::kBadInput);
+    if (res.error.kind == Failure::internal_error)
+      return cli::report("fivebar-plan", "", "internal error: " + res.error.message, cli::kInternal);
+    if (field == "Job::robot_file") return cli::report("fivebar-plan", "--robot", res.error.message, cli::kBadInput);
+    throw chain_bad_input(rekind(res.error, PlanFailure::bad_input));
   }
   if (a.no_sidecar && a.csv_out && a.out_path != "-") remove_replaced_sidecar(a.out_path, a.quiet);
-  if (!a.quiet) print_chain_summary(robot, a.robot_path, cr, ch, samples, rate, a);
-  if (a.simulate) {  // the samples replayed as fivebar-sim replays the CSV (quintic Hermite between rows)
-    RecordedTrajectory rec;
-    rec.samples = samples;
-    rec.has_joint_columns = rec.has_torque_columns = rec.has_friction_columns = true;
-    rec.working_mode = robot.working_mode;
-    const SimOptions so = sim_options(robot);
-    const Result<ReferenceTrajectory, SimError> ref = make_reference(robot, rec, so.sensing_rate);
-    if (!ref.ok()) return cli::report("fivebar-plan", "", "internal error: " + ref.error.message, cli::kInternal);
-    const Result<SimReport, SimError> rep = simulate(robot, robot, ref.value, so);
-    if (!rep.ok()) return cli::report("fivebar-plan", "--simulate", rep.error.message, cli::kBadInput);
-    if (!a.quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(rep.value, so).c_str());
-    if (!rep.value.validated) return cli::kNotValidated;
+  if (!a.quiet) print_chain_summary(robot, a.robot_path, cr, res.value, a);
+  if (a.simulate) {  // replayed from the samples as fivebar-sim replays the CSV
+    if (!res.ok()) return cli::report("fivebar-plan", "--simulate", res.error.message, cli::kBadInput);
+    if (!a.quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(*res.value.replay, sim_options(robot)).c_str());
+    if (!res.value.validated) return cli::kNotValidated;
   }
   return cli::kOk;
 }

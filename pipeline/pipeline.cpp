@@ -10,6 +10,7 @@
 #include <fivebar/planner/format.hpp>
 #include <fivebar/report/plan_file.hpp>
 #include <fivebar/sim/reference.hpp>
+#include <fivebar/trajectory/trajectory.hpp>
 
 namespace fivebar::pipeline {
 
@@ -175,6 +176,116 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
     }
   }
   return R::success(std::move(out));
+}
+
+Result<void, Failure> validate(const ChainJob& job) {
+  using V = Result<void, Failure>;
+  if (Result<void, PlanFailure> v = validate(job.request); !v.ok()) return V::failure(rekind(v.error, Failure::bad_input));
+  if (!(job.rate == 0.0) && !(job.rate > 0 && job.rate <= kMaxRate))
+    return V::failure(Failure::bad_input, "Job::rate", shortest(job.rate) + " Hz must be in (0, 1 MHz]");
+  if (job.rate > 0)
+    if (Result<void, Failure> n = sample_count_fits(job.rate, job.request.duration); !n.ok()) return n;
+  if (job.simulate)
+    if (Result<void, SimError> t = validate_trials(job.trials, job.sim_jobs); !t.ok())
+      return V::failure(rekind(t.error, Failure::bad_input));
+  if (job.output == "-" && !job.stream) return V::failure(Failure::bad_input, "Job::stream", "output '-' needs a stream");
+  return V::success();
+}
+
+Result<ChainOutcome, Failure> run_chain(const Robot& robot, const ChainJob& job) {
+  using CR = Result<ChainOutcome, Failure>;
+  ChainOutcome out;
+  auto fail = [&](Error<Failure> e) {
+    CR r = CR::failure(std::move(e));
+    r.value = std::move(out);
+    return r;
+  };
+  if (Result<void, Failure> v = validate(job); !v.ok()) return CR::failure(v.error);
+  // Plan (docs/chains.md "Checks"), then sample over the whole chain.
+  Result<ChainPlan, PlanFailure> p = plan_chain(robot, job.request, job.plan_options);
+  if (!p.ok()) return fail(rekind(p.error, failure_of(p.error.kind)));
+  out.chain = std::move(p.value);
+  const ChainPlan& ch = out.chain;
+  out.rate = job.rate > 0 ? job.rate : robot.control.control_rate;
+  if (Result<void, Failure> n = sample_count_fits(out.rate, ch.duration(), job.rate == 0); !n.ok()) return fail(std::move(n.error));
+  if (!sample_chain(robot, ch, out.rate, out.samples))
+    return fail(Error<Failure>{Failure::internal_error, "", "sampling failed"});
+  for (size_t k = 0; k < ch.segments.size(); ++k) {
+    SegmentFigures f;
+    f.t0 = ch.t0[k];
+    f.t1 = f.t0 + ch.segments[k].trajectory.duration();
+    for (const Sample& s : out.samples)
+      if (s.t >= f.t0 && s.t <= f.t1) f.peak_tau = f.peak_tau.cwiseMax(s.tau.cwiseAbs()), f.peak_qd = f.peak_qd.cwiseMax(s.qd.cwiseAbs());
+    out.peak_tau = out.peak_tau.cwiseMax(f.peak_tau);
+    out.peak_qd = out.peak_qd.cwiseMax(f.peak_qd);
+    out.segments.push_back(f);
+  }
+  // Write: the CSV, and its sidecar with the crossings and vias (docs/chains.md "Output").
+  if (!job.output.empty()) {
+    std::ostringstream text;
+    io::write_csv(text, out.samples, job.columns);
+    if (!text) return fail(Error<Failure>{Failure::internal_error, "", "rendering the output failed"});
+    out.text = text.str();
+    auto put = [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); };
+    if (job.output == "-") {
+      if (const Result<void, io::WriteFailure> w = io::write_stream(*job.stream, put); !w.ok())
+        return fail(Error<Failure>{Failure::write_failed, "ChainJob::output", w.error.message});
+    } else {
+      Result<io::StagedFile, io::WriteFailure> w = io::stage_file(job.output, put, job.durable);
+      if (!w.ok()) return fail(Error<Failure>{Failure::write_failed, "ChainJob::output", w.error.message});
+      std::optional<io::StagedFile> side;
+      if (!job.sidecar.empty()) {
+        const Result<std::string, io::IoFailure> sha = !job.robot_sha256.empty() || job.robot_file.empty()
+                                                           ? Result<std::string, io::IoFailure>::success(job.robot_sha256)
+                                                           : io::file_sha256(job.robot_file);
+        if (!sha.ok()) return fail(Error<Failure>{Failure::bad_input, "Job::robot_file", sha.error.message});
+        io::CsvSidecar sc{io::TrajectoryYamlMeta{io::recorded_path(job.robot_file, job.sidecar), robot, job.version, sha.value, out.rate},
+                          std::filesystem::path(job.output).filename().string(), job.columns,
+                          static_cast<long>(out.samples.size()), job.request.rest_acceleration};
+        io::CsvChainRecord rec;
+        for (size_t k = 0; k < ch.segments.size(); ++k) {
+          Crossing c = ch.segments[k].trajectory.crossing;
+          c.time += ch.t0[k];
+          rec.crossings.push_back(c);
+          rec.points.push_back(ch.segments[k].request.singular);
+          if (k > 0) rec.via_times.push_back(ch.t0[k]), rec.vias.push_back(ch.segments[k].request.start);
+        }
+        Result<io::StagedFile, io::WriteFailure> s = io::stage_file(
+            job.sidecar, [&](std::ostream& os) { io::write_csv_sidecar(os, sc, robot.working_mode, ch.duration(), rec); },
+            job.durable);
+        if (!s.ok()) return fail(Error<Failure>{Failure::write_failed, "ChainJob::sidecar", s.error.message});
+        side = std::move(s.value);
+      }
+      if (const Result<void, io::WriteFailure> c = w.value.commit(); !c.ok())
+        return fail(Error<Failure>{Failure::write_failed, "ChainJob::output", c.error.message});
+      if (side)
+        if (const Result<void, io::WriteFailure> c = side->commit(); !c.ok())
+          return fail(Error<Failure>{Failure::write_failed, "ChainJob::sidecar", c.error.message});
+    }
+  }
+  // Replay: the samples as fivebar-sim replays the CSV; its monitor counts the crossings.
+  if (job.simulate) {
+    RecordedTrajectory rec;
+    rec.samples = out.samples;
+    rec.has_joint_columns = rec.has_torque_columns = rec.has_friction_columns = true;
+    rec.working_mode = robot.working_mode;
+    const SimOptions so = sim_options(robot);
+    const Result<ReferenceTrajectory, SimError> ref = make_reference(robot, rec, so.sensing_rate);
+    if (!ref.ok()) return fail(Error<Failure>{Failure::internal_error, "", ref.error.message});
+    if (job.trials <= 1) {
+      Result<SimReport, SimError> rep = simulate(robot, robot, ref.value, so);
+      if (!rep.ok()) return fail(Error<Failure>{Failure::bad_input, "ChainJob::simulate", rep.error.message});
+      out.replay = rep.value;
+      out.validated = out.replay->validated;
+    } else {
+      Result<TrialsSummary, SimError> t =
+          run_trials(robot, parse_plant_spec("sampled").value, ref.value, so, job.trials, job.seed, job.sim_jobs);
+      if (!t.ok()) return fail(Error<Failure>{Failure::bad_input, "ChainJob::simulate", t.error.message});
+      out.trials = std::move(t.value);
+      out.validated = out.trials->successes == out.trials->trials;
+    }
+  }
+  return CR::success(std::move(out));
 }
 
 }  // namespace fivebar::pipeline

@@ -12,6 +12,7 @@
 
 #include <fivebar/io/trajectory_file.hpp>
 #include <fivebar/model/result.hpp>
+#include <fivebar/planner/chain.hpp>
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/problems/optimize.hpp>
 #include <fivebar/sim/trials.hpp>
@@ -81,5 +82,57 @@ struct Outcome {
 
 // Runs the job. On failure the value holds what was done before (the optimiser's summary).
 Result<Outcome, Failure> run(const Robot& robot, const Job& job);
+
+// A chain of crossings (docs/chains.md): plan_chain -> sample_chain -> write (CSV only, with its
+// sidecar listing the crossings and vias) -> replay from the samples. Shared by `fivebar-plan
+// --singular P1 --via V --singular P2` and the batch's chain problems (README "Problem files").
+struct ChainJob {
+  ChainRequest request;
+  PlanOptions plan_options;
+  double rate = 0.0;  // Hz, in (0, 1 MHz]; 0: the robot's control rate
+  // Output: none when `output` is empty; "-" writes the CSV to `stream`. A file is staged, and
+  // committed with the sidecar right after it (a failure while staging leaves neither).
+  std::string output;
+  std::ostream* stream = nullptr;
+  io::CsvColumns columns = io::CsvColumns::all();
+  std::string sidecar;          // "" for none
+  bool durable = true;          // fsync (off in batches)
+  std::string robot_file;       // recorded in the sidecar, with its SHA-256
+  std::string robot_sha256;     // that hash when the caller has the bytes (--robot -)
+  std::string version;          // recorded in the sidecar
+  // Replay after writing, from the samples as fivebar-sim replays the CSV (quintic Hermite between
+  // rows; the monitor counts the det A sign changes): the nominal plant, or `trials` sampled ones.
+  bool simulate = false;
+  long trials = 1;
+  std::uint64_t seed = 1;
+  int sim_jobs = 1;
+};
+// The range rules of a chain job: the request's (validate(ChainRequest), field "ChainRequest::..."
+// with the element's index), the rate and sample count (field "Job::rate"), trials, the stream.
+Result<void, Failure> validate(const ChainJob& job);
+
+// One segment's figures over the samples with t0 <= t <= t1 (a join row counts in both).
+struct SegmentFigures {
+  double t0 = 0.0, t1 = 0.0;                             // s from the chain's start
+  Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero();  // max |.| over those samples
+};
+
+struct ChainOutcome {
+  ChainPlan chain;
+  std::vector<Sample> samples;                           // at ChainJob::rate, over the whole chain
+  double rate = 0.0;                                     // Hz, the rate used
+  std::vector<SegmentFigures> segments;                  // one per crossing
+  Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero();  // max over the segments
+  std::string text;                                      // the CSV written (empty if none)
+  std::optional<SimReport> replay;                       // simulate with trials 1
+  std::optional<TrialsSummary> trials;                   // simulate with trials > 1
+  bool validated = true;
+};
+
+// Runs the chain job. A plan_chain refusal keeps its field ("ChainRequest::via", ...) and index,
+// with the planner's kind; write failures are write_failed with field "ChainJob::output" or
+// "ChainJob::sidecar"; an unreadable robot file is bad_input "Job::robot_file"; a replay that
+// cannot run is bad_input "ChainJob::simulate".
+Result<ChainOutcome, Failure> run_chain(const Robot& robot, const ChainJob& job);
 
 }  // namespace fivebar::pipeline

@@ -14,6 +14,7 @@
 #include "apps/progress.hpp"
 #include <fivebar/io/atomic_file.hpp>
 #include <fivebar/io/path.hpp>
+#include <fivebar/io/trajectory_file.hpp>
 #include <fivebar/pipeline/batch.hpp>
 #include <fivebar/planner/generate.hpp>
 
@@ -108,7 +109,9 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const LimitArgs& lim
     };
     if (probs.empty()) return short_of();
     auto write = [&](std::ostream& os) {
-      if (ext == ".csv") io::write_problems_csv(os, records);
+      if (ext == ".csv") {
+        if (const Result<void, io::IoFailure> w = io::write_problems_csv(os, records); !w.ok()) throw BadInput{"-o", w.error.message};
+      }
       else io::write_problems_yaml(os, records, comment.str());
     };
     if (out_path.empty() || out_path == "-") {
@@ -169,6 +172,8 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const LimitArgs& lim
   for (const pipeline::BatchProblem& p : problems.value) {
     const fs::path target = dir / (p.id + (o.format == "yaml" ? ".yaml" : ".csv"));
     refuse_output_over_inputs("--out-dir", target.string(), {{"--batch", a.batch}, {"--robot", robot_path}});
+    if (p.chain && o.format == "csv")  // a chain writes its sidecar too (README "Problem files")
+      refuse_output_over_inputs("--out-dir", io::sidecar_path(target.string()), {{"--batch", a.batch}, {"--robot", robot_path}});
     // Before any problem runs: a directory or a FIFO where a trajectory goes would stop (or block)
     // the batch half-way, after other problems were written.
     std::error_code ec;

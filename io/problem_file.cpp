@@ -35,7 +35,7 @@ const YamlReader::Keys kOptionKeys = {"t_cross", "duration", "criterion", "vanis
                                       "snap", "locus_tolerance", "rate", "optimize", "solver", "torque_limit",
                                       "free_ts", "max_iter", "joint_velocity_limit", "joint_acceleration_limit",
                                       "task_speed_limit"};
-const YamlReader::Keys kRecordKeys = {"id", "start", "singular", "end", "t_cross", "duration", "criterion", "vanish",
+const YamlReader::Keys kRecordKeys = {"id", "start", "singular", "via", "via_time", "end", "t_cross", "duration", "criterion", "vanish",
                                       "degree", "rest_acceleration", "snap", "locus_tolerance", "rate", "optimize",
                                       "solver", "torque_limit", "free_ts", "max_iter", "joint_velocity_limit",
                                       "joint_acceleration_limit", "task_speed_limit"};
@@ -155,13 +155,24 @@ class ProblemYaml : public YamlReader {
       const YAML::Node s = n["singular"];  // none: where the segment start -> end meets the locus
       if (!s.IsDefined()) p.singular_segment = true;
       else if (s.IsScalar() && s.Scalar() == "auto") p.singular_auto = true;
+      else if (s.IsSequence() && s.size() > 0 && s[0].IsSequence()) chain(n, pre, p);
       else p.singular = pair(s, pre + ".singular");
+      if (!p.chain)  // the chain's keys need its list of crossing points
+        for (const char* k : {"via", "via_time"})
+          if (const YAML::Node v = n[k]; v.IsDefined())
+            fail(v, pre + "." + k, "needs singular as a list of crossing points [[x1, y1], [x2, y2], ...] (a chain of crossings, docs/chains.md)");
+      if (const YAML::Node t = n["t_cross"]; !p.chain && t.IsDefined() && t.IsSequence())
+        fail(t, pre + ".t_cross", "a list of crossing times needs singular as a list of crossing points (a chain); one crossing takes one time (s)");
       std::map<std::string, ProblemValue> own;
       for (const auto& kv : n) {
         const std::string k = kv.first.Scalar();
-        if (k != "id" && k != "start" && k != "end" && k != "singular") own[k] = option(kv.second, pre + "." + k, k);
+        if (k != "id" && k != "start" && k != "end" && k != "singular" && k != "via" && k != "via_time" && !(k == "t_cross" && p.chain))
+          own[k] = option(kv.second, pre + "." + k, k);
       }
       p.options = merged(defaults, own);
+      if (p.chain)  // a default t_cross (one time) does not apply to a chain: README "Problem files"
+        p.options.erase(std::remove_if(p.options.begin(), p.options.end(), [](const auto& kv) { return kv.first == "t_cross"; }),
+                        p.options.end());
       out.push_back(std::move(p));
     }
     return out;
@@ -171,6 +182,34 @@ class ProblemYaml : public YamlReader {
   Vec2 pair(const YAML::Node& n, const std::string& key) const {
     if (!n.IsSequence() || n.size() != 2) fail(n, key, "expected [x, y] in metres, got " + describe(n));
     return Vec2(number(n[0], key + "[0]"), number(n[1], key + "[1]"));
+  }
+  // A chain of crossings (README "Problem files"): the points, n - 1 vias, the optional time lists.
+  void chain(const YAML::Node& n, const std::string& pre, ProblemRecord& p) const {
+    const YAML::Node s = n["singular"];
+    p.chain = true;
+    for (size_t k = 0; k < s.size(); ++k) p.chain_singular.push_back(pair(s[k], pre + ".singular[" + std::to_string(k) + "]"));
+    p.singular = p.chain_singular.front();
+    const size_t want = p.chain_singular.size() - 1;
+    auto count = [&](const YAML::Node& at, const std::string& key, size_t got, size_t need, const std::string& what) {
+      if (got != need)
+        fail(at, pre + "." + key, std::to_string(p.chain_singular.size()) + " crossing point(s) need exactly " +
+                                     std::to_string(need) + " " + what + "; got " + std::to_string(got));
+    };
+    const YAML::Node v = n["via"];
+    if (v.IsDefined() && !v.IsSequence()) fail(v, pre + ".via", "expected a list of stops [[x, y], ...] in metres, got " + describe(v));
+    if (v.IsDefined())
+      for (size_t k = 0; k < v.size(); ++k) p.via.push_back(pair(v[k], pre + ".via[" + std::to_string(k) + "]"));
+    count(v.IsDefined() ? v : s, "via", p.via.size(), want, "via(s), one between each two crossings");
+    auto times = [&](const char* key, std::vector<double>& out, size_t need, const std::string& what) {
+      const YAML::Node t = n[key];
+      if (!t.IsDefined()) return;
+      if (!t.IsSequence())
+        fail(t, pre + "." + key, "a chain takes a list of times [t1, ...] (s from the start), got " + describe(t));
+      for (size_t k = 0; k < t.size(); ++k) out.push_back(number(t[k], pre + "." + key + "[" + std::to_string(k) + "]"));
+      count(t, key, out.size(), need, what);
+    };
+    times("via_time", p.via_time, want, "via time(s), one per via");
+    times("t_cross", p.chain_t_cross, p.chain_singular.size(), "crossing time(s), one per crossing");
   }
   ProblemValue option(const YAML::Node& v, const std::string& where, const std::string& name) const {
     if (!v.IsScalar()) fail(v, where, "expected a value, got " + describe(v));
@@ -219,6 +258,8 @@ std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& pa
         bool known = false;
         for (const char* r : required) known |= n == r;
         for (const char* o : kOptionKeys) known |= n == o;
+        if (n == "via" || n == "via_time")  // README "Problem files": lists have no columns
+          fail(line, "column " + show(n) + ": a chain of crossings (several crossing points with vias) is written in a YAML problem file only", IoFailure::syntax_error);
         if (!known) fail(line, "unknown column " + show(n), IoFailure::syntax_error);
         if (!col.emplace(n, i).second) fail(line, "duplicate column " + show(n), IoFailure::syntax_error);
         names.push_back(n);
@@ -339,7 +380,23 @@ void write_problems_yaml(std::ostream& os, const std::vector<ProblemRecord>& pro
     y.begin_map();
     y.key("id").value(p.id);
     y.vec("start", p.start);
-    if (p.singular_auto) y.key("singular").value("auto");
+    auto list = [&](const char* key, const std::vector<Vec2>& pts) {
+      y.key(key).begin_seq(YamlOut::Style::flow);
+      for (const Vec2& q : pts) y.begin_seq(YamlOut::Style::flow).number(q.x()).number(q.y()).end_seq();
+      y.end_seq();
+    };
+    auto times = [&](const char* key, const std::vector<double>& ts) {
+      if (ts.empty()) return;
+      y.key(key).begin_seq(YamlOut::Style::flow);
+      for (double t : ts) y.number(t);
+      y.end_seq();
+    };
+    if (p.chain) {
+      list("singular", p.chain_singular);
+      list("via", p.via);
+      times("via_time", p.via_time);
+      times("t_cross", p.chain_t_cross);
+    } else if (p.singular_auto) y.key("singular").value("auto");
     else if (!p.singular_segment) y.vec("singular", p.singular);
     y.vec("end", p.end);
     for (const auto& [k, v] : p.options) {
@@ -357,7 +414,13 @@ void write_problems_yaml(std::ostream& os, const std::vector<ProblemRecord>& pro
   os << y.str() << '\n';
 }
 
-void write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& problems) {
+Result<void, IoFailure> write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& problems) {
+  for (const ProblemRecord& p : problems)  // README "Problem files": a chain's lists have no columns
+    if (p.chain)
+      return Result<void, IoFailure>::failure(IoFailure::invalid, "problems",
+                                              problem_name(p.id) + ": a chain of crossings (" +
+                                                  std::to_string(p.chain_singular.size()) +
+                                                  " crossing points, vias) cannot be written as CSV; write a YAML problem file");
   std::vector<std::string> keys;
   for (const ProblemKey& k : kProblemKeys)
     for (const ProblemRecord& p : problems)
@@ -379,6 +442,7 @@ void write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& prob
     }
     os << '\n';
   }
+  return Result<void, IoFailure>::success();
 }
 
 }  // namespace fivebar::io

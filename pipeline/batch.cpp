@@ -63,6 +63,14 @@ std::string fingerprint(const Robot& r, const BatchProblem& p, const BatchOption
     << p.singular_auto << ',' << io::g17(rate) << ',' << (p.optimize ? to_string(oo.objective) : "") << ','
     << to_string(oo.solver) << ',' << io::g17(oo.torque_limit.value_or(-1.0)) << ',' << oo.free_ts << ','
     << oo.max_iter << '|' << o.format << ',' << o.simulate << ',' << o.trials << ',' << o.seed << '|' << r.name;
+  if (p.chain) {  // every chain field (README "Problem files"): points, vias, times, duration
+    const ChainRequest& c = p.chain_request;
+    s << "|chain " << io::g17(c.duration);
+    for (const Vec2& v : c.singular) s << ",P" << io::g17(v.x()) << ',' << io::g17(v.y());
+    for (const Vec2& v : c.via) s << ",V" << io::g17(v.x()) << ',' << io::g17(v.y());
+    for (double t : c.via_time) s << ",T" << io::g17(t);
+    for (double t : c.t_cross) s << ",C" << io::g17(t);
+  }
   if (!p.refusal.ok()) s << "|refused " << p.refusal.message;  // a refused problem's row is its message
   const Geometry& g = r.geometry;
   const DynamicParams& d = r.dynamics;
@@ -139,8 +147,57 @@ std::string message_of(const Error<Failure>& e) {
   return with_problem_keys((e.field.empty() ? "" : problem_key_of(e.field) + ": ") + e.message);
 }
 
+// A chain problem (README "Problem files"): through the shared chain job, DIR/<id>.csv and its
+// sidecar DIR/<id>.meta.yaml; the row shows the first crossing, the peaks over the whole chain.
+Row solve_chain(const Robot& robot, const std::string& robot_file, const BatchProblem& p, const BatchOptions& o) {
+  if (o.format == "yaml")
+    return {row_of(p, p.request, "bad_input",
+                   "--format yaml: a chain of crossings is written as CSV only (with its sidecar): the YAML format records one "
+                   "crossing polynomial (docs/chains.md)",
+                   ",", "", "", ""),
+            false};
+  ChainJob job;
+  job.request = p.chain_request;
+  job.plan_options = p.plan_options;
+  job.rate = p.rate;
+  const std::string file = p.id + ".csv";
+  job.output = (fs::path(o.out_dir) / file).string();
+  job.sidecar = io::sidecar_path(job.output);
+  job.durable = false;
+  job.robot_file = robot_file;
+  job.version = FIVEBAR_VERSION;
+  job.simulate = o.simulate;
+  job.trials = o.trials;
+  job.seed = o.seed;
+  const Result<ChainOutcome, Failure> res = run_chain(p.robot_for(robot), job);
+  if (!res.ok()) {
+    const Error<Failure>& e = res.error;
+    if (e.kind == Failure::write_failed) throw WriteError(e.message);
+    return {row_of(p, p.request, to_string(e.kind), e.kind == Failure::internal_error ? e.message : chain_message(e), ",", "",
+                   "", ""),
+            false};
+  }
+  const ChainOutcome& r = res.value;
+  Row out;
+  out.content = content_id_of(r.text) + " " + content_id(job.sidecar);  // --resume checks both files
+  std::string verdict, success;
+  if (o.simulate) {
+    success = r.trials ? num(r.trials->rate) : (r.validated ? "1" : "0");
+    verdict = r.validated ? "validated" : "not_validated";
+  }
+  out.ok = r.validated;
+  PlanRequest solved = p.request;  // the first crossing as planned (after snap)
+  solved.singular = r.chain.segments.front().request.singular;
+  solved.t_cross = r.chain.t0.front() + r.chain.segments.front().request.t_cross;
+  solved.duration = r.chain.duration();
+  out.row = row_of(p, solved, r.validated ? "ok" : "not_validated", "", num(r.peak_tau.x()) + ',' + num(r.peak_tau.y()),
+                   verdict, success, file);
+  return out;
+}
+
 Row solve(const Robot& robot, const std::string& robot_file, const BatchProblem& p, const BatchOptions& o) {
   Row out;
+  if (p.chain && p.refusal.ok()) return solve_chain(robot, robot_file, p, o);
   if (!p.refusal.ok()) return {row_of(p, p.request, to_string(p.refusal.kind), p.refusal.message, ",", "", "", ""), false};
   if (p.singular_auto && !p.optimize)
     return {row_of(p, p.request, "bad_input", "singular: auto needs an optimize objective (torque, peak or time)", ",", "",
@@ -216,7 +273,9 @@ bool reusable(const fs::path& dir, const BatchProblem& p, const std::string& fp,
   out.ok = status == "ok";
   const std::string file = out.row.substr(out.row.rfind(',') + 1);
   if (file.empty()) return content == "-";
-  return content != "-" && content_id(dir / file) == content;
+  // A chain's row is reused only with its sidecar as written, too.
+  const std::string now = content_id(dir / file) + (p.chain ? " " + content_id(dir / io::sidecar_path(file)) : "");
+  return content != "-" && now == content;
 }
 
 }  // namespace

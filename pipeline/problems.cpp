@@ -29,6 +29,17 @@ constexpr std::pair<const char*, const char*> kKeys[] = {
     {"OptimizeOptions::degree", "degree"},
     {"OptimizeOptions::singular_auto", "singular"},
     {"Job::rate", "rate"},
+    {"ChainRequest::start", "start"},
+    {"ChainRequest::end", "end"},
+    {"ChainRequest::singular", "singular"},
+    {"ChainRequest::via_time", "via_time"},
+    {"ChainRequest::via", "via"},
+    {"ChainRequest::t_cross", "t_cross"},
+    {"ChainRequest::duration", "duration"},
+    {"ChainRequest::criterion", "criterion"},
+    {"ChainRequest::vanish", "vanish"},
+    {"ChainRequest::degree", "degree"},
+    {"ChainRequest::rest_acceleration", "rest_acceleration"},
 };
 
 using Loaded = Result<std::vector<BatchProblem>, io::IoFailure>;
@@ -47,6 +58,13 @@ std::string with_problem_keys(std::string m) {
   return m;
 }
 
+std::string chain_message(const Error<Failure>& e) {
+  const std::string key = problem_key_of(e.field);
+  const bool indexed = key == "singular" || key == "via" || key == "via_time" || key == "t_cross";
+  return (key.empty() ? "" : key + (indexed && e.index >= 0 ? "[" + std::to_string(e.index) + "]" : "") + ": ") +
+         with_problem_keys(e.message);
+}
+
 Robot BatchProblem::robot_for(const Robot& robot) const {
   Robot r = robot;
   if (!std::isnan(joint_velocity_limit)) r.limits.joint_velocity = {joint_velocity_limit, joint_velocity_limit};
@@ -56,6 +74,43 @@ Robot BatchProblem::robot_for(const Robot& robot) const {
 }
 
 namespace {
+
+// A chain problem (README "Problem files"): the chain request from the record and the options
+// converted into p.request, checked by validate(ChainRequest) and the first segment's request
+// (criterion, vanish, degree and the plan options); the summary's fields in p.request.
+template <class Refuse>
+Error<Failure> convert_chain(const io::ProblemRecord& rec, BatchProblem& p, const Refuse& refuse) {
+  ChainRequest& c = p.chain_request;
+  c.start = rec.start;
+  c.end = rec.end;
+  c.singular = rec.chain_singular;
+  c.via = rec.via;
+  c.via_time = rec.via_time;
+  c.t_cross = rec.chain_t_cross;
+  const size_t n = c.singular.size();
+  c.duration = rec.option("duration") ? p.request.duration : static_cast<double>(n);  // 1 s per crossing
+  c.criterion = p.request.criterion;
+  c.vanish = p.request.vanish;
+  c.degree = p.request.degree;
+  c.rest_acceleration = p.request.rest_acceleration;
+  // The summary row's fields: the first crossing point and its time (planned: each segment's middle).
+  p.request.duration = c.duration;
+  const double end1 = n > 1 ? (c.via_time.empty() ? c.duration / static_cast<double>(n) : c.via_time[0]) : c.duration;
+  p.request.t_cross = c.t_cross.empty() ? end1 / 2 : c.t_cross[0];
+  if (p.optimize) return refuse("optimize", "does not apply to a chain of crossings: optimising a chain is not in scope (docs/chains.md)");
+  ChainJob job;
+  job.request = c;
+  job.rate = p.rate;
+  if (Result<void, Failure> e = validate(job); !e.ok()) {
+    const std::string key = problem_key_of(e.error.field);
+    if (rec.option(key)) return refuse(key, e.error.message);  // an option: "defaults.duration: ..."
+    return Error<Failure>{Failure::bad_input, key, chain_message(e.error)};
+  }
+  PlanRequest first = segment_requests(c).front();  // the rules of every segment alike
+  if (Result<void, PlanFailure> e = validate(first, p.plan_options); !e.ok())
+    return refuse(problem_key_of(e.error.field), e.error.message);
+  return {};
+}
 
 // The problem's values, each checked by the layer that owns its rule; the first refusal, or none.
 Error<Failure> convert(const io::ProblemRecord& rec, BatchProblem& p) {
@@ -123,6 +178,7 @@ Error<Failure> convert(const io::ProblemRecord& rec, BatchProblem& p) {
     std::snprintf(buf, sizeof buf, "%g Hz must be in (0, 1 MHz]", p.rate);
     return refuse("rate", buf);
   }
+  if (p.chain) return convert_chain(rec, p, refuse);
   Job job;
   job.rate = p.rate;
   if (Result<void, Failure> e = validate(job); !e.ok()) return refuse(problem_key_of(e.error.field), e.error.message);
@@ -162,6 +218,7 @@ Result<std::vector<BatchProblem>, io::IoFailure> problems_of(const Result<std::v
     p.singular_auto = rec.singular_auto;
     p.singular_segment = rec.singular_segment;
     if (!rec.singular_auto) p.request.singular = rec.singular;
+    p.chain = rec.chain;
     p.refusal = convert(rec, p);
     out.push_back(std::move(p));
   }
@@ -190,8 +247,16 @@ std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& probl
     r.singular = p.request.singular;
     io::ProblemValue v;
     v.type = io::ProblemValueType::number;
-    v.number = p.request.t_cross;
-    r.options.emplace_back("t_cross", v);
+    if (p.chain) {  // the chain's lists (README "Problem files"); its times are lists, not t_cross
+      r.chain = true;
+      r.chain_singular = p.chain_request.singular;
+      r.via = p.chain_request.via;
+      r.via_time = p.chain_request.via_time;
+      r.chain_t_cross = p.chain_request.t_cross;
+    } else {
+      v.number = p.request.t_cross;
+      r.options.emplace_back("t_cross", v);
+    }
     v.number = p.request.duration;
     r.options.emplace_back("duration", v);
     out.push_back(std::move(r));

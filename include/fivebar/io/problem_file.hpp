@@ -52,6 +52,13 @@ struct ProblemRecord {
   bool singular_auto = false;                     // "singular: auto" (chosen by the optimiser)
   bool singular_segment = false;                  // no singular (YAML) or "segment" (CSV): where start -> end meets the locus
   Vec2 singular = Vec2::Zero();                   // m, when not auto
+  // A chain of crossings (README "Problem files", docs/chains.md): `singular` given as a list of
+  // points [[x1, y1], ...] in path order, with `via` (one fewer), and optionally `via_time` (one
+  // per via) and `t_cross` (a list, one per crossing), times in s from the start. `singular`
+  // above is then chain_singular[0]; a scalar `t_cross` of the defaults does not apply.
+  bool chain = false;
+  std::vector<Vec2> chain_singular, via;
+  std::vector<double> via_time, chain_t_cross;
   // The options in effect, in kProblemKeys order: the file's defaults, overridden by the problem's.
   std::vector<std::pair<std::string, ProblemValue>> options;
   const ProblemValue* option(const std::string& key) const;
@@ -73,7 +80,8 @@ Result<std::vector<ProblemRecord>, IoFailure> parse_problem_file(const std::stri
 // A YAML problem file that read_problem_file reads back exactly (17 significant digits): id, start,
 // singular (or auto), end, then the options of each record.
 void write_problems_yaml(std::ostream& os, const std::vector<ProblemRecord>& problems, const std::string& comment);
-// The CSV form: id, the poses, then one column per option key any record sets.
-void write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& problems);
+// The CSV form: id, the poses, then one column per option key any record sets. A chain has no
+// columns (its lists are YAML only): refused (invalid, naming the problem), nothing written.
+Result<void, IoFailure> write_problems_csv(std::ostream& os, const std::vector<ProblemRecord>& problems);
 
 }  // namespace fivebar::io

@@ -11,6 +11,7 @@
 #include <fivebar/io/problem_file.hpp>
 #include <fivebar/model/result.hpp>
 #include <fivebar/pipeline/pipeline.hpp>
+#include <fivebar/planner/chain.hpp>
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/problems/optimize.hpp>
 
@@ -24,6 +25,11 @@ struct BatchProblem {
   bool singular_auto = false;  // "singular: auto" (chosen along the locus by the optimiser)
   bool singular_segment = false;  // none given: where start -> end meets the locus (resolve_segment_points)
   double rate = 0.0;           // output rate (Hz); 0: the robot's control rate
+  // A chain of crossings (io::ProblemRecord::chain, docs/chains.md): run by run_chain, not run.
+  // `request` then holds what the summary row shows: start, end, the first crossing point and
+  // its time, and the chain's duration (without one, 1 s per crossing, as on the command line).
+  bool chain = false;
+  ChainRequest chain_request;
   bool optimize = false;       // "optimize: <objective>" given
   problems::OptimizeOptions optimize_options;  // objective, solver, torque_limit, free_ts, max_iter
   // joint_velocity_limit, joint_acceleration_limit (both joints), task_speed_limit: over the
@@ -48,12 +54,17 @@ Result<std::vector<BatchProblem>, io::IoFailure> parse_problems(const std::strin
 // refuses that problem alone with the reason (README "Problem files").
 void resolve_segment_points(const Robot& robot, std::vector<BatchProblem>& problems);
 
-// The problem-file records of problems (id, poses, t_cross, duration), for --generate.
-std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems);
+// The problem-file records of problems (id, poses, t_cross, duration; a chain: its points, vias
+// and time lists, duration), for --generate and the round-trip test.
+std::vector<io::ProblemRecord> records_of(const std::vector<BatchProblem>& problems);  // chains with their lists
 
 // How a problem file names a library field ("PlanRequest::t_cross" -> "t_cross"), and the message
 // with every field it names so replaced.
 std::string problem_key_of(const std::string& field);
 std::string with_problem_keys(std::string message);
+// A chain's refusal (plan_chain, validate(ChainRequest)) as "<key>[<index>]: <message>": the
+// problem-file key ("via", "via_time", "t_cross", "singular", ...) and, for a list, the 0-based
+// index of the element at fault, as the file's own error messages name it.
+std::string chain_message(const Error<Failure>& e);
 
 }  // namespace fivebar::pipeline

@@ -108,7 +108,7 @@ TEST(ProblemFile, WrittenFilesReadBackExactly) {
     const std::string path = ::testing::TempDir() + "/roundtrip" + ext;
     {
       std::ofstream os(path);
-      if (std::string(ext) == ".csv") io::write_problems_csv(os, records_of(p));
+      if (std::string(ext) == ".csv") ASSERT_TRUE(io::write_problems_csv(os, records_of(p)).ok());
       else io::write_problems_yaml(os, records_of(p), "comment");
     }
     const std::vector<BatchProblem> q = load(path);
@@ -281,4 +281,155 @@ TEST(ProblemFile, NumbersOutOfRangeForADoubleAreNamed) {
   const std::string c2 = write_temp("range2.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,degree\n"
                                                   "b,0.1,0.3,0.05,0.2,0,0.1,1e999\n");
   EXPECT_EQ(error_of(c2), c2 + ":2: problem 'b': degree: " + r + "'1e999'");
+}
+
+// Chains of crossings (README "Problem files", docs/chains.md): `singular` as a list of points in
+// path order, n - 1 `via`, optional `via_time` and `t_cross` lists (s from the start).
+namespace {
+const std::string kCycle = "singular: [[0.0553109645, 0.2], [0, -0.028738366462]], via: [[0, 0.1]]";  // docs/chains.md
+const std::string kChainFile =
+    "defaults:\n"
+    "  t_cross: 0.4\n"  // one time: does not apply to a chain (its crossings default to each segment's middle)
+    "  rate: 500\n"
+    "problems:\n"
+    "  - {id: cycle, start: [0.1, 0.3], " + kCycle + ", end: [0, -0.1]}\n"
+    "  - {id: timed, start: [0.1, 0.3], " + kCycle + ", via_time: [1.2], t_cross: [0.6, 1.9], duration: 2.5, end: [0, -0.1]}\n"
+    "  - {id: one, start: [0.1, 0.3], singular: [[0.0553109645, 0.2]], end: [0, 0.1]}\n"
+    "  - {id: single, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1]}\n";
+}  // namespace
+
+TEST(ProblemFile, ChainsParse) {
+  const std::vector<BatchProblem> p = load(write_temp("chains.yaml", kChainFile));
+  ASSERT_EQ(p.size(), 4u);
+  for (const BatchProblem& q : p) EXPECT_TRUE(q.refusal.ok()) << q.id << ": " << q.refusal.message;
+  const ChainRequest& c = p[0].chain_request;
+  EXPECT_TRUE(p[0].chain);
+  ASSERT_EQ(c.singular.size(), 2u);
+  EXPECT_EQ(c.singular[1], Vec2(0, -0.028738366462));
+  ASSERT_EQ(c.via.size(), 1u);
+  EXPECT_EQ(c.via[0], Vec2(0, 0.1));
+  EXPECT_TRUE(c.via_time.empty());
+  EXPECT_TRUE(c.t_cross.empty());   // the default's 0.4 does not apply
+  EXPECT_EQ(c.duration, 2.0);       // no duration: 1 s per crossing, as on the command line
+  EXPECT_EQ(p[0].rate, 500.0);      // other defaults do
+  // The summary's fields: the first crossing point, at the middle of the first 1 s segment.
+  EXPECT_EQ(p[0].request.singular, Vec2(0.0553109645, 0.2));
+  EXPECT_EQ(p[0].request.t_cross, 0.5);
+  EXPECT_EQ(p[0].request.duration, 2.0);
+  const ChainRequest& t = p[1].chain_request;
+  EXPECT_EQ(t.via_time, std::vector<double>{1.2});
+  EXPECT_EQ(t.t_cross, (std::vector<double>{0.6, 1.9}));
+  EXPECT_EQ(t.duration, 2.5);
+  EXPECT_EQ(p[1].request.t_cross, 0.6);
+  EXPECT_TRUE(p[2].chain);  // a list of one point is a chain of one crossing
+  EXPECT_EQ(p[2].chain_request.singular.size(), 1u);
+  EXPECT_TRUE(p[2].chain_request.via.empty());
+  EXPECT_EQ(p[2].chain_request.duration, 1.0);
+  EXPECT_FALSE(p[3].chain);
+  EXPECT_EQ(p[3].request.t_cross, 0.4);  // the default applies to a single crossing
+  const Result<std::vector<io::ProblemRecord>, io::IoFailure> r = io::parse_problem_file(kChainFile, false);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.value[0].option("t_cross"), nullptr);
+}
+
+// Wrong types, counts and non-finite numbers stop the file, naming the line, problem and key.
+TEST(ProblemFile, ChainErrorsNameFileLineProblemAndKey) {
+  const std::string two = "singular: [[0.0553109645, 0.2], [0, -0.028738366462]]";
+  struct Case {
+    std::string extra;
+    const char* want;
+  } cases[] = {
+      {two, "problem 'c'.via: 2 crossing point(s) need exactly 1 via(s), one between each two crossings; got 0"},
+      {two + ", via: [[0, 0.1], [0, 0.05]]", "problem 'c'.via: 2 crossing point(s) need exactly 1 via(s), one between each two crossings; got 2"},
+      {two + ", via: [0, 0.1]", "problem 'c'.via[0]: expected [x, y] in metres, got '0'"},
+      {two + ", via: [[0, .nan]]", "problem 'c'.via[0][1]: must be finite, got '.nan'"},
+      {two + ", via: [[0, 0.1]], via_time: 1", "problem 'c'.via_time: a chain takes a list of times [t1, ...] (s from the start), got '1'"},
+      {two + ", via: [[0, 0.1]], via_time: [1, 2]", "problem 'c'.via_time: 2 crossing point(s) need exactly 1 via time(s), one per via; got 2"},
+      {two + ", via: [[0, 0.1]], via_time: [.inf]", "problem 'c'.via_time[0]: must be finite, got '.inf'"},
+      {two + ", via: [[0, 0.1]], t_cross: 0.5", "problem 'c'.t_cross: a chain takes a list of times [t1, ...] (s from the start), got '0.5'"},
+      {two + ", via: [[0, 0.1]], t_cross: [0.5]", "problem 'c'.t_cross: 2 crossing point(s) need exactly 2 crossing time(s), one per crossing; got 1"},
+      {two + ", via: [[0, 0.1]], t_cross: [0.5, x]", "problem 'c'.t_cross[1]: expected a number, got 'x'"},
+      {"singular: [0.0553109645, 0.2], via: [[0, 0.1]]", "problem 'c'.via: needs singular as a list of crossing points [[x1, y1], [x2, y2], ...] (a chain of crossings, docs/chains.md)"},
+      {"singular: [0.0553109645, 0.2], t_cross: [0.5]", "problem 'c'.t_cross: a list of crossing times needs singular as a list of crossing points (a chain); one crossing takes one time (s)"},
+      {"singular: [[0.0553109645, 0.2], 3]", "problem 'c'.singular[1]: expected [x, y] in metres, got '3'"},
+  };
+  for (const Case& c : cases) {
+    const std::string p = write_temp("chain_err.yaml", "problems:\n  - {id: c, start: [0.1, 0.3], end: [0, -0.1], " + c.extra + "}\n");
+    EXPECT_EQ(error_of(p), p + ":2: " + c.want) << c.extra;
+  }
+  // A `via` key in defaults is unknown there (a chain's lists are the problem's own).
+  const std::string d = write_temp("chain_def.yaml", "defaults:\n  via: [[0, 0.1]]\nproblems:\n  - {id: c, start: [0.1, 0.3], end: [0, 0.1]}\n");
+  EXPECT_NE(error_of(d).find(d + ":2: defaults.via: unknown key 'via'"), std::string::npos) << error_of(d);
+  // CSV has no columns for lists: a `via` column says so (README "Problem files").
+  const std::string csv = write_temp("chain.csv", "id,start_x,start_y,singular_x,singular_y,end_x,end_y,via\n");
+  EXPECT_EQ(error_of(csv), csv + ":1: column 'via': a chain of crossings (several crossing points with vias) is written in a "
+                                 "YAML problem file only");
+}
+
+// A value plan_chain's validate() refuses refuses its problem alone: bad_input, the key and index.
+TEST(ProblemFile, ChainValuesRefuseTheirProblemOnly) {
+  struct Case {
+    std::string extra;
+    const char* key;
+    const char* message;
+  } cases[] = {
+      {"via_time: [2.5]", "via_time",
+       "via_time[0]: via 1 at 2.5 s: the via times must increase strictly from 0 (start) and stay below the duration 2 s"},
+      {"t_cross: [0.5, 0.9]", "t_cross",
+       "t_cross[1]: the 2nd crossing time 0.9 s lies outside its segment: crossing 2 must come strictly between 1 s (via 1) and 2 s (end)"},
+      {"duration: 4000", "duration", "duration: 4000 s must be a time in (0, 3600] s"},
+      {"vanish: 9", "vanish", "vanish: 9 must be 0..6"},
+      {"optimize: torque", "optimize", "optimize: does not apply to a chain of crossings: optimising a chain is not in scope (docs/chains.md)"},
+  };
+  std::string yaml = "problems:\n  - {id: good, start: [0.1, 0.3], " + kCycle + ", end: [0, -0.1]}\n";
+  for (size_t i = 0; i < std::size(cases); ++i)
+    yaml += "  - {id: p" + std::to_string(i) + ", start: [0.1, 0.3], " + kCycle + ", end: [0, -0.1], " + cases[i].extra + "}\n";
+  const std::vector<BatchProblem> p = load(write_temp("chain_refused.yaml", yaml));
+  ASSERT_EQ(p.size(), std::size(cases) + 1);
+  EXPECT_TRUE(p[0].refusal.ok()) << p[0].refusal.message;
+  for (size_t i = 0; i < std::size(cases); ++i) {
+    const Error<Failure>& e = p[i + 1].refusal;
+    EXPECT_EQ(e.kind, Failure::bad_input) << cases[i].extra;
+    EXPECT_EQ(e.field, cases[i].key) << cases[i].extra;
+    EXPECT_EQ(e.message, cases[i].message) << cases[i].extra;
+  }
+}
+
+// write_problems_yaml writes chains back so that they read back exactly (17 significant digits);
+// the CSV writer refuses them, writing nothing.
+TEST(ProblemFile, ChainsReadBackExactly) {
+  std::vector<BatchProblem> p = load(write_temp("chains_rt.yaml", kChainFile));
+  p[1].chain_request.via[0] = Vec2(0.1 / 3, 2.0 / 7);  // numbers that need all 17 digits
+  p[1].chain_request.via_time[0] = 1.0 / 3 + 1;
+  p[1].chain_request.t_cross = {0.1 / 0.3, 1.7 + 1e-13};
+  const std::string path = ::testing::TempDir() + "/chains_rt2.yaml";
+  {
+    std::ofstream os(path);
+    io::write_problems_yaml(os, records_of(p), "chains");
+  }
+  const std::vector<BatchProblem> q = load(path);
+  ASSERT_EQ(q.size(), p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(q[i].id, p[i].id);
+    EXPECT_EQ(q[i].chain, p[i].chain);
+    const ChainRequest &a = q[i].chain_request, &b = p[i].chain_request;
+    EXPECT_EQ(a.start, b.start);
+    EXPECT_EQ(a.end, b.end);
+    EXPECT_EQ(a.singular, b.singular);
+    EXPECT_EQ(a.via, b.via);
+    EXPECT_EQ(a.via_time, b.via_time);
+    EXPECT_EQ(a.t_cross, b.t_cross);
+    EXPECT_EQ(a.duration, b.duration);
+    EXPECT_EQ(q[i].request.singular, p[i].request.singular);
+    EXPECT_EQ(q[i].request.duration, p[i].request.duration);
+    if (!p[i].chain) {
+      EXPECT_EQ(q[i].request.t_cross, p[i].request.t_cross);
+    }
+  }
+  std::ostringstream csv;
+  const Result<void, io::IoFailure> w = io::write_problems_csv(csv, records_of(p));
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error.message, "problem 'cycle': a chain of crossings (2 crossing points, vias) cannot be written as CSV; write a "
+                             "YAML problem file");
+  EXPECT_EQ(csv.str(), "");
 }

@@ -30,6 +30,9 @@ add_test(NAME plots_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.s
 add_test(NAME robustness_curves COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_robustness.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)
 fivebar_test(test_problem_file SOURCES test_problem_file.cpp LIBS fivebar::pipeline)
 add_test(NAME cli_batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_batch.sh $<TARGET_FILE:fivebar-plan> ${PROJECT_SOURCE_DIR}/data)
+# Chains of crossings in batch problem files (README "Problem files").
+add_test(NAME cli_batch_chain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_batch_chain.sh
+  $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME cli_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_limits.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
 fivebar_test(test_problems SOURCES test_problems.cpp LIBS fivebar::optimize fivebar::io)
 fivebar_test(test_optimize_limits SOURCES test_optimize_limits.cpp LIBS fivebar::optimize fivebar::io)

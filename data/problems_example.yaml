@@ -32,3 +32,9 @@ problems:
     end: [0, 0.1]
     optimize: peak
     solver: nlopt
+  - id: two-aspect-cycle             # a chain of two crossings (docs/chains.md): into the inner oval and out
+    start: [0.1, 0.3]
+    singular: [[0.0553109645, 0.2], [0, -0.028738366462]]   # path order
+    via: [[0, 0.1]]                  # one stop between each two crossings
+    end: [0, -0.1]
+    duration: 2                      # the whole chain (without it, the defaults' 1 s)

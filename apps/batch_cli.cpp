@@ -181,6 +181,10 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const LimitArgs& lim
       throw BadInput{"--out-dir", target.string() + ": " +
                                       (fs::is_directory(st) ? "is a directory" : "is not a regular file") +
                                       " where problem '" + p.id.substr(0, 40) + "' writes its trajectory"};
+    if (const fs::path side = io::sidecar_path(target.string()); p.chain && o.format == "csv")
+      if (const fs::file_status st = fs::status(side, ec); fs::exists(st) && !fs::is_regular_file(st))
+        throw BadInput{"--out-dir", side.string() + ": " + (fs::is_directory(st) ? "is a directory" : "is not a regular file") +
+                                        " where problem '" + p.id.substr(0, 40) + "' writes its trajectory's sidecar"};
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

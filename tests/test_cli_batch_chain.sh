@@ -68,4 +68,8 @@ ok "nothing written" '[ ! -e nv ]'
 printf 'id,start_x,start_y,singular_x,singular_y,end_x,end_y,via\n' > chain.csv
 check "CSV has no chain columns" 2 "chain.csv:1: column 'via': a chain of crossings (several crossing points with vias) is written in a YAML problem file only" \
   "$plan" --batch chain.csv --out-dir nc
+mkdir -p blocked/cycle.meta.yaml
+check "a directory where a sidecar goes" 2 "--out-dir: blocked/cycle.meta.yaml: is a directory where problem 'cycle' writes its trajectory's sidecar" \
+  "$plan" --batch chains.yaml --out-dir blocked
+ok "refused before any problem ran" '[ ! -e blocked/single.csv ] && [ ! -e blocked/summary.csv ]'
 finish

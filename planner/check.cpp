@@ -401,10 +401,11 @@ class PathChecker {
     return {};
   }
 
-  // Pass 5 (README "Limits"): the grid's exact maxima of the limited quantities. Nodes first (the
-  // best values so far), then each node interval bisected while its bound could beat the best
-  // value of a quantity; a violation is the worst quantity relative to its limit.
-  // One grid point's limited quantities; with `bounds`, also what interval_bounds needs.
+  // Pass 5 (README "Limits"): the grid's exact maxima of |q̇_i|, |q̈_i|, |ẋ| (all of them when any
+  // limit is set) and of the range excesses. Nodes first (the best values so far), then each node
+  // interval bisected while its bound could beat the best value of a quantity; a violation is the
+  // worst quantity relative to its limit.
+  // One grid point's quantities; with `bounds`, also what interval_bounds needs.
   void joint_node(int i, JointNode& jn, bool bounds = true) const {
     GridNode& nd = jn.g;
     nd.i = i;

@@ -59,7 +59,7 @@ int run(int argc, char** argv) {
   app.add_option("--working-mode", mode_s, "override the robot's working mode");
   app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
   app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
-  app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | sampled, each may follow 'realistic+' (default: nominal; sampled with --trials)");
+  app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | box:m3=0.1,zz=0.05,... (corners, then uniform inside) | sampled, each may follow 'realistic+' (default: nominal; sampled with --trials)");
   app.add_option("--plant-profile", profile_s, "ideal | realistic: exact Coulomb friction with stiction, 16384-count encoders, one-period delay, velocity noise (README \"Plant profiles\")");
   app.add_option("--engine", engine_s, "native (the task-space model) | mujoco (an independent engine; Coulomb friction as its frictionloss)")->capture_default_str();
   app.add_option("--plant-friction", friction_s, "plant friction: tanh (the model's, default) | coulomb (exact, with stiction) | stribeck");
@@ -208,15 +208,16 @@ int run(int argc, char** argv) {
     if (const Result<void, io::WriteFailure> c = io::check_output(path); !c.ok()) throw cli::BadInput{option, c.error.message};
   }
   // Options that do not apply (README "Bad input"): a seed or a trial index only picks sampled
-  // plants; the cond threshold only switches the multi-model law.
-  if (spec.value.kind != PlantSpec::Kind::sampled) {
-    if (app.count("--seed")) throw cli::BadInput{"--seed", "does not apply to --plant " + plant_s + " (only sampled plants are seeded)"};
-    if (app.count("--trial")) throw cli::BadInput{"--trial", "does not apply to --plant " + plant_s + " (trials are sampled plants)"};
+  // or box plants; the cond threshold only switches the multi-model law.
+  const bool many = spec.value.kind == PlantSpec::Kind::sampled || spec.value.kind == PlantSpec::Kind::box;
+  if (!many) {
+    if (app.count("--seed")) throw cli::BadInput{"--seed", "does not apply to --plant " + plant_s + " (only sampled and box plants are seeded)"};
+    if (app.count("--trial")) throw cli::BadInput{"--trial", "does not apply to --plant " + plant_s + " (trials are sampled or box plants)"};
   }
   if (app.count("--cond-threshold") && o.law.kind == ControllerKind::single_model)
     throw cli::BadInput{"--cond-threshold", "does not apply to --controller single-model (it never switches)"};
-  if (trials > 1 && spec.value.kind != PlantSpec::Kind::sampled)
-    throw cli::BadInput{"--trials", std::to_string(trials) + " trials need --plant sampled (plant '" + plant_s + "' is the same in every trial)"};
+  if (trials > 1 && !many)
+    throw cli::BadInput{"--trials", std::to_string(trials) + " trials need --plant sampled or box:... (plant '" + plant_s + "' is the same in every trial)"};
   if (trial >= 0 && trials > 1) throw cli::BadInput{"--trial", "replays one trial; it cannot be combined with --trials"};
   jobs = cli::jobs_or_cores(app, jobs);
   const std::uint64_t seed = cli::parse_seed(seed_text);

@@ -21,7 +21,7 @@ target_link_options(fivebar_solvers PRIVATE -Wl,-z,defs)
 target_link_libraries(fivebar_solvers PRIVATE Eigen3::Eigen PkgConfig::IPOPT ${FIVEBAR_NLOPT})
 install(TARGETS fivebar_solvers LIBRARY DESTINATION ${FIVEBAR_SOLVER_MODULE_DIR})
 
-fivebar_library(optimize SOURCES crossing_problem.cpp optimize.cpp solver_module.cpp
+fivebar_library(optimize SOURCES crossing_problem.cpp design.cpp optimize.cpp solver_module.cpp
   PUBLIC fivebar::planner PRIVATE ${CMAKE_DL_LIBS})
 add_dependencies(fivebar_optimize fivebar_solvers)
 # Build-tree programs are one directory below the build directory, as the tools are below the

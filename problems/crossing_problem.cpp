@@ -121,6 +121,7 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
   // unit change of the acceleration energy in every direction, which keeps the solvers' steps and
   // the L-BFGS model well scaled (the raw coefficient directions differ by orders of magnitude).
   const Eigen::MatrixXd qn = nullsp_.transpose() * Eigen::MatrixXd(s.q) * nullsp_;
+  energy0_ = cp_.dot(Eigen::MatrixXd(s.q) * cp_);
   Eigen::LLT<Eigen::MatrixXd> llt(qn);
   if (llt.info() == Eigen::Success)
     nullsp_ = llt.matrixU().solve(nullsp_.transpose()).transpose();  // N L⁻ᵀ

@@ -73,6 +73,8 @@ class CrossingProblem final : public Nlp {
   // Adds every row violated at x or within `fraction` of its bound; true if the set grew.
   bool activate(const double* x, double fraction = 0.05);
   int num_free() const { return k_; }
+  // The start's c_pᵀ Q c_p, in the units where a unit step of z is a unit of Nᵀ Q N.
+  double start_energy() const { return energy0_; }
   void bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const override;
   Eigen::VectorXd initial_point();  // z = 0 (the closed form), t_f, p = its grid peak
 
@@ -119,6 +121,7 @@ class CrossingProblem final : public Nlp {
   ProblemSettings settings_;
   Plan start_;
   int k_ = 0, n_ = 0, nc_ = 0;  // free coefficients, variables, coefficients per axis
+  double energy0_ = 0.0;
   int itf_ = -1, ip_ = -1, iq_ = -1;  // index of t_f, p and the locus angle q1 in x, -1 when absent
   Eigen::MatrixXd unit_;         // 2 nc × 2: coefficients for a unit move of the crossing point
   Vec2 xs0_ = Vec2::Zero();

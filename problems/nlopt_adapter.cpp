@@ -1,5 +1,5 @@
 // NLopt adapter: Nlp with SLSQP; each finite bound of a row g_l ≤ g ≤ g_u becomes one
-// inequality h(x) ≤ 0.
+// inequality h(x) ≤ 0. And BOBYQA for a bounded black box (README "Robust crossings").
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
@@ -127,6 +127,51 @@ SolveReport solve_nlopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOpt
   }
   problem.objective(x.data(), rep.objective);  // unscaled
   rep.message = rep.converged ? "optimal point found" : "NLopt SLSQP stopped with " + rep.status;
+  return rep;
+}
+
+namespace {
+struct BoxContext {
+  BlackBox* f = nullptr;
+  int evaluations = 0;
+};
+double box_value(unsigned, const double* x, double*, void* data) {
+  BoxContext& c = *static_cast<BoxContext*>(data);
+  ++c.evaluations;
+  return c.f->value(x);
+}
+}  // namespace
+
+SolveReport solve_bobyqa(BlackBox& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
+                         const Eigen::VectorXd& upper, const BoxSolverOptions& opt) {
+  SolveReport rep;
+  const unsigned n = static_cast<unsigned>(x0.size());
+  BoxContext c{&f, 0};
+  nlopt::opt o(nlopt::LN_BOBYQA, n);
+  o.set_lower_bounds(std::vector<double>(lower.data(), lower.data() + n));
+  o.set_upper_bounds(std::vector<double>(upper.data(), upper.data() + n));
+  o.set_min_objective(box_value, &c);
+  o.set_xtol_abs(opt.x_tolerance);
+  o.set_ftol_abs(1e-9);
+  o.set_maxeval(opt.max_evaluations);
+  o.set_maxtime(opt.max_seconds);
+  o.set_initial_step(opt.initial_step);
+  std::vector<double> x(x0.data(), x0.data() + n);
+  double v = 0.0;
+  nlopt::result r = nlopt::FAILURE;
+  try {
+    r = o.optimize(x, v);
+    rep.status = result_name(r);
+  } catch (const nlopt::roundoff_limited&) {
+    r = nlopt::ROUNDOFF_LIMITED, rep.status = "ROUNDOFF_LIMITED";
+  } catch (const std::exception& e) {
+    r = nlopt::FAILURE, rep.status = std::string("FAILURE (") + e.what() + ")";
+  }
+  rep.x = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+  rep.objective = v;
+  rep.evaluations = rep.iterations = c.evaluations;
+  rep.converged = r == nlopt::XTOL_REACHED || r == nlopt::FTOL_REACHED || r == nlopt::SUCCESS;
+  rep.message = rep.converged ? "converged" : "NLopt BOBYQA stopped with " + rep.status;
   return rep;
 }
 

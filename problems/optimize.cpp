@@ -1,4 +1,5 @@
 #include <fivebar/problems/optimize.hpp>
+#include <fivebar/problems/design.hpp>
 
 #include <fivebar/planner/format.hpp>
 #include "problems/crossing_problem.hpp"
@@ -112,66 +113,15 @@ Trajectory with_poly(const Trajectory& t, const CrossingPolynomial& p) {
 }
 
 // One optimisation at the request's t_s / t_f.
-// Where the straight segment start -> end crosses the Type 2 locus, moved onto it; failing that,
-// the locus point nearest the segment's midpoint. Fills the locus fields of `loc`.
+// --singular auto: the locus fields of `loc` from locus_range (problems/design.hpp).
 bool initial_locus_point(const Robot& robot, const PlanRequest& rq, ProblemSettings& loc, Vec2& point,
                          std::string& why) {
-  const Geometry& g = robot.geometry;
-  const WorkingMode mode = robot.working_mode;
-  auto sign_at = [&](const Vec2& p) {
-    const IkmResult ik = inverse_kinematics_elbows(g, mode, p);
-    return ik.ok() ? assembly_sign(ik.pose) : 0;
-  };
-  Vec2 guess = 0.5 * (rq.start + rq.end);
-  const int n = 400;
-  int prev = sign_at(rq.start);
-  for (int k = 1; k <= n; ++k) {
-    const Vec2 p = rq.start + (rq.end - rq.start) * (double(k) / n);
-    const int sg = sign_at(p);
-    if (sg != 0 && prev != 0 && sg != prev) {
-      Vec2 a = rq.start + (rq.end - rq.start) * (double(k - 1) / n), b = p;
-      for (int it = 0; it < 60; ++it) {
-        const Vec2 m = 0.5 * (a + b);
-        (sign_at(m) == prev ? a : b) = m;
-      }
-      guess = 0.5 * (a + b);
-      break;
-    }
-    if (sg != 0) prev = sg;
-  }
-  const NearestLocusPoint near = nearest_locus_point(g, mode, guess);
-  if (!near.found) {
-    why = "working mode " + to_string(mode) + " has no Type 2 locus";
-    return false;
-  }
-  const LocusBranch branches[4] = {{false, +1}, {false, -1}, {true, +1}, {true, -1}};
-  bool found = false;
-  for (const LocusBranch& br : branches) {
-    Pose p;
-    if (locus_pose(g, mode, br, near.pose.q.x(), p) && (p.c - near.pose.c).norm() < 1e-9) {
-      loc.branch = br;
-      found = true;
-      break;
-    }
-  }
-  if (!found) {
-    why = "internal error: the locus branch of the starting crossing point was not found";
-    return false;
-  }
+  LocusRange r;
+  if (!locus_range(robot, rq, r, why)) return false;
   loc.locus_variable = true;
-  loc.q1 = near.pose.q.x();
-  // Bounds of q1: as far as the branch exists and stays clear of Type 1 (cond(B) < 0.9 max_cond_b).
-  auto usable = [&](double q1) {
-    Pose p;
-    Vec2 c, dc, ddc;
-    return locus_pose(g, mode, loc.branch, q1, p) && cond_b(g, p) < 0.9 * robot.control.max_cond_b &&
-           locus_point(g, mode, loc.branch, q1, c, dc, ddc);
-  };
-  const double step = 0.002, reach = 0.6;
-  loc.q1_min = loc.q1_max = loc.q1;
-  while (loc.q1_max - loc.q1 < reach && usable(loc.q1_max + step)) loc.q1_max += step;
-  while (loc.q1 - loc.q1_min < reach && usable(loc.q1_min - step)) loc.q1_min -= step;
-  point = near.pose.c;
+  loc.branch = r.branch;
+  loc.q1 = r.q1, loc.q1_min = r.q1_min, loc.q1_max = r.q1_max;
+  point = r.point;
   return true;
 }
 

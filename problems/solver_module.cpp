@@ -53,19 +53,32 @@ Loaded load() {
   return {nullptr, "the solver module is missing: no file " + tried + " (reinstall fivebar-plan)"};
 }
 
+const Loaded& loaded() {
+  static const Loaded l = load();  // once per process, thread-safe
+  return l;
+}
+
+SolveReport missing() {
+  SolveReport rep;
+  rep.unavailable = true;
+  rep.status = "Solver_Module_Missing";
+  rep.message = loaded().error;
+  return rep;
+}
+
 }  // namespace
 
 SolveReport solve(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& options) {
-  static const Loaded loaded = load();  // once per process, thread-safe
-  if (loaded.module == nullptr) {
-    SolveReport rep;
-    rep.unavailable = true;
-    rep.status = "Solver_Module_Missing";
-    rep.message = loaded.error;
-    return rep;
-  }
-  return options.solver == Solver::ipopt ? loaded.module->ipopt(problem, x0, options)
-                                         : loaded.module->nlopt(problem, x0, options);
+  const SolverModule* m = loaded().module;
+  if (m == nullptr) return missing();
+  return options.solver == Solver::ipopt ? m->ipopt(problem, x0, options) : m->nlopt(problem, x0, options);
+}
+
+SolveReport solve_box(BlackBox& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                      const BoxSolverOptions& options) {
+  const SolverModule* m = loaded().module;
+  if (m == nullptr) return missing();
+  return m->bobyqa(f, x0, lower, upper, options);
 }
 
 }  // namespace fivebar::problems

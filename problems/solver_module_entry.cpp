@@ -4,6 +4,7 @@
 extern "C" __attribute__((visibility("default"))) const fivebar::problems::SolverModule* fivebar_solver_module() {
   static const std::string identity = fivebar::problems::solver_module_identity(FIVEBAR_VERSION);
   static const fivebar::problems::SolverModule module{identity.c_str(), fivebar::problems::solve_ipopt,
-                                                      fivebar::problems::solve_nlopt};
+                                                      fivebar::problems::solve_nlopt,
+                                                      fivebar::problems::solve_bobyqa};
   return &module;
 }

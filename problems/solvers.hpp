@@ -48,6 +48,19 @@ class Nlp {
 
 struct SolveReport;
 
+// A bounded black box for the derivative-free solver (problems/design.hpp minimize_in_box).
+class BlackBox {
+ public:
+  virtual ~BlackBox() = default;
+  virtual double value(const double* x) = 0;  // finite; may throw nothing
+};
+struct BoxSolverOptions {
+  double max_seconds = 60.0;   // wall time of the solve
+  int max_evaluations = 1000;
+  double x_tolerance = 1e-3;   // absolute, on x (the caller scales x to the unit box)
+  double initial_step = 0.1;   // BOBYQA's initial trust-region radius, in x
+};
+
 struct SolverOptions {
   Solver solver = Solver::ipopt;
   int max_iter = 300;   // Ipopt iterations; NLopt objective evaluations are capped at 20× this
@@ -85,6 +98,9 @@ struct SolveReport {
 // In the module (ipopt_adapter.cpp, nlopt_adapter.cpp).
 SolveReport solve_ipopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
 SolveReport solve_nlopt(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
+// NLopt's BOBYQA on lower ≤ x ≤ upper (converged: XTOL or FTOL reached, not the time or count).
+SolveReport solve_bobyqa(BlackBox& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
+                         const Eigen::VectorXd& upper, const BoxSolverOptions& options);
 
 // The module's one entry point, fivebar_solver_module(): its build identity (checked against the
 // program's, which must match exactly: the two share these types) and the two adapters.
@@ -92,16 +108,20 @@ struct SolverModule {
   const char* identity;
   SolveReport (*ipopt)(Nlp&, const Eigen::VectorXd&, const SolverOptions&);
   SolveReport (*nlopt)(Nlp&, const Eigen::VectorXd&, const SolverOptions&);
+  SolveReport (*bobyqa)(BlackBox&, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                        const BoxSolverOptions&);
 };
 // The version (FIVEBAR_VERSION) and the sizes of the shared types, compiled on both sides.
 inline std::string solver_module_identity(const char* version) {
   return std::string("fivebar-plan ") + version + " solver module (" + std::to_string(sizeof(SolveReport)) + ", " +
-         std::to_string(sizeof(SolverOptions)) + ", " + std::to_string(sizeof(ConstraintInfo)) + ", " +
+         std::to_string(sizeof(SolverOptions)) + ", " + std::to_string(sizeof(ConstraintInfo)) + ", " + std::to_string(sizeof(BoxSolverOptions)) + ", " +
          std::to_string(sizeof(SolverModule)) + ")";
 }
 
 // Loads the module on first use (solver_module.cpp: beside the program at
 // <exe>/<bin-to-lib>/fivebar-plan/, else the configured install directory), then solves.
 SolveReport solve(Nlp& problem, const Eigen::VectorXd& x0, const SolverOptions& options);
+SolveReport solve_box(BlackBox& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                      const BoxSolverOptions& options);
 
 }  // namespace fivebar::problems

@@ -146,8 +146,9 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
     const Geometry& g = single_plant->geometry;
     y.key("geometry").begin_seq(YamlOut::Style::flow).number(g.a).number(g.l1).number(g.l2).number(g.l3).number(g.l4).end_seq();
   }
-  if (trials || info.plant.kind == PlantSpec::Kind::sampled) y.key("seed").value(static_cast<unsigned long long>(info.seed));
-  if (!trials && info.plant.kind == PlantSpec::Kind::sampled) y.key("trial").value(info.trial);
+  const bool drawn = info.plant.kind == PlantSpec::Kind::sampled || info.plant.kind == PlantSpec::Kind::box;
+  if (trials || drawn) y.key("seed").value(static_cast<unsigned long long>(info.seed));
+  if (!trials && drawn) y.key("trial").value(info.trial);
   y.end_map();
   if (single) {
     y.key("verdict").begin_map();

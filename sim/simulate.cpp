@@ -236,6 +236,11 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     const double cb = cond_b(truth.geometry, pose);
     rep.max_cond_b = std::max(rep.max_cond_b, cb);
     if (cb > o.max_cond_b) rep.type1 = true;
+    {
+      const Geometry& tg = truth.geometry;
+      const double bd = (pose.d - pose.b).norm();
+      rep.min_alignment = std::min(rep.min_alignment, std::min(tg.l2 + tg.l3 - bd, bd - std::abs(tg.l2 - tg.l3)));
+    }
     if (k == 0) plant_sign.push(assembly_sign(pose));
     if (check_limits) {  // README "Limits": the true plant against the robot's
       const Vec2 bq = matrix_b(truth.geometry, pose);

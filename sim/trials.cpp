@@ -46,13 +46,16 @@ Result<PlantSpec, SimError> parse_plant_spec(const std::string& full) {
     s.kind = PlantSpec::Kind::sampled;
     return R::success(s);
   }
-  const std::string prefix = "scaled:";
-  if (text.compare(0, prefix.size(), prefix) != 0)
+  const std::string scaled = "scaled:", box = "box:";
+  const bool is_box = text.compare(0, box.size(), box) == 0;
+  if (!is_box && text.compare(0, scaled.size(), scaled) != 0)
     return R::failure(SimError::bad_option, "PlantSpec",
-                      "'" + full + "' is not one of nominal, sampled, scaled:NAME=F,... (each may follow 'realistic+')");
-  s.kind = PlantSpec::Kind::scaled;
+                      "'" + full + "' is not one of nominal, sampled, scaled:NAME=F,..., box:NAME=E,... (each may follow 'realistic+')");
+  s.kind = is_box ? PlantSpec::Kind::box : PlantSpec::Kind::scaled;
+  const std::string& prefix = is_box ? box : scaled;
   std::string rest = text.substr(prefix.size());
-  if (rest.empty()) return R::failure(SimError::bad_option, "PlantSpec", "'" + text + "' lists no factor after 'scaled:'");
+  if (rest.empty())
+    return R::failure(SimError::bad_option, "PlantSpec", "'" + text + "' lists no " + (is_box ? "error" : "factor") + " after '" + prefix + "'");
   size_t pos = 0;
   std::vector<std::string> seen;
   while (pos <= rest.size()) {
@@ -60,30 +63,33 @@ Result<PlantSpec, SimError> parse_plant_spec(const std::string& full) {
     const std::string item = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     const size_t eq = item.find('=');
     if (eq == std::string::npos)
-      return R::failure(SimError::bad_option, "PlantSpec", "'" + item + "' in '" + text + "' is not NAME=FACTOR");
+      return R::failure(SimError::bad_option, "PlantSpec", "'" + item + "' in '" + text + "' is not NAME=" + (is_box ? "ERROR" : "FACTOR"));
     const std::string name = item.substr(0, eq), val = item.substr(eq + 1);
     double f = 0;  // decimal, as every number of the tools (README "Bad input")
     const auto parsed = std::from_chars(val.data(), val.data() + val.size(), f, std::chars_format::general);
-    if (val.empty() || parsed.ec != std::errc() || parsed.ptr != val.data() + val.size() || !std::isfinite(f) || f <= 0)
+    const bool number = !val.empty() && parsed.ec == std::errc() && parsed.ptr == val.data() + val.size() && std::isfinite(f);
+    if (!is_box && (!number || f <= 0))
       return R::failure(SimError::bad_option, "PlantSpec", "factor '" + val + "' for " + name + " must be a finite number > 0");
+    if (is_box && (!number || f < 0 || f > 0.5))
+      return R::failure(SimError::bad_option, "PlantSpec",
+                        "error '" + val + "' for " + name + " must be a relative error in [0, 0.5] (0.10 is 10 %)");
     for (const std::string& n : seen)
       if (n == name || (n.size() == 2 && name.compare(0, 2, n) == 0) || (name.size() == 2 && n.compare(0, 2, name) == 0))
         return R::failure(SimError::bad_option, "PlantSpec", "'" + name + "' in '" + text + "' is given twice (with '" + n + "')");
-    seen.push_back(name);
-    DynamicParams& d = s.factors;
-    if (name == "m3") d.m3 = f;
-    else if (name == "zz1") d.zz1 = f;
-    else if (name == "zz2") d.zz2 = f;
-    else if (name == "zz") d.zz1 = d.zz2 = f;
-    else if (name == "fs1") d.fs1 = f;
-    else if (name == "fs2") d.fs2 = f;
-    else if (name == "fs") d.fs1 = d.fs2 = f;
-    else if (name == "fv1") d.fv1 = f;
-    else if (name == "fv2") d.fv2 = f;
-    else if (name == "fv") d.fv1 = d.fv2 = f;
-    else
+    static const char* const names[7] = {"m3", "zz1", "zz2", "fs1", "fs2", "fv1", "fv2"};
+    DynamicParams& d = is_box ? s.errors : s.factors;
+    double* vals[7] = {&d.m3, &d.zz1, &d.zz2, &d.fs1, &d.fs2, &d.fv1, &d.fv2};
+    bool known = false;
+    for (int i = 0; i < 7; ++i)
+      if (name == names[i] || (name.size() == 2 && i > 0 && name.compare(0, 2, names[i], 2) == 0)) {
+        *vals[i] = f, known = true;
+        if (is_box && f > 0) s.group[static_cast<size_t>(i)] = s.groups;
+      }
+    if (!known)
       return R::failure(SimError::bad_option, "PlantSpec",
                         "unknown parameter '" + name + "' (m3, zz1, zz2, fs1, fs2, fv1, fv2, zz, fs, fv)");
+    seen.push_back(name);
+    if (is_box && f > 0) ++s.groups;
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }
@@ -93,8 +99,24 @@ Result<PlantSpec, SimError> parse_plant_spec(const std::string& full) {
 Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed, long trial) {
   Robot r = nominal;
   DynamicParams& d = r.dynamics;
-  const DynamicParams& f = spec.factors;
-  if (spec.kind == PlantSpec::Kind::scaled) {
+  DynamicParams f = spec.factors;
+  if (spec.kind == PlantSpec::Kind::box) {  // a corner, or a point inside the box
+    double u[7] = {0, 0, 0, 0, 0, 0, 0};
+    if (trial < spec.corners()) {
+      for (int g = 0; g < spec.groups; ++g) u[g] = (trial >> g) & 1 ? 1.0 : -1.0;
+    } else {
+      Rng g = Rng::stream(seed, static_cast<std::uint64_t>(trial));
+      for (int k = 0; k < spec.groups; ++k) u[k] = g.uniform(-1.0, 1.0);
+    }
+    const DynamicParams& e = spec.errors;
+    const double err[7] = {e.m3, e.zz1, e.zz2, e.fs1, e.fs2, e.fv1, e.fv2};
+    double* fac[7] = {&f.m3, &f.zz1, &f.zz2, &f.fs1, &f.fs2, &f.fv1, &f.fv2};
+    for (int i = 0; i < 7; ++i) {
+      const int grp = spec.group[static_cast<size_t>(i)];
+      *fac[i] = grp < 0 ? 1.0 : 1.0 + err[i] * u[grp];
+    }
+  }
+  if (spec.kind == PlantSpec::Kind::scaled || spec.kind == PlantSpec::Kind::box) {
     d.m3 *= f.m3, d.zz1 *= f.zz1, d.zz2 *= f.zz2, d.fs1 *= f.fs1, d.fs2 *= f.fs2, d.fv1 *= f.fv1, d.fv2 *= f.fv2;
     r.friction.fs_static1 *= f.fs1, r.friction.fs_static2 *= f.fs2;
   } else if (spec.kind == PlantSpec::Kind::sampled) {

@@ -120,6 +120,10 @@ struct SimReport {
   int planned_crossings = 0, plant_crossings = 0;
   int planned_final_assembly = 0, final_assembly = 0;
   double crossing_time = -1.0;  // s, last sign change of the plant (-1: none)
+  // m, the plant's smallest alignment margin over the run, min(l2 + l3 - |BD|, |BD| - |l2 - l3|)
+  // in its own lengths at the sensing instants: ~0 where it passed through the Type 2 set, the
+  // distance by which it stayed short where it turned back (README "Robust crossings")
+  double min_alignment = std::numeric_limits<double>::infinity();
   // end state
   double final_error = 0.0;     // m, |x_des(end) - x| after the hold
   double final_joint_error = 0.0;  // rad, ‖q_des - q‖ after the hold

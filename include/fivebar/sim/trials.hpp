@@ -33,25 +33,40 @@ struct RealisticProfile {
 SimOptions with_profile(SimOptions o, PlantProfile p);
 
 struct PlantSpec {
-  enum class Kind { nominal, scaled, sampled };
+  enum class Kind { nominal, scaled, sampled, box };
   Kind kind = Kind::nominal;
   PlantProfile profile = PlantProfile::ideal;  // "realistic+..." in the text
   DynamicParams factors{1, 1, 1, 1, 1, 1, 1};  // scaled: multiplies each nominal parameter
+  // box: relative half-widths e of a box of systematic errors, factor 1 ± e. The names given are
+  // its groups (zz, fs, fv move both joints together); trials 0 .. 2^groups - 1 are its corners
+  // (bit g of the trial: + for group g), later trials uniform inside (README "Robust crossings").
+  DynamicParams errors{0, 0, 0, 0, 0, 0, 0};
+  std::array<int, 7> group{-1, -1, -1, -1, -1, -1, -1};  // m3, zz1, zz2, fs1, fs2, fv1, fv2 -> group, -1: exact
+  int groups = 0;
+  long corners() const { return kind == Kind::box ? 1L << groups : 0; }
   std::string text = "nominal";                // as given
 };
 inline const char* to_string(PlantSpec::Kind k) {
-  return k == PlantSpec::Kind::nominal ? "nominal" : k == PlantSpec::Kind::scaled ? "scaled" : "sampled";
+  switch (k) {
+    case PlantSpec::Kind::nominal: return "nominal";
+    case PlantSpec::Kind::scaled: return "scaled";
+    case PlantSpec::Kind::sampled: return "sampled";
+    case PlantSpec::Kind::box: return "box";
+  }
+  return "?";
 }
-// "nominal", "sampled", or "scaled:NAME=F,..." with NAME in m3, zz1, zz2, fs1, fs2, fv1, fv2 and
-// zz, fs, fv for both joints; F a finite factor > 0; each may be prefixed by "realistic+"
-// ("realistic" alone: realistic+nominal). Errors (bad_option, field "PlantSpec") name the entry
-// and why.
+// "nominal", "sampled", "scaled:NAME=F,..." or "box:NAME=E,..." with NAME in m3, zz1, zz2, fs1,
+// fs2, fv1, fv2 and zz, fs, fv for both joints; F a finite factor > 0, E a relative error in
+// [0, 0.5]; each may be prefixed by "realistic+" ("realistic" alone: realistic+nominal). Errors
+// (bad_option, field "PlantSpec") name the entry and why.
 Result<PlantSpec, SimError> parse_plant_spec(const std::string& text);
 
 // The true robot of trial `trial`. sampled: every dynamic parameter ~ N(value, uncertainty), every
 // length ~ N(value, precision) and the breakaway torques and Stribeck velocity of the friction
 // section ~ N(value, uncertainty) (breakaway kept ≥ fs), each truncated at 3σ, from a generator
-// seeded by (seed, trial) only. scaled: fs factors scale the breakaway torques too.
+// seeded by (seed, trial) only. scaled: fs factors scale the breakaway torques too. box: corner
+// `trial` (< spec.corners(), the same for every seed), else factors 1 + e u with u uniform in
+// [-1, 1] per group, from (seed, trial); fs factors scale the breakaway torques too.
 Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed, long trial);
 
 struct Interval {

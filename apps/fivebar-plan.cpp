@@ -347,12 +347,26 @@ int run(int argc, char** argv) {
                                    "--criterion", "--vanish", "--degree", "--rest-acceleration", "--rate", "--snap",
                                    "--locus-tolerance", "--output", "--format", "--columns", "--sidecar", "--no-sidecar", "--simulate", "--quiet", "--optimize",
                                    "--solver", "--free-ts", "--torque-limit", "--max-iter", "--ipopt-option",
-                                   "--joint-velocity-limit", "--joint-acceleration-limit", "--task-speed-limit", "--via"},
+                                   "--joint-velocity-limit", "--joint-acceleration-limit", "--task-speed-limit", "--via",
+                                   "--errors", "--plant-profile", "--budget", "--certify-trials", "--max-evaluations",
+                                   "--ts-bounds", "--duration-bounds", "--cond-threshold-bounds", "--trials", "--seed", "--jobs"},
                              "planning one crossing");
 
+  const bool robust = cli::robust_requested(optimize_cli);
   if (!cli::optimize_requested(optimize_cli))  // the optimiser's options mean nothing to the closed form
-    for (const char* name : {"--solver", "--max-iter", "--free-ts", "--ipopt-option", "--torque-limit"})
+    for (const char* name : cli::kSolverOnly)
       if (app.count(name)) throw cli::BadInput{name, "does not apply without --optimize"};
+  if (robust)  // README "Robust crossings": a search by replays, not by the NLP solvers
+    for (const char* name : cli::kSolverOnly)
+      if (app.count(name)) throw cli::BadInput{name, "does not apply to --optimize robustness (it searches by closed-loop replays, not with the NLP solvers)"};
+  if (!robust) {
+    for (const char* name : cli::kRobustOnly)
+      if (app.count(name)) throw cli::BadInput{name, "applies to --optimize robustness only"};
+    for (const char* name : {"--trials", "--seed", "--jobs"})
+      if (app.count(name))
+        throw cli::BadInput{name, "does not apply to planning one crossing (it sets --optimize robustness, --batch or "
+                                  "--generate; fivebar-sim replays on many plants)"};
+  }
   rq.start = cli::parse_pair("--start", start_s);
   if (singular_s == "auto") {  // the optimiser chooses the crossing point along the locus
     if (!cli::optimize_requested(optimize_cli)) throw cli::BadInput{"--singular", "'auto' needs --optimize"};
@@ -438,7 +452,8 @@ int run(int argc, char** argv) {
   job.plan_options = po;
   job.rate = app.count("--rate") ? rate : 0.0;  // 0: the robot's control rate
   if (app.count("--rate") && !(rate > 0)) throw cli::BadInput{"--rate", cli::number(rate) + " Hz must be in (0, 1 MHz]"};
-  if (cli::optimize_requested(optimize_cli)) job.optimize = cli::optimize_options(optimize_cli, rq);
+  if (robust) job.robust = cli::robust_options(app, optimize_cli, rq, batch.trials, batch.seed, batch.jobs);
+  else if (cli::optimize_requested(optimize_cli)) job.optimize = cli::optimize_options(optimize_cli, rq);
   job.output = out_path;
   job.format = fmt.value_or(io::TrajectoryFormat::csv);
   job.columns = columns;
@@ -452,6 +467,7 @@ int run(int argc, char** argv) {
 
   cli::ProgressPrinter bar("fivebar-plan", quiet);
   if (job.optimize) job.optimize->progress = cli::optimize_progress(bar, job.optimize->objective);
+  if (job.robust) job.robust->progress = cli::robust_progress(bar);
   const Result<pipeline::Outcome, pipeline::Failure> res = pipeline::run(robot, job);
   bar.finish();
   const pipeline::Outcome& out = res.value;
@@ -469,9 +485,13 @@ int run(int argc, char** argv) {
     return cli::report("fivebar-plan", b.input, b.message, cli::kBadInput);
   }
   if (no_sidecar && csv_out && out_path != "-") remove_replaced_sidecar(out_path, quiet);
-  if (!quiet) print_summary(robot, robot_path, out, out_path, io::to_string(job.format), job.sidecar, chosen);
+  Robot law_robot = robot;  // with a robust design's threshold (README "Robust crossings")
+  law_robot.control.cond_threshold = out.cond_threshold;
+  if (out.robustness && !quiet)
+    std::fprintf(stderr, "fivebar-plan: %s\n%s", out.robustness->brief().c_str(), out.robustness->full_report().c_str());
+  if (!quiet) print_summary(law_robot, robot_path, out, out_path, io::to_string(job.format), job.sidecar, chosen);
   if (simulate_flag) {
-    if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(*out.replay, sim_options(robot)).c_str());
+    if (!quiet) std::fprintf(stderr, "fivebar-sim: %s\n", cli::verdict_line(*out.replay, sim_options(law_robot)).c_str());
     if (!out.validated) return cli::kNotValidated;
   }
   return cli::kOk;

@@ -58,7 +58,7 @@ int run(int argc, char** argv) {
   cli::add_limit_options(app, limit_args);
   app.add_option("--working-mode", mode_s, "override the robot's working mode");
   app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
-  app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: robot file)");
+  app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: the trajectory's controller.cond_threshold, else the robot file)");
   app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | box:m3=0.1,zz=0.05,... (corners, then uniform inside) | sampled, each may follow 'realistic+' (default: nominal; sampled with --trials)");
   app.add_option("--plant-profile", profile_s, "ideal | realistic: exact Coulomb friction with stiction, 16384-count encoders, one-period delay, velocity noise (README \"Plant profiles\")");
   app.add_option("--engine", engine_s, "native (the task-space model) | mujoco (an independent engine; Coulomb friction as its frictionloss)")->capture_default_str();
@@ -152,7 +152,9 @@ int run(int argc, char** argv) {
   SimOptions o = with_profile(sim_options(robot), profile);
   if (const std::optional<ControllerKind> k = parse_controller_kind(controller_s)) o.law.kind = *k;
   else throw cli::BadInput{"--controller", "'" + controller_s + "' is not one of multi-model, single-model"};
+  // A robust design's threshold (README "Robust crossings"), unless the user gives one.
   if (app.count("--cond-threshold")) o.law.cond_threshold = cond_threshold;
+  else if (rec.value.cond_threshold && o.law.kind == ControllerKind::multi_model) o.law.cond_threshold = *rec.value.cond_threshold;
   if (app.count("--torque-limit")) {
     if (!(torque_limit >= 0) || !std::isfinite(torque_limit))
       throw cli::BadInput{"--torque-limit", cli::number(torque_limit) + " N·m must be a finite value >= 0 (0: no limit)"};

@@ -42,7 +42,7 @@ static void BM_ReadTrajectoryYaml10k(benchmark::State& st) {
   const Robot r = bundled();
   const Plan p = bench::checked(plan(r, PlanRequest{}));
   std::ostringstream os;
-  io::write_yaml(os, io::TrajectoryYamlMeta{"fivebar_ifma.yaml", r, "bench", "", 0}, p.trajectory, example_samples(r));
+  io::write_yaml(os, io::TrajectoryYamlMeta{"fivebar_ifma.yaml", r, "bench", "", 0, {}}, p.trajectory, example_samples(r));
   const std::string text = os.str();
   for (auto _ : st) {
     auto t = io::parse_trajectory(text, io::TrajectoryFormat::yaml, "bench.yaml");

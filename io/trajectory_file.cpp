@@ -369,6 +369,16 @@ SampleBlock find_sample_block(const std::string& text) {
   return b;
 }
 
+// controller: {cond_threshold: X} (README "Robust crossings"): X in the robot file's range.
+double controller(const YamlReader& y, const YAML::Node& c) {
+  y.check_map(c, "controller", {"cond_threshold"});
+  const YAML::Node t = y.require(c, "controller", "cond_threshold");
+  const double v = y.number(t, "controller.cond_threshold");
+  if (const std::string why = outside(ranges::cond_threshold, v); !why.empty())
+    y.fail(t, "controller.cond_threshold", why + ", got " + describe(t));
+  return v;
+}
+
 class TrajectoryYaml {
  public:
   explicit TrajectoryYaml(const Reporter& r, const SampleBlock* block = nullptr) : r_(r), y_(r.path()), block_(block) {}
@@ -377,8 +387,8 @@ class TrajectoryYaml {
     if (!root.IsDefined() || root.IsNull()) r_.fail(0, "file is empty");
     if (!root.IsMap()) r_.fail(root, "expected a map with keys format, version, columns, samples, ...");
     y_.unique_keys(root);
-    y_.check_map(root, "", {"format", "version", "robot", "rate", "request", "polynomial", "crossing", "check",
-                            "optimization", "peaks", "columns", "samples"});
+    y_.check_map(root, "", {"format", "version", "robot", "rate", "controller", "request", "polynomial", "crossing",
+                            "check", "optimization", "robustness", "peaks", "columns", "samples"});
     if (const YAML::Node rate = root["rate"]; rate.IsDefined()) {
       const double hz = finite(rate, "rate");
       if (!(hz > 0)) r_.fail_at(Reporter::line_of(rate), "rate", "rate: must be > 0 Hz, got " + describe(rate));
@@ -488,6 +498,8 @@ class TrajectoryYaml {
           r_.fail_at(Reporter::line_of(pk[k]), std::string("peaks.") + k,
                      std::string("peaks.") + k + ": must be >= 0 (a peak of |.|), got " + describe(pk[k]));
     }
+    if (const YAML::Node c = optional_map(root, "controller"); c.IsDefined()) out.cond_threshold = controller(y_, c);
+    optional_map(root, "robustness");  // a robust design's record (README "Robust crossings"), for people
     if (const YAML::Node o = optional_map(root, "optimization"); o.IsDefined()) {
       // The optimiser's summary (report layer): its sections are maps, its solver a name.
       y_.check_map(o, "optimization", {"problem", "solver", "options", "summary"});
@@ -761,6 +773,7 @@ void write_yaml(std::ostream& os, const TrajectoryYamlMeta& meta, const Trajecto
   y.key("version").value(meta.version);
   y.robot("robot", meta.robot_file, meta.robot, meta.robot_sha256);
   if (meta.rate > 0) y.num("rate", meta.rate);
+  if (meta.cond_threshold) y.key("controller").begin_map().num("cond_threshold", *meta.cond_threshold).end_map();
   if (blocks) blocks(y, YamlSlot::after_robot);
 
   y.key("polynomial").begin_map();
@@ -847,6 +860,7 @@ void write_sidecar(std::ostream& os, const CsvSidecar& sc, WorkingMode mode, dou
   y.end_map();
   y.key("working_mode").value(to_string(mode));
   y.limits("limits", rb.limits);  // the limits the plan was checked against (README "Limits")
+  if (sc.meta.cond_threshold) y.key("controller").begin_map().num("cond_threshold", *sc.meta.cond_threshold).end_map();
   if (crossing) {
     y.key("crossing").begin_map();
     y.num("time", crossing->time);
@@ -900,7 +914,7 @@ void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajector
   if (!root.IsMap()) y.fail(root, "", "expected a map with keys format, robot, ...");
   y.unique_keys(root);
   y.check_map(root, "", {"format", "version", "trajectory", "columns", "rows", "rate", "duration", "ends", "robot",
-                         "working_mode", "limits", "crossing", "crossings", "vias", "friction"});
+                         "working_mode", "limits", "controller", "crossing", "crossings", "vias", "friction"});
   for (const char* k : {"crossings", "vias"})  // a chain's (docs/chains.md); what a replay needs is in the samples
     if (const YAML::Node n = root[k]; n.IsDefined() && !n.IsSequence())
       y.fail(n, k, "expected a sequence, got " + describe(n));
@@ -921,6 +935,10 @@ void read_sidecar(const YamlReader& y, const YAML::Node& root, RecordedTrajector
     if (rb["sha256"].IsDefined()) into.robot_sha256 = y.string(rb["sha256"], "robot.sha256");
   }
   if (const YAML::Node lm = root["limits"]; lm.IsDefined()) into.limits = read_limits(y.path(), lm, "limits");
+  if (const YAML::Node c = root["controller"]; c.IsDefined()) {
+    if (!c.IsMap()) y.fail(c, "controller", "expected a map with key cond_threshold, got " + describe(c));
+    into.cond_threshold = controller(y, c);
+  }
   if (const YAML::Node m = root["working_mode"]; m.IsDefined() && !into.working_mode) {
     const std::optional<WorkingMode> wm = parse_working_mode(y.string(m, "working_mode"));
     if (!wm) y.fail(m, "working_mode", "expected +-, -+, ++ or --, got " + describe(m));

@@ -81,6 +81,10 @@ Result<void, Failure> validate(const Job& job) {
     if (Result<void, SimError> t = validate_trials(job.trials, job.sim_jobs); !t.ok())
       return V::failure(rekind(t.error, Failure::bad_input));
   if (job.sim_jobs < 1) return V::failure(Failure::bad_input, "Job::sim_jobs", std::to_string(job.sim_jobs) + " must be >= 1");
+  if (job.optimize && job.robust)
+    return V::failure(Failure::bad_input, "Job::robust", "a robust design is its own optimisation: not with Job::optimize");
+  if (job.robust)
+    if (Result<void, Failure> v = validate(*job.robust); !v.ok()) return v;
   if (job.output == "-" && !job.stream) return V::failure(Failure::bad_input, "Job::stream", "output '-' needs a stream");
   return V::success();
 }
@@ -98,16 +102,28 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
                                                           ? Failure::bad_input
                                                           : Failure::solver_failed));
     out.plan = std::move(opt.value.plan);
+  } else if (job.robust) {
+    Result<RobustResult, Failure> rr = design_robust(robot, job.request, job.plan_options, *job.robust);
+    if (!rr.ok()) return failed(std::move(out), std::move(rr.error));
+    out.plan = std::move(rr.value.plan);
+    out.robustness = std::move(rr.value.summary);
+    out.cond_threshold = rr.value.cond_threshold;
   } else {
     Result<Plan, PlanFailure> p = plan(robot, job.request, job.plan_options);
     if (!p.ok()) return failed(std::move(out), rekind(p.error, failure_of(p.error.kind)));
     out.plan = std::move(p.value);
   }
+  // The robot as the plan is to be replayed: a robust design's threshold (README "Robust crossings").
+  if (!job.robust) out.cond_threshold = robot.control.cond_threshold;
+  Robot law_robot = robot;
+  law_robot.control.cond_threshold = out.cond_threshold;
+  const std::optional<double> recorded_threshold =
+      out.robustness && out.robustness->improved ? std::optional<double>(out.cond_threshold) : std::nullopt;
   // Sample.
   out.rate = job.rate > 0 ? job.rate : robot.control.control_rate;  // the robot's rate, or the duration --optimize time chose, may give many
   if (Result<void, Failure> n = sample_count_fits(out.rate, out.plan.trajectory.duration(), job.rate == 0); !n.ok())
     return failed(std::move(out), std::move(n.error));
-  if (!sample(robot, out.plan.trajectory, out.rate, out.samples))
+  if (!sample(law_robot, out.plan.trajectory, out.rate, out.samples))
     return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "sampling failed"});
   for (const Sample& s : out.samples) {
     out.peak_tau = out.peak_tau.cwiseMax(s.tau.cwiseAbs());
@@ -122,10 +138,13 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
                                                        : io::file_sha256(job.robot_file);
     if (!sha.ok())  // a record without the hash would replay on another robot without a word
       return failed(std::move(out), Error<Failure>{Failure::bad_input, "Job::robot_file", sha.error.message});
-    const io::TrajectoryYamlMeta meta{io::recorded_path(job.robot_file, job.output), robot, job.version, sha.value, out.rate};
+    const io::TrajectoryYamlMeta meta{io::recorded_path(job.robot_file, job.output), robot, job.version, sha.value, out.rate,
+                                      recorded_threshold};
     if (job.format == io::TrajectoryFormat::yaml)
       report::write_plan_yaml(text, meta, out.plan, out.samples, out.optimization ? &*out.optimization : nullptr,
-                              job.optimizer_timing);
+                              job.optimizer_timing, [&](io::YamlOut& y, io::YamlSlot slot) {
+                                if (slot == io::YamlSlot::after_crossing && out.robustness) emit_robustness(y, *out.robustness);
+                              });
     else
       io::write_csv(text, out.samples, job.columns);
     if (!text) return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "rendering the output failed"});
@@ -161,15 +180,15 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
   // Simulate.
   if (job.simulate) {
     const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(out.plan.trajectory);
-    const SimOptions so = sim_options(robot);
+    const SimOptions so = sim_options(law_robot);
     if (job.trials <= 1) {
-      Result<SimReport, SimError> rep = simulate(robot, robot, ref, so);
+      Result<SimReport, SimError> rep = simulate(law_robot, law_robot, ref, so);
       if (!rep.ok()) return failed(std::move(out), rekind(rep.error, Failure::bad_input));
       out.replay = rep.value;
       out.validated = out.replay->validated;
     } else {
       Result<TrialsSummary, SimError> t =
-          run_trials(robot, parse_plant_spec("sampled").value, ref, so, job.trials, job.seed, job.sim_jobs);
+          run_trials(law_robot, parse_plant_spec("sampled").value, ref, so, job.trials, job.seed, job.sim_jobs);
       if (!t.ok()) return failed(std::move(out), rekind(t.error, Failure::bad_input));
       out.trials = std::move(t.value);
       out.validated = out.trials->successes == out.trials->trials;
@@ -239,7 +258,7 @@ Result<ChainOutcome, Failure> run_chain(const Robot& robot, const ChainJob& job)
                                                            ? Result<std::string, io::IoFailure>::success(job.robot_sha256)
                                                            : io::file_sha256(job.robot_file);
         if (!sha.ok()) return fail(Error<Failure>{Failure::bad_input, "Job::robot_file", sha.error.message});
-        io::CsvSidecar sc{io::TrajectoryYamlMeta{io::recorded_path(job.robot_file, job.sidecar), robot, job.version, sha.value, out.rate},
+        io::CsvSidecar sc{io::TrajectoryYamlMeta{io::recorded_path(job.robot_file, job.sidecar), robot, job.version, sha.value, out.rate, {}},
                           std::filesystem::path(job.output).filename().string(), job.columns,
                           static_cast<long>(out.samples.size()), job.request.rest_acceleration};
         io::CsvChainRecord rec;

@@ -59,7 +59,7 @@ void emit_optimization(YamlOut& y, const problems::OptimizeSummary& s, bool with
 
 void write_plan_yaml(std::ostream& os, const io::TrajectoryYamlMeta& meta, const Plan& plan,
                      const std::vector<Sample>& samples, const problems::OptimizeSummary* optimization,
-                     bool with_timing) {
+                     bool with_timing, const io::YamlBlocks& more) {
   io::write_yaml(os, meta, plan.trajectory, samples, [&](YamlOut& y, io::YamlSlot slot) {
     if (slot == io::YamlSlot::after_robot) {
       emit_request(y, plan);
@@ -67,6 +67,7 @@ void write_plan_yaml(std::ostream& os, const io::TrajectoryYamlMeta& meta, const
       emit_check(y, plan.check);
       if (optimization) emit_optimization(y, *optimization, with_timing);
     }
+    if (more) more(y, slot);
   });
 }
 

@@ -138,7 +138,7 @@ class TrajectoryIo : public testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  TrajectoryYamlMeta meta() const { return TrajectoryYamlMeta{robot_file_, robot_, "0.1.0-test", "", 0}; }
+  TrajectoryYamlMeta meta() const { return TrajectoryYamlMeta{robot_file_, robot_, "0.1.0-test", "", 0, {}}; }
   // The trajectory YAML as fivebar-plan writes it (io's document with the plan's blocks).
   void write_plan_yaml(std::ostream& os) const { fivebar::report::write_plan_yaml(os, meta(), plan_, samples_); }
 
@@ -427,7 +427,7 @@ TEST_F(TrajectoryIo, YamlIsStrict) {
   // A robot built in code has no file: "" is kept.
   {
     std::ostringstream os;
-    fivebar::io::write_yaml(os, TrajectoryYamlMeta{"", robot_, "0.1.0-test", "", 0}, plan_.trajectory, samples_);
+    fivebar::io::write_yaml(os, TrajectoryYamlMeta{"", robot_, "0.1.0-test", "", 0, {}}, plan_.trajectory, samples_);
     write_text(path("nofile.yaml"), os.str());
     expect_bit_exact(read_ok(path("nofile.yaml")).samples, samples_);
   }

@@ -63,6 +63,10 @@ struct TrajectoryYamlMeta {
   std::string version;     // version of the tool that wrote the file
   std::string robot_sha256;  // SHA-256 of the robot file's bytes ("" when it has none)
   double rate = 0;           // Hz, the sample rate (0: not recorded)
+  // The multi-model law's cond(A) threshold the plan was designed for, when it is not the robot
+  // file's (a robust design, README "Robust crossings"): written as controller.cond_threshold in
+  // the YAML and the sidecar; fivebar-sim uses it unless --cond-threshold is given.
+  std::optional<double> cond_threshold;
 };
 
 // Where write_yaml calls its `blocks` callback, for the keys that layers above io add (the plan's
@@ -70,7 +74,7 @@ struct TrajectoryYamlMeta {
 enum class YamlSlot { after_robot, after_crossing };
 using YamlBlocks = std::function<void(YamlOut&, YamlSlot)>;
 
-// YAML document: format: fivebar-trajectory, version, robot, [after_robot], polynomial, crossing,
+// YAML document: format: fivebar-trajectory, version, robot, [rate], [controller], [after_robot], polynomial, crossing,
 // [after_crossing], peaks (max |.| over the samples of tau1, tau2, q1d, q2d), columns (the
 // kCsvColumns list) and samples (one flow sequence per sample, in column order). Doubles carry 17
 // significant digits and round-trip bit-exactly. An emitter error sets os's badbit.

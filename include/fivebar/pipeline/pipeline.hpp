@@ -16,25 +16,10 @@
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/problems/optimize.hpp>
 #include <fivebar/sim/trials.hpp>
+#include <fivebar/pipeline/failure.hpp>
+#include <fivebar/pipeline/robust.hpp>
 
 namespace fivebar::pipeline {
-
-// Why a job stopped: the planner's refusals by name, then the optimiser's and the output's. These
-// are the batch summary's status words (README "Batch summary").
-enum class Failure {
-  ok,
-  bad_input,
-  unreachable,
-  off_locus,
-  same_assembly_mode,
-  ill_posed,
-  validation_failed,
-  solver_failed,   // the optimiser found no optimum meeting every limit
-  write_failed,    // the output could not be written
-  internal_error,  // sampling failed on a checked path (a defect)
-};
-const char* to_string(Failure f);
-std::optional<Failure> parse_failure(std::string_view s);
 
 inline constexpr double kMaxRate = 1e6;  // Hz, the highest output sample rate
 // The most output samples of one job (rate × duration): the samples and their text are held in
@@ -45,6 +30,7 @@ struct Job {
   PlanRequest request;
   PlanOptions plan_options;
   std::optional<problems::OptimizeOptions> optimize;  // none: the planner's closed form
+  std::optional<RobustOptions> robust;                // a robust design (README "Robust crossings"); not with optimize
   double rate = 0.0;  // Hz, output sample rate in (0, 1 MHz]; 0: the robot's control rate
   // Output: none when `output` is empty; "-" writes to `stream`. Files are written atomically.
   std::string output;
@@ -71,6 +57,8 @@ Result<void, Failure> validate(const Job& job);
 struct Outcome {
   Plan plan;
   std::optional<problems::OptimizeSummary> optimization;  // with Job::optimize, also on solver_failed
+  std::optional<RobustSummary> robustness;                // with Job::robust
+  double cond_threshold = 0.0;                            // the law's threshold for the plan (the robot's unless robust)
   std::vector<Sample> samples;                            // at Job::rate
   double rate = 0.0;                                      // Hz, the rate used
   Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero();   // max |.| over the samples

@@ -23,9 +23,10 @@ void emit_check(io::YamlOut& y, const PathCheck& check);
 // so that batch outputs are byte-identical between runs.
 void emit_optimization(io::YamlOut& y, const problems::OptimizeSummary& summary, bool with_timing);
 
-// The whole trajectory YAML of `plan` sampled as `samples`; `optimization` may be null.
+// The whole trajectory YAML of `plan` sampled as `samples`; `optimization` may be null; `more`
+// adds the blocks of layers above (the pipeline's robustness record) after this layer's, in each slot.
 void write_plan_yaml(std::ostream& os, const io::TrajectoryYamlMeta& meta, const Plan& plan,
                      const std::vector<Sample>& samples, const problems::OptimizeSummary* optimization = nullptr,
-                     bool with_timing = true);
+                     bool with_timing = true, const io::YamlBlocks& more = {});
 
 }  // namespace fivebar::report

@@ -57,6 +57,7 @@ struct RecordedTrajectory {
   bool has_friction_columns = false;  // tau1_friction, tau2_friction present
   std::optional<WorkingMode> working_mode;   // the working mode the file was planned in, if recorded
   std::optional<Limits> limits;              // the motion limits it was checked against, if recorded (README "Limits")
+  std::optional<double> cond_threshold;      // controller.cond_threshold it was designed for, if recorded (README "Robust crossings")
   // The robot file it was planned with, as recorded (a YAML's robot block, a CSV's sidecar): the
   // path as written there (relative to the recording file) and its SHA-256; empty if not recorded.
   std::string robot_file, robot_sha256;

@@ -1,0 +1,423 @@
+// Robust crossings (pipeline/robust.hpp; README "Robust crossings", docs/robust.md).
+#include <fivebar/pipeline/robust.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <tuple>
+
+#include <fivebar/model/random.hpp>
+#include <fivebar/planner/format.hpp>
+#include <fivebar/problems/design.hpp>
+#include <fivebar/sim/reference.hpp>
+
+namespace fivebar::pipeline {
+namespace {
+
+using R = Result<RobustResult, Failure>;
+constexpr double kMarginScale = 0.005;  // m: a turn-back this far short of the Type 2 set scores e^-1
+constexpr double kInfeasible = -0.5;    // the score of a candidate the planner or the checker refuses
+
+Result<void, Failure> bad(const char* field, const std::string& message) {
+  return Result<void, Failure>::failure(Failure::bad_input, field, message);
+}
+
+// A trial's graded score (RobustSummary): 2 validated; (1, 2) crossed and safe but not accurate;
+// (0, 1] safe, not crossed, by how close it came to the Type 2 set; 0 unsafe.
+double trial_score(const SimReport& r, double tolerance) {
+  if (r.validated) return 2.0;
+  if (!r.passed(VerdictPart::safe)) return 0.0;
+  if (r.passed(VerdictPart::crossed)) return 1.0 + std::exp(-(r.final_error - tolerance) / tolerance);
+  const double m = std::isfinite(r.min_alignment) ? std::max(0.0, r.min_alignment) : 1.0;
+  return std::exp(-m / kMarginScale);
+}
+
+DesignRates rates_of(const TrialsSummary& t, double tolerance, bool with_score) {
+  DesignRates d;
+  d.trials = t.trials;
+  d.validated = t.successes;
+  d.validated_ci = t.ci;
+  d.passed = t.passed;
+  d.ci = t.part_ci;
+  double sum = 0;
+  for (const SimReport& r : t.reports) {
+    if (with_score) sum += trial_score(r, tolerance);
+    d.peak_torque = std::max(d.peak_torque, r.peak_applied.maxCoeff());
+  }
+  d.score = with_score && t.trials > 0 ? sum / (2.0 * static_cast<double>(t.trials)) : 0.0;
+  return d;
+}
+
+// Lexicographic: more crossed, then more validated.
+bool better(const DesignRates& a, const DesignRates& b) {
+  const long ca = a.passed[static_cast<size_t>(VerdictPart::crossed)], cb = b.passed[static_cast<size_t>(VerdictPart::crossed)];
+  return std::tie(ca, a.validated) > std::tie(cb, b.validated);
+}
+
+// The unit box [0, 1]^n of the search and its map to designs.
+struct Space {
+  double sigma_lo = 0, sigma_hi = 0, logc_lo = 0, logc_hi = 0, tf_lo = 0, tf_hi = 0;
+  bool tf = false, locus = false;
+  problems::LocusRange range;
+  int nz = 0;         // free coefficients
+  double zr = 0.0;    // z_i in [-zr, zr]
+  int scan_dims() const { return 2 + tf + locus; }
+  int dims() const { return scan_dims() + nz; }
+};
+
+// The radical-inverse (Halton) sequence in base `b`: a space-filling scan, the same on every run.
+double halton(int i, int b) {
+  double f = 1, r = 0;
+  for (; i > 0; i /= b) f /= b, r += f * (i % b);
+  return r;
+}
+
+}  // namespace
+
+Result<void, Failure> validate(const RobustOptions& o) {
+  if (o.trials < 20 || o.trials > 100000)
+    return bad("RobustOptions::trials", std::to_string(o.trials) + " in-sample plants must be in 20..10^5 (fewer cannot tell designs apart)");
+  if (o.certify_trials < 1000 || o.certify_trials > kMaxTrials)
+    return bad("RobustOptions::certify_trials", std::to_string(o.certify_trials) + " must be in 1000..10^6");
+  if (!(o.budget > 0 && o.budget <= 86400)) return bad("RobustOptions::budget", shortest(o.budget) + " s must be in (0, 86400]");
+  if (o.max_evaluations < 1 || o.max_evaluations > 1000000)
+    return bad("RobustOptions::max_evaluations", std::to_string(o.max_evaluations) + " must be in 1..10^6");
+  if (o.jobs < 1) return bad("RobustOptions::jobs", std::to_string(o.jobs) + " must be >= 1");
+  if (o.plants.kind != PlantSpec::Kind::sampled && o.plants.kind != PlantSpec::Kind::box)
+    return bad("RobustOptions::plants", "'" + o.plants.text + "' must be sampled or box:NAME=E,... (the design faces many plants)");
+  if (o.plants.kind == PlantSpec::Kind::box && o.plants.groups == 0)
+    return bad("RobustOptions::plants", "'" + o.plants.text + "' has no error above 0: the box is the nominal robot");
+  if (o.plants.corners() > o.trials)
+    return bad("RobustOptions::trials", std::to_string(o.trials) + " in-sample plants cannot hold the box's " +
+                                            std::to_string(o.plants.corners()) + " corners");
+  if (!(o.sigma_min > 0 && o.sigma_min < o.sigma_max && o.sigma_max < 1))
+    return bad("RobustOptions::sigma_min", "t_s/t_f bounds [" + shortest(o.sigma_min) + ", " + shortest(o.sigma_max) +
+                                               "] must satisfy 0 < min < max < 1");
+  const bool tf_fixed = o.duration_min == 0 && o.duration_max == 0;
+  if (!tf_fixed && !(o.duration_min > 0 && o.duration_min < o.duration_max && o.duration_max <= 3600))
+    return bad("RobustOptions::duration_min", "t_f bounds [" + shortest(o.duration_min) + ", " + shortest(o.duration_max) +
+                                                  "] s must satisfy 0 < min < max <= 3600");
+  const bool c_default = o.cond_min == 0 && o.cond_max == 0;
+  if (!c_default && !(ranges::cond_threshold.contains(o.cond_min) && o.cond_min < o.cond_max &&
+                      ranges::cond_threshold.contains(o.cond_max)))
+    return bad("RobustOptions::cond_min", "cond threshold bounds [" + shortest(o.cond_min) + ", " + shortest(o.cond_max) +
+                                              "] must satisfy 1 < min < max <= 1e6");
+  if (o.degree != 0 && (o.degree < 10 || o.degree > kMaxDegree))
+    return bad("RobustOptions::degree", std::to_string(o.degree) + " must be 0 (default) or in 10.." + std::to_string(kMaxDegree));
+  return Result<void, Failure>::success();
+}
+
+Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanRequest& request,
+                                            const PlanOptions& plan_options, const RobustOptions& o) {
+  if (Result<void, Failure> v = validate(o); !v.ok()) return R::failure(v.error);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+
+  RobustSummary sm;
+  sm.plants = o.plants.text;
+  sm.profile = to_string(o.profile);
+  sm.trials = o.trials, sm.certify_trials = o.certify_trials, sm.corners = o.plants.corners();
+  sm.seed = o.seed;
+  sm.certify_seed = o.certify_seed.value_or(Rng::stream(o.seed, 0x6365727469667931ull).next());
+  if (!o.certify_seed && sm.certify_seed == o.seed) ++sm.certify_seed;
+  if (sm.certify_seed == o.seed)
+    return R::failure(Failure::bad_input, "RobustOptions::certify_seed",
+                      "the certification seed equals the in-sample seed " + std::to_string(o.seed) + ": the sample would not be fresh");
+
+  // The design space.
+  Space sp;
+  sp.sigma_lo = o.sigma_min, sp.sigma_hi = o.sigma_max;
+  const double c0 = robot.control.cond_threshold;
+  const double clo = o.cond_min > 0 ? o.cond_min : std::max(c0 / 3, 1.5), chi = o.cond_max > 0 ? o.cond_max : std::min(c0 * 3, 1e6);
+  sp.logc_lo = std::log(clo), sp.logc_hi = std::log(chi);
+  sp.tf = o.duration_max > 0;
+  sp.tf_lo = o.duration_min, sp.tf_hi = o.duration_max;
+  PlanRequest base = request;
+  PlanOptions po = plan_options;
+  if (o.singular_auto) {
+    if (request.criterion != Criterion::wp_zero)
+      return R::failure(Failure::bad_input, "RobustOptions::singular_auto",
+                        "'auto' needs PlanRequest::criterion wp-zero (the reciprocal criterion depends on t_s at the point)");
+    std::string why;
+    if (!problems::locus_range(robot, request, sp.range, why))
+      return R::failure(Failure::bad_input, "RobustOptions::singular_auto", "'auto': " + why);
+    sp.locus = sp.range.q1_max > sp.range.q1_min;
+    base.singular = sp.range.point;
+    po.snap = false;
+  }
+
+  // The closed form: the user's request with the robot's threshold, as the planner gives it.
+  const Result<Plan, PlanFailure> cf_plan = plan(robot, base, po);
+  if (!cf_plan.ok()) {
+    Error<Failure> e = rekind(cf_plan.error, Failure::bad_input);
+    switch (cf_plan.error.kind) {  // the planner's refusal by name (README "Batch summary")
+      case PlanFailure::unreachable: e.kind = Failure::unreachable; break;
+      case PlanFailure::off_locus: e.kind = Failure::off_locus; break;
+      case PlanFailure::same_assembly_mode: e.kind = Failure::same_assembly_mode; break;
+      case PlanFailure::ill_posed: e.kind = Failure::ill_posed; break;
+      case PlanFailure::validation_failed: e.kind = Failure::validation_failed; break;
+      default: break;
+    }
+    return R::failure(std::move(e));
+  }
+  const int dmin = cf_plan.value.request.degree;  // the planner's default (or the user's) degree
+  const int degree = o.degree != 0 ? o.degree : std::min(std::max(dmin, 10) + 2, kMaxDegree);
+  sm.closed_form = RobustDesign{base.t_cross, base.duration, cf_plan.value.request.singular, c0, dmin, {}};
+
+  // The free coefficients at the search's degree, from its own closed form.
+  PlanRequest at_degree = base;
+  at_degree.degree = degree;
+  if (o.free_coefficients) {
+    const Result<Plan, PlanFailure> pd = plan(robot, at_degree, po);
+    if (pd.ok()) {
+      const problems::FreeCoefficients fc = problems::free_coefficients(robot, pd.value);
+      sp.nz = fc.count;
+      sp.zr = 0.3 * std::sqrt(fc.energy);  // a move of the order of a third of the path's own
+    }
+  }
+  sm.variables = sp.dims();
+
+  auto design_of = [&](const double* u) {
+    RobustDesign d;
+    const double sigma = sp.sigma_lo + u[0] * (sp.sigma_hi - sp.sigma_lo);
+    d.cond_threshold = std::exp(sp.logc_lo + u[1] * (sp.logc_hi - sp.logc_lo));
+    int i = 2;
+    d.duration = sp.tf ? sp.tf_lo + u[i++] * (sp.tf_hi - sp.tf_lo) : base.duration;
+    d.t_cross = sigma * d.duration;
+    d.singular = base.singular;
+    if (sp.locus) {
+      const double q1 = sp.range.q1_min + u[i++] * (sp.range.q1_max - sp.range.q1_min);
+      if (!problems::locus_point_at(robot, sp.range, q1, d.singular)) d.singular = Vec2::Constant(NAN);
+    }
+    d.degree = degree;
+    for (int k = 0; k < sp.nz; ++k) d.z.push_back((2 * u[i + k] - 1) * sp.zr);
+    return d;
+  };
+  auto robot_for = [&](double threshold) {
+    Robot r = robot;
+    r.control.cond_threshold = threshold;
+    return r;
+  };
+  auto plan_of = [&](const RobustDesign& d) {
+    PlanRequest rq = base;
+    rq.t_cross = d.t_cross, rq.duration = d.duration, rq.singular = d.singular, rq.degree = d.degree;
+    if (d.z.empty() && d.degree == dmin) return plan(robot_for(d.cond_threshold), rq, po);
+    return problems::plan_with_free_coefficients(robot_for(d.cond_threshold), rq, po, d.z);
+  };
+  // Replays a design on `n` plants of `seed`; false when the planner or the replay refuses it.
+  auto replay = [&](const RobustDesign& d, const Plan& p, long n, std::uint64_t seed, bool score, DesignRates& out) {
+    const Robot rc = robot_for(d.cond_threshold);
+    const SimOptions so = with_profile(sim_options(rc), o.profile);
+    const Result<TrialsSummary, SimError> t =
+        run_trials(rc, o.plants, ReferenceTrajectory::from_trajectory(p.trajectory), so, n, seed, o.jobs);
+    if (!t.ok()) return false;
+    out = rates_of(t.value, so.tolerance, score);
+    return true;
+  };
+
+  // In-sample closed form.
+  if (!replay(sm.closed_form, cf_plan.value, o.trials, o.seed, true, sm.in_sample_closed_form))
+    return R::failure(Failure::bad_input, "RobustOptions::plants", "the closed form cannot be replayed on these plants");
+  ++sm.evaluations;
+  RobustProgress prog;
+  prog.closed_form = prog.best = sm.in_sample_closed_form.score;
+  ProgressClock clock;
+  auto report_progress = [&](bool force) {
+    if (!o.progress) return;
+    double now = 0;
+    if (clock.due(o.progress.period, now) || force) prog.seconds = now > 0 ? now : clock.seconds(), o.progress.call(prog);
+  };
+
+  // The search's objective: minus the in-sample score; the best candidate kept.
+  std::vector<double> best_u;
+  double best_score = -1e300;
+  DesignRates best_rates;
+  auto objective = [&](const double* u) {
+    const RobustDesign d = design_of(u);
+    ++sm.evaluations, ++prog.evaluations;
+    double score = kInfeasible;
+    DesignRates r;
+    if (const Result<Plan, PlanFailure> p = plan_of(d); p.ok() && replay(d, p.value, o.trials, o.seed, true, r)) {
+      score = r.score;
+    } else {
+      ++sm.infeasible;
+    }
+    if (score > best_score) best_score = score, best_u.assign(u, u + sp.dims()), best_rates = r;
+    prog.best = std::max(prog.best, score);
+    report_progress(false);
+    return -score;
+  };
+  const int n = sp.dims();
+  auto over = [&] { return elapsed() >= o.budget || sm.evaluations >= o.max_evaluations; };
+
+  // Stage 1: the search's own closed form (the request's t_s / t_f, threshold, t_f and point, z = 0),
+  // then a Halton scan of the non-coefficient variables with z = 0, on at most 35 % of the budget.
+  std::vector<double> u0(static_cast<size_t>(n), 0.5);
+  auto unit = [](double v, double lo, double hi) { return std::clamp((v - lo) / (hi - lo), 0.0, 1.0); };
+  u0[0] = unit(base.t_cross / base.duration, sp.sigma_lo, sp.sigma_hi);
+  u0[1] = unit(std::log(c0), sp.logc_lo, sp.logc_hi);
+  {
+    int i = 2;
+    if (sp.tf) u0[static_cast<size_t>(i++)] = unit(base.duration, sp.tf_lo, sp.tf_hi);
+    if (sp.locus) u0[static_cast<size_t>(i++)] = unit(sp.range.q1, sp.range.q1_min, sp.range.q1_max);
+  }
+  prog.stage = 1;
+  objective(u0.data());
+  static const int primes[4] = {2, 3, 5, 7};
+  const int scan = 4 * sp.scan_dims() + 4;
+  for (int k = 1; k <= scan && !over() && elapsed() < 0.35 * o.budget; ++k) {
+    std::vector<double> u = u0;
+    for (int j = 0; j < sp.scan_dims(); ++j) u[static_cast<size_t>(j)] = halton(k, primes[j]);
+    objective(u.data());
+  }
+  // Stage 2: BOBYQA over every variable from the best point so far.
+  sm.stop = "evaluations";
+  if (!over()) {
+    prog.stage = 2;
+    problems::BoxMinimizeOptions bo;
+    bo.max_seconds = std::max(0.05, o.budget - elapsed());
+    bo.max_evaluations = std::max(1, o.max_evaluations - sm.evaluations);
+    bo.initial_step = 0.1;
+    bo.x_tolerance = 1e-3;
+    const std::vector<double> start = best_u;
+    const problems::BoxMinimizeResult br = problems::minimize_in_box(
+        objective, start, std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<double>(static_cast<size_t>(n), 1.0), bo);
+    sm.converged = br.converged;
+    sm.stop = br.converged ? "converged" : br.unavailable ? br.message : br.status == "MAXTIME_REACHED" ? "budget" : br.status == "MAXEVAL_REACHED" ? "evaluations" : br.status;
+  } else if (elapsed() >= o.budget) {
+    sm.stop = "budget";
+  }
+  sm.seconds = elapsed();
+  report_progress(true);
+
+  // The best candidate, and whether it gained in-sample.
+  sm.chosen = best_u.empty() ? sm.closed_form : design_of(best_u.data());
+  sm.in_sample_best = best_score > kInfeasible ? best_rates : sm.in_sample_closed_form;
+  const bool gain = !best_u.empty() && best_score > kInfeasible && better(sm.in_sample_best, sm.in_sample_closed_form);
+
+  // Certification on the fresh sample: the same plants for both designs.
+  const auto t_cert = std::chrono::steady_clock::now();
+  RobustResult out;
+  out.plan = cf_plan.value;
+  out.cond_threshold = c0;
+  if (!replay(sm.closed_form, cf_plan.value, o.certify_trials, sm.certify_seed, false, sm.certified_closed_form))
+    return R::failure(Failure::bad_input, "RobustOptions::certify_trials", "the closed form cannot be replayed on the certification plants");
+  const long cf_cross = sm.in_sample_closed_form.passed[0], best_cross = sm.in_sample_best.passed[0];
+  char buf[400];
+  if (!gain) {
+    std::snprintf(buf, sizeof buf,
+                  "no improvement found: no design crossed or validated more of the %ld in-sample plants than the closed form "
+                  "(%ld crossed, %ld validated); writing the closed form",
+                  o.trials, cf_cross, sm.in_sample_closed_form.validated);
+    sm.message = buf;
+    sm.chosen = sm.closed_form;
+  } else {
+    const Result<Plan, PlanFailure> bp = plan_of(sm.chosen);
+    sm.certified = bp.ok() && replay(sm.chosen, bp.value, o.certify_trials, sm.certify_seed, false, sm.certified_robust);
+    if (sm.certified && better(sm.certified_robust, sm.certified_closed_form)) {
+      sm.improved = true;
+      out.plan = bp.value;
+      out.cond_threshold = sm.chosen.cond_threshold;
+      std::snprintf(buf, sizeof buf, "certified on %ld fresh plants: crossed %ld -> %ld, validated %ld -> %ld", o.certify_trials,
+                    sm.certified_closed_form.passed[0], sm.certified_robust.passed[0], sm.certified_closed_form.validated,
+                    sm.certified_robust.validated);
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "the in-sample gain (crossed %ld -> %ld of %ld) did not hold on %ld fresh plants (crossed %ld -> %ld, "
+                    "validated %ld -> %ld); writing the closed form",
+                    cf_cross, best_cross, o.trials, o.certify_trials, sm.certified_closed_form.passed[0],
+                    sm.certified_robust.passed[0], sm.certified_closed_form.validated, sm.certified_robust.validated);
+      sm.chosen = sm.closed_form;
+    }
+    sm.message = buf;
+  }
+  sm.certify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
+  out.summary = std::move(sm);
+  return R::success(std::move(out));
+}
+
+namespace {
+std::string rate_line(const DesignRates& d) {
+  char b[300];
+  const Interval& c = d.ci[0];
+  std::snprintf(b, sizeof b, "crossed %ld/%ld [%.1f, %.1f] %%, validated %ld/%ld [%.1f, %.1f] %%", d.passed[0], d.trials,
+                100 * c.lo, 100 * c.hi, d.validated, d.trials, 100 * d.validated_ci.lo, 100 * d.validated_ci.hi);
+  return b;
+}
+}  // namespace
+
+std::string RobustSummary::brief() const {
+  return std::string(improved ? "robust design" : "closed form kept") + ": " + message;
+}
+
+std::string RobustSummary::full_report() const {
+  char b[600];
+  std::string s;
+  std::snprintf(b, sizeof b, "  search         %d variables, %d candidates (%d refused) in %.1f s, %s\n", variables, evaluations,
+                infeasible, seconds, converged ? "converged" : ("stopped: " + stop).c_str());
+  s += b;
+  std::snprintf(b, sizeof b, "  in-sample      %ld plants (%s, %s, seed %llu): closed form score %.4f, best %.4f (not the result)\n",
+                trials, plants.c_str(), profile.c_str(), static_cast<unsigned long long>(seed), in_sample_closed_form.score,
+                in_sample_best.score);
+  s += b;
+  std::snprintf(b, sizeof b, "  certified on   %ld fresh plants (seed %llu%s)\n", certify_trials,
+                static_cast<unsigned long long>(certify_seed), corners > 0 ? (", " + std::to_string(corners) + " box corners").c_str() : "");
+  s += b;
+  s += "    closed form  " + rate_line(certified_closed_form) + "\n";
+  if (certified) s += "    robust       " + rate_line(certified_robust) + "\n";
+  std::snprintf(b, sizeof b, "  design         t_s %.4f s of t_f %.4f s, cond threshold %.3g, degree %d, %zu free coefficients moved\n",
+                chosen.t_cross, chosen.duration, chosen.cond_threshold, chosen.degree, chosen.z.size());
+  s += b;
+  s += "  result         " + message + "\n";
+  return s;
+}
+
+namespace {
+void emit_rates(io::YamlOut& y, const char* key, const DesignRates& d) {
+  y.key(key).begin_map();
+  y.key("trials").value(d.trials);
+  for (int p = 0; p < kVerdictParts; ++p) {
+    y.key(to_string(static_cast<VerdictPart>(p))).begin_map(io::YamlOut::Style::flow);
+    y.key("passed").value(d.passed[static_cast<size_t>(p)]).num("lo", d.ci[static_cast<size_t>(p)].lo).num("hi", d.ci[static_cast<size_t>(p)].hi);
+    y.end_map();
+  }
+  y.key("validated").begin_map(io::YamlOut::Style::flow);
+  y.key("passed").value(d.validated).num("lo", d.validated_ci.lo).num("hi", d.validated_ci.hi);
+  y.end_map();
+  y.num("peak_torque", d.peak_torque);
+  y.end_map();
+}
+void emit_design(io::YamlOut& y, const char* key, const RobustDesign& d) {
+  y.key(key).begin_map();
+  y.num("t_cross", d.t_cross).num("duration", d.duration).vec("singular", d.singular).num("cond_threshold", d.cond_threshold);
+  y.key("degree").value(d.degree);
+  y.key("free_coefficients").begin_seq(io::YamlOut::Style::flow);
+  for (double z : d.z) y.number(z);
+  y.end_seq();
+  y.end_map();
+}
+}  // namespace
+
+void emit_robustness(io::YamlOut& y, const RobustSummary& s) {
+  y.key("robustness").begin_map();
+  y.key("plants").value(s.plants).key("profile").value(s.profile);
+  y.key("result").value(s.improved ? "robust" : "closed_form").key("message").value(s.message);
+  y.key("search").begin_map();
+  y.key("trials").value(s.trials).key("seed").value(static_cast<unsigned long long>(s.seed));
+  y.key("variables").value(s.variables).key("evaluations").value(s.evaluations).key("refused").value(s.infeasible);
+  y.key("converged").value(s.converged).key("stop").value(s.stop);
+  y.key("in_sample_score").begin_map(io::YamlOut::Style::flow).num("closed_form", s.in_sample_closed_form.score).num("best", s.in_sample_best.score).end_map();
+  y.end_map();
+  emit_design(y, "closed_form", s.closed_form);
+  emit_design(y, "design", s.chosen);
+  y.key("certification").begin_map();
+  y.key("trials").value(s.certify_trials).key("seed").value(static_cast<unsigned long long>(s.certify_seed));
+  y.key("box_corners").value(s.corners);
+  emit_rates(y, "closed_form", s.certified_closed_form);
+  if (s.certified) emit_rates(y, "robust", s.certified_robust);
+  y.end_map();
+  y.end_map();
+}
+
+}  // namespace fivebar::pipeline

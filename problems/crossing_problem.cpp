@@ -124,7 +124,7 @@ CrossingProblem::CrossingProblem(const Robot& robot, const Plan& start, const Pr
   energy0_ = cp_.dot(Eigen::MatrixXd(s.q) * cp_);
   Eigen::LLT<Eigen::MatrixXd> llt(qn);
   if (llt.info() == Eigen::Success)
-    nullsp_ = llt.matrixU().solve(nullsp_.transpose()).transpose();  // N L⁻ᵀ
+    nullsp_ = llt.matrixL().solve(nullsp_.transpose()).transpose();  // N L⁻ᵀ: (N L⁻ᵀ)ᵀ Q (N L⁻ᵀ) = L⁻¹ L Lᵀ L⁻ᵀ = I
 
   n_ = k_;
   xs0_ = start.request.singular;

@@ -36,6 +36,7 @@ add_test(NAME cli_batch_chain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_
 add_test(NAME cli_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_limits.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/data)
 fivebar_test(test_problems SOURCES test_problems.cpp LIBS fivebar::optimize fivebar::io)
 fivebar_test(test_optimize_limits SOURCES test_optimize_limits.cpp LIBS fivebar::optimize fivebar::io)
+fivebar_test(test_robust SOURCES test_robust.cpp LIBS fivebar::pipeline fivebar::io)
 add_test(NAME cli_fivebar_plan_optimize COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_cli.sh $<TARGET_FILE:fivebar-plan>)
 # The installed package and an out-of-tree consumer (~30 s). Sanitizer builds are not installed.
 if(NOT FIVEBAR_SANITIZE)

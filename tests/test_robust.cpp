@@ -1,0 +1,339 @@
+// Robust crossings (README "Robust crossings", docs/robust.md): the box of systematic errors, the
+// plant's alignment margin against a brute force over the log, the free-coefficient moves against
+// the crossing conditions and their exact energy, BOBYQA on known minima, and design_robust: bad
+// options, its in-sample and certified figures against direct Monte Carlo runs, independence of
+// the thread count, and the "no improvement" outcome.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include <fivebar/pipeline/robust.hpp>
+#include <fivebar/problems/design.hpp>
+#include <fivebar/sim/reference.hpp>
+#include <fivebar/sim/trials.hpp>
+#include "robot_fixtures.hpp"
+
+using namespace fivebar;
+using namespace fivebar::pipeline;
+
+namespace {
+
+using test::ifma;
+
+PlantSpec spec(const std::string& text) {
+  const Result<PlantSpec, SimError> s = parse_plant_spec(text);
+  EXPECT_TRUE(s.ok()) << text << ": " << s.error.message;
+  return s.value;
+}
+
+Plan example_plan(const Robot& r, int degree = 0) {
+  PlanRequest rq;  // the bundled example
+  rq.degree = degree;
+  const Result<Plan, PlanFailure> p = plan(r, rq);
+  EXPECT_TRUE(p.ok()) << p.error.message;
+  return p.value;
+}
+
+// ∫ ‖d²x/dw²‖² dw over [w(0), w(t_f)] (Simpson, 4000 panels: exact to ~1e-12 for these degrees).
+double energy(const CrossingPolynomial& p) {
+  const double w0 = -p.ts / p.tscale, w1 = (p.tf - p.ts) / p.tscale;
+  const int n = 4000;
+  auto f = [&](double w) {
+    const double t = p.ts + w * p.tscale;
+    return p.derivative(t, 2).squaredNorm() * std::pow(p.tscale, 4);  // d²x/dw² = T² ẍ
+  };
+  double s = f(w0) + f(w1);
+  const double h = (w1 - w0) / n;
+  for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * f(w0 + i * h);
+  return s * h / 3;
+}
+
+}  // namespace
+
+// --- the box of systematic errors -------------------------------------------------------------
+
+TEST(BoxPlants, CornersAreEveryCombinationAndTheInsideIsUniformInTheBox) {
+  const Robot r = ifma();
+  const PlantSpec s = spec("box:m3=0.10,zz=0.05,fs=0.05,fv=0.05");
+  ASSERT_EQ(s.kind, PlantSpec::Kind::box);
+  EXPECT_EQ(s.groups, 4);
+  ASSERT_EQ(s.corners(), 16);
+  const DynamicParams& d = r.dynamics;
+  std::set<std::vector<int>> seen;
+  for (long i = 0; i < 16; ++i) {
+    const Robot p = make_plant(r, s, 7, i);
+    const DynamicParams& q = p.dynamics;
+    const double f[7] = {q.m3 / d.m3, q.zz1 / d.zz1, q.zz2 / d.zz2, q.fs1 / d.fs1, q.fs2 / d.fs2, q.fv1 / d.fv1, q.fv2 / d.fv2};
+    const double e[7] = {0.10, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05};
+    std::vector<int> signs;
+    for (int k = 0; k < 7; ++k) {
+      EXPECT_NEAR(std::abs(f[k] - 1), e[k], 1e-12) << "corner " << i << " parameter " << k;
+      signs.push_back(f[k] > 1 ? 1 : -1);
+    }
+    EXPECT_EQ(signs[1], signs[2]);  // zz moves both joints together
+    EXPECT_EQ(signs[3], signs[4]);
+    EXPECT_EQ(signs[5], signs[6]);
+    seen.insert(signs);
+    EXPECT_EQ(make_plant(r, s, 99, i).dynamics.m3, q.m3);  // corners do not depend on the seed
+    EXPECT_NEAR(p.friction.fs_static1 / r.friction.fs_static1, f[3], 1e-12);  // breakaway scaled with fs
+    EXPECT_EQ(p.geometry.l2, r.geometry.l2);                                   // lengths exact
+  }
+  EXPECT_EQ(seen.size(), 16u);
+  // Inside: within the box; different seeds give different plants; the mean of m3's factor ~ 1.
+  double sum = 0;
+  const int n = 4000;
+  for (long i = 16; i < 16 + n; ++i) {
+    const double f = make_plant(r, s, 7, i).dynamics.m3 / d.m3;
+    EXPECT_LE(std::abs(f - 1), 0.10 + 1e-15);
+    sum += f;
+  }
+  EXPECT_NEAR(sum / n, 1.0, 4 * 0.10 / std::sqrt(3.0 * n));  // σ of U(-e, e) is e/√3
+  EXPECT_NE(make_plant(r, s, 7, 20).dynamics.m3, make_plant(r, s, 8, 20).dynamics.m3);
+}
+
+TEST(BoxPlants, BadBoxesAreRefusedWithTheReason) {
+  for (const char* bad : {"box:m3=0.6", "box:m3=-0.1", "box:m3=x", "box:", "box:m3=0.1,m3=0.2", "box:zz=0.1,zz1=0.1",
+                          "box:mass=0.1", "box:m3"}) {
+    const Result<PlantSpec, SimError> s = parse_plant_spec(bad);
+    EXPECT_FALSE(s.ok()) << bad;
+    EXPECT_EQ(s.error.field, "PlantSpec") << bad;
+  }
+  EXPECT_NE(parse_plant_spec("box:m3=0.6").error.message.find("[0, 0.5]"), std::string::npos);
+  EXPECT_TRUE(parse_plant_spec("realistic+box:fs=0.2").ok());
+  EXPECT_EQ(spec("box:m3=0,fs=0.1").groups, 1);  // a zero error is no group
+}
+
+// --- the plant's alignment margin ---------------------------------------------------------------
+
+// The report's min_alignment against the smallest margin over the log's true joints, computed here
+// from the joint angles and the plant's lengths (an independent route: B and D from q).
+TEST(AlignmentMargin, EqualsTheBruteForceOverTheLogAndSeparatesCrossingFromTurningBack) {
+  const Robot r = ifma();
+  const Plan p = example_plan(r);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  const Robot truth = make_plant(r, spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05"), 0, 0);
+  for (ControllerKind law : {ControllerKind::multi_model, ControllerKind::single_model}) {
+    SimOptions o = sim_options(r, law);
+    std::vector<SimLogRow> log;
+    const Result<SimReport, SimError> rep = simulate(r, truth, ref, o, &log);
+    ASSERT_TRUE(rep.ok());
+    const Geometry& g = truth.geometry;
+    double brute = 1e300;
+    for (const SimLogRow& row : log) {
+      const Vec2 b(-g.a / 2 + g.l1 * std::cos(row.q.x()), g.l1 * std::sin(row.q.x()));
+      const Vec2 dd(g.a / 2 + g.l4 * std::cos(row.q.y()), g.l4 * std::sin(row.q.y()));
+      const double n = (dd - b).norm();
+      brute = std::min(brute, std::min(g.l2 + g.l3 - n, n - std::abs(g.l2 - g.l3)));
+    }
+    EXPECT_NEAR(rep.value.min_alignment, brute, 1e-12) << to_string(law);
+    if (law == ControllerKind::multi_model) {
+      EXPECT_TRUE(rep.value.crossed);
+      // It passed through the set between two 1 ms readings: the margin touches 0 quadratically,
+      // m ≈ |ṁ-side curvature| (v Δt)² / 2, well under a millimetre at these speeds.
+      EXPECT_LT(rep.value.min_alignment, 1e-4);
+    } else {
+      EXPECT_FALSE(rep.value.crossed);  // the turn-back
+      EXPECT_GT(rep.value.min_alignment, 1e-4);
+    }
+  }
+}
+
+// --- the free coefficients -------------------------------------------------------------------
+
+TEST(FreeCoefficients, MovesKeepEveryConditionAndAddExactlyTheirSquaredNormToTheEnergy) {
+  const Robot r = ifma();
+  PlanRequest rq;
+  rq.degree = 12;
+  const Plan cf = example_plan(r, 12);
+  const problems::FreeCoefficients fc = problems::free_coefficients(r, cf);
+  ASSERT_EQ(fc.count, 6);  // 3 per axis at degree 12 with zero end accelerations
+  EXPECT_NEAR(fc.energy, energy(cf.trajectory.poly), 1e-9 * fc.energy);
+  const Result<Plan, PlanFailure> same = problems::plan_with_free_coefficients(r, rq, {}, {});
+  ASSERT_TRUE(same.ok());
+  EXPECT_EQ(same.value.trajectory.poly.cx, cf.trajectory.poly.cx);
+  const double scale = 0.05 * std::sqrt(fc.energy);
+  for (int k = 0; k < 6; ++k) {
+    std::vector<double> z(6, 0.0);
+    z[static_cast<size_t>(k)] = scale * (k % 2 ? -1 : 1);
+    z[static_cast<size_t>((k + 1) % 6)] = 0.5 * scale;
+    const Result<Plan, PlanFailure> m = problems::plan_with_free_coefficients(r, rq, {}, z);
+    ASSERT_TRUE(m.ok()) << m.error.message;
+    const CrossingPolynomial& q = m.value.trajectory.poly;
+    // Paper eq. 25 ends at rest (with zero accelerations) and eq. 14 at t_s: x(t_s) = the point,
+    // ẍ = x⃛ = x⁗ = 0 there (w_p = 0 and two derivatives).
+    for (double t : {0.0, q.tf}) {
+      EXPECT_LT(q.derivative(t, 1).norm(), 1e-12);
+      EXPECT_LT(q.derivative(t, 2).norm(), 1e-10);
+    }
+    EXPECT_LT((q.position(0.0) - rq.start).norm(), 1e-12);
+    EXPECT_LT((q.position(q.tf) - rq.end).norm(), 1e-12);
+    EXPECT_LT((q.position(q.ts) - rq.singular).norm(), 1e-12);
+    for (int d = 2; d <= 4; ++d) EXPECT_LT(q.derivative(q.ts, d).norm(), 1e-9) << "order " << d;
+    // The closed form is the minimum of the energy and Nᵀ Q N = I: E(c_p + N z) = E(c_p) + |z|².
+    double z2 = 0;
+    for (double v : z) z2 += v * v;
+    EXPECT_NEAR(energy(q), fc.energy + z2, 1e-8 * fc.energy) << k;
+    EXPECT_EQ(m.value.check.crossings, 1);  // the path checker ran on the moved path
+  }
+  // A move the checker refuses (a huge one leaves the workspace) is validation_failed, not ok.
+  const Result<Plan, PlanFailure> far = problems::plan_with_free_coefficients(r, rq, {}, std::vector<double>(6, 50 * std::sqrt(fc.energy)));
+  EXPECT_FALSE(far.ok());
+  EXPECT_EQ(far.error.kind, PlanFailure::validation_failed);
+  EXPECT_FALSE(problems::plan_with_free_coefficients(r, rq, {}, std::vector<double>(5, 0.0)).ok());
+}
+
+// --- BOBYQA -----------------------------------------------------------------------------------
+
+TEST(MinimizeInBox, FindsAnInteriorMinimumAndOneOnTheBound) {
+  int calls = 0;
+  const std::function<double(const double*)> f = [&](const double* x) {
+    ++calls;
+    return std::pow(x[0] - 0.3, 2) + 2 * std::pow(x[1] - 0.7, 2) + 0.5 * (x[0] - 0.3) * (x[1] - 0.7) + std::pow(x[2] + 0.2, 2);
+  };
+  const problems::BoxMinimizeResult r = problems::minimize_in_box(f, {0.5, 0.5, 0.5}, {0, 0, 0}, {1, 1, 1});
+  ASSERT_FALSE(r.unavailable) << r.message;
+  EXPECT_TRUE(r.converged) << r.status;
+  EXPECT_NEAR(r.x[0], 0.3, 2e-3);
+  EXPECT_NEAR(r.x[1], 0.7, 2e-3);
+  EXPECT_NEAR(r.x[2], 0.0, 1e-9);  // the unconstrained minimum -0.2 is outside: on the bound
+  EXPECT_EQ(r.evaluations, calls);
+  problems::BoxMinimizeOptions few;
+  few.max_evaluations = 10;
+  const problems::BoxMinimizeResult capped = problems::minimize_in_box(f, {0.5, 0.5, 0.5}, {0, 0, 0}, {1, 1, 1}, few);
+  EXPECT_FALSE(capped.converged);
+  EXPECT_LE(capped.evaluations, 10);
+}
+
+// --- design_robust ------------------------------------------------------------------------------
+
+TEST(DesignRobust, BadOptionsAreRefusedNamingTheOption) {
+  const Robot r = ifma();
+  auto refused = [&](RobustOptions o, const char* field) {
+    const Result<RobustResult, Failure> d = design_robust(r, PlanRequest{}, {}, o);
+    EXPECT_FALSE(d.ok()) << field;
+    EXPECT_EQ(d.error.kind, Failure::bad_input) << field;
+    EXPECT_EQ(d.error.field, field) << d.error.message;
+  };
+  RobustOptions o;
+  o.trials = 19;
+  refused(o, "RobustOptions::trials");
+  o = RobustOptions{};
+  o.certify_trials = 999;
+  refused(o, "RobustOptions::certify_trials");
+  o = RobustOptions{};
+  o.budget = 0;
+  refused(o, "RobustOptions::budget");
+  o = RobustOptions{};
+  o.sigma_min = 0.9, o.sigma_max = 0.1;
+  refused(o, "RobustOptions::sigma_min");
+  o = RobustOptions{};
+  o.plants = spec("nominal");
+  refused(o, "RobustOptions::plants");
+  o = RobustOptions{};
+  o.plants = spec("box:m3=0,fs=0");
+  refused(o, "RobustOptions::plants");
+  o = RobustOptions{};
+  o.plants = spec("box:m3=0.1,zz1=0.1,zz2=0.1,fs1=0.1,fs2=0.1");  // 32 corners
+  o.trials = 20;
+  refused(o, "RobustOptions::trials");
+  o = RobustOptions{};
+  o.duration_min = 2, o.duration_max = 1;
+  refused(o, "RobustOptions::duration_min");
+  o = RobustOptions{};
+  o.cond_min = 0.5, o.cond_max = 40;
+  refused(o, "RobustOptions::cond_min");
+  o = RobustOptions{};
+  o.degree = 9;
+  refused(o, "RobustOptions::degree");
+  o = RobustOptions{};
+  o.seed = 5, o.certify_seed = 5;
+  refused(o, "RobustOptions::certify_seed");
+}
+
+// The search's figures are what a direct Monte Carlo of the same plan gives: the closed form's and
+// the chosen design's, in-sample and on the certification sample; the same for 1 and 2 threads.
+TEST(DesignRobust, FiguresAreThoseOfDirectMonteCarloRunsAndDoNotDependOnJobs) {
+  const Robot r = ifma();
+  RobustOptions o;
+  o.plants = spec("box:m3=0.10,zz=0.05,fs=0.05,fv=0.05");
+  o.trials = 40;
+  o.max_evaluations = 24;
+  o.budget = 600;  // the evaluation count binds, never the time: reproducible
+  o.seed = 3;
+  const Result<RobustResult, Failure> a = design_robust(r, PlanRequest{}, {}, o);
+  ASSERT_TRUE(a.ok()) << a.error.message;
+  o.jobs = 2;
+  const Result<RobustResult, Failure> b = design_robust(r, PlanRequest{}, {}, o);
+  ASSERT_TRUE(b.ok()) << b.error.message;
+  const RobustSummary& s = a.value.summary;
+  EXPECT_EQ(s.evaluations, 24);
+  EXPECT_EQ(s.stop, "evaluations");
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(s.variables, 2 + 6);
+  EXPECT_NE(s.certify_seed, s.seed);
+  EXPECT_EQ(s.corners, 16);
+  EXPECT_EQ(b.value.summary.evaluations, s.evaluations);
+  EXPECT_EQ(b.value.summary.chosen.t_cross, s.chosen.t_cross);
+  EXPECT_EQ(b.value.summary.chosen.cond_threshold, s.chosen.cond_threshold);
+  EXPECT_EQ(b.value.summary.chosen.z, s.chosen.z);
+  EXPECT_EQ(b.value.summary.certified_closed_form.validated, s.certified_closed_form.validated);
+  EXPECT_EQ(b.value.summary.in_sample_best.score, s.in_sample_best.score);
+
+  auto direct = [&](const Plan& p, double threshold, long n, std::uint64_t seed) {
+    Robot rc = r;
+    rc.control.cond_threshold = threshold;
+    const Result<TrialsSummary, SimError> t =
+        run_trials(rc, o.plants, ReferenceTrajectory::from_trajectory(p.trajectory), sim_options(rc), n, seed, 2);
+    EXPECT_TRUE(t.ok());
+    return t.value;
+  };
+  const Plan cf = example_plan(r);
+  const TrialsSummary in_cf = direct(cf, r.control.cond_threshold, o.trials, o.seed);
+  EXPECT_EQ(s.in_sample_closed_form.validated, in_cf.successes);
+  EXPECT_EQ(s.in_sample_closed_form.passed, in_cf.passed);
+  const TrialsSummary cert_cf = direct(cf, r.control.cond_threshold, o.certify_trials, s.certify_seed);
+  EXPECT_EQ(s.certified_closed_form.validated, cert_cf.successes);
+  EXPECT_EQ(s.certified_closed_form.passed, cert_cf.passed);
+  EXPECT_EQ(s.certified_closed_form.trials, 1000);
+  // The output plan is the chosen design's, replayed with its threshold.
+  if (s.improved) {
+    EXPECT_TRUE(s.certified);
+    EXPECT_EQ(a.value.cond_threshold, s.chosen.cond_threshold);
+    EXPECT_NEAR(a.value.plan.request.t_cross, s.chosen.t_cross, 1e-12);
+    const TrialsSummary cert = direct(a.value.plan, a.value.cond_threshold, o.certify_trials, s.certify_seed);
+    EXPECT_EQ(s.certified_robust.validated, cert.successes);
+    EXPECT_EQ(s.certified_robust.passed, cert.passed);
+    // Only a certified gain is written: more crossed, or as many and more validated.
+    const long c0 = s.certified_closed_form.passed[0], c1 = s.certified_robust.passed[0];
+    EXPECT_TRUE(c1 > c0 || (c1 == c0 && s.certified_robust.validated > s.certified_closed_form.validated));
+  } else {
+    EXPECT_EQ(a.value.cond_threshold, r.control.cond_threshold);
+    EXPECT_EQ(a.value.plan.trajectory.poly.cx, cf.trajectory.poly.cx);
+  }
+  // The in-sample score is the graded mean: 1 exactly when every in-sample trial validated.
+  EXPECT_GE(s.in_sample_best.score, s.in_sample_closed_form.score);
+  EXPECT_EQ(s.in_sample_closed_form.score == 1.0, s.in_sample_closed_form.validated == o.trials);
+}
+
+// Plants that the closed form already brings home every time: nothing to gain, the closed form is
+// written and the message says so.
+TEST(DesignRobust, NoGainKeepsTheClosedFormAndSaysSo) {
+  const Robot r = ifma();
+  RobustOptions o;
+  o.plants = spec("box:m3=0.01");
+  o.trials = 20;
+  o.max_evaluations = 6;
+  o.budget = 600;
+  const Result<RobustResult, Failure> d = design_robust(r, PlanRequest{}, {}, o);
+  ASSERT_TRUE(d.ok()) << d.error.message;
+  const RobustSummary& s = d.value.summary;
+  EXPECT_EQ(s.in_sample_closed_form.validated, 20);
+  EXPECT_FALSE(s.improved);
+  EXPECT_FALSE(s.certified);
+  EXPECT_NE(s.message.find("no improvement found"), std::string::npos) << s.message;
+  EXPECT_EQ(d.value.cond_threshold, r.control.cond_threshold);
+  EXPECT_EQ(d.value.plan.trajectory.poly.cx, example_plan(r).trajectory.poly.cx);
+  EXPECT_EQ(s.certified_closed_form.trials, 1000);  // the closed form is still certified
+}

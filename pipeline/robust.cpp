@@ -324,10 +324,11 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
                     sm.certified_robust.validated);
     } else {
       std::snprintf(buf, sizeof buf,
-                    "the in-sample gain (crossed %ld -> %ld of %ld) did not hold on %ld fresh plants (crossed %ld -> %ld, "
-                    "validated %ld -> %ld); writing the closed form",
-                    cf_cross, best_cross, o.trials, o.certify_trials, sm.certified_closed_form.passed[0],
-                    sm.certified_robust.passed[0], sm.certified_closed_form.validated, sm.certified_robust.validated);
+                    "the in-sample gain (of %ld plants: crossed %ld -> %ld, validated %ld -> %ld) did not hold on %ld fresh "
+                    "plants (crossed %ld -> %ld, validated %ld -> %ld); writing the closed form",
+                    o.trials, cf_cross, best_cross, sm.in_sample_closed_form.validated, sm.in_sample_best.validated,
+                    o.certify_trials, sm.certified_closed_form.passed[0], sm.certified_robust.passed[0],
+                    sm.certified_closed_form.validated, sm.certified_robust.validated);
       sm.chosen = sm.closed_form;
     }
     sm.message = buf;
@@ -366,8 +367,9 @@ std::string RobustSummary::full_report() const {
   s += b;
   s += "    closed form  " + rate_line(certified_closed_form) + "\n";
   if (certified) s += "    robust       " + rate_line(certified_robust) + "\n";
-  std::snprintf(b, sizeof b, "  design         t_s %.4f s of t_f %.4f s, cond threshold %.3g, degree %d, %zu free coefficients moved\n",
-                chosen.t_cross, chosen.duration, chosen.cond_threshold, chosen.degree, chosen.z.size());
+  const long moved = std::count_if(chosen.z.begin(), chosen.z.end(), [](double z) { return z != 0.0; });
+  std::snprintf(b, sizeof b, "  design         t_s %.4f s of t_f %.4f s, cond threshold %.3g, degree %d, %ld of %zu free coefficients moved\n",
+                chosen.t_cross, chosen.duration, chosen.cond_threshold, chosen.degree, moved, chosen.z.size());
   s += b;
   s += "  result         " + message + "\n";
   return s;

@@ -38,6 +38,7 @@ fivebar_test(test_problems SOURCES test_problems.cpp LIBS fivebar::optimize five
 fivebar_test(test_optimize_limits SOURCES test_optimize_limits.cpp LIBS fivebar::optimize fivebar::io)
 fivebar_test(test_robust SOURCES test_robust.cpp LIBS fivebar::pipeline fivebar::io)
 add_test(NAME cli_fivebar_plan_optimize COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_cli.sh $<TARGET_FILE:fivebar-plan>)
+add_test(NAME cli_robust COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_robust.sh $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)
 # The installed package and an out-of-tree consumer (~30 s). Sanitizer builds are not installed.
 if(NOT FIVEBAR_SANITIZE)
   add_test(NAME install_and_consume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

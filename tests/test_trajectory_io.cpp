@@ -384,8 +384,8 @@ TEST_F(TrajectoryIo, YamlDuplicateKeysAreRefused) {
 // Only the keys the writers write; each section type-checked; the robot checked as a robot file.
 TEST_F(TrajectoryIo, YamlIsStrict) {
   EXPECT_EQ(read_error_of("key.yaml", small_yaml() + "speed: 3\n"),
-            path("key.yaml") + ":7: speed: unknown key 'speed' (allowed: format, version, robot, rate, request, "
-                               "polynomial, crossing, check, optimization, peaks, columns, samples)");
+            path("key.yaml") + ":7: speed: unknown key 'speed' (allowed: format, version, robot, rate, controller, "
+                               "request, polynomial, crossing, check, optimization, robustness, peaks, columns, samples)");
   auto replaced = [&](const std::string& from, const std::string& to) {
     std::string y = yaml_text();
     const size_t at = y.find(from);
@@ -1030,4 +1030,48 @@ TEST(Numbers, G17MatchesToCharsExactly) {
                    9007199254740993.0, 1e300, 5e-324, std::numeric_limits<double>::infinity(),
                    -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
     expect_same(x), expect_same(-x);
+}
+
+// README "Robust crossings": a robust design's cond(A) threshold travels with the trajectory, in
+// the YAML and in the CSV's sidecar, and only values the robot file would take are read back.
+TEST_F(TrajectoryIo, TheControllersThresholdIsRecordedAndChecked) {
+  TrajectoryYamlMeta m = meta();
+  m.cond_threshold = 12.765180070092419;
+  m.robot_sha256 = std::string(64, 'a');
+  std::ostringstream y;
+  fivebar::report::write_plan_yaml(y, m, plan_, samples_);
+  const auto back = fivebar::io::parse_trajectory(y.str(), fivebar::io::TrajectoryFormat::yaml, "r.yaml");
+  ASSERT_TRUE(back.ok()) << back.error.message;
+  ASSERT_TRUE(back.value.cond_threshold.has_value());
+  EXPECT_EQ(*back.value.cond_threshold, 12.765180070092419);  // bit-exact
+  EXPECT_FALSE(fivebar::io::parse_trajectory(yaml_text(), fivebar::io::TrajectoryFormat::yaml, "p.yaml").value.cond_threshold);
+  const std::string text = y.str();
+  const size_t at = text.find("  cond_threshold: 12.765");
+  ASSERT_NE(at, std::string::npos);
+  const size_t eol = text.find('\n', at);
+  for (const char* bad : {"0.5", ".nan", "x", "2e6"}) {
+    const std::string t = text.substr(0, at) + "  cond_threshold: " + bad + text.substr(eol);
+    const auto r = fivebar::io::parse_trajectory(t, fivebar::io::TrajectoryFormat::yaml, "r.yaml");
+    EXPECT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error.message.find("controller.cond_threshold"), std::string::npos) << r.error.message;
+  }
+  const std::string other = text.substr(0, at) + "  gain: 1" + text.substr(eol);
+  EXPECT_FALSE(fivebar::io::parse_trajectory(other, fivebar::io::TrajectoryFormat::yaml, "r.yaml").ok());
+  // The sidecar.
+  std::ostringstream sc;
+  fivebar::io::write_csv_sidecar(sc, fivebar::io::CsvSidecar{m, "r.csv", fivebar::io::CsvColumns::all(),
+                                                             static_cast<long>(samples_.size()), true},
+                                 plan_.trajectory);
+  RecordedTrajectory into;
+  const auto parsed = fivebar::io::parse_csv_sidecar(sc.str(), "r.meta.yaml", into);
+  ASSERT_TRUE(parsed.ok()) << parsed.error.message;
+  ASSERT_TRUE(into.cond_threshold.has_value());
+  EXPECT_EQ(*into.cond_threshold, 12.765180070092419);
+  std::string s = sc.str();
+  const size_t c0 = s.find("cond_threshold: 12.765");
+  s.replace(c0, s.find('\n', c0) - c0, "cond_threshold: 0");
+  RecordedTrajectory bad;
+  const auto r = fivebar::io::parse_csv_sidecar(s, "r.meta.yaml", bad);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error.message.find("controller.cond_threshold"), std::string::npos) << r.error.message;
 }

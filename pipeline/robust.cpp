@@ -231,6 +231,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
 
   // The search's objective: minus the in-sample score; the best candidate kept.
   std::vector<double> best_u;
+  std::string first_refusal;  // why the first refused candidate was refused
   double best_score = -1e300;
   DesignRates best_rates;
   auto objective = [&](const double* u) {
@@ -242,6 +243,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
       score = r.score;
     } else {
       ++sm.infeasible;
+      if (first_refusal.empty()) first_refusal = p.ok() ? "the replay refused it" : p.error.message;
     }
     if (score > best_score) best_score = score, best_u.assign(u, u + sp.dims()), best_rates = r;
     prog.best = std::max(prog.best, score);
@@ -290,6 +292,11 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   }
   sm.seconds = elapsed();
   report_progress(true);
+  if (sm.infeasible == sm.evaluations - 1)  // every candidate but the closed form refused: the bounds admit no design
+    return R::failure(Failure::bad_input, "RobustOptions::sigma_min",
+                      "no design within the bounds (t_s/t_f " + shortest(sp.sigma_lo) + ".." + shortest(sp.sigma_hi) +
+                          (sp.tf ? ", t_f " + shortest(sp.tf_lo) + ".." + shortest(sp.tf_hi) + " s" : std::string()) +
+                          ") passes the planner's checks; the first refusal: " + first_refusal);
 
   // The best candidate, and whether it gained in-sample.
   sm.chosen = best_u.empty() ? sm.closed_form : design_of(best_u.data());

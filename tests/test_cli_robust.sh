@@ -46,6 +46,9 @@ for args in "--errors box:m3=0.6" "--errors box:m3=-0.1" "--errors nominal" "--t
   check "bad: $args" 2 "${a[0]}" "$plan" "${ex[@]}" --optimize robustness "${a[@]}" -o bad.yaml
   no_file "bad: $args" bad.yaml
 done
+check "bounds that admit no design" 2 "--ts-bounds: no design within the bounds (t_s/t_f 0.001..0.01) passes the planner's checks" \
+  "$plan" "${ex[@]}" --optimize robustness --ts-bounds 0.001,0.01 --trials 20 --max-evaluations 6 -o bad.yaml
+no_file "bounds that admit no design" bad.yaml
 check "a solver option" 2 "--solver: does not apply to --optimize robustness" "$plan" "${ex[@]}" --optimize robustness --solver nlopt -o bad.yaml
 check "a robustness option alone" 2 "--budget: applies to --optimize robustness only" "$plan" "${ex[@]}" --budget 5 -o bad.yaml
 check "--trials without robustness" 2 "--trials: does not apply to planning one crossing" "$plan" "${ex[@]}" --trials 5

@@ -21,7 +21,7 @@ void add_optimize_options(CLI::App& app, OptimizeCli& o) {
       ->capture_default_str();
   app.add_option("--plant-profile", o.plant_profile, "with --optimize robustness: ideal or realistic (README \"Plant profiles\")")
       ->capture_default_str();
-  app.add_option("--budget", o.budget, "with --optimize robustness: wall time of the search (s)")->capture_default_str();
+  app.add_option("--budget", o.budget, "with --optimize robustness: wall time of the whole design, certification included (s)")->capture_default_str();
   app.add_option("--certify-trials", o.certify_trials, "with --optimize robustness: fresh plants of the certification (>= 1000)")
       ->capture_default_str();
   app.add_option("--max-evaluations", o.max_evaluations, "with --optimize robustness: candidates replayed at most")->capture_default_str();

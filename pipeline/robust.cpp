@@ -216,10 +216,14 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     return true;
   };
 
-  // In-sample closed form.
+  // In-sample closed form. Its replay time sets the certification's share of the budget: two
+  // designs on certify_trials plants, with a 25 % margin; the search gets the rest (at least 20 %).
+  const double t_before = elapsed();
   if (!replay(sm.closed_form, cf_plan.value, o.trials, o.seed, true, sm.in_sample_closed_form))
     return R::failure(Failure::bad_input, "RobustOptions::plants", "the closed form cannot be replayed on these plants");
   ++sm.evaluations;
+  const double per_trial = (elapsed() - t_before) / static_cast<double>(o.trials);
+  const double search_budget = std::max(0.2 * o.budget, o.budget - 2.5 * per_trial * static_cast<double>(o.certify_trials));
   RobustProgress prog;
   prog.closed_form = prog.best = sm.in_sample_closed_form.score;
   ProgressClock clock;
@@ -251,7 +255,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     return -score;
   };
   const int n = sp.dims();
-  auto over = [&] { return elapsed() >= o.budget || sm.evaluations >= o.max_evaluations; };
+  auto over = [&] { return elapsed() >= search_budget || sm.evaluations >= o.max_evaluations; };
 
   // Stage 1: the search's own closed form (the request's t_s / t_f, threshold, t_f and point, z = 0),
   // then a Halton scan of the non-coefficient variables with z = 0, on at most 35 % of the budget.
@@ -268,7 +272,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   objective(u0.data());
   static const int primes[4] = {2, 3, 5, 7};
   const int scan = 4 * sp.scan_dims() + 4;
-  for (int k = 1; k <= scan && !over() && elapsed() < 0.35 * o.budget; ++k) {
+  for (int k = 1; k <= scan && !over() && elapsed() < 0.35 * search_budget; ++k) {
     std::vector<double> u = u0;
     for (int j = 0; j < sp.scan_dims(); ++j) u[static_cast<size_t>(j)] = halton(k, primes[j]);
     objective(u.data());
@@ -278,7 +282,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   if (!over()) {
     prog.stage = 2;
     problems::BoxMinimizeOptions bo;
-    bo.max_seconds = std::max(0.05, o.budget - elapsed());
+    bo.max_seconds = std::max(0.05, search_budget - elapsed());
     bo.max_evaluations = std::max(1, o.max_evaluations - sm.evaluations);
     bo.initial_step = 0.1;
     bo.x_tolerance = 1e-3;
@@ -287,7 +291,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
         objective, start, std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<double>(static_cast<size_t>(n), 1.0), bo);
     sm.converged = br.converged;
     sm.stop = br.converged ? "converged" : br.unavailable ? br.message : br.status == "MAXTIME_REACHED" ? "budget" : br.status == "MAXEVAL_REACHED" ? "evaluations" : br.status;
-  } else if (elapsed() >= o.budget) {
+  } else if (elapsed() >= search_budget) {
     sm.stop = "budget";
   }
   sm.seconds = elapsed();

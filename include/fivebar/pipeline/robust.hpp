@@ -38,7 +38,9 @@ struct RobustOptions {
   long trials = 200;                  // in-sample plants per candidate, 20..10^5
   PlantSpec plants = [] { PlantSpec s; s.kind = PlantSpec::Kind::sampled; s.text = "sampled"; return s; }();
   PlantProfile profile = PlantProfile::ideal;  // the replay's plant and sensing (sim/trials.hpp)
-  double budget = 60.0;               // s of wall time for the search, (0, 86400]; certification comes after
+  // s of wall time for the whole design, (0, 86400]: the search stops early enough for the
+  // certification, whose time is estimated from the closed form's in-sample replay.
+  double budget = 60.0;
   // Candidates replayed (the closed forms included), 1..10^6: with a budget that does not bind, the
   // result is the same on every machine and for any `jobs`.
   int max_evaluations = 400;

@@ -66,7 +66,7 @@ inline constexpr std::pair<const char*, const char*> kFlags[] = {
     {"OptimizeOptions::tol", "tol"},
     {"RobustOptions::trials", "--trials"},
     {"RobustOptions::certify_trials", "--certify-trials"},
-    {"RobustOptions::certify_seed", "--seed"},
+    {"RobustOptions::certify_seed", "--seed"},  // derived from --seed (no option of its own)
     {"RobustOptions::budget", "--budget"},
     {"RobustOptions::max_evaluations", "--max-evaluations"},
     {"RobustOptions::jobs", "--jobs"},

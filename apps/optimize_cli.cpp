@@ -85,7 +85,7 @@ problems::OptimizeOptions optimize_options(const OptimizeCli& o, const PlanReque
   using namespace problems;
   OptimizeOptions opt;
   if (const std::optional<Objective> ob = parse_objective(o.objective)) opt.objective = *ob;
-  else throw BadInput{"--optimize", "'" + o.objective + "' is not one of torque, peak, time"};
+  else throw BadInput{"--optimize", "'" + o.objective + "' is not one of torque, peak, time, robustness"};
   if (const std::optional<Solver> sv = parse_solver(o.solver)) opt.solver = *sv;
   else throw BadInput{"--solver", "'" + o.solver + "' is not one of ipopt, nlopt"};
   for (const std::string& kv : o.ipopt_options) {

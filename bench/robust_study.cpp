@@ -41,10 +41,11 @@ void row(const char* crossing, const Condition& c, const char* design, const pip
          const Plan& p, double threshold, const pipeline::RobustSummary* s) {
   auto lo = [&](int k) { return 100 * d.ci[static_cast<size_t>(k)].lo; };
   auto hi = [&](int k) { return 100 * d.ci[static_cast<size_t>(k)].hi; };
-  std::printf("%s,%s,%s,%ld,%ld,%ld,%ld,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.4f,%.4f,%.4g,%d,%d,%.1f\n", crossing,
-              c.name.c_str(), design, d.trials, d.passed[0], d.passed[1], d.validated, lo(0), hi(0), lo(1), hi(1),
-              100 * d.validated_ci.lo, 100 * d.validated_ci.hi, peak_ff, d.peak_torque, p.request.t_cross, p.request.duration,
-              threshold, s ? s->improved : 0, s ? s->evaluations : 0, s ? s->seconds : 0.0);
+  std::printf("%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.4f,%.4f,%.4g,%d,%d,%.1f,%d,%ld,%ld,%.3g\n",
+              crossing, c.name.c_str(), design, d.trials, d.passed[0], d.crossed_safe, d.passed[1], d.validated, lo(0), hi(0),
+              lo(1), hi(1), 100 * d.validated_ci.lo, 100 * d.validated_ci.hi, peak_ff, d.peak_torque, p.request.t_cross,
+              p.request.duration, threshold, s ? s->improved : 0, s ? s->evaluations : 0, s ? s->seconds : 0.0,
+              s ? s->certified : 0, s ? s->gained : 0L, s ? s->lost : 0L, s ? s->p_value : 1.0);
   std::fflush(stdout);
 }
 
@@ -82,9 +83,9 @@ int main(int argc, char** argv) {
   }
   std::vector<PlanRequest> problems{PlanRequest{}};  // the bundled example first
   for (const PlanRequest& g : generate_problems(robot, crossings, seed)) problems.push_back(g);
-  std::printf("crossing,condition,design,trials,crossed,accurate,validated,crossed_lo,crossed_hi,accurate_lo,accurate_hi,"
-              "validated_lo,validated_hi,peak_tau_plan,peak_tau_applied,t_cross,duration,cond_threshold,improved,"
-              "evaluations,search_seconds\n");
+  std::printf("crossing,condition,design,trials,crossed,crossed_safe,accurate,validated,crossed_lo,crossed_hi,accurate_lo,"
+              "accurate_hi,validated_lo,validated_hi,peak_tau_plan,peak_tau_applied,t_cross,duration,cond_threshold,improved,"
+              "evaluations,search_seconds,candidate_certified,gained,lost,p_value\n");
   for (size_t i = 0; i < problems.size(); ++i) {
     const std::string id = i == 0 ? "example" : "g" + std::to_string(i - 1);
     for (const Condition& c : conds) {
@@ -112,14 +113,17 @@ int main(int argc, char** argv) {
         pipeline::DesignRates dr;
         dr.trials = tr.value.trials, dr.validated = tr.value.successes, dr.validated_ci = tr.value.ci;
         dr.passed = tr.value.passed, dr.ci = tr.value.part_ci;
-        for (const SimReport& rep : tr.value.reports) dr.peak_torque = std::max(dr.peak_torque, rep.peak_applied.maxCoeff());
+        for (const SimReport& rep : tr.value.reports) {
+          dr.peak_torque = std::max(dr.peak_torque, rep.peak_applied.maxCoeff());
+          dr.crossed_safe += rep.passed(VerdictPart::crossed) && rep.passed(VerdictPart::safe);
+        }
         row(id.c_str(), c, "torque", dr, peak_feedforward(robot, t.value.plan), t.value.plan, robot.control.cond_threshold, nullptr);
       } else {
         std::fprintf(stderr, "%s %s: torque optimum failed: %s\n", id.c_str(), c.name.c_str(), t.error.message.c_str());
       }
       Robot rc = robot;
       rc.control.cond_threshold = d.value.cond_threshold;
-      row(id.c_str(), c, "robust", s.improved ? s.certified_robust : s.certified_closed_form, peak_feedforward(rc, d.value.plan),
+      row(id.c_str(), c, "robust", s.improved ? s.certified_candidate : s.certified_closed_form, peak_feedforward(rc, d.value.plan),
           d.value.plan, d.value.cond_threshold, &s);
       std::fprintf(stderr, "%s %s: %s (%d candidates, %.1f s)\n", id.c_str(), c.name.c_str(), s.message.c_str(), s.evaluations,
                    s.seconds);

@@ -103,6 +103,11 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
                                                           : Failure::solver_failed));
     out.plan = std::move(opt.value.plan);
   } else if (job.robust) {
+    if (job.robust->duration_max > 0)  // the longest t_f searched must fit the output, before the search
+      if (Result<void, Failure> n = sample_count_fits(job.rate > 0 ? job.rate : robot.control.control_rate,
+                                                      job.robust->duration_max, job.rate == 0);
+          !n.ok())
+        return failed(std::move(out), std::move(n.error));
     Result<RobustResult, Failure> rr = design_robust(robot, job.request, job.plan_options, *job.robust);
     if (!rr.ok()) return failed(std::move(out), std::move(rr.error));
     out.plan = std::move(rr.value.plan);

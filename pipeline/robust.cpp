@@ -42,6 +42,7 @@ DesignRates rates_of(const TrialsSummary& t, double tolerance, bool with_score) 
   d.ci = t.part_ci;
   double sum = 0;
   for (const SimReport& r : t.reports) {
+    d.crossed_safe += r.passed(VerdictPart::crossed) && r.passed(VerdictPart::safe);
     if (with_score) sum += trial_score(r, tolerance);
     d.peak_torque = std::max(d.peak_torque, r.peak_applied.maxCoeff());
   }
@@ -49,10 +50,34 @@ DesignRates rates_of(const TrialsSummary& t, double tolerance, bool with_score) 
   return d;
 }
 
-// Lexicographic: more crossed, then more validated.
-bool better(const DesignRates& a, const DesignRates& b) {
-  const long ca = a.passed[static_cast<size_t>(VerdictPart::crossed)], cb = b.passed[static_cast<size_t>(VerdictPart::crossed)];
-  return std::tie(ca, a.validated) > std::tie(cb, b.validated);
+// a dominates b: no fewer crossed and safe, no fewer validated, more of one.
+bool dominates(const DesignRates& a, const DesignRates& b) {
+  return a.crossed_safe >= b.crossed_safe && a.validated >= b.validated &&
+         (a.crossed_safe > b.crossed_safe || a.validated > b.validated);
+}
+
+// P(X >= k) for X ~ Binomial(n, 1/2): the exact one-sided sign test of k gains in n discordant pairs.
+double sign_test(long k, long n) {
+  if (n <= 0) return 1.0;
+  double p = 0, term = std::pow(0.5, static_cast<double>(n));  // C(n, 0) / 2^n
+  for (long i = 0; i <= n; ++i) {
+    if (i >= k) p += term;
+    term *= static_cast<double>(n - i) / static_cast<double>(i + 1);
+  }
+  return std::min(1.0, p);
+}
+
+// Per trial: crossed ∧ safe, and validated.
+struct Outcomes {
+  std::vector<char> crossed_safe, validated;
+};
+Outcomes outcomes_of(const TrialsSummary& t) {
+  Outcomes o;
+  for (const SimReport& r : t.reports) {
+    o.crossed_safe.push_back(r.passed(VerdictPart::crossed) && r.passed(VerdictPart::safe));
+    o.validated.push_back(r.validated);
+  }
+  return o;
 }
 
 // The unit box [0, 1]^n of the search and its map to designs.
@@ -81,11 +106,14 @@ Result<void, Failure> validate(const RobustOptions& o) {
   if (o.certify_trials < 1000 || o.certify_trials > kMaxTrials)
     return bad("RobustOptions::certify_trials", std::to_string(o.certify_trials) + " must be in 1000..10^6");
   if (!(o.budget > 0 && o.budget <= 86400)) return bad("RobustOptions::budget", shortest(o.budget) + " s must be in (0, 86400]");
-  if (o.max_evaluations < 1 || o.max_evaluations > 1000000)
-    return bad("RobustOptions::max_evaluations", std::to_string(o.max_evaluations) + " must be in 1..10^6");
+  if (o.max_evaluations < 2 || o.max_evaluations > 1000000)
+    return bad("RobustOptions::max_evaluations",
+               std::to_string(o.max_evaluations) + " must be in 2..10^6 (the closed form and the search's start come first)");
   if (o.jobs < 1) return bad("RobustOptions::jobs", std::to_string(o.jobs) + " must be >= 1");
   if (o.plants.kind != PlantSpec::Kind::sampled && o.plants.kind != PlantSpec::Kind::box)
     return bad("RobustOptions::plants", "'" + o.plants.text + "' must be sampled or box:NAME=E,... (the design faces many plants)");
+  if (o.plants.profile != PlantProfile::ideal)
+    return bad("RobustOptions::plants", "'" + o.plants.text + "': give the plant profile in RobustOptions::profile (--plant-profile), not in the plants");
   if (o.plants.kind == PlantSpec::Kind::box && o.plants.groups == 0)
     return bad("RobustOptions::plants", "'" + o.plants.text + "' has no error above 0: the box is the nominal robot");
   if (o.plants.corners() > o.trials)
@@ -124,6 +152,17 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   if (sm.certify_seed == o.seed)
     return R::failure(Failure::bad_input, "RobustOptions::certify_seed",
                       "the certification seed equals the in-sample seed " + std::to_string(o.seed) + ": the sample would not be fresh");
+
+  if (o.plants.kind == PlantSpec::Kind::sampled) {  // sampled plants of a robot known exactly are all the nominal one
+    const DynamicParams& u = robot.uncertainty;
+    const Geometry& g = robot.precision;
+    const FrictionParams& f = robot.friction_uncertainty;
+    if (u.m3 == 0 && u.zz1 == 0 && u.zz2 == 0 && u.fs1 == 0 && u.fs2 == 0 && u.fv1 == 0 && u.fv2 == 0 && g.a == 0 &&
+        g.l1 == 0 && g.l2 == 0 && g.l3 == 0 && g.l4 == 0 && f.fs_static1 == 0 && f.fs_static2 == 0 && f.stribeck_velocity == 0)
+      return R::failure(Failure::bad_input, "RobustOptions::plants",
+                        "'sampled': the robot file gives no uncertainty and no precision, so every sampled plant is the "
+                        "nominal robot; give them, or a box of errors (box:m3=0.10,...)");
+  }
 
   // The design space.
   Space sp;
@@ -170,11 +209,12 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   at_degree.degree = degree;
   if (o.free_coefficients) {
     const Result<Plan, PlanFailure> pd = plan(robot, at_degree, po);
-    if (pd.ok()) {
-      const problems::FreeCoefficients fc = problems::free_coefficients(robot, pd.value);
-      sp.nz = fc.count;
-      sp.zr = 0.3 * std::sqrt(fc.energy);  // a move of the order of a third of the path's own
-    }
+    if (!pd.ok())
+      return R::failure(Failure::bad_input, "RobustOptions::degree",
+                        "the closed form at degree " + std::to_string(degree) + ", the search's start, is refused: " + pd.error.message);
+    const problems::FreeCoefficients fc = problems::free_coefficients(robot, pd.value);
+    sp.nz = fc.count;
+    sp.zr = 0.3 * std::sqrt(fc.energy);  // a move of the order of a third of the path's own
   }
   sm.variables = sp.dims();
 
@@ -205,25 +245,40 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     if (d.z.empty() && d.degree == dmin) return plan(robot_for(d.cond_threshold), rq, po);
     return problems::plan_with_free_coefficients(robot_for(d.cond_threshold), rq, po, d.z);
   };
-  // Replays a design on `n` plants of `seed`; false when the planner or the replay refuses it.
-  auto replay = [&](const RobustDesign& d, const Plan& p, long n, std::uint64_t seed, bool score, DesignRates& out) {
+  // Replays a design on `n` plants of `seed`; the run_trials error when it cannot.
+  auto replay = [&](const RobustDesign& d, const Plan& p, long n, std::uint64_t seed, bool score, DesignRates& out,
+                    Outcomes* each) {
     const Robot rc = robot_for(d.cond_threshold);
     const SimOptions so = with_profile(sim_options(rc), o.profile);
-    const Result<TrialsSummary, SimError> t =
+    Result<TrialsSummary, SimError> t =
         run_trials(rc, o.plants, ReferenceTrajectory::from_trajectory(p.trajectory), so, n, seed, o.jobs);
-    if (!t.ok()) return false;
+    if (!t.ok()) return Result<void, SimError>::failure(std::move(t.error));
     out = rates_of(t.value, so.tolerance, score);
-    return true;
+    if (each) *each = outcomes_of(t.value);
+    return Result<void, SimError>::success();
+  };
+  auto replay_failed = [&](const char* field, const char* what, const Error<SimError>& e) {
+    return R::failure(Failure::bad_input, field, std::string(what) + " cannot be replayed: " + e.message);
   };
 
-  // In-sample closed form. Its replay time sets the certification's share of the budget: two
-  // designs on certify_trials plants, with a 25 % margin; the search gets the rest (at least 20 %).
+  // In-sample closed form. Its replay time sets the certification's share of the budget (two
+  // designs on certify_trials plants, with a 25 % margin); the search gets the rest.
   const double t_before = elapsed();
-  if (!replay(sm.closed_form, cf_plan.value, o.trials, o.seed, true, sm.in_sample_closed_form))
-    return R::failure(Failure::bad_input, "RobustOptions::plants", "the closed form cannot be replayed on these plants");
+  if (Result<void, SimError> v = replay(sm.closed_form, cf_plan.value, o.trials, o.seed, true, sm.in_sample_closed_form, nullptr);
+      !v.ok())
+    return replay_failed("RobustOptions::plants", "the closed form", v.error);
   ++sm.evaluations;
   const double per_trial = (elapsed() - t_before) / static_cast<double>(o.trials);
-  const double search_budget = std::max(0.2 * o.budget, o.budget - 2.5 * per_trial * static_cast<double>(o.certify_trials));
+  const double certify_estimate = 2.5 * per_trial * static_cast<double>(o.certify_trials);
+  if (certify_estimate > 0.8 * o.budget) {
+    char b[300];
+    std::snprintf(b, sizeof b,
+                  "%s s cannot hold the certification: two designs on %ld plants take about %.3g s here (raise --budget "
+                  "or lower --certify-trials)",
+                  shortest(o.budget).c_str(), o.certify_trials, certify_estimate / 1.25);
+    return R::failure(Failure::bad_input, "RobustOptions::budget", b);
+  }
+  const double search_budget = o.budget - certify_estimate;
   RobustProgress prog;
   prog.closed_form = prog.best = sm.in_sample_closed_form.score;
   ProgressClock clock;
@@ -233,23 +288,36 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     if (clock.due(o.progress.period, now) || force) prog.seconds = now > 0 ? now : clock.seconds(), o.progress.call(prog);
   };
 
-  // The search's objective: minus the in-sample score; the best candidate kept.
-  std::vector<double> best_u;
+  // The search's objective: minus the in-sample score. Kept: the best score (progress, report) and
+  // the candidate, the best design by (crossed ∧ safe, validated, score) among those that dominate
+  // the closed form in-sample.
   std::string first_refusal;  // why the first refused candidate was refused
   double best_score = -1e300;
   DesignRates best_rates;
+  std::vector<double> start_u, cand_u;
+  double start_score = -1e300;
+  DesignRates cand_rates;
   auto objective = [&](const double* u) {
     const RobustDesign d = design_of(u);
     ++sm.evaluations, ++prog.evaluations;
     double score = kInfeasible;
     DesignRates r;
-    if (const Result<Plan, PlanFailure> p = plan_of(d); p.ok() && replay(d, p.value, o.trials, o.seed, true, r)) {
+    const Result<Plan, PlanFailure> p = plan_of(d);
+    Result<void, SimError> v = Result<void, SimError>::success();
+    if (p.ok()) v = replay(d, p.value, o.trials, o.seed, true, r, nullptr);
+    if (p.ok() && v.ok()) {
       score = r.score;
+      if (score > best_score) best_score = score, best_rates = r;
+      if (score > start_score) start_score = score, start_u.assign(u, u + sp.dims());
+      if (dominates(r, sm.in_sample_closed_form) &&
+          (cand_u.empty() || std::make_tuple(r.crossed_safe, r.validated, r.score) >
+                                 std::make_tuple(cand_rates.crossed_safe, cand_rates.validated, cand_rates.score)))
+        cand_rates = r, cand_u.assign(u, u + sp.dims());
     } else {
       ++sm.infeasible;
-      if (first_refusal.empty()) first_refusal = p.ok() ? "the replay refused it" : p.error.message;
+      if (first_refusal.empty()) first_refusal = !p.ok() ? p.error.message : "the replay refused it: " + v.error.message;
+      if (start_u.empty()) start_u.assign(u, u + sp.dims());
     }
-    if (score > best_score) best_score = score, best_u.assign(u, u + sp.dims()), best_rates = r;
     prog.best = std::max(prog.best, score);
     report_progress(false);
     return -score;
@@ -258,7 +326,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   auto over = [&] { return elapsed() >= search_budget || sm.evaluations >= o.max_evaluations; };
 
   // Stage 1: the search's own closed form (the request's t_s / t_f, threshold, t_f and point, z = 0),
-  // then a Halton scan of the non-coefficient variables with z = 0, on at most 35 % of the budget.
+  // then a Halton scan of 4k + 4 points of the k variables other than z, z = 0 (a fixed count).
   std::vector<double> u0(static_cast<size_t>(n), 0.5);
   auto unit = [](double v, double lo, double hi) { return std::clamp((v - lo) / (hi - lo), 0.0, 1.0); };
   u0[0] = unit(base.t_cross / base.duration, sp.sigma_lo, sp.sigma_hi);
@@ -272,13 +340,13 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   objective(u0.data());
   static const int primes[4] = {2, 3, 5, 7};
   const int scan = 4 * sp.scan_dims() + 4;
-  for (int k = 1; k <= scan && !over() && elapsed() < 0.35 * search_budget; ++k) {
+  for (int k = 1; k <= scan && !over(); ++k) {
     std::vector<double> u = u0;
     for (int j = 0; j < sp.scan_dims(); ++j) u[static_cast<size_t>(j)] = halton(k, primes[j]);
     objective(u.data());
   }
-  // Stage 2: BOBYQA over every variable from the best point so far.
-  sm.stop = "evaluations";
+  // Stage 2: BOBYQA over every variable from the best-scoring point so far.
+  sm.stop = elapsed() >= search_budget ? "budget" : "evaluations";
   if (!over()) {
     prog.stage = 2;
     problems::BoxMinimizeOptions bo;
@@ -286,64 +354,79 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     bo.max_evaluations = std::max(1, o.max_evaluations - sm.evaluations);
     bo.initial_step = 0.1;
     bo.x_tolerance = 1e-3;
-    const std::vector<double> start = best_u;
     const problems::BoxMinimizeResult br = problems::minimize_in_box(
-        objective, start, std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<double>(static_cast<size_t>(n), 1.0), bo);
+        objective, start_u, std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<double>(static_cast<size_t>(n), 1.0), bo);
     sm.converged = br.converged;
-    sm.stop = br.converged ? "converged" : br.unavailable ? br.message : br.status == "MAXTIME_REACHED" ? "budget" : br.status == "MAXEVAL_REACHED" ? "evaluations" : br.status;
-  } else if (elapsed() >= search_budget) {
-    sm.stop = "budget";
+    sm.stop = br.status == "XTOL_REACHED" || br.status == "SUCCESS" ? "converged"
+              : br.status == "FTOL_REACHED"                          ? "plateau"
+              : br.unavailable                                       ? br.message
+              : br.status == "MAXTIME_REACHED"                       ? "budget"
+              : br.status == "MAXEVAL_REACHED"                       ? "evaluations"
+                                                                     : br.status;
   }
   sm.seconds = elapsed();
   report_progress(true);
-  if (sm.infeasible == sm.evaluations - 1)  // every candidate but the closed form refused: the bounds admit no design
-    return R::failure(Failure::bad_input, "RobustOptions::sigma_min",
-                      "no design within the bounds (t_s/t_f " + shortest(sp.sigma_lo) + ".." + shortest(sp.sigma_hi) +
-                          (sp.tf ? ", t_f " + shortest(sp.tf_lo) + ".." + shortest(sp.tf_hi) + " s" : std::string()) +
-                          ") passes the planner's checks; the first refusal: " + first_refusal);
-
-  // The best candidate, and whether it gained in-sample.
-  sm.chosen = best_u.empty() ? sm.closed_form : design_of(best_u.data());
+  // Every candidate but the closed form refused, over at least the scan: the bounds admit no design.
+  if (sm.infeasible == sm.evaluations - 1 && sm.infeasible >= std::min(scan + 1, 3)) {
+    std::string bounds = "t_s/t_f " + shortest(sp.sigma_lo) + ".." + shortest(sp.sigma_hi) + ", cond threshold " +
+                         shortest(clo) + ".." + shortest(chi);
+    if (sp.tf) bounds += ", t_f " + shortest(sp.tf_lo) + ".." + shortest(sp.tf_hi) + " s";
+    if (sp.locus) bounds += ", the locus q1 " + shortest(sp.range.q1_min) + ".." + shortest(sp.range.q1_max) + " rad";
+    return R::failure(Failure::bad_input, "Job::robust",
+                      "no design within the searched bounds (" + bounds + ") passes the planner's checks: all " +
+                          std::to_string(sm.infeasible) + " candidates refused, the first: " + first_refusal);
+  }
   sm.in_sample_best = best_score > kInfeasible ? best_rates : sm.in_sample_closed_form;
-  const bool gain = !best_u.empty() && best_score > kInfeasible && better(sm.in_sample_best, sm.in_sample_closed_form);
+  const bool gain = !cand_u.empty();
+  if (gain) sm.candidate = design_of(cand_u.data());
 
-  // Certification on the fresh sample: the same plants for both designs.
+  // Certification on the fresh sample: the same plants (and sensor noise) for both designs.
   const auto t_cert = std::chrono::steady_clock::now();
   RobustResult out;
   out.plan = cf_plan.value;
   out.cond_threshold = c0;
-  if (!replay(sm.closed_form, cf_plan.value, o.certify_trials, sm.certify_seed, false, sm.certified_closed_form))
-    return R::failure(Failure::bad_input, "RobustOptions::certify_trials", "the closed form cannot be replayed on the certification plants");
-  const long cf_cross = sm.in_sample_closed_form.passed[0], best_cross = sm.in_sample_best.passed[0];
-  char buf[400];
+  sm.chosen = sm.closed_form;
+  Outcomes cf_each, cand_each;
+  if (Result<void, SimError> v = replay(sm.closed_form, cf_plan.value, o.certify_trials, sm.certify_seed, false,
+                                        sm.certified_closed_form, &cf_each);
+      !v.ok())
+    return replay_failed("RobustOptions::certify_trials", "the closed form", v.error);
+  char buf[500];
   if (!gain) {
     std::snprintf(buf, sizeof buf,
-                  "no improvement found: no design crossed or validated more of the %ld in-sample plants than the closed form "
-                  "(%ld crossed, %ld validated); writing the closed form",
-                  o.trials, cf_cross, sm.in_sample_closed_form.validated);
-    sm.message = buf;
-    sm.chosen = sm.closed_form;
+                  "no improvement found: no design crossed (and stayed safe) or validated more of the %ld in-sample plants "
+                  "than the closed form (%ld, %ld) without doing worse on the other; writing the closed form",
+                  o.trials, sm.in_sample_closed_form.crossed_safe, sm.in_sample_closed_form.validated);
   } else {
-    const Result<Plan, PlanFailure> bp = plan_of(sm.chosen);
-    sm.certified = bp.ok() && replay(sm.chosen, bp.value, o.certify_trials, sm.certify_seed, false, sm.certified_robust);
-    if (sm.certified && better(sm.certified_robust, sm.certified_closed_form)) {
-      sm.improved = true;
+    const Result<Plan, PlanFailure> bp = plan_of(sm.candidate);
+    if (!bp.ok()) return R::failure(Failure::internal_error, "", "the candidate no longer plans: " + bp.error.message);
+    sm.candidate.singular = bp.value.request.singular;  // as planned (snapped with --snap)
+    if (Result<void, SimError> v = replay(sm.candidate, bp.value, o.certify_trials, sm.certify_seed, false,
+                                          sm.certified_candidate, &cand_each);
+        !v.ok())
+      return replay_failed("RobustOptions::certify_trials", "the candidate", v.error);
+    sm.certified = true;
+    // The paired comparison on the deciding measure: crossed ∧ safe, or validated where those tie.
+    const DesignRates &a = sm.certified_closed_form, &b = sm.certified_candidate;
+    const bool on_crossing = b.crossed_safe != a.crossed_safe;
+    const std::vector<char>& x = on_crossing ? cf_each.crossed_safe : cf_each.validated;
+    const std::vector<char>& y = on_crossing ? cand_each.crossed_safe : cand_each.validated;
+    for (size_t i = 0; i < x.size(); ++i) sm.gained += y[i] && !x[i], sm.lost += x[i] && !y[i];
+    sm.p_value = sign_test(sm.gained, sm.gained + sm.lost);
+    sm.improved = dominates(b, a) && sm.p_value < 0.05;
+    std::snprintf(buf, sizeof buf,
+                  "%s %ld fresh plants: crossed and safe %ld -> %ld, validated %ld -> %ld (%s: %ld gained, %ld lost, "
+                  "sign test p = %.2g)%s",
+                  sm.improved ? "certified on" : "the in-sample gain did not hold on", o.certify_trials, a.crossed_safe,
+                  b.crossed_safe, a.validated, b.validated, on_crossing ? "crossed and safe" : "validated", sm.gained,
+                  sm.lost, sm.p_value, sm.improved ? "" : "; writing the closed form");
+    if (sm.improved) {
       out.plan = bp.value;
-      out.cond_threshold = sm.chosen.cond_threshold;
-      std::snprintf(buf, sizeof buf, "certified on %ld fresh plants: crossed %ld -> %ld, validated %ld -> %ld", o.certify_trials,
-                    sm.certified_closed_form.passed[0], sm.certified_robust.passed[0], sm.certified_closed_form.validated,
-                    sm.certified_robust.validated);
-    } else {
-      std::snprintf(buf, sizeof buf,
-                    "the in-sample gain (of %ld plants: crossed %ld -> %ld, validated %ld -> %ld) did not hold on %ld fresh "
-                    "plants (crossed %ld -> %ld, validated %ld -> %ld); writing the closed form",
-                    o.trials, cf_cross, best_cross, sm.in_sample_closed_form.validated, sm.in_sample_best.validated,
-                    o.certify_trials, sm.certified_closed_form.passed[0], sm.certified_robust.passed[0],
-                    sm.certified_closed_form.validated, sm.certified_robust.validated);
-      sm.chosen = sm.closed_form;
+      out.cond_threshold = sm.candidate.cond_threshold;
+      sm.chosen = sm.candidate;
     }
-    sm.message = buf;
   }
+  sm.message = buf;
   sm.certify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
   out.summary = std::move(sm);
   return R::success(std::move(out));
@@ -352,9 +435,16 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
 namespace {
 std::string rate_line(const DesignRates& d) {
   char b[300];
-  const Interval& c = d.ci[0];
-  std::snprintf(b, sizeof b, "crossed %ld/%ld [%.1f, %.1f] %%, validated %ld/%ld [%.1f, %.1f] %%", d.passed[0], d.trials,
-                100 * c.lo, 100 * c.hi, d.validated, d.trials, 100 * d.validated_ci.lo, 100 * d.validated_ci.hi);
+  const Interval c = wilson_interval(d.crossed_safe, d.trials);
+  std::snprintf(b, sizeof b, "crossed and safe %ld/%ld [%.1f, %.1f] %%, validated %ld/%ld [%.1f, %.1f] %%", d.crossed_safe,
+                d.trials, 100 * c.lo, 100 * c.hi, d.validated, d.trials, 100 * d.validated_ci.lo, 100 * d.validated_ci.hi);
+  return b;
+}
+std::string design_line(const RobustDesign& d) {
+  char b[300];
+  const long moved = std::count_if(d.z.begin(), d.z.end(), [](double z) { return z != 0.0; });
+  std::snprintf(b, sizeof b, "t_s %.4f s of t_f %.4f s, cond threshold %.3g, degree %d, %ld of %zu free coefficients moved",
+                d.t_cross, d.duration, d.cond_threshold, d.degree, moved, d.z.size());
   return b;
 }
 }  // namespace
@@ -367,7 +457,7 @@ std::string RobustSummary::full_report() const {
   char b[600];
   std::string s;
   std::snprintf(b, sizeof b, "  search         %d variables, %d candidates (%d refused) in %.1f s, %s\n", variables, evaluations,
-                infeasible, seconds, converged ? "converged" : ("stopped: " + stop).c_str());
+                infeasible, seconds, converged ? ("converged (" + stop + ")").c_str() : ("stopped: " + stop).c_str());
   s += b;
   std::snprintf(b, sizeof b, "  in-sample      %ld plants (%s, %s, seed %llu): closed form score %.4f, best %.4f (not the result)\n",
                 trials, plants.c_str(), profile.c_str(), static_cast<unsigned long long>(seed), in_sample_closed_form.score,
@@ -377,11 +467,9 @@ std::string RobustSummary::full_report() const {
                 static_cast<unsigned long long>(certify_seed), corners > 0 ? (", " + std::to_string(corners) + " box corners").c_str() : "");
   s += b;
   s += "    closed form  " + rate_line(certified_closed_form) + "\n";
-  if (certified) s += "    robust       " + rate_line(certified_robust) + "\n";
-  const long moved = std::count_if(chosen.z.begin(), chosen.z.end(), [](double z) { return z != 0.0; });
-  std::snprintf(b, sizeof b, "  design         t_s %.4f s of t_f %.4f s, cond threshold %.3g, degree %d, %ld of %zu free coefficients moved\n",
-                chosen.t_cross, chosen.duration, chosen.cond_threshold, chosen.degree, moved, chosen.z.size());
-  s += b;
+  if (certified) s += "    candidate    " + rate_line(certified_candidate) + "\n";
+  if (certified) s += "  candidate      " + design_line(candidate) + (improved ? "\n" : " (not written)\n");
+  s += "  written        " + std::string(improved ? "the candidate" : "the closed form") + "\n";
   s += "  result         " + message + "\n";
   return s;
 }
@@ -397,6 +485,10 @@ void emit_rates(io::YamlOut& y, const char* key, const DesignRates& d) {
   }
   y.key("validated").begin_map(io::YamlOut::Style::flow);
   y.key("passed").value(d.validated).num("lo", d.validated_ci.lo).num("hi", d.validated_ci.hi);
+  y.end_map();
+  const Interval cs = wilson_interval(d.crossed_safe, d.trials);
+  y.key("crossed_and_safe").begin_map(io::YamlOut::Style::flow);
+  y.key("passed").value(d.crossed_safe).num("lo", cs.lo).num("hi", cs.hi);
   y.end_map();
   y.num("peak_torque", d.peak_torque);
   y.end_map();
@@ -423,12 +515,17 @@ void emit_robustness(io::YamlOut& y, const RobustSummary& s) {
   y.key("in_sample_score").begin_map(io::YamlOut::Style::flow).num("closed_form", s.in_sample_closed_form.score).num("best", s.in_sample_best.score).end_map();
   y.end_map();
   emit_design(y, "closed_form", s.closed_form);
-  emit_design(y, "design", s.chosen);
+  if (s.certified) emit_design(y, "candidate", s.candidate);  // the search's, written or not (result says)
   y.key("certification").begin_map();
   y.key("trials").value(s.certify_trials).key("seed").value(static_cast<unsigned long long>(s.certify_seed));
   y.key("box_corners").value(s.corners);
   emit_rates(y, "closed_form", s.certified_closed_form);
-  if (s.certified) emit_rates(y, "robust", s.certified_robust);
+  if (s.certified) {
+    emit_rates(y, "candidate", s.certified_candidate);
+    y.key("paired").begin_map(io::YamlOut::Style::flow);
+    y.key("gained").value(s.gained).key("lost").value(s.lost).num("p_value", s.p_value);
+    y.end_map();
+  }
   y.end_map();
   y.end_map();
 }

@@ -2,6 +2,7 @@
 #include <fivebar/problems/design.hpp>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <fivebar/planner/check.hpp>
@@ -102,7 +103,13 @@ Result<Plan, PlanFailure> plan_with_free_coefficients(const Robot& robot, const 
   using R = Result<Plan, PlanFailure>;
   R p0 = plan(robot, request, options);
   if (!p0.ok() || z.empty()) return p0;
-  const CrossingProblem prob(robot, p0.value, parametrisation_only());
+  std::optional<CrossingProblem> made;
+  try {  // the constructor throws when the degree leaves no free coefficient
+    made.emplace(robot, p0.value, parametrisation_only());
+  } catch (const std::exception& e) {
+    return R::failure(PlanFailure::ill_posed, "z", std::string("the closed form has no free coefficients to move: ") + e.what());
+  }
+  const CrossingProblem& prob = *made;
   if (static_cast<int>(z.size()) != prob.num_free())
     return R::failure(PlanFailure::bad_input, "z",
                       std::to_string(z.size()) + " free coefficients given, the degree has " + std::to_string(prob.num_free()));

@@ -105,7 +105,8 @@ Robot make_plant(const Robot& nominal, const PlantSpec& spec, std::uint64_t seed
     if (trial < spec.corners()) {
       for (int g = 0; g < spec.groups; ++g) u[g] = (trial >> g) & 1 ? 1.0 : -1.0;
     } else {
-      Rng g = Rng::stream(seed, static_cast<std::uint64_t>(trial));
+      // Its own stream, apart from the one trial_options() draws the sensor noise's seed from.
+      Rng g = Rng::stream(Rng::stream(seed, 0x626f78ull).next(), static_cast<std::uint64_t>(trial));
       for (int k = 0; k < spec.groups; ++k) u[k] = g.uniform(-1.0, 1.0);
     }
     const DynamicParams& e = spec.errors;

@@ -22,7 +22,7 @@ g=(--start -0.12178922992718727,0.091659727357006296 --singular -0.0904013779829
    --end -0.034497492939945695,0.35347397406305614 --t-cross 0.35934070143473512 --duration 0.99935076966163494)
 gs=(--optimize robustness --errors box:m3=0.10,zz=0.05,fs=0.05,fv=0.05 --trials 40 --max-evaluations 10)
 check "robust design" 0 "robust design: certified on 1000 fresh plants" "$plan" "${g[@]}" "${gs[@]}" --jobs 2 -o r.yaml
-ok "both designs certified on the same plants" 'grep -qF "    closed form  crossed" err.txt && grep -qF "    robust       crossed" err.txt'
+ok "both designs certified on the same plants" 'grep -qF "    closed form  crossed and safe" err.txt && grep -qF "    candidate    crossed and safe" err.txt'
 ok "the YAML records the search and the certification" \
   'grep -qF "result: robust" r.yaml && grep -qF "certification:" r.yaml && grep -qF "  trials: 1000" r.yaml'
 threshold=$(sed -n '/^controller:/,/^[a-z]/s/^  cond_threshold: \(.*\)/\1/p' r.yaml)
@@ -46,7 +46,7 @@ for args in "--errors box:m3=0.6" "--errors box:m3=-0.1" "--errors nominal" "--t
   check "bad: $args" 2 "${a[0]}" "$plan" "${ex[@]}" --optimize robustness "${a[@]}" -o bad.yaml
   no_file "bad: $args" bad.yaml
 done
-check "bounds that admit no design" 2 "--ts-bounds: no design within the bounds (t_s/t_f 0.001..0.01) passes the planner's checks" \
+check "bounds that admit no design" 2 "--optimize: no design within the searched bounds (t_s/t_f 0.001..0.01, cond threshold 10..90) passes the planner's checks: all 5 candidates refused" \
   "$plan" "${ex[@]}" --optimize robustness --ts-bounds 0.001,0.01 --trials 20 --max-evaluations 6 -o bad.yaml
 no_file "bounds that admit no design" bad.yaml
 check "a solver option" 2 "--solver: does not apply to --optimize robustness" "$plan" "${ex[@]}" --optimize robustness --solver nlopt -o bad.yaml

@@ -250,71 +250,125 @@ TEST(DesignRobust, BadOptionsAreRefusedNamingTheOption) {
   o = RobustOptions{};
   o.seed = 5, o.certify_seed = 5;
   refused(o, "RobustOptions::certify_seed");
+  o = RobustOptions{};
+  o.plants = spec("realistic+sampled");  // the profile belongs in RobustOptions::profile
+  refused(o, "RobustOptions::plants");
+  o = RobustOptions{};
+  o.max_evaluations = 1;
+  refused(o, "RobustOptions::max_evaluations");
+  // A robot known exactly: every sampled plant would be the nominal one.
+  Robot exact = r;
+  exact.uncertainty = DynamicParams{0, 0, 0, 0, 0, 0, 0};
+  exact.precision = Geometry{};
+  exact.friction_uncertainty = FrictionParams{};
+  const Result<RobustResult, Failure> d = design_robust(exact, PlanRequest{}, {}, RobustOptions{});
+  EXPECT_FALSE(d.ok());
+  EXPECT_EQ(d.error.field, "RobustOptions::plants");
+  // A budget that cannot hold the certification.
+  o = RobustOptions{};
+  o.trials = 20, o.certify_trials = 100000, o.budget = 1;
+  refused(o, "RobustOptions::budget");
 }
 
-// The search's figures are what a direct Monte Carlo of the same plan gives: the closed form's and
-// the chosen design's, in-sample and on the certification sample; the same for 1 and 2 threads.
+// A generated crossing (fivebar-plan --generate 1 --seed 14) whose closed form turns back on a
+// few per cent of the +10/+5 % box.
+PlanRequest generated_14() {
+  PlanRequest rq;
+  rq.start = Vec2(-0.12178922992718727, 0.091659727357006296);
+  rq.singular = Vec2(-0.090401377982997216, 0.18580136201929109);
+  rq.end = Vec2(-0.034497492939945695, 0.35347397406305614);
+  rq.t_cross = 0.35934070143473512;
+  rq.duration = 0.99935076966163494;
+  return rq;
+}
+
+// The search's figures are what a direct Monte Carlo of the same plans gives: the closed form's and
+// the candidate's, in-sample and on the certification sample; the same for 1 and 2 threads; the
+// written plan is the certified candidate's, with its threshold.
 TEST(DesignRobust, FiguresAreThoseOfDirectMonteCarloRunsAndDoNotDependOnJobs) {
   const Robot r = ifma();
+  const PlanRequest rq = generated_14();
   RobustOptions o;
   o.plants = spec("box:m3=0.10,zz=0.05,fs=0.05,fv=0.05");
   o.trials = 40;
-  o.max_evaluations = 24;
+  o.max_evaluations = 16;
   o.budget = 600;  // the evaluation count binds, never the time: reproducible
-  o.seed = 3;
-  const Result<RobustResult, Failure> a = design_robust(r, PlanRequest{}, {}, o);
+  const Result<RobustResult, Failure> a = design_robust(r, rq, {}, o);
   ASSERT_TRUE(a.ok()) << a.error.message;
   o.jobs = 2;
-  const Result<RobustResult, Failure> b = design_robust(r, PlanRequest{}, {}, o);
+  const Result<RobustResult, Failure> b = design_robust(r, rq, {}, o);
   ASSERT_TRUE(b.ok()) << b.error.message;
   const RobustSummary& s = a.value.summary;
-  EXPECT_EQ(s.evaluations, 24);
+  EXPECT_EQ(s.evaluations, 16);
   EXPECT_EQ(s.stop, "evaluations");
   EXPECT_FALSE(s.converged);
   EXPECT_EQ(s.variables, 2 + 6);
   EXPECT_NE(s.certify_seed, s.seed);
   EXPECT_EQ(s.corners, 16);
-  EXPECT_EQ(b.value.summary.evaluations, s.evaluations);
-  EXPECT_EQ(b.value.summary.chosen.t_cross, s.chosen.t_cross);
-  EXPECT_EQ(b.value.summary.chosen.cond_threshold, s.chosen.cond_threshold);
-  EXPECT_EQ(b.value.summary.chosen.z, s.chosen.z);
-  EXPECT_EQ(b.value.summary.certified_closed_form.validated, s.certified_closed_form.validated);
-  EXPECT_EQ(b.value.summary.in_sample_best.score, s.in_sample_best.score);
+  const RobustSummary& t = b.value.summary;
+  EXPECT_EQ(t.evaluations, s.evaluations);
+  EXPECT_EQ(t.candidate.t_cross, s.candidate.t_cross);
+  EXPECT_EQ(t.candidate.cond_threshold, s.candidate.cond_threshold);
+  EXPECT_EQ(t.candidate.z, s.candidate.z);
+  EXPECT_EQ(t.certified_candidate.validated, s.certified_candidate.validated);
+  EXPECT_EQ(t.in_sample_best.score, s.in_sample_best.score);
+  EXPECT_EQ(t.p_value, s.p_value);
 
   auto direct = [&](const Plan& p, double threshold, long n, std::uint64_t seed) {
     Robot rc = r;
     rc.control.cond_threshold = threshold;
-    const Result<TrialsSummary, SimError> t =
+    const Result<TrialsSummary, SimError> tr =
         run_trials(rc, o.plants, ReferenceTrajectory::from_trajectory(p.trajectory), sim_options(rc), n, seed, 2);
-    EXPECT_TRUE(t.ok());
-    return t.value;
+    EXPECT_TRUE(tr.ok());
+    return tr.value;
   };
-  const Plan cf = example_plan(r);
+  auto crossed_safe = [](const TrialsSummary& tr) {
+    long n = 0;
+    for (const SimReport& rep : tr.reports) n += rep.passed(VerdictPart::crossed) && rep.passed(VerdictPart::safe);
+    return n;
+  };
+  const Result<Plan, PlanFailure> cfp = plan(r, rq);
+  ASSERT_TRUE(cfp.ok());
+  const Plan& cf = cfp.value;
   const TrialsSummary in_cf = direct(cf, r.control.cond_threshold, o.trials, o.seed);
   EXPECT_EQ(s.in_sample_closed_form.validated, in_cf.successes);
   EXPECT_EQ(s.in_sample_closed_form.passed, in_cf.passed);
+  EXPECT_EQ(s.in_sample_closed_form.crossed_safe, crossed_safe(in_cf));
   const TrialsSummary cert_cf = direct(cf, r.control.cond_threshold, o.certify_trials, s.certify_seed);
   EXPECT_EQ(s.certified_closed_form.validated, cert_cf.successes);
   EXPECT_EQ(s.certified_closed_form.passed, cert_cf.passed);
   EXPECT_EQ(s.certified_closed_form.trials, 1000);
-  // The output plan is the chosen design's, replayed with its threshold.
-  if (s.improved) {
-    EXPECT_TRUE(s.certified);
-    EXPECT_EQ(a.value.cond_threshold, s.chosen.cond_threshold);
-    EXPECT_NEAR(a.value.plan.request.t_cross, s.chosen.t_cross, 1e-12);
-    const TrialsSummary cert = direct(a.value.plan, a.value.cond_threshold, o.certify_trials, s.certify_seed);
-    EXPECT_EQ(s.certified_robust.validated, cert.successes);
-    EXPECT_EQ(s.certified_robust.passed, cert.passed);
-    // Only a certified gain is written: more crossed, or as many and more validated.
-    const long c0 = s.certified_closed_form.passed[0], c1 = s.certified_robust.passed[0];
-    EXPECT_TRUE(c1 > c0 || (c1 == c0 && s.certified_robust.validated > s.certified_closed_form.validated));
-  } else {
-    EXPECT_EQ(a.value.cond_threshold, r.control.cond_threshold);
-    EXPECT_EQ(a.value.plan.trajectory.poly.cx, cf.trajectory.poly.cx);
+  // This crossing's closed form fails on some box plants and the search finds a certified gain
+  // (measured: 964 -> 1000 crossed of 1000 with 10 candidates): the candidate is written.
+  ASSERT_TRUE(s.certified);
+  ASSERT_TRUE(s.improved) << s.message;
+  EXPECT_LT(s.p_value, 0.05);
+  EXPECT_EQ(a.value.cond_threshold, s.candidate.cond_threshold);
+  EXPECT_NEAR(a.value.plan.request.t_cross, s.candidate.t_cross, 1e-12);
+  const TrialsSummary cert = direct(a.value.plan, a.value.cond_threshold, o.certify_trials, s.certify_seed);
+  EXPECT_EQ(s.certified_candidate.validated, cert.successes);
+  EXPECT_EQ(s.certified_candidate.passed, cert.passed);
+  EXPECT_EQ(s.certified_candidate.crossed_safe, crossed_safe(cert));
+  // The paired counts, from the two direct runs on the deciding measure, and the sign test's p.
+  const bool on_crossing = s.certified_candidate.crossed_safe != s.certified_closed_form.crossed_safe;
+  long gained = 0, lost = 0;
+  for (size_t i = 0; i < cert.reports.size(); ++i) {
+    const SimReport &x = cert_cf.reports[i], &y = cert.reports[i];
+    const bool xa = on_crossing ? x.passed(VerdictPart::crossed) && x.passed(VerdictPart::safe) : x.validated;
+    const bool ya = on_crossing ? y.passed(VerdictPart::crossed) && y.passed(VerdictPart::safe) : y.validated;
+    gained += ya && !xa, lost += xa && !ya;
   }
-  // The in-sample score is the graded mean: 1 exactly when every in-sample trial validated.
+  EXPECT_EQ(s.gained, gained);
+  EXPECT_EQ(s.lost, lost);
+  double p = 0;  // P(Bin(n, 1/2) >= gained), summed directly
+  for (long k = gained; k <= gained + lost; ++k) p += std::exp(std::lgamma(gained + lost + 1.0) - std::lgamma(k + 1.0) -
+                                                               std::lgamma(gained + lost - k + 1.0) - (gained + lost) * std::log(2.0));
+  EXPECT_NEAR(s.p_value, p, 1e-9 * std::max(p, 1e-300) + 1e-300);
+  // Dominance on the certification plants, as written.
+  EXPECT_GE(s.certified_candidate.crossed_safe, s.certified_closed_form.crossed_safe);
+  EXPECT_GE(s.certified_candidate.validated, s.certified_closed_form.validated);
   EXPECT_GE(s.in_sample_best.score, s.in_sample_closed_form.score);
-  EXPECT_EQ(s.in_sample_closed_form.score == 1.0, s.in_sample_closed_form.validated == o.trials);
+  EXPECT_LT(s.in_sample_closed_form.score, 1.0);  // some in-sample trial failed
 }
 
 // Plants that the closed form already brings home every time: nothing to gain, the closed form is

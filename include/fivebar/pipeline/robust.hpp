@@ -41,9 +41,10 @@ struct RobustOptions {
   // s of wall time for the whole design, (0, 86400]: the search stops early enough for the
   // certification, whose time is estimated from the closed form's in-sample replay.
   double budget = 60.0;
-  // Candidates replayed (the closed forms included), 1..10^6: with a budget that does not bind, the
-  // result is the same on every machine and for any `jobs`.
-  int max_evaluations = 400;
+  // Candidates replayed (the two closed forms included), 2..10^6. The scan is a fixed count; with
+  // a budget that does not bind (stop is not "budget"), the result is the same on every machine
+  // and for any `jobs`.
+  int max_evaluations = 150;
   std::uint64_t seed = 1;             // of the in-sample plants
   long certify_trials = 1000;         // fresh plants for the certification, 1000..10^6
   std::optional<std::uint64_t> certify_seed;  // none: derived from seed (never equal to it)
@@ -67,6 +68,7 @@ Result<void, Failure> validate(const RobustOptions& options);
 // Wilson 95 % intervals; the graded score (in-sample only; 0 otherwise).
 struct DesignRates {
   long trials = 0, validated = 0;
+  long crossed_safe = 0;                     // crossed ∧ safe: the search's first criterion
   std::array<long, kVerdictParts> passed{};  // crossed, accurate, safe, effort
   std::array<Interval, kVerdictParts> ci{};
   Interval validated_ci;
@@ -92,19 +94,29 @@ struct RobustSummary {
   // The search.
   int evaluations = 0, infeasible = 0;  // candidates replayed; refused by the planner or checker
   double seconds = 0.0, certify_seconds = 0.0;
-  bool converged = false;               // BOBYQA stopped on its tolerance, not the budget
-  std::string stop;                     // "converged", "budget", "evaluations", or why it could not run
+  bool converged = false;               // BOBYQA stopped on its tolerance, not the budget or the count
+  // "converged" (step below 1e-3), "plateau" (the score stopped changing: every in-sample trial
+  // validates near the point), "budget", "evaluations", or why BOBYQA could not run.
+  std::string stop;
   // In-sample (never the result): the closed form and the best candidate. The graded score, mean
   // over the trials of s/2 with s = 2 validated, 1 + exp(-(e - tol)/tol) crossed and safe with final
   // error e above the tolerance, exp(-m/5 mm) not crossed but safe with smallest alignment margin m,
   // 0 unsafe: continuous where a trial turns from one verdict into the next.
   DesignRates in_sample_closed_form, in_sample_best;
-  // Certified on the fresh sample (the same plants for both).
-  DesignRates certified_closed_form, certified_robust;
-  bool certified = false;        // certified_robust was measured (the search found an in-sample gain)
-  bool improved = false;         // the robust design is the output (certified gain: more crossed, or as many and more validated)
+  // Certified on the fresh sample (the same plants for both). A candidate is one that dominated the
+  // closed form in-sample: no fewer plants crossed and safe, no fewer validated, more of one.
+  DesignRates certified_closed_form, certified_candidate;
+  bool certified = false;        // a candidate was certified (certified_candidate measured)
+  // The paired comparison on the certification plants (exact one-sided sign test, McNemar): plants
+  // the candidate brings home that the closed form does not (gained) and the reverse (lost), on the
+  // deciding measure (crossed ∧ safe, or validated where those tie), and its p-value.
+  long gained = 0, lost = 0;
+  double p_value = 1.0;
+  // The output is the candidate (a certified gain): no fewer plants crossed and safe and no fewer
+  // validated than the closed form on the certification plants, more of one, at p < 0.05.
+  bool improved = false;
   std::string message;           // the outcome in words
-  RobustDesign closed_form, chosen;  // chosen == closed_form when !improved
+  RobustDesign closed_form, candidate, chosen;  // chosen: candidate if improved, else closed_form
   std::string brief() const;         // one line
   std::string full_report() const;   // several lines
 };

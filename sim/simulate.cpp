@@ -80,6 +80,19 @@ Result<void, SimError> validate(const SimOptions& o) {
   if (!(m.model_error >= 0 && m.model_error < m.band)) return bad("MonitorOptions::model_error", num(m.model_error) + " m must be in [0, band)");
   if (!(m.min_sigma > 0 && m.reach_sigmas > 0 && m.clear_sigmas > m.reach_sigmas && m.rest_time > 0))
     return bad("MonitorOptions::clear_sigmas", "the monitor needs min_sigma > 0, 0 < reach_sigmas < clear_sigmas and rest_time > 0");
+  if (!(m.fit_sigmas > 0 && m.fit_sigmas <= 100)) return bad("MonitorOptions::fit_sigmas", num(m.fit_sigmas) + " must be in (0, 100]");
+  if (m.verify) {  // the dynamic check (README "Crossing monitor")
+    if (!(m.id_top > m.band && m.id_top <= 1)) return bad("MonitorOptions::id_top", num(m.id_top) + " m must be in (band, 1]");
+    if (m.verify_every < 1 || m.verify_every > 1000)
+      return bad("MonitorOptions::verify_every", std::to_string(m.verify_every) + " must be in 1..1000");
+    if (!(m.verify_start >= 0 && m.verify_start < m.verify_end && m.verify_end <= 10))
+      return bad("MonitorOptions::verify_end", "the check's window [" + num(m.verify_start) + ", " + num(m.verify_end) +
+                                                   "] s after a decision must satisfy 0 <= start < end <= 10");
+    if (!(m.verify_ratio > 1 && std::isfinite(m.verify_ratio)))
+      return bad("MonitorOptions::verify_ratio", num(m.verify_ratio) + " must be a finite ratio > 1");
+    if (!(m.coulomb_smoothing >= 0 && m.coulomb_smoothing <= 10))
+      return bad("MonitorOptions::coulomb_smoothing", num(m.coulomb_smoothing) + " rad/s must be in [0, 10]");
+  }
   if (!(o.hold >= 0) || !(o.hold <= 3600)) return bad("SimOptions::hold", num(o.hold) + " s must be in [0, 3600]");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     return bad("SimOptions::tolerance", num(o.tolerance) + " m must be > 0");

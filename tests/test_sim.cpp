@@ -527,6 +527,13 @@ TEST(Simulate, OptionsAreValidated) {
       {[](SimOptions& o) { o.encoder_resolution = 0.2; }, "SimOptions::encoder_resolution", "[1e-9, 0.1)"},
       // A denormal count made q / count overflow: the replay "diverged" instead of refusing.
       {[](SimOptions& o) { o.encoder_resolution = 1e-320; }, "SimOptions::encoder_resolution", "must be 0 (ideal) or"},
+      // The crossing monitor's dynamic check (on in sim_options): its window, rate and ratio.
+      {[](SimOptions& o) { o.monitor.fit_sigmas = 0; }, "MonitorOptions::fit_sigmas", "(0, 100]"},
+      {[](SimOptions& o) { o.monitor.id_top = 0.001; }, "MonitorOptions::id_top", "(band, 1]"},
+      {[](SimOptions& o) { o.monitor.verify_every = 0; }, "MonitorOptions::verify_every", "1..1000"},
+      {[](SimOptions& o) { o.monitor.verify_end = 0.01; }, "MonitorOptions::verify_end", "0 <= start < end <= 10"},
+      {[](SimOptions& o) { o.monitor.verify_ratio = NAN; }, "MonitorOptions::verify_ratio", "finite ratio > 1"},
+      {[](SimOptions& o) { o.monitor.coulomb_smoothing = -1; }, "MonitorOptions::coulomb_smoothing", "[0, 10]"},
   };
   const Plan p = example_plan(r);
   const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);

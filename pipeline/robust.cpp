@@ -56,17 +56,6 @@ bool dominates(const DesignRates& a, const DesignRates& b) {
          (a.crossed_safe > b.crossed_safe || a.validated > b.validated);
 }
 
-// P(X >= k) for X ~ Binomial(n, 1/2): the exact one-sided sign test of k gains in n discordant pairs.
-double sign_test(long k, long n) {
-  if (n <= 0) return 1.0;
-  double p = 0, term = std::pow(0.5, static_cast<double>(n));  // C(n, 0) / 2^n
-  for (long i = 0; i <= n; ++i) {
-    if (i >= k) p += term;
-    term *= static_cast<double>(n - i) / static_cast<double>(i + 1);
-  }
-  return std::min(1.0, p);
-}
-
 // Per trial: crossed ∧ safe, and validated.
 struct Outcomes {
   std::vector<char> crossed_safe, validated;
@@ -99,6 +88,26 @@ double halton(int i, int b) {
 }
 
 }  // namespace
+
+// P(X >= k) for X ~ Binomial(n, 1/2): the exact one-sided sign test of k gains in n discordant
+// pairs. Terms in logarithms (0.5^n underflows beyond n = 1074), summed from the largest.
+double sign_test(long k, long n) {
+  if (k <= 0) return 1.0;
+  if (k > n) return 0.0;
+  const double ln2n = static_cast<double>(n) * std::log(2.0), lg = std::lgamma(static_cast<double>(n) + 1.0);
+  auto log_term = [&](long i) {
+    return lg - std::lgamma(static_cast<double>(i) + 1.0) - std::lgamma(static_cast<double>(n - i) + 1.0) - ln2n;
+  };
+  const long top = std::max(k, n / 2);  // the largest term of the tail
+  const double peak = log_term(top);
+  double sum = 0;
+  for (long i = k; i <= n; ++i) {
+    const double e = log_term(i) - peak;
+    if (e < -745 && i > top) break;  // the rest is below the smallest double
+    sum += std::exp(e);
+  }
+  return std::min(1.0, std::exp(peak) * sum);
+}
 
 Result<void, Failure> validate(const RobustOptions& o) {
   if (o.trials < 20 || o.trials > 100000)

@@ -206,6 +206,36 @@ TEST(MinimizeInBox, FindsAnInteriorMinimumAndOneOnTheBound) {
   EXPECT_LE(capped.evaluations, 10);
 }
 
+// --- the certification's paired test ------------------------------------------------------------
+
+TEST(SignTest, IsTheExactBinomialTailAtEverySize) {
+  // Small n: the tail summed from the binomial coefficients directly.
+  for (long n = 0; n <= 40; ++n)
+    for (long k = 0; k <= n + 1; ++k) {
+      double p = 0, c = 1;  // C(n, i)
+      for (long i = 0; i <= n; ++i) {
+        if (i >= k) p += c;
+        c = c * static_cast<double>(n - i) / static_cast<double>(i + 1);
+      }
+      p = k <= 0 ? 1.0 : p / std::pow(2.0, static_cast<double>(n));
+      EXPECT_NEAR(sign_test(k, n), p, 1e-12 * std::max(p, 1e-300)) << k << " of " << n;
+    }
+  EXPECT_EQ(sign_test(4, 4), 0.0625);  // the study's "4 gained, 0 lost": not significant at 5 %
+  EXPECT_LT(sign_test(5, 5), 0.05);
+  // Large n (0.5^n underflows beyond 1074): against the normal approximation with continuity
+  // correction, which is within 1 % of the tail there.
+  for (long n : {2000L, 5000L, 100000L}) {
+    const double sd = std::sqrt(n / 4.0);
+    for (double z : {0.0, 1.0, 2.0, 3.0}) {
+      const long k = static_cast<long>(std::ceil(n / 2.0 + z * sd));
+      const double approx = 0.5 * std::erfc((k - 0.5 - n / 2.0) / sd / std::sqrt(2.0));
+      EXPECT_NEAR(sign_test(k, n), approx, 0.01 * approx) << k << " of " << n;
+    }
+    EXPECT_GT(sign_test(n, n), 0.0 - 1e-300);
+    EXPECT_LT(sign_test(n / 2 + 10 * static_cast<long>(sd), n), 1e-20);  // far in the tail, not NaN
+  }
+}
+
 // --- design_robust ------------------------------------------------------------------------------
 
 TEST(DesignRobust, BadOptionsAreRefusedNamingTheOption) {

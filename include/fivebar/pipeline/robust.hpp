@@ -132,6 +132,10 @@ struct RobustResult {
 Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanRequest& request,
                                             const PlanOptions& plan_options, const RobustOptions& options);
 
+// P(X >= gained) for X ~ Binomial(discordant, 1/2): the one-sided exact sign test (McNemar) of
+// the certification's paired comparison; exact for any size (computed in logarithms).
+double sign_test(long gained, long discordant);
+
 // The trajectory YAML's `robustness` block (README "YAML output").
 void emit_robustness(io::YamlOut& y, const RobustSummary& summary);
 

@@ -1,7 +1,10 @@
 // The study behind README "Robust crossings" (not a benchmark; run by hand or by
 // scripts/robust-study.sh): the bundled example and generated crossings, each designed three ways
-// (the planner's closed form, the torque optimum, the robust design) and all three certified on
-// the same fresh plants, under each error model. One CSV row per (crossing, condition, design).
+// (the planner's closed form, the torque optimum, the robust design), under each error model. The
+// closed form and the torque optimum are replayed on the robust search's certification plants;
+// what the tool writes is replayed there too (robust_on_certification: biased, those plants chose
+// it) and on a third, independent sample of as many plants (robust). One CSV row per (crossing,
+// condition, design).
 //
 //   robust_study [--crossings N] [--seed S] [--trials N] [--evaluations M] [--budget S]
 //                [--certify N] [--jobs J] [--conditions sampled,box,realistic] > study.csv
@@ -15,6 +18,7 @@
 
 #include "bench/bench_support.hpp"
 #include <fivebar/pipeline/robust.hpp>
+#include <fivebar/model/random.hpp>
 #include <fivebar/planner/generate.hpp>
 #include <fivebar/problems/optimize.hpp>
 #include <fivebar/sim/reference.hpp>
@@ -35,6 +39,17 @@ double peak_feedforward(const Robot& r, const Plan& p) {
   double m = 0;
   for (const Sample& x : s) m = std::max(m, x.tau.cwiseAbs().maxCoeff());
   return m;
+}
+
+// The rates of a Monte Carlo (as design_robust reports them, without the in-sample score).
+pipeline::DesignRates rates(const TrialsSummary& t) {
+  pipeline::DesignRates d;
+  d.trials = t.trials, d.validated = t.successes, d.validated_ci = t.ci, d.passed = t.passed, d.ci = t.part_ci;
+  for (const SimReport& rep : t.reports) {
+    d.peak_torque = std::max(d.peak_torque, rep.peak_applied.maxCoeff());
+    d.crossed_safe += rep.passed(VerdictPart::crossed) && rep.passed(VerdictPart::safe);
+  }
+  return d;
 }
 
 void row(const char* crossing, const Condition& c, const char* design, const pipeline::DesignRates& d, double peak_ff,
@@ -110,21 +125,22 @@ int main(int argc, char** argv) {
         const SimOptions so = with_profile(sim_options(robot), c.profile);
         const Result<TrialsSummary, SimError> tr = run_trials(robot, o.plants, ReferenceTrajectory::from_trajectory(t.value.plan.trajectory),
                                                               so, certify, s.certify_seed, jobs);
-        pipeline::DesignRates dr;
-        dr.trials = tr.value.trials, dr.validated = tr.value.successes, dr.validated_ci = tr.value.ci;
-        dr.passed = tr.value.passed, dr.ci = tr.value.part_ci;
-        for (const SimReport& rep : tr.value.reports) {
-          dr.peak_torque = std::max(dr.peak_torque, rep.peak_applied.maxCoeff());
-          dr.crossed_safe += rep.passed(VerdictPart::crossed) && rep.passed(VerdictPart::safe);
-        }
-        row(id.c_str(), c, "torque", dr, peak_feedforward(robot, t.value.plan), t.value.plan, robot.control.cond_threshold, nullptr);
+        row(id.c_str(), c, "torque", rates(tr.value), peak_feedforward(robot, t.value.plan), t.value.plan,
+            robot.control.cond_threshold, nullptr);
       } else {
         std::fprintf(stderr, "%s %s: torque optimum failed: %s\n", id.c_str(), c.name.c_str(), t.error.message.c_str());
       }
       Robot rc = robot;
       rc.control.cond_threshold = d.value.cond_threshold;
-      row(id.c_str(), c, "robust", s.improved ? s.certified_candidate : s.certified_closed_form, peak_feedforward(rc, d.value.plan),
-          d.value.plan, d.value.cond_threshold, &s);
+      // What the tool writes, on the certification plants that decided to write it (biased: never
+      // below the closed form there), and on a third, independent sample (the study's figure).
+      row(id.c_str(), c, "robust_on_certification", s.improved ? s.certified_candidate : s.certified_closed_form,
+          peak_feedforward(rc, d.value.plan), d.value.plan, d.value.cond_threshold, &s);
+      const std::uint64_t validation_seed = Rng::stream(s.certify_seed, 0x76616c6964ull).next();
+      const SimOptions sv = with_profile(sim_options(rc), c.profile);
+      const Result<TrialsSummary, SimError> tv = run_trials(rc, o.plants, ReferenceTrajectory::from_trajectory(d.value.plan.trajectory),
+                                                            sv, certify, validation_seed, jobs);
+      row(id.c_str(), c, "robust", rates(tv.value), peak_feedforward(rc, d.value.plan), d.value.plan, d.value.cond_threshold, &s);
       std::fprintf(stderr, "%s %s: %s (%d candidates, %.1f s)\n", id.c_str(), c.name.c_str(), s.message.c_str(), s.evaluations,
                    s.seconds);
     }

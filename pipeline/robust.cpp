@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include <fivebar/model/random.hpp>
+#include <fivebar/planner/check.hpp>
 #include <fivebar/planner/format.hpp>
 #include <fivebar/problems/design.hpp>
 #include <fivebar/sim/reference.hpp>
@@ -90,23 +91,35 @@ double halton(int i, int b) {
 }  // namespace
 
 // P(X >= k) for X ~ Binomial(n, 1/2): the exact one-sided sign test of k gains in n discordant
-// pairs. Terms in logarithms (0.5^n underflows beyond n = 1074), summed from the largest.
+// pairs. Log terms by the recurrence ln C(n, i+1) = ln C(n, i) + ln((n - i)/(i + 1)) (0.5^n
+// underflows beyond n = 1074; no lgamma, whose glibc version writes a global), summed relative to
+// the tail's largest term, the one nearest n/2.
 double sign_test(long k, long n) {
   if (k <= 0) return 1.0;
   if (k > n) return 0.0;
-  const double ln2n = static_cast<double>(n) * std::log(2.0), lg = std::lgamma(static_cast<double>(n) + 1.0);
-  auto log_term = [&](long i) {
-    return lg - std::lgamma(static_cast<double>(i) + 1.0) - std::lgamma(static_cast<double>(n - i) + 1.0) - ln2n;
-  };
-  const long top = std::max(k, n / 2);  // the largest term of the tail
-  const double peak = log_term(top);
-  double sum = 0;
-  for (long i = k; i <= n; ++i) {
-    const double e = log_term(i) - peak;
-    if (e < -745 && i > top) break;  // the rest is below the smallest double
+  const long top = std::max(k, n / 2);
+  const double ln2n = static_cast<double>(n) * std::log(2.0);
+  double lc = 0.0, peak = 0.0;  // ln C(n, i)
+  for (long i = 0; i < top; ++i) lc += std::log(static_cast<double>(n - i) / static_cast<double>(i + 1));
+  peak = lc;  // ln C(n, top)
+  double sum = 0.0;
+  lc = peak;
+  for (long i = top; i <= n; ++i) {  // from the peak outward: top .. n
+    const double e = lc - peak;
+    if (e < -745) break;  // the rest is below the smallest double
     sum += std::exp(e);
+    if (i < n) lc += std::log(static_cast<double>(n - i) / static_cast<double>(i + 1));
   }
-  return std::min(1.0, std::exp(peak) * sum);
+  if (k < top) {  // k .. top - 1 (only when k < n/2): back from the peak
+    lc = peak;
+    for (long i = top; i > k; --i) {
+      lc -= std::log(static_cast<double>(n - i + 1) / static_cast<double>(i));  // ln C(n, i - 1)
+      const double e = lc - peak;
+      if (e < -745) break;
+      sum += std::exp(e);
+    }
+  }
+  return std::min(1.0, std::exp(peak - ln2n) * sum);
 }
 
 Result<void, Failure> validate(const RobustOptions& o) {
@@ -162,7 +175,9 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     return R::failure(Failure::bad_input, "RobustOptions::certify_seed",
                       "the certification seed equals the in-sample seed " + std::to_string(o.seed) + ": the sample would not be fresh");
 
-  if (o.plants.kind == PlantSpec::Kind::sampled) {  // sampled plants of a robot known exactly are all the nominal one
+  if (o.plants.kind == PlantSpec::Kind::sampled && o.profile == PlantProfile::ideal) {
+    // sampled plants of a robot known exactly are all the nominal one (the realistic profile
+    // still draws sensor noise per trial)
     const DynamicParams& u = robot.uncertainty;
     const Geometry& g = robot.precision;
     const FrictionParams& f = robot.friction_uncertainty;
@@ -248,11 +263,28 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     r.control.cond_threshold = threshold;
     return r;
   };
+  // A candidate's feedforward must stay within the robot's torque limit, or within the closed
+  // form's own peak where that is higher (the planner's torque accounting, on its grid).
+  PathCheckOptions torque_check;
+  torque_check.grid_rate = po.grid_rate;
+  torque_check.torques = true;
+  {
+    const Result<PathCheck, PlanFailure> c = check_path(robot, cf_plan.value.trajectory, torque_check);
+    torque_check.torque_limit = std::max(robot.control.torque_limit, c.value.peak_tau.maxCoeff());
+  }
   auto plan_of = [&](const RobustDesign& d) {
     PlanRequest rq = base;
     rq.t_cross = d.t_cross, rq.duration = d.duration, rq.singular = d.singular, rq.degree = d.degree;
-    if (d.z.empty() && d.degree == dmin) return plan(robot_for(d.cond_threshold), rq, po);
-    return problems::plan_with_free_coefficients(robot_for(d.cond_threshold), rq, po, d.z);
+    const Robot rc = robot_for(d.cond_threshold);
+    Result<Plan, PlanFailure> p = d.z.empty() && d.degree == dmin ? plan(rc, rq, po)
+                                                                  : problems::plan_with_free_coefficients(rc, rq, po, d.z);
+    if (p.ok())
+      if (Result<PathCheck, PlanFailure> c = check_path(rc, p.value.trajectory, torque_check); !c.ok()) {
+        Result<Plan, PlanFailure> r = Result<Plan, PlanFailure>::failure(std::move(c.error));
+        r.value = std::move(p.value);
+        return r;
+      }
+    return p;
   };
   // Replays a design on `n` plants of `seed`; the run_trials error when it cannot.
   auto replay = [&](const RobustDesign& d, const Plan& p, long n, std::uint64_t seed, bool score, DesignRates& out,
@@ -376,7 +408,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   sm.seconds = elapsed();
   report_progress(true);
   // Every candidate but the closed form refused, over at least the scan: the bounds admit no design.
-  if (sm.infeasible == sm.evaluations - 1 && sm.infeasible >= std::min(scan + 1, 3)) {
+  if (sm.infeasible == sm.evaluations - 1 && sm.infeasible >= scan + 1) {
     std::string bounds = "t_s/t_f " + shortest(sp.sigma_lo) + ".." + shortest(sp.sigma_hi) + ", cond threshold " +
                          shortest(clo) + ".." + shortest(chi);
     if (sp.tf) bounds += ", t_f " + shortest(sp.tf_lo) + ".." + shortest(sp.tf_hi) + " s";
@@ -404,8 +436,9 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   if (!gain) {
     std::snprintf(buf, sizeof buf,
                   "no improvement found: no design crossed (and stayed safe) or validated more of the %ld in-sample plants "
-                  "than the closed form (%ld, %ld) without doing worse on the other; writing the closed form",
-                  o.trials, sm.in_sample_closed_form.crossed_safe, sm.in_sample_closed_form.validated);
+                  "than the closed form (%ld, %ld) without doing worse on the other%s; writing the closed form",
+                  o.trials, sm.in_sample_closed_form.crossed_safe, sm.in_sample_closed_form.validated,
+                  sm.infeasible == sm.evaluations - 1 ? " (the search was cut short and every candidate it ran was refused)" : "");
   } else {
     const Result<Plan, PlanFailure> bp = plan_of(sm.candidate);
     if (!bp.ok()) return R::failure(Failure::internal_error, "", "the candidate no longer plans: " + bp.error.message);
@@ -415,20 +448,21 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
         !v.ok())
       return replay_failed("RobustOptions::certify_trials", "the candidate", v.error);
     sm.certified = true;
-    // The paired comparison on the deciding measure: crossed ∧ safe, or validated where those tie.
+    // The paired comparison, one sign test on each plant's level: 0 not crossed or unsafe, 1
+    // crossed and safe, 2 validated (validated implies crossed and safe).
     const DesignRates &a = sm.certified_closed_form, &b = sm.certified_candidate;
-    const bool on_crossing = b.crossed_safe != a.crossed_safe;
-    const std::vector<char>& x = on_crossing ? cf_each.crossed_safe : cf_each.validated;
-    const std::vector<char>& y = on_crossing ? cand_each.crossed_safe : cand_each.validated;
-    for (size_t i = 0; i < x.size(); ++i) sm.gained += y[i] && !x[i], sm.lost += x[i] && !y[i];
+    for (size_t i = 0; i < cf_each.validated.size(); ++i) {
+      const int la = cf_each.crossed_safe[i] + cf_each.validated[i], lb = cand_each.crossed_safe[i] + cand_each.validated[i];
+      sm.gained += lb > la, sm.lost += la > lb;
+    }
     sm.p_value = sign_test(sm.gained, sm.gained + sm.lost);
     sm.improved = dominates(b, a) && sm.p_value < 0.05;
     std::snprintf(buf, sizeof buf,
-                  "%s %ld fresh plants: crossed and safe %ld -> %ld, validated %ld -> %ld (%s: %ld gained, %ld lost, "
+                  "%s %ld fresh plants: crossed and safe %ld -> %ld, validated %ld -> %ld (%ld plants better, %ld worse, "
                   "sign test p = %.2g)%s",
                   sm.improved ? "certified on" : "the in-sample gain did not hold on", o.certify_trials, a.crossed_safe,
-                  b.crossed_safe, a.validated, b.validated, on_crossing ? "crossed and safe" : "validated", sm.gained,
-                  sm.lost, sm.p_value, sm.improved ? "" : "; writing the closed form");
+                  b.crossed_safe, a.validated, b.validated, sm.gained, sm.lost, sm.p_value,
+                  sm.improved ? "" : "; writing the closed form");
     if (sm.improved) {
       out.plan = bp.value;
       out.cond_threshold = sm.candidate.cond_threshold;

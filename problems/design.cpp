@@ -107,7 +107,7 @@ Result<Plan, PlanFailure> plan_with_free_coefficients(const Robot& robot, const 
   try {  // the constructor throws when the degree leaves no free coefficient
     made.emplace(robot, p0.value, parametrisation_only());
   } catch (const std::exception& e) {
-    return R::failure(PlanFailure::ill_posed, "z", std::string("the closed form has no free coefficients to move: ") + e.what());
+    return R::failure(PlanFailure::ill_posed, "z", std::string("the free coefficients cannot be moved: ") + e.what());
   }
   const CrossingProblem& prob = *made;
   if (static_cast<int>(z.size()) != prob.num_free())

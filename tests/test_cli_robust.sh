@@ -25,6 +25,7 @@ check "robust design" 0 "robust design: certified on 1000 fresh plants" "$plan" 
 ok "both designs certified on the same plants" 'grep -qF "    closed form  crossed and safe" err.txt && grep -qF "    candidate    crossed and safe" err.txt'
 ok "the YAML records the search and the certification" \
   'grep -qF "result: robust" r.yaml && grep -qF "certification:" r.yaml && grep -qF "  trials: 1000" r.yaml'
+ok "the candidate and the paired test" 'grep -qF "  candidate:" r.yaml && grep -qF "paired: {gained: " r.yaml'
 threshold=$(sed -n '/^controller:/,/^[a-z]/s/^  cond_threshold: \(.*\)/\1/p' r.yaml)
 ok "a robust result records its threshold for the controller" '[ -n "$threshold" ]'
 check "fivebar-sim replays it" 0 "crossed yes" "$sim" r.yaml --report rep.yaml

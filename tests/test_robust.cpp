@@ -220,7 +220,8 @@ TEST(SignTest, IsTheExactBinomialTailAtEverySize) {
       p = k <= 0 ? 1.0 : p / std::pow(2.0, static_cast<double>(n));
       EXPECT_NEAR(sign_test(k, n), p, 1e-12 * std::max(p, 1e-300)) << k << " of " << n;
     }
-  EXPECT_EQ(sign_test(4, 4), 0.0625);  // the study's "4 gained, 0 lost": not significant at 5 %
+  EXPECT_EQ(sign_test(4, 4), 0.0625);  // "4 gained, 0 lost": not significant at 5 %
+  EXPECT_NEAR(sign_test(1100, 1100), std::ldexp(1.0, -1100), 1e-9 * std::ldexp(1.0, -1100));  // 0.5^n: representable
   EXPECT_LT(sign_test(5, 5), 0.05);
   // Large n (0.5^n underflows beyond 1074): against the normal approximation with continuity
   // correction, which is within 1 % of the tail there.
@@ -231,7 +232,6 @@ TEST(SignTest, IsTheExactBinomialTailAtEverySize) {
       const double approx = 0.5 * std::erfc((k - 0.5 - n / 2.0) / sd / std::sqrt(2.0));
       EXPECT_NEAR(sign_test(k, n), approx, 0.01 * approx) << k << " of " << n;
     }
-    EXPECT_GT(sign_test(n, n), 0.0 - 1e-300);
     EXPECT_LT(sign_test(n / 2 + 10 * static_cast<long>(sd), n), 1e-20);  // far in the tail, not NaN
   }
 }
@@ -379,21 +379,19 @@ TEST(DesignRobust, FiguresAreThoseOfDirectMonteCarloRunsAndDoNotDependOnJobs) {
   EXPECT_EQ(s.certified_candidate.validated, cert.successes);
   EXPECT_EQ(s.certified_candidate.passed, cert.passed);
   EXPECT_EQ(s.certified_candidate.crossed_safe, crossed_safe(cert));
-  // The paired counts, from the two direct runs on the deciding measure, and the sign test's p.
-  const bool on_crossing = s.certified_candidate.crossed_safe != s.certified_closed_form.crossed_safe;
+  // The paired counts from the two direct runs: per plant the level 0 (not crossed or unsafe), 1
+  // (crossed and safe) or 2 (validated); the sign test (checked on its own in SignTest) on them.
   long gained = 0, lost = 0;
+  auto level = [](const SimReport& x) {
+    return (x.passed(VerdictPart::crossed) && x.passed(VerdictPart::safe) ? 1 : 0) + (x.validated ? 1 : 0);
+  };
   for (size_t i = 0; i < cert.reports.size(); ++i) {
-    const SimReport &x = cert_cf.reports[i], &y = cert.reports[i];
-    const bool xa = on_crossing ? x.passed(VerdictPart::crossed) && x.passed(VerdictPart::safe) : x.validated;
-    const bool ya = on_crossing ? y.passed(VerdictPart::crossed) && y.passed(VerdictPart::safe) : y.validated;
-    gained += ya && !xa, lost += xa && !ya;
+    const int la = level(cert_cf.reports[i]), lb = level(cert.reports[i]);
+    gained += lb > la, lost += la > lb;
   }
   EXPECT_EQ(s.gained, gained);
   EXPECT_EQ(s.lost, lost);
-  double p = 0;  // P(Bin(n, 1/2) >= gained), summed directly
-  for (long k = gained; k <= gained + lost; ++k) p += std::exp(std::lgamma(gained + lost + 1.0) - std::lgamma(k + 1.0) -
-                                                               std::lgamma(gained + lost - k + 1.0) - (gained + lost) * std::log(2.0));
-  EXPECT_NEAR(s.p_value, p, 1e-9 * std::max(p, 1e-300) + 1e-300);
+  EXPECT_EQ(s.p_value, sign_test(gained, gained + lost));
   // Dominance on the certification plants, as written.
   EXPECT_GE(s.certified_candidate.crossed_safe, s.certified_closed_form.crossed_safe);
   EXPECT_GE(s.certified_candidate.validated, s.certified_closed_form.validated);

@@ -47,9 +47,12 @@ for args in "--errors box:m3=0.6" "--errors box:m3=-0.1" "--errors nominal" "--t
   check "bad: $args" 2 "${a[0]}" "$plan" "${ex[@]}" --optimize robustness "${a[@]}" -o bad.yaml
   no_file "bad: $args" bad.yaml
 done
-check "bounds that admit no design" 2 "--optimize: no design within the searched bounds (t_s/t_f 0.001..0.01, cond threshold 10..90) passes the planner's checks: all 5 candidates refused" \
-  "$plan" "${ex[@]}" --optimize robustness --ts-bounds 0.001,0.01 --trials 20 --max-evaluations 6 -o bad.yaml
+check "bounds that admit no design" 2 "--optimize: no design within the searched bounds (t_s/t_f 0.001..0.01, cond threshold 10..90) passes the planner's checks: all 19 candidates refused" \
+  "$plan" "${ex[@]}" --optimize robustness --ts-bounds 0.001,0.01 --trials 20 --max-evaluations 20 -o bad.yaml
 no_file "bounds that admit no design" bad.yaml
+check "a search cut short before it could tell" 0 "(the search was cut short and every candidate it ran was refused); writing the closed form" \
+  "$plan" "${ex[@]}" --optimize robustness --ts-bounds 0.001,0.01 --trials 20 --max-evaluations 6 -o cut.yaml
+ok "it wrote the closed form" 'grep -qF "result: closed_form" cut.yaml'
 check "a solver option" 2 "--solver: does not apply to --optimize robustness" "$plan" "${ex[@]}" --optimize robustness --solver nlopt -o bad.yaml
 check "a robustness option alone" 2 "--budget: applies to --optimize robustness only" "$plan" "${ex[@]}" --budget 5 -o bad.yaml
 check "--trials without robustness" 2 "--trials: does not apply to planning one crossing" "$plan" "${ex[@]}" --trials 5

@@ -419,7 +419,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   }
   sm.in_sample_best = best_score > kInfeasible ? best_rates : sm.in_sample_closed_form;
   const bool gain = !cand_u.empty();
-  if (gain) sm.candidate = design_of(cand_u.data());
+  if (gain) sm.candidate = design_of(cand_u.data()), sm.in_sample_candidate = cand_rates;
 
   // Certification on the fresh sample: the same plants (and sensor noise) for both designs.
   const auto t_cert = std::chrono::steady_clock::now();
@@ -556,6 +556,14 @@ void emit_robustness(io::YamlOut& y, const RobustSummary& s) {
   y.key("variables").value(s.variables).key("evaluations").value(s.evaluations).key("refused").value(s.infeasible);
   y.key("converged").value(s.converged).key("stop").value(s.stop);
   y.key("in_sample_score").begin_map(io::YamlOut::Style::flow).num("closed_form", s.in_sample_closed_form.score).num("best", s.in_sample_best.score).end_map();
+  if (s.certified) {  // the candidate's in-sample counts, against the closed form's (never the result)
+    y.key("in_sample_counts").begin_map(io::YamlOut::Style::flow);
+    y.key("closed_form_crossed_and_safe").value(s.in_sample_closed_form.crossed_safe);
+    y.key("closed_form_validated").value(s.in_sample_closed_form.validated);
+    y.key("candidate_crossed_and_safe").value(s.in_sample_candidate.crossed_safe);
+    y.key("candidate_validated").value(s.in_sample_candidate.validated);
+    y.end_map();
+  }
   y.end_map();
   emit_design(y, "closed_form", s.closed_form);
   if (s.certified) emit_design(y, "candidate", s.candidate);  // the search's, written or not (result says)

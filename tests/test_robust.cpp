@@ -302,6 +302,13 @@ TEST(DesignRobust, BadOptionsAreRefusedNamingTheOption) {
 
 // A generated crossing (fivebar-plan --generate 1 --seed 14) whose closed form turns back on a
 // few per cent of the +10/+5 % box.
+// The candidate's in-sample counts dominate the closed form's (the rule that made it a candidate).
+bool dominates_in_sample(const RobustSummary& s) {
+  const DesignRates &c = s.in_sample_candidate, &f = s.in_sample_closed_form;
+  return c.crossed_safe >= f.crossed_safe && c.validated >= f.validated &&
+         (c.crossed_safe > f.crossed_safe || c.validated > f.validated);
+}
+
 PlanRequest generated_14() {
   PlanRequest rq;
   rq.start = Vec2(-0.12178922992718727, 0.091659727357006296);
@@ -396,7 +403,49 @@ TEST(DesignRobust, FiguresAreThoseOfDirectMonteCarloRunsAndDoNotDependOnJobs) {
   EXPECT_GE(s.certified_candidate.crossed_safe, s.certified_closed_form.crossed_safe);
   EXPECT_GE(s.certified_candidate.validated, s.certified_closed_form.validated);
   EXPECT_GE(s.in_sample_best.score, s.in_sample_closed_form.score);
+  EXPECT_TRUE(dominates_in_sample(s));
   EXPECT_LT(s.in_sample_closed_form.score, 1.0);  // some in-sample trial failed
+}
+
+// Generated crossing 1 (--generate 2 --seed 14): candidates that dominate the closed form on 20
+// in-sample plants but not on the 1000 fresh ones. Measured: with the box, crossed and safe
+// 565 -> 535 (p = 1); with the realistic profile, validated 684 -> 863 (p ~ 5e-20) but crossed and
+// safe 952 -> 933: a significant gain in one measure that loses the other is not written either.
+TEST(DesignRobust, ACandidateTheCertificationRejectsIsRecordedButNotWritten) {
+  const Robot r = ifma();
+  PlanRequest rq;
+  rq.start = Vec2(-0.14464336040704701, 0.090145418329136778);
+  rq.singular = Vec2(-0.18401072358843906, 0.058134232479040288);
+  rq.end = Vec2(-0.25454263265812471, 0.00078190133131883727);
+  rq.t_cross = 0.4781221348622714;
+  rq.duration = 1.3347420406691621;
+  const Result<Plan, PlanFailure> cf = plan(r, rq);
+  ASSERT_TRUE(cf.ok());
+  for (const char* profile : {"ideal", "realistic"}) {
+    RobustOptions o;
+    o.plants = spec(std::string(profile) == "ideal" ? "box:m3=0.10,zz=0.05,fs=0.05,fv=0.05" : "sampled");
+    o.profile = *parse_plant_profile(profile);
+    o.trials = 20;
+    o.max_evaluations = 16;
+    o.budget = 600;
+    o.jobs = 2;
+    const Result<RobustResult, Failure> d = design_robust(r, rq, {}, o);
+    ASSERT_TRUE(d.ok()) << d.error.message;
+    const RobustSummary& s = d.value.summary;
+    ASSERT_TRUE(s.certified) << profile << ": " << s.message;  // a candidate dominated in-sample
+    EXPECT_TRUE(dominates_in_sample(s)) << profile;
+    EXPECT_FALSE(s.improved) << profile << ": " << s.message;
+    EXPECT_NE(s.message.find("did not hold"), std::string::npos) << s.message;
+    const bool dominated = s.certified_candidate.crossed_safe >= s.certified_closed_form.crossed_safe &&
+                           s.certified_candidate.validated >= s.certified_closed_form.validated;
+    EXPECT_TRUE(!dominated || s.p_value >= 0.05) << profile;  // why it was rejected
+    // The written plan and threshold are the closed form's; the candidate is kept for the record.
+    EXPECT_EQ(d.value.plan.trajectory.poly.cx, cf.value.trajectory.poly.cx);
+    EXPECT_EQ(d.value.cond_threshold, r.control.cond_threshold);
+    EXPECT_EQ(s.chosen.cond_threshold, s.closed_form.cond_threshold);
+    EXPECT_FALSE(s.candidate.cond_threshold == s.closed_form.cond_threshold && s.candidate.t_cross == s.closed_form.t_cross &&
+                 s.candidate.z.empty());
+  }
 }
 
 // Plants that the closed form already brings home every time: nothing to gain, the closed form is

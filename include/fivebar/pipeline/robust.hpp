@@ -103,6 +103,7 @@ struct RobustSummary {
   // error e above the tolerance, exp(-m/5 mm) not crossed but safe with smallest alignment margin m,
   // 0 unsafe: continuous where a trial turns from one verdict into the next.
   DesignRates in_sample_closed_form, in_sample_best;
+  DesignRates in_sample_candidate;  // the candidate's, when there is one (certified)
   // Certified on the fresh sample (the same plants for both). A candidate is one that dominated the
   // closed form in-sample: no fewer plants crossed and safe, no fewer validated, more of one.
   DesignRates certified_closed_form, certified_candidate;

@@ -1,5 +1,5 @@
 // One robust design of the bundled example (README "Robust crossings", issue target: <= 60 s on 2
-// cores with N = 200 in-sample plants): the default options (400 candidates at most, 60 s budget),
+// cores with N = 200 in-sample plants): the default options (150 candidates at most, 60 s budget),
 // under the sampled and the +10/+5 % box errors, then its certification on 1000 fresh plants. Wall
 // time (UseRealTime); the counters say how many candidates ran and whether the search converged.
 #include <benchmark/benchmark.h>

@@ -168,6 +168,7 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
   sm.plants = o.plants.text;
   sm.profile = to_string(o.profile);
   sm.trials = o.trials, sm.certify_trials = o.certify_trials, sm.corners = o.plants.corners();
+  sm.budget = o.budget;
   sm.seed = o.seed;
   sm.certify_seed = o.certify_seed.value_or(Rng::stream(o.seed, 0x6365727469667931ull).next());
   if (!o.certify_seed && sm.certify_seed == o.seed) ++sm.certify_seed;
@@ -310,16 +311,10 @@ Result<RobustResult, Failure> design_robust(const Robot& robot, const PlanReques
     return replay_failed("RobustOptions::plants", "the closed form", v.error);
   ++sm.evaluations;
   const double per_trial = (elapsed() - t_before) / static_cast<double>(o.trials);
+  // The search keeps at least 20 % of the budget: on a machine too slow for the certification
+  // to fit, the design takes longer than the budget (the summary's times say by how much).
   const double certify_estimate = 2.5 * per_trial * static_cast<double>(o.certify_trials);
-  if (certify_estimate > 0.8 * o.budget) {
-    char b[300];
-    std::snprintf(b, sizeof b,
-                  "%s s cannot hold the certification: two designs on %ld plants take about %.3g s here (raise --budget "
-                  "or lower --certify-trials)",
-                  shortest(o.budget).c_str(), o.certify_trials, certify_estimate / 1.25);
-    return R::failure(Failure::bad_input, "RobustOptions::budget", b);
-  }
-  const double search_budget = o.budget - certify_estimate;
+  const double search_budget = std::max(0.2 * o.budget, o.budget - certify_estimate);
   RobustProgress prog;
   prog.closed_form = prog.best = sm.in_sample_closed_form.score;
   ProgressClock clock;
@@ -513,6 +508,11 @@ std::string RobustSummary::full_report() const {
   if (certified) s += "    candidate    " + rate_line(certified_candidate) + "\n";
   if (certified) s += "  candidate      " + design_line(candidate) + (improved ? "\n" : " (not written)\n");
   s += "  written        " + std::string(improved ? "the candidate" : "the closed form") + "\n";
+  if (seconds + certify_seconds > budget) {
+    std::snprintf(b, sizeof b, "  budget         %.1f s of search and %.1f s of certification exceed the %.3g s budget (a slow machine: "
+                  "raise --budget or lower --certify-trials)\n", seconds, certify_seconds, budget);
+    s += b;
+  }
   s += "  result         " + message + "\n";
   return s;
 }

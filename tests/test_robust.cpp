@@ -294,10 +294,7 @@ TEST(DesignRobust, BadOptionsAreRefusedNamingTheOption) {
   const Result<RobustResult, Failure> d = design_robust(exact, PlanRequest{}, {}, RobustOptions{});
   EXPECT_FALSE(d.ok());
   EXPECT_EQ(d.error.field, "RobustOptions::plants");
-  // A budget that cannot hold the certification.
-  o = RobustOptions{};
-  o.trials = 20, o.certify_trials = 100000, o.budget = 1;
-  refused(o, "RobustOptions::budget");
+
 }
 
 // A generated crossing (fivebar-plan --generate 1 --seed 14) whose closed form turns back on a

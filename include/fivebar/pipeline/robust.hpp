@@ -39,7 +39,8 @@ struct RobustOptions {
   PlantSpec plants = [] { PlantSpec s; s.kind = PlantSpec::Kind::sampled; s.text = "sampled"; return s; }();
   PlantProfile profile = PlantProfile::ideal;  // the replay's plant and sensing (sim/trials.hpp)
   // s of wall time for the whole design, (0, 86400]: the search stops early enough for the
-  // certification, whose time is estimated from the closed form's in-sample replay.
+  // certification, whose time is estimated from the closed form's in-sample replay, but keeps at
+  // least 20 % of the budget (on a slow machine the whole takes longer; the summary says so).
   double budget = 60.0;
   // Candidates replayed (the two closed forms included), 2..10^6. The scan is a fixed count; with
   // a budget that does not bind (stop is not "budget"), the result is the same on every machine
@@ -93,7 +94,8 @@ struct RobustSummary {
   int variables = 0;
   // The search.
   int evaluations = 0, infeasible = 0;  // candidates replayed; refused by the planner or checker
-  double seconds = 0.0, certify_seconds = 0.0;
+  double seconds = 0.0, certify_seconds = 0.0;  // wall times of the search and of the certification
+  double budget = 0.0;                            // s, RobustOptions::budget
   bool converged = false;               // BOBYQA stopped on its tolerance, not the budget or the count
   // "converged" (step below 1e-3), "plateau" (the score stopped changing: every in-sample trial
   // validates near the point), "budget", "evaluations", or why BOBYQA could not run.

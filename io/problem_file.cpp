@@ -3,6 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <optional>
+#include <string_view>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -221,6 +225,188 @@ class ProblemYaml : public YamlReader {
   }
 };
 
+// The plain form (README "Problem files": what --generate and write_problems_yaml() write, and
+// most hand-written files): top-level `format`, `defaults`, `problems` keys, one `key: value` per
+// line, values plain scalars or `[x, y]`, whole-line and trailing comments. Read line by line
+// without building yaml-cpp's document (issue 15: 10^4 problems in 0.37 s with yaml-cpp). It
+// accepts only texts on which it decides what the yaml-cpp reader decides; anything else, and any
+// input the reader would refuse, gives nullopt, and the yaml-cpp reader then reads the file (and
+// words the error). tests/test_batch.cpp compares the two on generated and mutated files.
+class PlainProblems {
+ public:
+  std::optional<std::vector<ProblemRecord>> read(std::string_view text) {
+    for (unsigned char c : text)  // tabs, CR, control bytes, non-ASCII: yaml-cpp's rules differ in detail
+      if ((c < 0x20 && c != '\n') || c >= 0x7f) return std::nullopt;
+    size_t pos = 0;
+    int number = 0;
+    while (pos < text.size()) {
+      size_t eol = text.find('\n', pos);
+      if (eol == std::string_view::npos) eol = text.size();
+      std::string_view line = text.substr(pos, eol - pos);
+      pos = eol + 1, ++number;
+      if (!this->line(line, number)) return std::nullopt;
+    }
+    if (!finish_item() || !seen_problems_ || out_.empty()) return std::nullopt;
+    for (size_t i = 0; i < out_.size(); ++i) out_[i].options = merged(defaults_, own_[i]);  // defaults may come last
+    return std::move(out_);
+  }
+
+ private:
+  enum class Section { top, defaults, problems } section_ = Section::top;
+  struct Entry {
+    std::string_view key, value;
+    int line;
+  };
+  int defaults_indent_ = -1, item_indent_ = -1;
+  bool seen_format_ = false, seen_defaults_ = false, seen_problems_ = false, in_item_ = false;
+  int item_line_ = 0;
+  std::vector<Entry> item_;
+  std::map<std::string, ProblemValue> defaults_;
+  std::map<std::string, int> ids_;
+  std::vector<ProblemRecord> out_;
+  std::vector<std::map<std::string, ProblemValue>> own_;  // each record's own options
+
+  static bool in(const YamlReader::Keys& keys, std::string_view k) {
+    for (const char* key : keys)
+      if (k == key) return true;
+    return false;
+  }
+  // A plain scalar the two readers see alike: no spaces, quotes, flow or comment characters, no
+  // ':', not YAML's null, not starting with an indicator (a '-' only before a digit or '.').
+  static bool plain(std::string_view v) {
+    if (v.empty() || v == "~" || v == "null" || v == "Null" || v == "NULL") return false;
+    if (std::string_view("?:,[]{}#&*!|>'\"%@`").find(v[0]) != std::string_view::npos) return false;
+    if (v[0] == '-' && (v.size() == 1 || !(std::isdigit(static_cast<unsigned char>(v[1])) || v[1] == '.'))) return false;
+    return v.find_first_of(" ,[]{}#'\":") == std::string_view::npos;
+  }
+  // `key: value` or `key:`; the key of letters, digits and '_'.
+  static bool key_value(std::string_view body, std::string_view& key, std::string_view& value) {
+    size_t i = 0;
+    while (i < body.size() && (std::isalnum(static_cast<unsigned char>(body[i])) || body[i] == '_')) ++i;
+    if (i == 0 || i >= body.size() || body[i] != ':') return false;
+    key = body.substr(0, i), value = body.substr(i + 1);
+    if (value.empty()) return true;
+    if (value[0] != ' ') return false;
+    value.remove_prefix(value.find_first_not_of(' '));
+    return true;
+  }
+  // As YamlReader::number on a plain scalar; false where it would refuse.
+  static bool number(std::string_view v, double& x) {
+    if (!plain(v) || is_yaml_special(std::string(v))) return false;
+    if (v.size() > 1 && v[0] == '+' && v[1] != '-' && v[1] != '+') v.remove_prefix(1);
+    const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+    return ec == std::errc() && ptr == v.data() + v.size() && std::isfinite(x);
+  }
+  // `[x, y]` of two numbers.
+  static bool pair(std::string_view v, Vec2& out) {
+    if (v.size() < 5 || v.front() != '[' || v.back() != ']') return false;
+    v = v.substr(1, v.size() - 2);
+    const size_t comma = v.find(',');
+    if (comma == std::string_view::npos) return false;
+    auto trim = [](std::string_view t) {
+      const size_t a = t.find_first_not_of(' '), b = t.find_last_not_of(' ');
+      return a == std::string_view::npos ? std::string_view() : t.substr(a, b - a + 1);
+    };
+    double x = 0, y = 0;
+    if (!number(trim(v.substr(0, comma)), x) || !number(trim(v.substr(comma + 1)), y)) return false;
+    out = Vec2(x, y);
+    return true;
+  }
+  static bool option(std::string_view key, std::string_view value, int line, ProblemValue& pv) {
+    if (!plain(value)) return false;
+    pv.line = line;
+    return typed(std::string(key), std::string(value), pv).empty();
+  }
+
+  bool line(std::string_view l, int number) {
+    const size_t first = l.find_first_not_of(' ');
+    if (first == std::string_view::npos || l[first] == '#') return true;  // blank or comment
+    if (const size_t hash = l.find(" #"); hash != std::string_view::npos) l = l.substr(0, hash);
+    l = l.substr(0, l.find_last_not_of(' ') + 1);
+    const int indent = static_cast<int>(first);
+    std::string_view body = l.substr(first), key, value;
+    if (body.compare(0, 2, "- ") == 0 || body == "-") {
+      if (section_ != Section::problems || body == "-" || (item_indent_ >= 0 && indent != item_indent_)) return false;
+      item_indent_ = indent;
+      if (!finish_item()) return false;
+      body.remove_prefix(2);
+      if (body.empty() || body[0] == ' ' || !key_value(body, key, value) || value.empty()) return false;
+      in_item_ = true, item_line_ = number;
+      item_.push_back({key, value, number});
+      return true;
+    }
+    if (!key_value(body, key, value)) return false;
+    if (indent == 0) {  // a top-level key ends the section before it
+      if (!finish_item()) return false;
+      in_item_ = false;
+      if (key == "format") {
+        if (seen_format_ || value != "fivebar-problems") return false;
+        seen_format_ = true, section_ = Section::top;
+      } else if (key == "defaults") {
+        if (seen_defaults_ || !value.empty()) return false;
+        seen_defaults_ = true, section_ = Section::defaults;
+      } else if (key == "problems") {
+        if (seen_problems_ || !value.empty()) return false;
+        seen_problems_ = true, section_ = Section::problems;
+      } else {
+        return false;
+      }
+      return true;
+    }
+    if (value.empty()) return false;
+    if (section_ == Section::defaults) {
+      if (defaults_indent_ >= 0 && indent != defaults_indent_) return false;
+      defaults_indent_ = indent;
+      const std::string k(key);
+      if (!in(kOptionKeys, key) || defaults_.count(k)) return false;
+      ProblemValue& pv = defaults_[k];
+      if (!option(key, value, number, pv)) return false;
+      pv.from_defaults = true;
+      return true;
+    }
+    if (section_ != Section::problems || !in_item_ || indent != item_indent_ + 2) return false;
+    item_.push_back({key, value, number});
+    return true;
+  }
+
+  // The record of the item read so far, checked as ProblemYaml::load() checks it.
+  bool finish_item() {
+    if (item_.empty()) return true;
+    ProblemRecord p;
+    p.line = item_line_;
+    std::map<std::string, ProblemValue> own;
+    bool id = false, start = false, end = false;
+    p.singular_segment = true;
+    for (size_t i = 0; i < item_.size(); ++i) {
+      const Entry& e = item_[i];
+      for (size_t j = 0; j < i; ++j)
+        if (item_[j].key == e.key) return false;
+      if (!in(kRecordKeys, e.key) || e.key == "via" || e.key == "via_time") return false;
+      if (e.key == "id") {
+        if (!plain(e.value)) return false;
+        p.id = std::string(e.value), id = true;
+      } else if (e.key == "start") {
+        if (!pair(e.value, p.start)) return false;
+        start = true;
+      } else if (e.key == "end") {
+        if (!pair(e.value, p.end)) return false;
+        end = true;
+      } else if (e.key == "singular") {
+        p.singular_segment = false;
+        if (e.value == "auto") p.singular_auto = true;
+        else if (!pair(e.value, p.singular)) return false;
+      } else if (!option(e.key, e.value, e.line, own[std::string(e.key)])) {
+        return false;
+      }
+    }
+    if (!id || !start || !end || !valid_id(p.id) || !ids_.emplace(lower(p.id), p.line).second) return false;
+    out_.push_back(std::move(p));
+    own_.push_back(std::move(own));
+    item_.clear();
+    return true;
+  }
+};
+
 // CSV problem records from `all`, line by line.
 std::vector<ProblemRecord> parse_csv(std::string_view all, const std::string& path) {
   auto fail = [&](int line, const std::string& why, IoFailure kind = IoFailure::invalid) -> void {
@@ -332,9 +518,16 @@ const std::string kYamlHint = " (about 100 000 problems; a CSV problem file may 
                       kYamlWhat + " may be" + kYamlHint);
 }
 
+std::vector<ProblemRecord> parse_yaml_cpp(const std::string& text, const std::string& path);
+
 std::vector<ProblemRecord> parse_yaml(const std::string& text, const std::string& path) {
-  ProblemYaml reader(path);
   if (text.size() > kMaxYamlProblemFileBytes) too_large(path, static_cast<double>(text.size()));
+  if (std::optional<std::vector<ProblemRecord>> plain = PlainProblems().read(text)) return std::move(*plain);
+  return parse_yaml_cpp(text, path);
+}
+
+std::vector<ProblemRecord> parse_yaml_cpp(const std::string& text, const std::string& path) {
+  ProblemYaml reader(path);
   const YAML::Node doc = load_one_document(path, text);
   try {
     return reader.load(doc);
@@ -367,6 +560,18 @@ Result<std::vector<ProblemRecord>, IoFailure> parse_problem_file(const std::stri
       return parse_csv(text, name);
     }
     return parse_yaml(text, name);
+  });
+}
+
+std::optional<std::vector<ProblemRecord>> detail::parse_plain_problems(std::string_view text) {
+  return PlainProblems().read(text);
+}
+
+Result<std::vector<ProblemRecord>, IoFailure> detail::parse_problem_yaml_reference(const std::string& text,
+                                                                                  const std::string& name) {
+  return catching<std::vector<ProblemRecord>>([&] {
+    check_text(name, text);
+    return parse_yaml_cpp(text, name);
   });
 }
 

@@ -3,7 +3,11 @@
 // applied by the batch layer's loader.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
+#include <iterator>
+#include <optional>
+#include <random>
 #include <sstream>
 
 #include <fivebar/io/problem_file.hpp>
@@ -432,4 +436,117 @@ TEST(ProblemFile, ChainsReadBackExactly) {
   EXPECT_EQ(w.error.message, "problem 'cycle': a chain of crossings (2 crossing points, vias) cannot be written as CSV; write a "
                              "YAML problem file");
   EXPECT_EQ(csv.str(), "");
+}
+
+// The plain-form reader (README "Problem files", issue 15) against yaml-cpp alone: on every text
+// it accepts, the records are the yaml-cpp reader's, field for field and line for line; on every
+// other text parse_problem_file() gives the yaml-cpp reader's records or its error, word for word.
+// Texts: the test data, the bundled example, written files with every option type, hand-written
+// layouts, and random one-edit mutations of each (a brute-force search for a disagreement).
+namespace {
+bool same_value(const io::ProblemValue& a, const io::ProblemValue& b) {
+  return a.type == b.type && std::memcmp(&a.number, &b.number, sizeof(double)) == 0 && a.text == b.text &&
+         a.line == b.line && a.from_defaults == b.from_defaults;
+}
+std::string differ(const std::vector<io::ProblemRecord>& a, const std::vector<io::ProblemRecord>& b) {
+  if (a.size() != b.size()) return "counts " + std::to_string(a.size()) + " / " + std::to_string(b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const io::ProblemRecord &p = a[i], &q = b[i];
+    const bool ok = p.id == q.id && p.line == q.line && p.start == q.start && p.end == q.end && p.singular == q.singular &&
+                    p.singular_auto == q.singular_auto && p.singular_segment == q.singular_segment && p.chain == q.chain &&
+                    p.chain_singular == q.chain_singular && p.via == q.via && p.via_time == q.via_time &&
+                    p.chain_t_cross == q.chain_t_cross && p.options.size() == q.options.size() &&
+                    std::equal(p.options.begin(), p.options.end(), q.options.begin(), [](const auto& x, const auto& y) {
+                      return x.first == y.first && same_value(x.second, y.second);
+                    });
+    if (!ok) return "record " + std::to_string(i) + " (" + p.id + " / " + q.id + ")";
+  }
+  return "";
+}
+struct Decisions {
+  long plain = 0, total = 0;
+};
+void expect_same_decision(const std::string& text, Decisions& d) {
+  ++d.total;
+  const Result<std::vector<io::ProblemRecord>, io::IoFailure> ref = io::detail::parse_problem_yaml_reference(text, "t.yaml");
+  if (const std::optional<std::vector<io::ProblemRecord>> plain = io::detail::parse_plain_problems(text)) {
+    ++d.plain;
+    ASSERT_TRUE(ref.ok()) << "plain reader accepted what yaml-cpp refuses (" << ref.error.message << "):\n" << text;
+    ASSERT_EQ(differ(*plain, ref.value), "") << text;
+  }
+  const Result<std::vector<io::ProblemRecord>, io::IoFailure> got = io::parse_problem_file(text, false, "t.yaml");
+  ASSERT_EQ(got.ok(), ref.ok()) << text;
+  if (got.ok()) ASSERT_EQ(differ(got.value, ref.value), "") << text;
+  else ASSERT_EQ(got.error.message, ref.error.message) << text;
+}
+std::string read_all(const std::string& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+TEST(ProblemFile, PlainFormReaderDecidesWhatYamlCppDecides) {
+  std::vector<std::string> bases;
+  for (const char* f : {"good.yaml", "limits.yaml", "bad_default.yaml", "bad_id.yaml", "bad_value.yaml", "duplicate_id.yaml", "unknown_key.yaml"})
+    bases.push_back(read_all(kDir + f));
+  bases.push_back(read_all(FIVEBAR_BUNDLED_DATA_DIR "/problems_example.yaml"));
+  {  // written by write_problems_yaml, options of every type, as --generate writes them
+    std::vector<io::ProblemRecord> recs(6);
+    for (size_t i = 0; i < recs.size(); ++i) {
+      io::ProblemRecord& p = recs[i];
+      p.id = "p" + std::to_string(i);
+      p.start = Vec2(0.1 + 1e-3 * i, 0.3), p.end = Vec2(-0.0, 0.1 / 3);
+      p.singular = Vec2(0.0553109645, 0.2);
+      p.singular_auto = i == 1, p.singular_segment = i == 2;
+      io::ProblemValue t, k, b, n;
+      t.type = io::ProblemValueType::number, t.number = 0.76401994728301192;
+      k.type = io::ProblemValueType::integer, k.number = 12;
+      b.type = io::ProblemValueType::boolean, b.number = 1;
+      n.type = io::ProblemValueType::name, n.text = "nlopt";
+      p.options = {{"t_cross", t}, {"degree", k}, {"snap", b}, {"solver", n}};
+    }
+    std::ostringstream os;
+    io::write_problems_yaml(os, recs, "written by the test");
+    bases.push_back(os.str());
+  }
+  bases.push_back(  // items at column 0, comments everywhere, a blank line, defaults after problems
+      "# c\nproblems:\n- id: a   # trailing\n  start: [0.1, 0.3]\n\n  end: [+0, 1e-1]\n  singular: auto\n"
+      "  # inside\n- id: B.2\n  start: [ 0.1 ,0.3 ]\n  end: [0, 0.1]\n  optimize: torque\n"
+      "defaults:\n    duration: 2\n    rest_acceleration: false\nformat: fivebar-problems\n");
+  bases.push_back("problems:\n  - id: x\n    start: [0.1, 0.3]\n    end: [0, 0.1]\n    t_cross: [0.5]\n");  // a list where a time is
+  Decisions d;
+  std::vector<bool> accepted;
+  for (const std::string& b : bases) {
+    const long before = d.plain;
+    expect_same_decision(b, d);
+    accepted.push_back(d.plain > before);
+  }
+  EXPECT_GE(d.plain, 4) << "the plain reader should accept the written and hand-written files";
+  // One edit each: a character deleted, inserted or replaced by one that matters to YAML, a line
+  // deleted, duplicated or indented by one more or one less space.
+  const std::string chars = " :-#[],'\"\t\r\n{}&*!|>~%@`?0.e+aZ";
+  std::mt19937_64 rng(15);
+  const long base_plain = d.plain;
+  for (size_t i = 0; i < bases.size(); ++i) {
+    const std::string& b = bases[i];
+    for (int k = 0; k < (accepted[i] ? 3000 : 600); ++k) {  // more where the plain reader has something to decide
+      std::string t = b;
+      const size_t at = std::uniform_int_distribution<size_t>(0, t.size() - 1)(rng);
+      const char c = chars[std::uniform_int_distribution<size_t>(0, chars.size() - 1)(rng)];
+      const size_t bol = t.rfind('\n', at) == std::string::npos ? 0 : t.rfind('\n', at) + 1;
+      const size_t eol = std::min(t.find('\n', at), t.size() - 1);
+      switch (k % 6) {
+        case 0: t.erase(at, 1); break;
+        case 1: t.insert(at, 1, c); break;
+        case 2: t[at] = c; break;
+        case 3: t.erase(bol, eol - bol + 1); break;
+        case 4: t.insert(bol, t.substr(bol, eol - bol + 1)); break;
+        case 5: if (t[bol] == ' ' && (k / 6) % 2) t.erase(bol, 1); else t.insert(bol, 1, ' '); break;
+      }
+      expect_same_decision(t, d);
+      if (HasFatalFailure()) return;
+    }
+  }
+  std::printf("plain reader: %ld of %ld texts (%ld of the mutations)\n", d.plain, d.total, d.plain - base_plain);
+  EXPECT_GT(d.plain - base_plain, 1000) << "the mutations should exercise the plain reader's acceptance too";
 }

@@ -9,6 +9,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -76,6 +77,14 @@ Result<std::vector<ProblemRecord>, IoFailure> read_problem_file(const std::strin
 // The same from text (CSV or YAML), `name` standing for the path in messages.
 Result<std::vector<ProblemRecord>, IoFailure> parse_problem_file(const std::string& text, bool csv,
                                                                  const std::string& name = "<text>");
+namespace detail {
+// The two YAML readers behind parse_problem_file(), for tests: the plain-form fast path (README
+// "Problem files"; nullopt where it leaves the text to yaml-cpp, which includes every text the
+// yaml-cpp reader refuses) and the yaml-cpp reader alone, its oracle.
+std::optional<std::vector<ProblemRecord>> parse_plain_problems(std::string_view text);
+Result<std::vector<ProblemRecord>, IoFailure> parse_problem_yaml_reference(const std::string& text,
+                                                                           const std::string& name = "<text>");
+}  // namespace detail
 
 // A YAML problem file that read_problem_file reads back exactly (17 significant digits): id, start,
 // singular (or auto), end, then the options of each record.

@@ -12,6 +12,8 @@ target_link_libraries(convergence_study PRIVATE fivebar::planner fivebar::sim fi
 # The crossing monitor's study (README "Crossing monitor"; ~1 min).
 add_executable(monitor_study monitor_study.cpp)
 target_link_libraries(monitor_study PRIVATE fivebar::planner fivebar::sim fivebar::io)
+add_executable(monitor_ratios monitor_ratios.cpp)
+target_link_libraries(monitor_ratios PRIVATE fivebar::planner fivebar::sim fivebar::io)
 add_executable(bench_problems bench_problems.cpp)
 target_link_libraries(bench_problems PRIVATE fivebar::optimize fivebar::io benchmark::benchmark)
 # The robust-design study (README "Robust crossings"; scripts/robust-study.sh, ~30 min) and benchmark.
@@ -19,6 +21,6 @@ add_executable(robust_study robust_study.cpp)
 target_link_libraries(robust_study PRIVATE fivebar::pipeline fivebar::io)
 add_executable(bench_robust bench_robust.cpp)
 target_link_libraries(bench_robust PRIVATE fivebar::pipeline fivebar::io benchmark::benchmark)
-foreach(t bench_fivebar sim_study convergence_study monitor_study bench_problems robust_study bench_robust)
+foreach(t bench_fivebar sim_study convergence_study monitor_study monitor_ratios bench_problems robust_study bench_robust)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()

@@ -152,6 +152,7 @@ void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, Mo
     const double r = residual_[0] / std::max(residual_[1], 1e-300);
     if (check_count_ >= 8) {
       checked_.residual_ratio = r;
+      st.check_ratio = r;
       // The other branch fits better: the decision was wrong (not re-issued at a reading that
       // decides another passage; there it is dropped).
       if (r > opt_.verify_ratio && !st.decided) {

@@ -82,7 +82,8 @@ void emit_verdict(YamlOut& y, const SimReport& r) {
     y.num("margin_min", p.margin_min).num("margin_vertex", p.margin_vertex).num("noise", p.sigma);
     y.key("fit_samples").value(p.fit_samples);
     if (p.revised)  // README "Crossing monitor": the dynamic check changed the first decision
-      y.key("revised_from").value(to_string(p.first_outcome)).num("first_decided", p.t_first_decision).num("residual_ratio", p.residual_ratio);
+      y.key("revised_from").value(to_string(p.first_outcome)).num("first_decided", p.t_first_decision);
+    if (p.residual_ratio > 0) y.num("residual_ratio", p.residual_ratio);  // the check ran on this passage
     y.key("branch").value(p.folded ? "folded" : "extended");
     y.end_map();
   }

@@ -287,6 +287,10 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       const int plant_now = assembly_sign(pose) != 0 ? assembly_sign(pose) : plant_sign.last;
       if (ms.in_passage && plant_at_enter == 0) plant_at_enter = plant_now, plant_min = 1e300;
       if (ms.in_passage && std::min(e, f) < plant_min) plant_min = std::min(e, f), plant_min_t = t;
+      // A check that ended without a revision: its ratio on the passage it checked (the last one
+      // recorded; a passage decided at this same update comes after it).
+      if (ms.check_ratio > 0 && !rep.passages.empty() && !(ms.decided && ms.decided->revised))
+        rep.passages.back().passage.residual_ratio = ms.check_ratio;
       if (ms.decided && ms.decided->revised && !rep.passages.empty()) {  // the dynamic check revised the last decision
         rep.passages.back().passage = *ms.decided, rep.passages.back().plant_after = plant_now;
       } else if (ms.decided) {

@@ -353,6 +353,26 @@ TEST(Monitor, DynamicCheckKeepsRightDecisions) {
   }
 }
 
+// A check that does not revise still reports its ratio (SimReport, README "Crossing monitor"):
+// generated crossing 1 of seed 2026 under the multi-model law on 20 sampled plants, where the
+// check's window has readings on both branches (on the bundled example it has fewer than 8 and
+// does not run): every passage right, checked (ratio > 0) and below the revision level.
+TEST(Monitor, DynamicCheckReportsItsRatioWithoutRevision) {
+  const Robot r = ifma();
+  const PlanRequest rq = generate_problems(r, 2, 2026)[1];
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plan(r, rq).value.trajectory);
+  const SimOptions o = sim_options(r);
+  for (long k = 0; k < 20; ++k) {
+    const SimReport rep = simulate(r, make_plant(r, parse_plant_spec("sampled").value, 9, k), ref, trial_options(o, 9, k)).value;
+    ASSERT_EQ(rep.passages.size(), 1u) << "plant " << k;
+    const Passage& p = rep.passages[0].passage;
+    EXPECT_TRUE(rep.passages[0].correct()) << "plant " << k;
+    EXPECT_FALSE(p.revised) << "plant " << k;
+    EXPECT_GT(p.residual_ratio, 0.0) << "plant " << k;
+    EXPECT_LT(p.residual_ratio, o.monitor.verify_ratio) << "plant " << k;
+  }
+}
+
 // The alarm a host reads (control/monitor.hpp): against a plan crossing at 0.5 s.
 TEST(Monitor, AlarmComparesThePassagesWithThePlan) {
   const double plan[] = {0.5};

@@ -67,7 +67,9 @@ struct Passage {
   PassageOutcome outcome = PassageOutcome::ambiguous;
   double confidence = 0;      // 0..1: how far the vertex is from the undecided range, in its width
   int assembly_before = 0, assembly_after = 0;
-  // The dynamic check (MonitorOptions::verify): set on the passage re-issued when it is revised.
+  // The dynamic check (MonitorOptions::verify): revised and first_* are set on the passage
+  // re-issued when it is revised; residual_ratio is also reported (MonitorStatus::check_ratio) for
+  // a checked passage that was not revised.
   bool revised = false;
   PassageOutcome first_outcome = PassageOutcome::ambiguous;  // the decision before the check
   double t_first_decision = 0;                               // s
@@ -78,6 +80,9 @@ struct MonitorStatus {
   int assembly = 0;                 // the tracked assembly mode (+1 / -1)
   bool in_passage = false;          // near the set, undecided
   std::optional<Passage> decided;   // the passage decided at this update
+  // A dynamic check ended at this update: the residual ratio of the passage it checked (the one
+  // decided before any `decided` above; 0: none ended), revised or not.
+  double check_ratio = 0;
 };
 
 class CrossingMonitor {

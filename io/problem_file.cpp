@@ -231,12 +231,13 @@ class ProblemYaml : public YamlReader {
 // without building yaml-cpp's document (issue 15: 10^4 problems in 0.37 s with yaml-cpp). It
 // accepts only texts on which it decides what the yaml-cpp reader decides; anything else, and any
 // input the reader would refuse, gives nullopt, and the yaml-cpp reader then reads the file (and
-// words the error). tests/test_batch.cpp compares the two on generated and mutated files.
+// words the error). tests/test_problem_file.cpp compares the two on generated and mutated files.
 class PlainProblems {
  public:
   std::optional<std::vector<ProblemRecord>> read(std::string_view text) {
     for (unsigned char c : text)  // tabs, CR, control bytes, non-ASCII: yaml-cpp's rules differ in detail
       if ((c < 0x20 && c != '\n') || c >= 0x7f) return std::nullopt;
+    if (yaml_entries(text) > kMaxYamlEntries) return std::nullopt;  // the yaml-cpp reader refuses it
     size_t pos = 0;
     int number = 0;
     while (pos < text.size()) {

@@ -120,6 +120,15 @@ std::string YamlReader::string(const YAML::Node& n, const std::string& key) cons
   return n.Scalar();
 }
 
+size_t yaml_entries(std::string_view text) {
+  size_t entries = text.empty() ? 0 : 1;  // lines, as load_one_document counts them
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    entries += c == ',' || c == ':' || c == '[' || c == '{' || (c == '\n' && i + 1 < text.size());
+  }
+  return entries;
+}
+
 YAML::Node load_one_document(const std::string& path, const std::string& text) {
   auto fail = [&](int line, const std::string& message) {
     throw FileError(IoFailure::syntax_error, "", path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
@@ -167,8 +176,7 @@ YAML::Node load_one_document(const std::string& path, const std::string& text) {
   // costs (a comma, a colon, a bracket or a line). A 16 MiB flow sequence of 8.3 million zeros took
   // 23 s and 3.9 GB; at most 4.2 million entries (290,000 one-line problems have 4.1 million) is
   // about 2 GB.
-  size_t entries = static_cast<size_t>(lineno);
-  for (const char c : text) entries += c == ',' || c == ':' || c == '[' || c == '{';
+  const size_t entries = yaml_entries(text);
   if (entries > kMaxYamlEntries)
     fail(0, "holds " + std::to_string(entries) + " YAML entries (commas, colons, brackets and lines), more than the " +
                 std::to_string(kMaxYamlEntries) + " yaml-cpp is given (it keeps ~0.5 kB each): use CSV for large sets");

@@ -6,6 +6,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <string_view>
 #include <unordered_set>
 #include <vector>
 
@@ -22,6 +23,8 @@ namespace fivebar::io {
 YAML::Node load_one_document(const std::string& path, const std::string& text);
 // The most entries (commas, colons, brackets and lines) of a text given to yaml-cpp (README "Bad input").
 inline constexpr size_t kMaxYamlEntries = 4'200'000;
+// What load_one_document() counts against kMaxYamlEntries: lines, commas, colons, '[' and '{'.
+size_t yaml_entries(std::string_view text);
 
 // How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
 std::string describe(const YAML::Node& n);

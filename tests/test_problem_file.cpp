@@ -514,6 +514,10 @@ TEST(ProblemFile, PlainFormReaderDecidesWhatYamlCppDecides) {
       "  # inside\n- id: B.2\n  start: [ 0.1 ,0.3 ]\n  end: [0, 0.1]\n  optimize: torque\n"
       "defaults:\n    duration: 2\n    rest_acceleration: false\nformat: fivebar-problems\n");
   bases.push_back("problems:\n  - id: x\n    start: [0.1, 0.3]\n    end: [0, 0.1]\n    t_cross: [0.5]\n");  // a list where a time is
+  bases.push_back(  // every option type in the defaults, auto and segment crossings, comments after values
+      "format: fivebar-problems  # c\ndefaults:\n  t_cross: 0.5\n  degree: 10\n  snap: false\n  solver: ipopt\n"
+      "  criterion: wp_zero\nproblems:\n  - id: a\n    start: [0.1, 0.3]  # m\n    singular: auto\n    end: [0, 0.1]\n"
+      "  - id: b\n    start: [0.1, 0.3]\n    end: [0, 0.1]\n    optimize: peak\n    max_iter: 50\n");
   Decisions d;
   std::vector<bool> accepted;
   for (const std::string& b : bases) {
@@ -546,6 +550,29 @@ TEST(ProblemFile, PlainFormReaderDecidesWhatYamlCppDecides) {
       expect_same_decision(t, d);
       if (HasFatalFailure()) return;
     }
+  }
+  // Every value of the accepted bases replaced by each token YAML reads specially (one at a time):
+  // nulls, special numbers, tags, anchors, aliases, markers, quotes, flow and block indicators.
+  const char* tokens[] = {"null", "Null", "NULL", "~", ".inf", "-.inf", ".nan", "+.5", "0x10", "1_000", "1e400",
+                          "!!str 1", "!x", "&a 1", "*a", "<<", "? a", "---", "...", "'a'", "\"a\"", "{a: 1}",
+                          "[1]", "[1, 2, 3]", "[ ]", "|", ">", "- 1", "a: b", "true", "True", "1.", "-0", "+0",
+                          "auto", "segment", "a b", "%", "@", "`"};
+  for (size_t i = 0; i < bases.size(); ++i) {
+    if (!accepted[i]) continue;
+    for (size_t at = bases[i].find(": "); at != std::string::npos; at = bases[i].find(": ", at + 1)) {
+      const size_t end = bases[i].find('\n', at);
+      for (const char* tok : tokens) {
+        const std::string t = bases[i].substr(0, at + 2) + tok + bases[i].substr(end);
+        expect_same_decision(t, d);
+        if (HasFatalFailure()) return;
+      }
+    }
+  }
+  {  // beyond the yaml-cpp reader's entry cap (4.2 million): refused by both, in a comment or in blank lines
+    const std::string ok = bases[0];
+    expect_same_decision("# " + std::string(4'200'000, ',') + "\n" + ok, d);
+    expect_same_decision(std::string(4'200'000, '\n') + ok, d);
+    if (HasFatalFailure()) return;
   }
   std::printf("plain reader: %ld of %ld texts (%ld of the mutations)\n", d.plain, d.total, d.plain - base_plain);
   EXPECT_GT(d.plain - base_plain, 1000) << "the mutations should exercise the plain reader's acceptance too";

@@ -35,6 +35,7 @@ const Setting kIdeal{"ideal (tanh plant, ideal sensing)"};
 const Setting kCoulomb{"exact Coulomb + stiction, ideal sensing", false, false, true};
 const Setting kCoulombFs{"exact Coulomb, breakaway = fs, ideal sensing", false, false, true, false, true};
 const Setting kRealistic{"realistic profile", false, true};
+const Setting kRealisticFs{"realistic, breakaway = fs", false, true, false, false, true};
 const Setting kRecommended{"realistic, desired+error, Ki 10000", false, true, false, true};
 const Setting kMujoco{"MuJoCo, ideal sensing", true};
 const Setting kMujocoRealistic{"MuJoCo, realistic sensing", true, true};
@@ -167,7 +168,7 @@ int main(int argc, char** argv) {
 #else
   const bool have_mujoco = true;
 #endif
-  std::vector<const Setting*> settings{&kIdeal, &kCoulomb, &kCoulombFs, &kRealistic};
+  std::vector<const Setting*> settings{&kIdeal, &kCoulomb, &kCoulombFs, &kRealistic, &kRealisticFs};
   if (have_mujoco) settings.push_back(&kMujoco), settings.push_back(&kMujocoRealistic);
   const auto trials_for = [&](const Setting* s, long native) { return s->mujoco ? std::max(1L, native * n_mujoco / n_trials) : native; };
 
@@ -213,7 +214,7 @@ int main(int argc, char** argv) {
   std::printf("\nSampled plants (seed 1; %ld trials, %ld on MuJoCo), each part with its Wilson 95 %% interval:\n\n", n_trials, n_mujoco);
   std::printf("| law | plant, sensing | crossed | accurate | safe | effort | validated | failures |\n|---|---|---|---|---|---|---|---|\n");
   std::vector<const Setting*> mc_settings = settings;
-  mc_settings.insert(mc_settings.begin() + 4, &kRecommended);
+  mc_settings.insert(mc_settings.begin() + 5, &kRecommended);
   for (ControllerKind law : laws)
     for (const Setting* s : mc_settings) {
       const SimOptions o = apply(sim_options(r, law), *s);
@@ -224,7 +225,7 @@ int main(int argc, char** argv) {
     }
 
   std::printf("\n### A path that violates the criterion: degree 5 through the same poses\n\n");
-  std::printf("| t_s (s) | t_sᵀẍ(t_s) (m/s²) | law | plant, sensing | nominal | %ld sampled plants | peak cmd, no limit (N·m) |\n|---|---|---|---|---|---|---|\n", n_trials / 5);
+  std::printf("| t_s (s) | t_sᵀẍ(t_s) (m/s²) | law | plant, sensing | nominal | %ld sampled plants, validated | peak cmd, no limit (N·m) |\n|---|---|---|---|---|---|---|\n", n_trials / 5);
   for (double ts : {0.4, 0.5}) {
     PlanRequest rq;
     rq.t_cross = ts * ex.trajectory.poly.tf;
@@ -248,8 +249,9 @@ int main(int argc, char** argv) {
   std::printf("\n### %ld random crossings (fivebar-plan --generate, seed 7)\n\n", n_problems);
   std::printf("Each crossing on the nominal plant, on the two systematic errors and on %ld sampled plants (%ld on MuJoCo):\n\n",
               per_problem, trials_for(&kMujoco, per_problem));
-  std::printf("| law | plant, sensing | nominal | %s | %s | sampled: crossed | accurate | safe | validated | failures (all columns) |\n|---|---|---|---|---|---|---|---|---|---|\n",
-              scaled[0], scaled[1]);
+  const long first = trials_for(&kMujoco, per_problem);
+  std::printf("| law | plant, sensing | nominal | %s | %s | sampled: crossed | accurate | safe | validated | validated, first %ld plants | failures (all columns) |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+              scaled[0], scaled[1], first);
   const std::vector<PlanRequest> problems = generate_problems(r, n_problems, 7);
   std::vector<Plan> plans;
   for (const PlanRequest& rq : problems) plans.push_back(plan(r, rq).value);
@@ -271,16 +273,17 @@ int main(int argc, char** argv) {
         row.mc = bench::trials_of(rs, sampled, rf, o, trials_for(s, per_problem), 1, 1);
         return row;
       });
-      Tally fixed[3], mc, all;
+      Tally fixed[3], mc, all, head;  // head: the first `first` plants of each crossing (MuJoCo's sample)
       for (const Row& row : rows) {
         for (int w = 0; w < 3; ++w) fixed[w].add(row.fixed[w]), all.add(row.fixed[w]);
         mc.add(row.mc), all.add(row.mc);
+        for (long k = 0; k < std::min<long>(first, static_cast<long>(row.mc.reports.size())); ++k) head.add(row.mc.reports[static_cast<size_t>(k)]);
       }
       std::printf("| %s | %s | %s | %s | %s |", law_name(law), s->name, count(fixed[0].validated, fixed[0].n).c_str(),
                   count(fixed[1].validated, fixed[1].n).c_str(), count(fixed[2].validated, fixed[2].n).c_str());
       for (VerdictPart p : {VerdictPart::crossed, VerdictPart::accurate, VerdictPart::safe})
         std::printf(" %s |", rate(mc.part[static_cast<int>(p)], mc.n).c_str());
-      std::printf(" %s | %s |\n", rate(mc.validated, mc.n).c_str(), failures(all.reports).c_str());
+      std::printf(" %s | %s | %s |\n", rate(mc.validated, mc.n).c_str(), rate(head.validated, head.n).c_str(), failures(all.reports).c_str());
       std::fflush(stdout);
     }
   return 0;

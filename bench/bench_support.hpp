@@ -24,6 +24,9 @@ inline SimReport replay(const Robot& model, const Robot& truth, const ReferenceT
                         std::vector<SimLogRow>* log = nullptr) {
   return checked(simulate(model, truth, ref, o, log));
 }
+// The studies' proxy for a run stuck at the singular set (README "What the simulator shows"):
+// inaccurate after over 0.25 s in the reduced model, where a planned crossing spends ~0.06 s.
+inline bool stuck_on_set(const SimReport& r) { return r.failure == SimFailure::final_error && r.time_reduced > 0.25; }
 inline TrialsSummary trials_of(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
                                const SimOptions& o, long n, std::uint64_t seed, int jobs) {
   return checked(run_trials(model, spec, ref, o, n, seed, jobs));

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     sample_at(r, p.trajectory, p.trajectory.poly.ts, s);
     const TrialsSummary t = bench::trials_of(r, sampled, ReferenceTrajectory::from_trajectory(p.trajectory), o, plants, 1, 2);
     long k = 0;
-    for (const SimReport& rep : t.reports) k += rep.failure == SimFailure::final_error && rep.time_reduced > 0.25;
+    for (const SimReport& rep : t.reports) k += bench::stuck_on_set(rep);
     const double v = std::min(std::abs(s.qd.x()), std::abs(s.qd.y()));
     const int b = v < edges[1] ? 0 : v < edges[2] ? 1 : 2;
     ++crossings[b], runs[b] += t.trials, stuck[b] += k, jamming[b] += 10 * k >= t.trials;

@@ -78,7 +78,7 @@ std::string failures(const std::vector<SimReport>& reps) {
   long stopped = 0, reached = 0;
   for (const SimReport& r : reps) {
     ++n[static_cast<size_t>(r.failure)];
-    if (r.failure == SimFailure::final_error) err.push_back(r.final_error), stopped += r.time_reduced > 0.25;
+    if (r.failure == SimFailure::final_error) err.push_back(r.final_error), stopped += bench::stuck_on_set(r);
     if (r.failure == SimFailure::not_crossed) short_by.push_back(std::max(0.0, r.min_alignment)), reached += r.min_alignment < 1e-9;
   }
   std::string s;

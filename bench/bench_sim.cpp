@@ -78,7 +78,7 @@ static void BM_MonitorUpdateChecked(benchmark::State& st) {
     if (++i == qs.size()) i = 0, m.reset(p.trajectory.crossing.start_assembly);
   }
 }
-BENCHMARK(BM_MonitorUpdateChecked)->Arg(8)->Arg(16);
+BENCHMARK(BM_MonitorUpdateChecked)->Arg(8)->Arg(16)->Arg(20)->Arg(24);
 
 static void BM_PlantRk4Step(benchmark::State& st) {
   const Robot r = bundled();

@@ -117,9 +117,10 @@ MonitorStatus CrossingMonitor::update(const Vec2& q, double t) { return step(q, 
 MonitorStatus CrossingMonitor::update(const Vec2& q, double t, const Vec2& tau) { return step(q, t, &tau); }
 
 // τ = Z q̈ + Fv q̇ + Fs tanh(q̇/ε) + m3 Jᵀ (J q̈ + J̇ q̇) (eq. 22-24), linear in p = (m3, zz1, zz2,
-// fv1, fv2, fs1, fs2); J = A⁻¹B on branch s of the DKM, only where cond(A) ≤ 50.
-bool CrossingMonitor::regressor(const Vec2& q, const Vec2& qd, const Vec2& qdd, int s, Eigen::Matrix<double, 2, 7>& y) const {
-  const DkmResult d = direct_kinematics(g_, q);
+// fv1, fv2, fs1, fs2); J = A⁻¹B on branch s of the DKM, only where cond(A) ≤ 50. Only the first
+// column depends on the branch: with platform_only the others are left as they are.
+bool CrossingMonitor::regressor(const DkmResult& d, const Vec2& q, const Vec2& qd, const Vec2& qdd, int s,
+                                Eigen::Matrix<double, 2, 7>& y, bool platform_only) const {
   if (!d.ok()) return false;
   Pose p;
   p.q = q, p.b = d.b, p.d = d.d, p.c = d.c[0];
@@ -131,8 +132,9 @@ bool CrossingMonitor::regressor(const Vec2& q, const Vec2& qd, const Vec2& qdd, 
   if (!matrix_j(a, b, 50.0, j)) return false;
   const Vec2 v = j * qd;
   if (!matrix_j_dot(a, matrix_a_dot(g_, p, v, qd), matrix_b_dot(g_, p, v, qd), j, 50.0, jd)) return false;
-  y.setZero();
   y.col(0) = j.transpose() * (j * qdd + jd * qd);
+  if (platform_only) return true;
+  y.rightCols<6>().setZero();
   y(0, 1) = qdd.x(), y(1, 2) = qdd.y();
   y(0, 3) = qd.x(), y(1, 4) = qd.y();
   const double e = std::max(opt_.coulomb_smoothing, 1e-9);
@@ -173,10 +175,16 @@ void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, Mo
   Eigen::Matrix<double, 2, 7> y, yo;
   if (checking_) {
     if (tc < checked_.t_decided + opt_.verify_start) return;
-    if (!regressor(q1, qd, qdd, assembly_, y) || !regressor(q1, qd, qdd, -assembly_, yo)) return;
-    residual_[0] += (y * p_hat_ - tau_c).squaredNorm(), residual_[1] += (yo * p_hat_ - tau_c).squaredNorm();
+    const DkmResult d = direct_kinematics(g_, q1);  // one DKM for both branches
+    if (!regressor(d, q1, qd, qdd, assembly_, y)) return;
+    yo = y;
+    if (!regressor(d, q1, qd, qdd, -assembly_, yo, true)) return;
+    // Sums of |Y p - τ| (not of squares): a reading at a control step's torque jump is off on both
+    // branches alike, and squared it would decide the sum alone (README "Crossing monitor").
+    residual_[0] += (y * p_hat_ - tau_c).norm(), residual_[1] += (yo * p_hat_ - tau_c).norm();
     ++check_count_;
-  } else if (!in_ && !cooldown_ && m > opt_.band && m < opt_.id_top && regressor(q1, qd, qdd, assembly_, y)) {
+  } else if (!in_ && !cooldown_ && m > opt_.band && m < opt_.id_top &&
+             regressor(direct_kinematics(g_, q1), q1, qd, qdd, assembly_, y)) {
     ata_ += y.transpose() * y, atb_ += y.transpose() * tau_c;
     ++id_count_;
   }
@@ -238,8 +246,9 @@ MonitorStatus CrossingMonitor::step(const Vec2& q, double t, const Vec2* tau) {
         p.outcome = p.first_outcome = PassageOutcome::ambiguous, p.confidence = 0, p.assembly_after = assembly_;
       }
       st.decided = p;
-      // 14 readings (28 equations) at least for the 7 parameters.
-      if (tau && opt_.verify && p.outcome != PassageOutcome::ambiguous && id_count_ >= 14) start_check(p);
+      // Checked even with few identification readings: the ridge keeps what they do not excite at
+      // the model's values (start_check).
+      if (tau && opt_.verify && p.outcome != PassageOutcome::ambiguous) start_check(p);
     }
   }
   prev_m_ = m, ++seen_;
@@ -250,7 +259,8 @@ MonitorStatus CrossingMonitor::step(const Vec2& q, double t, const Vec2* tau) {
 }
 
 // The parameters from the identification's normal equations, ridge 1e-3 of each diagonal term
-// toward the model's value (a parameter the motion did not excite stays the model's).
+// toward the model's value (a parameter the motion did not excite stays the model's; with no
+// reading at all, p is the model's).
 void CrossingMonitor::start_check(const Passage& p) {
   const DynamicParams& d = opt_.dynamics;
   Eigen::Matrix<double, 7, 1> p0;

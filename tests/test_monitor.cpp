@@ -298,8 +298,8 @@ std::vector<Trajectory> study_plans(const Robot& r, int generated) {
 // single-model law on sampled plant 3 (ideal sensing) turns back, and its closest approach lies
 // within model_error of the set, so the margin says crossed and, without the dynamic check, no
 // alarm is raised: a missed failure. With the check the model's parameters, identified on the
-// approach, fit the torques after the passage far better on the start branch (residual ratio
-// above verify_ratio = 10): the decision is revised to turned back at the end of the window
+// approach, fit the torques after the passage better on the start branch (the residual ratio
+// above verify_ratio): the decision is revised to turned back at the end of the window
 // (verify_end = 0.4 s after it), the tracked mode is the plant's, and the alarm is raised.
 TEST(Monitor, DynamicCheckRevisesAGrazeTheMarginCallsCrossed) {
   const Robot r = ifma();
@@ -337,6 +337,34 @@ TEST(Monitor, DynamicCheckRevisesAGrazeTheMarginCallsCrossed) {
               p.margin_vertex, o.monitor.model_error, p.residual_ratio, p.t_decided - p.t_first_decision);
 }
 
+// A passage whose approach is too short to identify the parameters is checked all the same
+// (control/monitor.cpp, start_check: the ridge keeps p at the model's where the readings do not
+// excite it): study plan 4 starts 13 mm from the set under the single-model law, and on sampled
+// plant 1 it turns back within model_error. The approach gives fewer than 14 identification
+// readings, the minimum of the previous version, which left this failure unchecked and missed.
+TEST(Monitor, DynamicCheckRunsWithoutIdentification) {
+  const Robot r = ifma();
+  const std::vector<Trajectory> plans = study_plans(r, 50);
+  ASSERT_GT(plans.size(), 4u);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[4]);
+  const Robot truth = make_plant(r, parse_plant_spec("sampled").value, 7 + 4, 1);
+  const SimOptions o = sim_options(r, ControllerKind::single_model);
+  const SimReport rep = simulate(r, truth, ref, trial_options(o, 7 + 4, 1)).value;
+  ASSERT_FALSE(rep.crossed);
+  ASSERT_LT(rep.stop_time, 0);
+  ASSERT_EQ(rep.passages.size(), 1u);
+  const Passage& p = rep.passages[0].passage;
+  EXPECT_EQ(p.first_outcome, PassageOutcome::crossed);
+  EXPECT_LT(p.margin_vertex, o.monitor.model_error);
+  // Readings every verify_every-th sensing period with band < m before the passage decided.
+  EXPECT_LT((p.t_enter - ref.t_begin()) * r.control.sensing_rate / o.monitor.verify_every, 14.0);
+  EXPECT_TRUE(p.revised);
+  EXPECT_GT(p.residual_ratio, o.monitor.verify_ratio);
+  EXPECT_TRUE(rep.passages[0].correct());
+  EXPECT_TRUE(rep.alarm);
+  std::printf("short approach: entered the band at %.3f s, residual ratio %.3g\n", p.t_enter, p.residual_ratio);
+}
+
 // The check leaves right decisions alone: the bundled example under the multi-model law on 20
 // sampled plants crosses each time, and no decision is revised.
 TEST(Monitor, DynamicCheckKeepsRightDecisions) {
@@ -355,8 +383,8 @@ TEST(Monitor, DynamicCheckKeepsRightDecisions) {
 
 // A check that does not revise still reports its ratio (SimReport, README "Crossing monitor"):
 // generated crossing 1 of seed 2026 under the multi-model law on 20 sampled plants, where the
-// check's window has readings on both branches (on the bundled example it has fewer than 8 and
-// does not run): every passage right, checked (ratio > 0) and below the revision level.
+// check's window has readings on both branches: every passage right, checked (ratio > 0) and
+// below the revision level.
 TEST(Monitor, DynamicCheckReportsItsRatioWithoutRevision) {
   const Robot r = ifma();
   const PlanRequest rq = generate_problems(r, 2, 2026)[1];

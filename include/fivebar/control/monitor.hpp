@@ -45,16 +45,18 @@ struct MonitorOptions {
   // The dynamic check of a decided passage (README "Crossing monitor"), with update(q, t, tau):
   // the model's parameters are identified by least squares (τ = Y(q, q̇, q̈) p, linear in m3, zz,
   // fv, fs; ridge 1e-3 toward the model's) from readings on the tracked branch with band < m <
-  // id_top; from verify_start to verify_end after a decision the torque residual |Y p - τ|² is
+  // id_top; from verify_start to verify_end after a decision the torque residual |Y p - τ| is
   // summed on both branches, and a decision whose other branch fits verify_ratio times better is
   // revised (MonitorStatus::decided, with Passage::revised). Every verify_every-th reading is used.
+  // verify_ratio 2 was chosen on generated crossings of seed 2027, the study reports seed 2026
+  // (README "Crossing monitor").
   bool verify = false;
   DynamicParams dynamics;             // the model's
   double coulomb_smoothing = 0.05;    // rad/s, the model's sign(q̇) = tanh(q̇ / this)
-  double id_top = 0.04;               // m
-  int verify_every = 16;
+  double id_top = 1.0;                // m (1: everywhere outside the band)
+  int verify_every = 24;
   double verify_start = 0.03, verify_end = 0.4;  // s after the decision
-  double verify_ratio = 10.0;
+  double verify_ratio = 2.0;
 };
 
 struct Passage {
@@ -73,7 +75,7 @@ struct Passage {
   bool revised = false;
   PassageOutcome first_outcome = PassageOutcome::ambiguous;  // the decision before the check
   double t_first_decision = 0;                               // s
-  double residual_ratio = 0;  // torque residual on the other branch over the tracked one (0: not checked)
+  double residual_ratio = 0;  // Σ|τ residual| on the tracked branch over the other's (0: not checked)
 };
 
 struct MonitorStatus {
@@ -105,8 +107,10 @@ class CrossingMonitor {
   MonitorStatus step(const Vec2& q, double t, const Vec2* tau);
   void dynamics_step(const Vec2& q, double t, const Vec2& tau, MonitorStatus& st);
   void start_check(const Passage& p);
-  // The regressor Y (2×7) at the centre reading on assembly branch s; false where J is not defined.
-  bool regressor(const Vec2& q, const Vec2& qd, const Vec2& qdd, int s, Eigen::Matrix<double, 2, 7>& y) const;
+  // The regressor Y (2×7) at the centre reading q (its DKM d) on assembly branch s; false where J
+  // is not defined. platform_only: only the branch's column (m3), the rest of y as it is.
+  bool regressor(const DkmResult& d, const Vec2& q, const Vec2& qd, const Vec2& qdd, int s, Eigen::Matrix<double, 2, 7>& y,
+                 bool platform_only = false) const;
   double noise(double gradient) const;
   // The least-squares vertex over the kept readings within `level` of the smallest; false if fewer than 5.
   bool fit_vertex(double level, double noise_bound, double& vertex, double& sigma, int& count) const;

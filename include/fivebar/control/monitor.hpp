@@ -53,7 +53,7 @@ struct MonitorOptions {
   bool verify = false;
   DynamicParams dynamics;             // the model's
   double coulomb_smoothing = 0.05;    // rad/s, the model's sign(q̇) = tanh(q̇ / this)
-  double id_top = 1.0;                // m (1: everywhere outside the band)
+  double id_top = 1.0;                // m (m ≤ min(l2, l3): with links under 1 m, every reading outside the band)
   int verify_every = 24;
   double verify_start = 0.03, verify_end = 0.4;  // s after the decision
   double verify_ratio = 2.0;

@@ -83,6 +83,8 @@ int run(int argc, char** argv) {
   bool tracked_branch = false;
   std::string on_alarm_s;
   app.add_flag("--tracked-branch", tracked_branch, "the law's pose estimate on the crossing monitor's assembly mode instead of the DKM solution nearest the desired pose (README \"Crossing monitor\")");
+  bool require_confirmation = false;
+  app.add_flag("--require-confirmation", require_confirmation, "a crossing the crossing monitor's dynamic check does not confirm is ambiguous and raises the alarm: no missed graze with ideal encoders, more false alarms (README \"Crossing monitor\")");
   app.add_option("--on-alarm", on_alarm_s, "carry-on (default) | hold: what the host does when the monitor raises its alarm");
   app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period); - for standard output");
   app.add_option("--report", report_path, "write the verdict (YAML); - for standard output");
@@ -186,6 +188,7 @@ int run(int argc, char** argv) {
   if (app.count("--delay") || app.count("--no-delay")) o.delay = delay;
   o.tolerance = tolerance, o.hold = hold, o.substeps = substeps;
   o.tracked_branch = tracked_branch;
+  o.monitor.require_confirmation = require_confirmation;
   if (app.count("--on-alarm")) {
     const std::optional<AlarmReaction> a = parse_alarm_reaction(on_alarm_s);
     if (!a) throw cli::BadInput{"--on-alarm", "'" + on_alarm_s + "' is not one of carry-on, hold"};

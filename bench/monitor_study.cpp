@@ -4,7 +4,8 @@
 // against the plant's truth, and what the tracked branch does to the verdict. Not a benchmark;
 // run by hand: monitor_study [N=50] [PLANTS=20] [MODEL_ERROR m, default: from the robot file]
 // [VERIFY 0|1, default 1: the dynamic check of each decision] [LEVEL, default
-// MonitorOptions::verify_ratio] [SEED, default 2026].
+// MonitorOptions::verify_ratio] [SEED, default 2026] [CONFIRM 0|1, default 0:
+// MonitorOptions::require_confirmation].
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   const bool verify = argc > 4 ? std::atoi(argv[4]) != 0 : true;
   const double level = argc > 5 ? std::atof(argv[5]) : 0;
   const unsigned long seed = argc > 6 ? std::strtoul(argv[6], nullptr, 10) : 2026;
+  const bool confirm = argc > 7 && std::atoi(argv[7]) != 0;
   const Robot robot = io::load_robot(io::default_robot_path().value).value;
   std::vector<PlanRequest> problems = generate_problems(robot, n, seed);
   problems.insert(problems.begin(), PlanRequest{});
@@ -67,9 +69,9 @@ int main(int argc, char** argv) {
   for (const PlanRequest& rq : problems)
     if (const Result<Plan, PlanFailure> p = plan(robot, rq); p.ok()) plans.push_back(p.value.trajectory);
   std::printf("%zu crossings (the bundled example and %ld generated, seed %lu), %ld sampled plants each + the scaled plant; "
-              "monitor model_error %.3g m, revision level %g\n",
+              "monitor model_error %.3g m, revision level %g%s\n",
               plans.size(), n, seed, plants, model_error >= 0 ? model_error : sim_options(robot).monitor.model_error,
-              level > 0 ? level : sim_options(robot).monitor.verify_ratio);
+              level > 0 ? level : sim_options(robot).monitor.verify_ratio, confirm ? ", require_confirmation" : "");
   std::printf("| law | sensing | plants | passages wrong | ambiguous | failed crossings missed | false alarms | max latency |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   const PlantSpec scaled = parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value;
@@ -84,6 +86,7 @@ int main(int argc, char** argv) {
           if (model_error >= 0) o.monitor.model_error = model_error;
           o.monitor.verify = verify;
           if (level > 0) o.monitor.verify_ratio = level;
+          o.monitor.require_confirmation = confirm;
           for (long k = 0; k < (which == 0 ? 1 : plants); ++k) {
             const Robot plant = make_plant(robot, which == 0 ? scaled : sampled, 7 + i, k);
             const SimOptions ok = trial_options(o, 7 + i, k);

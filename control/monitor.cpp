@@ -152,21 +152,27 @@ void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, Mo
   if (checking_ && (in_ || tc > checked_.t_decided + opt_.verify_end)) {  // the window is over, or a new passage ends it
     checking_ = false;
     const double r = residual_[0] / std::max(residual_[1], 1e-300);
-    if (check_count_ >= 8) {
-      checked_.residual_ratio = r;
-      st.check_ratio = r;
-      // The other branch fits better: the decision was wrong (not re-issued at a reading that
-      // decides another passage; there it is dropped).
-      if (r > opt_.verify_ratio && !st.decided) {
-        checked_.revised = true;
-        checked_.first_outcome = checked_.outcome, checked_.t_first_decision = checked_.t_decided;
+    const bool counted = check_count_ >= 8;
+    if (counted) checked_.residual_ratio = r, st.check_ratio = r;
+    // Re-issued (not at a reading that decides another passage; there it is dropped) when the
+    // other branch fits better: the decision was wrong; or, with require_confirmation, when a
+    // crossing is not confirmed: the tracked branch does not fit verify_ratio times better.
+    const bool wrong = counted && r > opt_.verify_ratio;
+    const bool unconfirmed = !wrong && opt_.require_confirmation && checked_.outcome == PassageOutcome::crossed &&
+                             !(counted && r * opt_.verify_ratio < 1);
+    if ((wrong || unconfirmed) && !st.decided) {
+      checked_.revised = true;
+      checked_.first_outcome = checked_.outcome, checked_.t_first_decision = checked_.t_decided;
+      checked_.t_decided = t;
+      if (wrong) {
         checked_.outcome = checked_.outcome == PassageOutcome::crossed ? PassageOutcome::turned_back : PassageOutcome::crossed;
-        checked_.t_decided = t;
         checked_.confidence = std::clamp(std::log10(r / opt_.verify_ratio), 0.0, 1.0);
         assembly_ = -assembly_;
         checked_.assembly_after = assembly_;
-        st.decided = checked_;
+      } else {  // the tracked mode stays the kinematic decision's
+        checked_.outcome = PassageOutcome::ambiguous, checked_.confidence = 0;
       }
+      st.decided = checked_;
     }
   }
   if (k < 2 || !(h > 0) || k % std::max(opt_.verify_every, 1) != 0) return;

@@ -132,6 +132,8 @@ check "turn-back alarm" 1 "; monitor: turned_back at 0.509 s, ALARM" "$sim" t.ya
 check "hold on alarm" 1 "crossed no, accurate no, safe yes" "$sim" t.yaml --controller single-model --plant scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05 --tracked-branch --on-alarm hold
 check "bad --on-alarm" 2 "--on-alarm: 'stop' is not one of carry-on, hold" "$sim" t.yaml --on-alarm stop
 check "monitor counts in a Monte Carlo" 1 "; monitor: 50 passages, 0 wrong, 0 ambiguous; 0 of 0 failed crossings missed, 0 false alarms" "$sim" t.yaml --trials 50 --report monmc.yaml
+check "--require-confirmation keeps a confirmed crossing" 0 "; monitor: crossed at 0.502 s" "$sim" t.yaml --require-confirmation
+check "--require-confirmation counts an unconfirmed one ambiguous" 1 "; monitor: 50 passages, 0 wrong, 1 ambiguous; 0 of 0 failed crossings missed, 1 false alarms" "$sim" t.yaml --trials 50 --require-confirmation
 ok "Monte Carlo monitor block" 'grep -q "^    missed_failures: 0" monmc.yaml && grep -q "^    wrong_wilson95: \[0, " monmc.yaml'
 # A sidecar that describes another CSV is refused, not trusted.
 "$plan" "${ex[@]}" -q -o s1.csv && "$plan" "${ex[@]}" -q -o s2.csv --rate 100 && cp s2.meta.yaml s1.meta.yaml

@@ -365,6 +365,71 @@ TEST(Monitor, DynamicCheckRunsWithoutIdentification) {
   std::printf("short approach: entered the band at %.3f s, residual ratio %.3g\n", p.t_enter, p.residual_ratio);
 }
 
+// With require_confirmation a crossing stands only if the check confirms it (README "Crossing
+// monitor"). Study plan 17 under the single-model law on sampled plant 8 turns back within
+// model_error and leaves the set so slowly that both branches fit the torques alike: by default a
+// missed failure (crossed, no alarm); with the option, the passage is re-issued ambiguous at the
+// end of the window and the alarm is raised. The tracked mode stays the kinematic decision's.
+TEST(Monitor, RequireConfirmationTurnsAnUnconfirmedCrossingAmbiguous) {
+  const Robot r = ifma();
+  const std::vector<Trajectory> plans = study_plans(r, 50);
+  ASSERT_GT(plans.size(), 17u);
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[17]);
+  const Robot truth = make_plant(r, parse_plant_spec("sampled").value, 7 + 17, 8);
+  SimOptions o = sim_options(r, ControllerKind::single_model);
+  const SimReport plain = simulate(r, truth, ref, trial_options(o, 7 + 17, 8)).value;
+  ASSERT_FALSE(plain.crossed);
+  ASSERT_LT(plain.stop_time, 0);
+  ASSERT_EQ(plain.passages.size(), 1u);
+  const Passage& p0 = plain.passages[0].passage;
+  EXPECT_EQ(p0.outcome, PassageOutcome::crossed);
+  EXPECT_FALSE(p0.revised);
+  EXPECT_GT(p0.residual_ratio * o.monitor.verify_ratio, 1.0);  // not confirmed
+  EXPECT_LT(p0.residual_ratio, o.monitor.verify_ratio);        // nor revised
+  EXPECT_FALSE(plain.alarm) << "the miss the option is for";
+
+  o.monitor.require_confirmation = true;
+  const SimReport strict = simulate(r, truth, ref, trial_options(o, 7 + 17, 8)).value;
+  ASSERT_EQ(strict.passages.size(), 1u);
+  const Passage& p = strict.passages[0].passage;
+  EXPECT_TRUE(p.revised);
+  EXPECT_EQ(p.first_outcome, PassageOutcome::crossed);
+  EXPECT_EQ(p.outcome, PassageOutcome::ambiguous);
+  EXPECT_EQ(p.residual_ratio, p0.residual_ratio);  // the same run up to the decision
+  EXPECT_EQ(p.assembly_after, p0.assembly_after);
+  EXPECT_TRUE(strict.alarm);
+  EXPECT_GE(strict.alarm_time, p.t_first_decision + o.monitor.verify_end);
+}
+
+// The option keeps a crossing the check confirms, and only those: the bundled example under the
+// multi-model law on 20 sampled plants crosses each time; with the option each passage stays
+// crossed exactly when its default run's ratio is below 1 / verify_ratio, else it is ambiguous.
+TEST(Monitor, RequireConfirmationKeepsConfirmedCrossings) {
+  const Robot r = ifma();
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plan(r, PlanRequest{}).value.trajectory);
+  SimOptions o = sim_options(r);
+  SimOptions strict = o;
+  strict.monitor.require_confirmation = true;
+  int kept = 0;
+  for (long k = 0; k < 20; ++k) {
+    const Robot plant = make_plant(r, parse_plant_spec("sampled").value, 7, k);
+    const SimReport a = simulate(r, plant, ref, trial_options(o, 7, k)).value;
+    const SimReport b = simulate(r, plant, ref, trial_options(strict, 7, k)).value;
+    ASSERT_EQ(a.passages.size(), 1u) << "plant " << k;
+    ASSERT_EQ(b.passages.size(), 1u) << "plant " << k;
+    ASSERT_TRUE(a.passages[0].correct()) << "plant " << k;
+    const double ratio = a.passages[0].passage.residual_ratio;
+    ASSERT_GT(ratio, 0.0) << "plant " << k;
+    const bool confirmed = ratio * o.monitor.verify_ratio < 1;
+    EXPECT_EQ(b.passages[0].passage.outcome, confirmed ? PassageOutcome::crossed : PassageOutcome::ambiguous) << "plant " << k;
+    EXPECT_EQ(b.alarm, !confirmed) << "plant " << k;
+    kept += confirmed;
+  }
+  std::printf("require_confirmation: %d of 20 crossings confirmed\n", kept);
+  EXPECT_GT(kept, 0);
+  EXPECT_LT(kept, 20);
+}
+
 // The check leaves right decisions alone: the bundled example under the multi-model law on 20
 // sampled plants crosses each time, and no decision is revised.
 TEST(Monitor, DynamicCheckKeepsRightDecisions) {

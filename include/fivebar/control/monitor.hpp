@@ -57,6 +57,12 @@ struct MonitorOptions {
   int verify_every = 24;
   double verify_start = 0.03, verify_end = 0.4;  // s after the decision
   double verify_ratio = 2.0;
+  // A kinematic "crossed" always lies within the calibration error of the set, where the margin
+  // cannot tell it from a graze: with this, it stands only if the check confirms it (the tracked
+  // branch fits verify_ratio times better); otherwise it is re-issued ambiguous (revised, the
+  // tracked mode unchanged), which raises the alarm. Fewer missed failures, more false alarms
+  // (README "Crossing monitor"). Needs verify and the torque.
+  bool require_confirmation = false;
 };
 
 struct Passage {

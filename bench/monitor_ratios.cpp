@@ -3,7 +3,8 @@
 // law with ideal sensing on PLANTS sampled plants each. Prints the ratios of the kinematic first
 // decisions, and for each revision level the runs' missed failures and false alarms. The default
 // level (MonitorOptions::verify_ratio) was chosen with SEED 2027; the README reports 2026.
-// Not a benchmark. Usage: monitor_ratios [N=50] [PLANTS=20] [SEED=2026] [VERIFY_EVERY=16]
+// Not a benchmark. Usage: monitor_ratios [N=50] [PLANTS=20] [SEED=2026] [VERIFY_EVERY, default
+// MonitorOptions::verify_every]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>

@@ -17,7 +17,6 @@ void CrossingMonitor::reset(int assembly) {
   seen_ = 0;
   dyn_seen_ = 0;
   ata_.setZero(), atb_.setZero();
-  id_count_ = 0;
   checking_ = false;
 }
 
@@ -142,6 +141,44 @@ bool CrossingMonitor::regressor(const DkmResult& d, const Vec2& q, const Vec2& q
   return true;
 }
 
+// The end of a dynamic check's window: its ratio, and the passage re-issued when the check
+// revises it (or, with require_confirmation, does not confirm it).
+void CrossingMonitor::end_check(double t, MonitorStatus& st) {
+  checking_ = false;
+  const double r = residual_[0] / std::max(residual_[1], 1e-300);
+  const bool counted = check_count_ >= 8;
+  if (counted) checked_.residual_ratio = r, st.check_ratio = r;
+  // Re-issued when the other branch fits better: the decision was wrong; or, with
+  // require_confirmation, when a crossing is not confirmed: the tracked branch does not fit
+  // verify_ratio times better, or fewer than 8 readings were usable. (A new passage ends the
+  // window when it starts, a reading before it can be decided; the guard is for safety.)
+  const bool wrong = counted && r > opt_.verify_ratio;
+  const bool unconfirmed = !wrong && opt_.require_confirmation && checked_.outcome == PassageOutcome::crossed &&
+                           !(counted && r * opt_.verify_ratio < 1);
+  if ((wrong || unconfirmed) && !st.decided) {
+    checked_.revised = true;
+    checked_.first_outcome = checked_.outcome, checked_.t_first_decision = checked_.t_decided;
+    checked_.t_decided = t;
+    if (wrong) {
+      checked_.outcome = checked_.outcome == PassageOutcome::crossed ? PassageOutcome::turned_back : PassageOutcome::crossed;
+      checked_.confidence = std::clamp(std::log10(r / opt_.verify_ratio), 0.0, 1.0);
+      assembly_ = -assembly_;
+      checked_.assembly_after = assembly_;
+    } else {  // the tracked mode stays the kinematic decision's
+      checked_.outcome = PassageOutcome::ambiguous, checked_.confidence = 0;
+    }
+    st.decided = checked_;
+  }
+}
+
+MonitorStatus CrossingMonitor::finish(double t) {
+  MonitorStatus st;
+  if (checking_) end_check(t, st);
+  st.assembly = assembly_;
+  st.in_passage = in_;
+  return st;
+}
+
 // One reading of the dynamic check (MonitorOptions::verify): the centre of the last three readings,
 // q̇ and q̈ by central differences, τ the mean of the two torques around it.
 void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, MonitorStatus& st) {
@@ -149,32 +186,7 @@ void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, Mo
   const Vec2 q1 = q_prev_[0], q0 = q_prev_[1], tau_c = 0.5 * (tau_prev_ + tau);
   const double h = t - t_prev_, tc = t_prev_;
   q_prev_[1] = q_prev_[0], q_prev_[0] = q, tau_prev_ = tau, t_prev_ = t;
-  if (checking_ && (in_ || tc > checked_.t_decided + opt_.verify_end)) {  // the window is over, or a new passage ends it
-    checking_ = false;
-    const double r = residual_[0] / std::max(residual_[1], 1e-300);
-    const bool counted = check_count_ >= 8;
-    if (counted) checked_.residual_ratio = r, st.check_ratio = r;
-    // Re-issued (not at a reading that decides another passage; there it is dropped) when the
-    // other branch fits better: the decision was wrong; or, with require_confirmation, when a
-    // crossing is not confirmed: the tracked branch does not fit verify_ratio times better.
-    const bool wrong = counted && r > opt_.verify_ratio;
-    const bool unconfirmed = !wrong && opt_.require_confirmation && checked_.outcome == PassageOutcome::crossed &&
-                             !(counted && r * opt_.verify_ratio < 1);
-    if ((wrong || unconfirmed) && !st.decided) {
-      checked_.revised = true;
-      checked_.first_outcome = checked_.outcome, checked_.t_first_decision = checked_.t_decided;
-      checked_.t_decided = t;
-      if (wrong) {
-        checked_.outcome = checked_.outcome == PassageOutcome::crossed ? PassageOutcome::turned_back : PassageOutcome::crossed;
-        checked_.confidence = std::clamp(std::log10(r / opt_.verify_ratio), 0.0, 1.0);
-        assembly_ = -assembly_;
-        checked_.assembly_after = assembly_;
-      } else {  // the tracked mode stays the kinematic decision's
-        checked_.outcome = PassageOutcome::ambiguous, checked_.confidence = 0;
-      }
-      st.decided = checked_;
-    }
-  }
+  if (checking_ && (in_ || tc > checked_.t_decided + opt_.verify_end)) end_check(t, st);  // over, or a new passage ends it
   if (k < 2 || !(h > 0) || k % std::max(opt_.verify_every, 1) != 0) return;
   const Vec2 qd = (q - q0) / (2 * h), qdd = (q - 2 * q1 + q0) / (h * h);
   const double m = hist_m_[(seen_ - 2) % kHistory];  // the centre reading's margin (k ≥ 2: seen_ ≥ 2)
@@ -192,7 +204,6 @@ void CrossingMonitor::dynamics_step(const Vec2& q, double t, const Vec2& tau, Mo
   } else if (!in_ && !cooldown_ && m > opt_.band && m < opt_.id_top &&
              regressor(direct_kinematics(g_, q1), q1, qd, qdd, assembly_, y)) {
     ata_ += y.transpose() * y, atb_ += y.transpose() * tau_c;
-    ++id_count_;
   }
 }
 
@@ -240,21 +251,20 @@ MonitorStatus CrossingMonitor::step(const Vec2& q, double t, const Vec2* tau) {
     if (resting || (have_after_ && m > min_m_ + rise) || m > opt_.band) {
       in_ = false;
       cooldown_ = m <= opt_.band, cool_max_ = m;
-      // Not a passage: leaving the set from the start, or never within half the band.
-      if ((entered_at_start_ && min_m_ > m_enter_ - rise) || min_m_ > 0.5 * opt_.band) {
-        prev_m_ = m, ++seen_;
-        st.assembly = assembly_;
-        return st;
+      // Not a passage: leaving the set from the start, or never within half the band. (Still a
+      // reading of the dynamic check below: skipping it would stretch its next difference.)
+      const bool passage = !((entered_at_start_ && min_m_ > m_enter_ - rise) || min_m_ > 0.5 * opt_.band);
+      if (passage) {
+        Passage p = decide(t);
+        if (resting) {  // which way it leaves, the joints cannot tell
+          if (p.outcome == PassageOutcome::crossed) assembly_ = -assembly_;  // undo
+          p.outcome = p.first_outcome = PassageOutcome::ambiguous, p.confidence = 0, p.assembly_after = assembly_;
+        }
+        st.decided = p;
+        // Checked even with few identification readings: the ridge keeps what they do not excite
+        // at the model's values (start_check).
+        if (tau && opt_.verify && p.outcome != PassageOutcome::ambiguous) start_check(p);
       }
-      Passage p = decide(t);
-      if (resting) {  // which way it leaves, the joints cannot tell
-        if (p.outcome == PassageOutcome::crossed) assembly_ = -assembly_;  // undo
-        p.outcome = p.first_outcome = PassageOutcome::ambiguous, p.confidence = 0, p.assembly_after = assembly_;
-      }
-      st.decided = p;
-      // Checked even with few identification readings: the ridge keeps what they do not excite at
-      // the model's values (start_check).
-      if (tau && opt_.verify && p.outcome != PassageOutcome::ambiguous) start_check(p);
     }
   }
   prev_m_ = m, ++seen_;

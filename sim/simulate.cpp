@@ -92,6 +92,8 @@ Result<void, SimError> validate(const SimOptions& o) {
       return bad("MonitorOptions::verify_ratio", num(m.verify_ratio) + " must be a finite ratio > 1");
     if (!(m.coulomb_smoothing >= 0 && m.coulomb_smoothing <= 10))
       return bad("MonitorOptions::coulomb_smoothing", num(m.coulomb_smoothing) + " rad/s must be in [0, 10]");
+  } else if (m.require_confirmation) {
+    return bad("MonitorOptions::require_confirmation", "needs the dynamic check (MonitorOptions::verify) to confirm with");
   }
   if (!(o.hold >= 0) || !(o.hold <= 3600)) return bad("SimOptions::hold", num(o.hold) + " s must be in [0, 3600]");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
@@ -241,6 +243,22 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     rep.stop_reason = why;
   };
 
+  // The monitor's status at a reading into the report, beside the plant's truth, and the alarm.
+  auto record = [&](const MonitorStatus& ms, int plant_now, double t, int planned) {
+    // A check that ended without a revision: its ratio on the passage it checked (the last one
+    // recorded; a passage decided at this same update comes after it).
+    if (ms.check_ratio > 0 && !rep.passages.empty() && !(ms.decided && ms.decided->revised))
+      rep.passages.back().passage.residual_ratio = ms.check_ratio;
+    if (ms.decided && ms.decided->revised && !rep.passages.empty()) {  // the dynamic check revised the last decision
+      rep.passages.back().passage = *ms.decided, rep.passages.back().plant_after = plant_now;
+    } else if (ms.decided) {
+      if (plant_at_enter == 0) plant_at_enter = plant_now, plant_min_t = t;  // decided at its first reading
+      rep.passages.push_back(SimReport::MonitorRecord{*ms.decided, plant_at_enter, plant_now, plant_min_t});
+      plant_at_enter = 0;
+    }
+    if (alarm.update(ms, t, planned) && !rep.alarm) rep.alarm = true, rep.alarm_time = alarm.time();
+  };
+
   for (long k = 0; k <= n && rep.stop_time < 0; ++k) {
     const double t = t0 + k * hs;
     // --- true plant and encoders ---
@@ -287,18 +305,7 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
       const int plant_now = assembly_sign(pose) != 0 ? assembly_sign(pose) : plant_sign.last;
       if (ms.in_passage && plant_at_enter == 0) plant_at_enter = plant_now, plant_min = 1e300;
       if (ms.in_passage && std::min(e, f) < plant_min) plant_min = std::min(e, f), plant_min_t = t;
-      // A check that ended without a revision: its ratio on the passage it checked (the last one
-      // recorded; a passage decided at this same update comes after it).
-      if (ms.check_ratio > 0 && !rep.passages.empty() && !(ms.decided && ms.decided->revised))
-        rep.passages.back().passage.residual_ratio = ms.check_ratio;
-      if (ms.decided && ms.decided->revised && !rep.passages.empty()) {  // the dynamic check revised the last decision
-        rep.passages.back().passage = *ms.decided, rep.passages.back().plant_after = plant_now;
-      } else if (ms.decided) {
-        if (plant_at_enter == 0) plant_at_enter = plant_now, plant_min_t = t;  // decided at its first reading
-        rep.passages.push_back(SimReport::MonitorRecord{*ms.decided, plant_at_enter, plant_now, plant_min_t});
-        plant_at_enter = 0;
-      }
-      if (alarm.update(ms, t, assembly_sign(ikd.pose)) && !rep.alarm) rep.alarm = true, rep.alarm_time = alarm.time();
+      record(ms, plant_now, t, assembly_sign(ikd.pose));
       if (rep.alarm && o.on_alarm == AlarmReaction::hold && !holding) {
         holding = true, hold_q = q_meas;
         const DkmResult r = direct_kinematics(model.geometry, q_meas);
@@ -373,6 +380,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   }
 
   rep.duration = (rep.stop_time >= 0 ? rep.stop_time : t0 + n * hs) - t0;
+  // A dynamic check whose window the replay did not reach the end of ends with it.
+  if (monitor_started) record(monitor.finish(t0 + rep.duration), plant_sign.last, t0 + rep.duration, planned_sign.last);
   rep.rms_joint_error = rows ? std::sqrt(sum_q2 / rows) : 0.0;
   rep.rms_cart_error = rows ? std::sqrt(sum_x2 / rows) : 0.0;
   // The plan's own record of its crossing when the reference has one (the same as counting the

@@ -430,6 +430,79 @@ TEST(Monitor, RequireConfirmationKeepsConfirmedCrossings) {
   EXPECT_LT(kept, 20);
 }
 
+// A host that stops reading before a check's window is over ends it with finish(): the bundled
+// plan's own joints and torques (the model's inverse dynamics, so the tracked branch fits; the
+// torque of each reading is the plan's at the middle of the period before it, as the torque
+// applied since the previous reading is meant), fed at 1 kHz up to `after` past the decision. At 0.05 s the window holds fewer than 8 usable
+// readings: no ratio, and with require_confirmation the crossing is unconfirmed (ambiguous); at
+// 0.3 s it holds enough, and the ratio confirms the crossing by far more than verify_ratio.
+TEST(Monitor, FinishEndsACheckUnderWay) {
+  const Robot r = ifma();
+  const Plan p = plan(r, PlanRequest{}).value;
+  for (const bool confirm : {false, true})
+    for (const double after : {0.05, 0.3}) {
+      MonitorOptions mo = sim_options(r).monitor;
+      mo.require_confirmation = confirm;
+      CrossingMonitor m(r.geometry, mo);
+      m.reset(p.trajectory.crossing.start_assembly);
+      double t = 0, t_decided = -1;
+      for (int k = 0; k <= 1000; ++k) {
+        t = k / 1000.0;
+        Sample s, mid;
+        ASSERT_TRUE(sample_at(r, p.trajectory, t, s));
+        ASSERT_TRUE(sample_at(r, p.trajectory, std::max(t - 0.0005, 0.0), mid));
+        const MonitorStatus st = m.update(s.q, t, mid.tau);
+        if (st.decided) {
+          ASSERT_LT(t_decided, 0) << "one passage";
+          EXPECT_EQ(st.decided->outcome, PassageOutcome::crossed);
+          t_decided = t;
+        }
+        if (t_decided >= 0 && t >= t_decided + after) break;
+      }
+      ASSERT_GE(t_decided, 0);
+      const MonitorStatus f = m.finish(t);
+      if (after < 0.1) {
+        EXPECT_EQ(f.check_ratio, 0.0) << "fewer than 8 readings";
+        EXPECT_EQ(f.decided.has_value(), confirm);
+        if (confirm) {
+          EXPECT_EQ(f.decided->outcome, PassageOutcome::ambiguous);
+          EXPECT_EQ(f.decided->first_outcome, PassageOutcome::crossed);
+          EXPECT_EQ(f.assembly, -p.trajectory.crossing.start_assembly) << "the tracked mode stays the kinematic decision's";
+        }
+      } else {
+        EXPECT_GT(f.check_ratio, 0.0);
+        EXPECT_LT(f.check_ratio * mo.verify_ratio, 1.0) << "confirmed";
+        EXPECT_FALSE(f.decided.has_value());
+        std::printf("finish after %.2f s: ratio %.3g\n", after, f.check_ratio);
+      }
+      EXPECT_EQ(m.finish(t).check_ratio, 0.0) << "ended once";
+    }
+}
+
+// The option does not touch what the check revises or what the kinematics decided turned back:
+// the graze of study plan 10 (sampled plant 3) is still revised to turned back, and the issue's
+// turn-back (the bundled example, m3 +10 %, zz, fs, fv +5 %, single-model law) stays turned back.
+TEST(Monitor, RequireConfirmationLeavesRevisionsAndTurnBacks) {
+  const Robot r = ifma();
+  SimOptions o = sim_options(r, ControllerKind::single_model);
+  o.monitor.require_confirmation = true;
+  const std::vector<Trajectory> plans = study_plans(r, 50);
+  ASSERT_GT(plans.size(), 10u);
+  const SimReport graze = simulate(r, make_plant(r, parse_plant_spec("sampled").value, 7 + 10, 3),
+                                   ReferenceTrajectory::from_trajectory(plans[10]), trial_options(o, 7 + 10, 3)).value;
+  ASSERT_EQ(graze.passages.size(), 1u);
+  EXPECT_TRUE(graze.passages[0].passage.revised);
+  EXPECT_EQ(graze.passages[0].passage.outcome, PassageOutcome::turned_back);
+  EXPECT_TRUE(graze.passages[0].correct());
+  const SimReport back = simulate(r, make_plant(r, parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value, 0, 0),
+                                  ReferenceTrajectory::from_trajectory(plans[0]), o).value;
+  ASSERT_FALSE(back.crossed);
+  ASSERT_EQ(back.passages.size(), 1u);
+  EXPECT_EQ(back.passages[0].passage.outcome, PassageOutcome::turned_back);
+  EXPECT_FALSE(back.passages[0].passage.revised);
+  EXPECT_TRUE(back.passages[0].correct());
+}
+
 // The check leaves right decisions alone: the bundled example under the multi-model law on 20
 // sampled plants crosses each time, and no decision is revised.
 TEST(Monitor, DynamicCheckKeepsRightDecisions) {

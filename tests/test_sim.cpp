@@ -533,6 +533,7 @@ TEST(Simulate, OptionsAreValidated) {
       {[](SimOptions& o) { o.monitor.verify_every = 0; }, "MonitorOptions::verify_every", "1..1000"},
       {[](SimOptions& o) { o.monitor.verify_end = 0.01; }, "MonitorOptions::verify_end", "0 <= start < end <= 10"},
       {[](SimOptions& o) { o.monitor.verify_ratio = NAN; }, "MonitorOptions::verify_ratio", "finite ratio > 1"},
+      {[](SimOptions& o) { o.monitor.verify = false, o.monitor.require_confirmation = true; }, "MonitorOptions::require_confirmation", "needs the dynamic check"},
       {[](SimOptions& o) { o.monitor.coulomb_smoothing = -1; }, "MonitorOptions::coulomb_smoothing", "[0, 10]"},
   };
   const Plan p = example_plan(r);

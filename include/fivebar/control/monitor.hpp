@@ -103,6 +103,9 @@ class CrossingMonitor {
   MonitorStatus update(const Vec2& q, double t);
   // The same with the torque applied since the previous reading, for the dynamic check.
   MonitorStatus update(const Vec2& q, double t, const Vec2& tau);
+  // Ends a dynamic check still under way, as at the end of its window (a host that stops
+  // reading before verify_end after the last decision): no reading, the same kind of status.
+  MonitorStatus finish(double t);
   int assembly() const { return assembly_; }
   const MonitorOptions& options() const { return opt_; }
   // The alignment margins of q: (l2 + l3) - |BD| and |BD| - |l2 - l3| (m), and |∇_q m| (m/rad).
@@ -113,6 +116,7 @@ class CrossingMonitor {
   MonitorStatus step(const Vec2& q, double t, const Vec2* tau);
   void dynamics_step(const Vec2& q, double t, const Vec2& tau, MonitorStatus& st);
   void start_check(const Passage& p);
+  void end_check(double t, MonitorStatus& st);
   // The regressor Y (2×7) at the centre reading q (its DKM d) on assembly branch s; false where J
   // is not defined. platform_only: only the branch's column (m3), the rest of y as it is.
   bool regressor(const DkmResult& d, const Vec2& q, const Vec2& qd, const Vec2& qdd, int s, Eigen::Matrix<double, 2, 7>& y,
@@ -143,7 +147,6 @@ class CrossingMonitor {
   long dyn_seen_ = 0;
   Eigen::Matrix<double, 7, 7> ata_ = Eigen::Matrix<double, 7, 7>::Zero();
   Eigen::Matrix<double, 7, 1> atb_ = Eigen::Matrix<double, 7, 1>::Zero(), p_hat_ = Eigen::Matrix<double, 7, 1>::Zero();
-  int id_count_ = 0;
   bool checking_ = false;
   Passage checked_;
   double residual_[2] = {0, 0};  // tracked branch, other branch

@@ -294,6 +294,20 @@ std::vector<Trajectory> study_plans(const Robot& r, int generated) {
   return out;
 }
 
+// One run of the monitor study (bench/monitor_study.cpp): study plan i on sampled plant k, with
+// that study's plant and noise streams.
+struct StudyRun {
+  ReferenceTrajectory ref;
+  SimReport report;
+};
+StudyRun study_run(const Robot& r, size_t i, long k, const SimOptions& o) {
+  static const std::vector<Trajectory> plans = study_plans(r, 50);
+  EXPECT_GT(plans.size(), i);
+  StudyRun run{ReferenceTrajectory::from_trajectory(plans.at(i)), {}};
+  run.report = simulate(r, make_plant(r, parse_plant_spec("sampled").value, 7 + i, k), run.ref, trial_options(o, 7 + i, k)).value;
+  return run;
+}
+
 // A graze the kinematics cannot resolve (README "Crossing monitor"): study plan 10 under the
 // single-model law on sampled plant 3 (ideal sensing) turns back, and its closest approach lies
 // within model_error of the set, so the margin says crossed and, without the dynamic check, no
@@ -303,14 +317,10 @@ std::vector<Trajectory> study_plans(const Robot& r, int generated) {
 // (verify_end = 0.4 s after it), the tracked mode is the plant's, and the alarm is raised.
 TEST(Monitor, DynamicCheckRevisesAGrazeTheMarginCallsCrossed) {
   const Robot r = ifma();
-  const std::vector<Trajectory> plans = study_plans(r, 50);
-  ASSERT_GT(plans.size(), 10u);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[10]);
-  const Robot truth = make_plant(r, parse_plant_spec("sampled").value, 7 + 10, 3);
   SimOptions o = sim_options(r, ControllerKind::single_model);
   ASSERT_TRUE(o.monitor.verify);
   o.monitor.verify = false;
-  const SimReport plain = simulate(r, truth, ref, trial_options(o, 7 + 10, 3)).value;
+  const SimReport plain = study_run(r, 10, 3, o).report;
   ASSERT_FALSE(plain.crossed);
   ASSERT_LT(plain.stop_time, 0);  // ran to its end: a failed crossing the monitor should see
   ASSERT_EQ(plain.passages.size(), 1u);
@@ -319,7 +329,7 @@ TEST(Monitor, DynamicCheckRevisesAGrazeTheMarginCallsCrossed) {
   EXPECT_FALSE(plain.alarm) << "the miss the check is for";
 
   o.monitor.verify = true;
-  const SimReport checked = simulate(r, truth, ref, trial_options(o, 7 + 10, 3)).value;
+  const SimReport checked = study_run(r, 10, 3, o).report;
   ASSERT_EQ(checked.passages.size(), 1u);
   const Passage& p = checked.passages[0].passage;
   EXPECT_EQ(p.first_outcome, PassageOutcome::crossed);
@@ -344,12 +354,9 @@ TEST(Monitor, DynamicCheckRevisesAGrazeTheMarginCallsCrossed) {
 // readings, the minimum of the previous version, which left this failure unchecked and missed.
 TEST(Monitor, DynamicCheckRunsWithoutIdentification) {
   const Robot r = ifma();
-  const std::vector<Trajectory> plans = study_plans(r, 50);
-  ASSERT_GT(plans.size(), 4u);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[4]);
-  const Robot truth = make_plant(r, parse_plant_spec("sampled").value, 7 + 4, 1);
   const SimOptions o = sim_options(r, ControllerKind::single_model);
-  const SimReport rep = simulate(r, truth, ref, trial_options(o, 7 + 4, 1)).value;
+  const StudyRun run = study_run(r, 4, 1, o);
+  const SimReport& rep = run.report;
   ASSERT_FALSE(rep.crossed);
   ASSERT_LT(rep.stop_time, 0);
   ASSERT_EQ(rep.passages.size(), 1u);
@@ -357,7 +364,7 @@ TEST(Monitor, DynamicCheckRunsWithoutIdentification) {
   EXPECT_EQ(p.first_outcome, PassageOutcome::crossed);
   EXPECT_LT(p.margin_vertex, o.monitor.model_error);
   // Readings every verify_every-th sensing period with band < m before the passage decided.
-  EXPECT_LT((p.t_enter - ref.t_begin()) * r.control.sensing_rate / o.monitor.verify_every, 14.0);
+  EXPECT_LT((p.t_enter - run.ref.t_begin()) * r.control.sensing_rate / o.monitor.verify_every, 14.0);
   EXPECT_TRUE(p.revised);
   EXPECT_GT(p.residual_ratio, o.monitor.verify_ratio);
   EXPECT_TRUE(rep.passages[0].correct());
@@ -372,12 +379,8 @@ TEST(Monitor, DynamicCheckRunsWithoutIdentification) {
 // end of the window and the alarm is raised. The tracked mode stays the kinematic decision's.
 TEST(Monitor, RequireConfirmationTurnsAnUnconfirmedCrossingAmbiguous) {
   const Robot r = ifma();
-  const std::vector<Trajectory> plans = study_plans(r, 50);
-  ASSERT_GT(plans.size(), 17u);
-  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plans[17]);
-  const Robot truth = make_plant(r, parse_plant_spec("sampled").value, 7 + 17, 8);
   SimOptions o = sim_options(r, ControllerKind::single_model);
-  const SimReport plain = simulate(r, truth, ref, trial_options(o, 7 + 17, 8)).value;
+  const SimReport plain = study_run(r, 17, 8, o).report;
   ASSERT_FALSE(plain.crossed);
   ASSERT_LT(plain.stop_time, 0);
   ASSERT_EQ(plain.passages.size(), 1u);
@@ -389,7 +392,7 @@ TEST(Monitor, RequireConfirmationTurnsAnUnconfirmedCrossingAmbiguous) {
   EXPECT_FALSE(plain.alarm) << "the miss the option is for";
 
   o.monitor.require_confirmation = true;
-  const SimReport strict = simulate(r, truth, ref, trial_options(o, 7 + 17, 8)).value;
+  const SimReport strict = study_run(r, 17, 8, o).report;
   ASSERT_EQ(strict.passages.size(), 1u);
   const Passage& p = strict.passages[0].passage;
   EXPECT_TRUE(p.revised);
@@ -486,16 +489,13 @@ TEST(Monitor, RequireConfirmationLeavesRevisionsAndTurnBacks) {
   const Robot r = ifma();
   SimOptions o = sim_options(r, ControllerKind::single_model);
   o.monitor.require_confirmation = true;
-  const std::vector<Trajectory> plans = study_plans(r, 50);
-  ASSERT_GT(plans.size(), 10u);
-  const SimReport graze = simulate(r, make_plant(r, parse_plant_spec("sampled").value, 7 + 10, 3),
-                                   ReferenceTrajectory::from_trajectory(plans[10]), trial_options(o, 7 + 10, 3)).value;
+  const SimReport graze = study_run(r, 10, 3, o).report;
   ASSERT_EQ(graze.passages.size(), 1u);
   EXPECT_TRUE(graze.passages[0].passage.revised);
   EXPECT_EQ(graze.passages[0].passage.outcome, PassageOutcome::turned_back);
   EXPECT_TRUE(graze.passages[0].correct());
-  const SimReport back = simulate(r, make_plant(r, parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value, 0, 0),
-                                  ReferenceTrajectory::from_trajectory(plans[0]), o).value;
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(plan(r, PlanRequest{}).value.trajectory);
+  const SimReport back = simulate(r, make_plant(r, parse_plant_spec("scaled:m3=1.1,zz=1.05,fs=1.05,fv=1.05").value, 0, 0), ref, o).value;
   ASSERT_FALSE(back.crossed);
   ASSERT_EQ(back.passages.size(), 1u);
   EXPECT_EQ(back.passages[0].passage.outcome, PassageOutcome::turned_back);

@@ -67,3 +67,8 @@ set_tests_properties(handoff_python PROPERTIES SKIP_RETURN_CODE 77)
 fivebar_test(test_progress SOURCES test_progress.cpp LIBS fivebar::model)
 add_test(NAME cli_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.sh $<TARGET_FILE:fivebar-plan>
   $<TARGET_FILE:fivebar-sim> ${PROJECT_SOURCE_DIR}/scripts)
+# --- The front page and the package (issue 30) ---
+# README: at most 300 lines, every relative link of README.md and docs/ resolves, the quick-start
+# output block is what the example prints, the 60-second tour runs as written.
+add_test(NAME readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_readme.sh ${PROJECT_SOURCE_DIR}
+  $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)

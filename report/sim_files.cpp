@@ -65,6 +65,17 @@ void emit_verdict(YamlOut& y, const SimReport& r) {
   y.num("time_reduced", r.time_reduced);
   y.key("dkm_failures").value(r.dkm_failures);
   y.num("duration", r.duration);
+  if (r.energy.available) {  // docs/simulation.md "Energy audit": the plant's work–energy balance
+    const EnergyAudit& e = r.energy;
+    y.key("energy").begin_map();
+    y.num("kinetic_start", e.kinetic_start).num("kinetic_end", e.kinetic_end).num("peak_kinetic", e.peak_kinetic);
+    y.num("actuator_work", e.actuator_work).num("friction_work", e.friction_work);
+    if (e.other_work != 0) y.num("other_work", e.other_work);
+    y.num("residual", e.residual()).num("max_residual", e.max_residual);
+    y.key("jumps").value(e.jumps);
+    y.num("max_jump", e.max_jump);
+    y.end_map();
+  }
   // README "Crossing monitor": each passage as the encoders decided it, beside the plant's truth.
   y.key("monitor").begin_map();
   y.key("alarm").value(r.alarm);

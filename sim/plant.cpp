@@ -4,6 +4,7 @@
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 namespace fivebar {
@@ -16,24 +17,16 @@ constexpr int kBisections = 30;
 // Switches located in one call of advance(); beyond, the step is taken as it is (a stick-slip
 // chatter faster than this is below the model's resolution).
 constexpr int kMaxSwitchesPerStep = 16;
+// rad/s: a joint this slow is at rest for the choice of modes (the located stops leave it below
+// 1e-12 rad/s; this only absorbs rounding).
+constexpr double kRestSpeed = 1e-9;
 
-// v := v minus its part that moves the stuck joints (K_S v = 0 exactly after a stop).
-void project_stuck(PlantState& s, const Mat2& k) {
-  const bool s0 = s.slip[0] == 0, s1 = s.slip[1] == 0;
-  if (s0 && s1) {
-    // Both locked: only a motion in the null space of K remains (at a Type 2 pose).
-    const Eigen::JacobiSVD<Mat2> svd(k, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Vec2 sv = svd.singularValues();
-    const Vec2 n = svd.matrixV().col(1);
-    s.v = sv(1) <= 1e-9 * sv(0) ? Vec2(n * n.dot(s.v)) : Vec2::Zero();
-    return;
-  }
-  for (int i = 0; i < 2; ++i) {
-    if (s.slip[i] != 0) continue;
-    const Vec2 row = k.row(i).transpose();
-    const double nn = row.squaredNorm();
-    if (nn > 0) s.v -= row * (row.dot(s.v) / nn);
-  }
+double jump_tolerance(double kinetic) { return Plant::kJumpTolerance + 1e-9 * kinetic; }
+
+void add_jump(PlantWork* w, double de, double kinetic) {
+  if (!w) return;
+  w->max_jump = std::max(w->max_jump, std::abs(de));
+  if (std::abs(de) > jump_tolerance(kinetic)) ++w->jumps;
 }
 
 }  // namespace
@@ -58,7 +51,9 @@ PlantEval Plant::evaluate(const Pose& pose, const PlantState& s, const Vec2& tau
   const Mat2 k_dot = matrix_k_dot(b, matrix_a_dot(r_.geometry, e.pose, s.v, e.qd),
                                   matrix_b_dot(r_.geometry, e.pose, s.v, e.qd), e.k);
   if (!exact()) {
+    e.tau_f = fivebar::friction(r_.dynamics, e.qd, f_.smoothing);
     e.acc = forward_dynamics_task(r_.dynamics, e.k, k_dot, s.v, tau, f_.smoothing);
+    e.qdd = e.k * e.acc + k_dot * s.v;
     return e;
   }
   // The same model with the friction of the modes: slipping joints fv q̇ + sign · kinetic level,
@@ -71,7 +66,8 @@ PlantEval Plant::evaluate(const Pose& pose, const PlantState& s, const Vec2& tau
   const Vec2 kdv = k_dot * s.v;
   Vec2 u = tau - z.cwiseProduct(kdv);
   for (int i = 0; i < 2; ++i)
-    if (s.slip[i] != 0) u[i] -= f_.joint[i].fv * e.qd[i] + s.slip[i] * f_.joint[i].kinetic(std::abs(e.qd[i]));
+    if (s.slip[i] != 0) e.tau_f[i] = f_.joint[i].fv * e.qd[i] + s.slip[i] * f_.joint[i].kinetic(std::abs(e.qd[i]));
+  u -= e.tau_f;
   if (s.slip[0] == 0 || s.slip[1] == 0) {
     const Mat2 g = e.k * m_inv * e.k.transpose();  // q̈ = G u + K̇ v
     const Vec2 r = g * u + kdv;
@@ -86,12 +82,20 @@ PlantEval Plant::evaluate(const Pose& pose, const PlantState& s, const Vec2& tau
       e.held[i] = g(i, i) > 0 ? r[i] / g(i, i) : 0.0;
     }
     u -= e.held;
+    e.tau_f += e.held;
   }
   e.acc = m_inv * (e.k.transpose() * u);
+  e.qdd = e.k * e.acc + kdv;
+  for (int i = 0; i < 2; ++i)
+    if (s.slip[i] == 0) e.qdd[i] = 0;  // exactly, by the holding torque
   return e;
 }
 
-bool Plant::step(PlantState& s, const Vec2& tau, double h, const Pose* pose) const {
+double Plant::kinetic_energy(const PlantState& s, const PlantEval& e) const {
+  return fivebar::kinetic_energy(r_.dynamics, s.v, e.qd);
+}
+
+bool Plant::step(PlantState& s, const Vec2& tau, double h, const Pose* pose, PlantWork* work) const {
   const PlantEval k1 = pose ? evaluate(*pose, s, tau) : evaluate(s, tau);
   if (!k1.ok) return false;
   PlantState t = s;
@@ -109,20 +113,12 @@ bool Plant::step(PlantState& s, const Vec2& tau, double h, const Pose* pose) con
   const Vec2 v4 = t.v;
   s.x += h / 6.0 * (s.v + 2.0 * v2 + 2.0 * v3 + v4);
   s.v += h / 6.0 * (k1.acc + 2.0 * k2.acc + 2.0 * k3.acc + k4.acc);
-  return true;
-}
-
-bool Plant::release(PlantState& s, const PlantEval& e) const {
-  // The joint whose holding torque exceeds its breakaway level most slips first, towards that
-  // torque; the other is then judged again with it slipping (the caller re-evaluates).
-  int worst = -1;
-  double excess = 0;
-  for (int i = 0; i < 2; ++i) {
-    const double x = s.slip[i] == 0 ? std::abs(e.held[i]) - f_.joint[i].breakaway : 0.0;
-    if (x > excess) excess = x, worst = i;
+  if (work) {  // the powers τ·q̇ and −τ_f·q̇ as two more states of the same RK4 step
+    const Vec2 qd = (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) / 6.0;
+    work->actuator += h * tau.dot(qd);
+    work->friction -= h / 6.0 * (k1.tau_f.dot(k1.qd) + 2.0 * k2.tau_f.dot(k2.qd) + 2.0 * k3.tau_f.dot(k3.qd) +
+                                 k4.tau_f.dot(k4.qd));
   }
-  if (worst < 0) return false;
-  s.slip[worst] = e.held[worst] > 0 ? 1 : -1;
   return true;
 }
 
@@ -133,27 +129,130 @@ bool Plant::switched(const PlantState& t, const PlantEval& e) const {
   return false;
 }
 
-bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, int* switches) const {
-  if (!exact()) return step(s, tau, h, pose);
-  // Modes at the start (the torque may just have changed): release what cannot be held.
+double Plant::hold_stuck(PlantState& s, const PlantEval& e) const {
+  const bool s0 = s.slip[0] == 0, s1 = s.slip[1] == 0;
+  if (!s0 && !s1) return 0.0;
+  // The impulse through the stuck joints that zeroes their q̇: Δv = −M⁻¹ K_Sᵀ (K_S M⁻¹ K_Sᵀ)⁺ K_S v,
+  // the mass-orthogonal projection onto {K_S v = 0}, which removes ½ (K_S v)ᵀ (K_S M⁻¹ K_Sᵀ)⁺ (K_S v).
+  const Vec2 z(r_.dynamics.zz1, r_.dynamics.zz2);
+  Mat2 mass = e.k.transpose() * z.asDiagonal() * e.k;
+  mass(0, 0) += r_.dynamics.m3;
+  mass(1, 1) += r_.dynamics.m3;
+  const Mat2 m_inv = mass.inverse();  // SPD, eigenvalues ≥ m3
+  const double before = kinetic_energy(s, e);
+  if (s0 && s1) {
+    // With both joints fixed the platform is fixed too: the DKM's solutions are isolated, at the
+    // Type 2 locus as well (a double root). So both stuck means at rest, and only a platform
+    // already at rest can be held so (the caller rejects the choice otherwise).
+    s.v.setZero();
+  } else {
+    const int i = s0 ? 0 : 1;
+    const Vec2 row = e.k.row(i).transpose();
+    const double gi = row.dot(m_inv * row);
+    if (gi > 0) s.v -= m_inv * row * (row.dot(s.v) / gi);
+  }
+  const Vec2 qd = e.k * s.v;
+  return before - fivebar::kinetic_energy(r_.dynamics, s.v, qd);
+}
+
+PlantEval Plant::select_modes(PlantState& s, const Vec2& tau, const Pose& pose, PlantWork* work) const {
+  const PlantEval e0 = evaluate(pose, s, tau);
+  if (!e0.ok) return e0;
+  // Candidates per joint: a joint moving keeps its way; a joint at rest may stick or slip.
+  int options[2][3], count[2];
+  bool rest[2];
+  for (int i = 0; i < 2; ++i) {
+    const double qd = e0.qd[i];
+    rest[i] = s.slip[i] == 0 || qd * s.slip[i] <= 0 || std::abs(qd) <= kRestSpeed;
+    if (rest[i]) {
+      options[i][0] = 0, options[i][1] = 1, options[i][2] = -1, count[i] = 3;
+    } else {
+      options[i][0] = qd > 0 ? 1 : -1, count[i] = 1;
+    }
+  }
+  const double kinetic = kinetic_energy(s, e0);
+  PlantState best_state = s;
+  PlantEval best;
+  double best_violation = INFINITY;
+  // Most stuck first: 2, 1, 0 joints held.
+  for (int held = 2; held >= 0; --held) {
+    for (int a = 0; a < count[0]; ++a) {
+      for (int b = 0; b < count[1]; ++b) {
+        const int m0 = options[0][a], m1 = options[1][b];
+        if ((m0 == 0) + (m1 == 0) != held) continue;
+        PlantState t = s;
+        t.slip[0] = m0, t.slip[1] = m1;
+        double removed = 0.0;
+        if (held > 0) {
+          removed = hold_stuck(t, e0);
+          // Holding these joints would stop motion that is still there: not a stop friction can make.
+          if (removed > jump_tolerance(kinetic)) continue;
+        }
+        const PlantEval e = evaluate(pose, t, tau);
+        if (!e.ok) continue;
+        // How far the choice is from admissible (N·m for holding, rad/s² × zz for slipping).
+        double violation = 0.0;
+        for (int i = 0; i < 2; ++i) {
+          if (t.slip[i] == 0) {
+            violation += std::max(0.0, std::abs(e.held[i]) - f_.joint[i].breakaway);
+          } else if (rest[i]) {
+            const double zz = i == 0 ? r_.dynamics.zz1 : r_.dynamics.zz2;
+            violation += std::max(0.0, -t.slip[i] * e.qdd[i] * zz);
+          }
+        }
+        if (violation == 0.0) {
+          if (work) work->friction -= removed;
+          add_jump(work, removed, kinetic);
+          s = t;
+          return e;
+        }
+        if (violation < best_violation) best_violation = violation, best_state = t, best = e;
+      }
+    }
+  }
+  // No choice is exactly admissible (rounding at a boundary): the nearest one.
+  if (!(best_violation < INFINITY)) return e0;
+  if (work) {
+    PlantState probe = s;
+    probe.slip[0] = best_state.slip[0], probe.slip[1] = best_state.slip[1];
+    const double removed = best_state.slip[0] == 0 || best_state.slip[1] == 0 ? hold_stuck(probe, e0) : 0.0;
+    work->friction -= removed;
+    add_jump(work, removed, kinetic);
+  }
+  s = best_state;
+  return best;
+}
+
+bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, int* switches, PlantWork* work) const {
+  if (!exact()) return step(s, tau, h, pose, work);
+  // Modes at the start (the torque may just have changed).
   PlantEval e = pose ? evaluate(*pose, s, tau) : evaluate(s, tau);
   if (!e.ok) return false;
-  for (int n = 0; n < 2 && release(s, e); ++n) {
-    if (switches) ++*switches;
-    e = evaluate(e.pose, s, tau);
+  {
+    const int m0 = s.slip[0], m1 = s.slip[1];
+    e = select_modes(s, tau, e.pose, work);
+    if (!e.ok) return false;
+    if (switches && (m0 != s.slip[0] || m1 != s.slip[1])) ++*switches;
   }
   double left = h;
   for (int n = 0; left > 0; ++n) {
     PlantState t = s;
-    if (!step(t, tau, left, &e.pose)) return false;
+    PlantWork w;
+    if (!step(t, tau, left, &e.pose, &w)) return false;
     PlantEval et = evaluate(t, tau);
     if (!et.ok) return false;
     if (n >= kMaxSwitchesPerStep || !switched(t, et)) {
-      // Past the guard, a joint that reversed stops here rather than slip on with its friction
-      // pushing along its motion.
-      for (int i = 0; i < 2; ++i)
-        if (t.slip[i] != 0 && et.qd[i] * t.slip[i] < 0) t.slip[i] = 0;
-      if (t.slip[0] == 0 || t.slip[1] == 0) project_stuck(t, et.k);
+      if (work) work->actuator += w.actuator, work->friction += w.friction;
+      if (n >= kMaxSwitchesPerStep) {
+        // Past the guard the modes are chosen afresh at the end of the step.
+        select_modes(t, tau, et.pose, work);
+      } else if (t.slip[0] == 0 || t.slip[1] == 0) {
+        // RK4 keeps a stuck joint's q̇ at zero to its truncation error: remove that drift.
+        const double kinetic = kinetic_energy(t, et);
+        const double removed = hold_stuck(t, et);
+        if (work) work->friction -= removed;
+        add_jump(work, removed, kinetic);
+      }
       s = t;
       return true;
     }
@@ -168,16 +267,12 @@ bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, 
       (switched(m, em) ? hi : lo) = mid;
     }
     t = s;
-    if (!step(t, tau, hi, &e.pose)) return false;
+    if (!step(t, tau, hi, &e.pose, work)) return false;
     et = evaluate(t, tau);
     if (!et.ok) return false;
-    // A slipping joint that reversed stops there (and sticks if it can be held); a stuck joint
-    // that can no longer be held slips.
-    for (int i = 0; i < 2; ++i)
-      if (t.slip[i] != 0 && et.qd[i] * t.slip[i] < 0) t.slip[i] = 0;
-    project_stuck(t, et.k);
-    et = evaluate(et.pose, t, tau);
-    for (int m = 0; m < 2 && release(t, et); ++m) et = evaluate(et.pose, t, tau);
+    // The modes after the switch, chosen together.
+    et = select_modes(t, tau, et.pose, work);
+    if (!et.ok) return false;
     if (switches) ++*switches;
     s = t;
     e = et;
@@ -197,7 +292,23 @@ bool NativeEngine::reset(const Vec2& x) {
   s_ = PlantState{x, Vec2::Zero(), {0, 0}};
   pose_ = ik.pose;
   sign_ = assembly_sign(pose_);
+  work_ = PlantWork{};
+  kinetic_start_ = kinetic_ = peak_kinetic_ = max_residual_ = 0.0;
   return true;
+}
+
+EnergyAudit NativeEngine::energy() const {
+  EnergyAudit a;
+  a.available = true;
+  a.kinetic_start = kinetic_start_;
+  a.kinetic_end = kinetic_;
+  a.peak_kinetic = peak_kinetic_;
+  a.actuator_work = work_.actuator;
+  a.friction_work = work_.friction;
+  a.max_residual = max_residual_;
+  a.jumps = work_.jumps;
+  a.max_jump = work_.max_jump;
+  return a;
 }
 
 AdvanceResult NativeEngine::advance(const Vec2& tau, double dt) {
@@ -216,7 +327,7 @@ AdvanceResult NativeEngine::advance(const Vec2& tau, double dt) {
       if (s != 0 && sign_ != 0 && s != sign_) ++r.sign_changes, r.last_change = j * h;
       if (s != 0) sign_ = s;
     }
-    if (!plant_.advance(s_, tau, h, &elbows, &switches) || !std::isfinite(s_.x.x()) || !std::isfinite(s_.x.y()))
+    if (!plant_.advance(s_, tau, h, &elbows, &switches, &work_) || !std::isfinite(s_.x.x()) || !std::isfinite(s_.x.y()))
       return r.ok = false, r.why = "the end-effector left the workspace", r;
   }
   switches_ += switches;
@@ -226,6 +337,11 @@ AdvanceResult NativeEngine::advance(const Vec2& tau, double dt) {
   const int s = assembly_sign(pose_);
   if (s != 0 && sign_ != 0 && s != sign_) ++r.sign_changes, r.last_change = dt;
   if (s != 0) sign_ = s;
+  // The energy account at the sensing instant (K is regular at Type 2).
+  const Vec2 qd = matrix_k(matrix_a(pose_), matrix_b(t.geometry, pose_)) * s_.v;
+  kinetic_ = kinetic_energy(t.dynamics, s_.v, qd);
+  peak_kinetic_ = std::max(peak_kinetic_, kinetic_);
+  max_residual_ = std::max(max_residual_, std::abs(kinetic_ - kinetic_start_ - work_.actuator - work_.friction));
   return r;
 }
 

@@ -380,6 +380,7 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
   }
 
   rep.duration = (rep.stop_time >= 0 ? rep.stop_time : t0 + n * hs) - t0;
+  rep.energy = engine.energy();
   // A dynamic check whose window the replay did not reach the end of ends with it.
   if (monitor_started) record(monitor.finish(t0 + rep.duration), plant_sign.last, t0 + rep.duration, planned_sign.last);
   rep.rms_joint_error = rows ? std::sqrt(sum_q2 / rows) : 0.0;

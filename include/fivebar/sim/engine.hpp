@@ -22,6 +22,23 @@ struct AdvanceResult {
   double last_change = -1.0;   // s from the start of the interval to the last of them (-1: none)
 };
 
+// The plant's energy account over a run (docs/simulation.md, "Energy audit"): the work–energy
+// balance E_k(end) − E_k(start) = actuator work + friction work must close to the integrator's
+// error, friction work is never positive, and no instant changes the kinetic energy (`jumps`).
+struct EnergyAudit {
+  bool available = false;       // false: the engine keeps no account
+  double kinetic_start = 0.0;   // J, at reset()
+  double kinetic_end = 0.0;     // J, now
+  double peak_kinetic = 0.0;    // J, largest at the sensing instants
+  double actuator_work = 0.0;   // J, ∫ τ·q̇ dt
+  double friction_work = 0.0;   // J, ∫ −τ_f·q̇ dt (joint friction, ≤ 0)
+  double other_work = 0.0;      // J, what else the engine exchanged (MuJoCo: its soft constraints); 0 native
+  double max_residual = 0.0;    // J, the largest |balance residual| at the sensing instants
+  long jumps = 0;               // instants where E_k jumped (a mode switch or correction)
+  double max_jump = 0.0;        // J, the largest such change
+  double residual() const { return kinetic_end - kinetic_start - actuator_work - friction_work - other_work; }
+};
+
 class PlantEngine {
  public:
   virtual ~PlantEngine() = default;
@@ -32,6 +49,8 @@ class PlantEngine {
   virtual EngineSample sample() const = 0;
   // Moves the plant for dt seconds under the applied torque tau (N·m), held constant.
   virtual AdvanceResult advance(const Vec2& tau, double dt) = 0;
+  // The energy account since reset() (available = false if the engine keeps none).
+  virtual EnergyAudit energy() const { return {}; }
 };
 
 }  // namespace fivebar

@@ -3,7 +3,12 @@
 // which stays regular through Type 2 singularities, integrated by RK4 on (x, v). With an exact
 // friction model (friction.hpp) the joints stick and slip: a hybrid system whose mode switches
 // (a slipping joint stops, a stuck one breaks away) are located in time by bisection, so that
-// the steps between them integrate smooth dynamics (README "Friction and the integration step").
+// the steps between them integrate smooth dynamics (docs/simulation.md, "Friction and the
+// integration step"). At each switch the two joints' modes are chosen together (select_modes):
+// a set of stuck joints is admissible only if the torques holding them lie within their breakaway
+// and it costs no kinetic energy at that instant; a joint starting to slip must accelerate the
+// way its friction opposes. So velocities are continuous through every switch and friction only
+// removes energy at the finite rate τ_f·q̇ (the energy account below proves it on every run).
 // The assembly mode is carried by x itself: the plant crosses when det A at IKM(x) changes sign.
 #pragma once
 
@@ -29,7 +34,20 @@ struct PlantEval {
   Vec2 qd = Vec2::Zero();
   Vec2 acc = Vec2::Zero();   // v̇
   Vec2 held = Vec2::Zero();  // N·m, friction holding each stuck joint (0 where slipping)
+  Vec2 tau_f = Vec2::Zero(); // N·m, the joints' friction torque (resisting; held where stuck)
+  Vec2 qdd = Vec2::Zero();   // rad/s², q̈ = K v̇ + K̇ v
   Mat2 k = Mat2::Zero();     // K = B⁻¹A
+};
+
+// Work done on the plant, integrated with the RK4 stages of the motion (J). Friction work is
+// the integral of -τ_f·q̇ (never positive) plus the energy of the drift corrections that keep a
+// stuck joint's q̇ at zero; `jumps` counts the instants where the kinetic energy changed by more
+// than kJumpTolerance (a mode switch must change it by nothing).
+struct PlantWork {
+  double actuator = 0.0;   // ∫ τ·q̇ dt
+  double friction = 0.0;   // ∫ -τ_f·q̇ dt + corrections, ≤ 0
+  long jumps = 0;
+  double max_jump = 0.0;   // J, the largest |ΔE_k| at one instant
 };
 
 class Plant {
@@ -42,20 +60,37 @@ class Plant {
   // The same at a closed pose already solved for s.x (its elbows b, d).
   PlantEval evaluate(const Pose& pose, const PlantState& s, const Vec2& tau) const;
   // One RK4 step of length h with tau held constant and the friction modes of s kept. False
-  // (state untouched) if a stage leaves the workspace. `pose`, when given, is the IKM of s.x.
-  bool step(PlantState& s, const Vec2& tau, double h, const Pose* pose = nullptr) const;
+  // (state untouched) if a stage leaves the workspace. `pose`, when given, is the IKM of s.x;
+  // `work`, when given, receives the step's actuator and friction work (RK4 quadrature).
+  bool step(PlantState& s, const Vec2& tau, double h, const Pose* pose = nullptr, PlantWork* work = nullptr) const;
   // h seconds of motion: step() for tanh; for the exact models, RK4 between located mode switches.
-  // `switches` (optional) counts them.
-  bool advance(PlantState& s, const Vec2& tau, double h, const Pose* pose = nullptr, int* switches = nullptr) const;
+  // `switches` (optional) counts them; `work` (optional) accumulates the work done.
+  bool advance(PlantState& s, const Vec2& tau, double h, const Pose* pose = nullptr, int* switches = nullptr,
+               PlantWork* work = nullptr) const;
+  // Exact models: the joints' modes at s chosen together (a two-joint complementarity problem,
+  // enumerated): a joint moving keeps slipping its way; each joint at rest (stuck, or whose
+  // velocity has just reached zero) sticks, or slips either way. A choice is admissible when every
+  // stuck joint's holding torque is within its breakaway, every joint starting to slip accelerates
+  // the way its friction opposes, and holding the stuck joints costs no kinetic energy now (their
+  // q̇ is already zero: never a stop by projection). The most stuck admissible choice is taken.
+  // Updates s.slip (and removes the drift of stuck joints from s.v) and returns the evaluation
+  // at the new modes; `work` receives the energy of that drift correction.
+  PlantEval select_modes(PlantState& s, const Vec2& tau, const Pose& pose, PlantWork* work = nullptr) const;
+  // ½ vᵀ (m3 I + Kᵀ Z K) v at an evaluated state.
+  double kinetic_energy(const PlantState& s, const PlantEval& e) const;
   const Robot& robot() const { return r_; }
   const PlantFriction& friction() const { return f_; }
+  // J: a change of kinetic energy at one instant above this (plus 1e-9 of the energy) is a jump.
+  static constexpr double kJumpTolerance = 1e-12;
 
  private:
   bool exact() const { return f_.model != FrictionModel::tanh; }
-  // Breakaway of stuck joints whose holding torque exceeds the static level (at e, s's state).
-  bool release(PlantState& s, const PlantEval& e) const;
   // A switch happened in (s before, t after): a slipping joint reversed or a stuck one must slip.
   bool switched(const PlantState& t, const PlantEval& e) const;
+  // Removes from s.v the part that moves the stuck joints (mass-orthogonal, so it never adds
+  // energy; both stuck: v = 0, the platform being fixed with both joints); returns the kinetic
+  // energy it removed (J).
+  double hold_stuck(PlantState& s, const PlantEval& e) const;
   Robot r_;
   PlantFriction f_;
 };
@@ -72,6 +107,7 @@ class NativeEngine final : public PlantEngine {
   AdvanceResult advance(const Vec2& tau, double dt) override;
   const PlantState& state() const { return s_; }
   long friction_switches() const { return switches_; }
+  EnergyAudit energy() const override;
 
  private:
   Plant plant_;
@@ -80,6 +116,8 @@ class NativeEngine final : public PlantEngine {
   Pose pose_;  // full IKM (q, b, d) of s_.x
   int sign_ = 0;
   long switches_ = 0;
+  PlantWork work_;
+  double kinetic_start_ = 0.0, kinetic_ = 0.0, peak_kinetic_ = 0.0, max_residual_ = 0.0;
 };
 
 }  // namespace fivebar

@@ -150,6 +150,8 @@ struct SimReport {
   double time_reduced = 0.0;    // s the law used the reduced model
   int dkm_failures = 0;         // control steps where the measured q had no DKM solution
   double duration = 0.0;        // s simulated
+  // the plant's energy account (engine.hpp): work–energy balance, friction work ≤ 0, no jump
+  EnergyAudit energy;
   // the crossing monitor: each passage with the plant's truth, and the alarm
   struct MonitorRecord {
     Passage passage;                    // what the monitor decided, from the encoders

@@ -1,5 +1,6 @@
 // fivebar-plan: Type 2 singularity-crossing trajectories for five-bar robots (README "Usage").
 #include <CLI/CLI.hpp>
+#include "fivebar_build_info.hpp"
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -269,7 +270,7 @@ int run_chain(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, 
 int run(int argc, char** argv) {
   CLI::App app{"Plan a five-bar trajectory that crosses a Type 2 (parallel) singularity.\n"
                "Polynomials of paper eq. 25 with w_p = 0 and its derivatives at the crossing (eq. 14)."};
-  app.set_version_flag("--version", "fivebar-plan " FIVEBAR_VERSION);
+  app.set_version_flag("--version", FIVEBAR_VERSION_TEXT("fivebar-plan"));
   app.footer(kExample);
   std::string start_s, singular_s, end_s, robot_path, mode_s, criterion_s = "wp-zero", out_path, format;
   std::vector<std::string> singular_v, via_v;  // --singular and --via repeated: a chain (docs/chains.md)

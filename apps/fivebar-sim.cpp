@@ -1,6 +1,7 @@
 // fivebar-sim: closed-loop replay of a trajectory with single- or multi-model computed torque
 // control on a true plant, and a verdict on the crossing (README "Simulation").
 #include <CLI/CLI.hpp>
+#include "fivebar_build_info.hpp"
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
@@ -41,7 +42,7 @@ std::string where(const std::string& path, bool csv, long i) {
 int run(int argc, char** argv) {
   CLI::App app{"Replay a five-bar trajectory in closed loop with computed torque control (paper eq. 13-16)\n"
                "and check that the true plant crosses the Type 2 singularity as planned."};
-  app.set_version_flag("--version", "fivebar-sim " FIVEBAR_VERSION);
+  app.set_version_flag("--version", FIVEBAR_VERSION_TEXT("fivebar-sim"));
   app.footer(kFooter);
   std::string traj_path, robot_path, controller_s = "multi-model", plant_s, mode_s, log_path, report_path;
   double cond_threshold = 0, torque_limit = 0, tolerance = 1e-3, hold = 0.5, plant_smoothing = 0;

@@ -62,6 +62,10 @@ endif()
 
 # Where the installed tools look for their bundled robot and examples.
 set(FIVEBAR_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/fivebar-plan")
+# The Debian packages (cmake/fivebar_package.cmake) install under /usr whatever the build's prefix:
+# the library also looks there.
+set(FIVEBAR_PACKAGE_PREFIX /usr)
+set(FIVEBAR_DATA_PACKAGE_DIR "${FIVEBAR_PACKAGE_PREFIX}/${CMAKE_INSTALL_DATADIR}/fivebar-plan")
 
 # One static library per layer (README "Layout"), each with a fivebar:: alias that is also its
 # exported name. Public headers live in include/fivebar/<layer>/; headers beside the sources are
@@ -85,6 +89,9 @@ function(fivebar_library name)
   set_property(GLOBAL APPEND PROPERTY FIVEBAR_LIBRARIES fivebar_${name})
 endfunction()
 
+# Install components: "tools" (the Debian package fivebar: tools, data, scripts, solver module)
+# unless a rule says "dev" (libfivebar-dev: headers, static libraries, CMake and pkg-config files).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME tools)
 add_subdirectory(model)
 add_subdirectory(trajectory)
 add_subdirectory(planner)
@@ -101,15 +108,15 @@ add_subdirectory(apps)
 include(CMakePackageConfigHelpers)
 set(FIVEBAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fivebar)
 get_property(fivebar_libraries GLOBAL PROPERTY FIVEBAR_LIBRARIES)
-install(TARGETS ${fivebar_libraries} EXPORT fivebarTargets
+install(TARGETS ${fivebar_libraries} EXPORT fivebarTargets COMPONENT dev
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/fivebar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT fivebarTargets NAMESPACE fivebar:: DESTINATION ${FIVEBAR_CMAKE_DIR})
+install(DIRECTORY include/fivebar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+install(EXPORT fivebarTargets NAMESPACE fivebar:: DESTINATION ${FIVEBAR_CMAKE_DIR} COMPONENT dev)
 configure_package_config_file(cmake/fivebarConfig.cmake.in ${PROJECT_BINARY_DIR}/fivebarConfig.cmake
                               INSTALL_DESTINATION ${FIVEBAR_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/fivebarConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/fivebarConfig.cmake ${PROJECT_BINARY_DIR}/fivebarConfigVersion.cmake
-        DESTINATION ${FIVEBAR_CMAKE_DIR})
+        DESTINATION ${FIVEBAR_CMAKE_DIR} COMPONENT dev)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fivebar-plan)
 # The plot scripts beside their module, and as fivebar-plot-* commands.
 set(FIVEBAR_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/fivebar-plan/scripts)
@@ -121,6 +128,9 @@ foreach(script plot-trajectory plot-workspace plot-batch plot-robustness sweep-r
     execute_process(COMMAND \${CMAKE_COMMAND} -E create_symlink ../${FIVEBAR_SCRIPTS_DIR}/${script}
                     \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/fivebar-${script}\")")
 endforeach()
+
+# Man pages, bash completion, pkg-config file, LICENSE, and the Debian packages (cpack -G DEB).
+include(cmake/fivebar_package.cmake)
 
 if(FIVEBAR_BUILD_EXAMPLES)
   add_subdirectory(examples)

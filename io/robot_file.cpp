@@ -341,12 +341,12 @@ Result<std::string, IoFailure> find_data_file(const std::string& name) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) dirs.push_back(exe.parent_path() / ".." / "share" / "fivebar-plan");
-#ifdef FIVEBAR_DATA_INSTALL_DIR
+  // The source tree only for a program of the build tree: an installed library never looks there.
+  const std::string build_dir = std::string(FIVEBAR_BUILD_DIR) + "/";
+  if (!ec && exe.lexically_normal().string().compare(0, build_dir.size(), build_dir) == 0)
+    dirs.emplace_back(FIVEBAR_SOURCE_DATA_DIR);
   dirs.emplace_back(FIVEBAR_DATA_INSTALL_DIR);
-#endif
-#ifdef FIVEBAR_SOURCE_DATA_DIR
-  dirs.emplace_back(FIVEBAR_SOURCE_DATA_DIR);
-#endif
+  if (std::string(FIVEBAR_DATA_PACKAGE_DIR) != FIVEBAR_DATA_INSTALL_DIR) dirs.emplace_back(FIVEBAR_DATA_PACKAGE_DIR);
 
   std::string tried;
   for (const fs::path& d : dirs) {

@@ -6,7 +6,8 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev coinor-libipopt-dev libnlop
       python3-yaml  # the plot scripts (scripts/fivebar_plot.py)
       python3-pandas  # the README's CSV snippets
       clang libclang-rt-14-dev  # clang + libFuzzer: scripts/fuzz.sh
-      libmujoco-dev libqhull-dev)  # the optional MuJoCo engine (docs/mujoco.md); its CMake config needs qhull
+      libmujoco-dev libqhull-dev  # the optional MuJoCo engine (docs/mujoco.md); its CMake config needs qhull
+      help2man lintian file)  # the man pages and the Debian packages (cpack, dpkg-shlibdeps; docs/install.md)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

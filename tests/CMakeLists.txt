@@ -72,3 +72,17 @@ add_test(NAME cli_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progres
 # output block is what the example prints, the 60-second tour runs as written.
 add_test(NAME readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_readme.sh ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)
+# Bash completion: every option of --help, files by extension, the values of every enumeration.
+add_test(NAME completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh ${PROJECT_SOURCE_DIR}/completions/fivebar.bash
+  $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)
+# Man pages from help2man: every option of --help, EXAMPLES and EXIT STATUS.
+if(TARGET fivebar_man)
+  add_test(NAME man_pages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_man.sh ${PROJECT_BINARY_DIR}/man
+    $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)
+endif()
+# The Debian packages: cpack -G DEB, dpkg-deb -x, the unpacked tools, a find_package and a
+# pkg-config consumer, lintian. Sanitizer builds are not packaged.
+if(NOT FIVEBAR_SANITIZE AND TARGET fivebar_man)
+  add_test(NAME debian_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(debian_package PROPERTIES TIMEOUT 600)
+endif()

@@ -65,6 +65,11 @@ inline std::string trials_line(const TrialsSummary& t, int jobs) {
                 "; monitor: %ld passages, %ld wrong, %ld ambiguous; %ld of %ld failed crossings missed, %ld false alarms",
                 m.passages, m.wrong, m.ambiguous, m.missed_failures, m.failed_trials, m.false_alarms);
   s += buf;
+  if (t.energy.audited > 0) {  // the plants' energy accounts (docs/simulation.md, "Energy audit")
+    std::snprintf(buf, sizeof buf, "; energy: %ld of %ld runs with a jump, balance within %.1e of the work",
+                  t.energy.with_jumps, t.energy.audited, t.energy.max_relative_residual);
+    s += buf;
+  }
   return s;
 }
 

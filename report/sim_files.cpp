@@ -197,6 +197,12 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
     y.key("false_alarm_wilson95").begin_seq(YamlOut::Style::flow).number(m.false_alarm_ci.lo).number(m.false_alarm_ci.hi).end_seq();
     y.num("max_latency", m.max_latency);
     y.end_map();
+    if (t.energy.audited > 0) {  // docs/simulation.md "Energy audit"
+      y.key("energy").begin_map();
+      y.key("audited").value(t.energy.audited).key("with_jumps").value(t.energy.with_jumps);
+      y.num("max_relative_residual", t.energy.max_relative_residual);
+      y.end_map();
+    }
     y.key("failures").begin_map();
     for (int f = 1; f < static_cast<int>(t.failures.size()); ++f)
       y.key(to_string(static_cast<SimFailure>(f))).value(t.failures[static_cast<size_t>(f)]);

@@ -217,6 +217,12 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
     m.missed_failures += failed && !r.alarm;
     m.crossed_trials += r.crossed;
     m.false_alarms += r.crossed && r.alarm;
+    if (const EnergyAudit& e = r.energy; e.available) {
+      ++s.energy.audited;
+      s.energy.with_jumps += e.jumps > 0;
+      const double work = std::abs(e.actuator_work) + std::abs(e.friction_work) + std::abs(e.other_work);
+      if (work > 0) s.energy.max_relative_residual = std::max(s.energy.max_relative_residual, std::abs(e.residual()) / work);
+    }
   }
   for (int p = 0; p < kVerdictParts; ++p) s.part_ci[static_cast<size_t>(p)] = wilson_interval(s.passed[static_cast<size_t>(p)], trials);
   TrialsSummary::MonitorCounts& m = s.monitor;

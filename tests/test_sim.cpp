@@ -784,3 +784,141 @@ TEST(Simulate, TheTruePlantIsJudgedAgainstTheRobotsLimits) {
   EXPECT_EQ(ranged.failure, SimFailure::joint_range);
   EXPECT_FALSE(ranged.validated);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Energy account and the dead centre (docs/simulation.md, "Energy audit")
+
+namespace {
+// Runs of the energy tests: generated crossings (seed 7) on sampled plants, one plant model each.
+struct EnergyRun {
+  SimReport report;
+  double work = 0;  // J, |actuator work| + |friction work|
+};
+EnergyRun energy_run(const Robot& r, const PlanRequest& rq, long plant, FrictionModel f, int substeps = 0) {
+  const Result<Plan, PlanFailure> p = plan(r, rq);
+  EXPECT_TRUE(p.ok()) << p.error.message;
+  SimOptions o = sim_options(r);
+  o.plant_friction = f;
+  o.substeps = substeps;
+  EnergyRun e;
+  e.report = replay(r, make_plant(r, parse_plant_spec("sampled").value, 11, plant),
+                    ReferenceTrajectory::from_trajectory(p.value.trajectory), o);
+  e.work = std::abs(e.report.energy.actuator_work) + std::abs(e.report.energy.friction_work);
+  return e;
+}
+}  // namespace
+
+TEST(Energy, TheWorkEnergyBalanceClosesAndNoSwitchJumpsTheKineticEnergy) {
+  // E_k(end) − E_k(0) = actuator work + friction work, each integrated with the RK4 stages: the
+  // residual is the integrator's error, O(h⁴) between located switches, so halving the step
+  // divides it by ~16 (≥ 6 asked: the switches located to 1e-12 of a step add a little). No mode
+  // switch or drift correction may change E_k at an instant (jumps), and friction never adds
+  // energy. 12 generated crossings × 2 sampled plants × the three plant friction models.
+  const Robot r = ifma();
+  const std::vector<PlanRequest> problems = generate_problems(r, 12, 7);
+  double worst = 0;
+  long runs = 0, exact_switches = 0;
+  for (FrictionModel f : {FrictionModel::coulomb, FrictionModel::stribeck, FrictionModel::tanh}) {
+    for (size_t i = 0; i < problems.size(); ++i) {
+      for (long k = 0; k < 2; ++k) {
+        const EnergyRun e = energy_run(r, problems[i], k, f);
+        const EnergyAudit& a = e.report.energy;
+        ASSERT_TRUE(a.available);
+        EXPECT_EQ(a.jumps, 0) << to_string(f) << " problem " << i << " plant " << k << ", largest " << a.max_jump << " J";
+        EXPECT_LE(a.max_jump, Plant::kJumpTolerance + 1e-9 * a.peak_kinetic);
+        EXPECT_LE(a.friction_work, 0.0);
+        EXPECT_GT(a.actuator_work, 0.0);
+        // The plant ends at rest (hold of 0.5 s): most of the actuator work went into friction.
+        EXPECT_LT(a.kinetic_end, 1e-3 * a.actuator_work);
+        EXPECT_LT(std::abs(a.residual()), 1e-5 * e.work) << to_string(f) << " problem " << i << " plant " << k;
+        worst = std::max(worst, std::abs(a.residual()) / e.work);
+        ++runs;
+      }
+    }
+  }
+  RecordProperty("worst_relative_residual", std::to_string(worst));
+  RecordProperty("runs", std::to_string(runs));
+  (void)exact_switches;
+  // Order of the residual: the same run at half the step.
+  for (FrictionModel f : {FrictionModel::coulomb, FrictionModel::tanh}) {
+    const EnergyRun a = energy_run(r, problems[0], 0, f, f == FrictionModel::tanh ? 2 : 1);
+    const EnergyRun b = energy_run(r, problems[0], 0, f, f == FrictionModel::tanh ? 4 : 2);
+    EXPECT_GT(std::abs(a.report.energy.residual()), 6 * std::abs(b.report.energy.residual())) << to_string(f);
+  }
+}
+
+TEST(Friction, AJointThatStopsOnTheType2LocusSlipsOnAndThePlatformCrosses) {
+  // The dead centre: at the locus the distal links are aligned and K has a null direction t_s, so
+  // the platform can move along it while both joints are at rest. With joint 1 stuck and joint 2
+  // slipping, q̇2 = K₂ v passes through zero right there. Holding both joints would stop the
+  // platform at once, which bounded friction cannot do: joint 2 must slip on, and the platform
+  // crosses, losing energy only through the joints' friction work (finite power).
+  const Robot r = ifma();
+  const Plant plant(r, plant_friction(r, FrictionModel::coulomb, 0));
+  const Vec2 xs(0.0553109645, 0.2);  // on the locus (NOTES: x ≈ 0.0553 at y = 0.2)
+  const Pose ps = inverse_kinematics(r.geometry, r.working_mode, xs).pose;
+  const Vec2 ts = null_direction(matrix_a(ps));
+  const Mat2 ks = matrix_k(matrix_a(ps), matrix_b(r.geometry, ps));
+  ASSERT_LT((ks * ts).norm(), 1e-6 * ks.norm());
+  // Start 2 mm before the locus along t_s at 0.2 m/s with joint 1 held: v is chosen in null(K₁)
+  // there (joint 1 at rest), so joint 2 slips and decelerates to zero at the locus.
+  PlantState s;
+  s.x = xs - 0.002 * ts;
+  const Pose p0 = inverse_kinematics(r.geometry, r.working_mode, s.x).pose;
+  const Mat2 k0 = matrix_k(matrix_a(p0), matrix_b(r.geometry, p0));
+  Vec2 n1(-k0(0, 1), k0(0, 0));  // K₁ n1 = 0
+  n1.normalize();
+  if (n1.dot(ts) < 0) n1 = -n1;
+  s.v = 0.2 * n1;
+  const double qd2 = (k0 * s.v).y();
+  s.slip[0] = 0;
+  s.slip[1] = qd2 > 0 ? 1 : -1;
+  const int sign0 = assembly_sign(p0);
+  PlantWork w;
+  int switches = 0;
+  const double e0 = plant.kinetic_energy(s, plant.evaluate(s, Vec2::Zero()));
+  bool crossed = false;
+  double e_prev = e0, min_ratio = 1;
+  for (int k = 0; k < 400; ++k) {  // 40 ms, τ = 0, steps of 0.1 ms (the balance to 1e-9 below)
+    ASSERT_TRUE(plant.advance(s, Vec2::Zero(), 1e-4, nullptr, &switches, &w));
+    const Pose p = inverse_kinematics(r.geometry, r.working_mode, s.x).pose;
+    crossed = crossed || assembly_sign(p) == -sign0;
+    const double e = plant.kinetic_energy(s, plant.evaluate(s, Vec2::Zero()));
+    // Friction power is at most Σ breakaway·|q̇| + fv q̇²: over 0.1 ms a fraction of E_k, never all.
+    min_ratio = std::min(min_ratio, e / e_prev);
+    e_prev = e;
+  }
+  EXPECT_TRUE(crossed) << "the platform stopped on the locus";
+  EXPECT_GE(switches, 1) << "joint 2 should have reached q̇ = 0 at the locus";
+  EXPECT_EQ(w.jumps, 0);
+  EXPECT_GT(min_ratio, 0.9) << "kinetic energy fell by a tenth in 0.1 ms";
+  EXPECT_GT(s.v.norm(), 0.02) << "the platform came to rest within 40 ms";
+  const double e1 = plant.kinetic_energy(s, plant.evaluate(s, Vec2::Zero()));
+  // RK4 at 0.1 ms: the residual is ~1e-4 of the 6e-10 J measured at 1 ms (order 4).
+  EXPECT_NEAR(e1 - e0, w.friction, 1e-9 * e0) << "the only work is friction's (τ = 0)";
+  EXPECT_LT(w.friction, 0.0);
+}
+
+TEST(Friction, TheDeadCentreExampleCrossesAndEndsAtTheGoal) {
+  // Generated crossing p0 of seed 7 on the nominal plant with exact Coulomb friction: the product
+  // once stopped it on the singular set 110 mm short (an impulsive stop). It crosses, and the final
+  // error is the same at 1, 2 and 4 steps per millisecond to 1e-9 m (located switches, RK4).
+  const Robot r = ifma();
+  const PlanRequest rq = generate_problems(r, 2, 7)[0];
+  const Result<Plan, PlanFailure> p = plan(r, rq);
+  ASSERT_TRUE(p.ok());
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.value.trajectory);
+  SimOptions o = sim_options(r);
+  o.plant_friction = FrictionModel::coulomb;
+  double first = -1;
+  for (int n : {1, 2, 4}) {
+    o.substeps = n;
+    const SimReport rep = replay(r, r, ref, o);
+    EXPECT_TRUE(rep.crossed) << n;
+    EXPECT_EQ(rep.energy.jumps, 0);
+    EXPECT_LT(rep.final_error, 1e-3) << n;
+    if (first < 0) first = rep.final_error;
+    EXPECT_NEAR(rep.final_error, first, 1e-9) << n;
+    RecordProperty("final_error_" + std::to_string(n), std::to_string(rep.final_error));
+  }
+}

@@ -92,6 +92,12 @@ struct TrialsSummary {
     Interval wrong_ci, missed_ci, false_alarm_ci, ambiguous_ci;
     double max_latency = 0;  // s, decision after the plant's closest approach, over the passages
   } monitor;
+  // The plants' energy accounts (engine.hpp): trials whose kinetic energy jumped at an instant
+  // (0 for a sound plant) and the largest |work–energy residual| relative to the work done.
+  struct EnergyCounts {
+    long audited = 0, with_jumps = 0;
+    double max_relative_residual = 0;
+  } energy;
   std::vector<SimReport> reports;  // one per trial, in trial order
   std::vector<DynamicParams> plant_dynamics;  // the plant of each trial
   std::vector<Geometry> plant_geometry;

@@ -72,6 +72,10 @@ add_test(NAME cli_progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_progres
 # output block is what the example prints, the 60-second tour runs as written.
 add_test(NAME readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_readme.sh ${PROJECT_SOURCE_DIR}
   $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)
+# An independent plant with exact stick-slip friction (issue 28): its physics, and the product's
+# plant against it in closed loop (bench/plant_agreement is the full study).
+fivebar_test(test_independent_plant SOURCES test_independent_plant.cpp independent_plant.cpp
+  LIBS fivebar::sim fivebar::planner fivebar::io)
 # Bash completion: every option of --help, files by extension, the values of every enumeration.
 add_test(NAME completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh ${PROJECT_SOURCE_DIR}/completions/fivebar.bash
   $<TARGET_FILE:fivebar-plan> $<TARGET_FILE:fivebar-sim>)

@@ -26,3 +26,7 @@ target_link_libraries(bench_robust PRIVATE fivebar::pipeline fivebar::io benchma
 foreach(t bench_fivebar sim_study jam_study convergence_study monitor_study monitor_ratios bench_problems robust_study bench_robust)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()
+# The product's plant against the independent plant of the tests (issue 28; not a benchmark).
+add_executable(plant_agreement plant_agreement.cpp ${PROJECT_SOURCE_DIR}/tests/independent_plant.cpp)
+target_link_libraries(plant_agreement PRIVATE fivebar::planner fivebar::sim fivebar::io)
+target_include_directories(plant_agreement PRIVATE ${PROJECT_SOURCE_DIR})

@@ -81,20 +81,20 @@ set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_TOOLS_PACKAGE_NAME fivebar)
 set(CPACK_DEBIAN_TOOLS_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_TOOLS_DESCRIPTION "planner and simulator for five-bar robots crossing Type 2 singularities
- fivebar-plan plans trajectories that take a five-bar parallel robot through its
- Type 2 (parallel) singularities, optimises them (Ipopt, NLopt) and analyses the
- workspace; fivebar-sim replays them in closed loop with multi-model computed
- torque control. With the bundled robot data, plot scripts, the solver module,
- man pages and bash completion.")
+fivebar-plan plans trajectories that take a five-bar parallel robot through its
+Type 2 (parallel) singularities, optimises them (Ipopt, NLopt) and analyses the
+workspace; fivebar-sim replays them in closed loop with multi-model computed
+torque control. With the bundled robot data, plot scripts, the solver module,
+man pages and bash completion.")
 # The plot scripts run /usr/bin/python3 with these (not found by dpkg-shlibdeps).
 set(CPACK_DEBIAN_TOOLS_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy, python3-yaml")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libfivebar-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_DESCRIPTION "five-bar Type 2 crossing planner and simulator - development files
- The fivebar libraries (static, one per layer: model, trajectory, planner,
- control, sim, optimize, io, report, pipeline), their headers, the CMake package
- (find_package(fivebar)) and the pkg-config file (fivebar.pc). The optimiser
- loads the solver module of the fivebar package.")
+The fivebar libraries (static, one per layer: model, trajectory, planner,
+control, sim, optimize, io, report, pipeline), their headers, the CMake package
+(find_package(fivebar)) and the pkg-config file (fivebar.pc). The optimiser
+loads the solver module of the fivebar package.")
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "fivebar (= ${PROJECT_VERSION}), libeigen3-dev, libyaml-cpp-dev")
 if(FIVEBAR_WITH_MUJOCO)
   string(APPEND CPACK_DEBIAN_DEV_PACKAGE_DEPENDS ", libmujoco-dev")

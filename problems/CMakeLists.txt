@@ -29,5 +29,5 @@ add_dependencies(fivebar_optimize fivebar_solvers)
 file(RELATIVE_PATH fivebar_solver_module_relative /prefix/${CMAKE_INSTALL_BINDIR}
      /prefix/${FIVEBAR_SOLVER_MODULE_DIR}/fivebar-solvers.so)
 set_source_files_properties(solver_module.cpp PROPERTIES COMPILE_DEFINITIONS
-  "FIVEBAR_SOLVER_MODULE_RELATIVE=\"${fivebar_solver_module_relative}\";FIVEBAR_SOLVER_MODULE_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/fivebar-plan/fivebar-solvers.so\"")
+  "FIVEBAR_SOLVER_MODULE_RELATIVE=\"${fivebar_solver_module_relative}\";FIVEBAR_SOLVER_MODULE_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/fivebar-plan/fivebar-solvers.so\";FIVEBAR_SOLVER_MODULE_PACKAGED=\"${FIVEBAR_PACKAGE_PREFIX}/${FIVEBAR_SOLVER_MODULE_DIR}/fivebar-solvers.so\"")
 target_compile_definitions(fivebar_optimize PRIVATE FIVEBAR_VERSION="${PROJECT_VERSION}")

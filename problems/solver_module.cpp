@@ -32,6 +32,9 @@ Loaded load() {
   if (const std::string dir = program_dir(); !dir.empty())
     candidates.push_back(dir + "/" FIVEBAR_SOLVER_MODULE_RELATIVE);
   candidates.push_back(FIVEBAR_SOLVER_MODULE_INSTALLED);
+  // The Debian package's (cmake/fivebar_package.cmake), which installs under /usr whatever the prefix.
+  if (std::string(FIVEBAR_SOLVER_MODULE_PACKAGED) != FIVEBAR_SOLVER_MODULE_INSTALLED)
+    candidates.push_back(FIVEBAR_SOLVER_MODULE_PACKAGED);
   std::string tried;
   for (const std::string& path : candidates) {
     if (access(path.c_str(), F_OK) != 0) {

@@ -1,7 +1,7 @@
 // The convergence study behind README "Friction and the integration step": over generated
 // crossings, each replayed on its own sampled plant with the multi-model law, the default RK4 step
 // against a 10× finer one, per plant friction model and profile. Prints Markdown.
-// Usage: convergence_study [--problems N] [--substeps S ...]
+// Usage: convergence_study [--problems N] [--only tanh|coulomb|stribeck|realistic]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,9 +19,11 @@ using namespace fivebar;
 
 int main(int argc, char** argv) {
   long problems = 200;
+  const char* only = nullptr;
   const std::vector<int> tanh_steps = {1, 2, 4};
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--problems")) problems = std::atol(argv[++i]);
+    else if (!std::strcmp(argv[i], "--only")) only = argv[++i];
   }
   const Robot r = bench::bundled();
   std::vector<ReferenceTrajectory> refs;
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
   }
   const PlantSpec sampled = parse_plant_spec("sampled").value;
   std::printf("%zu crossings (generate_problems seed 7), trial i on sampled plant i (seed 1), multi-model law\n\n", refs.size());
-  std::printf("| plant friction, profile | RK4 step | reference step | verdicts differ | parts differ | max |Δ final error| | median |Δ| |\n|---|---|---|---|---|---|---|\n");
+  std::printf("| plant friction, profile | RK4 step | reference step | verdicts differ | parts differ | max |Δ final error| | median |Δ| | 90 %% | 99 %% | within 10 µm |\n|---|---|---|---|---|---|---|---|---|---|\n");
   struct Case {
     const char* name;
     PlantProfile profile;
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
     cases.push_back({"realistic", PlantProfile::realistic, FrictionModel::coulomb, s});
   }
   for (const Case& c : cases) {
+    if (only && std::strncmp(c.name, only, std::strlen(only)) != 0) continue;
     SimOptions o = with_profile(sim_options(r), c.profile);
     o.plant_friction = c.friction;
     long verdicts = 0, parts = 0;
@@ -64,8 +67,11 @@ int main(int argc, char** argv) {
       d.push_back(std::abs(a.final_error - b.final_error));
     }
     std::sort(d.begin(), d.end());
-    std::printf("| %s | %.3g ms | %.3g ms | %ld/%zu | %ld/%zu | %.2g m | %.2g m |\n", c.name, 1e3 / (o.sensing_rate * c.substeps),
-                1e3 / (o.sensing_rate * 10 * c.substeps), verdicts, refs.size(), parts, refs.size(), d.back(), d[d.size() / 2]);
+    const long within = std::count_if(d.begin(), d.end(), [](double x) { return x <= 1e-5; });
+    std::printf("| %s | %.3g ms | %.3g ms | %ld/%zu | %ld/%zu | %.2g m | %.2g m | %.2g m | %.2g m | %ld/%zu |\n", c.name,
+                1e3 / (o.sensing_rate * c.substeps), 1e3 / (o.sensing_rate * 10 * c.substeps), verdicts, refs.size(), parts,
+                refs.size(), d.back(), d[d.size() / 2], d[d.size() * 9 / 10], d[std::min(d.size() - 1, d.size() * 99 / 100)],
+                within, d.size());
     std::fflush(stdout);
   }
 }

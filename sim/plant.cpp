@@ -156,8 +156,21 @@ double Plant::hold_stuck(PlantState& s, const PlantEval& e) const {
 }
 
 PlantEval Plant::select_modes(PlantState& s, const Vec2& tau, const Pose& pose, PlantWork* work) const {
-  const PlantEval e0 = evaluate(pose, s, tau);
+  return select_modes(s, tau, evaluate(pose, s, tau), work);
+}
+
+PlantEval Plant::select_modes(PlantState& s, const Vec2& tau, const PlantEval& e0, PlantWork* work) const {
   if (!e0.ok) return e0;
+  const Pose& pose = e0.pose;
+  // The common case first: the modes in force are admissible and no slipping joint is at rest
+  // (the enumeration below would choose them again).
+  {
+    bool keep = true;
+    for (int i = 0; i < 2 && keep; ++i)
+      keep = s.slip[i] == 0 ? std::abs(e0.held[i]) <= f_.joint[i].breakaway
+                            : e0.qd[i] * s.slip[i] > 0 && std::abs(e0.qd[i]) > kRestSpeed;
+    if (keep) return e0;
+  }
   // Candidates per joint: a joint moving keeps its way; a joint at rest may stick or slip.
   int options[2][3], count[2];
   bool rest[2];
@@ -230,7 +243,7 @@ bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, 
   if (!e.ok) return false;
   {
     const int m0 = s.slip[0], m1 = s.slip[1];
-    e = select_modes(s, tau, e.pose, work);
+    e = select_modes(s, tau, e, work);
     if (!e.ok) return false;
     if (switches && (m0 != s.slip[0] || m1 != s.slip[1])) ++*switches;
   }
@@ -245,7 +258,7 @@ bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, 
       if (work) work->actuator += w.actuator, work->friction += w.friction;
       if (n >= kMaxSwitchesPerStep) {
         // Past the guard the modes are chosen afresh at the end of the step.
-        select_modes(t, tau, et.pose, work);
+        select_modes(t, tau, et, work);
       } else if (t.slip[0] == 0 || t.slip[1] == 0) {
         // RK4 keeps a stuck joint's q̇ at zero to its truncation error: remove that drift.
         const double kinetic = kinetic_energy(t, et);
@@ -271,7 +284,7 @@ bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, 
     et = evaluate(t, tau);
     if (!et.ok) return false;
     // The modes after the switch, chosen together.
-    et = select_modes(t, tau, et.pose, work);
+    et = select_modes(t, tau, et, work);
     if (!et.ok) return false;
     if (switches) ++*switches;
     s = t;

@@ -76,6 +76,8 @@ class Plant {
   // Updates s.slip (and removes the drift of stuck joints from s.v) and returns the evaluation
   // at the new modes; `work` receives the energy of that drift correction.
   PlantEval select_modes(PlantState& s, const Vec2& tau, const Pose& pose, PlantWork* work = nullptr) const;
+  // The same from an evaluation of s at its present modes.
+  PlantEval select_modes(PlantState& s, const Vec2& tau, const PlantEval& at_s, PlantWork* work = nullptr) const;
   // ½ vᵀ (m3 I + Kᵀ Z K) v at an evaluated state.
   double kinetic_energy(const PlantState& s, const PlantEval& e) const;
   const Robot& robot() const { return r_; }

@@ -15,12 +15,14 @@
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/sim/trials.hpp>
 
+#include "bench/bench_support.hpp"
+
 using namespace fivebar;
 
 int main(int argc, char** argv) {
   const long n = argc > 1 ? std::atol(argv[1]) : 50, plants = argc > 2 ? std::atol(argv[2]) : 20;
   const unsigned long seed = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 2026;
-  const Robot robot = io::load_robot(io::default_robot_path().value).value;
+  const Robot robot = bench::bundled();  // exits with the reason when the robot file is not found
   std::vector<PlanRequest> problems = generate_problems(robot, n, seed);
   problems.insert(problems.begin(), PlanRequest{});
   std::vector<ReferenceTrajectory> refs;

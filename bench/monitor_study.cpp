@@ -17,6 +17,8 @@
 #include <fivebar/planner/plan.hpp>
 #include <fivebar/sim/trials.hpp>
 
+#include "bench/bench_support.hpp"
+
 using namespace fivebar;
 
 namespace {
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
   const double level = argc > 5 ? std::atof(argv[5]) : 0;
   const unsigned long seed = argc > 6 ? std::strtoul(argv[6], nullptr, 10) : 2026;
   const bool confirm = argc > 7 && std::atoi(argv[7]) != 0;
-  const Robot robot = io::load_robot(io::default_robot_path().value).value;
+  const Robot robot = bench::bundled();  // exits with the reason when the robot file is not found
   std::vector<PlanRequest> problems = generate_problems(robot, n, seed);
   problems.insert(problems.begin(), PlanRequest{});
   std::vector<Trajectory> plans;

@@ -35,11 +35,11 @@ const char* kExample =
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.csv\n"
     "A chain: out of the large aspect, into the inner oval and back out (docs/chains.md):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --via 0,0.1 --singular 0,-0.028738366462 --end 0,-0.1 -o cycle.csv\n"
-    "Optimised (README \"Optimised crossings\"):\n"
+    "Optimised (docs/optimisation.md):\n"
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --optimize torque\n"
     "Exit codes: 0 planned and validated, 1 --simulate did not validate it (the file is still\n"
     "written), 2 bad input or infeasible request (message names the input, its value and the\n"
-    "reason), 3 optimiser failure or infeasible limits. Columns and formats: see the README.\n";
+    "reason), 3 optimiser failure or infeasible limits. Columns and formats: docs/formats.md.\n";
 
 // The planner's summary on stderr (README "Quick start").
 void print_summary(const Robot& robot, const std::string& robot_path, const pipeline::Outcome& out,

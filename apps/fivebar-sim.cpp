@@ -32,7 +32,7 @@ const char* kFooter =
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.yaml\n"
     "  fivebar-sim traj.yaml --plant sampled --trials 200 --seed 1 --report report.yaml\n"
     "Exit codes: 0 validated (every trial), 1 not validated, 2 bad input (message names the input,\n"
-    "its value and the reason). Log columns and the report: see the README.\n";
+    "its value and the reason). Log columns and the report: docs/simulation.md.\n";
 
 // "file:line" of sample i for messages (CSV: header on line 1; YAML: sample index).
 std::string where(const std::string& path, bool csv, long i) {
@@ -61,7 +61,7 @@ int run(int argc, char** argv) {
   app.add_option("--controller", controller_s, "multi-model (eq. 15/16 switch) or single-model (eq. 15 always)")->capture_default_str();
   app.add_option("--cond-threshold", cond_threshold, "cond(A) above which the multi-model law uses tau = w_b (default: the trajectory's controller.cond_threshold, else the robot file)");
   app.add_option("--plant", plant_s, "nominal | scaled:m3=1.1,zz=1.05,... | box:m3=0.1,zz=0.05,... (corners, then uniform inside) | sampled, each may follow 'realistic+' (default: nominal; sampled with --trials)");
-  app.add_option("--plant-profile", profile_s, "ideal | realistic: exact Coulomb friction with stiction, 16384-count encoders, one-period delay, velocity noise (README \"Plant profiles\")");
+  app.add_option("--plant-profile", profile_s, "ideal | realistic: exact Coulomb friction with stiction, 16384-count encoders, one-period delay, velocity noise (docs/simulation.md \"Plant profiles\")");
   app.add_option("--engine", engine_s, "native (the task-space model) | mujoco (an independent engine; Coulomb friction as its frictionloss)")->capture_default_str();
   app.add_option("--plant-friction", friction_s, "plant friction: tanh (the model's, default) | coulomb (exact, with stiction) | stribeck");
   app.add_option("--seed", seed_text, "seed of the sampled plants (0 to 2^64 - 1)")->capture_default_str();
@@ -83,9 +83,9 @@ int run(int argc, char** argv) {
   app.add_option("--max-torque-jump", max_jump, "N·m, the largest applied-torque change between control steps the effort part allows (default: not judged)");
   bool tracked_branch = false;
   std::string on_alarm_s;
-  app.add_flag("--tracked-branch", tracked_branch, "the law's pose estimate on the crossing monitor's assembly mode instead of the DKM solution nearest the desired pose (README \"Crossing monitor\")");
+  app.add_flag("--tracked-branch", tracked_branch, "the law's pose estimate on the crossing monitor's assembly mode instead of the DKM solution nearest the desired pose (docs/monitor.md)");
   bool require_confirmation = false;
-  app.add_flag("--require-confirmation", require_confirmation, "a crossing the crossing monitor's dynamic check does not confirm is ambiguous and raises the alarm: no missed graze with ideal encoders, more false alarms (README \"Crossing monitor\")");
+  app.add_flag("--require-confirmation", require_confirmation, "a crossing the crossing monitor's dynamic check does not confirm is ambiguous and raises the alarm: no missed graze with ideal encoders, more false alarms (docs/monitor.md)");
   app.add_option("--on-alarm", on_alarm_s, "carry-on (default) | hold: what the host does when the monitor raises its alarm");
   app.add_option("--log", log_path, "write the time series (CSV, one row per sensing period); - for standard output");
   app.add_option("--report", report_path, "write the verdict (YAML); - for standard output");

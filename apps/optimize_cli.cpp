@@ -10,7 +10,7 @@ void add_optimize_options(CLI::App& app, OptimizeCli& o) {
   app.add_option("--optimize", o.objective,
                  "optimise the free coefficients: torque (min ∫|tau|² dt), peak (min max |tau_i|), time (min t_f "
                  "under the torque limit), or robustness (the probability of crossing on the plants the identification "
-                 "allows: README \"Robust crossings\")");
+                 "allows: docs/optimisation.md \"Robust crossings\")");
   app.add_option("--solver", o.solver, "ipopt or nlopt (SLSQP)")->capture_default_str();
   app.add_flag("--free-ts", o.free_ts, "also optimise the crossing time t_s (outer search over t_s / t_f)");
   o.torque_limit_option =
@@ -19,7 +19,7 @@ void add_optimize_options(CLI::App& app, OptimizeCli& o) {
   app.add_option("--ipopt-option", o.ipopt_options, "Ipopt option NAME=VALUE (repeatable)");
   app.add_option("--errors", o.errors, "with --optimize robustness: sampled (the robot file's uncertainty) or box:m3=0.10,zz=0.05,... (relative errors: the corners and uniform inside)")
       ->capture_default_str();
-  app.add_option("--plant-profile", o.plant_profile, "with --optimize robustness: ideal or realistic (README \"Plant profiles\")")
+  app.add_option("--plant-profile", o.plant_profile, "with --optimize robustness: ideal or realistic (docs/simulation.md \"Plant profiles\")")
       ->capture_default_str();
   app.add_option("--budget", o.budget, "with --optimize robustness: wall time of the whole design, certification included (s)")->capture_default_str();
   app.add_option("--certify-trials", o.certify_trials, "with --optimize robustness: fresh plants of the certification (>= 1000)")

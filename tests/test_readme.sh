@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README as a front page (issue 30): at most 300 lines; every relative link of the README and
 # of docs/ points to a file that exists (and, with #anchor, to a heading there); the quick-start
-# output block is what the example prints; the 60-second tour runs as written.
+# output block is what the example prints; the 60-second tour runs as written; the library's C++
+# snippet compiles.
 # Usage: test_readme.sh SOURCE_DIR FIVEBAR_PLAN FIVEBAR_SIM
 set -uo pipefail
 src=$(realpath "$1") plan=$(realpath "$2") sim=$(realpath "$3")
@@ -56,4 +57,10 @@ awk '/^<!-- tour -->$/ { f = 1; next } /^<!-- \/tour -->$/ { f = 0 } f && !/^```
 ok "tour block found" '[ "$(grep -c . tour.sh)" -ge 4 ]'
 check "the tour runs" 0 "" bash -e tour.sh
 ok "the tour wrote the plan, its sidecar, the log and the figure" '[ -s out/tour.csv ] && [ -s out/tour.meta.yaml ] && [ -s out/tour-log.csv ] && [ -s out/tour.png ]'
+# "The library in 20 lines": the C++ block compiles against the headers, as the body of a main().
+awk '/^```cpp$/ { f = 1; next } /^```$/ { f = 0 } f' "$readme" > snippet.txt
+{ grep '^#include' snippet.txt; echo '#include <cstdio>'; echo 'int main() {'; grep -v '^#include' snippet.txt
+  echo '  return report.ok() ? 0 : 1;'; echo '}'; } > snippet.cpp
+# shellcheck disable=SC2046
+check "the library snippet compiles" 0 "" g++ -std=c++17 -fsyntax-only -Wall -Wextra -I"$src/include" $(pkg-config --cflags eigen3) snippet.cpp
 finish

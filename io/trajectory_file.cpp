@@ -255,7 +255,7 @@ RecordedTrajectory read_csv(const std::string& text, const Reporter& r) {
     pos = nl + 1;
     if (lines.size() > kMaxTrajectorySamples + 1 && !blank(ln))  // the header, then the samples
       r.fail(static_cast<int>(lines.size()), "more than " + std::to_string(kMaxTrajectorySamples) +
-                                                 " samples, the most a trajectory file may hold (README \"Bad input\")");
+                                                 " samples, the most a trajectory file may hold (docs/input.md \"Bad input\")");
   }
   while (!lines.empty() && blank(lines.back())) lines.pop_back();  // trailing blank lines
   if (lines.empty())
@@ -419,7 +419,7 @@ class TrajectoryYaml {
       if (block_->rows.size() > kMaxTrajectorySamples)
         r_.fail(block_->rows[kMaxTrajectorySamples].line,
                 "samples: more than " + std::to_string(kMaxTrajectorySamples) +
-                    " samples, the most a trajectory file may hold (README \"Bad input\")");
+                    " samples, the most a trajectory file may hold (docs/input.md \"Bad input\")");
       out.samples.reserve(block_->rows.size());
       for (size_t i = 0; i < block_->rows.size(); ++i) {
         const SampleBlock::Row& row = block_->rows[i];

@@ -350,7 +350,7 @@ TEST(TrajectoryRows, AtMostTheMostThePlannerWrites) {
   const auto t = fivebar::io::parse_trajectory(csv, fivebar::io::TrajectoryFormat::csv, "many.csv");
   EXPECT_EQ(t.error.message, "many.csv:" + std::to_string(kMaxTrajectorySamples + 2) + ": more than " +
                                  std::to_string(kMaxTrajectorySamples) +
-                                 " samples, the most a trajectory file may hold (README \"Bad input\")");
+                                 " samples, the most a trajectory file may hold (docs/input.md \"Bad input\")");
   csv.resize(csv.size() - 2);  // exactly the bound: the rows are read (and the first is refused as a row)
   EXPECT_NE(fivebar::io::parse_trajectory(csv, fivebar::io::TrajectoryFormat::csv, "many.csv").error.message.find(":2: "),
             std::string::npos);

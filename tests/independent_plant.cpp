@@ -40,14 +40,16 @@ struct ModeSolution {
   double violation = 0;   // of the mode's conditions, relative to the impulse bound
 };
 
-// modes: 0 stuck, ±1 slipping that way (a joint with level 0 always "slips", without friction).
-ModeSolution solve_mode(const Eigen::Matrix<double, 2, 4>& g, const Vec4& base, const double w[4], const double bound[2],
-                        const int mode[2]) {
+// One mode combination, modes 0 stuck, ±1 slipping that way: a slipping joint's friction impulse
+// is −mode·slip, a stuck joint's is what keeps q̇⁺ = 0 and must lie within ±stick. A joint with no
+// friction at all (stick 0) always "slips", with none.
+ModeSolution solve_mode(const Eigen::Matrix<double, 2, 4>& g, const Vec4& base, const double w[4], const double slip[2],
+                        const double stick[2], const int mode[2]) {
   ModeSolution s;
   Vec4 rhs = base;
   bool free[4] = {mode[0] != 0, mode[1] != 0, true, true};
   for (int i = 0; i < 2; ++i)
-    if (mode[i] != 0) rhs[i] -= mode[i] * bound[i];
+    if (mode[i] != 0) rhs[i] -= mode[i] * slip[i];
   double s00 = 0, s01 = 0, s11 = 0;
   Vec2 e = Vec2::Zero();  // G_F v⁺_F = 0 with v⁺_F = v_free,F + W_F⁻¹ G_Fᵀ Λ
   for (int j = 0; j < 4; ++j) {
@@ -60,13 +62,13 @@ ModeSolution solve_mode(const Eigen::Matrix<double, 2, 4>& g, const Vec4& base, 
   const Vec4 gl = g.transpose() * lambda;
   for (int j = 0; j < 4; ++j) s.u[j] = free[j] ? (rhs[j] + gl[j]) / w[j] : 0.0;
   for (int i = 0; i < 2; ++i) {
-    const double scale = bound[i] > 0 ? bound[i] : 1.0;
+    const double scale = stick[i] > 0 ? stick[i] : 1.0;
     if (mode[i] == 0) {
       s.mu[i] = -rhs[i] - gl[i];  // W v⁺ = rhs + Gᵀ Λ + μ e_i with v⁺_i = 0
-      s.violation = std::max(s.violation, (std::abs(s.mu[i]) - bound[i]) / scale);
+      s.violation = std::max(s.violation, (std::abs(s.mu[i]) - stick[i]) / scale);
     } else {
-      s.mu[i] = bound[i] > 0 ? -mode[i] * bound[i] : 0.0;
-      if (bound[i] > 0) s.violation = std::max(s.violation, -mode[i] * s.u[i] * w[i] / scale);
+      s.mu[i] = -mode[i] * slip[i];
+      if (stick[i] > 0) s.violation = std::max(s.violation, -mode[i] * s.u[i] * w[i] / scale);
     }
   }
   return s;
@@ -153,7 +155,7 @@ bool IndependentPlant::reset(const Vec2& x) {
   if (!ik.ok()) return false;
   p_ << ik.pose.q, x;
   u_.setZero();
-  for (int i = 0; i < 2; ++i) stuck_[i] = brk_[i] > 0, mode_[i] = 0;
+  for (int i = 0; i < 2; ++i) stuck_[i] = brk_[i] > 0, mode_[i] = 0, stuck_steps_[i] = 0;
   audit_ = WorkLedger{};
   max_closure_ = 0, steps_ = 0, fallbacks_ = 0;
   if (!finish_state()) return false;
@@ -174,7 +176,7 @@ bool IndependentPlant::set_state(const Vec2& x, const Vec2& v, bool stuck1, bool
     if (stuck_[i]) u_[i] = 0;  // a stuck joint does not move (the caller asked for q̇_i = 0)
     mode_[i] = stuck_[i] ? 0 : sign_of(u_[i]);
   }
-  audit_.kinetic0 = audit_.kinetic = kinetic_energy();
+  audit_.kinetic0 = audit_.kinetic = audit_.peak_kinetic = kinetic_energy();
   return true;
 }
 
@@ -193,61 +195,84 @@ EngineSample IndependentPlant::sample() const {
   return s;
 }
 
-bool IndependentPlant::step(const Vec2& tau, double h) {
-  double w[4], bound[2];
-  Vec4 base;
+void IndependentPlant::step_problem(const Vec2& tau, double h, double w[4], Vec4& base, double slip[2],
+                                    double stick[2]) const {
   for (int j = 0; j < 4; ++j) {
     w[j] = m_[j] + (j < 2 ? h * fv_[j] : 0.0);  // viscous friction implicit
     base[j] = m_[j] * u_[j] + (j < 2 ? h * tau[j] : 0.0);
   }
+  // Each joint's two impulse bounds: h × the kinetic level at its start speed (fs, or the
+  // Stribeck curve; at rest that is the breakaway for Stribeck, fs for Coulomb) while it slips, and
+  // h × the breakaway while it is at rest at the step's end.
   for (int i = 0; i < 2; ++i) {
-    double level = brk_[i];
-    if (!stuck_[i]) {
-      level = fs_[i];
-      if (vs_[i] > 0) {
-        const double r = u_[i] / vs_[i];
-        level = fs_[i] + (brk_[i] - fs_[i]) * std::exp(-r * r);
-      }
+    double level = fs_[i];
+    if (vs_[i] > 0) {
+      const double r = u_[i] / vs_[i];
+      level = fs_[i] + (brk_[i] - fs_[i]) * std::exp(-r * r);
     }
-    bound[i] = h * level;
+    slip[i] = h * level, stick[i] = h * brk_[i];
   }
-  // The unique solution of the convex step (independent_plant.hpp): the mode combination whose
-  // conditions hold, the last step's first.
-  auto search = [&](int out[2]) {
-    ModeSolution best;
-    best.violation = INFINITY;
-    int first[2] = {bound[0] > 0 ? mode_[0] : 1, bound[1] > 0 ? mode_[1] : 1};
-    {
-      const ModeSolution s = solve_mode(f_.g, base, w, bound, first);
-      if (s.violation <= kModeTolerance) return out[0] = first[0], out[1] = first[1], s;
-      best = s, out[0] = first[0], out[1] = first[1];
-    }
-    for (int m0 = -1; m0 <= 1; ++m0) {
-      if (bound[0] <= 0 && m0 != 1) continue;
-      for (int m1 = -1; m1 <= 1; ++m1) {
-        if (bound[1] <= 0 && m1 != 1) continue;
-        if (m0 == first[0] && m1 == first[1]) continue;
-        const int m[2] = {m0, m1};
-        const ModeSolution s = solve_mode(f_.g, base, w, bound, m);
-        if (s.violation <= kModeTolerance) return out[0] = m0, out[1] = m1, s;
-        if (s.violation < best.violation) best = s, out[0] = m0, out[1] = m1;
-      }
-    }
-    ++fallbacks_;
-    return best;
-  };
-  int mode[2];
-  ModeSolution s = search(mode);
-  // A slipping joint that reversed within the step passed through q̇ = 0, where the static level
-  // holds: solve again with its level raised to the breakaway.
-  bool again = false;
-  for (int i = 0; i < 2; ++i) {
-    if (stuck_[i] || bound[i] <= 0 || mode_[i] == 0 || mode[i] != -mode_[i]) continue;
-    if (h * brk_[i] > bound[i]) bound[i] = h * brk_[i], again = true;
-  }
-  if (again) s = search(mode);
+}
 
+int IndependentPlant::consistent_modes(const Vec2& tau, double h, int modes[9][2]) const {
+  double w[4], slip[2], stick[2];
+  Vec4 base;
+  step_problem(tau, h, w, base, slip, stick);
+  int n = 0;
+  for (int m0 = -1; m0 <= 1; ++m0) {
+    if (stick[0] <= 0 && m0 != 1) continue;
+    for (int m1 = -1; m1 <= 1; ++m1) {
+      if (stick[1] <= 0 && m1 != 1) continue;
+      const int m[2] = {m0, m1};
+      if (solve_mode(f_.g, base, w, slip, stick, m).violation <= kModeTolerance) modes[n][0] = m0, modes[n][1] = m1, ++n;
+    }
+  }
+  return n;
+}
+
+bool IndependentPlant::step(const Vec2& tau, double h) {
+  double w[4], slip[2], stick[2];
+  Vec4 base;
+  step_problem(tau, h, w, base, slip, stick);
+  // The mode combinations consistent with the law (independent_plant.hpp); with stiction there may
+  // be more than one, and stiction decides: a joint at rest stays at rest, then a slipping one that
+  // can be held stops. Fast path: the last step's modes still consistent, every slipping joint too
+  // fast to be stopped within the step (that takes an impulse ≥ w_i |q̇_i⁺|).
+  // Order: the joints stuck at the start that stay stuck, then the joints stuck, then (a tie, at
+  // the dead centre: "this one stuck, that one slipping" either way round) the joint stuck longest.
+  auto priority = [&](const int m[2]) {
+    long key = 0;
+    for (int i = 0; i < 2; ++i)
+      if (stick[i] > 0 && m[i] == 0) key += (stuck_[i] ? 2 : 1) * (1L << 40) + std::min(stuck_steps_[i], 1L << 38);
+    return key;
+  };
+  int mode[2] = {stick[0] > 0 ? mode_[0] : 1, stick[1] > 0 ? mode_[1] : 1};
+  ModeSolution s = solve_mode(f_.g, base, w, slip, stick, mode);
+  bool fast = s.violation <= kModeTolerance;
+  for (int i = 0; i < 2 && fast; ++i)
+    if (mode[i] != 0 && stick[i] > 0 && std::abs(s.u[i]) * w[i] <= 4 * (stick[i] + slip[i])) fast = false;
+  if (!fast) {
+    ModeSolution best = s;
+    int best_mode[2] = {mode[0], mode[1]};
+    long best_key = s.violation <= kModeTolerance ? priority(mode) : -1;
+    for (int m0 = -1; m0 <= 1; ++m0) {
+      if (stick[0] <= 0 && m0 != 1) continue;
+      for (int m1 = -1; m1 <= 1; ++m1) {
+        if (stick[1] <= 0 && m1 != 1) continue;
+        const int m[2] = {m0, m1};
+        if (m0 == mode[0] && m1 == mode[1]) continue;
+        const ModeSolution t = solve_mode(f_.g, base, w, slip, stick, m);
+        const bool ok = t.violation <= kModeTolerance;
+        const long key = ok ? priority(m) : -1;
+        if (key > best_key || (key < 0 && best_key < 0 && t.violation < best.violation))
+          best = t, best_mode[0] = m0, best_mode[1] = m1, best_key = key;
+      }
+    }
+    if (best_key < 0) ++fallbacks_;
+    s = best, mode[0] = best_mode[0], mode[1] = best_mode[1];
+  }
   // Energy ledger (impulses times v⁺)
+  const double before = audit_.kinetic, work_before = audit_.actuator_work + audit_.friction_work();
   for (int i = 0; i < 2; ++i) {
     audit_.actuator_work += h * tau[i] * s.u[i];
     audit_.viscous_work -= h * fv_[i] * s.u[i] * s.u[i];
@@ -258,13 +283,31 @@ bool IndependentPlant::step(const Vec2& tau, double h) {
   u_ = s.u;
   p_ += h * u_;
   for (int i = 0; i < 2; ++i) {
-    mode_[i] = bound[i] > 0 ? mode[i] : 0;
-    stuck_[i] = bound[i] > 0 && mode[i] == 0;
+    mode_[i] = stick[i] > 0 ? mode[i] : 0;
+    stuck_[i] = stick[i] > 0 && mode[i] == 0;
+    stuck_steps_[i] = stuck_[i] ? stuck_steps_[i] + 1 : 0;
   }
   ++steps_;
   if (!finish_state()) return false;
   audit_.kinetic = kinetic_energy();
+  const double step_residual = std::abs(audit_.kinetic - before - (audit_.actuator_work + audit_.friction_work() - work_before));
+  audit_.max_step_residual = std::max(audit_.max_step_residual, step_residual);
+  audit_.jumps += step_residual > kJumpLevel;
   return true;
+}
+
+EnergyAudit IndependentPlant::energy() const {
+  EnergyAudit e;
+  e.available = true;
+  e.kinetic_start = audit_.kinetic0;
+  e.kinetic_end = audit_.kinetic;
+  e.peak_kinetic = audit_.peak_kinetic;
+  e.actuator_work = audit_.actuator_work;
+  e.friction_work = audit_.friction_work();
+  e.max_residual = audit_.max_residual;
+  e.jumps = audit_.jumps;
+  e.max_jump = audit_.max_step_residual;
+  return e;
 }
 
 AdvanceResult IndependentPlant::advance(const Vec2& tau, double dt) {
@@ -277,6 +320,8 @@ AdvanceResult IndependentPlant::advance(const Vec2& tau, double dt) {
     if (s != 0 && sign_ != 0 && s != sign_) ++r.sign_changes, r.last_change = (j + 1) * h;
     if (s != 0) sign_ = s;
   }
+  audit_.peak_kinetic = std::max(audit_.peak_kinetic, audit_.kinetic);
+  audit_.max_residual = std::max(audit_.max_residual, std::abs(audit_.residual()));
   return r;
 }
 

@@ -19,16 +19,26 @@
 //   breakaway level while stuck (q̇ = 0).
 // - Time stepping, Moreau–Jean with θ = 1 (Stewart–Trinkle / Anitescu–Potra style), step h:
 //     (M + h Fv) v⁺ = M v + h τ + G_nᵀ Λ + Σ_i e_i μ_i,   G_n v⁺ = 0,   p⁺ = p + h v⁺,
-//   with each joint's friction impulse |μ_i| ≤ h F_i and complementarity (|μ_i| < h F_i ⇒ q̇_i⁺ = 0,
-//   else μ_i = −h F_i sign(q̇_i⁺)). For fixed levels F_i this is the unique minimiser of the convex
-//   ½‖v⁺ − v_free‖²_{M+hFv} + Σ h F_i |q̇_i⁺| subject to G_n v⁺ = 0; it is found by trying the 9
-//   mode combinations (stuck, +slip, −slip per joint), the previous step's first.
-// - The friction levels of a step: the breakaway for a joint that is stuck at its start, the
-//   kinetic level at its start speed for one that slips. Changes against the brief, and why:
-//   (1) a slipping joint whose solution reverses within the step has passed through q̇ = 0, where
-//   static friction applies: the step is solved again with its level raised to the breakaway (so it
-//   stops and sticks when the holding torque is within the breakaway, as the set-valued law says;
-//   with the kinetic level alone a joint held between fs and the breakaway would reverse).
+//   and per joint either stuck, q̇_i⁺ = 0 with |μ_i| ≤ h·breakaway_i, or slipping, μ_i =
+//   −h·kinetic_i·sign(q̇_i⁺) (kinetic at the start speed). Each of the 9 mode combinations (stuck,
+//   +slip, −slip per joint) is a linear solve; the step takes a consistent one.
+// - Which one, and the changes against the brief, with why: (1) with one level per joint (stick
+//   bound = slip level F_i) the step is the unique minimiser of the convex
+//   ½‖v⁺ − v_free‖²_{M+hFv} + Σ h F_i |q̇_i⁺| subject to G_n v⁺ = 0. With stiction the two levels
+//   differ (breakaway > fs) and the law is not convex: a joint held between fs and the breakaway
+//   may be consistently stuck or slipping, and at the dead centre two joints may be consistently
+//   "this one stuck, that one slipping" either way round. Stiction decides, as the law's words
+//   say: a joint at rest stays at rest while it can be held, then a slipping joint that can be
+//   held stops; so the step takes the consistent combination that keeps the most joints stuck
+//   that were stuck, then the most joints stuck, then (a tie: both were stuck, both cannot stay)
+//   the one that keeps the joint stuck longest. The rigid model itself does not decide such a
+//   tie (compliance would); bench/plant_agreement lists where the product decides otherwise. (A first version solved the convex problem with
+//   the breakaway for stuck joints and fs for slipping ones, raising a reversing joint's level to
+//   the breakaway for its whole step: a mode decision made with the wrong level whatever h,
+//   which at the dead centre of generated run p28, plant 0, broke the other, stuck joint away.)
+//   A slipping joint is checked against the other combinations only when it is slow enough to
+//   be stopped within the step (impulse ≥ w_i |q̇_i⁺|); otherwise the last step's modes, if still
+//   consistent, are kept.
 //   (2) Drift of the closure is removed by a projection of the positions after each step, not by a
 //   Baumgarte term in the velocity constraint: near the dead centre a velocity-level correction with
 //   both joints stuck would need a platform velocity of order correction / σmin(A), i.e. a spurious
@@ -60,6 +70,10 @@ using Vec4 = Eigen::Matrix<double, 4, 1>;
 
 // The plant's energy ledger since reset() (or set_state()), each work the sum over steps of the
 // impulse times the end-of-step velocity v⁺ (the scheme's own velocity).
+// J: a step whose |ΔKE − work| exceeds this is counted a jump. A step's own error is ½ Δvᵀ M Δv,
+// at most h²τ²/(2 zz) ≈ 1e-6 J at the 20 N·m limit and h = 10 µs; a stop by projection at the
+// dead centre removes 0.6–60 mJ at once (sim/plant.cpp before d350c14, bench/plant_agreement).
+inline constexpr double kJumpLevel = 1e-4;
 struct WorkLedger {
   double kinetic = 0.0;         // J, ½ vᵀ M v now
   double kinetic0 = 0.0;        // J, at the start of the ledger
@@ -67,6 +81,12 @@ struct WorkLedger {
   double coulomb_work = 0.0;    // J, ∫ τ_c · q̇ ≤ 0 (Coulomb / stiction part)
   double viscous_work = 0.0;    // J, −∫ fv q̇² ≤ 0
   double max_coulomb_power = 0.0;  // W, the largest friction power of any step (≤ 0 when friction never pushes)
+  double peak_kinetic = 0.0;    // J, the largest KE at the ends of advance() (sensing instants)
+  double max_residual = 0.0;    // J, the largest |residual()| there
+  // J, the largest |ΔKE − work| of one step: the scheme's per-step error ½ Δvᵀ M Δv, O(h²); a
+  // velocity jump (a stop by projection) would show here at its full size
+  double max_step_residual = 0.0;
+  long jumps = 0;               // steps where it exceeded kJumpLevel
   double friction_work() const { return coulomb_work + viscous_work; }
   // KE − KE0 − (actuator + friction work): the scheme's O(h) error (with exact closure, 0 for h → 0)
   double residual() const { return kinetic - kinetic0 - actuator_work - friction_work(); }
@@ -82,6 +102,9 @@ class IndependentPlant final : public PlantEngine {
   bool reset(const Vec2& x) override;
   EngineSample sample() const override;
   AdvanceResult advance(const Vec2& tau, double dt) override;
+  // The product's energy account (engine.hpp) from the ledger below: friction work = Coulomb +
+  // viscous, other work 0, jumps and max_jump as WorkLedger::jumps, max_step_residual.
+  EnergyAudit energy() const override;
 
   // A moving state for the tests: C at x in the truth's working mode with velocity v, the joint
   // velocities from the closure (b_i q̇_i = (C − B_i)·v). stuck[i]: joint i starts stuck (only
@@ -95,6 +118,9 @@ class IndependentPlant final : public PlantEngine {
   double kinetic_energy() const;
   // m, the largest closure error | |C − B| − l2 |, | |C − D| − l3 | after any step since the start.
   double max_closure_error() const { return max_closure_; }
+  // Diagnostics: the mode combinations (per joint 0 stuck, ±1 slipping) consistent with the law
+  // for one step of length h under tau from the current state; returns how many (at most 9).
+  int consistent_modes(const Vec2& tau, double h, int modes[9][2]) const;
   long steps() const { return steps_; }
   long fallbacks() const { return fallbacks_; }  // steps where no mode was consistent to 1e-9 (best taken)
   double step_size() const { return h_max_; }
@@ -111,6 +137,7 @@ class IndependentPlant final : public PlantEngine {
   void project();             // p_ onto the closure (see the top of this file)
   bool finish_state();        // frame + projection + checks after p_ changed; false: Type 1 passed
   bool step(const Vec2& tau, double h);
+  void step_problem(const Vec2& tau, double h, double w[4], Vec4& base, double slip[2], double stick[2]) const;
   Robot r_;
   double a_x_, e_x_;  // A, E on the x axis
   double m_[4];       // diagonal of M
@@ -120,6 +147,7 @@ class IndependentPlant final : public PlantEngine {
   Frame f_;
   bool stuck_[2] = {true, true};
   int mode_[2] = {0, 0};  // the last step's modes: 0 stuck, ±1 slipping
+  long stuck_steps_[2] = {0, 0};  // steps each joint has been stuck for
   int sign_ = 0;          // assembly mode after the last step (0: on the locus)
   WorkLedger audit_;
   double max_closure_ = 0.0;

@@ -244,6 +244,35 @@ TEST(IndependentPlant, TorqueBelowBreakawayHoldsTheRobotAtRest) {
   }
 }
 
+// Stiction at a stop: a slipping joint decelerated by a torque between fs and its breakaway comes
+// to rest and stays there (the static level holds it); with breakaway = fs the same torque turns it
+// back. Joint 2 starts stuck, the platform moving so that only joint 1 turns.
+TEST(IndependentPlant, AJointStoppedByATorqueBelowItsBreakawaySticks) {
+  const Robot r = test::ifma();
+  for (int stiction = 0; stiction < 2; ++stiction) {
+    Robot truth = r;
+    if (!stiction) truth.friction.fs_static1 = truth.friction.fs_static2 = 0;  // breakaway = fs
+    const PlantFriction f = exact_coulomb(truth);
+    IndependentPlant e(truth, f);
+    const Vec2 x(0.0, 0.25);
+    const Pose p = inverse_kinematics(r.geometry, r.working_mode, x).pose;
+    const Vec2 v = 0.02 * perp((p.c - p.d).normalized());  // (C − D)·v = 0: q̇2 = 0
+    ASSERT_TRUE(e.set_state(x, v, false, true));
+    const double qd0 = e.velocity()[0];
+    ASSERT_GT(std::abs(qd0), 1e-3);
+    const double level = 0.5 * (r.dynamics.fs1 + r.friction.fs_static1);  // between fs and the breakaway
+    const Vec2 tau(qd0 > 0 ? -level : level, 0.0);
+    for (int k = 0; k < 100; ++k) ASSERT_TRUE(e.advance(tau, 1e-3).ok);
+    if (stiction) {
+      EXPECT_TRUE(e.stuck(0) && e.stuck(1));
+      EXPECT_EQ(e.velocity().norm(), 0.0);
+    } else {
+      EXPECT_FALSE(e.stuck(0));
+      EXPECT_LT(e.velocity()[0] * qd0, 0.0) << "breakaway = fs: the torque turns joint 1 back";
+    }
+  }
+}
+
 namespace {
 
 struct Study {
@@ -321,6 +350,14 @@ TEST(IndependentPlant, JamExampleCrossesAndEndsNearTheGoal) {
   EXPECT_TRUE(a.independent.report.crossed);
   EXPECT_LT(a.independent.report.final_error, 1.0e-3);
   EXPECT_FALSE(a.independent.on_set);
+  // its energy account in the report (engine.hpp): friction never pushes, no jump, the balance
+  // closes to the first-order scheme's error
+  const EnergyAudit& e = a.independent.report.energy;
+  ASSERT_TRUE(e.available);
+  EXPECT_LE(e.friction_work, 0.0);
+  EXPECT_EQ(e.jumps, 0);
+  EXPECT_LT(std::abs(e.residual()), 1e-4 * e.actuator_work);
+  EXPECT_LE(a.independent.max_coulomb_power, 0.0);
 }
 
 // The product's plant on the same jam example must do what the physics does (the independent plant

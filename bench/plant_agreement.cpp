@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   std::vector<Agreement> disagree;
   std::vector<double> half_error;  // m, the independent plant's final error at STEP / 2, per disagreeing run
   // convergence in the step and the ledger
-  long half_same_crossed = 0, half_within_01 = 0, half_within_001 = 0, fallbacks = 0;
+  long jump_runs[2] = {}, half_same_crossed = 0, half_within_01 = 0, half_within_001 = 0, fallbacks = 0;
   double half_max = 0, max_rel_residual = 0, max_coulomb_power = -INFINITY;
   const std::vector<PlanRequest> problems = generate_problems(r, n, seed);
   for (size_t i = 0; i < problems.size(); ++i) {
@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
       max_rel_residual = std::max(max_rel_residual, std::abs(in.energy_residual) / std::max(1e-9, std::abs(in.actuator_work)));
       max_coulomb_power = std::max(max_coulomb_power, in.max_coulomb_power);
       fallbacks += in.fallbacks;
+      jump_runs[0] += a.native.report.energy.jumps > 0, jump_runs[1] += in.report.energy.jumps > 0;
       double he = NAN;
       if (halve) {
         const independent::EngineRun h = independent::replay_independent(
@@ -108,6 +109,8 @@ int main(int argc, char** argv) {
                 "0.1 mm in %ld, within 0.01 mm in %ld, largest change %.4f mm.\n",
                 step, 0.5 * step, half_same_crossed, runs, half_within_01, half_within_001, half_max * 1e3);
   }
+  std::printf("Energy jumps (a step or instant changing the kinetic energy by more than its bound): native in %ld runs, "
+              "independent in %ld runs.\n", jump_runs[0], jump_runs[1]);
   std::printf("Independent plant's ledger: largest |KE(end) - KE(0) - actuator work - friction work| / |actuator work| "
               "%.2e, largest Coulomb power of a step %.3g W (<= 0: friction never pushed), %ld steps without a consistent "
               "mode.\n\n",
@@ -116,14 +119,17 @@ int main(int argc, char** argv) {
   if (!disagree.empty()) {
     std::printf("| crossing | plant | native error (mm) | independent error (mm) | native crossed | independent crossed | "
                 "slower joint at t_s (rad/s) | stopped on the set | native / independent final link angle (rad) | "
-                "independent error at STEP / 2 (mm) |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n");
+                "independent error at STEP / 2 (mm) | native energy jumps (largest, mJ) |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t j = 0; j < disagree.size(); ++j) {
       const Agreement& a = disagree[j];
-      std::printf("| p%ld | %ld | %.3f | %.3f | %s | %s | %.3f | %s | %.3g / %.3g | %.3f |\n", a.crossing, a.plant,
+      const EnergyAudit& ne = a.native.report.energy;
+      char jumps[64] = "no account";
+      if (ne.available) std::snprintf(jumps, sizeof jumps, "%ld (%.3g)", ne.jumps, ne.max_jump * 1e3);
+      std::printf("| p%ld | %ld | %.3f | %.3f | %s | %s | %.3f | %s | %.3g / %.3g | %.3f | %s |\n", a.crossing, a.plant,
                   a.native.report.final_error * 1e3, a.independent.report.final_error * 1e3,
                   a.native.report.crossed ? "yes" : "no", a.independent.report.crossed ? "yes" : "no", a.slow_qd, on_set(a),
-                  a.native.final_angle, a.independent.final_angle, half_error[j] * 1e3);
+                  a.native.final_angle, a.independent.final_angle, half_error[j] * 1e3, jumps);
     }
   }
   return 0;

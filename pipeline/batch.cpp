@@ -4,6 +4,8 @@
 #include <charconv>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
@@ -286,9 +288,34 @@ std::string summary_name(int shard, int shards, bool sharded) {
 
 namespace {
 
+// Whether process `pid` (decimal) is dying or dead though still listed: a zombie (killed, not
+// yet reaped), a process being torn down (PF_EXITING), or one with a SIGKILL pending (sent, not
+// yet acted on). Such a process writes nothing more (issue 33: a resume right after a SIGKILL).
+bool dying(const std::string& pid) {
+  std::ifstream stat("/proc/" + pid + "/stat");
+  std::string line;
+  if (!stat || !std::getline(stat, line)) return true;
+  const size_t paren = line.rfind(')');  // the command may hold spaces and parentheses
+  if (paren == std::string::npos) return true;
+  std::istringstream fields(line.substr(paren + 1));
+  std::string state, ppid, pgrp, session, tty, tpgid;
+  unsigned long flags = 0;
+  if (!(fields >> state >> ppid >> pgrp >> session >> tty >> tpgid >> flags)) return true;
+  constexpr unsigned long kPfExiting = 0x4;  // include/linux/sched.h
+  if (state == "Z" || state == "X" || state == "x" || (flags & kPfExiting) != 0) return true;
+  std::ifstream status("/proc/" + pid + "/status");
+  for (std::string l; std::getline(status, l);)
+    if (l.rfind("SigPnd:", 0) == 0 || l.rfind("ShdPnd:", 0) == 0) {
+      const unsigned long long mask = std::strtoull(l.c_str() + 7, nullptr, 16);
+      if ((mask & (1ull << (SIGKILL - 1))) != 0) return true;
+    }
+  return false;
+}
+
 // The temporaries ("<name>.tmp.<pid>", io/atomic_file.hpp) that a run killed before it could
-// clean up (SIGKILL, a power cut) left in `dir`: those of a process that is gone, or is no
-// longer fivebar-plan. A live fivebar-plan's (another run writing here) are left alone.
+// clean up (SIGKILL, a power cut) left in `dir`: those of a process that is gone, is no longer
+// fivebar-plan, or is dying (a zombie, torn down, SIGKILL pending). A live fivebar-plan's
+// (another run writing here) are left alone.
 void remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
@@ -302,7 +329,7 @@ void remove_stale_temporaries(const fs::path& dir) {
     std::ifstream comm("/proc/" + pid + "/comm");
     std::string command;
     const bool alive = comm && std::getline(comm, command) && command == "fivebar-plan" &&
-                       std::to_string(::getpid()) != pid;
+                       std::to_string(::getpid()) != pid && !dying(pid);
     if (!alive) fs::remove(e.path(), ec);
   }
 }

@@ -126,6 +126,26 @@ printf 'partial' > killed/summary.csv.tmp.999999; printf 'partial' > killed/p07.
 printf 'partial' > killed/.fivebar-batch/p07.row.tmp.999999
 check "resume after SIGKILL" "$ref_code" "" "$plan" --batch slow.yaml --out-dir killed --simulate --trials 40 --jobs 2 --resume -q
 ok "stale temporaries removed, the rest == uninterrupted" 'diff -r ref killed >/dev/null'
+# A resume straight after the SIGKILL, the killed run not yet reaped (a zombie, or still being torn
+# down): its temporaries are stale, not a live writer's (issue 33). Python's Popen does not reap
+# until asked, so the killed process is a zombie while the resume runs; its temporary summary is
+# made by name if the kill came before the run wrote it.
+python3 - "$plan" "$ref_code" <<'PY' > zombie.txt 2>&1
+import os, signal, subprocess, sys, time
+plan, want = sys.argv[1], int(sys.argv[2])
+args = [plan, "--batch", "slow.yaml", "--out-dir", "zombie", "--simulate", "--trials", "40", "--jobs", "2", "-q"]
+p = subprocess.Popen(args, stderr=subprocess.DEVNULL)
+time.sleep(0.3)
+os.kill(p.pid, signal.SIGKILL)
+time.sleep(0.2)  # the kill has landed: the process is a zombie (not reaped)
+state = open(f"/proc/{p.pid}/stat").read().rsplit(")", 1)[1].split()[0]
+open(f"zombie/summary.csv.tmp.{p.pid}", "a").close()
+r = subprocess.run(args + ["--resume"], stderr=subprocess.DEVNULL)
+print(f"state {state} resume {r.returncode} want {want}")
+p.wait()
+PY
+ok "resume straight after SIGKILL (zombie): == uninterrupted ($(cat zombie.txt))" \
+  'grep -q "^state Z resume $ref_code want" zombie.txt && diff -r ref zombie >/dev/null'
 
 # --- bad input: exit 2, named ---
 check "missing file" 2 "--batch: nope.yaml: cannot open file" "$plan" --batch nope.yaml --out-dir x

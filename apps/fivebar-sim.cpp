@@ -199,9 +199,12 @@ int run(int argc, char** argv) {
   if (const Result<void, SimError> v = validate(o); !v.ok()) throw cli::bad_input(v.error);
   if (trials < 1 || trials > 1000000) throw cli::BadInput{"--trials", std::to_string(trials) + " must be in 1..10^6"};
   if (app.count("--trial") && trial < 0) throw cli::BadInput{"--trial", std::to_string(trial) + " must be >= 0"};
-  cli::refuse_output_over_inputs("--log", log_path, {{"trajectory", traj_path}, {"--robot", robot_path}});
+  // The sidecar of a CSV is an input too (its robot and limits), by name or by device and inode
+  // (a link, a chain's sidecar, another spelling): an output over it would break the next replay.
+  const std::string sidecar = traj_path != "-" && csv ? io::sidecar_path(traj_path) : "";
+  cli::refuse_output_over_inputs("--log", log_path, {{"trajectory", traj_path}, {"sidecar", sidecar}, {"--robot", robot_path}});
   cli::refuse_output_over_inputs("--report", report_path,
-                                 {{"trajectory", traj_path}, {"--robot", robot_path}, {"--log", log_path}});
+                                 {{"trajectory", traj_path}, {"sidecar", sidecar}, {"--robot", robot_path}, {"--log", log_path}});
   // Outputs: files or '-' (standard output, for one of them), each the right format by name.
   if (log_path == "-" && report_path == "-")
     throw cli::BadInput{"--report", "'-': standard output already takes --log -; give the report a file name"};

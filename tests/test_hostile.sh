@@ -19,7 +19,10 @@ mkfifo fifo 2>/dev/null || true
 full=/dev/full
 if [ "$(id -u)" = 0 ] && mknod full c 1 7 2>/dev/null; then full=$PWD/full; fi
 ln -sf robot.yaml robot_link.yaml
-snapshot() { find . -path ./out.txt -prune -o -path ./err.txt -prune -o -print | sort; cat keep.* robot.yaml good.csv good.yaml probs.yaml probs.csv | md5sum; }
+# A chain, whose sidecar lists its crossings (docs/chains.md).
+"$plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --via 0,0.1 --singular 0,-0.028738366462 --end 0,-0.1 -o chain.csv -q ||
+  { echo "FAIL setup"; exit 1; }
+snapshot() { find . -path ./out.txt -prune -o -path ./err.txt -prune -o -print | sort; cat keep.* robot.yaml good.csv good.yaml good.meta.yaml chain.meta.yaml probs.yaml probs.csv | md5sum; }
 # Files of hostile content, made once.
 printf ',' > comma.yaml; printf ', ,\n' > comma2.yaml; : > empty.yaml; printf '\xEF\xBB\xBF' > bom.yaml
 printf 'format: [\n' > open.yaml; printf 'a: 1\n---\nb: 2\n' > twodoc.yaml; printf '{:' > brace.yaml
@@ -216,6 +219,15 @@ hostile 2 "is the trajectory file" "$sim" good.yaml --log good.yaml
 hostile 2 "is the --robot file" "$sim" good.csv --robot robot.yaml --report robot.yaml
 hostile 2 "is the --log file" "$sim" good.csv --log keep.log --report keep.log
 hostile 2 "is a directory" "$sim" good.csv --report dir.yaml
+# The sidecar is an input of the replay (issue 33): refused by name and by device and inode
+# (a link to it, a chain's, with --log), never replaced.
+ln -sf good.meta.yaml side_link.yaml; ln -sf good.meta.yaml side_link.csv; ln -sf chain.meta.yaml chain_link.csv; base=$(snapshot)
+hostile 2 "--report: 'good.meta.yaml' is the sidecar file; refusing to write over an input" "$sim" good.csv --report good.meta.yaml
+hostile 2 "--report: 'side_link.yaml' is the sidecar file 'good.meta.yaml'" "$sim" good.csv --report side_link.yaml
+hostile 2 "--log: 'side_link.csv' is the sidecar file 'good.meta.yaml'" "$sim" good.csv --log side_link.csv
+hostile 2 "--report: 'chain.meta.yaml' is the sidecar file" "$sim" chain.csv --report chain.meta.yaml
+hostile 2 "--log: 'chain_link.csv' is the sidecar file 'chain.meta.yaml'" "$sim" chain.csv --log chain_link.csv
+hostile 0 "VALIDATED" "$sim" good.csv  # the sidecar still reads
 hostile 2 "No space left on device" "$sim" good.csv --log "$full"
 # Both outputs are staged, then committed: the report failing leaves the old log as it was.
 hostile 2 "No space left on device" "$sim" good.csv --log keep.log --report "$full"

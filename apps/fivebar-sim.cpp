@@ -103,10 +103,21 @@ int run(int argc, char** argv) {
   } else {
     rec = io::read_trajectory(traj_path, &format);
     const std::string side = io::sidecar_path(traj_path);
+    namespace fs = std::filesystem;
     std::error_code ec;
-    if (rec.ok() && format == io::TrajectoryFormat::csv && std::filesystem::is_regular_file(side, ec))
+    // The sidecar where it should be: read when a file; anything else there (a directory, a FIFO, a
+    // device) is refused, never skipped for the bundled robot (issue 33).
+    const fs::file_status st = fs::status(side, ec);
+    if (rec.ok() && format == io::TrajectoryFormat::csv && fs::exists(st) && !fs::is_regular_file(st)) {
+      const char* kind = fs::is_directory(st) ? "a directory" : fs::is_fifo(st) ? "a FIFO"
+                         : fs::is_character_file(st) || fs::is_block_file(st) ? "a device" : fs::is_socket(st) ? "a socket"
+                                                                                                                : "not a regular file";
+      throw cli::BadInput{"", side + ": is " + std::string(kind) + " where the sidecar of '" + traj_path +
+                                  "' should be (the robot and limits it records); remove it or rename it"};
+    }
+    if (rec.ok() && format == io::TrajectoryFormat::csv && fs::is_regular_file(st))
       if (const Result<void, io::IoFailure> s =
-              io::read_csv_sidecar(side, rec.value, std::filesystem::path(traj_path).filename().string());
+              io::read_csv_sidecar(side, rec.value, fs::path(traj_path).filename().string());
           !s.ok())
         throw cli::BadInput{"", s.error.message};
   }

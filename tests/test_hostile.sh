@@ -228,6 +228,11 @@ hostile 2 "--log: 'side_link.csv' is the sidecar file 'good.meta.yaml'" "$sim" g
 hostile 2 "--report: 'chain.meta.yaml' is the sidecar file" "$sim" chain.csv --report chain.meta.yaml
 hostile 2 "--log: 'chain_link.csv' is the sidecar file 'chain.meta.yaml'" "$sim" chain.csv --log chain_link.csv
 hostile 0 "VALIDATED" "$sim" good.csv  # the sidecar still reads
+# A directory or a FIFO where the sidecar should be: refused with the reason, not skipped for the
+# bundled robot (issue 33).
+cp good.csv side_dir.csv; mkdir side_dir.meta.yaml; cp good.csv side_fifo.csv; mkfifo side_fifo.meta.yaml; base=$(snapshot)
+hostile 2 "side_dir.meta.yaml: is a directory where the sidecar of 'side_dir.csv' should be" "$sim" side_dir.csv --report keep.rep
+hostile 2 "side_fifo.meta.yaml: is a FIFO where the sidecar of 'side_fifo.csv' should be" "$sim" side_fifo.csv --report keep.rep
 hostile 2 "No space left on device" "$sim" good.csv --log "$full"
 # Both outputs are staged, then committed: the report failing leaves the old log as it was.
 hostile 2 "No space left on device" "$sim" good.csv --log keep.log --report "$full"

@@ -128,13 +128,22 @@ int run(int argc, char** argv) {
     const std::string recorded_in = traj_path == "-" ? "<stdin>" : csv ? io::sidecar_path(traj_path) : traj_path;
     const std::string path = io::resolve_recorded_path(rec.value.robot_file, traj_path == "-" ? "" : recorded_in);
     const std::string fix = "; pass --robot FILE to choose the robot";
-    // A relative path is relative to the file that records it, which standard input is not.
-    if (traj_path == "-" && !std::filesystem::path(rec.value.robot_file).is_absolute() && rec.value.robot_file != "-")
-      throw cli::BadInput{"", recorded_in + " records robot file '" + rec.value.robot_file +
-                                  "' relative to a trajectory file, but was read from standard input" + fix};
-    if (rec.value.robot_file == "-")
-      throw cli::BadInput{"", recorded_in + " was planned with a robot read from standard input" + fix};
-    const Result<std::string, io::IoFailure> sha = io::file_sha256(path);
+    // A relative path is relative to the file that records it, which standard input is not (nor is
+    // a robot read from standard input a file): such a replay is on the bundled robot when it is
+    // the recorded one by its SHA-256, else refused with the fix (docs/formats.md).
+    const bool unresolvable = traj_path == "-" && (rec.value.robot_file == "-" || !std::filesystem::path(rec.value.robot_file).is_absolute());
+    const Result<std::string, io::IoFailure> bundled = unresolvable ? io::default_robot_path() : Result<std::string, io::IoFailure>::success("");
+    const Result<std::string, io::IoFailure> bundled_sha =
+        unresolvable && bundled.ok() ? io::file_sha256(bundled.value) : Result<std::string, io::IoFailure>::success("");
+    const bool is_bundled = unresolvable && bundled.ok() && bundled_sha.ok() && bundled_sha.value == rec.value.robot_sha256;
+    if (unresolvable && !is_bundled)
+      throw cli::BadInput{"", recorded_in + (rec.value.robot_file == "-"
+                                                 ? " was planned with a robot read from standard input"
+                                                 : " records robot file '" + rec.value.robot_file +
+                                                       "' relative to a trajectory file, but was read from standard input") +
+                                  ", and that robot is not the bundled one (SHA-256 " + rec.value.robot_sha256.substr(0, 12) +
+                                  "...)" + fix};
+    const Result<std::string, io::IoFailure> sha = is_bundled ? bundled_sha : io::file_sha256(path);
     if (!sha.ok())
       throw cli::BadInput{"", recorded_in + " records robot file '" + rec.value.robot_file + "', which cannot be read (" +
                                          sha.error.message + ")" + fix};
@@ -142,8 +151,9 @@ int run(int argc, char** argv) {
       throw cli::BadInput{"", recorded_in + " records robot file '" + path + "' with SHA-256 " +
                                          rec.value.robot_sha256.substr(0, 12) + "..., but the file now has " +
                                          sha.value.substr(0, 12) + "... (changed since planning)" + fix};
-    robot_path = path;
-    robot_source = "recorded in " + recorded_in + ", SHA-256 checked";
+    robot_path = is_bundled ? bundled.value : path;
+    robot_source = is_bundled ? "bundled; " + recorded_in + " records '" + rec.value.robot_file + "' with the same SHA-256"
+                              : "recorded in " + recorded_in + ", SHA-256 checked";
   } else if (robot_path.empty()) {
     robot_source = "bundled; the trajectory records no robot file";
   }

@@ -233,6 +233,18 @@ hostile 0 "VALIDATED" "$sim" good.csv  # the sidecar still reads
 cp good.csv side_dir.csv; mkdir side_dir.meta.yaml; cp good.csv side_fifo.csv; mkfifo side_fifo.meta.yaml; base=$(snapshot)
 hostile 2 "side_dir.meta.yaml: is a directory where the sidecar of 'side_dir.csv' should be" "$sim" side_dir.csv --report keep.rep
 hostile 2 "side_fifo.meta.yaml: is a FIFO where the sidecar of 'side_fifo.csv' should be" "$sim" side_fifo.csv --report keep.rep
+# Standard input has no directory for a relative robot path it records: the bundled robot when
+# the record is the bundled robot's by its SHA-256, else the fix --robot FILE (issue 33).
+cases=$((cases + 1))
+"$plan" "${ex[@]}" --robot robot.yaml -o stdin_rel.yaml -q
+sed 's/^name: .*/name: another/' robot.yaml > other_robot.yaml
+"$plan" "${ex[@]}" --robot other_robot.yaml -o stdin_other.yaml -q; base=$(snapshot)
+ok "#$cases - < a plan of a relative --robot (the bundled robot's copy)" \
+  '"$sim" - < stdin_rel.yaml > out.txt 2> err.txt && grep -q "bundled; <stdin> records .robot.yaml. with the same SHA-256" err.txt'
+ok "#$cases - < a plan of another robot by a relative path: exit 2, the fix --robot FILE" \
+  '"$sim" - < stdin_other.yaml > out.txt 2> err.txt; [ $? = 2 ] && [ "$(wc -l < err.txt)" = 1 ] &&
+   grep -q "^fivebar-sim: error: <stdin> records robot file .other_robot.yaml. relative to a trajectory file, but was read from standard input, and that robot is not the bundled one (SHA-256 [0-9a-f]*...); pass --robot FILE to choose the robot$" err.txt'
+ok "#$cases nothing written" '[ "$(snapshot)" = "$base" ]'
 hostile 2 "No space left on device" "$sim" good.csv --log "$full"
 # Both outputs are staged, then committed: the report failing leaves the old log as it was.
 hostile 2 "No space left on device" "$sim" good.csv --log keep.log --report "$full"

@@ -24,9 +24,12 @@ inline SimReport replay(const Robot& model, const Robot& truth, const ReferenceT
                         std::vector<SimLogRow>* log = nullptr) {
   return checked(simulate(model, truth, ref, o, log));
 }
-// The studies' proxy for a run stuck at the singular set (README "What the simulator shows"):
-// inaccurate after over 0.25 s in the reduced model, where a planned crossing spends ~0.06 s.
-inline bool stuck_on_set(const SimReport& r) { return r.failure == SimFailure::final_error && r.time_reduced > 0.25; }
+// A run that ended stopped on the singular set (docs/simulation.md "What the simulator shows"):
+// inaccurate, with the distal links within about 0.02 rad of alignment at the end (alignment
+// margin l2 + l3 − |BD| ≈ l2 l3 δ² / (2 (l2 + l3)) < 2e-5 m on the bundled robot), the measure of
+// tests/independent_plant.hpp. (Until issue 28 the studies used a proxy: inaccurate after over
+// 0.25 s in the reduced model.)
+inline bool stuck_on_set(const SimReport& r) { return r.failure == SimFailure::final_error && r.final_alignment < 2e-5; }
 inline TrialsSummary trials_of(const Robot& model, const PlantSpec& spec, const ReferenceTrajectory& ref,
                                const SimOptions& o, long n, std::uint64_t seed, int jobs) {
   return checked(run_trials(model, spec, ref, o, n, seed, jobs));

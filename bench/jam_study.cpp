@@ -1,8 +1,8 @@
-// The dead-centre jam against the joints' speed at the crossing (README "What the simulator
+// The dead-centre jam against the joints' speed at the crossing (docs/simulation.md "What the simulator
 // shows"): the sim study's 50 random crossings (seed 7) under the multi-model law on the native
 // plant with exact Coulomb friction, 100 sampled plants each (seed 1), and min(|q̇1|, |q̇2|) of the
-// plan at t_s. A run counts as stuck as in sim_study: inaccurate after over 0.25 s in the reduced
-// model. Not a benchmark. Usage: jam_study [N=50] [PLANTS=100]
+// plan at t_s. A run counts as stuck as in sim_study (bench::stuck_on_set: inaccurate with the
+// distal links aligned at the end). Not a benchmark. Usage: jam_study [N=50] [PLANTS=100]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

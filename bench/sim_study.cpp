@@ -70,8 +70,8 @@ double median(std::vector<double> v) {
 
 // Failures by kind, with what tells why: the median final error of the inaccurate runs, and how
 // far short of the singular set (SimReport::min_alignment) the runs that did not cross stayed, and
-// how many inaccurate runs stopped near the set (over 0.25 s in the reduced model, where a
-// planned crossing spends some 0.06 s: stuck there by exact stiction, README "What the simulator shows").
+// how many inaccurate runs ended stopped on the set (bench::stuck_on_set: the distal links aligned
+// at the end, docs/simulation.md "What the simulator shows").
 std::string failures(const std::vector<SimReport>& reps) {
   std::array<long, 8> n{};
   std::vector<double> err, short_by;

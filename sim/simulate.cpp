@@ -270,7 +270,8 @@ Result<SimReport, SimError> simulate(const Robot& model, const Robot& truth, Pla
     {
       const Geometry& tg = truth.geometry;
       const double bd = (pose.d - pose.b).norm();
-      rep.min_alignment = std::min(rep.min_alignment, std::min(tg.l2 + tg.l3 - bd, bd - std::abs(tg.l2 - tg.l3)));
+      rep.final_alignment = std::min(tg.l2 + tg.l3 - bd, bd - std::abs(tg.l2 - tg.l3));
+      rep.min_alignment = std::min(rep.min_alignment, rep.final_alignment);
     }
     if (k == 0) plant_sign.push(assembly_sign(pose));
     if (check_limits) {  // README "Limits": the true plant against the robot's

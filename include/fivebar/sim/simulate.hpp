@@ -124,6 +124,8 @@ struct SimReport {
   // in its own lengths at the sensing instants: ~0 where it passed through the Type 2 set, the
   // distance by which it stayed short where it turned back (README "Robust crossings")
   double min_alignment = std::numeric_limits<double>::infinity();
+  // m, the same margin at the last sensing instant: ~0 for a run that ended on the Type 2 set
+  double final_alignment = std::numeric_limits<double>::infinity();
   // end state
   double final_error = 0.0;     // m, |x_des(end) - x| after the hold
   double final_joint_error = 0.0;  // rad, ‖q_des - q‖ after the hold

@@ -219,6 +219,12 @@ class ProblemYaml : public YamlReader {
     if (!v.IsScalar()) fail(v, where, "expected a value, got " + describe(v));
     ProblemValue pv;
     pv.line = v.Mark().line + 1;
+    // As in robot files: a quoted value ('2', "true") is not a number, nor a whole number or a
+    // boolean (issue 33); names (id, criterion, ...) may be quoted.
+    if (const ProblemValueType t = type_of(name); t != ProblemValueType::name && !numeric_scalar(v) &&
+                                                  !(t == ProblemValueType::boolean && v.Tag() == "tag:yaml.org,2002:bool"))
+      fail(v, where, std::string("expected ") + (t == ProblemValueType::boolean ? "true or false" : t == ProblemValueType::integer ? "a whole number" : "a number") +
+                         ", got " + describe(v) + " (a quoted value is not a " + (t == ProblemValueType::boolean ? "boolean" : "number") + ")");
     const std::string err = typed(name, v.Scalar(), pv);
     if (!err.empty()) fail(v, where, err);
     return pv;

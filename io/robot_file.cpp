@@ -240,7 +240,7 @@ class Loader : public YamlReader {
     for (size_t j = 0; j < 2; ++j) {
       const YAML::Node e = n[j];
       const double nj = none != nullptr ? none[j] : 0.0;
-      const bool infinite = e.IsScalar() && e.Tag() != "!" && is_yaml_special(e.Scalar()) &&  // unquoted .inf, not .nan
+      const bool infinite = numeric_scalar(e) && is_yaml_special(e.Scalar()) &&  // unquoted .inf, not .nan
                             e.Scalar().find_first_of("aA") == std::string::npos;
       if (none != nullptr && infinite && (e.Scalar()[0] == '-') == (nj < 0)) {  // .inf, not .nan
         out[j] = nj;

@@ -33,7 +33,14 @@ std::string describe(const YAML::Node& n) {
   if (n.IsSequence()) return "a sequence " + quoted;
   if (n.IsMap()) return "a map " + quoted;
   if (n.Tag() == "!") return "a quoted string " + quoted;
+  if (!n.Tag().empty() && n.Tag() != "?") return "a value tagged '" + printable(n.Tag()) + "' " + quoted;
   return quoted;
+}
+
+bool numeric_scalar(const YAML::Node& n) {
+  if (!n.IsScalar()) return false;
+  const std::string& tag = n.Tag();
+  return tag.empty() || tag == "?" || tag == "tag:yaml.org,2002:int" || tag == "tag:yaml.org,2002:float";
 }
 
 bool is_yaml_special(std::string s) {
@@ -100,7 +107,8 @@ YAML::Node YamlReader::require(const YAML::Node& map, const std::string& prefix,
 }
 
 double YamlReader::number(const YAML::Node& n, const std::string& key) const {
-  if (!n.IsScalar() || n.Tag() == "!") fail(n, key, "expected a number, got " + describe(n));
+  if (!numeric_scalar(n))
+    fail(n, key, "expected a number, got " + describe(n) + (n.IsScalar() ? " (a quoted value is not a number)" : ""));
   std::string s = n.Scalar();
   if (is_yaml_special(s)) fail(n, key, "must be finite, got " + describe(n));
   // from_chars takes no leading '+'; strip one, but not from "+-1".

@@ -28,6 +28,9 @@ size_t yaml_entries(std::string_view text);
 
 // How a node looks, for "got ..." in messages: the scalar as written, or the node in flow style.
 std::string describe(const YAML::Node& n);
+// Whether `n` may be read as a number: a scalar, plain or tagged !!int or !!float. A quoted value
+// ('1.0', "2") or one tagged otherwise (!!str 1.0) is not a number, in every file (issue 33).
+bool numeric_scalar(const YAML::Node& n);
 // YAML 1.2 spellings of infinity and NaN, optionally signed.
 bool is_yaml_special(std::string s);
 inline std::string dotted(const std::string& prefix, const std::string& key) {
@@ -50,7 +53,8 @@ class YamlReader {
   // equal keys silently. The refusal names the second and the line of the first.
   void unique_keys(const YAML::Node& n, const std::string& key = "") const;
   YAML::Node require(const YAML::Node& map, const std::string& prefix, const char* k) const;
-  // A finite number written as a plain scalar.
+  // A finite number written as a plain scalar (a quoted value, or one tagged !!str or any tag but
+  // !!int and !!float, is not a number: numeric_scalar).
   double number(const YAML::Node& n, const std::string& key) const;
   // A non-empty scalar.
   std::string string(const YAML::Node& n, const std::string& key) const;

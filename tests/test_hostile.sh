@@ -348,6 +348,24 @@ hostile 2 "samples[2]: x = 0.5 m at t = 0.0080000000000000002 s, but the polynom
 # Integer options of problem files are whole numbers as written, as on the command line.
 hostile 2 "p_whole.yaml:2: problem 'a'.degree: expected a whole number, got '9.0'" "$plan" --batch p_whole.yaml --out-dir out_batch
 hostile 2 "p_whole.csv:2: problem 'a': vanish: expected a whole number, got '2e0'" "$plan" --batch p_whole.csv --out-dir out_batch
+# A quoted value is not a number, in robot files and problem files alike (issue 33): quoted, or
+# tagged !!str, at every key that takes a number, a whole number or a boolean.
+{ cat robot.yaml; printf "limits:\n  task_speed: '1.0'\n"; } > q_speed.yaml
+{ cat robot.yaml; printf "limits:\n  task_speed: !!str 1.0\n"; } > q_strspeed.yaml
+{ cat robot.yaml; printf "limits:\n  joint_velocity: [!!str .inf, 3]\n"; } > q_strinf.yaml
+q_problem() { printf 'problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.0553109645, 0.2], end: [0, 0.1], %s}\n' "$1"; }
+q_problem "duration: '2'" > p_qdur.yaml; q_problem 'degree: "9"' > p_qdeg.yaml; q_problem "snap: 'true'" > p_qsnap.yaml
+q_problem "duration: !!str 2" > p_strdur.yaml
+printf "defaults:\n  rate: '500'\nproblems:\n  - id: a\n    start: [0.1, 0.3]\n    singular: [0.0553109645, 0.2]\n    end: [0, 0.1]\n    t_cross: '0.4'\n" > p_qblock.yaml
+base=$(snapshot)
+hostile 2 "q_speed.yaml:$(($(wc -l < robot.yaml) + 2)): limits.task_speed: expected a number, got a quoted string '1.0' (a quoted value is not a number)" "${P[@]}" --robot q_speed.yaml
+hostile 2 "limits.task_speed: expected a number, got a value tagged 'tag:yaml.org,2002:str' '1.0'" "${P[@]}" --robot q_strspeed.yaml
+hostile 2 "limits.joint_velocity[0]: expected a number, got a value tagged 'tag:yaml.org,2002:str' '.inf'" "${P[@]}" --robot q_strinf.yaml
+hostile 2 "p_qdur.yaml:2: problem 'a'.duration: expected a number, got a quoted string '2' (a quoted value is not a number)" "$plan" --batch p_qdur.yaml --out-dir out_batch
+hostile 2 "p_qdeg.yaml:2: problem 'a'.degree: expected a whole number, got a quoted string '9'" "$plan" --batch p_qdeg.yaml --out-dir out_batch
+hostile 2 "p_qsnap.yaml:2: problem 'a'.snap: expected true or false, got a quoted string 'true' (a quoted value is not a boolean)" "$plan" --batch p_qsnap.yaml --out-dir out_batch
+hostile 2 "problem 'a'.duration: expected a number, got a value tagged 'tag:yaml.org,2002:str' '2'" "$plan" --batch p_strdur.yaml --out-dir out_batch
+hostile 2 "p_qblock.yaml:2: defaults.rate: expected a number, got a quoted string '500'" "$plan" --batch p_qblock.yaml --out-dir out_batch
 # Underflow and overflow: out of range for a double, not "not finite".
 hostile 2 "under.csv:3: column 'xd': out of range for a double" "$sim" under.csv --report keep.rep
 hostile 2 "dynamics.m3.value: out of range for a double (magnitudes 4.9e-324 to 1.8e308, or 0), got '1e400'" "${P[@]}" --robot overrobot.yaml

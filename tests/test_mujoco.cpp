@@ -276,7 +276,7 @@ TEST(Mujoco, ClosedLoopVerdictsAgreeOnTheBundledAndGeneratedCrossings) {
     plans.push_back(p.value);
   }
   ASSERT_EQ(plans.size(), 21u);
-  int runs = 0, compared = 0, same_crossed = 0, same_accurate = 0, creeps = 0, validated[2] = {0, 0};
+  int runs = 0, compared = 0, same_crossed = 0, same_accurate = 0, validated[2] = {0, 0};
   int single_failed = 0;
   double max_dfinal = 0, max_dfinal_coulomb = 0;  // m, runs that reach the goal region on both engines
   for (size_t i = 0; i < plans.size(); ++i) {
@@ -295,18 +295,14 @@ TEST(Mujoco, ClosedLoopVerdictsAgreeOnTheBundledAndGeneratedCrossings) {
       ++compared;
       same_crossed += v.native.passed(VerdictPart::crossed) == v.mujoco.passed(VerdictPart::crossed);
       EXPECT_EQ(v.native.passed(VerdictPart::crossed), v.mujoco.passed(VerdictPart::crossed)) << "plan " << i;
-      // Accurate: MuJoCo's frictionloss is a soft constraint that creeps under a lasting torque below
-      // the friction level, where exact stiction holds: a native plant stuck short of the goal while
-      // MuJoCo's creeps on is counted apart. Final errors within 0.05 mm of the tolerance may fall
-      // either side (the engines' final errors at the goal differ by < 1 µm, measured).
+      // Accurate the same on both. (Before the plant's stick-slip correction, issue 28, two runs
+      // differed and were put down to MuJoCo's soft frictionloss creeping on: they were the native
+      // plant's impulsive stops.) Final errors within 0.05 mm of the tolerance may fall either side
+      // (the engines' final errors at the goal differ by < 6 µm with exact Coulomb, measured).
       if (std::abs(v.native.final_error - o.tolerance) < 5e-5 || std::abs(v.mujoco.final_error - o.tolerance) < 5e-5) continue;
-      if (v.native.passed(VerdictPart::accurate) == v.mujoco.passed(VerdictPart::accurate)) {
-        ++same_accurate;
-      } else {
-        const bool creep = coulomb && v.native_stuck && v.mujoco.final_error < v.native.final_error;
-        creeps += creep;
-        EXPECT_TRUE(creep) << "plan " << i << ": native " << v.native.final_error << " m, mujoco " << v.mujoco.final_error << " m";
-      }
+      same_accurate += v.native.passed(VerdictPart::accurate) == v.mujoco.passed(VerdictPart::accurate);
+      EXPECT_EQ(v.native.passed(VerdictPart::accurate), v.mujoco.passed(VerdictPart::accurate))
+          << "plan " << i << ": native " << v.native.final_error << " m, mujoco " << v.mujoco.final_error << " m";
       if (v.native.passed(VerdictPart::accurate) && v.mujoco.passed(VerdictPart::accurate))
         (coulomb ? max_dfinal_coulomb : max_dfinal) =
             std::max(coulomb ? max_dfinal_coulomb : max_dfinal, std::abs(v.native.final_error - v.mujoco.final_error));
@@ -330,11 +326,10 @@ TEST(Mujoco, ClosedLoopVerdictsAgreeOnTheBundledAndGeneratedCrossings) {
   EXPECT_LT(max_dfinal, 10e-6);
   EXPECT_LT(max_dfinal_coulomb, 5e-5);
   EXPECT_GE(compared, runs * 3 / 4);
-  std::printf("closed loop: %d/%d runs safe on both engines; crossed the same in %d/%d, accurate the same in %d "
-              "(and %d where the native plant is held short by exact stiction while MuJoCo's soft frictionloss "
-              "creeps on); validated (mujoco) fs = 0: %d/21, exact Coulomb: %d/21; single model failed %d/6; max |d "
+  std::printf("closed loop: %d/%d runs safe on both engines; crossed the same in %d/%d, accurate the same in %d; "
+              "validated (mujoco) fs = 0: %d/21, exact Coulomb: %d/21; single model failed %d/6; max |d "
               "final error| fs = 0: %.3g m, exact Coulomb: %.3g m\n",
-              compared, runs, same_crossed, compared, same_accurate, creeps, validated[0], validated[1], single_failed,
+              compared, runs, same_crossed, compared, same_accurate, validated[0], validated[1], single_failed,
               max_dfinal, max_dfinal_coulomb);
   RecordProperty("same_crossed", std::to_string(same_crossed) + "/" + std::to_string(compared));
 }

@@ -235,7 +235,35 @@ TEST(ProblemFile, MessagesAreOnePrintableLine) {
                               "'summary' (it names the output file)");
   const std::string v = write_temp("ctl2.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], "
                                                 "vanish: \"1\\n2\"}\n");
-  EXPECT_EQ(error_of(v), v + ":2: problem 'a'.vanish: expected a whole number, got '1\\n2'");
+  EXPECT_EQ(error_of(v), v + ":2: problem 'a'.vanish: expected a whole number, got a quoted string '1\\n2' (a quoted value is "
+                         "not a number)");
+}
+
+// One rule with robot files (issue 33): a quoted value is not a number, at every key that takes a
+// number, a whole number or a boolean, in a problem and in the defaults; names may be quoted.
+TEST(ProblemFile, AQuotedValueIsNotANumber) {
+  for (const fivebar::io::ProblemKey& k : fivebar::io::kProblemKeys) {
+    if (k.type == fivebar::io::ProblemValueType::name) continue;
+    const std::string value = k.type == fivebar::io::ProblemValueType::boolean ? "true" : "2";
+    const std::string want = k.type == fivebar::io::ProblemValueType::boolean ? "true or false"
+                             : k.type == fivebar::io::ProblemValueType::integer ? "a whole number" : "a number";
+    for (const char* quote : {"'", "\""}) {
+      const std::string q = quote + value + quote;
+      const std::string p = write_temp("quoted.yaml", "problems:\n  - {id: a, start: [0.1, 0.3], singular: [0.05, 0.2], end: [0, 0.1], " +
+                                                          std::string(k.key) + ": " + q + "}\n");
+      EXPECT_NE(error_of(p).find(":2: problem 'a'." + std::string(k.key) + ": expected " + want + ", got a quoted string '" +
+                                 value + "' (a quoted value is not a "),
+                std::string::npos) << error_of(p);
+      const std::string d = write_temp("quoted_defaults.yaml", "defaults:\n  " + std::string(k.key) + ": " + q +
+                                                                   "\nproblems:\n  - id: a\n    start: [0.1, 0.3]\n"
+                                                                   "    singular: [0.05, 0.2]\n    end: [0, 0.1]\n");
+      EXPECT_NE(error_of(d).find(":2: defaults." + std::string(k.key) + ": expected " + want + ", got a quoted string"),
+                std::string::npos) << error_of(d);
+    }
+  }
+  const std::string named = write_temp("quoted_name.yaml", "problems:\n  - {id: 'a', start: [0.1, 0.3], singular: [0.05, 0.2], "
+                                                           "end: [0, 0.1], criterion: 'reciprocal'}\n");
+  EXPECT_EQ(error_of(named), "(no error)");
 }
 
 TEST(ProblemFile, DuplicateKeysAreRefusedAtEveryLevel) {

@@ -14,6 +14,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "fifo_fixture.hpp"
 
@@ -546,5 +547,28 @@ TEST(RobotFile, NumbersOutOfRangeForADoubleAreNamed) {
   t.replace(t.find(from), from.size(), "fs1: {value: 1e-310,");
   const std::string m = fivebar::io::parse_robot(t, "r.yaml").error.message;  // a number, refused for its uncertainty
   EXPECT_NE(m.find("dynamics.fs1.uncertainty: "), std::string::npos) << m;
+}
+}  // namespace
+
+namespace {
+// One rule with problem files (issue 33): a quoted value, or one tagged !!str, is not a number,
+// in the limits as everywhere (an unquoted .inf is no limit; a !!str .inf is not).
+TEST(RobotFile, AQuotedValueIsNotANumber) {
+  const std::string text = read_all(bundled_file("fivebar_ifma.yaml"));
+  const std::string line = std::to_string(1 + std::count(text.begin(), text.end(), '\n') + 1);
+  for (const auto& [entry, key, shown] :
+       {std::tuple<std::string, std::string, std::string>{"task_speed: '1.0'", "limits.task_speed", "a quoted string '1.0'"},
+        {"task_speed: \"1.0\"", "limits.task_speed", "a quoted string '1.0'"},
+        {"task_speed: !!str 1.0", "limits.task_speed", "a value tagged 'tag:yaml.org,2002:str' '1.0'"},
+        {"joint_velocity: ['3', 3]", "limits.joint_velocity[0]", "a quoted string '3'"},
+        {"joint_velocity: [!!str .inf, 3]", "limits.joint_velocity[0]", "a value tagged 'tag:yaml.org,2002:str' '.inf'"}}) {
+    const std::string t = text + "limits:\n  " + entry + "\n";
+    EXPECT_EQ(fivebar::io::parse_robot(t, "r.yaml").error.message,
+              "r.yaml:" + line + ": " + key + ": expected a number, got " + shown + " (a quoted value is not a number)");
+  }
+  const fivebar::Result<Robot, fivebar::io::IoFailure> plain =
+      fivebar::io::parse_robot(text + "limits:\n  task_speed: !!float 1.5\n  joint_velocity: [.inf, 3]\n", "r.yaml");
+  ASSERT_TRUE(plain.ok()) << plain.error.message;
+  EXPECT_EQ(plain.value.limits.task_speed, 1.5);
 }
 }  // namespace

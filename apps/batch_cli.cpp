@@ -116,7 +116,7 @@ int run_batch_mode(const CLI::App& app, const BatchArgs& a, const LimitArgs& lim
     };
     if (out_path.empty() || out_path == "-") {
       if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, write); !w.ok())
-        throw BadInput{"-o", w.error.message};
+        throw_stream_failure("-o", w.error);
     } else if (const Result<void, io::WriteFailure> w = io::write_file_atomic(out_path, write); !w.ok()) {
       throw BadInput{"-o", w.error.message};
     }

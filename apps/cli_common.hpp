@@ -30,13 +30,26 @@
 
 namespace fivebar::cli {
 
-// 0 ok, 1 simulation not validated, 2 bad input, 3 optimiser failure, 4 internal error.
-enum Exit { kOk = 0, kNotValidated = 1, kBadInput = 2, kSolverFailed = 3, kInternal = 4 };
+// 0 ok, 1 simulation not validated, 2 bad input, 3 optimiser failure, 4 internal error, 141
+// standard output closed by its reader (128 + SIGPIPE, as the shell's own tools end in `| head`).
+enum Exit { kOk = 0, kNotValidated = 1, kBadInput = 2, kSolverFailed = 3, kInternal = 4, kClosedPipe = 141 };
 
 // Thrown for bad command-line values; main() prints it and exits with kBadInput.
 struct BadInput {
   std::string input, message;
 };
+
+// Thrown when standard output's reader has gone (`| head`): main() ends quietly with kClosedPipe,
+// the staged outputs discarded (no temporary left, no file replaced).
+struct ClosedPipe {};
+
+// A failed write of standard output as what the tools throw: ClosedPipe for a closed pipe, else
+// BadInput naming `option`.
+template <class Failure>
+[[noreturn]] void throw_stream_failure(const std::string& option, const Failure& f) {
+  if (f.kind == io::WriteFailure::closed_pipe) throw ClosedPipe{};
+  throw BadInput{option, f.message};
+}
 
 // The library's field names (model/result.hpp Error::field) as the tools' flags.
 inline constexpr std::pair<const char*, const char*> kFlags[] = {
@@ -338,7 +351,8 @@ inline Robot load_robot_for(std::string& path, const std::string& mode) {
 // exit 2; anything else is internal).
 template <class Run>
 int guarded_main(const char* tool, Run run) {
-  // A closed pipe is a write error (exit 2 with the reason), not a silent death by SIGPIPE; an
+  // A closed pipe ends the run quietly with exit 141, its temporaries removed (not a death by
+  // SIGPIPE in the middle of a rename, nor a "Broken pipe" error); an
   // interrupted run removes its temporaries, then dies of its signal (exit 130/143). The batch
   // installs its own handlers (it finishes the problems in flight).
   std::signal(SIGPIPE, SIG_IGN);
@@ -346,6 +360,9 @@ int guarded_main(const char* tool, Run run) {
   std::signal(SIGTERM, remove_temporaries_and_die);
   try {
     return run();
+  } catch (const ClosedPipe&) {
+    io::remove_temporaries_now();
+    return kClosedPipe;
   } catch (const BadInput& e) {
     return report(tool, e.input, e.message, kBadInput);
   } catch (const std::exception& e) {

@@ -32,7 +32,8 @@ const char* kFooter =
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553,0.2 --snap --end 0,0.1 -o traj.yaml\n"
     "  fivebar-sim traj.yaml --plant sampled --trials 200 --seed 1 --report report.yaml\n"
     "Exit codes: 0 validated (every trial), 1 not validated, 2 bad input (message names the input,\n"
-    "its value and the reason). Log columns and the report: docs/simulation.md.\n";
+    "its value and the reason), 141 standard output closed by its reader (| head: quietly, no\n"
+    "temporary left). Log columns and the report: docs/simulation.md.\n";
 
 // "file:line" of sample i for messages (CSV: header on line 1; YAML: sample index).
 std::string where(const std::string& path, bool csv, long i) {
@@ -265,7 +266,7 @@ int run(int argc, char** argv) {
   auto write = [&](const char* option, const std::string& path, const std::function<void(std::ostream&)>& writer) {
     if (path == "-") {  // standard output, written at once
       if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, writer); !w.ok())
-        throw cli::BadInput{option, w.error.message};
+        cli::throw_stream_failure(option, w.error);
       return;
     }
     Result<io::StagedFile, io::WriteFailure> w = io::stage_file(path, writer);

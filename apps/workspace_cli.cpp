@@ -77,13 +77,13 @@ int run_workspace(const CLI::App& app, const WorkspaceArgs& args, const std::str
   }
   if (out_path == "-") {
     if (const Result<void, io::WriteFailure> w = io::write_stream(std::cout, write_yaml); !w.ok())
-      throw BadInput{"-o", w.error.message};
+      throw_stream_failure("-o", w.error);
   }
   if (args.curves == "-")
     if (const Result<void, io::WriteFailure> w =
             io::write_stream(std::cout, [&](std::ostream& os) { io::write_workspace_curves(os, ws); });
         !w.ok())
-      throw BadInput{"--curves", w.error.message};
+      throw_stream_failure("--curves", w.error);
   if (const Result<void, io::WriteFailure> c = curves.commit(); !c.ok()) throw BadInput{"--curves", c.error.message};
   if (const Result<void, io::WriteFailure> c = yaml.commit(); !c.ok()) throw BadInput{"-o", c.error.message};
 

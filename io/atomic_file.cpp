@@ -44,6 +44,7 @@ Result<void, WriteFailure> write_stream(std::ostream& os, const std::function<vo
   if (!os) {
     const int err = errno;
     os.clear();
+    if (err == EPIPE) return R::failure(WriteFailure::closed_pipe, "path", name + ": the reader closed the pipe");
     return R::failure(WriteFailure::write_failed, "path",
                       name + ": writing failed: " + (err != 0 ? std::strerror(err) : "the stream reported an error"));
   }

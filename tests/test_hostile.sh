@@ -233,6 +233,12 @@ hostile 0 "VALIDATED" "$sim" good.csv  # the sidecar still reads
 cp good.csv side_dir.csv; mkdir side_dir.meta.yaml; cp good.csv side_fifo.csv; mkfifo side_fifo.meta.yaml; base=$(snapshot)
 hostile 2 "side_dir.meta.yaml: is a directory where the sidecar of 'side_dir.csv' should be" "$sim" side_dir.csv --report keep.rep
 hostile 2 "side_fifo.meta.yaml: is a FIFO where the sidecar of 'side_fifo.csv' should be" "$sim" side_fifo.csv --report keep.rep
+# A closed pipe (`| head`) ends the replay quietly with exit 141, no temporary left (issue 33).
+cases=$((cases + 1))
+{ "$sim" good.csv --log - --report pipe.rep -q 2>err.txt; echo $? > pipe.rc; } | head -3 > out.txt
+ok "#$cases --log - | head: exit 141 ($(cat pipe.rc))" '[ "$(cat pipe.rc)" = 141 ] && [ ! -s err.txt ] && [ "$(wc -l < out.txt)" = 3 ]'
+rm -f pipe.rc
+ok "#$cases --log - | head: no report, no temporary" '[ "$(snapshot)" = "$base" ]'
 # Standard input has no directory for a relative robot path it records: the bundled robot when
 # the record is the bundled robot's by its SHA-256, else the fix --robot FILE (issue 33).
 cases=$((cases + 1))

@@ -19,6 +19,7 @@ enum class WriteFailure {
   sync_failed,    // flushing the temporary to disk failed
   rename_failed,  // the temporary cannot replace `path`
   not_a_file,     // `path` is a directory, a socket, a block device or a dangling link: left alone
+  closed_pipe,    // the stream's reader has gone (EPIPE: `| head`); the tools stop quietly (exit 141)
 };
 inline const char* to_string(WriteFailure f) {
   switch (f) {
@@ -28,12 +29,14 @@ inline const char* to_string(WriteFailure f) {
     case WriteFailure::sync_failed: return "sync_failed";
     case WriteFailure::rename_failed: return "rename_failed";
     case WriteFailure::not_a_file: return "not_a_file";
+    case WriteFailure::closed_pipe: return "closed_pipe";
   }
   return "?";
 }
 inline std::optional<WriteFailure> parse_write_failure(std::string_view s) {
   for (WriteFailure f : {WriteFailure::ok, WriteFailure::cannot_create, WriteFailure::write_failed,
-                         WriteFailure::sync_failed, WriteFailure::rename_failed, WriteFailure::not_a_file})
+                         WriteFailure::sync_failed, WriteFailure::rename_failed, WriteFailure::not_a_file,
+                         WriteFailure::closed_pipe})
     if (s == to_string(f)) return f;
   return std::nullopt;
 }
@@ -88,7 +91,7 @@ Result<void, WriteFailure> write_file_atomic(const std::string& path, const std:
                                              bool durable = true);
 
 // Writes a stream (standard output) through `writer` and checks that every byte got there: a full
-// disk or a closed pipe is write_failed with the reason, `name` naming the stream.
+// disk is write_failed with the reason, a closed pipe (EPIPE) closed_pipe, `name` naming the stream.
 Result<void, WriteFailure> write_stream(std::ostream& os, const std::function<void(std::ostream&)>& writer,
                                         const std::string& name = "standard output");
 

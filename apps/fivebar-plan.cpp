@@ -39,7 +39,8 @@ const char* kExample =
     "  fivebar-plan --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --optimize torque\n"
     "Exit codes: 0 planned and validated, 1 --simulate did not validate it (the file is still\n"
     "written), 2 bad input or infeasible request (message names the input, its value and the\n"
-    "reason), 3 optimiser failure or infeasible limits. Columns and formats: docs/formats.md.\n";
+    "reason), 3 optimiser failure or infeasible limits, 141 standard output closed by its reader\n"
+    "(-o - | head: quietly, no temporary left). Columns and formats: docs/formats.md.\n";
 
 // The planner's summary on stderr (README "Quick start").
 void print_summary(const Robot& robot, const std::string& robot_path, const pipeline::Outcome& out,
@@ -250,6 +251,7 @@ int run_chain(const Robot& robot, const PlanRequest& rq, const PlanOptions& po, 
   using pipeline::Failure;
   const std::string& field = res.error.field;
   if (!res.ok() && field != "ChainJob::simulate") {
+    if (res.error.kind == Failure::write_failed && field == pipeline::kClosedPipeField) throw cli::ClosedPipe{};
     if (res.error.kind == Failure::write_failed)
       return cli::report("fivebar-plan", field == "ChainJob::sidecar" ? "--sidecar" : "-o", res.error.message, cli::kBadInput);
     if (res.error.kind == Failure::internal_error)
@@ -478,6 +480,7 @@ int run(int argc, char** argv) {
     if (code != cli::kOk) return code;
   }
   if (!res.ok()) {
+    if (res.error.kind == Failure::write_failed && res.error.field == pipeline::kClosedPipeField) throw cli::ClosedPipe{};
     if (res.error.kind == Failure::write_failed)
       return cli::report("fivebar-plan", res.error.field == "Job::sidecar" ? "--sidecar" : "-o", res.error.message, cli::kBadInput);
     if (res.error.kind == Failure::internal_error)

@@ -157,14 +157,20 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
     if (job.output == "-") {
       const Result<void, io::WriteFailure> w = io::write_stream(
           *job.stream, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); });
-      if (!w.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", w.error.message});
+      if (!w.ok())
+        return failed(std::move(out), Error<Failure>{Failure::write_failed,
+                                                     w.error.kind == io::WriteFailure::closed_pipe ? kClosedPipeField : "Job::output",
+                                                     w.error.message});
     } else {
       // Both files are staged, then committed, the sidecar right after the CSV: a failure while
       // staging leaves neither.
       Result<io::StagedFile, io::WriteFailure> w = io::stage_file(
           job.output, [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); },
           job.durable);
-      if (!w.ok()) return failed(std::move(out), Error<Failure>{Failure::write_failed, "Job::output", w.error.message});
+      if (!w.ok())
+        return failed(std::move(out), Error<Failure>{Failure::write_failed,
+                                                     w.error.kind == io::WriteFailure::closed_pipe ? kClosedPipeField : "Job::output",
+                                                     w.error.message});
       std::optional<io::StagedFile> side;
       if (!job.sidecar.empty()) {
         io::CsvSidecar sc{meta, std::filesystem::path(job.output).filename().string(), job.columns,
@@ -253,7 +259,9 @@ Result<ChainOutcome, Failure> run_chain(const Robot& robot, const ChainJob& job)
     auto put = [&](std::ostream& os) { os.write(out.text.data(), static_cast<std::streamsize>(out.text.size())); };
     if (job.output == "-") {
       if (const Result<void, io::WriteFailure> w = io::write_stream(*job.stream, put); !w.ok())
-        return fail(Error<Failure>{Failure::write_failed, "ChainJob::output", w.error.message});
+        return fail(Error<Failure>{Failure::write_failed,
+                                   w.error.kind == io::WriteFailure::closed_pipe ? kClosedPipeField : "ChainJob::output",
+                                   w.error.message});
     } else {
       Result<io::StagedFile, io::WriteFailure> w = io::stage_file(job.output, put, job.durable);
       if (!w.ok()) return fail(Error<Failure>{Failure::write_failed, "ChainJob::output", w.error.message});

@@ -59,9 +59,10 @@ check "255-byte name: no room for the sidecar" 2 "--sidecar: the metadata file's
 no_file "255-byte name refused" "$long_name"
 check "255-byte output name" 0 "" "$bin" "${ex[@]}" -o "$long_name" -q --no-sidecar
 ok "255-byte name written, no temporary left" '[ -s "$long_name" ] && ! ls -a | grep -q "\.tmp\."'
-# A closed pipe is a write error (exit 2 with the reason), not a death by SIGPIPE (exit 141).
-"$bin" "${ex[@]}" -o - 2>pipe_err.txt | head -c 10 >/dev/null; code=${PIPESTATUS[0]}
-ok "closed pipe: exit 2" '[ "$code" = 2 ] && grep -q "^fivebar-plan: error: -o: standard output: writing failed: Broken pipe" pipe_err.txt'
+# A closed pipe ends the run quietly with exit 141 (README "Exit codes", issue 33), not a death by
+# SIGPIPE, not a "Broken pipe" error; no temporary is left.
+"$bin" "${ex[@]}" -o - -q 2>pipe_err.txt | head -c 10 >/dev/null; code=${PIPESTATUS[0]}
+ok "closed pipe: exit 141, quietly ($code)" '[ "$code" = 141 ] && [ ! -s pipe_err.txt ] && ! ls -a | grep -q "\.tmp\."'
 # SIGINT while a long trajectory is written: exit 130 and no temporary left behind.
 "$bin" "${ex[@]}" --rate 1e6 -o interrupted.csv -q & pid=$!  # 10^6 samples: the temporary lives ~1 s
 for _ in $(seq 1000); do ls interrupted.csv.tmp.* >/dev/null 2>&1 && break; sleep 0.02; done

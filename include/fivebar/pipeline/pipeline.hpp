@@ -26,6 +26,10 @@ inline constexpr double kMaxRate = 1e6;  // Hz, the highest output sample rate
 // memory, about 0.5 kB each (README "Bad input").
 inline constexpr double kMaxSamples = static_cast<double>(io::kMaxTrajectorySamples);  // the readers' bound
 
+// The field of a write_failed error when the output is standard output and its reader closed the
+// pipe (`-o - | head`): the tools end quietly with exit 141 (README "Exit codes").
+inline constexpr const char* kClosedPipeField = "closed_pipe";
+
 struct Job {
   PlanRequest request;
   PlanOptions plan_options;

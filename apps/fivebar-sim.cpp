@@ -132,7 +132,8 @@ int run(int argc, char** argv) {
     // A relative path is relative to the file that records it, which standard input is not (nor is
     // a robot read from standard input a file): such a replay is on the bundled robot when it is
     // the recorded one by its SHA-256, else refused with the fix (docs/formats.md).
-    const bool unresolvable = traj_path == "-" && (rec.value.robot_file == "-" || !std::filesystem::path(rec.value.robot_file).is_absolute());
+    const bool unresolvable =
+        rec.value.robot_file == "-" || (traj_path == "-" && !std::filesystem::path(rec.value.robot_file).is_absolute());
     const Result<std::string, io::IoFailure> bundled = unresolvable ? io::default_robot_path() : Result<std::string, io::IoFailure>::success("");
     const Result<std::string, io::IoFailure> bundled_sha =
         unresolvable && bundled.ok() ? io::file_sha256(bundled.value) : Result<std::string, io::IoFailure>::success("");

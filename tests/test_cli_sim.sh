@@ -119,8 +119,13 @@ ok "--report - writes the report to stdout" '[ "$code" = 0 ] && head -1 piped_re
 ok "plan | sim" '[ "$code" = 0 ] && grep -q "validated: true" pipe2.yaml'
 check "stdin garbage" 2 "<stdin>" "$sim" - <<< "hello"
 check "stdin twice" 2 "--robot: '-': standard input is already read by trajectory" "$sim" - --robot - < t.csv
+# A robot read from standard input is no file: the bundled robot when it is that one by its SHA-256
+# (issue 33), else refused with the fix.
 "$plan" "${ex[@]}" -q --robot - -o robot_stdin.yaml < "$data/fivebar_ifma.yaml"
-check "robot from stdin is not replayed blindly" 2 "robot_stdin.yaml was planned with a robot read from standard input; pass --robot FILE" "$sim" robot_stdin.yaml
+check "robot from stdin: the bundled one by its SHA-256" 0 "(bundled; robot_stdin.yaml records '-' with the same SHA-256)" "$sim" robot_stdin.yaml
+sed 's/^name: .*/name: another/' "$data/fivebar_ifma.yaml" | "$plan" "${ex[@]}" -q --robot - -o robot_stdin2.yaml
+check "another robot from stdin is not replayed blindly" 2 "robot_stdin2.yaml was planned with a robot read from standard input, and that robot is not the bundled one (SHA-256" "$sim" robot_stdin2.yaml
+ok "... the fix named" 'grep -q "; pass --robot FILE to choose the robot$" err.txt'
 check "... and with --robot it is" 0 "VALIDATED" "$sim" robot_stdin.yaml --robot "$data/fivebar_ifma.yaml"
 cp t.csv side.csv && printf 'format: fivebar-trajectory-meta\nrobot: {file: r.yaml, sha: 1}\n' > side.meta.yaml
 check "bad sidecar named" 2 "side.meta.yaml:2: robot.sha: unknown key 'sha'" "$sim" side.csv
@@ -140,7 +145,11 @@ ok "Monte Carlo monitor block" 'grep -q "^    missed_failures: 0" monmc.yaml && 
 check "stale sidecar" 2 "s1.meta.yaml:3: trajectory: describes 's2.csv', not 's1.csv' (a sidecar left from another CSV: remove it)" "$sim" s1.csv
 sed 's/^trajectory: s2.csv/trajectory: s1.csv/' s2.meta.yaml > s1.meta.yaml
 check "stale sidecar rows" 2 "says 101 rows, but 's1.csv' has 251" "$sim" s1.csv
-# A YAML on stdin that records a relative robot path: relative to what is not known.
-check "relative robot on stdin" 2 "<stdin> records robot file 'robot.yaml' relative to a trajectory file, but was read from standard input; pass --robot FILE" "$sim" - < moved/b.yaml
+# A YAML on stdin that records a relative robot path: relative to what is not known; the bundled
+# robot when the record is its SHA-256 (moved/robot.yaml is a copy of it), else the fix (issue 33).
+check "relative robot on stdin: the bundled one by its SHA-256" 0 "(bundled; <stdin> records 'robot.yaml' with the same SHA-256)" "$sim" - < moved/b.yaml
+sed 's/^name: .*/name: another/' "$data/fivebar_ifma.yaml" > moved/other.yaml && "$plan" "${ex[@]}" -q --robot moved/other.yaml -o moved/o.yaml
+check "another relative robot on stdin" 2 "<stdin> records robot file 'other.yaml' relative to a trajectory file, but was read from standard input, and that robot is not the bundled one (SHA-256" "$sim" - < moved/o.yaml
+ok "... the fix named" 'grep -q "; pass --robot FILE to choose the robot$" err.txt'
 check "absolute robot on stdin" 0 "robot IFMA five-bar from" "$sim" - < t.yaml
 finish

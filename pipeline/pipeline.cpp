@@ -130,6 +130,9 @@ Result<Outcome, Failure> run(const Robot& robot, const Job& job) {
     return failed(std::move(out), std::move(n.error));
   if (!sample(law_robot, out.plan.trajectory, out.rate, out.samples))
     return failed(std::move(out), Error<Failure>{Failure::internal_error, "", "sampling failed"});
+  // The peaks are the checker's, over its grid (at least 10 kHz and 1000 intervals): output rows
+  // at the control rate may miss them, or hold only the ends of a short plan (issue 33).
+  out.peak_tau = out.plan.check.peak_tau, out.peak_qd = out.plan.check.peak_qd;
   for (const Sample& s : out.samples) {
     out.peak_tau = out.peak_tau.cwiseMax(s.tau.cwiseAbs());
     out.peak_qd = out.peak_qd.cwiseMax(s.qd.cwiseAbs());
@@ -244,6 +247,7 @@ Result<ChainOutcome, Failure> run_chain(const Robot& robot, const ChainJob& job)
     SegmentFigures f;
     f.t0 = ch.t0[k];
     f.t1 = f.t0 + ch.segments[k].trajectory.duration();
+    f.peak_tau = ch.segments[k].check.peak_tau, f.peak_qd = ch.segments[k].check.peak_qd;  // the checker's grid (issue 33)
     for (const Sample& s : out.samples)
       if (s.t >= f.t0 && s.t <= f.t1) f.peak_tau = f.peak_tau.cwiseMax(s.tau.cwiseAbs()), f.peak_qd = f.peak_qd.cwiseMax(s.qd.cwiseAbs());
     out.peak_tau = out.peak_tau.cwiseMax(f.peak_tau);

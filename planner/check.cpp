@@ -95,7 +95,7 @@ class PathChecker {
         poly_(traj.poly),
         mode_(traj.mode),
         opt_(opt),
-        n_(static_cast<int>(std::ceil(poly_.tf * opt.grid_rate))),
+        n_(std::max(static_cast<int>(std::ceil(poly_.tf * opt.grid_rate)), kMinGridIntervals)),
         dt_(poly_.tf / n_),
         nn_((n_ + kStride - 1) / kStride + 1),
         min_sin2_allowed_(1.0 / (cp_.max_cond_b * cp_.max_cond_b)),
@@ -389,6 +389,7 @@ class PathChecker {
       const Vec2 at = s.tau.cwiseAbs();
       if (at.maxCoeff() > ck_.peak_tau.maxCoeff()) ck_.peak_time = t;
       ck_.peak_tau = ck_.peak_tau.cwiseMax(at);
+      ck_.peak_qd = ck_.peak_qd.cwiseMax(s.qd.cwiseAbs());  // as pass 5's on the same grid, also without limits
       ck_.integral_tau2 += (i == 0 || i == n_ ? 0.5 : 1.0) * dt_ * s.tau.squaredNorm();
     }
     ck_.max_cond_b = min_sin2 > 0 ? 1.0 / std::sqrt(min_sin2) : 1e300;

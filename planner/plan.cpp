@@ -156,6 +156,7 @@ Result<Plan, PlanFailure> plan(const Robot& robot, const PlanRequest& rq, const 
 
   PathCheckOptions co;
   co.grid_rate = po.grid_rate;
+  co.torques = true;  // the grid's torque and |q̇| peaks: what the summary reports (issue 33)
   const Result<PathCheck, PlanFailure> ck = check_path(robot, out.trajectory, co);
   out.check = ck.value;
   if (!ck.ok()) {

@@ -18,11 +18,12 @@ problems:
 Y
 check "chain batch" 1 "4 ok, 2 failed" "$plan" --batch chains.yaml --out-dir b2 --jobs 2 --simulate
 # The row of a chain: the first crossing point and time, the chain's duration, the peaks over the
-# chain (16.647, 16.628 N·m: segment 2's, as fivebar-plan's chain summary prints them).
-ok "cycle row" 'grep -qx "cycle,ok,,0.1,0.3,0.0553109645,0.2,0,-0.1,0.5,2,16.6468064,16.6279572,,,validated,1,cycle.csv" b2/summary.csv'
+# chain (16.647, 16.628 N·m: segment 2's, as fivebar-plan's chain summary prints them), on the
+# checker's 10 kHz grid, not the 250 Hz rows' (issue 33).
+ok "cycle row" 'grep -qx "cycle,ok,,0.1,0.3,0.0553109645,0.2,0,-0.1,0.5,2,16.6468679,16.6280139,,,validated,1,cycle.csv" b2/summary.csv'
 ok "timed row: first crossing at 0.6 s of 2.5 s" 'grep -q "^timed,ok,,0.1,0.3,0.0553109645,0.2,0,-0.1,0.6,2.5,.*,validated,1,timed.csv$" b2/summary.csv'
 # The same motion as one crossing: a chain of one point with the single's defaults (1 s, crossing at 0.5 s).
-ok "single row" 'grep -q "^single,ok,,0.1,0.3,0.0553109645,0.2,0,0.1,0.5,1,10.1729628,11.8363316,,,validated,1,single.csv$" b2/summary.csv'
+ok "single row" 'grep -q "^single,ok,,0.1,0.3,0.0553109645,0.2,0,0.1,0.5,1,10.1733089,11.8364003,,,validated,1,single.csv$" b2/summary.csv'
 ok "a chain of one == the single crossing" 'cmp -s b2/one.csv b2/single.csv && [ -e b2/one.meta.yaml ] && [ ! -e b2/single.meta.yaml ]'
 ok "bad via refused alone, named by key and index" 'grep -q "^badvia,unreachable,\"via\[0\]: via 1: (0.5, 0.5) is unreachable in working mode +-: |C - A| = 0.81302 m > l1 + l2 = 0.40180 m" b2/summary.csv'
 ok "late via time refused alone" 'grep -q "^latevia,bad_input,via_time\[0\]: via 1 at 2.5 s: the via times must increase strictly from 0 (start) and stay below the duration 2 s," b2/summary.csv'

@@ -20,6 +20,15 @@ t_f=$(sed -n 's/.*over t_f = \([0-9.]*\) s (t_s = \([0-9.]*\) s).*/\1/p' err.txt
 t_s=$(sed -n 's/.*over t_f = \([0-9.]*\) s (t_s = \([0-9.]*\) s).*/\2/p' err.txt)
 check "the suggested duration meets it" 0 "" "$plan" "${ex[@]}" --joint-velocity-limit 2,1.2 --duration "$t_f" --t-cross "$t_s" -q
 check "acceleration limit" 2 "joint 1 acceleration |q1dd| = 8.80113 rad/s² exceeds its limit 8 rad/s²" "$plan" "${ex[@]}" --joint-acceleration-limit 8
+# Without limits too, the summary's peaks are the checker's grid's, not the output rows' (issue 33):
+# a 1 ms plan has 2 rows at 250 Hz, both at rest, but a feedforward torque of 2.9e5 N·m.
+check "1 ms plan: the checker's peaks" 0 "peak |tau|     219331.059 N·m (joint 1), 286113.510 N·m (joint 2); limit 20 N·m" \
+  "$plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --duration 0.001 --t-cross 0.0005 -o short.csv
+ok "1 ms plan: the torque warning" 'grep -q "WARNING        the feedforward torque exceeds the robot" err.txt && grep -q "peak |qd|      1059.140 rad/s" err.txt'
+check "1 ms chain: the checker's peaks" 0 "segment 1      t = 0 .. 0.001 s: crossing at t = 0.0005 s (planned 0.0005 s), assembly +1 -> -1, peak |tau| 219331.059, 286113.510 N·m" \
+  "$plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --via 0,0.1 --singular 0,-0.028738366462 --end 0,-0.1 --duration 0.002 \
+  --t-cross 0.0005 --t-cross 0.0015 -o short_chain.csv
+ok "1 ms chain: the torque warning" 'grep -q "WARNING        the feedforward torque exceeds the robot" err.txt'
 check "task speed limit" 2 "end-effector speed |v| = 0.316829 m/s exceeds the task-space speed limit 0.3 m/s" "$plan" "${ex[@]}" --task-speed-limit 0.3
 for bad in nan 0 -1 inf 1,0 abc 1,2,3; do
   check "bad velocity limit '$bad'" 2 "--joint-velocity-limit: " "$plan" "${ex[@]}" --joint-velocity-limit "$bad" -o bad.csv

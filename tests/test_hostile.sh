@@ -157,6 +157,12 @@ for o in "--snap" "--locus-tolerance 0.001"; do
   # shellcheck disable=SC2086
   hostile 2 "does not apply to --singular auto" "$plan" --start 0.1,0.3 --singular auto --end 0,0.1 --optimize torque -o keep.csv $o
 done
+# A very short plan is checked on a grid that resolves it (issue 33): its limits are not skipped.
+hostile 2 "at t = 0.0001 s joint 2 velocity |q2d| = 13238.2 rad/s exceeds its limit 3 rad/s (limits.joint_velocity); the same path over t_f = 0.441278 s" \
+  "${P[@]}" --duration 0.0001 --t-cross 0.00005 --joint-velocity-limit 3
+hostile 2 "segment 1 of 2" "$plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --via 0,0.1 --singular 0,-0.028738366462 --end 0,-0.1 \
+  --duration 0.0002 --t-cross 0.00005 --t-cross 0.00015 --joint-velocity-limit 3 -o keep.csv -q
+ok "#$cases a chain's short segment: its velocity limit" 'grep -q "velocity |q[12]d| = [0-9.]*e*[0-9]* rad/s exceeds its limit 3 rad/s" err.txt'
 hostile 2 "samples, more than 1e+07 (lower the rate)" "${P[@]}" --rate 1e6 --duration 100
 hostile 2 "20000 Hz (the robot's control_rate) over 1000 s is 2e+07 samples" "${P[@]}" --robot mhzrobot.yaml --duration 1000 --t-cross 500
 for o in --output --robot; do hostile 2 "$o: '' is empty" "$plan" "${ex[@]}" "$o" ''; done

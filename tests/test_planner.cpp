@@ -730,8 +730,8 @@ TEST(PathCheck, TorqueAccountingMatchesEveryGridPoint) {
     o.torques = true;
     const Result<PathCheck, PlanFailure> c = check_path(robot, traj, o);
     ASSERT_TRUE(c.ok()) << c.error.message;
-    // Every point of the 10 kHz grid.
-    const int n = static_cast<int>(std::ceil(traj.poly.tf * o.grid_rate));
+    // Every point of the 10 kHz grid (at least kMinGridIntervals intervals).
+    const int n = std::max(static_cast<int>(std::ceil(traj.poly.tf * o.grid_rate)), kMinGridIntervals);
     const double dt = traj.poly.tf / n;
     Vec2 peak = Vec2::Zero();
     double integral = 0, margin = 1e300, min_sin = 1;
@@ -749,14 +749,22 @@ TEST(PathCheck, TorqueAccountingMatchesEveryGridPoint) {
     EXPECT_EQ(c.value.min_margin, margin);
     EXPECT_NEAR(c.value.max_cond_b, 1.0 / min_sin, 1e-12 * c.value.max_cond_b);
     EXPECT_EQ(c.value.torque_excess, peak.maxCoeff() - o.torque_limit);
-    // Without torques: the same verdict and measures (extremes bounded instead of evaluated).
+    // The planner's own check accounts torques too (issue 33: the summary's peaks are the checker's).
     const PathCheck& plain = p.value.check;
     EXPECT_EQ(plain.crossings, c.value.crossings);
     EXPECT_EQ(plain.crossing_time, c.value.crossing_time);
     EXPECT_EQ(plain.time_reduced, c.value.time_reduced);
     EXPECT_NEAR(plain.min_margin, c.value.min_margin, 1e-12);
     EXPECT_NEAR(plain.max_cond_b, c.value.max_cond_b, 1e-9 * c.value.max_cond_b);
-    EXPECT_EQ(plain.peak_tau, Vec2::Zero());  // not accounted
+    EXPECT_EQ(plain.peak_tau, c.value.peak_tau);
+    // Without torques: the same verdict and measures (extremes bounded instead of evaluated).
+    PathCheckOptions bounded;
+    const Result<PathCheck, PlanFailure> b = check_path(robot, traj, bounded);
+    ASSERT_TRUE(b.ok()) << b.error.message;
+    EXPECT_EQ(b.value.crossing_time, c.value.crossing_time);
+    EXPECT_NEAR(b.value.min_margin, c.value.min_margin, 1e-12);
+    EXPECT_NEAR(b.value.max_cond_b, c.value.max_cond_b, 1e-9 * c.value.max_cond_b);
+    EXPECT_EQ(b.value.peak_tau, Vec2::Zero());  // not accounted
     // The limit, just below and just above the peak.
     o.torque_limit = 0.999 * peak.maxCoeff();
     const Result<PathCheck, PlanFailure> over = check_path(robot, traj, o);
@@ -767,6 +775,35 @@ TEST(PathCheck, TorqueAccountingMatchesEveryGridPoint) {
     o.torque_limit = 1.001 * peak.maxCoeff();
     EXPECT_TRUE(check_path(robot, traj, o).ok());
   }
+}
+
+// A very short plan (issue 33): 0.1 ms on a 10 kHz grid would be its two ends only, at rest, with
+// every peak 0; the grid has at least kMinGridIntervals intervals, so its peaks are those of every
+// point of that grid, and a joint velocity limit is checked on them.
+TEST(PathCheck, VeryShortPlansAreResolved) {
+  Robot robot = ifma();
+  PlanRequest rq = example();
+  rq.duration = 1e-4, rq.t_cross = 5e-5;
+  const Result<Plan, PlanFailure> p = plan(robot, rq);
+  ASSERT_TRUE(p.ok()) << p.error.message;
+  const Trajectory& traj = p.value.trajectory;
+  const int n = kMinGridIntervals;
+  Vec2 peak_tau = Vec2::Zero(), peak_qd = Vec2::Zero();
+  Sample s;
+  for (int i = 0; i <= n; ++i) {
+    ASSERT_TRUE(sample_at(robot, traj, i * (traj.poly.tf / n), s));
+    peak_tau = peak_tau.cwiseMax(s.tau.cwiseAbs());
+    peak_qd = peak_qd.cwiseMax(s.qd.cwiseAbs());
+  }
+  EXPECT_EQ(p.value.check.peak_tau, peak_tau);
+  EXPECT_EQ(p.value.check.peak_qd, peak_qd);
+  EXPECT_GT(peak_qd.maxCoeff(), 1e4);   // rad/s: 13238 at 1 MHz
+  EXPECT_GT(peak_tau.maxCoeff(), 1e7);  // N·m
+  robot.limits.joint_velocity = {3, 3};
+  const Result<Plan, PlanFailure> limited = plan(robot, rq);
+  ASSERT_FALSE(limited.ok());
+  EXPECT_EQ(limited.value.check.violation, PathViolation::joint_velocity);
+  EXPECT_NEAR(limited.value.check.limit_value, peak_qd.maxCoeff(), 1e-9 * peak_qd.maxCoeff());
 }
 
 TEST(PathCheck, ViolationKindsAndOptions) {

@@ -1,5 +1,5 @@
 // The one path checker (README "What the planner checks"): every point t_i = i·dt of a grid of at
-// least 10 kHz over [0, t_f], in time order, first violation reported with its time and pose. The
+// least 10 kHz and at least kMinGridIntervals intervals over [0, t_f], in time order, first violation reported with its time and pose. The
 // planner runs it on its closed form, the optimiser on its optimum (then with torque accounting).
 // It decides exactly what evaluating every grid point through the IKM decides
 // (tests/test_planner.cpp compares with that brute force), at a fraction of the cost.
@@ -19,6 +19,10 @@ namespace fivebar {
 // The grid's bounds, for every option that sets it (PlanOptions, OptimizeOptions, PathCheckOptions).
 inline constexpr double kMinGridRate = 1e4, kMaxGridRate = 1e7;  // Hz
 inline constexpr double kMaxGridPoints = 1e9;                    // over the duration (an int index)
+// The fewest grid intervals over any plan, whatever its duration: a plan of 0.1 ms on a 10 kHz grid
+// would be its two ends only, at rest, and every peak 0 (issue 33). Below 0.1 s at 10 kHz the
+// grid is finer than its rate.
+inline constexpr int kMinGridIntervals = 1000;
 bool valid_grid_rate(double hz);
 bool valid_grid_size(double hz, double duration);
 
@@ -27,6 +31,8 @@ struct PathCheckOptions {
   // Also evaluate sample_at's feedforward torque at every grid point: its peak, ∫‖τ‖² dt and the
   // check against torque_limit. Every point is then evaluated, and the workspace margin and
   // cond(B) extremes are read from those evaluations instead of being bounded between nodes.
+  // The planner checks with torques (the summary's peaks are the checker's, issue 33); |q̇_i| peaks
+  // are then measured on the grid too, with or without limits.
   bool torques = false;
   double torque_limit = std::numeric_limits<double>::infinity();  // N·m, with torques
 };

@@ -48,7 +48,9 @@ void print_summary(const Robot& robot, const std::string& robot_path, const pipe
   const Plan& p = out.plan;
   const PlanRequest& r = p.request;
   const Crossing& c = p.trajectory.crossing;
-  std::fprintf(stderr, "fivebar-plan: crossing planned and validated on a %.0f kHz grid\n", p.options.grid_rate / 1e3);
+  // The checker's grid: the rate, or finer for a plan shorter than kMinGridIntervals points of it.
+  const double grid = std::max(p.options.grid_rate, kMinGridIntervals / p.trajectory.duration());
+  std::fprintf(stderr, "fivebar-plan: crossing planned and validated on a %.0f kHz grid\n", grid / 1e3);
   std::fprintf(stderr, "  robot          %s (%s), working mode %s\n", robot.name.c_str(), robot_path.c_str(),
                to_string(p.trajectory.mode).c_str());
   std::fprintf(stderr, "  path           (%.6g, %.6g) -> (%.9g, %.9g) at t_s -> (%.6g, %.6g)\n", r.start.x(),
@@ -140,8 +142,10 @@ void print_chain_summary(const Robot& robot, const std::string& robot_path, cons
                          const pipeline::ChainOutcome& out, const ChainArgs& a) {
   const ChainPlan& ch = out.chain;
   const Plan& p0 = ch.segments.front();
-  std::fprintf(stderr, "fivebar-plan: chain of %zu crossings planned and validated on a %.0f kHz grid\n", ch.segments.size(),
-               p0.options.grid_rate / 1e3);
+  double grid = p0.options.grid_rate;  // the finest segment's (a short segment's is finer than the rate)
+  for (const Plan& sp : ch.segments) grid = std::max(grid, kMinGridIntervals / sp.trajectory.duration());
+  std::fprintf(stderr, "fivebar-plan: chain of %zu crossings planned and validated on a %.0f kHz grid%s\n", ch.segments.size(),
+               grid / 1e3, grid > p0.options.grid_rate ? " (the shortest segment's)" : "");
   std::fprintf(stderr, "  robot          %s (%s), working mode %s\n", robot.name.c_str(), robot_path.c_str(),
                to_string(p0.trajectory.mode).c_str());
   std::string path = cli::pair_text(cr.start);

@@ -25,6 +25,7 @@ check "acceleration limit" 2 "joint 1 acceleration |q1dd| = 8.80113 rad/s² exce
 check "1 ms plan: the checker's peaks" 0 "peak |tau|     219331.059 N·m (joint 1), 286113.510 N·m (joint 2); limit 20 N·m" \
   "$plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --end 0,0.1 --duration 0.001 --t-cross 0.0005 -o short.csv
 ok "1 ms plan: the torque warning" 'grep -q "WARNING        the feedforward torque exceeds the robot" err.txt && grep -q "peak |qd|      1059.140 rad/s" err.txt'
+ok "1 ms plan: its grid, 1000 intervals" 'grep -q "^fivebar-plan: crossing planned and validated on a 1000 kHz grid$" err.txt'
 check "1 ms chain: the checker's peaks" 0 "segment 1      t = 0 .. 0.001 s: crossing at t = 0.0005 s (planned 0.0005 s), assembly +1 -> -1, peak |tau| 219331.059, 286113.510 N·m" \
   "$plan" --start 0.1,0.3 --singular 0.0553109645,0.2 --via 0,0.1 --singular 0,-0.028738366462 --end 0,-0.1 --duration 0.002 \
   --t-cross 0.0005 --t-cross 0.0015 -o short_chain.csv

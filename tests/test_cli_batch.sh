@@ -135,6 +135,9 @@ import os, signal, subprocess, sys, time
 plan, want = sys.argv[1], int(sys.argv[2])
 args = [plan, "--batch", "slow.yaml", "--out-dir", "zombie", "--simulate", "--trials", "40", "--jobs", "2", "-q"]
 p = subprocess.Popen(args, stderr=subprocess.DEVNULL)
+for _ in range(2000):  # the run has made its directory (a loaded machine may take a while)
+    if os.path.isdir("zombie/.fivebar-batch"): break
+    time.sleep(0.01)
 time.sleep(0.3)
 os.kill(p.pid, signal.SIGKILL)
 time.sleep(0.2)  # the kill has landed: the process is a zombie (not reaped)

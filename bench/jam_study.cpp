@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   o.plant_friction = FrictionModel::coulomb;
   const double edges[] = {0.0, 0.2, 0.45, INFINITY};  // rad/s
   long crossings[3] = {}, runs[3] = {}, stuck[3] = {}, jamming[3] = {};
+  long with_jumps = 0, unresolved = 0, audited = 0;
+  double residual = 0;
   std::printf("| crossing | t_s (s) | q̇1, q̇2 at t_s (rad/s) | stuck of %ld |\n|---|---|---|---|\n", plants);
   for (const PlanRequest& rq : generate_problems(r, n, 7)) {
     const Plan p = bench::checked(plan(r, rq));
@@ -33,6 +35,8 @@ int main(int argc, char** argv) {
     const TrialsSummary t = bench::trials_of(r, sampled, ReferenceTrajectory::from_trajectory(p.trajectory), o, plants, 1, 2);
     long k = 0;
     for (const SimReport& rep : t.reports) k += bench::stuck_on_set(rep);
+    with_jumps += t.energy.with_jumps, unresolved += t.energy.unresolved_steps, audited += t.energy.audited;
+    residual = std::max(residual, t.energy.max_relative_residual);
     const double v = std::min(std::abs(s.qd.x()), std::abs(s.qd.y()));
     const int b = v < edges[1] ? 0 : v < edges[2] ? 1 : 2;
     ++crossings[b], runs[b] += t.trials, stuck[b] += k, jamming[b] += 10 * k >= t.trials;
@@ -41,5 +45,7 @@ int main(int argc, char** argv) {
   std::printf("\n| slowest joint speed at t_s | crossings | stuck runs | crossings with ≥ 10 %% stuck |\n|---|---|---|---|\n");
   for (int b = 0; b < 3; ++b)
     std::printf("| [%g, %g) rad/s | %ld | %ld of %ld | %ld |\n", edges[b], edges[b + 1], crossings[b], stuck[b], runs[b], jamming[b]);
+  std::printf("\nEnergy accounts: %ld of %ld runs with a jump, %ld unresolved steps, balance within %.2g of the work\n",
+              with_jumps, audited, unresolved, residual);
   return 0;
 }

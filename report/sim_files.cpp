@@ -33,6 +33,9 @@ void emit_verdict(YamlOut& y, const SimReport& r) {
   y.key("planned_final_assembly").value(r.planned_final_assembly);
   y.key("final_assembly").value(r.final_assembly);
   y.num("crossing_time", r.crossing_time);
+  // m, the plant's alignment margin l2 + l3 − |BD| (or |BD| − |l2 − l3|): its smallest over the run
+  // and at the end (~0: ended on the Type 2 set)
+  if (std::isfinite(r.min_alignment)) y.num("min_alignment", r.min_alignment).num("final_alignment", r.final_alignment);
   y.end_map();
   y.key("final").begin_map();
   y.num("position_error", r.final_error).num("joint_error", r.final_joint_error);
@@ -74,6 +77,7 @@ void emit_verdict(YamlOut& y, const SimReport& r) {
     y.num("residual", e.residual()).num("max_residual", e.max_residual);
     y.key("jumps").value(e.jumps);
     y.num("max_jump", e.max_jump);
+    y.key("unresolved_steps").value(e.unresolved_steps);
     y.end_map();
   }
   // README "Crossing monitor": each passage as the encoders decided it, beside the plant's truth.
@@ -201,6 +205,7 @@ void write_sim_report(std::ostream& os, const SimRunInfo& info, const SimReport*
       y.key("energy").begin_map();
       y.key("audited").value(t.energy.audited).key("with_jumps").value(t.energy.with_jumps);
       y.num("max_relative_residual", t.energy.max_relative_residual);
+      y.key("unresolved_steps").value(t.energy.unresolved_steps);
       y.end_map();
     }
     y.key("failures").begin_map();

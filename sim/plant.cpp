@@ -17,9 +17,11 @@ constexpr int kBisections = 30;
 // Switches located in one call of advance(); beyond, the step is taken as it is (a stick-slip
 // chatter faster than this is below the model's resolution).
 constexpr int kMaxSwitchesPerStep = 16;
-// rad/s: a joint this slow is at rest for the choice of modes (the located stops leave it below
-// 1e-12 rad/s; this only absorbs rounding).
-constexpr double kRestSpeed = 1e-9;
+// A joint is at rest for the choice of modes when |q̇| ≤ kRestSpeed + kRestTime·|q̈|: a located
+// switch leaves it within 2⁻³⁰ of a step of its zero (about 1e-12 s at 1 ms), kRestTime is ten
+// times that at 1 ms steps; kRestSpeed absorbs rounding.
+constexpr double kRestSpeed = 1e-9;   // rad/s
+constexpr double kRestTime = 1e-11;   // s
 
 double jump_tolerance(double kinetic) { return Plant::kJumpTolerance + 1e-9 * kinetic; }
 
@@ -162,21 +164,23 @@ PlantEval Plant::select_modes(PlantState& s, const Vec2& tau, const Pose& pose, 
 PlantEval Plant::select_modes(PlantState& s, const Vec2& tau, const PlantEval& e0, PlantWork* work) const {
   if (!e0.ok) return e0;
   const Pose& pose = e0.pose;
-  // The common case first: the modes in force are admissible and no slipping joint is at rest
-  // (the enumeration below would choose them again).
+  bool rest[2];
+  for (int i = 0; i < 2; ++i) rest[i] = std::abs(e0.qd[i]) <= kRestSpeed + kRestTime * std::abs(e0.qdd[i]);
+  // The common case first: the modes in force are admissible (a stuck joint at rest and held
+  // within its breakaway, both stuck only with the platform at rest; a slipping joint moving its
+  // way), so the enumeration below would choose them again.
   {
-    bool keep = true;
+    bool keep = !(s.slip[0] == 0 && s.slip[1] == 0) || kinetic_energy(s, e0) <= jump_tolerance(0.0);
     for (int i = 0; i < 2 && keep; ++i)
-      keep = s.slip[i] == 0 ? std::abs(e0.held[i]) <= f_.joint[i].breakaway
-                            : e0.qd[i] * s.slip[i] > 0 && std::abs(e0.qd[i]) > kRestSpeed;
+      keep = s.slip[i] == 0 ? rest[i] && std::abs(e0.held[i]) <= f_.joint[i].breakaway
+                            : e0.qd[i] * s.slip[i] > 0 && !rest[i];
     if (keep) return e0;
   }
-  // Candidates per joint: a joint moving keeps its way; a joint at rest may stick or slip.
+  // Candidates per joint: a joint moving slips its way (whatever its mode said); a joint at rest
+  // may stick or slip either way.
   int options[2][3], count[2];
-  bool rest[2];
   for (int i = 0; i < 2; ++i) {
     const double qd = e0.qd[i];
-    rest[i] = s.slip[i] == 0 || qd * s.slip[i] <= 0 || std::abs(qd) <= kRestSpeed;
     if (rest[i]) {
       options[i][0] = 0, options[i][1] = 1, options[i][2] = -1, count[i] = 3;
     } else {
@@ -257,7 +261,9 @@ bool Plant::advance(PlantState& s, const Vec2& tau, double h, const Pose* pose, 
     if (n >= kMaxSwitchesPerStep || !switched(t, et)) {
       if (work) work->actuator += w.actuator, work->friction += w.friction;
       if (n >= kMaxSwitchesPerStep) {
-        // Past the guard the modes are chosen afresh at the end of the step.
+        // Past the guard the modes are chosen afresh at the end of the step (counted: the step
+        // between may have integrated a joint past a switch).
+        if (work) ++work->guard_hits;
         select_modes(t, tau, et, work);
       } else if (t.slip[0] == 0 || t.slip[1] == 0) {
         // RK4 keeps a stuck joint's q̇ at zero to its truncation error: remove that drift.
@@ -321,6 +327,7 @@ EnergyAudit NativeEngine::energy() const {
   a.max_residual = max_residual_;
   a.jumps = work_.jumps;
   a.max_jump = work_.max_jump;
+  a.unresolved_steps = work_.guard_hits;
   return a;
 }
 
@@ -330,10 +337,19 @@ AdvanceResult NativeEngine::advance(const Vec2& tau, double dt) {
   const double h = dt / substeps_;
   Pose elbows = pose_;
   int switches = 0;
+  // A period that fails leaves the state and the energy account as they were at its start (the
+  // last sensing instant), so that the account stays balanced for the report.
+  const PlantState start = s_;
+  const PlantWork work_start = work_;
+  const auto fail = [&] {
+    s_ = start, work_ = work_start;
+    r.ok = false, r.why = "the end-effector left the workspace";
+    return r;
+  };
   for (int j = 0; j < substeps_; ++j) {
     if (j > 0) {
       const IkmResult e = inverse_kinematics_elbows(t.geometry, t.working_mode, s_.x);
-      if (!e.ok()) return r.ok = false, r.why = "the end-effector left the workspace", r;
+      if (!e.ok()) return fail();
       elbows = e.pose;
       // The sign after the last substep is read by sample() at the next sensing instant.
       const int s = assembly_sign(e.pose);
@@ -341,11 +357,11 @@ AdvanceResult NativeEngine::advance(const Vec2& tau, double dt) {
       if (s != 0) sign_ = s;
     }
     if (!plant_.advance(s_, tau, h, &elbows, &switches, &work_) || !std::isfinite(s_.x.x()) || !std::isfinite(s_.x.y()))
-      return r.ok = false, r.why = "the end-effector left the workspace", r;
+      return fail();
   }
-  switches_ += switches;
   const IkmResult ik = inverse_kinematics(t.geometry, t.working_mode, s_.x);
-  if (!ik.ok()) return r.ok = false, r.why = "the end-effector left the workspace", r;
+  if (!ik.ok()) return fail();
+  switches_ += switches;
   pose_ = ik.pose;
   const int s = assembly_sign(pose_);
   if (s != 0 && sign_ != 0 && s != sign_) ++r.sign_changes, r.last_change = dt;

@@ -221,7 +221,9 @@ Result<TrialsSummary, SimError> run_trials(const Robot& model, const PlantSpec& 
       ++s.energy.audited;
       s.energy.with_jumps += e.jumps > 0;
       const double work = std::abs(e.actuator_work) + std::abs(e.friction_work) + std::abs(e.other_work);
-      if (work > 0) s.energy.max_relative_residual = std::max(s.energy.max_relative_residual, std::abs(e.residual()) / work);
+      const double residual = std::max(e.max_residual, std::abs(e.residual()));
+      if (work > 0) s.energy.max_relative_residual = std::max(s.energy.max_relative_residual, residual / work);
+      s.energy.unresolved_steps += e.unresolved_steps;
     }
   }
   for (int p = 0; p < kVerdictParts; ++p) s.part_ci[static_cast<size_t>(p)] = wilson_interval(s.passed[static_cast<size_t>(p)], trials);

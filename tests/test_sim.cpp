@@ -922,3 +922,42 @@ TEST(Friction, TheDeadCentreExampleCrossesAndEndsAtTheGoal) {
     RecordProperty("final_error_" + std::to_string(n), std::to_string(rep.final_error));
   }
 }
+
+TEST(Friction, AMovingStateLabelledStuckSlipsAndKeepsItsEnergy) {
+  // An embedder's state with a velocity but the default modes {0, 0} ("a plant at rest starts
+  // stuck"): holding both joints would need the platform at rest, so the plant does not stop it
+  // by projection; both joints slip their way and the energy falls only by friction work.
+  const Robot r = ifma();
+  const Plant plant(r, plant_friction(r, FrictionModel::coulomb, 0));
+  PlantState s = at_rest(r, Vec2(0.0, 0.25));
+  s.v = Vec2(0.2, 0.0);
+  const double e0 = plant.kinetic_energy(s, plant.evaluate(s, Vec2::Zero()));
+  PlantWork w;
+  ASSERT_TRUE(plant.advance(s, Vec2::Zero(), 1e-4, nullptr, nullptr, &w));
+  EXPECT_NE(s.slip[0], 0);
+  EXPECT_NE(s.slip[1], 0);
+  EXPECT_EQ(w.jumps, 0);
+  const double e1 = plant.kinetic_energy(s, plant.evaluate(s, Vec2::Zero()));
+  // 0.1 ms of Coulomb friction (≤ 3.4 N·m per joint at |q̇| ≲ 1.5 rad/s) takes at most ~1 mJ of
+  // the 8 mJ; a stop would take it all.
+  EXPECT_GT(e1, 0.8 * e0);
+  EXPECT_NEAR(e1 - e0, w.friction, 1e-9 * e0);
+}
+
+TEST(Energy, ARunCutShortAtTheWorkspaceEdgeKeepsItsAccountBalanced) {
+  // Generated crossing 123 (seed 7) on its sampled plant 123 runs into the workspace edge on the
+  // tanh plant (docs/simulation.md, convergence study): the period that fails leaves the account
+  // at the last sensing instant, so the balance still closes to the integrator's error.
+  const Robot r = ifma();
+  const PlanRequest rq = generate_problems(r, 124, 7)[123];
+  const Result<Plan, PlanFailure> p = plan(r, rq);
+  ASSERT_TRUE(p.ok());
+  const SimReport rep = replay(r, make_plant(r, parse_plant_spec("sampled").value, 1, 123),
+                               ReferenceTrajectory::from_trajectory(p.value.trajectory), sim_options(r));
+  ASSERT_FALSE(rep.passed(VerdictPart::safe));
+  ASSERT_GE(rep.stop_time, 0.0);
+  const EnergyAudit& a = rep.energy;
+  const double work = std::abs(a.actuator_work) + std::abs(a.friction_work);
+  EXPECT_LT(std::abs(a.residual()), 1e-5 * work) << a.residual() << " J of " << work << " J";
+  EXPECT_LE(a.max_residual, 1e-5 * work);
+}

@@ -36,6 +36,7 @@ struct EnergyAudit {
   double max_residual = 0.0;    // J, the largest |balance residual| at the sensing instants
   long jumps = 0;               // instants where E_k jumped (a mode switch or correction)
   double max_jump = 0.0;        // J, the largest such change
+  long unresolved_steps = 0;    // steps whose stick-slip chatter outran the located switches (native)
   double residual() const { return kinetic_end - kinetic_start - actuator_work - friction_work - other_work; }
 };
 

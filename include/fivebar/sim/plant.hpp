@@ -48,6 +48,7 @@ struct PlantWork {
   double friction = 0.0;   // ∫ -τ_f·q̇ dt + corrections, ≤ 0
   long jumps = 0;
   double max_jump = 0.0;   // J, the largest |ΔE_k| at one instant
+  long guard_hits = 0;     // steps cut short of their switches by kMaxSwitchesPerStep (chatter)
 };
 
 class Plant {

@@ -96,7 +96,8 @@ struct TrialsSummary {
   // (0 for a sound plant) and the largest |work–energy residual| relative to the work done.
   struct EnergyCounts {
     long audited = 0, with_jumps = 0;
-    double max_relative_residual = 0;
+    double max_relative_residual = 0;  // of max(|residual at the end|, max_residual)
+    long unresolved_steps = 0;         // over all trials (EnergyAudit::unresolved_steps)
   } energy;
   std::vector<SimReport> reports;  // one per trial, in trial order
   std::vector<DynamicParams> plant_dynamics;  // the plant of each trial

@@ -53,10 +53,15 @@ PlantEval Plant::evaluate(const Pose& pose, const PlantState& s, const Vec2& tau
   const Mat2 k_dot = matrix_k_dot(b, matrix_a_dot(r_.geometry, e.pose, s.v, e.qd),
                                   matrix_b_dot(r_.geometry, e.pose, s.v, e.qd), e.k);
   if (!exact()) {
+    // forward_dynamics_task's arithmetic, with the friction torque kept for the energy account
+    // (one evaluation of the two tanh).
     e.tau_f = fivebar::friction(r_.dynamics, e.qd, f_.smoothing);
-    e.acc = forward_dynamics_task(r_.dynamics, e.k, k_dot, s.v, tau, f_.smoothing);
-    e.qdd = e.k * e.acc + k_dot * s.v;
-    return e;
+    const Vec2 z(r_.dynamics.zz1, r_.dynamics.zz2);
+    Mat2 mass = e.k.transpose() * z.asDiagonal() * e.k;
+    mass(0, 0) += r_.dynamics.m3;
+    mass(1, 1) += r_.dynamics.m3;
+    e.acc = mass.inverse() * (e.k.transpose() * (tau - e.tau_f - z.cwiseProduct(k_dot * s.v)));  // SPD, ≥ m3
+    return e;  // qdd is left 0: only the exact models' choice of modes reads it
   }
   // The same model with the friction of the modes: slipping joints fv q̇ + sign · kinetic level,
   // stuck joints whatever torque keeps q̈ = 0 (q̈ = K v̇ + K̇ v).

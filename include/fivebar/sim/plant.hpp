@@ -35,7 +35,7 @@ struct PlantEval {
   Vec2 acc = Vec2::Zero();   // v̇
   Vec2 held = Vec2::Zero();  // N·m, friction holding each stuck joint (0 where slipping)
   Vec2 tau_f = Vec2::Zero(); // N·m, the joints' friction torque (resisting; held where stuck)
-  Vec2 qdd = Vec2::Zero();   // rad/s², q̈ = K v̇ + K̇ v
+  Vec2 qdd = Vec2::Zero();   // rad/s², q̈ = K v̇ + K̇ v (exact friction models only; 0 for tanh)
   Mat2 k = Mat2::Zero();     // K = B⁻¹A
 };
 

@@ -136,6 +136,21 @@ static void BM_Trials1000Jobs2(benchmark::State& st) {
 }
 BENCHMARK(BM_Trials1000Jobs2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
+// The same on the realistic profile (exact stiction with jointly chosen modes, encoders, delay,
+// noise; issue 28's target ≤ 0.8 s on 2 threads).
+static void BM_Trials1000Realistic(benchmark::State& st) {
+  const Robot r = bundled();
+  const Plan p = plan(r, PlanRequest{}).value;
+  const ReferenceTrajectory ref = ReferenceTrajectory::from_trajectory(p.trajectory);
+  const SimOptions o = with_profile(sim_options(r), PlantProfile::realistic);
+  const PlantSpec spec = parse_plant_spec("sampled").value;
+  for (auto _ : st) {
+    const TrialsSummary t = bench::trials_of(r, spec, ref, o, 1000, 1, static_cast<int>(st.range(0)));
+    benchmark::DoNotOptimize(t.successes);
+  }
+}
+BENCHMARK(BM_Trials1000Realistic)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
 // The same with a progress callback (fivebar-sim's, minus the printing): costs nothing measurable.
 static void BM_Trials1000Progress(benchmark::State& st) {
   const Robot r = bundled();

@@ -817,7 +817,7 @@ TEST(Energy, TheWorkEnergyBalanceClosesAndNoSwitchJumpsTheKineticEnergy) {
   const Robot r = ifma();
   const std::vector<PlanRequest> problems = generate_problems(r, 12, 7);
   double worst = 0;
-  long runs = 0, exact_switches = 0;
+  long runs = 0;
   for (FrictionModel f : {FrictionModel::coulomb, FrictionModel::stribeck, FrictionModel::tanh}) {
     for (size_t i = 0; i < problems.size(); ++i) {
       for (long k = 0; k < 2; ++k) {
@@ -838,7 +838,6 @@ TEST(Energy, TheWorkEnergyBalanceClosesAndNoSwitchJumpsTheKineticEnergy) {
   }
   RecordProperty("worst_relative_residual", std::to_string(worst));
   RecordProperty("runs", std::to_string(runs));
-  (void)exact_switches;
   // Order of the residual: the same run at half the step.
   for (FrictionModel f : {FrictionModel::coulomb, FrictionModel::tanh}) {
     const EnergyRun a = energy_run(r, problems[0], 0, f, f == FrictionModel::tanh ? 2 : 1);
